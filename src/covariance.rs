@@ -1,0 +1,1 @@
+//! Covariance estimators (placeholder until the covariance work lands).

@@ -1,0 +1,1 @@
+//! Car racing (placeholder until the car work lands).

@@ -1,0 +1,1 @@
+//! MountainCar (placeholder until the core work lands).
