@@ -1,5 +1,25 @@
-//! mpopi: MPPI and MPOPI (Model Predictive Optimized Path Integral) control.
+//! mpopi: MPPI and MPOPI (Model Predictive Optimized Path Integral) control, after Asmar et al.,
+//! "Model Predictive Optimized Path Integral Strategies", ICRA 2023.
+//!
+//! Crate map (dependencies point downwards only):
+//! - [`settings`]: planner parameters with the reference's defaults and their validation.
+//! - [`planner`]: the loop shared by MPPI and MPOPI (sampling, rollouts, weights, shift).
+//! - [`ais`]: one type per AIS strategy (μ, μΣ, PMC, CE, CMA-ES) behind one trait.
+//! - [`covariance`]: the covariance estimators CE can use.
+//! - [`env`]: the `Environment` trait, MountainCar and car racing; knows nothing of planners.
+//! - [`experiment`]: seeded trials and summaries with confidence intervals (CLI and page).
+//! - `wasm` (wasm32 only): the wasm-bindgen facade the page's workers use.
 #![warn(missing_docs)]
 
+pub mod ais;
 pub mod covariance;
 pub mod env;
+pub mod experiment;
+pub mod planner;
+pub mod settings;
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
+
+pub use env::Environment;
+pub use planner::Planner;
+pub use settings::{Method, PlannerSettings, SettingsError};

@@ -1,1 +1,106 @@
-//! MountainCar (placeholder until the core work lands).
+//! MountainCar, the continuous variant the MPOPIS reference ran (facts §4.1): power 0.0015,
+//! goal x ≥ 0.45 with v ≥ 0, inelastic left wall, a 200-step cap, and the paper's reward
+//! r = 100000·[goal] + |v| − 1 (the −1 dropped once the episode is over).
+
+use super::{Environment, Metric};
+use rand::RngExt;
+
+/// Engine power: v gains 0.0015·a per step.
+pub const POWER: f64 = 0.0015;
+/// Gravity term: v loses 0.0025·cos(3x) per step.
+pub const GRAVITY: f64 = 0.0025;
+/// Position bounds [−1.2, 0.6].
+pub const POSITION_RANGE: (f64, f64) = (-1.2, 0.6);
+/// Speed bound: |v| ≤ 0.07.
+pub const MAX_SPEED: f64 = 0.07;
+/// Goal position: x ≥ 0.45 with v ≥ 0.
+pub const GOAL_POSITION: f64 = 0.45;
+/// Episode cap in steps.
+pub const MAX_STEPS: u32 = 200;
+
+/// The MountainCar world: position x, velocity v, and the step counter.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MountainCar {
+    /// Position x ∈ [−1.2, 0.6].
+    pub position: f64,
+    /// Velocity v ∈ [−0.07, 0.07].
+    pub velocity: f64,
+    /// Steps taken in this episode.
+    pub steps: u32,
+}
+
+impl Default for MountainCar {
+    fn default() -> Self {
+        MountainCar { position: -0.5, velocity: 0.0, steps: 0 }
+    }
+}
+
+impl MountainCar {
+    /// A car at rest at x = −0.5 (call `reset` for a seeded start).
+    pub fn new() -> MountainCar {
+        MountainCar::default()
+    }
+
+    /// Whether the goal is reached: x ≥ 0.45 with v ≥ 0.
+    pub fn at_goal(&self) -> bool {
+        self.position >= GOAL_POSITION && self.velocity >= 0.0
+    }
+
+    /// Height of the hill at x, sin(3x): what the page draws.
+    pub fn height(x: f64) -> f64 {
+        libm::sin(3.0 * x)
+    }
+}
+
+impl Environment for MountainCar {
+    fn action_dim(&self) -> usize {
+        1
+    }
+
+    fn action_bounds(&self, _channel: usize) -> (f64, f64) {
+        (-1.0, 1.0)
+    }
+
+    /// Starts at rest at x₀ ~ U[−0.6, −0.4), drawn from `seed` (stream 1 of ChaCha8).
+    fn reset(&mut self, seed: u64) {
+        let mut rng = crate::planner::rng_for(seed, 1);
+        *self = MountainCar { position: rng.random_range(-0.6..-0.4), velocity: 0.0, steps: 0 };
+    }
+
+    fn step(&mut self, action: &[f64]) -> f64 {
+        let a = action[0];
+        self.velocity = (self.velocity + POWER * a - GRAVITY * libm::cos(3.0 * self.position)).clamp(-MAX_SPEED, MAX_SPEED);
+        self.position = (self.position + self.velocity).clamp(POSITION_RANGE.0, POSITION_RANGE.1);
+        if self.position == POSITION_RANGE.0 && self.velocity < 0.0 {
+            self.velocity = 0.0;
+        }
+        self.steps += 1;
+        let goal = if self.at_goal() { 100_000.0 } else { 0.0 };
+        goal + self.velocity.abs() + if self.done() { 0.0 } else { -1.0 }
+    }
+
+    fn done(&self) -> bool {
+        self.at_goal() || self.steps >= MAX_STEPS
+    }
+
+    fn success(&self) -> bool {
+        self.at_goal()
+    }
+
+    fn trace_len(&self) -> usize {
+        1
+    }
+
+    /// Pushes the position x (the page computes the height).
+    fn trace(&self, out: &mut Vec<f32>) {
+        out.push(self.position as f32);
+    }
+
+    fn metrics(&self) -> Vec<Metric> {
+        vec![
+            // The reference reports cnt − 1: the goal on the n-th action reads n − 1; never, 199.
+            Metric { name: "steps_to_goal", value: Some(self.steps as f64 - 1.0) },
+            Metric { name: "reached_goal", value: Some(if self.at_goal() { 1.0 } else { 0.0 }) },
+        ]
+    }
+}

@@ -1,0 +1,207 @@
+//! CMA-ES as the AIS step, following Kochenderfer & Wheeler, *Algorithms for Optimization*,
+//! Alg. 8.9 (Hansen's CMA-ES with active negative weights), re-initialised every control step.
+//!
+//! Differences from the MPOPIS reference code, on purpose (facts §3.8 a–d): the rank-μ term is
+//! the full Σ w⁰_i δ_i δ_iᵀ over all samples; the negative-weight scaling uses the dimension n;
+//! the mean moves by Σ w_i ε_i (δ = ε/σ); and ranks between the μ elites and the negative half
+//! get weight 0 instead of a positive one. One deliberate change from the book: C^{-1/2} is
+//! replaced by A⁻¹ with C = A Aᵀ (Cholesky), which costs O(n²) instead of an eigendecomposition;
+//! both whiten a draw from N(0, C) exactly, and they coincide while C is diagonal.
+
+use super::{elites_agree, rank_by_cost, Ais, Batch, Flow, Proposal};
+use nalgebra::DMatrix;
+use rand_chacha::ChaCha8Rng;
+
+/// The CMA-ES constants for dimension n, K samples and μ elites (Alg. 8.9's formulas).
+#[derive(Clone, Debug)]
+pub struct CmaConstants {
+    /// Recombination weights by rank (best first): the μ elites positive (sum 1), the worst
+    /// negative (sum −(1 + c_1/c_μ)), the rest 0.
+    pub weights: Vec<f64>,
+    /// μ: number of elites.
+    pub mu: usize,
+    /// μ_eff = 1 / Σ_{i≤μ} w_i².
+    pub mu_eff: f64,
+    /// c_σ: step-size path learning rate.
+    pub c_sigma: f64,
+    /// d_σ: step-size damping.
+    pub d_sigma: f64,
+    /// c_c (the book's c_Σ): covariance path learning rate.
+    pub c_c: f64,
+    /// c_1: rank-one update rate.
+    pub c_1: f64,
+    /// c_μ: rank-μ update rate.
+    pub c_mu: f64,
+    /// E‖N(0, I)‖ ≈ √n (1 − 1/(4n) + 1/(21n²)).
+    pub expected_norm: f64,
+}
+
+impl CmaConstants {
+    /// Constants for dimension `n`, `samples` = K and `mu` elites (1 ≤ μ ≤ K).
+    pub fn new(n: usize, samples: usize, mu: usize) -> CmaConstants {
+        let nf = n as f64;
+        let raw: Vec<f64> =
+            (1..=samples).map(|i| libm::log((samples as f64 + 1.0) / 2.0) - libm::log(i as f64)).collect();
+        let pos_sum: f64 = raw[..mu].iter().sum();
+        let mut weights: Vec<f64> = raw.iter().map(|w| w / pos_sum).collect();
+        let mu_eff = 1.0 / weights[..mu].iter().map(|w| w * w).sum::<f64>();
+        let c_sigma = (mu_eff + 2.0) / (nf + mu_eff + 5.0);
+        let d_sigma = 1.0 + 2.0 * f64::max(0.0, libm::sqrt((mu_eff - 1.0) / (nf + 1.0)) - 1.0) + c_sigma;
+        let c_c = (4.0 + mu_eff / nf) / (nf + 4.0 + 2.0 * mu_eff / nf);
+        let c_1 = 2.0 / ((nf + 1.3) * (nf + 1.3) + mu_eff);
+        let c_mu = f64::min(1.0 - c_1, 2.0 * (mu_eff - 2.0 + 1.0 / mu_eff) / ((nf + 2.0) * (nf + 2.0) + mu_eff));
+        let neg_sum: f64 = raw[mu..].iter().filter(|&&w| w < 0.0).sum();
+        for (w, &r) in weights[mu..].iter_mut().zip(&raw[mu..]) {
+            *w = if r < 0.0 && neg_sum < 0.0 && c_mu > 0.0 { -(1.0 + c_1 / c_mu) * r / neg_sum } else { 0.0 };
+        }
+        let expected_norm = libm::sqrt(nf) * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
+        CmaConstants { weights, mu, mu_eff, c_sigma, d_sigma, c_c, c_1, c_mu, expected_norm }
+    }
+}
+
+/// CMA-ES state for one control step: σ, C, the paths; reset to (σ₀, Σ, 0, 0) at every step.
+pub struct Cma {
+    k: CmaConstants,
+    sigma0: f64,
+    base_variances: Vec<f64>,
+    sigma: f64,
+    c: DMatrix<f64>,
+    p_sigma: Vec<f64>,
+    p_c: Vec<f64>,
+    order: Vec<usize>,
+    delta_w: Vec<f64>,
+    white: Vec<f64>,
+    delta: Vec<f64>,
+}
+
+impl Cma {
+    /// CMA-ES over sequences with base variances Σ = diag(`base_variances`), K `samples`,
+    /// `elites` = μ, initial step size `sigma0`.
+    pub fn new(samples: usize, elites: usize, sigma0: f64, base_variances: &[f64]) -> Cma {
+        let n = base_variances.len();
+        Cma {
+            k: CmaConstants::new(n, samples, elites.clamp(1, samples)),
+            sigma0,
+            base_variances: base_variances.to_vec(),
+            sigma: sigma0,
+            c: DMatrix::zeros(n, n),
+            p_sigma: vec![0.0; n],
+            p_c: vec![0.0; n],
+            order: Vec::new(),
+            delta_w: vec![0.0; n],
+            white: vec![0.0; n],
+            delta: vec![0.0; n],
+        }
+    }
+
+    /// The current step size σ (for inspection and tests).
+    pub fn sigma(&self) -> f64 {
+        self.sigma
+    }
+}
+
+impl Ais for Cma {
+    fn begin(&mut self, proposal: &mut Proposal, iterations: usize) {
+        let n = self.base_variances.len();
+        self.sigma = self.sigma0;
+        self.c = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&self.base_variances));
+        self.p_sigma.iter_mut().for_each(|p| *p = 0.0);
+        self.p_c.iter_mut().for_each(|p| *p = 0.0);
+        // With L = 1 CMA-ES must equal MPPI, so only scale the first batch when it will adapt.
+        if iterations > 1 {
+            let s2 = self.sigma * self.sigma;
+            let scaled: Vec<f64> = self.base_variances.iter().map(|v| s2 * v).collect();
+            proposal.set_diagonal(&scaled);
+        }
+        debug_assert_eq!(proposal.dim(), n);
+    }
+
+    fn update(&mut self, proposal: &mut Proposal, batch: &Batch, iteration: usize, selected: &mut [u32], _: &mut ChaCha8Rng) -> Flow {
+        let n = batch.dim;
+        let nf = n as f64;
+        let k = &self.k;
+        rank_by_cost(batch.costs, &mut self.order);
+        for &i in &self.order[..k.mu] {
+            selected[i] += 1;
+        }
+        if elites_agree(batch.costs, &self.order, k.mu) {
+            return Flow::Stop;
+        }
+        let sigma = self.sigma;
+        // δw = Σ_{i≤μ} w_i δ_(i), δ = ε/σ; the mean moves (at the end) by σ δw = Σ w_i ε_(i).
+        self.delta_w.iter_mut().for_each(|d| *d = 0.0);
+        for (rank, &i) in self.order[..k.mu].iter().enumerate() {
+            let w = k.weights[rank] / sigma;
+            for (d, e) in self.delta_w.iter_mut().zip(batch.sample(i)) {
+                *d += w * e;
+            }
+        }
+        // Step-size path: A_C⁻¹ δw with A_C = A/σ (A factors σ²C), i.e. σ A⁻¹ δw.
+        proposal.whiten(&self.delta_w, &mut self.white);
+        let cs = (k.c_sigma * (2.0 - k.c_sigma) * k.mu_eff).sqrt();
+        for (p, w) in self.p_sigma.iter_mut().zip(&self.white) {
+            *p = (1.0 - k.c_sigma) * *p + cs * sigma * w;
+        }
+        let norm_ps = self.p_sigma.iter().map(|p| p * p).sum::<f64>().sqrt();
+        self.sigma = sigma * libm::exp((k.c_sigma / k.d_sigma) * (norm_ps / k.expected_norm - 1.0));
+        let generation = (iteration + 1) as f64;
+        let h_sigma = norm_ps / libm::sqrt(1.0 - libm::pow(1.0 - k.c_sigma, 2.0 * generation))
+            < (1.4 + 2.0 / (nf + 1.0)) * k.expected_norm;
+        let h = if h_sigma { 1.0 } else { 0.0 };
+        let cc = (k.c_c * (2.0 - k.c_c) * k.mu_eff).sqrt();
+        for (p, d) in self.p_c.iter_mut().zip(&self.delta_w) {
+            *p = (1.0 - k.c_c) * *p + h * cc * d;
+        }
+        // C ← (1 − c1 − cμ) C + c1 (p_c p_cᵀ + (1 − h) c_c (2 − c_c) C) + cμ Σ w⁰_i δ_i δ_iᵀ,
+        // computed on the upper triangle and mirrored.
+        let keep = 1.0 - k.c_1 - k.c_mu + k.c_1 * (1.0 - h) * k.c_c * (2.0 - k.c_c);
+        let mut upper = vec![0.0; n * n];
+        for i in 0..n {
+            for j in i..n {
+                upper[i * n + j] = keep * self.c[(i, j)] + k.c_1 * self.p_c[i] * self.p_c[j];
+            }
+        }
+        for (rank, &s) in self.order.iter().enumerate() {
+            let w = k.weights[rank];
+            if w == 0.0 {
+                continue;
+            }
+            for (d, e) in self.delta.iter_mut().zip(batch.sample(s)) {
+                *d = e / sigma;
+            }
+            let w0 = if w >= 0.0 {
+                w
+            } else {
+                // ‖C^{-1/2} δ‖² via A_C⁻¹ δ = σ A⁻¹ δ.
+                proposal.whiten(&self.delta, &mut self.white);
+                let norm2 = sigma * sigma * self.white.iter().map(|x| x * x).sum::<f64>();
+                if norm2 > 0.0 {
+                    nf * w / norm2
+                } else {
+                    0.0
+                }
+            };
+            let scale = k.c_mu * w0;
+            for i in 0..n {
+                let si = scale * self.delta[i];
+                let row = &mut upper[i * n..(i + 1) * n];
+                for j in i..n {
+                    row[j] += si * self.delta[j];
+                }
+            }
+        }
+        for i in 0..n {
+            for j in i..n {
+                let v = upper[i * n + j];
+                self.c[(i, j)] = v;
+                self.c[(j, i)] = v;
+            }
+        }
+        let s2 = self.sigma * self.sigma;
+        if !s2.is_finite() || proposal.set_dense(&(&self.c * s2)).is_err() {
+            return Flow::Stop;
+        }
+        proposal.mean.iter_mut().zip(&self.delta_w).for_each(|(u, d)| *u += sigma * d);
+        Flow::Continue
+    }
+}

@@ -1,0 +1,311 @@
+//! The planning loop shared by MPPI and every MPOPI variant (the paper's Algorithm 1).
+//!
+//! Per control step: U′ ← U, Σ′ ← Σ; for ℓ = 1..L draw K sequences ε_k ~ N(0, Σ′), roll each
+//! through a clone of the environment with actions clamped to the action box (the map g), cost
+//! S_k = −Σ_t r_t + λ(1−α) U′ᵀΣ⁻¹(ε_k + U′ − U); between batches the AIS strategy updates
+//! (U′, Σ′). The last batch alone forms U ← U′ + Σ_k w_k ε_k with w ∝ exp(−(S_k − ρ)/λ). The
+//! clamped first control is sent out, the sequence shifts by one, and the freed slot gets U₀ = 0.
+//! With L = 1 the strategy never runs, so every method is exactly MPPI on the same seed.
+
+use crate::ais::{self, effective_sample_size, softmax_weights, Ais, Batch, Flow, Proposal};
+use crate::env::Environment;
+use crate::settings::{PlannerSettings, SettingsError};
+use rand::RngExt;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::StandardNormal;
+
+/// How the last control step's planning ended.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct StepStatus {
+    /// Batches drawn (1 ≤ iterations ≤ L; fewer on early stop or an exhausted budget).
+    pub iterations: usize,
+    /// Rollouts used: K · iterations.
+    pub rollouts: usize,
+    /// Effective sample size 1/Σw² of the final weights, in [1, K] (0 when degenerate).
+    pub ess: f64,
+    /// Lowest cost of the final batch.
+    pub min_cost: f64,
+    /// Every final cost was non-finite: the nominal sequence was kept unchanged.
+    pub degenerate: bool,
+}
+
+/// What the caller's anytime callback sees before each further AIS iteration.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Batches drawn so far in this control step.
+    pub iterations: usize,
+    /// Rollouts used so far in this control step.
+    pub rollouts: usize,
+}
+
+/// Everything one AIS iteration of the last control step did, for drawing and teaching.
+#[derive(Clone, Debug, Default)]
+pub struct IterationRecord {
+    /// S_k of every sample.
+    pub costs: Vec<f64>,
+    /// The MPPI weights exp(−(S_k − ρ)/λ)/η this batch gets (the final weights on the last batch).
+    pub weights: Vec<f64>,
+    /// How often each sample was chosen by the AIS step (elite, resampled, or weight > 0); all 0
+    /// on the last batch.
+    pub selected: Vec<u32>,
+    /// U′: the proposal mean this batch was drawn around.
+    pub mean: Vec<f64>,
+    /// Environment traces of every rollout: K × T × trace_len values, sample-major.
+    pub traces: Vec<f32>,
+    /// Trace of the proposal mean U′ rolled out: T × trace_len.
+    pub mean_trace: Vec<f32>,
+    /// 1/Σw² of `weights`.
+    pub ess: f64,
+}
+
+/// The recorded last control step: its iterations and the planned (weighted-mean) trajectory.
+#[derive(Clone, Debug, Default)]
+pub struct StepRecord {
+    /// One entry per batch drawn.
+    pub iterations: Vec<IterationRecord>,
+    /// Trace of the new nominal sequence (before the shift) rolled out: T × trace_len.
+    pub planned: Vec<f32>,
+    /// Values per trace point (the environment's `trace_len`).
+    pub trace_len: usize,
+}
+
+/// An MPPI/MPOPI planner with its nominal sequence U, its RNG and preallocated buffers.
+pub struct Planner {
+    settings: PlannerSettings,
+    m: usize,
+    bounds: Vec<(f64, f64)>,
+    nominal: Vec<f64>,
+    variances: Vec<f64>,
+    inv_variances: Vec<f64>,
+    gamma: f64,
+    strategy: Option<Box<dyn Ais>>,
+    rng: ChaCha8Rng,
+    proposal: Proposal,
+    noise: Vec<f64>,
+    costs: Vec<f64>,
+    weights: Vec<f64>,
+    selected: Vec<u32>,
+    z: Vec<f64>,
+    action: Vec<f64>,
+    status: StepStatus,
+    recording: bool,
+    record: StepRecord,
+}
+
+impl Planner {
+    /// Validates `settings` for `env` and builds a planner whose randomness comes from `seed`.
+    pub fn new<E: Environment>(env: &E, settings: PlannerSettings, seed: u64) -> Result<Planner, SettingsError> {
+        let m = env.action_dim();
+        settings.validate(m)?;
+        let n = m * settings.horizon;
+        let variances: Vec<f64> = (0..n).map(|i| settings.action_std[i % m] * settings.action_std[i % m]).collect();
+        let inv_variances = variances.iter().map(|v| 1.0 / v).collect();
+        let k = settings.samples;
+        Ok(Planner {
+            m,
+            bounds: (0..m).map(|c| env.action_bounds(c)).collect(),
+            nominal: vec![0.0; n],
+            inv_variances,
+            gamma: settings.lambda * (1.0 - settings.alpha),
+            strategy: ais::strategy(&settings, &variances),
+            rng: rng_for(seed, 0),
+            proposal: Proposal::diagonal(vec![0.0; n], &variances),
+            variances,
+            noise: vec![0.0; k * n],
+            costs: vec![0.0; k],
+            weights: vec![0.0; k],
+            selected: vec![0; k],
+            z: vec![0.0; n],
+            action: vec![0.0; m],
+            status: StepStatus::default(),
+            recording: false,
+            record: StepRecord::default(),
+            settings,
+        })
+    }
+
+    /// The validated settings.
+    pub fn settings(&self) -> &PlannerSettings {
+        &self.settings
+    }
+
+    /// U: the nominal control sequence (interleaved by time step) the next step starts from.
+    pub fn nominal(&self) -> &[f64] {
+        &self.nominal
+    }
+
+    /// How the last control step's planning ended.
+    pub fn status(&self) -> StepStatus {
+        self.status
+    }
+
+    /// Turns recording of every AIS iteration on or off (off costs nothing in the hot loop).
+    pub fn set_recording(&mut self, on: bool) {
+        self.recording = on;
+    }
+
+    /// The last control step's iterations, if recording was on.
+    pub fn record(&self) -> Option<&StepRecord> {
+        self.recording.then_some(&self.record)
+    }
+
+    /// Plans one control step from the state of `env` and returns the action to apply.
+    pub fn plan<E: Environment>(&mut self, env: &E) -> &[f64] {
+        self.plan_with(env, &mut |_| false)
+    }
+
+    /// Like [`Planner::plan`], but before each further AIS iteration asks `stop` (e.g. a clock
+    /// the caller reads) whether to end early; the batch at hand then becomes the final one.
+    pub fn plan_with<E: Environment>(&mut self, env: &E, stop: &mut dyn FnMut(&Progress) -> bool) -> &[f64] {
+        let k = self.settings.samples;
+        let n = self.nominal.len();
+        let iterations = self.settings.ais_iterations;
+        self.proposal.mean.copy_from_slice(&self.nominal);
+        self.proposal.set_diagonal(&self.variances);
+        if let Some(s) = self.strategy.as_mut() {
+            s.begin(&mut self.proposal, iterations);
+        }
+        if self.recording {
+            self.record.iterations.clear();
+            self.record.trace_len = env.trace_len();
+        }
+        let mut drawn = 0;
+        loop {
+            self.sample_and_roll_out(env);
+            drawn += 1;
+            if self.recording {
+                self.push_record(env);
+            }
+            let progress = Progress { iterations: drawn, rollouts: drawn * k };
+            let budget_left = self.settings.max_rollouts.is_none_or(|b| progress.rollouts + k <= b);
+            if drawn == iterations || !budget_left || stop(&progress) {
+                break;
+            }
+            let Some(strategy) = self.strategy.as_mut() else { break };
+            self.selected.iter_mut().for_each(|s| *s = 0);
+            let batch = Batch { noise: &self.noise, costs: &self.costs, dim: n };
+            let flow = strategy.update(&mut self.proposal, &batch, drawn - 1, &mut self.selected, &mut self.rng);
+            if let Some(last) = self.record.iterations.last_mut().filter(|_| self.recording) {
+                last.selected.copy_from_slice(&self.selected);
+            }
+            if flow == Flow::Stop {
+                break;
+            }
+        }
+        // Final weighted average over the last batch, with the main λ.
+        let finite = softmax_weights(&self.costs, self.settings.lambda, &mut self.weights);
+        self.status = StepStatus {
+            iterations: drawn,
+            rollouts: drawn * k,
+            ess: effective_sample_size(&self.weights),
+            min_cost: self.costs.iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min),
+            degenerate: !finite,
+        };
+        if finite {
+            self.nominal.copy_from_slice(&self.proposal.mean);
+            let batch = Batch { noise: &self.noise, costs: &self.costs, dim: n };
+            ais::add_weighted_mean(&batch, &self.weights, &mut self.nominal);
+        }
+        if self.recording {
+            self.record.planned.clear();
+            let nominal = std::mem::take(&mut self.nominal);
+            self.trace_sequence(env, &nominal, None);
+            self.nominal = nominal;
+        }
+        for c in 0..self.m {
+            let (lo, hi) = self.bounds[c];
+            self.action[c] = self.nominal[c].clamp(lo, hi);
+        }
+        // Shift by one control; the freed last slot gets U₀ = 0.
+        self.nominal.copy_within(self.m.., 0);
+        let tail = n - self.m;
+        self.nominal[tail..].iter_mut().for_each(|u| *u = 0.0);
+        &self.action
+    }
+
+    /// Draws K noise sequences from the proposal and fills `costs` with their rollout costs.
+    fn sample_and_roll_out<E: Environment>(&mut self, env: &E) {
+        let n = self.nominal.len();
+        let t_len = self.settings.horizon;
+        let record_traces = self.recording;
+        let mut traces = Vec::new();
+        if record_traces {
+            traces.reserve(self.settings.samples * t_len * env.trace_len());
+        }
+        let mut controls = vec![0.0; self.m];
+        for k in 0..self.settings.samples {
+            for z in self.z.iter_mut() {
+                *z = self.rng.sample(StandardNormal);
+            }
+            let eps = &mut self.noise[k * n..(k + 1) * n];
+            self.proposal.correlate(&self.z, eps);
+            let mean = &self.proposal.mean;
+            let mut sim = env.clone();
+            let mut cost = 0.0;
+            for t in 0..t_len {
+                for c in 0..self.m {
+                    let (lo, hi) = self.bounds[c];
+                    controls[c] = (mean[t * self.m + c] + eps[t * self.m + c]).clamp(lo, hi);
+                }
+                cost -= sim.step(&controls);
+                if record_traces {
+                    sim.trace(&mut traces);
+                }
+            }
+            if self.gamma != 0.0 {
+                let mut ctrl = 0.0;
+                for i in 0..n {
+                    ctrl += mean[i] * self.inv_variances[i] * (eps[i] + mean[i] - self.nominal[i]);
+                }
+                cost += self.gamma * ctrl;
+            }
+            self.costs[k] = cost;
+        }
+        if record_traces {
+            self.record.iterations.push(IterationRecord { traces, ..IterationRecord::default() });
+        }
+    }
+
+    /// Fills the newest iteration record with costs, weights, the mean and the mean's trace.
+    fn push_record<E: Environment>(&mut self, env: &E) {
+        let mut weights = vec![0.0; self.costs.len()];
+        softmax_weights(&self.costs, self.settings.lambda, &mut weights);
+        let mean = self.proposal.mean.clone();
+        let mut mean_trace = Vec::new();
+        self.trace_sequence(env, &mean, Some(&mut mean_trace));
+        let rec = self.record.iterations.last_mut().expect("sample_and_roll_out pushed a record");
+        rec.ess = effective_sample_size(&weights);
+        rec.costs = self.costs.clone();
+        rec.weights = weights;
+        rec.selected = vec![0; self.costs.len()];
+        rec.mean = mean;
+        rec.mean_trace = mean_trace;
+    }
+
+    /// Rolls `sequence` (clamped) out from `env` and appends its trace to `out`, or to
+    /// `record.planned` when `out` is None.
+    fn trace_sequence<E: Environment>(&mut self, env: &E, sequence: &[f64], out: Option<&mut Vec<f32>>) {
+        let out = match out {
+            Some(o) => o,
+            None => &mut self.record.planned,
+        };
+        let mut sim = env.clone();
+        let mut controls = vec![0.0; self.m];
+        for t in 0..self.settings.horizon {
+            for c in 0..self.m {
+                let (lo, hi) = self.bounds[c];
+                controls[c] = sequence[t * self.m + c].clamp(lo, hi);
+            }
+            sim.step(&controls);
+            sim.trace(out);
+        }
+    }
+}
+
+/// The planner's RNG for `seed`: ChaCha8 on stream `stream` (environments use other streams).
+pub fn rng_for(seed: u64, stream: u64) -> ChaCha8Rng {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(stream);
+    rng
+}
