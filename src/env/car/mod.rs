@@ -1,1 +1,7 @@
-//! Car racing (placeholder until the car work lands).
+//! Car racing on the MPOPIS track (the environment itself lands in a later commit).
+
+pub mod model;
+pub mod tire;
+
+pub use model::{CarState, X1Params};
+pub use tire::fiala;
