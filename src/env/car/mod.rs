@@ -2,6 +2,8 @@
 
 pub mod model;
 pub mod tire;
+pub mod track;
 
 pub use model::{CarState, X1Params};
 pub use tire::fiala;
+pub use track::{DistanceMode, Nearest, Track, HALF_WIDTH};
