@@ -557,3 +557,31 @@ fn clone_is_independent_and_reset_is_deterministic() {
     assert_eq!((a.steps(), a.laps(), a.violations()), (0, 0, Violations::default()));
     assert!(std::mem::size_of::<CarRacing>() < 1024);
 }
+
+/// FNV-1a over the bits of a 300-step, 2-car episode (dynamics, distances, rewards). The
+/// constant was recorded natively; the wasm run must reproduce it bit for bit.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn bit_identical_trajectory_fingerprint() {
+    let mut env = CarRacing::new(2).unwrap();
+    let mut rng = Rng(7);
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut eat = |v: f64| {
+        for b in v.to_bits().to_le_bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    };
+    for _ in 0..300 {
+        let a: [f64; 4] = core::array::from_fn(|_| rng.range(-1.0, 1.0));
+        eat(env.step(&a));
+        for (i, c) in env.cars().iter().enumerate() {
+            c.to_array().into_iter().for_each(&mut eat);
+            eat(env.distance(i));
+            eat(env.progress(i));
+        }
+    }
+    println!("fingerprint {h:#018x}");
+    assert_eq!(h, FINGERPRINT, "fingerprint {h:#018x}");
+}
+
+const FINGERPRINT: u64 = 0xed51_95d6_5f9d_fe32;
