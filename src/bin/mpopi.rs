@@ -1,1 +1,411 @@
-fn main(){}
+//! `mpopi`: run seeded MPPI/MPOPI trials and benchmarks from the command line.
+
+use mpopi::covariance::CovEstimator;
+use mpopi::env::car::CarRacing;
+use mpopi::env::mountain_car::MountainCar;
+use mpopi::env::{Environment, Metric};
+use mpopi::experiment::{run_trials, Summary, TrialResult};
+use mpopi::{Method, Planner, PlannerSettings};
+use std::process::ExitCode;
+use std::time::Instant;
+
+const USAGE: &str = "\
+usage:
+  mpopi run --env <mountain-car|car-racing> [--cars N] --planner <mppi|mu|mu-sigma|pmc|ce|cma>
+            [--samples K] [--iterations L] [--trials N] [--seed S] [--horizon T]
+            [--lambda X] [--lambda-ais X] [--alpha X] [--sigma S[,S...]] [--elite-fraction X]
+            [--cov-estimator <mle|lw|ss|rblw|oas>] [--cma-sigma X] [--max-rollouts N]
+            [--max-steps N] [--threads N] [--json]
+  mpopi bench [--quick]
+Defaults are the reference's per environment (see README).";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("run") => run(&args[1..]),
+        Some("bench") => bench(&args[1..]),
+        Some("-h" | "--help" | "help") => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        Some(other) => Err(format!("unknown command '{other}'")),
+        None => Err("missing command".to_string()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}\n\n{USAGE}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Flags as (name, value) pairs; `--json` and `--quick` take no value.
+struct Flags(Vec<(String, Option<String>)>);
+
+impl Flags {
+    fn parse(args: &[String], known: &[&str], switches: &[&str]) -> Result<Flags, String> {
+        let mut out = Vec::new();
+        let mut it = args.iter();
+        while let Some(a) = it.next() {
+            let name = a.strip_prefix("--").ok_or_else(|| format!("unexpected argument '{a}'"))?;
+            if switches.contains(&name) {
+                out.push((name.to_string(), None));
+            } else if known.contains(&name) {
+                let v = it.next().ok_or_else(|| format!("--{name} needs a value"))?;
+                out.push((name.to_string(), Some(v.clone())));
+            } else {
+                return Err(format!("unknown flag --{name}"));
+            }
+        }
+        Ok(Flags(out))
+    }
+
+    fn has(&self, name: &str) -> bool {
+        self.0.iter().any(|(n, _)| n == name)
+    }
+
+    fn str(&self, name: &str) -> Option<&str> {
+        self.0.iter().rev().find(|(n, _)| n == name).and_then(|(_, v)| v.as_deref())
+    }
+
+    fn num<T: std::str::FromStr>(&self, name: &str) -> Result<Option<T>, String> {
+        self.str(name)
+            .map(|v| v.parse::<T>().map_err(|_| format!("--{name}: '{v}' is not a valid number")))
+            .transpose()
+    }
+}
+
+const RUN_FLAGS: &[&str] = &[
+    "env", "cars", "planner", "samples", "iterations", "trials", "seed", "horizon", "lambda", "lambda-ais", "alpha",
+    "sigma", "elite-fraction", "cov-estimator", "cma-sigma", "max-rollouts", "max-steps", "threads",
+];
+
+fn run(args: &[String]) -> Result<(), String> {
+    let f = Flags::parse(args, RUN_FLAGS, &["json"])?;
+    let method = Method::parse(f.str("planner").ok_or("--planner is required")?)?;
+    let trials: usize = f.num("trials")?.unwrap_or(10);
+    let seed: u64 = f.num("seed")?.unwrap_or(1);
+    let threads = f.num("threads")?.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let json = f.has("json");
+    match f.str("env").ok_or("--env is required")? {
+        "mountain-car" => {
+            if f.has("cars") || f.has("max-steps") {
+                return Err("--cars and --max-steps apply to car-racing only".into());
+            }
+            let settings = settings_from(&f, PlannerSettings::mountain_car(method))?;
+            report(&MountainCar::new(), &settings, seed, trials, threads, json)
+        }
+        "car-racing" => {
+            let cars: usize = f.num("cars")?.unwrap_or(1);
+            let mut env = CarRacing::new(cars)?;
+            if let Some(s) = f.num("max-steps")? {
+                env = env.with_max_steps(s);
+            }
+            let settings = settings_from(&f, PlannerSettings::car_racing(method, cars))?;
+            report(&env, &settings, seed, trials, threads, json)
+        }
+        other => Err(format!("unknown environment '{other}' (expected mountain-car or car-racing)")),
+    }
+}
+
+/// Applies the planner flags on top of an environment's defaults.
+fn settings_from(f: &Flags, mut s: PlannerSettings) -> Result<PlannerSettings, String> {
+    if let Some(v) = f.num("samples")? {
+        s.samples = v;
+    }
+    if let Some(v) = f.num("iterations")? {
+        s.ais_iterations = v;
+    }
+    if let Some(v) = f.num("horizon")? {
+        s.horizon = v;
+    }
+    if let Some(v) = f.num("lambda")? {
+        s.lambda = v;
+    }
+    if let Some(v) = f.num("lambda-ais")? {
+        s.lambda_ais = v;
+    }
+    if let Some(v) = f.num("alpha")? {
+        s.alpha = v;
+    }
+    if let Some(v) = f.num("elite-fraction")? {
+        s.elite_fraction = v;
+    }
+    if let Some(v) = f.num("cma-sigma")? {
+        s.cma_sigma = v;
+    }
+    if let Some(v) = f.num("max-rollouts")? {
+        s.max_rollouts = Some(v);
+    }
+    if let Some(v) = f.str("cov-estimator") {
+        s.cov_estimator = CovEstimator::parse(v)?;
+    }
+    if let Some(v) = f.str("sigma") {
+        let stds: Vec<f64> = v
+            .split(',')
+            .map(|x| x.trim().parse::<f64>().map_err(|_| format!("--sigma: '{x}' is not a valid number")))
+            .collect::<Result<_, _>>()?;
+        let m = s.action_std.len();
+        s.action_std = match stds.len() {
+            1 => vec![stds[0]; m],
+            k if k == m => stds,
+            // A per-car pair repeats for every car.
+            k if k > 0 && m % k == 0 => stds.iter().cycle().take(m).copied().collect(),
+            k => return Err(format!("--sigma: got {k} values, expected 1 or {m} (one per action channel)")),
+        };
+    }
+    Ok(s)
+}
+
+fn report<E: Environment + Sync>(
+    env: &E,
+    settings: &PlannerSettings,
+    seed: u64,
+    trials: usize,
+    threads: usize,
+    json: bool,
+) -> Result<(), String> {
+    if trials == 0 {
+        return Err("--trials must be at least 1".into());
+    }
+    let results = run_trials(env, settings, seed, trials, threads).map_err(|e| e.to_string())?;
+    let summary = Summary::of(&results);
+    if json {
+        for r in &results {
+            println!("{}", trial_json(r));
+        }
+        println!("{}", summary_json(&summary, settings));
+    } else {
+        print_table(&results, &summary, settings);
+    }
+    Ok(())
+}
+
+fn trial_json(r: &TrialResult) -> String {
+    let mut o = serde_json::json!({
+        "type": "trial", "trial": r.trial, "seed": r.seed, "planner": r.planner,
+        "total_reward": r.total_reward, "steps": r.steps, "reward_per_step": r.reward_per_step,
+        "success": r.success, "digest": format!("{:016x}", r.digest),
+    });
+    for Metric { name, value } in &r.metrics {
+        o[*name] = serde_json::json!(value);
+    }
+    o.to_string()
+}
+
+fn summary_json(s: &Summary, settings: &PlannerSettings) -> String {
+    let mut o = serde_json::json!({
+        "type": "summary", "planner": settings.method.name(), "trials": s.trials,
+        "success_rate": s.success_rate, "samples": settings.samples,
+        "ais_iterations": settings.ais_iterations, "effective_samples": settings.effective_samples(),
+    });
+    for (name, st) in &s.metrics {
+        o[name.as_str()] = serde_json::to_value(st).expect("stats serialise");
+    }
+    o.to_string()
+}
+
+fn print_table(results: &[TrialResult], s: &Summary, settings: &PlannerSettings) {
+    println!(
+        "{}  K = {}  L = {}  (effective {})  T = {}  λ = {}",
+        settings.method.label(),
+        settings.samples,
+        settings.ais_iterations,
+        settings.effective_samples(),
+        settings.horizon,
+        settings.lambda
+    );
+    let metric_names: Vec<&str> = results.first().map(|r| r.metrics.iter().map(|m| m.name).collect()).unwrap_or_default();
+    let mut header = vec!["trial".to_string(), "seed".into(), "total_reward".into(), "steps".into(), "reward/step".into(), "success".into()];
+    header.extend(metric_names.iter().map(|s| s.to_string()));
+    let mut rows: Vec<Vec<String>> = results
+        .iter()
+        .map(|r| {
+            let mut row = vec![
+                r.trial.to_string(),
+                r.seed.to_string(),
+                format!("{:.2}", r.total_reward),
+                r.steps.to_string(),
+                format!("{:.3}", r.reward_per_step),
+                if r.success { "yes".into() } else { "no".into() },
+            ];
+            row.extend(r.metrics.iter().map(|m| m.value.map_or("-".to_string(), fmt_num)));
+            row
+        })
+        .collect();
+    let all = ["total_reward", "steps", "reward_per_step"].into_iter().chain(metric_names.iter().copied());
+    let cols: Vec<&str> = all.collect();
+    type Pick = fn(&mpopi::experiment::Stats) -> String;
+    let lines: [(&str, Pick); 5] = [
+        ("mean", |s| fmt_num(s.mean)),
+        ("std", |s| fmt_num(s.std)),
+        ("ci95", |s| format!("±{}", fmt_num(1.96 * s.std / (s.n as f64).sqrt()))),
+        ("median", |s| fmt_num(s.median)),
+        ("med95", |s| format!("{}..{}", fmt_num(s.median_ci95_low), fmt_num(s.median_ci95_high))),
+    ];
+    for (label, pick) in lines {
+        let mut row = vec![label.to_string(), String::new()];
+        for (i, c) in cols.iter().enumerate() {
+            if i == 3 {
+                row.push(if label == "mean" { format!("{:.0}%", 100.0 * s.success_rate) } else { String::new() });
+            }
+            row.push(s.get(c).map_or("-".to_string(), pick));
+        }
+        rows.push(row);
+    }
+    let widths: Vec<usize> =
+        (0..header.len()).map(|c| rows.iter().map(|r| r.get(c).map_or(0, |x| x.chars().count())).max().unwrap_or(0).max(header[c].len())).collect();
+    let line = |r: &[String]| r.iter().zip(&widths).map(|(x, w)| format!("{x:>w$}")).collect::<Vec<_>>().join("  ");
+    println!("{}", line(&header));
+    for (i, r) in rows.iter().enumerate() {
+        if i == results.len() {
+            println!("{}", "-".repeat(widths.iter().sum::<usize>() + 2 * (widths.len() - 1)));
+        }
+        println!("{}", line(r));
+    }
+}
+
+fn fmt_num(x: f64) -> String {
+    if x == x.trunc() && x.abs() < 1e9 {
+        format!("{x:.0}")
+    } else if x.abs() >= 100.0 {
+        format!("{x:.1}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+/// A fixed synthetic workload: a 2-D point mass (double integrator) steered toward a target,
+/// with quadratic cost — cheap dynamics, so the planner's own overhead shows.
+#[derive(Clone)]
+struct PointMass {
+    state: [f64; 4],
+}
+
+impl Environment for PointMass {
+    fn action_dim(&self) -> usize {
+        2
+    }
+    fn action_bounds(&self, _: usize) -> (f64, f64) {
+        (-1.0, 1.0)
+    }
+    fn reset(&mut self, _: u64) {
+        self.state = [0.0; 4];
+    }
+    fn step(&mut self, a: &[f64]) -> f64 {
+        let dt = 0.1;
+        self.state[2] += a[0] * dt;
+        self.state[3] += a[1] * dt;
+        self.state[0] += self.state[2] * dt;
+        self.state[1] += self.state[3] * dt;
+        let (dx, dy) = (self.state[0] - 5.0, self.state[1] - 3.0);
+        -(dx * dx + dy * dy) - 0.1 * (self.state[2] * self.state[2] + self.state[3] * self.state[3])
+    }
+    fn done(&self) -> bool {
+        false
+    }
+    fn success(&self) -> bool {
+        false
+    }
+    fn trace_len(&self) -> usize {
+        2
+    }
+    fn trace(&self, out: &mut Vec<f32>) {
+        out.extend([self.state[0] as f32, self.state[1] as f32]);
+    }
+    fn metrics(&self) -> Vec<Metric> {
+        Vec::new()
+    }
+}
+
+/// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps.
+fn time_steps<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize) -> (f64, f64) {
+    let mut env = env.clone();
+    env.reset(1);
+    let mut planner = Planner::new(&env, settings.clone(), 1).expect("bench settings are valid");
+    let mut times = Vec::with_capacity(steps);
+    let mut rollout_steps = 0usize;
+    let mut total = 0.0;
+    for _ in 0..steps {
+        let t0 = Instant::now();
+        let a = planner.plan(&env).to_vec();
+        let dt = t0.elapsed().as_secs_f64();
+        times.push(dt);
+        total += dt;
+        rollout_steps += planner.status().rollouts * settings.horizon;
+        env.step(&a);
+        if env.done() {
+            env.reset(1);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    (times[times.len() / 2], rollout_steps as f64 / total)
+}
+
+/// Estimates the share of a control step spent in the exact distance query: times as many
+/// queries as one MPPI step makes (K·T·cars, on positions along the track) against the step.
+fn distance_share(env: &CarRacing, steps: usize) {
+    let cars = env.num_cars();
+    let s = PlannerSettings { samples: 1000, ..PlannerSettings::car_racing(Method::Mppi, cars) };
+    let (step_time, _) = time_steps(env, &s, steps);
+    let track = env.track();
+    let queries = s.samples * s.horizon * cars;
+    let points: Vec<[f64; 2]> = (0..queries)
+        .map(|i| {
+            let p = track.point_at((i as f64 * 0.37) % track.length());
+            [p[0] + 3.0, p[1] - 2.0]
+        })
+        .collect();
+    let t0 = Instant::now();
+    let mut sum = 0.0;
+    for p in &points {
+        sum += track.distance(p[0], p[1], mpopi::env::car::DistanceMode::Exact);
+    }
+    let query_time = t0.elapsed().as_secs_f64();
+    println!(
+        "  distance query: {:.0} ns each, {:.1}% of an MPPI 1000x1 step with {cars} car(s) (checksum {:.1})",
+        query_time / queries as f64 * 1e9,
+        100.0 * query_time / step_time,
+        sum
+    );
+}
+
+fn bench(args: &[String]) -> Result<(), String> {
+    let f = Flags::parse(args, &[], &["quick"])?;
+    let steps = if f.has("quick") { 5 } else { 30 };
+    println!("mpopi bench: median time per control step and rollout-steps per second (release build recommended)");
+    println!("{:<28} {:<16} {:>10} {:>12} {:>16}", "workload", "planner", "K x L", "ms/step", "rollout-steps/s");
+    let budgets = |method: Method| if method == Method::Mppi { (1000, 1) } else { (200, 5) };
+    let row = |workload: &str, method: Method, k: usize, l: usize, (t, rate): (f64, f64)| {
+        println!("{:<28} {:<16} {:>10} {:>12.3} {:>16.0}", workload, method.label(), format!("{k}x{l}"), t * 1e3, rate);
+    };
+    for method in Method::ALL {
+        let (k, l) = budgets(method);
+        let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::mountain_car(method) };
+        row("mountain-car (T=15)", method, k, l, time_steps(&MountainCar::new(), &s, steps));
+    }
+    for method in Method::ALL {
+        let (k, l) = budgets(method);
+        let s = PlannerSettings {
+            samples: k,
+            ais_iterations: l,
+            horizon: 50,
+            lambda: 1.0,
+            lambda_ais: 2.0,
+            action_std: vec![0.5, 0.5],
+            ..PlannerSettings::mountain_car(method)
+        };
+        row("synthetic point mass (T=50)", method, k, l, time_steps(&PointMass { state: [0.0; 4] }, &s, steps));
+    }
+    for cars in [1, 4] {
+        let env = CarRacing::new(cars).map_err(|e| e.to_string())?;
+        for method in Method::ALL {
+            let (k, l) = budgets(method);
+            let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::car_racing(method, cars) };
+            row(&format!("car racing, {cars} car(s) (T=50)"), method, k, l, time_steps(&env, &s, steps));
+        }
+        distance_share(&env, steps);
+    }
+    Ok(())
+}

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Runs every test: native (release, so the closed-loop car test runs in full), the same core
+# tests as wasm in headless node (wasm-bindgen-test), then the page in headless Chromium.
+# Installs what it needs: the wasm32 target, wasm-bindgen-cli pinned to Cargo.lock's
+# wasm-bindgen, npm packages, Debian's chromium (see scripts/build-web.sh, test-browser.sh).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "== native tests (release)"
+cargo test --release --tests
+
+echo "== wasm tests in node"
+bash scripts/build-web.sh  # also installs the wasm32 target and the pinned wasm-bindgen-cli
+export PATH="$HOME/.cargo/bin:$PATH"
+CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
+  cargo test --release --target wasm32-unknown-unknown --tests
+
+echo "== browser tests"
+bash scripts/test-browser.sh
