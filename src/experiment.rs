@@ -72,8 +72,8 @@ pub fn run_trial<E: Environment>(
     })
 }
 
-/// Runs `trials` episodes on up to `threads` threads (natively); results are in trial order
-/// and independent of the thread count.
+/// Runs `trials` episodes on up to `threads` threads (one on wasm, which has none); results
+/// are in trial order and independent of the thread count.
 pub fn run_trials<E: Environment + Sync>(
     env: &E,
     settings: &PlannerSettings,
@@ -82,7 +82,10 @@ pub fn run_trials<E: Environment + Sync>(
     threads: usize,
 ) -> Result<Vec<TrialResult>, SettingsError> {
     settings.validate(env.action_dim())?;
-    let threads = threads.clamp(1, trials.max(1));
+    let threads = if cfg!(target_arch = "wasm32") { 1 } else { threads.clamp(1, trials.max(1)) };
+    if threads == 1 {
+        return (0..trials).map(|i| run_trial(env, settings, seed, i)).collect();
+    }
     let next = std::sync::atomic::AtomicUsize::new(0);
     let mut results: Vec<Option<Result<TrialResult, SettingsError>>> = (0..trials).map(|_| None).collect();
     std::thread::scope(|scope| {
