@@ -4,7 +4,6 @@
 //! car stays clean and makes progress, so `cargo test` stays quick.
 
 use mpopi::env::car::CarRacing;
-use mpopi::env::Environment;
 use mpopi::experiment::run_trial;
 use mpopi::{Method, PlannerSettings};
 #[cfg(target_arch = "wasm32")]

@@ -184,9 +184,9 @@ impl Ais for Cma {
             let scale = k.c_mu * w0;
             for i in 0..n {
                 let si = scale * self.delta[i];
-                let row = &mut upper[i * n..(i + 1) * n];
-                for j in i..n {
-                    row[j] += si * self.delta[j];
+                let row = &mut upper[i * n + i..(i + 1) * n];
+                for (r, d) in row.iter_mut().zip(&self.delta[i..]) {
+                    *r += si * d;
                 }
             }
         }

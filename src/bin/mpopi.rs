@@ -151,7 +151,7 @@ fn settings_from(f: &Flags, mut s: PlannerSettings) -> Result<PlannerSettings, S
             1 => vec![stds[0]; m],
             k if k == m => stds,
             // A per-car pair repeats for every car.
-            k if k > 0 && m % k == 0 => stds.iter().cycle().take(m).copied().collect(),
+            k if k > 0 && m.is_multiple_of(k) => stds.iter().cycle().take(m).copied().collect(),
             k => return Err(format!("--sigma: got {k} values, expected 1 or {m} (one per action channel)")),
         };
     }
