@@ -111,6 +111,19 @@ pub fn softmax_weights(costs: &[f64], lambda: f64, weights: &mut [f64]) -> bool 
     true
 }
 
+/// The λ_ais weights of μ-AIS and μΣ-AIS: fills `weights` and marks every sample with non-zero
+/// weight in `selected`. False when no cost is finite.
+pub fn ais_weights(batch: &Batch, lambda_ais: f64, weights: &mut Vec<f64>, selected: &mut [u32]) -> bool {
+    weights.resize(batch.len(), 0.0);
+    if !softmax_weights(batch.costs, lambda_ais, weights) {
+        return false;
+    }
+    for (s, &w) in selected.iter_mut().zip(weights.iter()) {
+        *s += u32::from(w > 0.0);
+    }
+    true
+}
+
 /// Effective sample size 1/Σw² of normalised weights, in [1, K].
 pub fn effective_sample_size(weights: &[f64]) -> f64 {
     let s: f64 = weights.iter().map(|w| w * w).sum();

@@ -1,6 +1,6 @@
 //! μ-AIS: moment matching of the mean only, with its own temperature λ_ais.
 
-use super::{add_weighted_mean, softmax_weights, Ais, Batch, Flow, Proposal};
+use super::{add_weighted_mean, ais_weights, Ais, Batch, Flow, Proposal};
 use rand_chacha::ChaCha8Rng;
 
 /// μ-AIS: U′ ← U′ + Σ_k w_k ε_k with w ∝ exp(−S/λ_ais); Σ′ stays the original Σ.
@@ -18,12 +18,8 @@ impl MeanAis {
 
 impl Ais for MeanAis {
     fn update(&mut self, proposal: &mut Proposal, batch: &Batch, _: usize, selected: &mut [u32], _: &mut ChaCha8Rng) -> Flow {
-        self.weights.resize(batch.len(), 0.0);
-        if !softmax_weights(batch.costs, self.lambda_ais, &mut self.weights) {
+        if !ais_weights(batch, self.lambda_ais, &mut self.weights, selected) {
             return Flow::Stop;
-        }
-        for (s, &w) in selected.iter_mut().zip(&self.weights) {
-            *s += u32::from(w > 0.0);
         }
         add_weighted_mean(batch, &self.weights, &mut proposal.mean);
         Flow::Continue

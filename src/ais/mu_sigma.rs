@@ -1,6 +1,6 @@
 //! μΣ-AIS: moment matching of mean and covariance (a one-component mixture PMC).
 
-use super::{add_weighted_mean, softmax_weights, Ais, Batch, Flow, Proposal, COV_JITTER};
+use super::{add_weighted_mean, ais_weights, Ais, Batch, Flow, Proposal, COV_JITTER};
 use nalgebra::DMatrix;
 use rand_chacha::ChaCha8Rng;
 
@@ -46,12 +46,8 @@ pub(super) fn weighted_covariance(batch: &Batch, weights: &[f64], mu: &[f64], ji
 
 impl Ais for MeanCovAis {
     fn update(&mut self, proposal: &mut Proposal, batch: &Batch, _: usize, selected: &mut [u32], _: &mut ChaCha8Rng) -> Flow {
-        self.weights.resize(batch.len(), 0.0);
-        if !softmax_weights(batch.costs, self.lambda_ais, &mut self.weights) {
+        if !ais_weights(batch, self.lambda_ais, &mut self.weights, selected) {
             return Flow::Stop;
-        }
-        for (s, &w) in selected.iter_mut().zip(&self.weights) {
-            *s += u32::from(w > 0.0);
         }
         self.mu.clear();
         self.mu.resize(batch.dim, 0.0);
