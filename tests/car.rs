@@ -584,4 +584,4 @@ fn bit_identical_trajectory_fingerprint() {
     assert_eq!(h, FINGERPRINT, "fingerprint {h:#018x}");
 }
 
-const FINGERPRINT: u64 = 0xed51_95d6_5f9d_fe32;
+const FINGERPRINT: u64 = 0x7c8a_41f1_81a4_2ed6;

@@ -10,7 +10,7 @@ use mpopi::{Method, PlannerSettings};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 const MOUNTAIN_CAR_GOLDEN: u64 = 0x211c_f651_420a_51c8;
-const CAR_RACING_GOLDEN: u64 = 0xff8a_b6ab_7c8e_3dfc;
+const CAR_RACING_GOLDEN: u64 = 0x5ea8_96c2_6b9a_a946;
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]

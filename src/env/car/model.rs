@@ -149,11 +149,25 @@ impl X1Params {
                 tire_f = FialaAxle::new(p.mu_f, p.c_alpha_f, fzf, fxf);
                 tire_r = FialaAxle::new(p.mu_r, p.c_alpha_r, fzr, fxr);
             }
-            let alpha_f = libm::atan2(vy + p.a * r, vx) - delta;
-            let alpha_r = libm::atan2(vy - p.b * r, vx);
             let f_aero = (p.cd0 + p.cd1 * vx.abs()) * svx;
-            let fyf = tire_f.force(alpha_f);
-            let fyr = tire_r.force(alpha_r);
+            let (fyf, fyr) = if vx > 0.0 {
+                // Driving forward, tan α follows from velocity ratios without any arctangent:
+                // tan α_r = (V_y − b r)/V_x and tan α_f = tan(θ − δ) = (t − tan δ)/(1 + t tan δ)
+                // with t = (V_y + a r)/V_x. Since |θ| < π/2 and |δ| < π/2, |α_f| < π/2 exactly
+                // when 1 + t tan δ > 0, and sign(α_f) = sign(t − tan δ).
+                let t = (vy + p.a * r) / vx;
+                let tan_delta = sd / cd;
+                let den = 1.0 + t * tan_delta;
+                let tau_r = (vy - p.b * r) / vx;
+                (
+                    tire_f.force_from_tan((t - tan_delta) / den, den > 0.0, sign(t - tan_delta)),
+                    tire_r.force_from_tan(tau_r, true, sign(tau_r)),
+                )
+            } else {
+                let alpha_f = libm::atan2(vy + p.a * r, vx) - delta;
+                let alpha_r = libm::atan2(vy - p.b * r, vx);
+                (tire_f.force(alpha_f), tire_r.force(alpha_r))
+            };
 
             let r_dot = (p.a * (fxf * sd + fyf * cd) - p.b * fyr) / p.izz;
             let vy_dot = (fyf * cd + fxf * sd + fyr) / p.m - r * vx;
@@ -163,8 +177,8 @@ impl X1Params {
             let vx_new = vx + vx_dot * h;
             vx = if p.brake_hold && !drive && vx_new * vx < 0.0 { 0.0 } else { vx_new };
             vy += vy_dot * h;
-            let (sp, cp) = libm::sincos(psi + r * h);
-            psi = libm::atan2(sp, cp);
+            psi = wrap_angle(psi + r * h);
+            let (sp, cp) = libm::sincos(psi);
             x += (vx * cp - vy * sp) * h;
             y += (vx * sp + vy * cp) * h;
         }
@@ -217,5 +231,19 @@ impl CarState {
     /// Drift angle β = atan2(V_y, V_x) (rad).
     pub fn beta(&self) -> f64 {
         libm::atan2(self.vy, self.vx)
+    }
+}
+
+/// Wraps an angle that is at most one turn outside (−π, π] back into it. Cheaper than the
+/// reference's atan2(sin ψ, cos ψ) and equal to it up to rounding (the golden test holds to 1e-9).
+#[inline(always)]
+fn wrap_angle(psi: f64) -> f64 {
+    use core::f64::consts::PI;
+    if psi > PI {
+        psi - 2.0 * PI
+    } else if psi <= -PI {
+        psi + 2.0 * PI
+    } else {
+        psi
     }
 }

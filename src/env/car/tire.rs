@@ -52,11 +52,17 @@ impl FialaAxle {
     /// angle, where both branches give the same force up to rounding), and it saves an atan.
     #[inline(always)]
     pub fn force(&self, alpha: f64) -> f64 {
-        let tau = libm::tan(alpha);
-        if alpha.abs() < core::f64::consts::FRAC_PI_2 && tau.abs() < self.tan_sl {
+        self.force_from_tan(libm::tan(alpha), alpha.abs() < core::f64::consts::FRAC_PI_2, sign(alpha))
+    }
+
+    /// Lateral force from τ = tan α, whether |α| < π/2, and sign(α): the same law as [`Self::force`]
+    /// for callers that know tan α without the angle (the car model, from velocity ratios).
+    #[inline(always)]
+    pub fn force_from_tan(&self, tau: f64, within_quarter_turn: bool, sign_alpha: f64) -> f64 {
+        if within_quarter_turn && tau.abs() < self.tan_sl {
             -self.c1 * tau + self.c2 * tau.abs() * tau - self.c3 * tau * tau * tau
         } else {
-            -self.fy_max * sign(alpha)
+            -self.fy_max * sign_alpha
         }
     }
 }
