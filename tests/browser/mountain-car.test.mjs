@@ -1,0 +1,29 @@
+// MountainCar mode: the hill, both cars and their sampled futures; it runs to the goal.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import path from 'node:path';
+import { ARTIFACTS, openBrowser, openPage, waitStatus, canvasStats, frames } from './helpers.mjs';
+
+test('MountainCar mode runs', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'env=mountain-car&seed=2&speed=max');
+  const st = await waitStatus(page, (s) => s.a.steps >= 30 && s.b.steps >= 30, null, 30000);
+  assert.equal(st.env, 'mountain-car');
+  assert.equal(st.a.method, 'mppi');
+  assert.equal(st.a.samples, 100);
+  assert.equal(st.b.method, 'ce');
+  assert.equal(st.b.samples, 20);
+  assert.equal(st.b.iterations, 5);
+  await frames(page, 5);
+  const px = await canvasStats(page, { orange: '#ff9f43', blue: '#4ea8ff' });
+  assert.ok(px.counts.orange > 30 && px.counts.blue > 30, JSON.stringify(px.counts));
+  assert.ok(px.colourful > 2000, 'sampled futures are drawn');
+  await page.screenshot({ path: path.join(ARTIFACTS, 'mountain-car-view.png') });
+  // Both reach the goal (x ≥ 0.45) well within the 200-step cap.
+  const end = await waitStatus(page, (s) => s.a.done && s.b.done, null, 60000);
+  // The summary table is refreshed a few times a second.
+  await page.waitForFunction(() => (document.querySelector('#summary').textContent.match(/reached at step/g) || []).length === 2, null, { timeout: 5000 });
+  assert.ok(end.a.steps < 200 && end.b.steps < 200, `goal reached: ${end.a.steps}, ${end.b.steps} steps`);
+  assert.deepEqual(errors, []);
+});

@@ -1,0 +1,56 @@
+// Speed in headless Chromium: control steps per second per controller and the page's frame
+// rate, for the default race at ×1 (real time = 10 steps/s) and as fast as it goes, and for
+// 4 cars per side. The figures are written to test-artifacts/perf.json. The assertions are
+// lenient (the machine is shared); MPOPI_PERF_STRICT=1 demands real time for the default race.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { ARTIFACTS, openBrowser, openPage, status, waitStatus } from './helpers.mjs';
+
+const SECONDS = Number(process.env.MPOPI_PERF_SECONDS || 8);
+
+async function measure(context, query, seconds = SECONDS) {
+  const { page, errors } = await openPage(context, query);
+  await waitStatus(page, (s) => s.a.steps >= 2 && s.b.steps >= 2, null, 30000);
+  const s0 = await status(page);
+  const t0 = Date.now();
+  const fps = [], draw = [];
+  while (Date.now() - t0 < seconds * 1000) {
+    await page.waitForTimeout(1000);
+    const s = await status(page);
+    fps.push(s.fps);
+    if (s.drawMs != null) draw.push(s.drawMs);
+  }
+  const s1 = await status(page);
+  const dt = (Date.now() - t0) / 1000;
+  await page.close();
+  const side = (k) => ({
+    method: s1[k].method, samples: s1[k].samples, iterations: s1[k].iterations,
+    stepsPerSecond: +((s1[k].steps - s0[k].steps) / dt).toFixed(2),
+    msPerStep: +s1[k].msPerStep.toFixed(1),
+    rolloutsPerSecond: Math.round(s1[k].rolloutsPerSecond),
+  });
+  return { query, seconds: +dt.toFixed(1), fpsMean: +(fps.reduce((a, b) => a + b, 0) / fps.length).toFixed(1), fpsMin: +Math.min(...fps).toFixed(1),
+    drawMsPerFrame: draw.length ? +(draw.reduce((a, b) => a + b, 0) / draw.length).toFixed(2) : null, a: side('a'), b: side('b'), errors };
+}
+
+test('speed in headless Chromium', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const results = {};
+  results.default_x1 = await measure(context, '');
+  results.default_max = await measure(context, 'speed=max');
+  results.cars4_max = await measure(context, 'env=car-racing&cars=4&speed=max');
+  fs.writeFileSync(path.join(ARTIFACTS, 'perf.json'), JSON.stringify(results, null, 2) + '\n');
+  for (const [name, r] of Object.entries(results)) {
+    t.diagnostic(`${name}: A ${r.a.method} ${r.a.samples}x${r.a.iterations} ${r.a.stepsPerSecond} steps/s (${r.a.msPerStep} ms/step), `
+      + `B ${r.b.method} ${r.b.samples}x${r.b.iterations} ${r.b.stepsPerSecond} steps/s (${r.b.msPerStep} ms/step), fps mean ${r.fpsMean} min ${r.fpsMin}, main thread ${r.drawMsPerFrame} ms/frame drawing`);
+  }
+  const strict = process.env.MPOPI_PERF_STRICT === '1';
+  const d = results.default_x1;
+  const need = strict ? 9.5 : 4;
+  assert.ok(d.a.stepsPerSecond >= need && d.b.stepsPerSecond >= need, `default race at ×1: ${d.a.stepsPerSecond} / ${d.b.stepsPerSecond} steps/s (need ${need})`);
+  assert.ok(d.fpsMean >= (strict ? 55 : 30), `frame rate ${d.fpsMean}`);
+  for (const r of Object.values(results)) assert.deepEqual(r.errors, []);
+});

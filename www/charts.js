@@ -1,0 +1,193 @@
+// Small canvas charts: live line charts of per-step metrics, the weight histogram and the ESS
+// per AIS iteration of the inspector.
+import { THEME, RDYLGN } from './render.js';
+
+const FONT = '"Inter", "Segoe UI", system-ui, -apple-system, "Helvetica Neue", Arial, sans-serif';
+
+// CSS sizes of the chart canvases, kept by a ResizeObserver (reading layout on every draw
+// would force a reflow after each DOM update).
+const sizes = new WeakMap();
+const observer = new ResizeObserver((entries) => {
+  for (const e of entries) sizes.set(e.target, { width: e.contentRect.width, height: e.contentRect.height });
+});
+
+function fit(canvas) {
+  let r = sizes.get(canvas);
+  if (!r) {
+    observer.observe(canvas);
+    const b = canvas.getBoundingClientRect();
+    r = { width: b.width, height: b.height };
+    sizes.set(canvas, r);
+  }
+  const dpr = Math.min(2, window.devicePixelRatio || 1);
+  const w = Math.max(40, Math.round(r.width)), h = Math.max(30, Math.round(r.height));
+  if (canvas.width !== Math.round(w * dpr) || canvas.height !== Math.round(h * dpr)) {
+    canvas.width = Math.round(w * dpr);
+    canvas.height = Math.round(h * dpr);
+  }
+  const ctx = canvas.getContext('2d');
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  return { ctx, w, h };
+}
+
+export function fmt(v, digits = 1) {
+  if (v == null || !Number.isFinite(v)) return '—';
+  const a = Math.abs(v);
+  if (a >= 1e6) return (v / 1e6).toFixed(2) + 'M';
+  if (a >= 1e4) return (v / 1e3).toFixed(1) + 'k';
+  if (a >= 100) return v.toFixed(0);
+  return v.toFixed(digits);
+}
+
+/** A y range that ignores rare huge outliers (e.g. a −1e6 off-track step): values beyond the
+ *  range are drawn clipped at the edge with a marker. */
+function robustRange(all) {
+  const v = all.filter(Number.isFinite).sort((a, b) => a - b);
+  if (!v.length) return [0, 1, false];
+  const q = (p) => v[Math.min(v.length - 1, Math.max(0, Math.floor(p * (v.length - 1))))];
+  let lo = v[0], hi = v[v.length - 1];
+  const q1 = q(0.05), q3 = q(0.95), span = Math.max(1e-9, q3 - q1);
+  let clipped = false;
+  if (lo < q1 - 6 * span) { lo = q1 - 0.5 * span; clipped = true; }
+  if (hi > q3 + 6 * span) { hi = q3 + 0.5 * span; clipped = true; }
+  if (hi - lo < 1e-9) { hi += 1; lo -= 1; }
+  const pad = (hi - lo) * 0.08;
+  return [lo - pad, hi + pad, clipped];
+}
+
+/** Line chart of several series { xs, ys, color } against the step index. */
+export function lineChart(canvas, { series, xMax, unit = '', zero = false }) {
+  const { ctx, w, h } = fit(canvas);
+  ctx.clearRect(0, 0, w, h);
+  const left = 44, right = 8, top = 6, bottom = 16;
+  const pw = w - left - right, ph = h - top - bottom;
+  const ys = [];
+  for (const s of series) for (const y of s.ys) ys.push(y);
+  let [lo, hi, clipped] = robustRange(ys);
+  if (zero && ys.every((y) => !(y < 0))) lo = 0;
+  const xm = Math.max(10, xMax || 0);
+  const X = (i) => left + (i / xm) * pw;
+  const Y = (y) => top + (1 - (y - lo) / (hi - lo)) * ph;
+  // Axes and grid.
+  ctx.strokeStyle = THEME.line; ctx.lineWidth = 1;
+  ctx.font = `10px ${FONT}`; ctx.fillStyle = THEME.muted;
+  for (let k = 0; k <= 2; k++) {
+    const y = lo + ((hi - lo) * k) / 2;
+    const py = Math.round(Y(y)) + 0.5;
+    ctx.beginPath(); ctx.moveTo(left, py); ctx.lineTo(w - right, py); ctx.stroke();
+    ctx.textAlign = 'right';
+    ctx.fillText(fmt(y, Math.abs(hi - lo) < 5 ? 2 : 1), left - 4, py + 3);
+  }
+  ctx.textAlign = 'left';
+  ctx.fillText('0', left, h - 4);
+  ctx.textAlign = 'right';
+  ctx.fillText(`${xm} steps`, w - right, h - 4);
+  ctx.textAlign = 'left';
+  // Series (decimated to about one point per pixel).
+  for (const s of series) {
+    const n = s.ys.length;
+    if (!n) continue;
+    const stride = Math.max(1, Math.floor(n / pw));
+    ctx.strokeStyle = s.color; ctx.lineWidth = 1.6;
+    ctx.beginPath();
+    let started = false;
+    for (let i = 0; i < n; i += stride) {
+      const y = s.ys[i];
+      if (!Number.isFinite(y)) { started = false; continue; }
+      const py = Math.max(top, Math.min(top + ph, Y(y)));
+      if (!started) { ctx.moveTo(X(s.xs[i]), py); started = true; } else ctx.lineTo(X(s.xs[i]), py);
+    }
+    ctx.stroke();
+    if (clipped) {
+      ctx.fillStyle = s.color;
+      for (let i = 0; i < n; i++) {
+        const y = s.ys[i];
+        if (y < lo || y > hi) {
+          const py = y < lo ? top + ph - 3 : top + 3;
+          ctx.beginPath(); ctx.moveTo(X(s.xs[i]), py + (y < lo ? 3 : -3)); ctx.lineTo(X(s.xs[i]) - 3, py); ctx.lineTo(X(s.xs[i]) + 3, py); ctx.fill();
+        }
+      }
+    }
+  }
+}
+
+/** Histogram of log10(weight): bins [<1e-6], [1e-6,1e-5), …, [0.1, 1]; bar height = share of K. */
+export const HIST_EDGES = [-6, -5, -4, -3, -2, -1];
+export function histogram(canvas, weights, color) {
+  const { ctx, w, h } = fit(canvas);
+  ctx.clearRect(0, 0, w, h);
+  const nb = HIST_EDGES.length + 1;
+  const counts = new Array(nb).fill(0);
+  let k = 0;
+  if (weights) {
+    k = weights.length;
+    for (const wt of weights) {
+      const l = wt > 0 ? Math.log10(wt) : -Infinity;
+      let b = 0;
+      while (b < HIST_EDGES.length && l >= HIST_EDGES[b]) b++;
+      counts[b]++;
+    }
+  }
+  const left = 4, right = 4, top = 12, bottom = 14;
+  const pw = w - left - right, ph = h - top - bottom;
+  const bw = pw / nb;
+  ctx.font = `9px ${FONT}`;
+  for (let b = 0; b < nb; b++) {
+    const frac = k ? counts[b] / k : 0;
+    const bh = frac * ph;
+    ctx.fillStyle = RDYLGN[Math.round((b / (nb - 1)) * (RDYLGN.length - 1))];
+    ctx.globalAlpha = 0.9;
+    ctx.fillRect(left + b * bw + 1, top + ph - bh, bw - 2, Math.max(bh, counts[b] ? 1 : 0));
+    ctx.globalAlpha = 1;
+    if (counts[b]) {
+      ctx.fillStyle = THEME.text; ctx.textAlign = 'center';
+      ctx.fillText(String(counts[b]), left + (b + 0.5) * bw, Math.max(9, top + ph - bh - 2));
+    }
+  }
+  // Edge labels under the bin boundaries (bin 0 holds everything below 1e-6).
+  ctx.fillStyle = THEME.muted; ctx.textAlign = 'center';
+  [['1e-6', 1], ['1e-4', 3], ['0.01', 5], ['1', 7]].forEach(([t, b]) => {
+    ctx.textAlign = b === 7 ? 'right' : 'center';
+    ctx.fillText(t, left + b * bw, h - 3);
+  });
+  // Where a uniform weight 1/K falls.
+  if (k > 0) {
+    const l = Math.log10(1 / k);
+    let b = 0;
+    while (b < HIST_EDGES.length && l >= HIST_EDGES[b]) b++;
+    const lowEdge = b === 0 ? -7 : HIST_EDGES[b - 1], highEdge = b < HIST_EDGES.length ? HIST_EDGES[b] : 0;
+    const x = left + (b + (l - lowEdge) / (highEdge - lowEdge)) * bw;
+    ctx.strokeStyle = color; ctx.setLineDash([3, 2]); ctx.lineWidth = 1;
+    ctx.beginPath(); ctx.moveTo(x, top - 2); ctx.lineTo(x, top + ph); ctx.stroke(); ctx.setLineDash([]);
+    ctx.fillStyle = color; ctx.textAlign = x > w - 40 ? 'right' : 'left';
+    ctx.fillText('1/K', x + (x > w - 40 ? -3 : 3), top - 3);
+  }
+  ctx.textAlign = 'left';
+}
+
+/** ESS of every AIS iteration of a step as bars; the shown iteration is highlighted. */
+export function essBars(canvas, iterations, shown, color) {
+  const { ctx, w, h } = fit(canvas);
+  ctx.clearRect(0, 0, w, h);
+  if (!iterations || !iterations.length) {
+    ctx.fillStyle = THEME.muted; ctx.font = `10px ${FONT}`;
+    ctx.fillText('pause to compare', 4, h / 2);
+    return;
+  }
+  const top = 12, bottom = 14, left = 4, right = 4;
+  const pw = w - left - right, ph = h - top - bottom;
+  const max = Math.max(1, ...iterations.map((it) => it.ess));
+  const n = iterations.length, bw = pw / n;
+  ctx.font = `9px ${FONT}`; ctx.textAlign = 'center';
+  iterations.forEach((it, i) => {
+    const bh = (it.ess / max) * ph;
+    ctx.fillStyle = color;
+    ctx.globalAlpha = i === shown ? 1 : 0.35;
+    ctx.fillRect(left + i * bw + 1, top + ph - bh, Math.max(1, bw - 2), bh);
+    ctx.globalAlpha = 1;
+    ctx.fillStyle = i === shown ? THEME.text : THEME.muted;
+    if (bw > 16 || i === shown) ctx.fillText(fmt(it.ess, 1), left + (i + 0.5) * bw, Math.max(9, top + ph - bh - 2));
+    if (bw > 10 || i === shown) ctx.fillText(`ℓ${i}`, left + (i + 0.5) * bw, h - 3);
+  });
+  ctx.textAlign = 'left';
+}

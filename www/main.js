@@ -1,0 +1,699 @@
+// The page: owns no simulation state. It starts one module worker per controller, sends them
+// control messages (protocol.js), keeps the per-step metrics they report, and draws the latest
+// frame in a requestAnimationFrame loop.
+import init, * as wasm from './pkg/mpopi.js';
+import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, statIndex } from './protocol.js';
+import { SceneRenderer, THEME } from './render.js';
+import { lineChart, histogram, essBars, fmt } from './charts.js';
+import * as ui from './ui.js';
+
+const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
+
+const $ = (sel) => document.querySelector(sel);
+
+const app = {
+  form: null,      // the settings being edited
+  applied: null,   // the settings the running controllers were built from
+  sides: {},
+  playing: false,  // the user's intent: play or pause
+  speed: 1,
+  view: 'auto',
+  cap: DEFAULT_TRACE_CAP,
+  scrub: null,     // shown AIS iteration while inspecting (null: the final one)
+  fps: 0,
+  dirty: true,
+  chartsDirty: true,
+  show: { a: true, b: true },
+  bootError: null,
+};
+
+function newHistory() { return { cols: {}, ms: [], digest: [], steps: [] }; }
+
+function makeSide(id) {
+  return {
+    id, color: THEME[id], worker: null, epoch: 0, info: null, S: null, frame: null,
+    history: newHistory(), inspection: null, error: null, fatal: false, running: false, done: false,
+    msEma: null, ready: false, snapCamera: true,
+  };
+}
+
+for (const id of ui.SIDES) app.sides[id] = makeSide(id);
+
+// --- workers ---------------------------------------------------------------------------------
+
+function spawn(side) {
+  const w = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+  w.onmessage = (e) => onWorkerMessage(side, e.data);
+  w.onerror = (e) => {
+    side.error = `worker failed to start: ${e.message || 'unknown error'}`;
+    side.fatal = true;
+    showBanner(`${side.id.toUpperCase()}: ${side.error}`);
+    app.dirty = true;
+  };
+  return w;
+}
+
+function post(side, msg) { if (side.worker) side.worker.postMessage(msg); }
+
+/** RUN/PAUSE/STEP carry a sequence number; STATE replies to older commands are ignored. */
+function command(side, msg) { side.seq = (side.seq || 0) + 1; post(side, { ...msg, seq: side.seq }); }
+
+function activeSides() { return Object.values(app.sides).filter((s) => s.ready && !s.done && !s.fatal); }
+
+function limit() {
+  const act = activeSides();
+  if (act.length < 2) return Infinity;
+  return Math.min(...act.map((s) => (s.frame ? s.frame.step : 0))) + LEAD;
+}
+
+let lastLimit = null;
+function updateLimit() {
+  if (!app.playing) return;
+  const l = limit();
+  if (l === lastLimit) return;
+  lastLimit = l;
+  for (const s of Object.values(app.sides)) post(s, { type: ToWorker.LIMIT, limit: l });
+}
+
+function onWorkerMessage(side, msg) {
+  if (msg.epoch !== side.epoch) return; // from a replaced controller
+  switch (msg.type) {
+    case FromWorker.READY:
+      side.info = msg.info;
+      side.S = statIndex(msg.info.stat_names);
+      side.ready = true;
+      side.error = null;
+      updateSummaryHead();
+      break;
+    case FromWorker.FRAME: {
+      side.frame = msg;
+      const S = side.S;
+      side.done = msg.stats[S.done] === 1;
+      if (msg.step > 0) {
+        const h = side.history;
+        h.steps.push(msg.step);
+        for (const name of side.info.stat_names) (h.cols[name] ||= []).push(msg.stats[S[name]]);
+        h.ms.push(msg.msPerStep);
+        h.digest.push(msg.digest);
+        side.msEma = side.msEma == null ? msg.msPerStep : 0.85 * side.msEma + 0.15 * msg.msPerStep;
+      }
+      if (side.inspection && side.inspection.step !== msg.step) side.inspection = null;
+      app.dirty = true;
+      app.chartsDirty = true;
+      updateLimit();
+      break;
+    }
+    case FromWorker.STATE:
+      if (msg.seq !== side.seq) break;
+      side.running = msg.running;
+      side.done = msg.done;
+      if (!msg.running) onSideStopped();
+      break;
+    case FromWorker.INSPECTION:
+      if (side.frame && msg.step === side.frame.step) side.inspection = msg;
+      app.dirty = true;
+      updateScrubber();
+      break;
+    case FromWorker.ERROR:
+      if (side.fatal) break; // keep the panic message
+      side.error = msg.message;
+      if (msg.fatal) {
+        side.fatal = true;
+        side.running = false;
+        showBanner(`${side.id.toUpperCase()} · ${side.info ? side.info.label : 'controller'}: ${msg.message}\nThe other controller keeps running. Press Reset to restart.`);
+      } else if (!side.ready) {
+        showBanner(`${side.id.toUpperCase()}: ${msg.message}`);
+      }
+      app.dirty = true;
+      updateLimit();
+      break;
+    default:
+      break;
+  }
+}
+
+/** A worker stopped (pause, step, `until`, episode over): when both did, look inside the step. */
+function onSideStopped() {
+  const sides = Object.values(app.sides);
+  if (app.playing && sides.every((s) => !s.running)) {
+    app.playing = false;
+    updateTransport();
+  }
+  if (!app.playing) requestInspection();
+}
+
+function requestInspection() {
+  for (const s of Object.values(app.sides)) {
+    if (!s.ready || s.fatal || !s.frame || s.frame.step === 0) continue;
+    if (s.inspection && s.inspection.step === s.frame.step) continue;
+    post(s, { type: ToWorker.INSPECT, cap: app.cap });
+  }
+}
+
+// --- transport -------------------------------------------------------------------------------
+
+function play(until = Infinity) {
+  hideBanner(true);
+  app.playing = true;
+  app.scrub = null;
+  lastLimit = null;
+  for (const s of Object.values(app.sides)) {
+    s.inspection = null;
+    if (s.fatal) continue;
+    command(s, { type: ToWorker.RUN, speed: app.speed, limit: limit(), until });
+  }
+  lastLimit = limit();
+  updateTransport();
+  app.dirty = true;
+}
+
+function pause() {
+  app.playing = false;
+  for (const s of Object.values(app.sides)) command(s, { type: ToWorker.PAUSE });
+  updateTransport();
+}
+
+function step() {
+  app.playing = false;
+  app.scrub = null;
+  for (const s of Object.values(app.sides)) if (!s.fatal) command(s, { type: ToWorker.STEP });
+  updateTransport();
+}
+
+/** Builds both controllers from `form` (already valid). Keeps playing if it was playing. */
+function applyForm(form, { until = null } = {}) {
+  app.applied = ui.cloneForm(form);
+  updateUrl();
+  const wasPlaying = app.playing || until != null;
+  app.playing = false;
+  app.scrub = null;
+  hideBanner();
+  for (const id of ui.SIDES) {
+    const side = app.sides[id];
+    side.epoch += 1;
+    Object.assign(side, { info: null, S: null, frame: null, history: newHistory(), inspection: null, error: null, running: false, done: false, msEma: null, ready: false, snapCamera: true });
+    if (side.fatal || !side.worker) {
+      if (side.worker) side.worker.terminate();
+      side.worker = spawn(side);
+      side.fatal = false;
+    }
+    post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: ui.configOf(app.applied, id) });
+    post(side, { type: ToWorker.SET, cap: app.cap });
+  }
+  if (wasPlaying) play(until ?? Infinity);
+  updateTransport();
+  updatePending();
+  updateCli();
+  app.dirty = true;
+  app.chartsDirty = true;
+}
+
+function reset() {
+  const errors = ui.validateForm(wasm, app.form);
+  const ok = ui.showErrors($('#settings'), errors);
+  if (!ok) {
+    selectTab('settings');
+    showBanner('A setting is invalid (see the message next to it); the race keeps running with the previous settings.', true);
+    return false;
+  }
+  applyForm(app.form);
+  return true;
+}
+
+function updateTransport() {
+  $('#btn-play').textContent = app.playing ? 'Pause' : 'Play';
+}
+
+function updateUrl() {
+  const q = ui.formToQuery(app.applied);
+  history.replaceState(null, '', `${location.pathname}?${q}`);
+}
+
+// --- settings --------------------------------------------------------------------------------
+
+function onFormChange(kind, side, key, value) {
+  const f = app.form;
+  if (kind === 'env') {
+    if (key === 'env') {
+      const seed = f.seed, lock = f.lock;
+      app.form = ui.defaultForm(wasm, value, 1);
+      Object.assign(app.form, { seed, lock });
+    } else if (key === 'lock') {
+      f.lock = value;
+      if (value) ui.applyLock(f, 'a');
+    } else {
+      f[key] = value;
+    }
+  } else if (key === 'method') {
+    ui.switchMethod(f, side, value);
+    ui.applyLock(f, side);
+  } else {
+    f[side][key] = value;
+    if (key === 'samples' || key === 'ais_iterations') ui.applyLock(f, side);
+  }
+  ui.writeSettings($('#settings'), app.form);
+  ui.showErrors($('#settings'), ui.validateForm(wasm, app.form));
+  updatePending();
+}
+
+function updatePending() {
+  const a = ui.cloneForm(app.form), b = ui.cloneForm(app.applied || app.form);
+  a.lock = b.lock = true;
+  const pending = !ui.sameForm(a, b);
+  $('#pending').hidden = !pending;
+  $('#btn-reset').classList.toggle('attention', pending);
+  $('#btn-reset').textContent = pending ? 'Apply & reset' : 'Reset';
+}
+
+function updateCli() {
+  const steps = Math.max(1, ...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0)));
+  const when = app.applied.env === 'car-racing' ? `after ${steps} steps` : 'once the episode is over';
+  const text = ui.SIDES.map((id) => `# ${id.toUpperCase()}, ${when}:\n${ui.cliCommand(app.applied, id, steps)}`).join('\n');
+  if ($('#cli').textContent !== text) $('#cli').textContent = text;
+}
+
+function selectTab(name) {
+  for (const t of document.querySelectorAll('.tabs button')) t.setAttribute('aria-selected', String(t.dataset.tab === name));
+  $('#pane-explain').hidden = name !== 'explain';
+  $('#pane-settings').hidden = name !== 'settings';
+}
+
+let bannerSticky = false;
+function showBanner(text, transient = false) {
+  const b = $('#banner');
+  b.textContent = text;
+  b.hidden = false;
+  bannerSticky = !transient;
+  b.classList.toggle('info', false);
+  if (transient) setTimeout(() => { if (!bannerSticky) b.hidden = true; }, 6000);
+}
+function hideBanner(onlyTransient = false) {
+  if (onlyTransient && bannerSticky) return;
+  $('#banner').hidden = true;
+  bannerSticky = false;
+}
+
+// --- drawing ---------------------------------------------------------------------------------
+
+const renderer = new SceneRenderer($('#scene'));
+
+function inspecting() {
+  return !app.playing && Object.values(app.sides).some((s) => s.inspection && s.inspection.iterations.length);
+}
+
+function shownIteration(side) {
+  if (inspecting() && side.inspection && side.inspection.iterations.length) {
+    const its = side.inspection.iterations;
+    const i = app.scrub == null ? its.length - 1 : Math.min(app.scrub, its.length - 1);
+    return { it: its[i], index: i, count: its.length, from: 'inspection' };
+  }
+  const it = side.frame && side.frame.iteration;
+  return it ? { it, index: it.index, count: it.count, from: 'frame' } : null;
+}
+
+function rolloutsPerSecond(side) {
+  if (!side.frame || side.msEma == null || side.msEma <= 0) return null;
+  const r = side.frame.stats[side.S.rollouts];
+  return (r / side.msEma) * 1000;
+}
+
+function iterationText(side, shown) {
+  if (!shown) return 'no step yet';
+  const it = shown.it;
+  const parts = [`ℓ = ${shown.index} of 0–${shown.count - 1}`];
+  if (it.final) parts.push('final batch → plan');
+  parts.push(`ESS ${fmt(it.ess)} of ${it.samples}`);
+  if (it.final && it.selected > 0 && shown.count < side.info.ais_iterations) {
+    parts.push(`stopped early: the ${it.selected} elite costs agreed`);
+  } else if (it.selected > 0) {
+    parts.push(side.info.method === 'pmc' ? `${it.selected} distinct resampled` : `${it.selected} elites`);
+  }
+  return parts.join(' · ');
+}
+
+function sceneOf() {
+  const insp = inspecting();
+  const sides = [];
+  let thin = [];
+  for (const id of ui.SIDES) {
+    const side = app.sides[id];
+    if (!side.info || !side.frame) continue;
+    const shown = shownIteration(side);
+    const it = shown ? shown.it : null;
+    const st = side.frame.stats, S = side.S;
+    if (it && it.thinned) thin.push(`${it.kept}/${it.samples}`);
+    const rps = rolloutsPerSecond(side);
+    const car = side.info.env === 'car-racing';
+    const status = side.done
+      ? (car ? `finished: ${st[S.laps]} laps, ${st[S.success] ? 'no violations' : 'with violations or cut short'}` : (st[S.success] ? `goal at step ${st[S.steps]}` : 'out of time'))
+      : '';
+    sides.push({
+      id, color: side.color, info: side.info, state: side.frame.state, planned: side.frame.planned,
+      iteration: it, inspecting: insp && shown && shown.from === 'inspection', showSamples: app.show[id],
+      name: `${id.toUpperCase()} · ${side.info.label}`,
+      detail: `K ${side.info.samples} × L ${side.info.ais_iterations} · T ${side.info.horizon}`,
+      hudLine: status || `${fmt(side.msEma, 1)} ms/step · ${fmt(rps, 0)} rollouts/s · ESS ${fmt(st[S.ess])}`,
+      iterLabel: iterationText(side, shown),
+      error: side.fatal ? `crashed: ${side.error}` : null,
+      snapCamera: side.snapCamera,
+    });
+    side.snapCamera = false;
+  }
+  const a = app.sides.a;
+  const t = a.frame && a.S ? a.frame.stats[a.S.time_s] : 0;
+  const env = app.applied ? app.applied.env : 'car-racing';
+  const speed = app.speed === Infinity ? 'max' : `×${app.speed}`;
+  return {
+    env, view: app.view === 'auto' ? (insp ? 'closeup' : 'track') : app.view, sides, fps: app.fps,
+    footLine: `${env === 'car-racing' ? `t = ${fmt(t, 1)} s` : `step ${t}`} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}`,
+    thinNote: thin.length ? `samples drawn ${thin.join(' · ')}, thinned by rank` : null,
+  };
+}
+
+function drawInspector() {
+  for (const id of ui.SIDES) {
+    const side = app.sides[id];
+    const box = document.querySelector(`.insp[data-side="${id}"]`);
+    const shown = side.info ? shownIteration(side) : null;
+    box.querySelector('h4').textContent = side.info ? `${id.toUpperCase()} · ${side.info.label} · K ${side.info.samples} × L ${side.info.ais_iterations}` : id.toUpperCase();
+    histogram(box.querySelector('.hist'), shown ? shown.it.weights : null, side.color);
+    const its = inspecting() && side.inspection ? side.inspection.iterations : null;
+    essBars(box.querySelector('.essbars'), its, shown ? shown.index : 0, side.color);
+    let text = side.info ? iterationText(side, shown) : '';
+    if (shown && shown.it.thinned) text += ` · ${shown.it.kept} of ${shown.it.samples} trajectories drawn`;
+    box.querySelector('.insp-text').textContent = text;
+  }
+}
+
+function updateScrubber() {
+  const insp = inspecting();
+  const counts = Object.values(app.sides).map((s) => (s.inspection ? s.inspection.iterations.length : 0));
+  const max = Math.max(1, ...counts);
+  const scrub = $('#scrub');
+  scrub.disabled = !insp;
+  scrub.max = String(max - 1);
+  const value = app.scrub == null ? max - 1 : Math.min(app.scrub, max - 1);
+  scrub.value = String(value);
+  $('#scrub-label').textContent = insp ? `ℓ = ${value} (0–${max - 1})` : 'ℓ = —';
+  $('#scrub-hint').textContent = insp
+    ? 'ℓ = 0: unadapted proposal'
+    : 'Pause or Step first';
+}
+
+// --- summary table and charts ------------------------------------------------------------------
+
+const SUMMARY_ROWS = {
+  'car-racing': [
+    ['Budget K×L', (s) => `${s.info.samples}×${s.info.ais_iterations}=${s.info.effective_samples}`],
+    ['Steps · time', (s, st, S) => `${st[S.steps]} · ${fmt(st[S.time_s], 1)} s`],
+    ['Total reward', (s, st, S) => fmt(st[S.total_reward], 1)],
+    ['Reward / step', (s, st, S) => fmt(st[S.steps] ? st[S.total_reward] / st[S.steps] : NaN, 2)],
+    ['Laps', (s, st, S) => `${st[S.laps]}${Number.isFinite(st[S.progress_laps]) ? ` (${(100 * st[S.progress_laps]).toFixed(0)} %)` : ''}`],
+    ['Lap times', (s, st, S) => lapTimes(st, S)],
+    ['Speed · |β|', (s, st, S) => `${fmt(st[S.speed], 1)} m/s · ${fmt(st[S.beta_deg], 1)}°`],
+    ['Violations β·trk·col', (s, st, S) => `${st[S.viol_beta]} / ${st[S.viol_track]} / ${st[S.viol_collision]}`],
+    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
+    ['ms / step', (s) => fmt(s.msEma, 1)],
+    ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
+    ['Digest', (s) => s.frame.digest, 'mono'],
+  ],
+  'mountain-car': [
+ ['Budget K×L', (s) => `${s.info.samples}×${s.info.ais_iterations}=${s.info.effective_samples}`],
+    ['Steps', (s, st, S) => `${st[S.steps]}`],
+    ['Total reward', (s, st, S) => fmt(st[S.total_reward], 1)],
+    ['Position · velocity', (s, st, S) => `${fmt(st[S.position], 3)} · ${fmt(st[S.velocity], 4)}`],
+    ['Goal', (s, st, S) => (st[S.success] ? `reached at step ${st[S.steps]}` : st[S.done] ? 'not reached' : '—')],
+    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
+    ['ms / step', (s) => fmt(s.msEma, 2)],
+    ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
+    ['Digest', (s) => s.frame.digest, 'mono'],
+  ],
+};
+
+function lapTimes(st, S) {
+  const l1 = st[S.lap1_time], l2 = st[S.lap2_time];
+  if (!Number.isFinite(l1)) return '—';
+  return Number.isFinite(l2) ? `${l1.toFixed(1)} s, ${(l2 - l1).toFixed(1)} s` : `${l1.toFixed(1)} s`;
+}
+
+function updateSummaryHead() {
+  for (const id of ui.SIDES) {
+    const s = app.sides[id];
+    $(`#sum-${id}`).textContent = s.info ? `${id.toUpperCase()} · ${s.info.label.replace('MPOPI ', '')}` : id.toUpperCase();
+  }
+}
+
+function drawSummary() {
+  const env = app.applied ? app.applied.env : 'car-racing';
+  const rows = SUMMARY_ROWS[env];
+  const body = $('#summary tbody');
+  if (body.dataset.env !== env) {
+    body.innerHTML = rows.map(([label, , cls]) => `<tr><td>${label}</td><td class="${cls || ''}"></td><td class="${cls || ''}"></td></tr>`).join('');
+    body.dataset.env = env;
+  }
+  rows.forEach(([, f], r) => {
+    ui.SIDES.forEach((id, c) => {
+      const s = app.sides[id];
+      const cell = body.rows[r].cells[c + 1];
+      const text = s.info && s.frame ? f(s, s.frame.stats, s.S) : '—';
+      if (cell.textContent !== text) cell.textContent = text;
+    });
+  });
+}
+
+const CHARTS = {
+  'car-racing': [
+    ['reward', 'Reward per step', ''],
+    ['total_reward', 'Cumulative reward', ''],
+    ['speed', 'Speed (m/s, mean over cars)', ''],
+    ['beta_deg', '|β| drift angle (°, max over cars)', ''],
+    ['ess', 'Effective sample size (final batch)', ''],
+  ],
+  'mountain-car': [
+    ['reward', 'Reward per step', ''],
+    ['total_reward', 'Cumulative reward', ''],
+    ['position', 'Position x', ''],
+    ['velocity', 'Velocity v', ''],
+    ['ess', 'Effective sample size (final batch)', ''],
+  ],
+};
+
+function drawCharts() {
+  const env = app.applied ? app.applied.env : 'car-racing';
+  const defs = CHARTS[env];
+  const root = $('#charts');
+  if (root.dataset.env !== env) {
+    root.innerHTML = defs.map(([k, title]) => `<div class="chart" data-chart="${k}"><h5><span>${title}</span><span class="vals"></span></h5><canvas></canvas></div>`).join('');
+    root.dataset.env = env;
+  }
+  const xMax = Math.max(10, ...Object.values(app.sides).map((s) => s.history.steps.length));
+  for (const [k] of defs) {
+    const box = root.querySelector(`[data-chart="${k}"]`);
+    const series = [];
+    const vals = [];
+    for (const id of ui.SIDES) {
+      const s = app.sides[id];
+      const ys = s.history.cols[k] || [];
+      series.push({ xs: s.history.steps, ys, color: s.color });
+      vals.push(`<span class="c-${id}">${ys.length ? fmt(ys[ys.length - 1], k === 'velocity' ? 4 : k === 'position' ? 3 : 1) : '—'}</span>`);
+    }
+    lineChart(box.querySelector('canvas'), { series, xMax, zero: k === 'ess' });
+    const v = vals.join(' · ');
+    const el = box.querySelector('.vals');
+    if (el.innerHTML !== v) el.innerHTML = v;
+  }
+}
+
+// --- animation loop ----------------------------------------------------------------------------
+
+let fpsCount = 0, fpsT0 = performance.now(), lastCharts = 0;
+function loop(t) {
+  fpsCount++;
+  if (t - fpsT0 >= 1000) {
+    app.fps = (fpsCount * 1000) / (t - fpsT0);
+    fpsCount = 0; fpsT0 = t;
+    app.dirty = true;
+  }
+  if (renderer.resize()) { app.dirty = true; app.chartsDirty = true; }
+  const d0 = performance.now();
+  if (app.dirty && renderer.track) {
+    app.dirty = false;
+    const moving = renderer.draw(sceneOf());
+    if (moving) app.dirty = true;
+    drawInspector();
+    updateScrubber();
+  }
+  if (app.chartsDirty && t - lastCharts > 120) {
+    app.chartsDirty = false;
+    lastCharts = t;
+    drawSummary();
+    drawCharts();
+    updateCli();
+  }
+  const spent = performance.now() - d0;
+  if (spent > 0.05) app.drawMs = app.drawMs == null ? spent : 0.9 * app.drawMs + 0.1 * spent;
+  requestAnimationFrame(loop);
+}
+
+// --- export ------------------------------------------------------------------------------------
+
+function download(name, blob) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  setTimeout(() => { URL.revokeObjectURL(a.href); a.remove(); }, 1000);
+}
+
+function fileStem() {
+  const f = app.applied;
+  const steps = Math.max(0, ...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0)));
+  return `mpopi-${f.env}${f.env === 'car-racing' ? `-${f.cars}car` : ''}-${f.a.method}-vs-${f.b.method}-seed${f.seed}-step${steps}`;
+}
+
+/** Per-step metrics of both controllers as CSV text. */
+function csvText() {
+  const names = (app.sides.a.info || app.sides.b.info || { stat_names: [] }).stat_names;
+  const lines = [['controller', 'planner', ...names, 'ms_per_step', 'digest'].join(',')];
+  for (const id of ui.SIDES) {
+    const s = app.sides[id];
+    if (!s.info) continue;
+    const h = s.history;
+    for (let i = 0; i < h.steps.length; i++) {
+      const row = [id, s.info.method];
+      for (const n of names) { const v = h.cols[n] ? h.cols[n][i] : NaN; row.push(Number.isFinite(v) ? String(v) : ''); }
+      row.push(h.ms[i].toFixed(3), h.digest[i]);
+      lines.push(row.join(','));
+    }
+  }
+  return lines.join('\n') + '\n';
+}
+
+// --- test/status hook ----------------------------------------------------------------------------
+
+function sideStatus(s) {
+  const st = s.frame ? s.frame.stats : null;
+  const S = s.S;
+  return {
+    id: s.id,
+    method: s.info ? s.info.method : null,
+    label: s.info ? s.info.label : null,
+    samples: s.info ? s.info.samples : null,
+    iterations: s.info ? s.info.ais_iterations : null,
+    steps: s.frame ? s.frame.step : 0,
+    totalReward: st ? st[S.total_reward] : 0,
+    laps: st && S.laps != null && Number.isFinite(st[S.laps]) ? st[S.laps] : 0,
+    lastError: s.error,
+    digest: s.frame ? s.frame.digest : null,
+    ess: st ? st[S.ess] : null,
+    msPerStep: s.msEma,
+    rolloutsPerSecond: rolloutsPerSecond(s),
+    running: s.running,
+    done: s.done,
+    fatal: s.fatal,
+    historyLength: s.history.steps.length,
+    inspectedIterations: s.inspection ? s.inspection.iterations.length : 0,
+  };
+}
+
+window.mpopi = Object.freeze({
+  /** Read-only status: per controller { steps, totalReward, laps, lastError, digest, ess, msPerStep, … } plus fps. */
+  status() {
+    const a = sideStatus(app.sides.a), b = sideStatus(app.sides.b);
+    return { fps: app.fps, drawMs: app.drawMs ?? null, playing: app.playing, inspecting: inspecting(), env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
+  },
+  /** Runs both controllers to `n` steps from now (at the current speed), then pauses. */
+  runSteps(n) { const base = Math.min(...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0))); play(base + n); },
+  play: () => play(),
+  pause,
+  step,
+  reset,
+  /** Test hook: make one controller's wasm module panic. */
+  panic(id, message = 'test panic from the page') { post(app.sides[id], { type: ToWorker.PANIC, message }); },
+  csv: csvText,
+});
+
+// --- start -------------------------------------------------------------------------------------
+
+async function main() {
+  await init();
+  $('#version').textContent = `v${wasm.version()}`;
+  renderer.setTrack(wasm.track_geometry());
+
+  const params = new URLSearchParams(location.search);
+  ui.buildSettings($('#settings'), wasm.methods(), onFormChange);
+  let form = params.has('env') ? ui.formFromQuery(wasm, location.search) : ui.defaultForm(wasm);
+  let errors = ui.validateForm(wasm, form);
+  let linkError = null;
+  if (errors.a || errors.b) {
+    linkError = (errors.a || errors.b).message;
+    app.form = form;
+    ui.writeSettings($('#settings'), form);
+    ui.showErrors($('#settings'), errors);
+    form = ui.defaultForm(wasm);
+  }
+  if (params.has('speed')) {
+    const v = params.get('speed');
+    app.speed = v === 'max' ? Infinity : Number(v) > 0 ? Number(v) : 1;
+    $('#sel-speed').value = v === 'max' ? 'max' : String(app.speed);
+  }
+  if (params.has('view')) { app.view = params.get('view'); $('#sel-view').value = app.view; }
+  if (params.has('tab')) selectTab(params.get('tab'));
+
+  app.applied = ui.cloneForm(form);
+  if (!linkError) {
+    app.form = ui.cloneForm(form);
+    ui.writeSettings($('#settings'), app.form);
+  }
+  const steps = params.has('steps') ? Number(params.get('steps')) : null;
+  const paused = params.get('paused') === '1';
+  app.playing = !paused;
+  applyForm(app.applied, { until: Number.isInteger(steps) && steps > 0 ? steps : null });
+  if (paused && !(steps > 0)) { app.playing = false; updateTransport(); }
+  if (linkError) showBanner(`This link’s settings are invalid: ${linkError}\nRunning the default race instead; fix the field in Settings and press Apply & reset.`);
+  // applyForm wrote the URL of the applied (default) config; keep the extra flags out of it.
+
+  $('#btn-play').onclick = () => (app.playing ? pause() : play());
+  $('#btn-step').onclick = step;
+  $('#btn-reset').onclick = reset;
+  $('#sel-speed').onchange = (e) => {
+    app.speed = e.target.value === 'max' ? Infinity : Number(e.target.value);
+    for (const s of Object.values(app.sides)) post(s, { type: ToWorker.SPEED, speed: app.speed });
+    app.dirty = true;
+  };
+  $('#sel-view').onchange = (e) => { app.view = e.target.value; for (const s of Object.values(app.sides)) s.snapCamera = true; app.dirty = true; };
+  $('#sel-cap').onchange = (e) => {
+    app.cap = Number(e.target.value);
+    for (const s of Object.values(app.sides)) { post(s, { type: ToWorker.SET, cap: app.cap }); s.inspection = null; }
+    if (!app.playing) requestInspection();
+    app.dirty = true;
+  };
+  for (const id of ui.SIDES) $(`#show-${id}`).onchange = (e) => { app.show[id] = e.target.checked; app.dirty = true; };
+  $('#scrub').oninput = (e) => { app.scrub = Number(e.target.value); app.dirty = true; };
+  for (const t of document.querySelectorAll('.tabs button')) t.onclick = () => selectTab(t.dataset.tab);
+  $('#btn-link').onclick = async () => {
+    const url = location.href;
+    try { await navigator.clipboard.writeText(url); showBanner('Link copied: opening it reproduces this run step for step.', true); }
+    catch { showBanner(`Copy this link: ${url}`, true); }
+    $('#banner').classList.add('info');
+  };
+  $('#btn-png').onclick = () => $('#scene').toBlob((b) => b && download(`${fileStem()}.png`, b), 'image/png');
+  $('#btn-csv').onclick = () => download(`${fileStem()}.csv`, new Blob([csvText()], { type: 'text/csv' }));
+  document.addEventListener('keydown', (e) => {
+    if (e.target.closest('input, select, textarea')) return;
+    if (e.key === ' ') { e.preventDefault(); app.playing ? pause() : play(); }
+    else if (e.key === 'ArrowRight') { e.preventDefault(); step(); }
+  });
+  window.addEventListener('resize', () => { app.dirty = true; app.chartsDirty = true; });
+  updatePending();
+  requestAnimationFrame(loop);
+}
+
+main().catch((e) => {
+  app.bootError = String(e && e.message ? e.message : e);
+  console.error(e);
+  const b = $('#banner');
+  b.textContent = `The page could not start: ${app.bootError}`;
+  b.hidden = false;
+});

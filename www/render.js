@@ -1,0 +1,522 @@
+// Drawing of the scene canvas: the track (or the MountainCar hill), every controller's sampled
+// trajectories coloured by weight rank (RdYlGn, red = low weight, green = high, as the paper's
+// Fig. 1), the proposal mean, the bold planned trajectory, the cars and a HUD.
+import { INFO_STRIDE } from './protocol.js';
+
+export const THEME = {
+  bg: '#0d1117', panel: '#161b22', line: '#30363d', text: '#e6edf3', muted: '#8b949e',
+  grass: '#0f1a14', asphalt: '#262c36', edge: '#9aa4b2', centre: '#3d4654',
+  a: '#ff9f43', b: '#4ea8ff', bad: '#ff6b6b', good: '#56d364',
+};
+
+// ColorBrewer RdYlGn (9 classes): index 0 = red (low weight) … 8 = green (high weight).
+export const RDYLGN = ['#d73027', '#f46d43', '#fdae61', '#fee08b', '#ffffbf', '#d9ef8b', '#a6d96a', '#66bd63', '#1a9850'];
+
+/** Palette index of a rank fraction (0 = best/highest weight … 1 = worst). */
+export function rankBucket(rank) {
+  return Math.max(0, Math.min(RDYLGN.length - 1, Math.round((1 - rank) * (RDYLGN.length - 1))));
+}
+
+const FONT = '"Inter", "Segoe UI", system-ui, -apple-system, "Helvetica Neue", Arial, sans-serif';
+const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaVu Sans Mono", monospace';
+
+function polygonArea(pts) {
+  let a = 0;
+  for (let i = 0, j = pts.length - 1; i < pts.length; j = i++) a += (pts[j][0] + pts[i][0]) * (pts[j][1] - pts[i][1]);
+  return Math.abs(a / 2);
+}
+
+export class SceneRenderer {
+  constructor(canvas) {
+    this.canvas = canvas;
+    this.ctx = canvas.getContext('2d');
+    this.dpr = 1;
+    this.w = 0;
+    this.h = 0;
+    this.track = null;
+    this.trackLayer = null;
+    this.cams = {};
+    this.css = null; // CSS size, kept by a ResizeObserver
+    new ResizeObserver((entries) => {
+      for (const e of entries) this.css = { width: e.contentRect.width, height: e.contentRect.height };
+    }).observe(canvas);
+  }
+
+  /** Track geometry from track_geometry(): [n, centre…, left…, right…, half-width]. */
+  setTrack(geom) {
+    const n = geom[0];
+    const line = (k) => { const out = []; for (let i = 0; i < n; i++) out.push([geom[1 + 2 * (k * n + i)], geom[2 + 2 * (k * n + i)]]); return out; };
+    const centre = line(0), left = line(1), right = line(2);
+    const [outer, inner] = polygonArea(left) > polygonArea(right) ? [left, right] : [right, left];
+    let minx = Infinity, maxx = -Infinity, miny = Infinity, maxy = -Infinity;
+    for (const [x, y] of outer) { minx = Math.min(minx, x); maxx = Math.max(maxx, x); miny = Math.min(miny, y); maxy = Math.max(maxy, y); }
+    // Start/finish: the centre point nearest the origin, across the track.
+    let best = 0;
+    centre.forEach(([x, y], i) => { if (x * x + y * y < centre[best][0] ** 2 + centre[best][1] ** 2) best = i; });
+    this.track = { centre, outer, inner, half: geom[1 + 6 * n], bbox: { minx, maxx, miny, maxy }, start: [left[best], right[best]] };
+    this.trackLayer = null;
+  }
+
+  resize() {
+    const r = this.css || this.canvas.getBoundingClientRect();
+    const dpr = Math.min(2, window.devicePixelRatio || 1);
+    const w = Math.max(200, Math.round(r.width)), h = Math.max(200, Math.round(r.height));
+    if (w !== this.w || h !== this.h || dpr !== this.dpr) {
+      this.w = w; this.h = h; this.dpr = dpr;
+      this.canvas.width = Math.round(w * dpr);
+      this.canvas.height = Math.round(h * dpr);
+      this.trackLayer = null;
+      return true;
+    }
+    return false;
+  }
+
+  // --- transforms ---------------------------------------------------------------------------
+
+  /** World → CSS px for the whole-track view. */
+  trackView(x0, y0, w, h) {
+    const { minx, maxx, miny, maxy } = this.track.bbox;
+    const m = 6;
+    const s = Math.min(w / (maxx - minx + 2 * m), h / (maxy - miny + 2 * m));
+    const ox = x0 + (w - (maxx - minx) * s) / 2, oy = y0 + (h - (maxy - miny) * s) / 2;
+    return { s, X: (x) => ox + (x - minx) * s, Y: (y) => oy + (maxy - y) * s, ox, oy, minx, maxy };
+  }
+
+  setWorld(v) {
+    const d = this.dpr;
+    this.ctx.setTransform(v.s * d, 0, 0, -v.s * d, (v.ox - v.minx * v.s) * d, (v.oy + v.maxy * v.s) * d);
+  }
+
+  setScreen() { this.ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0); }
+
+  // --- top level ------------------------------------------------------------------------------
+
+  draw(scene) {
+    this.resize();
+    const ctx = this.ctx;
+    this.setScreen();
+    ctx.fillStyle = THEME.bg;
+    ctx.fillRect(0, 0, this.w, this.h);
+    if (scene.env === 'mountain-car') this.drawMountain(scene);
+    else if (scene.view === 'closeup') this.drawCloseups(scene);
+    else this.drawTrackView(scene);
+    let animating = false;
+    for (const id in this.cams) if (this.cams[id].moving) animating = true;
+    return animating;
+  }
+
+  // --- car racing -----------------------------------------------------------------------------
+
+  pathOf(pts) {
+    const p = new Path2D();
+    pts.forEach(([x, y], i) => (i ? p.lineTo(x, y) : p.moveTo(x, y)));
+    p.closePath();
+    return p;
+  }
+
+  drawTrackSurface(v) {
+    const ctx = this.ctx, t = this.track;
+    if (!t.paths) t.paths = { outer: this.pathOf(t.outer), inner: this.pathOf(t.inner), centre: this.pathOf(t.centre) };
+    this.setWorld(v);
+    ctx.fillStyle = THEME.grass;
+    const { minx, maxx, miny, maxy } = t.bbox;
+    ctx.fillRect(minx - 400, miny - 400, maxx - minx + 800, maxy - miny + 800);
+    ctx.fillStyle = THEME.asphalt;
+    ctx.fill(t.paths.outer);
+    ctx.fillStyle = THEME.grass;
+    ctx.fill(t.paths.inner);
+    ctx.lineWidth = 1.6 / v.s;
+    ctx.strokeStyle = THEME.edge;
+    ctx.stroke(t.paths.outer);
+    ctx.stroke(t.paths.inner);
+    ctx.setLineDash([6 / v.s, 8 / v.s]);
+    ctx.lineWidth = 1 / v.s;
+    ctx.strokeStyle = THEME.centre;
+    ctx.stroke(t.paths.centre);
+    ctx.setLineDash([]);
+    // Start/finish line, checkered.
+    const [[ax, ay], [bx, by]] = t.start;
+    const segs = 10;
+    ctx.lineWidth = 2.2 / v.s;
+    for (let i = 0; i < segs; i++) {
+      ctx.strokeStyle = i % 2 ? '#f0f0f0' : '#111';
+      ctx.beginPath();
+      ctx.moveTo(ax + ((bx - ax) * i) / segs, ay + ((by - ay) * i) / segs);
+      ctx.lineTo(ax + ((bx - ax) * (i + 1)) / segs, ay + ((by - ay) * (i + 1)) / segs);
+      ctx.stroke();
+    }
+    this.setScreen();
+  }
+
+  drawTrackView(scene) {
+    const v = this.trackView(0, 0, this.w, this.h);
+    // The static track is cached in an offscreen layer.
+    if (!this.trackLayer) {
+      const layer = document.createElement('canvas');
+      layer.width = this.canvas.width; layer.height = this.canvas.height;
+      const saved = this.ctx;
+      this.ctx = layer.getContext('2d');
+      this.setScreen();
+      this.ctx.fillStyle = THEME.bg;
+      this.ctx.fillRect(0, 0, this.w, this.h);
+      this.drawTrackSurface(v);
+      this.ctx = saved;
+      this.trackLayer = layer;
+    }
+    const ctx = this.ctx;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    ctx.drawImage(this.trackLayer, 0, 0);
+    this.setWorld(v);
+    for (const side of scene.sides) if (side.showSamples) this.drawSamplesCar(side, v.s, scene);
+    for (const side of scene.sides) this.drawPlanCar(side, v.s);
+    this.setScreen();
+    for (const side of scene.sides) this.drawCars(side, v);
+    // HUD in the infield (world box x 28…230, y −134…−40).
+    const x0 = v.X(30), y0 = v.Y(-40), x1 = v.X(228), y1 = v.Y(-134);
+    this.drawHud(scene, x0, y0, x1 - x0, y1 - y0);
+  }
+
+  /** Camera of a close-up panel: frames the team's cars and their plan (smoothed). */
+  camera(side, pw, ph) {
+    const st = side.state, L = side.info.car_state_len, cars = side.info.cars;
+    if (!st || st.length < L) return null;
+    let minx = Infinity, maxx = -Infinity, miny = Infinity, maxy = -Infinity;
+    const add = (x, y) => { minx = Math.min(minx, x); maxx = Math.max(maxx, x); miny = Math.min(miny, y); maxy = Math.max(maxy, y); };
+    for (let c = 0; c < cars; c++) add(st[c * L], st[c * L + 1]);
+    const p = side.planned, tl = side.info.trace_len;
+    if (p) for (let i = 0; i + 1 < p.length; i += 2) add(p[i], p[i + 1]);
+    // The sampled cloud spreads beyond the plan: leave room around it.
+    const spanX = Math.max(70, (maxx - minx) * 1.45 + 24), spanY = Math.max(70, (maxy - miny) * 1.45 + 24);
+    const s = Math.min(pw / spanX, (ph - 84) / spanY);
+    const cx = (minx + maxx) / 2, cy = (miny + maxy) / 2;
+    let cam = this.cams[side.id];
+    if (!cam || side.snapCamera) cam = this.cams[side.id] = { x: cx, y: cy, s, moving: false };
+    const k = Math.hypot(cx - cam.x, cy - cam.y) > 80 ? 1 : 0.18;
+    cam.x += k * (cx - cam.x); cam.y += k * (cy - cam.y); cam.s += k * (s - cam.s);
+    cam.moving = Math.hypot(cx - cam.x, cy - cam.y) * cam.s > 0.5 || Math.abs(s - cam.s) / s > 0.01;
+    return cam;
+  }
+
+  drawCloseups(scene) {
+    const ctx = this.ctx;
+    const n = scene.sides.length;
+    const pw = this.w / n, ph = this.h;
+    // One scale for every panel, so the clouds compare at the same zoom.
+    const cams = scene.sides.map((side) => this.camera(side, pw, ph));
+    const common = Math.min(...cams.filter(Boolean).map((c) => c.s));
+    scene.sides.forEach((side, i) => {
+      const x0 = i * pw;
+      const cam = cams[i];
+      if (!cam) return;
+      const s = common;
+      const { minx, maxy } = this.track.bbox;
+      // Centre of the panel (below the 40 px label, above the 44 px strip) on the camera.
+      const v = { s, minx, maxy, ox: x0 + pw / 2 - (cam.x - minx) * s, oy: 40 + (ph - 84) / 2 - (maxy - cam.y) * s };
+      v.X = (x) => v.ox + (x - v.minx) * s; v.Y = (y) => v.oy + (v.maxy - y) * s;
+      ctx.save();
+      ctx.beginPath(); ctx.rect(x0, 0, pw, ph); ctx.clip();
+      this.drawTrackSurface(v);
+      this.setWorld(v);
+      if (side.showSamples) this.drawSamplesCar(side, s, scene);
+      this.drawPlanCar(side, s);
+      this.setScreen();
+      this.drawCars(side, v);
+      ctx.restore();
+      ctx.save();
+      ctx.beginPath(); ctx.rect(x0, 0, pw, ph); ctx.clip();
+      this.drawPanelLabel(side, x0, 0, pw, ph, scene);
+      ctx.restore();
+      // Scale bar.
+      const meters = s * 50 > pw * 0.4 ? 20 : s * 100 > pw * 0.4 ? 50 : 100;
+      ctx.strokeStyle = THEME.muted; ctx.lineWidth = 2;
+      const bx = x0 + pw - 14 - meters * s, by = 56;
+      ctx.beginPath(); ctx.moveTo(bx, by); ctx.lineTo(bx + meters * s, by); ctx.stroke();
+      ctx.fillStyle = THEME.muted; ctx.font = `10px ${FONT}`; ctx.textAlign = 'right';
+      ctx.fillText(`${meters} m`, x0 + pw - 14, by + 12);
+      ctx.textAlign = 'left';
+    });
+    ctx.strokeStyle = THEME.line; ctx.lineWidth = 2;
+    for (let i = 1; i < n; i++) { ctx.beginPath(); ctx.moveTo(i * pw, 0); ctx.lineTo(i * pw, ph); ctx.stroke(); }
+  }
+
+  /** Sampled trajectories of one side (world transform set), bucketed by colour. */
+  drawSamplesCar(side, s, scene) {
+    const it = side.iteration;
+    if (!it || !it.traces || it.kept === 0) return;
+    const ctx = this.ctx;
+    const tl = side.info.trace_len, cars = side.info.cars;
+    const per = it.traces.length / it.kept, T = per / tl;
+    const highlight = side.inspecting && !it.final && it.selected > 0;
+    const groups = [];
+    for (let j = 0; j < it.kept; j++) {
+      const rank = it.info[j * INFO_STRIDE], sel = it.info[j * INFO_STRIDE + 2];
+      const g = rankBucket(rank) * 2 + (highlight && sel > 0 ? 1 : 0);
+      (groups[g] ||= []).push(j);
+    }
+    ctx.lineCap = 'round';
+    ctx.lineJoin = 'round';
+    for (const pass of [0, 1]) {
+      for (let b = 0; b < RDYLGN.length; b++) {
+        const list = groups[b * 2 + pass];
+        if (!list) continue;
+        ctx.strokeStyle = RDYLGN[b];
+        if (!highlight) { ctx.globalAlpha = 0.55; ctx.lineWidth = 1 / s; }
+        else if (pass) { ctx.globalAlpha = 0.95; ctx.lineWidth = 1.7 / s; }
+        else { ctx.globalAlpha = 0.22; ctx.lineWidth = 0.8 / s; }
+        ctx.beginPath();
+        for (const j of list) {
+          const o = j * per;
+          for (let c = 0; c < cars; c++) {
+            ctx.moveTo(it.traces[o + 2 * c], it.traces[o + 2 * c + 1]);
+            for (let t = 1; t < T; t++) ctx.lineTo(it.traces[o + t * tl + 2 * c], it.traces[o + t * tl + 2 * c + 1]);
+          }
+        }
+        ctx.stroke();
+      }
+    }
+    ctx.globalAlpha = 1;
+    // Proposal mean U′ of this batch (dashed).
+    if (it.mean && it.mean.length >= tl && (side.inspecting || scene.showMean)) {
+      ctx.setLineDash([4 / s, 3 / s]);
+      ctx.lineWidth = 1.6 / s;
+      ctx.strokeStyle = '#ffffff';
+      this.polylines(it.mean, tl, cars);
+      ctx.setLineDash([]);
+    }
+  }
+
+  polylines(arr, tl, cars) {
+    const ctx = this.ctx, T = arr.length / tl;
+    ctx.beginPath();
+    for (let c = 0; c < cars; c++) {
+      ctx.moveTo(arr[2 * c], arr[2 * c + 1]);
+      for (let t = 1; t < T; t++) ctx.lineTo(arr[t * tl + 2 * c], arr[t * tl + 2 * c + 1]);
+    }
+    ctx.stroke();
+  }
+
+  drawPlanCar(side, s) {
+    const p = side.planned;
+    if (!p || !p.length) return;
+    const ctx = this.ctx, tl = side.info.trace_len, cars = side.info.cars;
+    ctx.lineCap = 'round'; ctx.lineJoin = 'round';
+    ctx.strokeStyle = 'rgba(0,0,0,0.75)';
+    ctx.lineWidth = 5.5 / s;
+    this.polylines(p, tl, cars);
+    ctx.strokeStyle = side.color;
+    ctx.lineWidth = 3 / s;
+    this.polylines(p, tl, cars);
+  }
+
+  drawCars(side, v) {
+    const st = side.state, L = side.info.car_state_len;
+    if (!st) return;
+    const ctx = this.ctx;
+    for (let c = 0; c < side.info.cars; c++) {
+      const x = v.X(st[c * L]), y = v.Y(st[c * L + 1]), psi = st[c * L + 2];
+      const len = Math.max(14, 2.76 * v.s * 1.4), wid = len * 0.62;
+      ctx.save();
+      ctx.translate(x, y);
+      ctx.rotate(-psi);
+      ctx.beginPath();
+      ctx.moveTo(len * 0.6, 0);
+      ctx.lineTo(-len * 0.4, wid / 2);
+      ctx.lineTo(-len * 0.25, 0);
+      ctx.lineTo(-len * 0.4, -wid / 2);
+      ctx.closePath();
+      ctx.fillStyle = side.color;
+      ctx.strokeStyle = '#0b0e12';
+      ctx.lineWidth = 2;
+      ctx.stroke();
+      ctx.fill();
+      ctx.restore();
+      if (side.info.cars > 1 && v.s > 1.5) {
+        ctx.fillStyle = THEME.text;
+        ctx.font = `600 10px ${FONT}`;
+        ctx.fillText(String(c + 1), x + 8, y - 8);
+      }
+    }
+  }
+
+  // --- MountainCar ----------------------------------------------------------------------------
+
+  drawMountain(scene) {
+    const ctx = this.ctx;
+    const W = this.w, H = this.h;
+    const pad = 14;
+    const hillH = Math.round(H * 0.42);
+    const X = (x) => pad + ((x + 1.2) / 1.8) * (W - 2 * pad);
+    const hy0 = 30, hy1 = hillH - 10;
+    const Y = (h) => hy1 - ((h + 1.05) / 2.1) * (hy1 - hy0);
+    // Hill.
+    ctx.beginPath();
+    ctx.moveTo(X(-1.2), hy1 + 8);
+    for (let i = 0; i <= 180; i++) { const x = -1.2 + (1.8 * i) / 180; ctx.lineTo(X(x), Y(Math.sin(3 * x))); }
+    ctx.lineTo(X(0.6), hy1 + 8);
+    ctx.closePath();
+    ctx.fillStyle = '#1c2430';
+    ctx.fill();
+    ctx.strokeStyle = THEME.edge; ctx.lineWidth = 2;
+    ctx.beginPath();
+    for (let i = 0; i <= 180; i++) { const x = -1.2 + (1.8 * i) / 180; i ? ctx.lineTo(X(x), Y(Math.sin(3 * x))) : ctx.moveTo(X(x), Y(Math.sin(3 * x))); }
+    ctx.stroke();
+    // Goal flag at x = 0.45.
+    const gx = X(0.45), gy = Y(Math.sin(1.35));
+    ctx.strokeStyle = THEME.text; ctx.lineWidth = 1.5;
+    ctx.beginPath(); ctx.moveTo(gx, gy); ctx.lineTo(gx, gy - 26); ctx.stroke();
+    ctx.fillStyle = THEME.good;
+    ctx.beginPath(); ctx.moveTo(gx, gy - 26); ctx.lineTo(gx + 14, gy - 21); ctx.lineTo(gx, gy - 16); ctx.closePath(); ctx.fill();
+    ctx.fillStyle = THEME.muted; ctx.font = `11px ${FONT}`;
+    ctx.fillText('goal x ≥ 0.45', gx - 30, gy + 16);
+    // Planned futures as dots on the hill, then the cars.
+    scene.sides.forEach((side, i) => {
+      const p = side.planned;
+      if (p) {
+        ctx.fillStyle = side.color;
+        for (let t = 0; t < p.length; t++) {
+          ctx.globalAlpha = 0.25 + (0.6 * (p.length - t)) / p.length;
+          ctx.beginPath(); ctx.arc(X(p[t]), Y(Math.sin(3 * p[t])) - 10 - 6 * i, 2.2, 0, 2 * Math.PI); ctx.fill();
+        }
+        ctx.globalAlpha = 1;
+      }
+      const st = side.state;
+      if (!st) return;
+      const x = X(st[0]), y = Y(st[2]);
+      ctx.beginPath();
+      ctx.arc(x, y - 9, i === 0 ? 9 : 5.5, 0, 2 * Math.PI);
+      ctx.fillStyle = side.color;
+      ctx.strokeStyle = '#0b0e12'; ctx.lineWidth = 2;
+      ctx.stroke(); ctx.fill();
+    });
+    // Futures: x over the horizon, one panel per side, aligned with the hill's x axis.
+    const top = hillH + 6, n = scene.sides.length;
+    const panelH = (H - top - 6) / n;
+    scene.sides.forEach((side, i) => {
+      const y0 = top + i * panelH, y1 = y0 + panelH - 8;
+      ctx.fillStyle = THEME.panel;
+      ctx.fillRect(pad, y0, W - 2 * pad, panelH - 8);
+      ctx.strokeStyle = THEME.line; ctx.lineWidth = 1;
+      ctx.strokeRect(pad + 0.5, y0 + 0.5, W - 2 * pad - 1, panelH - 9);
+      ctx.setLineDash([4, 4]); ctx.strokeStyle = THEME.good;
+      ctx.beginPath(); ctx.moveTo(gx, y0 + 18); ctx.lineTo(gx, y1); ctx.stroke(); ctx.setLineDash([]);
+      const T = side.info.horizon;
+      const TY = (t) => y0 + 22 + (t / Math.max(1, T - 1)) * (y1 - y0 - 28);
+      const it = side.iteration;
+      if (it && side.showSamples && it.kept > 0) {
+        const per = it.traces.length / it.kept;
+        const highlight = side.inspecting && !it.final && it.selected > 0;
+        for (let j = 0; j < it.kept; j++) {
+          const rank = it.info[j * INFO_STRIDE], sel = it.info[j * INFO_STRIDE + 2];
+          ctx.strokeStyle = RDYLGN[rankBucket(rank)];
+          ctx.globalAlpha = highlight ? (sel > 0 ? 0.95 : 0.22) : 0.6;
+          ctx.lineWidth = highlight && sel > 0 ? 1.8 : 1;
+          ctx.beginPath();
+          for (let t = 0; t < per; t++) (t ? ctx.lineTo(X(it.traces[j * per + t]), TY(t)) : ctx.moveTo(X(it.traces[j * per]), TY(0)));
+          ctx.stroke();
+        }
+        ctx.globalAlpha = 1;
+        if (side.inspecting && it.mean) {
+          ctx.setLineDash([4, 3]); ctx.strokeStyle = '#fff'; ctx.lineWidth = 1.5;
+          ctx.beginPath();
+          for (let t = 0; t < it.mean.length; t++) (t ? ctx.lineTo(X(it.mean[t]), TY(t)) : ctx.moveTo(X(it.mean[0]), TY(0)));
+          ctx.stroke(); ctx.setLineDash([]);
+        }
+      }
+      const p = side.planned;
+      if (p && p.length) {
+        for (const [w, c] of [[5, 'rgba(0,0,0,0.7)'], [3, side.color]]) {
+          ctx.strokeStyle = c; ctx.lineWidth = w;
+          ctx.beginPath();
+          for (let t = 0; t < p.length; t++) (t ? ctx.lineTo(X(p[t]), TY(t)) : ctx.moveTo(X(p[0]), TY(0)));
+          ctx.stroke();
+        }
+      }
+      ctx.fillStyle = side.color; ctx.font = `600 12px ${FONT}`;
+      const title = `${side.name} — futures x(t), t = 1…${T} ↓`;
+      ctx.fillText(title, pad + 8, y0 + 14);
+      const used = ctx.measureText(title).width;
+      ctx.fillStyle = THEME.muted; ctx.font = `11px ${FONT}`;
+      ctx.textAlign = 'right';
+      ctx.fillText(this.fitText(side.iterLabel || '', W - 2 * pad - used - 30), W - pad - 8, y0 + 14);
+      ctx.textAlign = 'left';
+    });
+    this.drawHud(scene, pad + 6, 6, Math.min(360, W * 0.5), 0, true);
+  }
+
+  // --- text -----------------------------------------------------------------------------------
+
+  fitText(text, maxWidth) {
+    const ctx = this.ctx;
+    if (ctx.measureText(text).width <= maxWidth) return text;
+    let t = text;
+    while (t.length > 3 && ctx.measureText(t + '…').width > maxWidth) t = t.slice(0, -1);
+    return t + '…';
+  }
+
+  drawPanelLabel(side, x0, y0, w, h, scene) {
+    const ctx = this.ctx;
+    ctx.fillStyle = 'rgba(13,17,23,0.82)';
+    ctx.fillRect(x0, y0, w, 40);
+    ctx.fillStyle = side.color;
+    ctx.font = `700 13px ${FONT}`;
+    ctx.fillText(this.fitText(`${side.name}  ${side.detail || ''}`, w - 20), x0 + 10, y0 + 17);
+    ctx.fillStyle = THEME.text;
+    ctx.font = `11px ${FONT}`;
+    ctx.fillText(this.fitText(side.iterLabel || '', w - 20), x0 + 10, y0 + 33);
+    // Bottom strip: timing and the colour key.
+    ctx.fillStyle = 'rgba(13,17,23,0.82)';
+    ctx.fillRect(x0, y0 + h - 44, w, 44);
+    ctx.fillStyle = THEME.text;
+    ctx.font = `11px ${MONO}`;
+    ctx.fillText(this.fitText(side.hudLine || '', w - 20), x0 + 10, y0 + h - 28);
+    this.drawRamp(x0 + 10, y0 + h - 16, Math.min(150, w - 20));
+    if (scene.fps != null && side.id === scene.sides[scene.sides.length - 1].id) {
+      ctx.fillStyle = THEME.muted; ctx.textAlign = 'right';
+      ctx.fillText(`${scene.fps.toFixed(0)} fps`, x0 + w - 10, y0 + h - 8);
+      ctx.textAlign = 'left';
+    }
+  }
+
+  drawRamp(x, y, w) {
+    const ctx = this.ctx;
+    const bw = Math.max(40, w - 118);
+    ctx.font = `10px ${FONT}`;
+    ctx.fillStyle = THEME.muted;
+    ctx.fillText('weight rank: low', x, y + 8);
+    const rx = x + ctx.measureText('weight rank: low').width + 6;
+    RDYLGN.forEach((c, i) => { ctx.fillStyle = c; ctx.fillRect(rx + (i * bw) / RDYLGN.length, y, bw / RDYLGN.length + 0.5, 9); });
+    ctx.fillStyle = THEME.muted;
+    ctx.fillText('high', rx + bw + 5, y + 8);
+  }
+
+  drawHud(scene, x, y, w, h, compact = false) {
+    const ctx = this.ctx;
+    const lines = [];
+    for (const side of scene.sides) {
+      lines.push({ color: side.color, bold: true, text: side.name + (side.detail ? `  ·  ${side.detail}` : '') });
+      lines.push({ color: side.error ? THEME.bad : THEME.text, mono: true, text: side.error ? side.error : side.hudLine });
+    }
+    lines.push({ color: THEME.muted, text: scene.footLine || '' });
+    if (scene.thinNote) lines.push({ color: THEME.muted, text: scene.thinNote });
+    const lh = 16, padX = 10;
+    const boxH = lines.length * lh + 30;
+    const bw = Math.min(w, 420);
+    const by = compact ? y : y + Math.max(0, (h - boxH) / 2);
+    const bx = compact ? x : x + Math.max(0, (w - bw) / 2);
+    ctx.fillStyle = 'rgba(13,17,23,0.84)';
+    ctx.strokeStyle = THEME.line;
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    ctx.roundRect(bx, by, bw, boxH, 8);
+    ctx.fill(); ctx.stroke();
+    lines.forEach((l, i) => {
+      ctx.font = l.bold ? `700 12px ${FONT}` : l.mono ? `11px ${MONO}` : `11px ${FONT}`;
+      ctx.fillStyle = l.color;
+      let text = l.text;
+      while (text.length > 4 && ctx.measureText(text).width > bw - 2 * padX) text = text.slice(0, -2);
+      if (text !== l.text) text = text.slice(0, -1) + '…';
+      ctx.fillText(text, bx + padX, by + 16 + i * lh);
+    });
+    this.drawRamp(bx + padX, by + boxH - 19, bw - 2 * padX);
+  }
+}

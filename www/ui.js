@@ -1,0 +1,370 @@
+// The settings form: its model (strings as typed), the default race, the URL encoding of a
+// configuration, validation through the core's validate(), and the equivalent CLI command.
+
+export const SIDES = ['a', 'b'];
+
+// Planner fields of one side, in display order. `applies(method)` says which methods use a
+// field; the others show it disabled.
+const AIS_TEMP = ['mu', 'mu-sigma', 'pmc'];
+const ELITE = ['ce', 'cma'];
+export const PLANNER_ROWS = [
+  { key: 'method', label: 'Planner', type: 'select',
+    help: 'MPPI draws one batch of K samples; MPOPI draws L batches and adapts the proposal in between.' },
+  { key: 'samples', label: 'Samples per batch', sym: 'K', type: 'int',
+    help: 'Sampled control sequences rolled out per batch.' },
+  { key: 'ais_iterations', label: 'AIS iterations', sym: 'L', type: 'int', applies: (m) => m !== 'mppi',
+    help: 'Batches per control step (L − 1 proposal updates). MPPI is L = 1.' },
+  { key: 'effective', label: 'Effective samples', sym: 'K·L', type: 'readonly',
+    help: 'Rollouts per control step: the budget both sides should share.' },
+  { key: 'horizon', label: 'Horizon', sym: 'T', type: 'int',
+    help: 'Control steps planned ahead (car: 0.1 s each, so T = 50 is 5 s).' },
+  { key: 'lambda', label: 'Temperature', sym: 'λ', type: 'num',
+    help: 'Final weights w ∝ exp(−S/λ): a small λ trusts only the best few samples.' },
+  { key: 'lambda_ais', label: 'AIS temperature', sym: 'λ_ais', type: 'num', applies: (m) => AIS_TEMP.includes(m),
+    help: 'Temperature of the weights inside the μ-AIS, μΣ-AIS and PMC updates.' },
+  { key: 'alpha', label: 'Control-cost decoupling', sym: 'α', type: 'num',
+    help: 'In [0, 1]; the control cost is weighted by λ(1 − α). The paper uses 1 (none).' },
+  { key: 'std0', label: 'Steering noise', sym: 'σ₁', type: 'num', mcLabel: 'Force noise',
+    help: 'Std of the noise on the steering command (range −1…1) per time step.',
+    mcHelp: 'Std of the noise on the engine force (range −1…1) per time step.' },
+  { key: 'std1', label: 'Pedal noise', sym: 'σ₂', type: 'num', carOnly: true,
+    help: 'Std of the noise on the throttle/brake pedal (−1 brake … +1 throttle).' },
+  { key: 'elite_fraction', label: 'Elite fraction', type: 'num', applies: (m) => ELITE.includes(m),
+    help: 'CE and CMA-ES refit the proposal to this best share of the K samples.' },
+  { key: 'cov_estimator', label: 'CE covariance', type: 'select', applies: (m) => m === 'ce',
+    help: 'How CE fits Σ′ to its elites: mle (plain sample covariance) or a shrinkage estimator — lw (Ledoit–Wolf), ss (Schäfer–Strimmer), rblw, oas — steadier with few elites.' },
+  { key: 'cma_sigma', label: 'CMA step size', sym: 'σ₀', type: 'num', applies: (m) => m === 'cma',
+    help: 'Initial CMA-ES step size, reset at every control step.' },
+];
+
+export const COV_ESTIMATORS = [
+  ['mle', 'mle', 'sample covariance (maximum likelihood)'], ['lw', 'lw', 'Ledoit–Wolf shrinkage'],
+  ['ss', 'ss', 'Schäfer–Strimmer shrinkage'], ['rblw', 'rblw', 'Rao–Blackwellised Ledoit–Wolf'],
+  ['oas', 'oas', 'oracle-approximating shrinkage'],
+];
+
+/** Keys of a side's planner fields that are numbers, with their PlannerSettings name. */
+const NUMERIC = ['samples', 'ais_iterations', 'horizon', 'lambda', 'lambda_ais', 'alpha', 'elite_fraction', 'cma_sigma'];
+
+/** A number if the text reads as one, otherwise the text itself (the core names the problem). */
+export function numberish(text) {
+  const s = String(text ?? '').trim();
+  if (s !== '' && Number.isFinite(Number(s))) return Number(s);
+  return s;
+}
+
+/** The form model of one side from PlannerSettings (all values as strings). */
+function sideFromSettings(s) {
+  const out = { method: s.method };
+  for (const k of NUMERIC) out[k] = String(s[k]);
+  out.std0 = String(s.action_std[0]);
+  out.std1 = String(s.action_std.length > 1 ? s.action_std[1] : '');
+  out.cov_estimator = s.cov_estimator;
+  return out;
+}
+
+/** The default race of an environment: MPPI with K·L samples against MPOPI-CE with K × L. */
+export function defaultForm(wasm, env = 'car-racing', cars = 1) {
+  const car = env === 'car-racing';
+  const a = wasm.default_settings(env, 'mppi', car ? cars : 1);
+  const b = wasm.default_settings(env, 'ce', car ? cars : 1);
+  if (car) {
+    // The paper's single-car point: MPOPI reaches MPPI's peak with 375 samples × 3 iterations.
+    a.samples = 1125; a.ais_iterations = 1; a.horizon = 50;
+    b.samples = 375; b.ais_iterations = 3; b.horizon = 50;
+  } else {
+    // MountainCar (Fig. 2): MPOPI K = 20 per iteration, MPPI K = 20·L.
+    a.samples = 100; a.ais_iterations = 1;
+    b.samples = 20; b.ais_iterations = 5;
+  }
+  return { env, cars: String(car ? cars : 1), seed: '1', max_steps: '', lock: true, a: sideFromSettings(a), b: sideFromSettings(b) };
+}
+
+export function cloneForm(f) { return JSON.parse(JSON.stringify(f)); }
+
+export function sameForm(x, y) { return JSON.stringify(x) === JSON.stringify(y); }
+
+/** The Controller config of one side (see protocol.js) from the form model. */
+export function configOf(form, side) {
+  const s = form[side];
+  const car = form.env === 'car-racing';
+  const cars = numberish(form.cars);
+  const planner = { method: s.method };
+  for (const k of NUMERIC) planner[k] = numberish(s[k]);
+  if (s.method === 'mppi') planner.ais_iterations = 1;
+  planner.cov_estimator = s.cov_estimator;
+  const std = car ? [numberish(s.std0), numberish(s.std1)] : [numberish(s.std0)];
+  const n = car && Number.isInteger(cars) && cars >= 1 && cars <= 6 ? cars : 1;
+  planner.action_std = [];
+  for (let i = 0; i < n; i++) planner.action_std.push(...std);
+  const config = { env: form.env, seed: String(form.seed).trim(), planner };
+  if (car) {
+    config.cars = cars;
+    if (String(form.max_steps).trim() !== '') config.max_steps = numberish(form.max_steps);
+  }
+  return config;
+}
+
+/** Row key of the form for a core error's parameter. */
+export function rowOfParameter(err) {
+  if (!err) return null;
+  if (err.scope === 'env') return err.parameter;
+  if (err.parameter === 'action_std') {
+    const m = /channel (\d+)/.exec(err.message);
+    return m && Number(m[1]) % 2 === 1 ? 'std1' : 'std0';
+  }
+  return err.parameter;
+}
+
+/** Validates both sides: { a: error|null, b: error|null } with the core's messages. */
+export function validateForm(wasm, form) {
+  const out = {};
+  for (const side of SIDES) out[side] = wasm.validate(configOf(form, side));
+  return out;
+}
+
+/** Effective samples K·L of a side, or null when K or L is not a whole number. */
+export function effective(sideForm) {
+  const k = numberish(sideForm.samples);
+  const l = sideForm.method === 'mppi' ? 1 : numberish(sideForm.ais_iterations);
+  return Number.isInteger(k) && Number.isInteger(l) ? k * l : null;
+}
+
+/** Equal-budget lock: after `edited` changed, set the other side's K so that K·L match. */
+export function applyLock(form, edited) {
+  if (!form.lock) return;
+  const other = edited === 'a' ? 'b' : 'a';
+  const eff = effective(form[edited]);
+  if (!eff) return;
+  const o = form[other];
+  const l = o.method === 'mppi' ? 1 : numberish(o.ais_iterations);
+  if (!Number.isInteger(l) || l < 1) return;
+  o.samples = String(Math.max(1, Math.round(eff / l)));
+}
+
+/** Switching a side's method: MPPI forces L = 1 (keeping the budget in K); leaving MPPI splits
+ *  the budget into L = 3 batches. */
+export function switchMethod(form, side, method) {
+  const s = form[side];
+  const eff = effective(s);
+  const wasMppi = s.method === 'mppi';
+  s.method = method;
+  if (method === 'mppi') {
+    if (eff) s.samples = String(eff);
+    s.ais_iterations = '1';
+  } else if (wasMppi) {
+    s.ais_iterations = '3';
+    if (eff) s.samples = String(Math.max(1, Math.round(eff / 3)));
+  }
+}
+
+// --- URL -------------------------------------------------------------------------------------
+
+const URL_FIELDS = ['method', ...NUMERIC, 'cov_estimator'];
+
+/** The query string of a form: env, cars, seed, max_steps and every planner field of both sides. */
+export function formToQuery(form, extra = {}) {
+  const p = new URLSearchParams();
+  p.set('env', form.env);
+  if (form.env === 'car-racing') p.set('cars', String(form.cars).trim());
+  p.set('seed', String(form.seed).trim());
+  if (form.env === 'car-racing' && String(form.max_steps).trim() !== '') p.set('max_steps', String(form.max_steps).trim());
+  for (const side of SIDES) {
+    const s = form[side];
+    for (const k of URL_FIELDS) p.set(`${side}.${k}`, String(s[k]).trim());
+    p.set(`${side}.action_std`, form.env === 'car-racing' ? `${s.std0.trim()},${s.std1.trim()}` : s.std0.trim());
+  }
+  p.set('lock', form.lock ? '1' : '0');
+  for (const [k, v] of Object.entries(extra)) if (v != null) p.set(k, String(v));
+  return p.toString();
+}
+
+/** A form from a query string (missing fields take the environment's defaults). */
+export function formFromQuery(wasm, query) {
+  const p = new URLSearchParams(query);
+  const env = p.get('env') === 'mountain-car' ? 'mountain-car' : 'car-racing';
+  const carsText = p.get('cars') ?? '1';
+  const cars = Number(carsText);
+  const form = defaultForm(wasm, env, Number.isInteger(cars) && cars >= 1 && cars <= 6 ? cars : 1);
+  form.cars = env === 'car-racing' ? carsText : '1';
+  if (p.has('seed')) form.seed = p.get('seed');
+  if (p.has('max_steps')) form.max_steps = p.get('max_steps');
+  if (p.has('lock')) form.lock = p.get('lock') !== '0';
+  for (const side of SIDES) {
+    const s = form[side];
+    const method = p.get(`${side}.method`);
+    if (method && method !== s.method) {
+      // Take the method's own reference defaults before the given fields.
+      try {
+        Object.assign(s, sideFromSettings(wasm.default_settings(env, method, env === 'car-racing' ? (Number(form.cars) || 1) : 1)));
+      } catch { s.method = method; }
+    }
+    for (const k of URL_FIELDS) if (p.has(`${side}.${k}`)) s[k] = p.get(`${side}.${k}`);
+    if (p.has(`${side}.action_std`)) {
+      const parts = p.get(`${side}.action_std`).split(',');
+      s.std0 = parts[0] ?? '';
+      if (env === 'car-racing') s.std1 = parts[1] ?? parts[0] ?? '';
+    }
+  }
+  return form;
+}
+
+/** The CLI command that replays one side's run: the same digest after `steps` steps. */
+export function cliCommand(form, side, steps) {
+  const s = form[side];
+  const car = form.env === 'car-racing';
+  const parts = ['mpopi run', `--env ${form.env}`];
+  if (car) parts.push(`--cars ${String(form.cars).trim()}`);
+  parts.push(`--planner ${s.method}`, `--samples ${s.samples.trim()}`);
+  if (s.method !== 'mppi') parts.push(`--iterations ${s.ais_iterations.trim()}`);
+  parts.push(`--horizon ${s.horizon.trim()}`, `--lambda ${s.lambda.trim()}`, `--alpha ${s.alpha.trim()}`);
+  parts.push(`--sigma ${car ? `${s.std0.trim()},${s.std1.trim()}` : s.std0.trim()}`);
+  if (AIS_TEMP.includes(s.method)) parts.push(`--lambda-ais ${s.lambda_ais.trim()}`);
+  if (ELITE.includes(s.method)) parts.push(`--elite-fraction ${s.elite_fraction.trim()}`);
+  if (s.method === 'ce') parts.push(`--cov-estimator ${s.cov_estimator}`);
+  if (s.method === 'cma') parts.push(`--cma-sigma ${s.cma_sigma.trim()}`);
+  parts.push('--trials 1', `--seed ${String(form.seed).trim()}`);
+  if (car) parts.push(`--max-steps ${steps}`);
+  parts.push('--json');
+  return parts.join(' ');
+}
+
+// --- DOM -------------------------------------------------------------------------------------
+
+function el(tag, attrs = {}, ...children) {
+  const e = document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs)) {
+    if (k === 'class') e.className = v;
+    else if (k === 'text') e.textContent = v;
+    else if (k === 'html') e.innerHTML = v;
+    else e.setAttribute(k, v);
+  }
+  for (const c of children) if (c != null) e.append(c);
+  return e;
+}
+
+/** Builds the settings table into `root`; `onChange(kind, side, key)` is called on every edit. */
+export function buildSettings(root, methods, onChange) {
+  root.innerHTML = '';
+  const envTable = el('div', { class: 'set-grid env-grid' });
+  const envRow = (key, label, input, help) => {
+    envTable.append(
+      el('div', { class: 'set-label', 'data-row': key }, el('label', { for: `f-${key}`, text: label })),
+      el('div', { class: 'set-input wide' }, input),
+      el('div', { class: 'help', text: help }),
+      el('div', { class: 'err', 'data-err': `env.${key}` }),
+    );
+  };
+  const envSel = el('select', { id: 'f-env', 'data-key': 'env' },
+    el('option', { value: 'car-racing', text: 'Car racing' }), el('option', { value: 'mountain-car', text: 'MountainCar' }));
+  envRow('env', 'Environment', envSel, 'The track with 1–6 cars per side, or the MountainCar hill.');
+  const carsSel = el('select', { id: 'f-cars', 'data-key': 'cars' });
+  for (let i = 1; i <= 6; i++) carsSel.append(el('option', { value: String(i), text: `${i} per side` }));
+  envRow('cars', 'Cars', carsSel, 'Each planner drives all its cars with one joint action (2 per car).');
+  envRow('seed', 'Seed', el('input', { id: 'f-seed', 'data-key': 'seed', type: 'text', inputmode: 'numeric', autocomplete: 'off' }),
+    'Seeds both planners and the start: the same seed gives the same run, step for step.');
+  envRow('max_steps', 'Episode cap', el('input', { id: 'f-max_steps', 'data-key': 'max_steps', type: 'text', inputmode: 'numeric', placeholder: '2500', autocomplete: 'off' }),
+    'Control steps before the race stops (default 2500 = 250 s); 2 laps end it sooner.');
+  envRow('lock', 'Equal effective budget', el('input', { id: 'f-lock', type: 'checkbox', 'data-key': 'lock' }),
+    'Editing K or L on one side sets the other side’s K so both use K·L rollouts.');
+
+  const grid = el('div', { class: 'set-grid planner-grid' });
+  grid.append(el('div', { class: 'set-head' }), el('div', { class: 'set-head side-a', text: 'A' }), el('div', { class: 'set-head side-b', text: 'B' }));
+  for (const row of PLANNER_ROWS) {
+    const label = el('div', { class: 'set-label', 'data-row': row.key },
+      el('span', { class: 'row-title' }, el('span', { class: 'row-name', text: row.label }), row.sym ? el('span', { class: 'sym', text: ` ${row.sym}` }) : null));
+    grid.append(label);
+    for (const side of SIDES) {
+      let input;
+      if (row.type === 'select' && row.key === 'method') {
+        input = el('select', { 'data-side': side, 'data-key': row.key, 'aria-label': `${side.toUpperCase()} planner` });
+        for (const m of methods) input.append(el('option', { value: m.name, text: m.label.replace('MPOPI ', '') }));
+      } else if (row.type === 'select') {
+        input = el('select', { 'data-side': side, 'data-key': row.key, 'aria-label': `${side.toUpperCase()} ${row.label}` });
+        for (const [v, t, title] of COV_ESTIMATORS) input.append(el('option', { value: v, text: t, title }));
+      } else if (row.type === 'readonly') {
+        input = el('output', { 'data-side': side, 'data-key': row.key });
+      } else {
+        input = el('input', { 'data-side': side, 'data-key': row.key, type: 'text', autocomplete: 'off',
+          inputmode: row.type === 'int' ? 'numeric' : 'decimal', 'aria-label': `${side.toUpperCase()} ${row.label}` });
+      }
+      grid.append(el('div', { class: `set-input side-${side}`, 'data-row': row.key }, input));
+    }
+    grid.append(el('div', { class: 'help', 'data-help': row.key, text: row.help }));
+    grid.append(el('div', { class: 'err', 'data-err': `planner.${row.key}` }));
+  }
+
+  root.append(el('h3', { text: 'Race' }), envTable, el('h3', { text: 'Planners' }), grid);
+
+  root.addEventListener('input', (e) => {
+    const t = e.target;
+    if (!t.dataset || !t.dataset.key) return;
+    onChange(t.dataset.side ? 'planner' : 'env', t.dataset.side || null, t.dataset.key, t.type === 'checkbox' ? t.checked : t.value);
+  });
+}
+
+/** Writes the form model into the inputs (and greys out fields the method does not use). */
+export function writeSettings(root, form) {
+  const car = form.env === 'car-racing';
+  const set = (sel, v) => { const e = root.querySelector(sel); if (e && e.value !== v) e.value = v; };
+  set('[data-key="env"]', form.env);
+  set('[data-key="cars"]', String(form.cars));
+  set('[data-key="seed"]', form.seed);
+  set('[data-key="max_steps"]', form.max_steps);
+  root.querySelector('[data-key="lock"]').checked = !!form.lock;
+  for (const key of ['cars', 'max_steps']) {
+    const e = root.querySelector(`[data-key="${key}"]`);
+    e.disabled = !car;
+    root.querySelector(`.set-label[data-row="${key}"]`).classList.toggle('na', !car);
+  }
+  for (const row of PLANNER_ROWS) {
+    const label = root.querySelector(`.set-label[data-row="${row.key}"]`);
+    const help = root.querySelector(`[data-help="${row.key}"]`);
+    if (row.mcLabel) {
+      label.querySelector('.row-name').textContent = car ? row.label : row.mcLabel;
+      help.textContent = car ? row.help : row.mcHelp;
+    }
+    label.classList.toggle('hidden', !!row.carOnly && !car);
+    help.classList.toggle('hidden', !!row.carOnly && !car);
+    for (const side of SIDES) {
+      const s = form[side];
+      const input = root.querySelector(`[data-side="${side}"][data-key="${row.key}"]`);
+      input.closest('.set-input').classList.toggle('hidden', !!row.carOnly && !car);
+      if (row.key === 'effective') {
+        const eff = effective(s);
+        input.textContent = eff == null ? '—' : String(eff);
+        continue;
+      }
+      let v = row.key === 'ais_iterations' && s.method === 'mppi' ? '1' : s[row.key];
+      if (input.value !== v) input.value = v;
+      const applies = !row.applies || row.applies(s.method);
+      input.disabled = !applies;
+      input.closest('.set-input').classList.toggle('na', !applies);
+    }
+    root.querySelector(`[data-err="planner.${row.key}"]`).classList.toggle('hidden', !!row.carOnly && !car);
+  }
+}
+
+/** Shows the core's messages next to the fields they name; returns true when both sides are valid. */
+export function showErrors(root, errors) {
+  root.querySelectorAll('.err').forEach((e) => { e.textContent = ''; e.classList.remove('on'); });
+  root.querySelectorAll('.invalid').forEach((e) => e.classList.remove('invalid'));
+  const byRow = new Map();
+  for (const side of SIDES) {
+    const err = errors[side];
+    if (!err) continue;
+    const row = rowOfParameter(err);
+    const key = err.scope === 'env' ? `env.${row}` : `planner.${row}`;
+    const slot = root.querySelector(`[data-err="${key}"]`) || root.querySelector('[data-err="planner.method"]');
+    const text = err.scope === 'env' ? err.message : `${side.toUpperCase()}: ${err.message}`;
+    const prev = byRow.get(slot) || [];
+    if (!prev.includes(text)) prev.push(text);
+    byRow.set(slot, prev);
+    const input = err.scope === 'env'
+      ? root.querySelector(`[data-key="${row}"]:not([data-side])`)
+      : root.querySelector(`[data-side="${side}"][data-key="${row}"]`);
+    if (input) input.classList.add('invalid');
+  }
+  for (const [slot, texts] of byRow) { slot.textContent = texts.join('\n'); slot.classList.add('on'); }
+  return !errors.a && !errors.b;
+}
