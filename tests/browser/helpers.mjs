@@ -33,6 +33,7 @@ export async function baseUrl() {
     if (!fs.existsSync(path.join(ROOT, 'www', 'pkg', 'mpopi_bg.wasm'))) throw new Error('www/pkg is missing: run scripts/build-web.sh first');
     const port = await freePort();
     const proc = spawn('python3', ['-m', 'http.server', String(port), '--bind', '127.0.0.1', '-d', path.join(ROOT, 'www')], { stdio: 'ignore' });
+    proc.unref(); // do not keep the test process alive
     process.on('exit', () => proc.kill());
     const url = `http://127.0.0.1:${port}`;
     for (let i = 0; i < 50; i++) {

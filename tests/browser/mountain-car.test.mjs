@@ -7,8 +7,9 @@ import { ARTIFACTS, openBrowser, openPage, waitStatus, canvasStats, frames } fro
 test('MountainCar mode runs', async (t) => {
   const { context, close } = await openBrowser();
   t.after(close);
-  const { page, errors } = await openPage(context, 'env=mountain-car&seed=2&speed=max');
-  const st = await waitStatus(page, (s) => s.a.steps >= 30 && s.b.steps >= 30, null, 30000);
+  // Run 40 steps as fast as possible, then pause, so the screenshot shows one consistent step.
+  const { page, errors } = await openPage(context, 'env=mountain-car&seed=2&speed=max&steps=40');
+  const st = await waitStatus(page, (s) => s.a.steps === 40 && s.b.steps === 40 && !s.a.running && !s.b.running, null, 30000);
   assert.equal(st.env, 'mountain-car');
   assert.equal(st.a.method, 'mppi');
   assert.equal(st.a.samples, 100);
@@ -20,6 +21,7 @@ test('MountainCar mode runs', async (t) => {
   assert.ok(px.counts.orange > 30 && px.counts.blue > 30, JSON.stringify(px.counts));
   assert.ok(px.colourful > 2000, 'sampled futures are drawn');
   await page.screenshot({ path: path.join(ARTIFACTS, 'mountain-car-view.png') });
+  await page.click('#btn-play');
   // Both reach the goal (x ≥ 0.45) well within the 200-step cap.
   const end = await waitStatus(page, (s) => s.a.done && s.b.done, null, 60000);
   // The summary table is refreshed a few times a second.
