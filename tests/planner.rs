@@ -3,6 +3,7 @@
 
 use mpopi::ais::{effective_sample_size, softmax_weights};
 use mpopi::env::mountain_car::MountainCar;
+use mpopi::env::point_mass::PointMass;
 use mpopi::env::{Environment, Metric};
 use mpopi::{Method, Planner, PlannerSettings};
 #[cfg(target_arch = "wasm32")]
@@ -214,70 +215,35 @@ fn non_finite_costs_never_poison_the_plan() {
     }
 }
 
-/// A 2-D point that should reach (1, −1): cost is the squared distance along the horizon.
-#[derive(Clone)]
-struct Target {
-    p: [f64; 2],
-}
-
-impl Environment for Target {
-    fn action_dim(&self) -> usize {
-        2
-    }
-    fn action_bounds(&self, _: usize) -> (f64, f64) {
-        (-1.0, 1.0)
-    }
-    fn reset(&mut self, _: u64) {
-        self.p = [0.0; 2];
-    }
-    fn step(&mut self, a: &[f64]) -> f64 {
-        self.p[0] += 0.2 * a[0];
-        self.p[1] += 0.2 * a[1];
-        -((self.p[0] - 1.0).powi(2) + (self.p[1] + 1.0).powi(2))
-    }
-    fn done(&self) -> bool {
-        false
-    }
-    fn success(&self) -> bool {
-        false
-    }
-    fn trace_len(&self) -> usize {
-        2
-    }
-    fn trace(&self, out: &mut Vec<f32>) {
-        out.extend([self.p[0] as f32, self.p[1] as f32]);
-    }
-    fn metrics(&self) -> Vec<Metric> {
-        Vec::new()
-    }
-}
-
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
-fn ais_iterations_lower_the_cost_of_the_final_batch() {
-    // From a zero nominal, one planning step: the best cost of the final batch after L = 5
-    // adapted batches must beat a single batch of the same K, on average over seeds.
+fn ais_iterations_improve_closed_loop_reward_at_equal_k() {
+    // The paper's claim in miniature: with the same K per batch, L = 5 AIS iterations steer the
+    // point mass to its target with more reward than one batch (L = 1, i.e. MPPI with K).
     for method in [Method::Mu, Method::MuSigma, Method::Pmc, Method::Ce, Method::Cma] {
         let base = PlannerSettings {
             method,
-            horizon: 10,
+            horizon: 20,
             samples: 40,
-            lambda: 1.0,
-            lambda_ais: 1.0,
-            action_std: vec![0.3, 0.3],
+            lambda: 5.0,
+            lambda_ais: 5.0,
+            action_std: vec![1.0, 1.0],
             cma_sigma: 1.0,
             ..PlannerSettings::mountain_car(method)
         };
-        let env = Target { p: [0.0; 2] };
         let (mut one, mut five) = (0.0, 0.0);
-        for seed in 0..20 {
-            for (l, acc) in [(1, &mut one), (5, &mut five)] {
+        for seed in 0..10 {
+            for (l, total) in [(1, &mut one), (5, &mut five)] {
+                let mut env = PointMass::new();
                 let mut p = Planner::new(&env, PlannerSettings { ais_iterations: l, ..base.clone() }, seed).unwrap();
-                p.plan(&env);
-                *acc += p.status().min_cost;
+                for _ in 0..30 {
+                    let a = p.plan(&env).to_vec();
+                    *total += env.step(&a);
+                }
             }
         }
-        assert!(five < one, "{}: mean best cost with L = 5 ({}) not below L = 1 ({})", method.name(), five / 20.0, one / 20.0);
+        eprintln!("{}: mean return L=1 {:.1}, L=5 {:.1}", method.name(), one / 10.0, five / 10.0);
+        assert!(five > one, "{}: mean return with L = 5 ({}) not above L = 1 ({})", method.name(), five / 10.0, one / 10.0);
     }
 }
 

@@ -3,6 +3,7 @@
 use mpopi::covariance::CovEstimator;
 use mpopi::env::car::CarRacing;
 use mpopi::env::mountain_car::MountainCar;
+use mpopi::env::point_mass::PointMass;
 use mpopi::env::{Environment, Metric};
 use mpopi::experiment::{run_trials, Summary, TrialResult};
 use mpopi::{Method, Planner, PlannerSettings};
@@ -276,49 +277,6 @@ fn fmt_num(x: f64) -> String {
     }
 }
 
-/// A fixed synthetic workload: a 2-D point mass (double integrator) steered toward a target,
-/// with quadratic cost — cheap dynamics, so the planner's own overhead shows.
-#[derive(Clone)]
-struct PointMass {
-    state: [f64; 4],
-}
-
-impl Environment for PointMass {
-    fn action_dim(&self) -> usize {
-        2
-    }
-    fn action_bounds(&self, _: usize) -> (f64, f64) {
-        (-1.0, 1.0)
-    }
-    fn reset(&mut self, _: u64) {
-        self.state = [0.0; 4];
-    }
-    fn step(&mut self, a: &[f64]) -> f64 {
-        let dt = 0.1;
-        self.state[2] += a[0] * dt;
-        self.state[3] += a[1] * dt;
-        self.state[0] += self.state[2] * dt;
-        self.state[1] += self.state[3] * dt;
-        let (dx, dy) = (self.state[0] - 5.0, self.state[1] - 3.0);
-        -(dx * dx + dy * dy) - 0.1 * (self.state[2] * self.state[2] + self.state[3] * self.state[3])
-    }
-    fn done(&self) -> bool {
-        false
-    }
-    fn success(&self) -> bool {
-        false
-    }
-    fn trace_len(&self) -> usize {
-        2
-    }
-    fn trace(&self, out: &mut Vec<f32>) {
-        out.extend([self.state[0] as f32, self.state[1] as f32]);
-    }
-    fn metrics(&self) -> Vec<Metric> {
-        Vec::new()
-    }
-}
-
 /// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps.
 fn time_steps<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize) -> (f64, f64) {
     let mut env = env.clone();
@@ -396,7 +354,7 @@ fn bench(args: &[String]) -> Result<(), String> {
             action_std: vec![0.5, 0.5],
             ..PlannerSettings::mountain_car(method)
         };
-        row("synthetic point mass (T=50)", method, k, l, time_steps(&PointMass { state: [0.0; 4] }, &s, steps));
+        row("synthetic point mass (T=50)", method, k, l, time_steps(&PointMass::new(), &s, steps));
     }
     for cars in [1, 4] {
         let env = CarRacing::new(cars).map_err(|e| e.to_string())?;

@@ -6,6 +6,7 @@
 
 pub mod car;
 pub mod mountain_car;
+pub mod point_mass;
 
 /// A named scalar outcome of one episode (e.g. `steps`, `max_speed`), for tables and JSON.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
