@@ -42,8 +42,8 @@ fn mean_ais_moves_the_mean_by_the_weighted_noise() {
     let flow = MeanAis::new(2.0).update(&mut p, &batch(), 0, &mut sel, &mut rng_for(0, 0));
     assert_eq!(flow, Flow::Continue);
     let w = softmax(2.0);
-    for d in 0..2 {
-        let expected = MEAN[d] + (0..4).map(|k| w[k] * row(k)[d]).sum::<f64>();
+    for (d, m) in MEAN.iter().enumerate() {
+        let expected = m + (0..4).map(|k| w[k] * row(k)[d]).sum::<f64>();
         assert_close(p.mean[d], expected, "μ-AIS mean");
     }
     assert!(p.is_diagonal(), "μ-AIS keeps the original Σ");
