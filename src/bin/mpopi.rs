@@ -279,9 +279,15 @@ fn fmt_num(x: f64) -> String {
 
 /// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps.
 fn time_steps<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize) -> (f64, f64) {
+    time_steps_recording(env, settings, steps, false)
+}
+
+/// [`time_steps`] with the planner's recording of every AIS iteration on or off.
+fn time_steps_recording<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, record: bool) -> (f64, f64) {
     let mut env = env.clone();
     env.reset(1);
     let mut planner = Planner::new(&env, settings.clone(), 1).expect("bench settings are valid");
+    planner.set_recording(record);
     let mut times = Vec::with_capacity(steps);
     let mut rollout_steps = 0usize;
     let mut total = 0.0;
@@ -364,6 +370,15 @@ fn bench(args: &[String]) -> Result<(), String> {
             row(&format!("car racing, {cars} car(s) (T=50)"), method, k, l, time_steps(&env, &s, steps));
         }
         distance_share(&env, steps);
+        let s = PlannerSettings { samples: 375, ais_iterations: 3, ..PlannerSettings::car_racing(Method::Ce, cars) };
+        let (off, _) = time_steps_recording(&env, &s, steps, false);
+        let (on, _) = time_steps_recording(&env, &s, steps, true);
+        println!(
+            "  recording every iteration (the page's mode), CE 375x3: {:.3} ms/step on vs {:.3} off ({:+.1}%)",
+            on * 1e3,
+            off * 1e3,
+            100.0 * (on / off - 1.0)
+        );
     }
     Ok(())
 }
