@@ -1,0 +1,71 @@
+//! The command line: clear errors with a non-zero exit, JSON lines with the documented fields,
+//! and results independent of the thread count. Native only (it runs the `mpopi` binary).
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::process::Command;
+
+fn mpopi(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_mpopi")).args(args).output().expect("mpopi runs");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn bad_input_gets_a_clear_error_and_a_non_zero_exit() {
+    let cases: [(&[&str], &str); 7] = [
+        (&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "0"], "invalid samples: got 0"),
+        (&["run", "--env", "mountain-car", "--planner", "ce", "--lambda", "-1"], "invalid lambda: got -1"),
+        (&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "ten"], "--samples: 'ten' is not a valid number"),
+        (&["run", "--env", "mountain-car", "--planner", "nope"], "unknown planner 'nope'"),
+        (&["run", "--env", "moon", "--planner", "ce"], "unknown environment 'moon'"),
+        (&["run", "--env", "car-racing", "--cars", "7", "--planner", "ce"], "between 1 and 6"),
+        (&["run", "--env", "mountain-car", "--planner", "ce", "--frobnicate", "1"], "unknown flag --frobnicate"),
+    ];
+    for (args, expected) in cases {
+        let (code, _, err) = mpopi(args);
+        assert_eq!(code, 2, "{args:?} exited {code}");
+        assert!(err.contains(expected), "{args:?}: stderr {err:?} lacks {expected:?}");
+    }
+}
+
+#[test]
+fn json_lines_carry_trials_and_a_summary() {
+    let args = ["run", "--env", "mountain-car", "--planner", "ce", "--samples", "20", "--iterations", "2", "--trials", "4", "--seed", "3", "--json"];
+    let (code, out, err) = mpopi(&args);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).expect("each line is JSON")).collect();
+    assert_eq!(lines.len(), 5);
+    for (i, t) in lines[..4].iter().enumerate() {
+        assert_eq!(t["type"], "trial");
+        assert_eq!(t["trial"], i);
+        assert_eq!(t["seed"], 3 + i as u64);
+        assert_eq!(t["planner"], "ce");
+        for f in ["total_reward", "steps", "reward_per_step", "success", "digest", "steps_to_goal", "reached_goal"] {
+            assert!(!t[f].is_null(), "trial field {f} missing: {t}");
+        }
+    }
+    let s = &lines[4];
+    assert_eq!(s["type"], "summary");
+    assert_eq!(s["trials"], 4);
+    assert_eq!(s["effective_samples"], 40);
+    let steps = &s["steps"];
+    assert!(steps["ci95_low"].as_f64().unwrap() <= steps["mean"].as_f64().unwrap());
+    assert!(steps["median_ci95_low"].as_f64().unwrap() <= steps["median"].as_f64().unwrap());
+    // One thread or two: the same runs, digest for digest.
+    let (_, one, _) = mpopi(&[&args[..], &["--threads", "1"]].concat());
+    let digests = |o: &str| o.lines().filter(|l| l.contains("\"trial\"")).map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["digest"].clone()).collect::<Vec<_>>();
+    assert_eq!(digests(&out), digests(&one));
+}
+
+#[test]
+fn human_output_is_a_table_with_a_summary() {
+    let (code, out, err) = mpopi(&["run", "--env", "mountain-car", "--planner", "mppi", "--samples", "40", "--trials", "3"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[0].starts_with("MPPI  K = 40  L = 1"), "{}", lines[0]);
+    assert!(lines[1].contains("total_reward") && lines[1].contains("steps_to_goal"));
+    for label in ["mean", "std", "ci95", "median", "med95"] {
+        assert!(lines.iter().any(|l| l.trim_start().starts_with(label)), "no {label} row");
+    }
+    let widths: Vec<usize> = lines[1..5].iter().map(|l| l.chars().count()).collect();
+    assert!(widths.windows(2).all(|w| w[0] == w[1]), "rows are aligned: {widths:?}");
+}
