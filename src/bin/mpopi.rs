@@ -321,12 +321,17 @@ fn distance_share(env: &CarRacing, steps: usize) {
             [p[0] + 3.0, p[1] - 2.0]
         })
         .collect();
-    let t0 = Instant::now();
+    // The fastest of five passes: the query is short, so one pass is at the mercy of the machine.
+    let mut query_time = f64::INFINITY;
     let mut sum = 0.0;
-    for p in &points {
-        sum += track.distance(p[0], p[1], mpopi::env::car::DistanceMode::Exact);
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        sum = 0.0;
+        for p in &points {
+            sum += track.distance(p[0], p[1], mpopi::env::car::DistanceMode::Exact);
+        }
+        query_time = query_time.min(t0.elapsed().as_secs_f64());
     }
-    let query_time = t0.elapsed().as_secs_f64();
     println!(
         "  distance query: {:.0} ns each, {:.1}% of an MPPI 1000x1 step with {cars} car(s) (checksum {:.1})",
         query_time / queries as f64 * 1e9,
@@ -371,8 +376,12 @@ fn bench(args: &[String]) -> Result<(), String> {
         }
         distance_share(&env, steps);
         let s = PlannerSettings { samples: 375, ais_iterations: 3, ..PlannerSettings::car_racing(Method::Ce, cars) };
-        let (off, _) = time_steps_recording(&env, &s, steps, false);
-        let (on, _) = time_steps_recording(&env, &s, steps, true);
+        // Alternate off/on three times and keep each side's fastest median, to cancel drift.
+        let (mut off, mut on) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..3 {
+            off = off.min(time_steps_recording(&env, &s, steps, false).0);
+            on = on.min(time_steps_recording(&env, &s, steps, true).0);
+        }
         println!(
             "  recording every iteration (the page's mode), CE 375x3: {:.3} ms/step on vs {:.3} off ({:+.1}%)",
             on * 1e3,
