@@ -213,10 +213,8 @@ impl Planner {
             self.trace_sequence(env, &nominal, None);
             self.nominal = nominal;
         }
-        for c in 0..self.m {
-            let (lo, hi) = self.bounds[c];
-            self.action[c] = self.nominal[c].clamp(lo, hi);
-        }
+        let nominal = &self.nominal;
+        clamp_to_box(&self.bounds, &mut self.action, |c| nominal[c]);
         // Shift by one control; the freed last slot gets U₀ = 0.
         self.nominal.copy_within(self.m.., 0);
         let tail = n - self.m;
@@ -244,10 +242,8 @@ impl Planner {
             let mut sim = env.clone();
             let mut cost = 0.0;
             for t in 0..t_len {
-                for c in 0..self.m {
-                    let (lo, hi) = self.bounds[c];
-                    controls[c] = (mean[t * self.m + c] + eps[t * self.m + c]).clamp(lo, hi);
-                }
+                let at = t * self.m;
+                clamp_to_box(&self.bounds, &mut controls, |c| mean[at + c] + eps[at + c]);
                 cost -= sim.step(&controls);
                 if record_traces {
                     sim.trace(&mut traces);
@@ -293,13 +289,19 @@ impl Planner {
         let mut sim = env.clone();
         let mut controls = vec![0.0; self.m];
         for t in 0..self.settings.horizon {
-            for c in 0..self.m {
-                let (lo, hi) = self.bounds[c];
-                controls[c] = sequence[t * self.m + c].clamp(lo, hi);
-            }
+            let at = t * self.m;
+            clamp_to_box(&self.bounds, &mut controls, |c| sequence[at + c]);
             sim.step(&controls);
             sim.trace(out);
         }
+    }
+}
+
+/// Writes control(c) clamped to channel c's bounds for every channel: the map g.
+#[inline]
+fn clamp_to_box(bounds: &[(f64, f64)], out: &mut [f64], control: impl Fn(usize) -> f64) {
+    for (c, (o, &(lo, hi))) in out.iter_mut().zip(bounds).enumerate() {
+        *o = control(c).clamp(lo, hi);
     }
 }
 

@@ -278,12 +278,8 @@ fn fmt_num(x: f64) -> String {
 }
 
 /// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps.
-fn time_steps<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize) -> (f64, f64) {
-    time_steps_recording(env, settings, steps, false)
-}
-
-/// [`time_steps`] with the planner's recording of every AIS iteration on or off.
-fn time_steps_recording<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, record: bool) -> (f64, f64) {
+/// `record` turns on the planner's recording of every AIS iteration (what the page uses).
+fn time_steps<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, record: bool) -> (f64, f64) {
     let mut env = env.clone();
     env.reset(1);
     let mut planner = Planner::new(&env, settings.clone(), 1).expect("bench settings are valid");
@@ -312,7 +308,7 @@ fn time_steps_recording<E: Environment>(env: &E, settings: &PlannerSettings, ste
 fn distance_share(env: &CarRacing, steps: usize) {
     let cars = env.num_cars();
     let s = PlannerSettings { samples: 1000, ..PlannerSettings::car_racing(Method::Mppi, cars) };
-    let (step_time, _) = time_steps(env, &s, steps);
+    let (step_time, _) = time_steps(env, &s, steps, false);
     let track = env.track();
     let queries = s.samples * s.horizon * cars;
     let points: Vec<[f64; 2]> = (0..queries)
@@ -352,7 +348,7 @@ fn bench(args: &[String]) -> Result<(), String> {
     for method in Method::ALL {
         let (k, l) = budgets(method);
         let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::mountain_car(method) };
-        row("mountain-car (T=15)", method, k, l, time_steps(&MountainCar::new(), &s, steps));
+        row("mountain-car (T=15)", method, k, l, time_steps(&MountainCar::new(), &s, steps, false));
     }
     for method in Method::ALL {
         let (k, l) = budgets(method);
@@ -365,22 +361,22 @@ fn bench(args: &[String]) -> Result<(), String> {
             action_std: vec![0.5, 0.5],
             ..PlannerSettings::mountain_car(method)
         };
-        row("synthetic point mass (T=50)", method, k, l, time_steps(&PointMass::new(), &s, steps));
+        row("synthetic point mass (T=50)", method, k, l, time_steps(&PointMass::new(), &s, steps, false));
     }
     for cars in [1, 4] {
         let env = CarRacing::new(cars).map_err(|e| e.to_string())?;
         for method in Method::ALL {
             let (k, l) = budgets(method);
             let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::car_racing(method, cars) };
-            row(&format!("car racing, {cars} car(s) (T=50)"), method, k, l, time_steps(&env, &s, steps));
+            row(&format!("car racing, {cars} car(s) (T=50)"), method, k, l, time_steps(&env, &s, steps, false));
         }
         distance_share(&env, steps);
         let s = PlannerSettings { samples: 375, ais_iterations: 3, ..PlannerSettings::car_racing(Method::Ce, cars) };
         // Alternate off/on three times and keep each side's fastest median, to cancel drift.
         let (mut off, mut on) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..3 {
-            off = off.min(time_steps_recording(&env, &s, steps, false).0);
-            on = on.min(time_steps_recording(&env, &s, steps, true).0);
+            off = off.min(time_steps(&env, &s, steps, false).0);
+            on = on.min(time_steps(&env, &s, steps, true).0);
         }
         println!(
             "  recording every iteration (the page's mode), CE 375x3: {:.3} ms/step on vs {:.3} off ({:+.1}%)",
