@@ -71,6 +71,12 @@ impl CovEstimator {
         CovEstimator::Oas,
     ];
 
+    /// Whether the shrinkage target is (tr S / p)·I (rblw, oas) rather than diag(S) (lw, ss;
+    /// mle does not shrink).
+    pub fn shrinks_to_scaled_identity(self) -> bool {
+        matches!(self, CovEstimator::Rblw | CovEstimator::Oas)
+    }
+
     /// Short CLI/URL name: "mle", "lw", "ss", "rblw", "oas" (same as the serde name).
     pub fn name(self) -> &'static str {
         match self {

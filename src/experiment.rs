@@ -2,8 +2,8 @@
 //! distribution-free 95 % interval), shared by the CLI and the page.
 //!
 //! Trial `i` of a run with seed `s` uses seed `s + i` (as the reference) for both the
-//! environment's start and the planner's RNG (on different ChaCha streams), so results do not
-//! depend on how many threads run the trials.
+//! environment's start and the planner's noise (different [`crate::random`] domains), so results
+//! do not depend on how many threads run the trials.
 
 use crate::env::{Environment, Metric};
 use crate::planner::Planner;
@@ -72,9 +72,10 @@ pub fn run_trial<E: Environment>(
     })
 }
 
-/// Runs `trials` episodes on up to `threads` threads (one on wasm, which has none); results
-/// are in trial order and independent of the thread count.
-pub fn run_trials<E: Environment + Sync>(
+/// Runs `trials` episodes on a pool of `threads` threads (natively; wasm has none and runs them
+/// one after another). Trials and the sample chunks inside each control step share the pool, so
+/// one trial uses every thread too. Results are in trial order and independent of `threads`.
+pub fn run_trials<E: Environment>(
     env: &E,
     settings: &PlannerSettings,
     seed: u64,
@@ -82,34 +83,25 @@ pub fn run_trials<E: Environment + Sync>(
     threads: usize,
 ) -> Result<Vec<TrialResult>, SettingsError> {
     settings.validate(env.action_dim())?;
-    let threads = if cfg!(target_arch = "wasm32") { 1 } else { threads.clamp(1, trials.max(1)) };
-    if threads == 1 {
-        return (0..trials).map(|i| run_trial(env, settings, seed, i)).collect();
+    let run = |i| run_trial(env, settings, seed, i);
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        use rayon::prelude::*;
+        with_threads(threads, || (0..trials).into_par_iter().map(run).collect())
     }
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let mut results: Vec<Option<Result<TrialResult, SettingsError>>> = (0..trials).map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..threads)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut done = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                        if i >= trials {
-                            break done;
-                        }
-                        done.push((i, run_trial(env, settings, seed, i)));
-                    }
-                })
-            })
-            .collect();
-        for h in handles {
-            for (i, r) in h.join().expect("a trial thread panicked") {
-                results[i] = Some(r);
-            }
-        }
-    });
-    results.into_iter().map(|r| r.expect("every trial ran")).collect()
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = threads;
+        (0..trials).map(run).collect()
+    }
+}
+
+/// Runs `work` inside a rayon pool of `threads` threads (at least 1), so every parallel step
+/// inside it (trials, sample chunks) uses that many.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn with_threads<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> T {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().expect("a thread pool can be built");
+    pool.install(work)
 }
 
 /// Summary statistics of one metric over trials.

@@ -7,6 +7,8 @@
 //! - [`ais`]: one type per AIS strategy (μ, μΣ, PMC, CE, CMA-ES) behind one trait.
 //! - [`covariance`]: the covariance estimators CE can use.
 //! - [`env`]: the `Environment` trait, MountainCar and car racing; knows nothing of planners.
+//! - [`random`]: counter-based random streams keyed by seed, step, iteration and sample.
+//! - [`lanes`]: f64 lanes with lane-wise IEEE arithmetic and a portable sin/cos (SIMD batches).
 //! - [`experiment`]: seeded trials and summaries with confidence intervals (CLI and page).
 //! - `wasm` (wasm32 only): the wasm-bindgen facade the page's workers use.
 #![warn(missing_docs)]
@@ -15,7 +17,9 @@ pub mod ais;
 pub mod covariance;
 pub mod env;
 pub mod experiment;
+pub mod lanes;
 pub mod planner;
+pub mod random;
 pub mod settings;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

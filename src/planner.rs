@@ -6,14 +6,21 @@
 //! (U′, Σ′). The last batch alone forms U ← U′ + Σ_k w_k ε_k with w ∝ exp(−(S_k − ρ)/λ). The
 //! clamped first control is sent out, the sequence shifts by one, and the freed slot gets U₀ = 0.
 //! With L = 1 the strategy never runs, so every method is exactly MPPI on the same seed.
+//!
+//! The noise of sample k in iteration ℓ of control step s comes from its own stream
+//! ([`crate::random`]), and samples are drawn and rolled out in chunks of [`CHUNK`], in parallel
+//! natively (rayon, in the caller's thread pool) and one after another in wasm: a seed gives the
+//! same run whatever the thread count or target.
 
 use crate::ais::{self, effective_sample_size, softmax_weights, Ais, Batch, Flow, Proposal};
-use crate::env::Environment;
+use crate::env::{rollout_by_steps, Environment};
+use crate::random::{Domain, Streams};
 use crate::settings::{PlannerSettings, SettingsError};
 use rand::RngExt;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
+
+/// Samples drawn and rolled out together (one parallel task; a multiple of every lane width).
+pub const CHUNK: usize = 64;
 
 /// How the last control step's planning ended.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -80,13 +87,17 @@ pub struct Planner {
     inv_variances: Vec<f64>,
     gamma: f64,
     strategy: Option<Box<dyn Ais>>,
-    rng: ChaCha8Rng,
+    noise_streams: Streams,
+    ais_streams: Streams,
+    step: u64,
+    reference_rollouts: bool,
     proposal: Proposal,
     noise: Vec<f64>,
+    controls: Vec<f64>,
     costs: Vec<f64>,
     weights: Vec<f64>,
     selected: Vec<u32>,
-    z: Vec<f64>,
+    chunk_traces: Vec<Vec<f32>>,
     action: Vec<f64>,
     status: StepStatus,
     recording: bool,
@@ -109,14 +120,18 @@ impl Planner {
             inv_variances,
             gamma: settings.lambda * (1.0 - settings.alpha),
             strategy: ais::strategy(&settings, &variances),
-            rng: rng_for(seed, 0),
+            noise_streams: Streams::new(seed, Domain::Noise),
+            ais_streams: Streams::new(seed, Domain::Ais),
+            step: 0,
+            reference_rollouts: false,
             proposal: Proposal::diagonal(vec![0.0; n], &variances),
             variances,
             noise: vec![0.0; k * n],
+            controls: vec![0.0; k * n],
             costs: vec![0.0; k],
             weights: vec![0.0; k],
             selected: vec![0; k],
-            z: vec![0.0; n],
+            chunk_traces: vec![Vec::new(); k.div_ceil(CHUNK)],
             action: vec![0.0; m],
             status: StepStatus::default(),
             recording: false,
@@ -143,6 +158,13 @@ impl Planner {
     /// Turns recording of every AIS iteration on or off (off costs nothing in the hot loop).
     pub fn set_recording(&mut self, on: bool) {
         self.recording = on;
+    }
+
+    /// Rolls samples out through [`rollout_by_steps`] (clone and step each) instead of the
+    /// environment's batched [`Environment::rollout`]: the reference path, for benchmarks and
+    /// tests. Both give the same bits.
+    pub fn set_reference_rollouts(&mut self, on: bool) {
+        self.reference_rollouts = on;
     }
 
     /// The last control step's iterations, if recording was on.
@@ -172,7 +194,7 @@ impl Planner {
         }
         let mut drawn = 0;
         loop {
-            self.sample_and_roll_out(env);
+            self.sample_and_roll_out(env, drawn);
             drawn += 1;
             if self.recording {
                 self.push_record(env);
@@ -185,7 +207,8 @@ impl Planner {
             let Some(strategy) = self.strategy.as_mut() else { break };
             self.selected.iter_mut().for_each(|s| *s = 0);
             let batch = Batch { noise: &self.noise, costs: &self.costs, dim: n };
-            let flow = strategy.update(&mut self.proposal, &batch, drawn - 1, &mut self.selected, &mut self.rng);
+            let mut rng = self.ais_streams.at(self.step, drawn - 1, 0);
+            let flow = strategy.update(&mut self.proposal, &batch, drawn - 1, &mut self.selected, &mut rng);
             if let Some(last) = self.record.iterations.last_mut().filter(|_| self.recording) {
                 last.selected.copy_from_slice(&self.selected);
             }
@@ -219,46 +242,55 @@ impl Planner {
         self.nominal.copy_within(self.m.., 0);
         let tail = n - self.m;
         self.nominal[tail..].iter_mut().for_each(|u| *u = 0.0);
+        self.step += 1;
         &self.action
     }
 
-    /// Draws K noise sequences from the proposal and fills `costs` with their rollout costs.
-    fn sample_and_roll_out<E: Environment>(&mut self, env: &E) {
+    /// Draws the K noise sequences of AIS iteration `iteration` from the proposal and fills
+    /// `costs` with their rollout costs, chunk by chunk (in parallel natively).
+    fn sample_and_roll_out<E: Environment>(&mut self, env: &E, iteration: usize) {
         let n = self.nominal.len();
-        let t_len = self.settings.horizon;
         let record_traces = self.recording;
-        let mut traces = Vec::new();
-        if record_traces {
-            traces.reserve(self.settings.samples * t_len * env.trace_len());
+        let job = ChunkJob {
+            env,
+            streams: &self.noise_streams,
+            step: self.step,
+            iteration,
+            proposal: &self.proposal,
+            nominal: &self.nominal,
+            inv_variances: &self.inv_variances,
+            bounds: &self.bounds,
+            gamma: self.gamma,
+            horizon: self.settings.horizon,
+            reference: self.reference_rollouts,
+            record_traces,
+        };
+        let run = |(c, (((noise, controls), costs), traces))| job.run(c, noise, controls, costs, traces);
+        // wasm32 has no threads; natively one chunk is not worth a task.
+        let parallel = cfg!(not(target_arch = "wasm32")) && self.settings.samples > CHUNK;
+        if parallel {
+            #[cfg(not(target_arch = "wasm32"))]
+            {
+                use rayon::prelude::*;
+                self.noise
+                    .par_chunks_mut(CHUNK * n)
+                    .zip(self.controls.par_chunks_mut(CHUNK * n))
+                    .zip(self.costs.par_chunks_mut(CHUNK))
+                    .zip(self.chunk_traces.par_iter_mut())
+                    .enumerate()
+                    .for_each(run);
+            }
+        } else {
+            self.noise
+                .chunks_mut(CHUNK * n)
+                .zip(self.controls.chunks_mut(CHUNK * n))
+                .zip(self.costs.chunks_mut(CHUNK))
+                .zip(self.chunk_traces.iter_mut())
+                .enumerate()
+                .for_each(run);
         }
-        let mut controls = vec![0.0; self.m];
-        for k in 0..self.settings.samples {
-            for z in self.z.iter_mut() {
-                *z = self.rng.sample(StandardNormal);
-            }
-            let eps = &mut self.noise[k * n..(k + 1) * n];
-            self.proposal.correlate(&self.z, eps);
-            let mean = &self.proposal.mean;
-            let mut sim = env.clone();
-            let mut cost = 0.0;
-            for t in 0..t_len {
-                let at = t * self.m;
-                clamp_to_box(&self.bounds, &mut controls, |c| mean[at + c] + eps[at + c]);
-                cost -= sim.step(&controls);
-                if record_traces {
-                    sim.trace(&mut traces);
-                }
-            }
-            if self.gamma != 0.0 {
-                let mut ctrl = 0.0;
-                for i in 0..n {
-                    ctrl += mean[i] * self.inv_variances[i] * (eps[i] + mean[i] - self.nominal[i]);
-                }
-                cost += self.gamma * ctrl;
-            }
-            self.costs[k] = cost;
-        }
         if record_traces {
+            let traces = self.chunk_traces.concat();
             self.record.iterations.push(IterationRecord { traces, ..IterationRecord::default() });
         }
     }
@@ -305,9 +337,57 @@ fn clamp_to_box(bounds: &[(f64, f64)], out: &mut [f64], control: impl Fn(usize) 
     }
 }
 
-/// The planner's RNG for `seed`: ChaCha8 on stream `stream` (environments use other streams).
-pub fn rng_for(seed: u64, stream: u64) -> ChaCha8Rng {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    rng.set_stream(stream);
-    rng
+/// What every chunk of one batch shares: where its noise comes from and how it is costed.
+struct ChunkJob<'a, E> {
+    env: &'a E,
+    streams: &'a Streams,
+    step: u64,
+    iteration: usize,
+    proposal: &'a Proposal,
+    nominal: &'a [f64],
+    inv_variances: &'a [f64],
+    bounds: &'a [(f64, f64)],
+    gamma: f64,
+    horizon: usize,
+    reference: bool,
+    record_traces: bool,
+}
+
+impl<E: Environment> ChunkJob<'_, E> {
+    /// Chunk `c`: draws its samples' ε from their own streams, clamps U′ + ε into the action box,
+    /// rolls them out and adds the control cost γ U′ᵀΣ⁻¹(ε + U′ − U).
+    fn run(&self, c: usize, noise: &mut [f64], controls: &mut [f64], costs: &mut [f64], traces: &mut Vec<f32>) {
+        let n = self.nominal.len();
+        let m = self.bounds.len();
+        let r = self.proposal.extra_normals();
+        let mut extra = vec![0.0; r * noise.len() / n];
+        for (i, z) in noise.chunks_exact_mut(n).enumerate() {
+            let mut rng = self.streams.at(self.step, self.iteration, c * CHUNK + i);
+            z.iter_mut().for_each(|z| *z = rng.sample(StandardNormal));
+            extra[i * r..(i + 1) * r].iter_mut().for_each(|z| *z = rng.sample(StandardNormal));
+        }
+        self.proposal.correlate_in_place(noise, &extra);
+        let mean = &self.proposal.mean;
+        for (eps, u) in noise.chunks_exact(n).zip(controls.chunks_exact_mut(n)) {
+            for (at, u_t) in (0..n).step_by(m).zip(u.chunks_exact_mut(m)) {
+                clamp_to_box(self.bounds, u_t, |ch| mean[at + ch] + eps[at + ch]);
+            }
+        }
+        traces.clear();
+        let traces = self.record_traces.then_some(traces);
+        if self.reference {
+            rollout_by_steps(self.env, controls, self.horizon, costs, traces);
+        } else {
+            self.env.rollout(controls, self.horizon, costs, traces);
+        }
+        if self.gamma != 0.0 {
+            for (cost, eps) in costs.iter_mut().zip(noise.chunks_exact(n)) {
+                let mut ctrl = 0.0;
+                for i in 0..n {
+                    ctrl += mean[i] * self.inv_variances[i] * (eps[i] + mean[i] - self.nominal[i]);
+                }
+                *cost += self.gamma * ctrl;
+            }
+        }
+    }
 }

@@ -2,7 +2,7 @@
 
 use mpopi::ais::{Ais, Batch, Cma, CrossEntropy, Flow, MeanAis, MeanCovAis, PopulationMonteCarlo, Proposal, COV_JITTER};
 use mpopi::covariance::{sample_covariance, CovEstimator};
-use mpopi::planner::rng_for;
+use mpopi::random::{stream, Domain};
 use nalgebra::DMatrix;
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -30,6 +30,10 @@ fn row(k: usize) -> [f64; 2] {
     [NOISE[2 * k], NOISE[2 * k + 1]]
 }
 
+fn rng(seed: u64, _: u64) -> rand_chacha::ChaCha8Rng {
+    stream(seed, Domain::Ais)
+}
+
 fn assert_close(a: f64, b: f64, what: &str) {
     assert!((a - b).abs() < 1e-12, "{what}: {a} vs {b}");
 }
@@ -39,7 +43,7 @@ fn assert_close(a: f64, b: f64, what: &str) {
 fn mean_ais_moves_the_mean_by_the_weighted_noise() {
     let mut p = proposal();
     let mut sel = [0u32; 4];
-    let flow = MeanAis::new(2.0).update(&mut p, &batch(), 0, &mut sel, &mut rng_for(0, 0));
+    let flow = MeanAis::new(2.0).update(&mut p, &batch(), 0, &mut sel, &mut rng(0, 0));
     assert_eq!(flow, Flow::Continue);
     let w = softmax(2.0);
     for (d, m) in MEAN.iter().enumerate() {
@@ -55,7 +59,7 @@ fn mean_ais_moves_the_mean_by_the_weighted_noise() {
 fn mean_cov_ais_fits_the_weighted_moments() {
     let mut p = proposal();
     let mut sel = [0u32; 4];
-    MeanCovAis::new(2.0).update(&mut p, &batch(), 0, &mut sel, &mut rng_for(0, 0));
+    MeanCovAis::new(2.0).update(&mut p, &batch(), 0, &mut sel, &mut rng(0, 0));
     let w = softmax(2.0);
     let mu: Vec<f64> = (0..2).map(|d| (0..4).map(|k| w[k] * row(k)[d]).sum()).collect();
     let cov = p.covariance();
@@ -76,7 +80,7 @@ fn pmc_resamples_by_weight_and_uses_the_unbiased_covariance() {
     // resampled set is K copies of row 0 — mean row 0, covariance 0 + 1e-8 I.
     let mut p = proposal();
     let mut sel = [0u32; 4];
-    let flow = PopulationMonteCarlo::new(1e-3).update(&mut p, &batch(), 0, &mut sel, &mut rng_for(3, 0));
+    let flow = PopulationMonteCarlo::new(1e-3).update(&mut p, &batch(), 0, &mut sel, &mut rng(3, 0));
     assert_eq!(flow, Flow::Continue);
     assert_eq!(sel, [4, 0, 0, 0]);
     assert_close(p.mean[0], MEAN[0] + 1.0, "PMC mean");
@@ -85,7 +89,7 @@ fn pmc_resamples_by_weight_and_uses_the_unbiased_covariance() {
     // With flat weights the resampled counts c_i give Σ c_i (ε_i − μ)(ε_i − μ)ᵀ / (K − 1).
     let mut p = proposal();
     let mut sel = [0u32; 4];
-    PopulationMonteCarlo::new(1e9).update(&mut p, &batch(), 0, &mut sel, &mut rng_for(5, 0));
+    PopulationMonteCarlo::new(1e9).update(&mut p, &batch(), 0, &mut sel, &mut rng(5, 0));
     assert_eq!(sel.iter().sum::<u32>(), 4);
     let rows: Vec<[f64; 2]> = (0..4).flat_map(|k| std::iter::repeat_n(row(k), sel[k] as usize)).collect();
     let mu = [rows.iter().map(|r| r[0]).sum::<f64>() / 4.0, rows.iter().map(|r| r[1]).sum::<f64>() / 4.0];
@@ -99,7 +103,7 @@ fn pmc_resamples_by_weight_and_uses_the_unbiased_covariance() {
 fn cross_entropy_fits_the_elites_and_stops_when_they_agree() {
     let mut p = proposal();
     let mut sel = [0u32; 4];
-    let flow = CrossEntropy::new(2, CovEstimator::Mle).update(&mut p, &batch(), 0, &mut sel, &mut rng_for(0, 0));
+    let flow = CrossEntropy::new(2, CovEstimator::Mle).update(&mut p, &batch(), 0, &mut sel, &mut rng(0, 0));
     assert_eq!(flow, Flow::Continue);
     assert_eq!(sel, [1, 1, 0, 0], "the two cheapest samples are the elites");
     let elite = DMatrix::from_row_slice(2, 2, &NOISE[..4]);
@@ -113,7 +117,7 @@ fn cross_entropy_fits_the_elites_and_stops_when_they_agree() {
     let costs = [5.0, 5.004, 5.008, 9.0];
     let agreeing = Batch { noise: &NOISE, costs: &costs, dim: 2 };
     let mut q = proposal();
-    let flow = CrossEntropy::new(3, CovEstimator::Ss).update(&mut q, &agreeing, 0, &mut sel, &mut rng_for(0, 0));
+    let flow = CrossEntropy::new(3, CovEstimator::Ss).update(&mut q, &agreeing, 0, &mut sel, &mut rng(0, 0));
     assert_eq!(flow, Flow::Stop);
     assert_eq!(q.mean, MEAN.to_vec());
 }
@@ -129,7 +133,7 @@ fn cma_scales_the_first_batch_moves_the_mean_and_adapts_sigma() {
     Cma::new(4, 2, 0.5, &[1.0, 1.0]).begin(&mut one, 1);
     assert_close(one.covariance()[(0, 0)], 1.0, "with L = 1 CMA-ES draws from Σ, like MPPI");
     let mut sel = [0u32; 4];
-    let flow = cma.update(&mut p, &batch(), 0, &mut sel, &mut rng_for(0, 0));
+    let flow = cma.update(&mut p, &batch(), 0, &mut sel, &mut rng(0, 0));
     assert_eq!(flow, Flow::Continue);
     assert_eq!(sel, [1, 1, 0, 0]);
     // Mean step Σ_{i≤μ} w_i ε_(i) with the textbook recombination weights of the two elites.

@@ -584,4 +584,4 @@ fn bit_identical_trajectory_fingerprint() {
     assert_eq!(h, FINGERPRINT, "fingerprint {h:#018x}");
 }
 
-const FINGERPRINT: u64 = 0x7c8a_41f1_81a4_2ed6;
+const FINGERPRINT: u64 = 0x827a_c0ae_a379_42bf;

@@ -7,6 +7,10 @@ use rand_chacha::ChaCha8Rng;
 
 /// CE: elites = the `elites` lowest-cost samples; stop early when their costs agree within
 /// 0.01; otherwise U′ ← U′ + mean(elite ε) and Σ′ ← Cov_est(elite ε) + 1e-8·I.
+///
+/// Every estimator gives Cov_est = (1 − λ*) S + λ* T with S = X_cᵀX_c/m (centred elites) and a
+/// diagonal target T, so Σ′ is set as D + Σ_j v_j v_jᵀ with D = λ* T + 1e-8·I and
+/// v_j = √((1 − λ*)/m) x_cj: the same Gaussian without an mT × mT matrix or its Cholesky.
 pub struct CrossEntropy {
     elites: usize,
     estimator: CovEstimator,
@@ -32,16 +36,29 @@ impl Ais for CrossEntropy {
         }
         let n = batch.dim;
         let elite = DMatrix::from_fn(m, n, |r, c| batch.sample(self.order[r])[c]);
-        let mut cov = estimate(self.estimator, &elite).cov;
-        for i in 0..n {
-            cov[(i, i)] += COV_JITTER;
+        let shrinkage = match self.estimator {
+            CovEstimator::Mle => 0.0,
+            estimator => estimate(estimator, &elite).shrinkage,
+        };
+        let mf = m as f64;
+        let means: Vec<f64> = (0..n).map(|c| elite.column(c).iter().sum::<f64>() / mf).collect();
+        let root = ((1.0 - shrinkage) / mf).sqrt();
+        let mut vectors = Vec::with_capacity(m * n);
+        for r in 0..m {
+            vectors.extend((0..n).map(|c| root * (elite[(r, c)] - means[c])));
         }
-        if proposal.set_dense(&cov).is_err() {
+        // diag(S) of the centred elites, then the estimator's diagonal target T.
+        let mut target: Vec<f64> = (0..n).map(|c| elite.column(c).iter().map(|x| (x - means[c]) * (x - means[c])).sum::<f64>() / mf).collect();
+        if self.estimator.shrinks_to_scaled_identity() {
+            let mu = target.iter().sum::<f64>() / n as f64;
+            target.iter_mut().for_each(|t| *t = mu);
+        }
+        let variances: Vec<f64> = target.iter().map(|t| shrinkage * t + COV_JITTER).collect();
+        if proposal.set_low_rank(&variances, &vectors).is_err() {
             return Flow::Stop;
         }
-        for c in 0..n {
-            let mean = elite.column(c).iter().sum::<f64>() / m as f64;
-            proposal.mean[c] += mean;
+        for (u, mean) in proposal.mean.iter_mut().zip(&means) {
+            *u += mean;
         }
         Flow::Continue
     }

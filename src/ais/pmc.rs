@@ -1,6 +1,6 @@
 //! PMC: population Monte Carlo with one Gaussian proposal and multinomial resampling.
 
-use super::mu_sigma::weighted_covariance;
+use super::mu_sigma::set_weighted_covariance;
 use super::{softmax_weights, Ais, Batch, Flow, Proposal, COV_JITTER};
 use rand::distr::weighted::WeightedIndex;
 use rand::distr::Distribution;
@@ -54,8 +54,7 @@ impl Ais for PopulationMonteCarlo {
         }
         self.mu.iter_mut().for_each(|m| *m /= kf);
         self.counts.iter_mut().for_each(|c| *c /= kf - 1.0);
-        let cov = weighted_covariance(batch, &self.counts, &self.mu, COV_JITTER);
-        if proposal.set_dense(&cov).is_err() {
+        if set_weighted_covariance(proposal, batch, &self.counts, &self.mu, COV_JITTER).is_err() {
             return Flow::Stop;
         }
         proposal.mean.iter_mut().zip(&self.mu).for_each(|(u, m)| *u += m);

@@ -1,9 +1,14 @@
 //! The joint Gaussian proposal N(U′, Σ′) over the whole control sequence (length mT).
 //!
-//! Σ′ is kept with its Cholesky factor A (Σ′ = A Aᵀ) so that a sample is ε = A z with
-//! z ~ N(0, I). A diagonal Σ′ (plain MPPI, μ-AIS, the first batch) is stored as per-element
-//! standard deviations, so sampling costs O(mT); a dense Σ′ costs O((mT)²) per sample.
+//! Σ′ is kept in a form that makes a sample cheap:
+//! - diagonal (plain MPPI, μ-AIS, the first batch): per-element standard deviations, ε = s ∘ z,
+//!   O(mT) per sample;
+//! - diagonal plus low rank, Σ′ = D + Σ_j v_j v_jᵀ (what CE's shrinkage estimators, μΣ-AIS and
+//!   PMC produce: a few weighted sample deviations plus a diagonal): ε = √D ∘ z + Σ_j ζ_j v_j with
+//!   ζ ~ N(0, I_r) drawn after z, O(mT·r) per sample and no mT×mT matrix at all;
+//! - dense (CMA-ES): the Cholesky factor A (Σ′ = A Aᵀ), ε = A z, O((mT)²) per sample.
 
+use crate::lanes::{Lane, Lanes};
 use nalgebra::DMatrix;
 
 #[derive(Clone, Debug)]
@@ -12,6 +17,8 @@ enum Factor {
     Diagonal(Vec<f64>),
     /// Lower-triangular A, packed by rows: row i holds A[i][0..=i] at offset i(i+1)/2.
     Dense(Vec<f64>),
+    /// Σ′ = diag(std²) + Σ_j v_j v_jᵀ, the r vectors v_j stored one after another.
+    LowRank { std: Vec<f64>, vectors: Vec<f64> },
 }
 
 /// A Gaussian proposal over control sequences: mean U′ and covariance Σ′ (held as its factor).
@@ -45,7 +52,31 @@ impl Proposal {
                 s.clear();
                 s.extend(variances.iter().map(|v| v.sqrt()));
             }
-            Factor::Dense(_) => self.factor = Factor::Diagonal(variances.iter().map(|v| v.sqrt()).collect()),
+            _ => self.factor = Factor::Diagonal(variances.iter().map(|v| v.sqrt()).collect()),
+        }
+    }
+
+    /// Replaces Σ′ by diag(`variances`) + Σ_j v_j v_jᵀ, with the vectors v_j (each of length mT)
+    /// one after another in `vectors`. Fails, leaving Σ′ unchanged, when a value is not finite
+    /// or a variance is not positive (then Σ′ would not be positive definite).
+    pub fn set_low_rank(&mut self, variances: &[f64], vectors: &[f64]) -> Result<(), &'static str> {
+        let n = self.dim();
+        assert!(variances.len() == n && vectors.len().is_multiple_of(n.max(1)), "low-rank covariance size must match the sequence length");
+        if variances.iter().chain(vectors).any(|v| !v.is_finite()) {
+            return Err("covariance has non-finite entries");
+        }
+        if variances.iter().any(|&v| v <= 0.0) {
+            return Err("covariance is not positive definite");
+        }
+        self.factor = Factor::LowRank { std: variances.iter().map(|v| v.sqrt()).collect(), vectors: vectors.to_vec() };
+        Ok(())
+    }
+
+    /// Standard normals a sample needs beyond the mT of z: the rank r of a low-rank Σ′, else 0.
+    pub fn extra_normals(&self) -> usize {
+        match &self.factor {
+            Factor::LowRank { vectors, .. } => vectors.len() / self.dim().max(1),
+            _ => 0,
         }
     }
 
@@ -64,7 +95,7 @@ impl Proposal {
                 p.clear();
                 p
             }
-            Factor::Diagonal(_) => Vec::with_capacity(n * (n + 1) / 2),
+            _ => Vec::with_capacity(n * (n + 1) / 2),
         };
         for i in 0..n {
             for j in 0..=i {
@@ -75,21 +106,47 @@ impl Proposal {
         Ok(())
     }
 
-    /// Writes ε = A z: a draw from N(0, Σ′) given standard normals `z`.
+    /// Writes a draw from N(0, Σ′) given standard normals `z` (mT of them, then
+    /// [`Proposal::extra_normals`] more): ε = A z for a factor A of Σ′.
     pub fn correlate(&self, z: &[f64], eps: &mut [f64]) {
+        let n = self.dim();
+        eps.copy_from_slice(&z[..n]);
+        self.correlate_in_place(eps, &z[n..]);
+    }
+
+    /// Replaces every row z of `rows` (sequences of length mT, one after another) by a draw
+    /// ε from N(0, Σ′); `extra` holds each row's [`Proposal::extra_normals`] further normals.
+    /// Every element of ε is summed in one fixed order (a dense factor runs on lanes of samples,
+    /// each lane in the scalar order), so the result depends on neither lane width nor batch.
+    pub fn correlate_in_place(&self, rows: &mut [f64], extra: &[f64]) {
+        let n = self.dim();
         match &self.factor {
+            Factor::LowRank { std, vectors } => {
+                #[cfg(target_arch = "x86_64")]
+                if std::arch::is_x86_feature_detected!("avx512f") {
+                    // SAFETY: the CPU has AVX-512F, checked just above.
+                    return unsafe { low_rank_avx512(std, vectors, rows, extra) };
+                }
+                low_rank(std, vectors, rows, extra)
+            }
             Factor::Diagonal(s) => {
-                for ((e, &zi), &si) in eps.iter_mut().zip(z).zip(s) {
-                    *e = si * zi;
+                for row in rows.chunks_exact_mut(n) {
+                    row.iter_mut().zip(s).for_each(|(e, si)| *e *= si);
                 }
             }
             Factor::Dense(a) => {
-                let mut off = 0;
-                for (i, e) in eps.iter_mut().enumerate() {
-                    let row = &a[off..off + i + 1];
-                    *e = row.iter().zip(z).map(|(aij, zj)| aij * zj).sum();
-                    off += i + 1;
+                #[cfg(target_arch = "x86_64")]
+                {
+                    if std::arch::is_x86_feature_detected!("avx512f") {
+                        // SAFETY: the CPU has AVX-512F, checked just above.
+                        return unsafe { dense_avx512(a, n, rows) };
+                    }
+                    if std::arch::is_x86_feature_detected!("avx2") {
+                        // SAFETY: the CPU has AVX2, checked just above.
+                        return unsafe { dense_avx2(a, n, rows) };
+                    }
                 }
+                dense_lanes::<8>(a, n, rows)
             }
         }
     }
@@ -111,6 +168,12 @@ impl Proposal {
                     off += i + 1;
                 }
             }
+            Factor::LowRank { .. } => {
+                // Not on any hot path (CMA-ES, the one caller, keeps a dense factor).
+                let mut dense = self.clone();
+                dense.set_dense(&self.covariance()).expect("D + VVᵀ with D > 0 is positive definite");
+                dense.whiten(v, y);
+            }
         }
     }
 
@@ -126,6 +189,75 @@ impl Proposal {
                     (0..=i.min(j)).map(|k| ri[k] * rj[k]).sum()
                 })
             }
+            Factor::LowRank { std, vectors } => {
+                let mut c = DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(n, std.iter().map(|x| x * x)));
+                for v in vectors.chunks_exact(n) {
+                    for i in 0..n {
+                        for j in 0..n {
+                            c[(i, j)] += v[i] * v[j];
+                        }
+                    }
+                }
+                c
+            }
         }
     }
+}
+
+/// ε = A z for every row of `rows`, W samples at a time (A packed lower-triangular by rows).
+#[inline(always)]
+fn dense_lanes<const W: usize>(a: &[f64], n: usize, rows: &mut [f64]) {
+    let count = rows.len() / n;
+    let mut zt = vec![Lanes::<W>::splat(0.0); n];
+    for group in (0..count).step_by(W) {
+        let used = W.min(count - group);
+        for (j, z) in zt.iter_mut().enumerate() {
+            for l in 0..used {
+                z.0[l] = rows[(group + l) * n + j];
+            }
+        }
+        let mut off = 0;
+        for i in 0..n {
+            let mut acc = Lanes::<W>::splat(0.0);
+            for (&aij, &zj) in a[off..off + i + 1].iter().zip(&zt) {
+                acc = acc + Lanes::splat(aij) * zj;
+            }
+            for l in 0..used {
+                rows[(group + l) * n + i] = acc.0[l];
+            }
+            off += i + 1;
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn dense_avx512(a: &[f64], n: usize, rows: &mut [f64]) {
+    dense_lanes::<32>(a, n, rows)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn dense_avx2(a: &[f64], n: usize, rows: &mut [f64]) {
+    dense_lanes::<16>(a, n, rows)
+}
+
+/// ε = √D ∘ z + Σ_j ζ_j v_j for every row z of `rows` with its ζ in `extra` (elementwise, in
+/// the order of j, so vectorising across elements keeps the bits).
+#[inline(always)]
+fn low_rank(std: &[f64], vectors: &[f64], rows: &mut [f64], extra: &[f64]) {
+    let n = std.len();
+    let r = vectors.len() / n;
+    for (k, row) in rows.chunks_exact_mut(n).enumerate() {
+        row.iter_mut().zip(std).for_each(|(e, s)| *e *= s);
+        for (v, &zeta) in vectors.chunks_exact(n).zip(&extra[k * r..(k + 1) * r]) {
+            row.iter_mut().zip(v).for_each(|(e, vi)| *e += zeta * vi);
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn low_rank_avx512(std: &[f64], vectors: &[f64], rows: &mut [f64], extra: &[f64]) {
+    low_rank(std, vectors, rows, extra)
 }

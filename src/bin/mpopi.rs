@@ -17,7 +17,7 @@ usage:
             [--lambda X] [--lambda-ais X] [--alpha X] [--sigma S[,S...]] [--elite-fraction X]
             [--cov-estimator <mle|lw|ss|rblw|oas>] [--cma-sigma X] [--max-rollouts N]
             [--max-steps N] [--threads N] [--json]
-  mpopi bench [--quick]
+  mpopi bench [--quick] [--threads N]
 Defaults are the reference's per environment (see README).";
 
 fn main() -> ExitCode {
@@ -277,28 +277,44 @@ fn fmt_num(x: f64) -> String {
     }
 }
 
-/// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps.
-/// `record` turns on the planner's recording of every AIS iteration (what the page uses).
+/// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps,
+/// on a pool of `threads` threads. `record` turns on the planner's recording of every AIS
+/// iteration (what the page uses); `reference` rolls out by clone-and-step instead of batches.
 fn time_steps<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, record: bool) -> (f64, f64) {
+    time_steps_with(env, settings, steps, Path { record, reference: false, threads: 1 })
+}
+
+/// How [`time_steps_with`] runs the planner.
+#[derive(Clone, Copy)]
+struct Path {
+    record: bool,
+    reference: bool,
+    threads: usize,
+}
+
+fn time_steps_with<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, path: Path) -> (f64, f64) {
     let mut env = env.clone();
     env.reset(1);
     let mut planner = Planner::new(&env, settings.clone(), 1).expect("bench settings are valid");
-    planner.set_recording(record);
+    planner.set_recording(path.record);
+    planner.set_reference_rollouts(path.reference);
     let mut times = Vec::with_capacity(steps);
     let mut rollout_steps = 0usize;
     let mut total = 0.0;
-    for _ in 0..steps {
-        let t0 = Instant::now();
-        let a = planner.plan(&env).to_vec();
-        let dt = t0.elapsed().as_secs_f64();
-        times.push(dt);
-        total += dt;
-        rollout_steps += planner.status().rollouts * settings.horizon;
-        env.step(&a);
-        if env.done() {
-            env.reset(1);
+    mpopi::experiment::with_threads(path.threads, || {
+        for _ in 0..steps {
+            let t0 = Instant::now();
+            let a = planner.plan(&env).to_vec();
+            let dt = t0.elapsed().as_secs_f64();
+            times.push(dt);
+            total += dt;
+            rollout_steps += planner.status().rollouts * settings.horizon;
+            env.step(&a);
+            if env.done() {
+                env.reset(1);
+            }
         }
-    }
+    });
     times.sort_by(f64::total_cmp);
     (times[times.len() / 2], rollout_steps as f64 / total)
 }
@@ -337,18 +353,44 @@ fn distance_share(env: &CarRacing, steps: usize) {
 }
 
 fn bench(args: &[String]) -> Result<(), String> {
-    let f = Flags::parse(args, &[], &["quick"])?;
+    let f = Flags::parse(args, &["threads"], &["quick"])?;
     let steps = if f.has("quick") { 5 } else { 30 };
-    println!("mpopi bench: median time per control step and rollout-steps per second (release build recommended)");
-    println!("{:<28} {:<16} {:>10} {:>12} {:>16}", "workload", "planner", "K x L", "ms/step", "rollout-steps/s");
+    let all = f.num("threads")?.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    println!("mpopi bench: median ms per control step over {steps} closed-loop steps (release build recommended)");
+    println!("  batched = the environment's batched rollout (car: SIMD lanes, {}), reference = clone and step", lanes_in_use());
+    println!("  each row ran in this one process, so the ratios compare like with like");
+    println!(
+        "{:<22} {:<14} {:>9} {:>10} {:>10} {:>8} {:>10} {:>8} {:>8} {:>12}",
+        "workload", "planner", "K x L", "batched", "reference", "speedup", format!("{all} thr"), "scaling", "vs MPPI", "rollout-st/s"
+    );
     let budgets = |method: Method| if method == Method::Mppi { (1000, 1) } else { (200, 5) };
-    let row = |workload: &str, method: Method, k: usize, l: usize, (t, rate): (f64, f64)| {
-        println!("{:<28} {:<16} {:>10} {:>12.3} {:>16.0}", workload, method.label(), format!("{k}x{l}"), t * 1e3, rate);
+    let mut mppi_time = 0.0;
+    let mut row = |workload: &str, method: Method, s: &PlannerSettings, env_row: &dyn Fn(Path) -> (f64, f64), compare: bool| {
+        let (one, rate) = env_row(Path { record: false, reference: false, threads: 1 });
+        let (reference, _) = env_row(Path { record: false, reference: true, threads: 1 });
+        let (many, _) = if all > 1 { env_row(Path { record: false, reference: false, threads: all }) } else { (one, rate) };
+        if compare && method == Method::Mppi {
+            mppi_time = one;
+        }
+        let vs = if compare { format!("{:.2}", one / mppi_time) } else { "-".into() };
+        println!(
+            "{:<22} {:<14} {:>9} {:>10.3} {:>10.3} {:>7.2}x {:>10.3} {:>7.2}x {:>8} {:>12.0}",
+            workload,
+            method.label().trim_start_matches("MPOPI "),
+            format!("{}x{}", s.samples, s.ais_iterations),
+            one * 1e3,
+            reference * 1e3,
+            reference / one,
+            many * 1e3,
+            one / many,
+            vs,
+            rate
+        );
     };
     for method in Method::ALL {
         let (k, l) = budgets(method);
         let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::mountain_car(method) };
-        row("mountain-car (T=15)", method, k, l, time_steps(&MountainCar::new(), &s, steps, false));
+        row("mountain-car T=15", method, &s, &|p| time_steps_with(&MountainCar::new(), &s, steps, p), true);
     }
     for method in Method::ALL {
         let (k, l) = budgets(method);
@@ -361,14 +403,17 @@ fn bench(args: &[String]) -> Result<(), String> {
             action_std: vec![0.5, 0.5],
             ..PlannerSettings::mountain_car(method)
         };
-        row("synthetic point mass (T=50)", method, k, l, time_steps(&PointMass::new(), &s, steps, false));
+        row("point mass T=50", method, &s, &|p| time_steps_with(&PointMass::new(), &s, steps, p), true);
     }
-    for cars in [1, 4] {
+    for (cars, target_k) in [(1, 1125), (4, 1500)] {
         let env = CarRacing::new(cars).map_err(|e| e.to_string())?;
+        let workload = format!("car racing, {cars} car(s)");
+        let s = PlannerSettings { samples: target_k, ..PlannerSettings::car_racing(Method::Mppi, cars) };
+        row(&workload, Method::Mppi, &s, &|p| time_steps_with(&env, &s, steps, p), false);
         for method in Method::ALL {
             let (k, l) = budgets(method);
             let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::car_racing(method, cars) };
-            row(&format!("car racing, {cars} car(s) (T=50)"), method, k, l, time_steps(&env, &s, steps, false));
+            row(&workload, method, &s, &|p| time_steps_with(&env, &s, steps, p), true);
         }
         distance_share(&env, steps);
         let s = PlannerSettings { samples: 375, ais_iterations: 3, ..PlannerSettings::car_racing(Method::Ce, cars) };
@@ -386,4 +431,20 @@ fn bench(args: &[String]) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+/// The lane registers the car's batched rollout uses on this CPU.
+fn lanes_in_use() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return "AVX-512, 8 lanes";
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return "AVX2, 4 lanes";
+        }
+        return "SSE2, 2 lanes";
+    }
+    #[allow(unreachable_code)]
+    "portable arrays, 4 lanes"
 }

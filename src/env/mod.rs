@@ -1,8 +1,10 @@
 //! Environments: the worlds a planner controls. One trait, one type per world.
 //!
-//! Environments know nothing of planners; the planner clones an environment once per sampled
-//! control sequence and steps the clone through the horizon, so `Clone` must be cheap (plain
-//! fixed-size values, no heap growth in `step`).
+//! Environments know nothing of planners. The planner hands a batch of sampled control
+//! sequences to [`Environment::rollout`]; by default each is rolled out on a clone stepped
+//! through the horizon ([`rollout_by_steps`], the reference path), so `Clone` must be cheap
+//! (plain fixed-size values, no heap growth in `step`). A world may batch it (car racing does,
+//! in SIMD lanes) as long as the result is the same to the bit.
 
 pub mod car;
 pub mod mountain_car;
@@ -18,7 +20,7 @@ pub struct Metric {
 }
 
 /// A controllable world: state, step, reward (= −cost), termination.
-pub trait Environment: Clone + Send {
+pub trait Environment: Clone + Send + Sync {
     /// Number of action channels m applied at one control step.
     fn action_dim(&self) -> usize;
     /// Inclusive bounds (low, high) of action channel `channel`; actions are clamped to this box
@@ -40,4 +42,29 @@ pub trait Environment: Clone + Send {
     fn trace(&self, out: &mut Vec<f32>);
     /// Episode outcomes beyond reward and step count, reported per trial by experiments.
     fn metrics(&self) -> Vec<Metric>;
+
+    /// Rolls out `costs.len()` control sequences from the current state: `controls` holds them
+    /// one after another (each `horizon` × `action_dim` values, already inside the action box);
+    /// `costs[k]` gets −Σ_t r_t of sequence k, and `traces`, when given, gets each rollout's
+    /// trace appended, sequence-major. Must equal [`rollout_by_steps`] to the bit.
+    fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
+        rollout_by_steps(self, controls, horizon, costs, traces);
+    }
+}
+
+/// The reference rollout: each sequence on its own clone of `env`, one `step` per control.
+pub fn rollout_by_steps<E: Environment>(env: &E, controls: &[f64], horizon: usize, costs: &mut [f64], mut traces: Option<&mut Vec<f32>>) {
+    let m = env.action_dim();
+    for (k, cost) in costs.iter_mut().enumerate() {
+        let mut sim = env.clone();
+        let mut total = 0.0;
+        for t in 0..horizon {
+            let at = (k * horizon + t) * m;
+            total -= sim.step(&controls[at..at + m]);
+            if let Some(out) = traces.as_mut() {
+                sim.trace(out);
+            }
+        }
+        *cost = total;
+    }
 }

@@ -61,9 +61,9 @@ impl Environment for MountainCar {
         (-1.0, 1.0)
     }
 
-    /// Starts at rest at x₀ ~ U[−0.6, −0.4), drawn from `seed` (stream 1 of ChaCha8).
+    /// Starts at rest at x₀ ~ U[−0.6, −0.4), drawn from `seed` (the start-state stream).
     fn reset(&mut self, seed: u64) {
-        let mut rng = crate::planner::rng_for(seed, 1);
+        let mut rng = crate::random::stream(seed, crate::random::Domain::Start);
         *self = MountainCar { position: rng.random_range(-0.6..-0.4), velocity: 0.0, steps: 0 };
     }
 

@@ -9,11 +9,12 @@ pub mod model;
 pub mod tire;
 pub mod track;
 
-pub use model::{CarState, X1Params};
+pub use model::{CarLanes, CarState, X1Params};
 pub use tire::fiala;
 pub use track::{DistanceMode, Nearest, Track, HALF_WIDTH};
 
 use super::{Environment, Metric};
+use crate::lanes::{Lane, Lanes};
 
 /// Largest supported number of cars.
 pub const MAX_CARS: usize = 6;
@@ -280,11 +281,12 @@ impl CarRacing {
     }
 
     fn terms(p: &X1Params, states: &[CarState], dist: &[f64]) -> RewardTerms {
+        let beta_limit = p.beta_limit_sincos();
         let mut t = RewardTerms::default();
         for (s, &d) in states.iter().zip(dist) {
             t.speed += 2.0 * s.speed();
             t.distance -= d;
-            if s.beta().abs() > p.beta_limit {
+            if CarLanes::<f64>::splat(s).drifting(beta_limit) {
                 t.drifting_cars += 1;
                 t.beta -= BETA_PENALTY;
             }
@@ -306,6 +308,108 @@ impl CarRacing {
         }
         t
     }
+
+    /// Rolls out sampled control sequences a lane vector at a time (structure of arrays, one
+    /// sample per lane): the batched form of [`crate::env::rollout_by_steps`], equal to it to
+    /// the bit for every lane type (the distance query runs lane by lane). Arguments as
+    /// [`Environment::rollout`].
+    #[inline(always)]
+    pub fn rollout_lanes<L: Lane>(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
+        let n = self.n;
+        let m = 2 * n;
+        let seq = horizon * m;
+        let count = costs.len();
+        let w = L::WIDTH;
+        assert_eq!(controls.len(), count * seq, "controls must hold one sequence per cost");
+        let beta_limit = self.params.beta_limit_sincos();
+        let mut traces = traces.map(|t| {
+            let base = t.len();
+            t.resize(base + count * horizon * m, 0.0);
+            (t, base)
+        });
+        assert!(w <= 64, "at most 64 lanes");
+        let (mut buf, mut xs, mut ys) = ([0.0; 64], [0.0; 64], [0.0; 64]);
+        for group in (0..count).step_by(w) {
+            let used = w.min(count - group);
+            let sample = |j: usize| group + j.min(used - 1);
+            let mut cars = [CarLanes::<L>::splat(&CarState::default()); MAX_CARS];
+            for (lanes, car) in cars.iter_mut().zip(&self.cars[..n]) {
+                *lanes = CarLanes::splat(car);
+            }
+            let mut cost = L::splat(0.0);
+            for t in 0..horizon {
+                let mut dist = [L::splat(0.0); MAX_CARS];
+                for i in 0..n {
+                    let at = |j: usize, c: usize| controls[sample(j) * seq + t * m + 2 * i + c];
+                    buf[..w].iter_mut().enumerate().for_each(|(j, b)| *b = at(j, 0));
+                    let steer = L::from_slice(&buf);
+                    buf[..w].iter_mut().enumerate().for_each(|(j, b)| *b = at(j, 1));
+                    let pedal = L::from_slice(&buf);
+                    self.params.step_lanes(&mut cars[i], steer, pedal);
+                    cars[i].x.write_to(&mut xs);
+                    cars[i].y.write_to(&mut ys);
+                    for j in 0..used {
+                        buf[j] = self.track.distance(xs[j], ys[j], self.mode);
+                    }
+                    dist[i] = L::from_slice(&buf);
+                }
+                cost = cost - reward_lanes(beta_limit, &cars[..n], &dist[..n]);
+                if let Some((out, base)) = traces.as_mut() {
+                    for (i, car) in cars[..n].iter().enumerate() {
+                        car.x.write_to(&mut xs);
+                        car.y.write_to(&mut ys);
+                        for j in 0..used {
+                            let at = *base + ((group + j) * horizon + t) * m + 2 * i;
+                            out[at] = xs[j] as f32;
+                            out[at + 1] = ys[j] as f32;
+                        }
+                    }
+                }
+            }
+            cost.write_to(&mut buf);
+            costs[group..group + used].copy_from_slice(&buf[..used]);
+        }
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn rollout_avx512(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
+        self.rollout_lanes::<crate::lanes::x86::F64x8>(controls, horizon, costs, traces)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn rollout_avx2(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
+        self.rollout_lanes::<crate::lanes::x86::F64x4>(controls, horizon, costs, traces)
+    }
+}
+
+/// The step reward of W lanes of car sets (cars[i] holds car i of every lane): the same sum,
+/// in the same order, as [`RewardTerms::total`] of the scalar terms.
+#[inline(always)]
+fn reward_lanes<L: Lane>(beta_limit: (f64, f64), cars: &[CarLanes<L>], dist: &[L]) -> L {
+    let zero = L::splat(0.0);
+    let (mut speed, mut distance, mut beta, mut track) = (zero, zero, zero, zero);
+    let half_width = L::splat(HALF_WIDTH);
+    for (c, &d) in cars.iter().zip(dist) {
+        speed = speed + L::splat(2.0) * c.speed();
+        distance = distance - d;
+        beta = beta - L::select(c.drifting(beta_limit), L::splat(BETA_PENALTY), zero);
+        let off = L::or(d.gt(half_width), d.eq(half_width));
+        track = track - L::select(off, L::splat(TRACK_PENALTY), zero);
+    }
+    let (mut pair, mut collision) = (zero, zero);
+    let radius = L::splat(COLLISION_RADIUS);
+    for i in 0..cars.len() {
+        for j in i + 1..cars.len() {
+            let (dx, dy) = (cars[i].x - cars[j].x, cars[i].y - cars[j].y);
+            let dij = (dx * dx + dy * dy).sqrt();
+            pair = pair - dij;
+            let close = L::or(dij.lt(radius), dij.eq(radius));
+            collision = collision - L::select(close, L::splat(COLLISION_PENALTY), zero);
+        }
+    }
+    speed + distance + beta + track + pair + collision
 }
 
 impl Environment for CarRacing {
@@ -383,6 +487,28 @@ impl Environment for CarRacing {
         self.violations.track += (t.off_track_cars > 0) as u32;
         self.violations.collision += (t.colliding_pairs > 0) as u32;
         t.total()
+    }
+
+    /// Batched: [`CarRacing::rollout_lanes`] in the widest registers this CPU has, chosen at run
+    /// time (AVX-512: 8 lanes, AVX2: 4, SSE2: 2; wasm simd128: 2); every width gives the same bits.
+    fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F, checked just above.
+                return unsafe { self.rollout_avx512(controls, horizon, costs, traces) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2, checked just above.
+                return unsafe { self.rollout_avx2(controls, horizon, costs, traces) };
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        return self.rollout_lanes::<crate::lanes::x86::F64x2>(controls, horizon, costs, traces);
+        #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+        return self.rollout_lanes::<crate::lanes::wasm::F64x2>(controls, horizon, costs, traces);
+        #[allow(unreachable_code)]
+        self.rollout_lanes::<Lanes<4>>(controls, horizon, costs, traces)
     }
 
     fn done(&self) -> bool {

@@ -1,8 +1,10 @@
 //! The X1 single-track (bicycle) car with Fiala tires, integrated at 100 Hz
-//! (mpopis-facts.md §4.2). All transcendental functions come from `libm`, so native and wasm
-//! runs are bit-identical.
+//! (mpopis-facts.md §4.2), over [`Lane`]s: one car and a batch of W sampled cars run the same
+//! lane-wise IEEE arithmetic (sin/cos from [`crate::lanes::sincos`]), so native, wasm and every
+//! batch width agree to the bit.
 
-use super::tire::{sign, FialaAxle};
+use super::tire::FialaAxle;
+use crate::lanes::{sincos, Lane};
 
 /// Degrees to radians with plain arithmetic (no `std` float intrinsics).
 const DEG: f64 = core::f64::consts::PI / 180.0;
@@ -103,86 +105,254 @@ impl X1Params {
     }
 
     /// Advances `s` by one control period (`substeps` semi-implicit Euler steps of `dt_sub`)
-    /// under action (`steer`, `pedal`), both clamped to [−1, 1]. Allocation-free.
+    /// under action (`steer`, `pedal`), both clamped to [−1, 1]. Allocation-free. This is
+    /// [`X1Params::step_lanes`] on one lane, so a single car and a batch agree to the bit.
     #[inline]
     pub fn step(&self, s: &mut CarState, steer: f64, pedal: f64) {
-        let steer = steer.clamp(-1.0, 1.0);
-        let pedal = pedal.clamp(-1.0, 1.0);
+        let mut lanes = CarLanes::splat(s);
+        self.step_lanes(&mut lanes, steer, pedal);
+        *s = lanes.lane(0);
+    }
+
+    /// Advances every lane of `s` by one control period under its own (`steer`, `pedal`).
+    ///
+    /// Lanes that drive forward (V_x > 0, the racing case) run lane-wise without branches; a
+    /// lane that does not (stopped, reversing, NaN) is redone alone through
+    /// [`X1Params::substep_general`], whose forward case is the same arithmetic on one lane.
+    #[inline(always)]
+    pub fn step_lanes<L: Lane>(&self, s: &mut CarLanes<L>, steer: L, pedal: L) {
         let p = self;
-        let h = p.dt_sub;
-        let l = p.a + p.b;
-        let mgb = p.m * p.g * p.b;
-        let mga = p.m * p.g * p.a;
+        let steer = steer.clamp_to(-1.0, 1.0);
+        let pedal = pedal.clamp_to(-1.0, 1.0);
+        let h = L::splat(p.dt_sub);
 
         // Actuator: one steering rate per control step, limited to δ̇_max.
-        let target = steer * p.delta_max;
-        let diff = target - s.delta;
-        let rate = sign(diff) * (diff.abs() / p.dt).min(p.delta_rate_max);
-
-        let (mut x, mut y, mut psi) = (s.x, s.y, s.psi);
-        let (mut vx, mut vy, mut r, mut delta) = (s.vx, s.vy, s.r, s.delta);
-        let drive = pedal > 0.0;
-        let throttle = p.fx_max * pedal.max(0.0);
-        let brake = p.fx_min * pedal.min(0.0);
-        // Forces that depend only on the pedal and sign(V_x): recomputed when sign(V_x) changes.
-        let mut loads_for = f64::NAN;
-        let (mut fxf, mut fxr) = (0.0, 0.0);
-        let mut tire_f = FialaAxle::new(p.mu_f, p.c_alpha_f, 1.0, 0.0);
-        let mut tire_r = tire_f;
-        let (mut sd, mut cd) = libm::sincos(delta);
+        let diff = steer * L::splat(p.delta_max) - s.delta;
+        let rate = diff.signum0() * (diff.abs() / L::splat(p.dt)).min(L::splat(p.delta_rate_max));
+        let pedal_forces = Pedal::new(p, pedal);
+        let forward = Axles::new(p, &pedal_forces, L::splat(1.0));
+        let zero = L::splat(0.0);
+        // δ advances by the same angle every substep, so sin δ and cos δ follow by the angle-sum
+        // rule from one sincos of δ₀ and one of rate·δt (a rotation; exact when rate = 0).
+        let (mut sd, mut cd) = sincos(s.delta);
+        let (s_step, c_step) = sincos(rate * h);
         for _ in 0..p.substeps {
-            if rate != 0.0 {
-                delta += rate * h;
-                (sd, cd) = libm::sincos(delta);
-            }
-            let svx = sign(vx);
-            if svx != loads_for {
-                loads_for = svx;
-                let fx = throttle + brake * svx;
-                (fxf, fxr) = if drive {
-                    (p.drive_front * fx, (1.0 - p.drive_front) * fx)
-                } else {
-                    (p.brake_front * fx, (1.0 - p.brake_front) * fx)
-                };
-                let fzf = (mgb - p.h_cm * fx) / l;
-                let fzr = (mga + p.h_cm * fx) / l;
-                tire_f = FialaAxle::new(p.mu_f, p.c_alpha_f, fzf, fxf);
-                tire_r = FialaAxle::new(p.mu_r, p.c_alpha_r, fzr, fxr);
-            }
-            let f_aero = (p.cd0 + p.cd1 * vx.abs()) * svx;
-            let (fyf, fyr) = if vx > 0.0 {
-                // Driving forward, tan α follows from velocity ratios without any arctangent:
-                // tan α_r = (V_y − b r)/V_x and tan α_f = tan(θ − δ) = (t − tan δ)/(1 + t tan δ)
-                // with t = (V_y + a r)/V_x. Since |θ| < π/2 and |δ| < π/2, |α_f| < π/2 exactly
-                // when 1 + t tan δ > 0, and sign(α_f) = sign(t − tan δ).
-                let t = (vy + p.a * r) / vx;
-                let tan_delta = sd / cd;
-                let den = 1.0 + t * tan_delta;
-                let tau_r = (vy - p.b * r) / vx;
-                (
-                    tire_f.force_from_tan((t - tan_delta) / den, den > 0.0, sign(t - tan_delta)),
-                    tire_r.force_from_tan(tau_r, true, sign(tau_r)),
-                )
+            s.delta = s.delta + rate * h;
+            (sd, cd) = (sd * c_step + cd * s_step, cd * c_step - sd * s_step);
+            let moving_forward = s.vx.gt(zero);
+            if L::all(moving_forward) {
+                p.substep_forward(s, &forward, &pedal_forces, sd, cd);
             } else {
-                let alpha_f = libm::atan2(vy + p.a * r, vx) - delta;
-                let alpha_r = libm::atan2(vy - p.b * r, vx);
-                (tire_f.force(alpha_f), tire_r.force(alpha_r))
-            };
-
-            let r_dot = (p.a * (fxf * sd + fyf * cd) - p.b * fyr) / p.izz;
-            let vy_dot = (fyf * cd + fxf * sd + fyr) / p.m - r * vx;
-            let vx_dot = (fxf * cd - fyf * sd + fxr - f_aero) / p.m + r * vy;
-
-            r += r_dot * h;
-            let vx_new = vx + vx_dot * h;
-            vx = if p.brake_hold && !drive && vx_new * vx < 0.0 { 0.0 } else { vx_new };
-            vy += vy_dot * h;
-            psi = wrap_angle(psi + r * h);
-            let (sp, cp) = libm::sincos(psi);
-            x += (vx * cp - vy * sp) * h;
-            y += (vx * sp + vy * cp) * h;
+                // The lanes that drive forward take the lane-wise path; the others are redone
+                // one by one from their state before this substep.
+                let before = *s;
+                p.substep_forward(s, &forward, &pedal_forces, sd, cd);
+                for i in 0..L::WIDTH {
+                    if !<f64 as Lane>::gt(before.vx.get(i), 0.0) {
+                        let mut one = CarLanes::splat(&before.lane(i));
+                        p.substep_general(&mut one, &Pedal::new(p, pedal.get(i)), sd.get(i), cd.get(i));
+                        s.set_lane(i, &one.lane(0));
+                    }
+                }
+            }
         }
-        *s = CarState { x, y, psi, vx, vy, r, delta, pedal };
+        s.pedal = pedal;
+    }
+
+    /// One substep of one lane in any direction of travel (δ already advanced; sd, cd = sin δ,
+    /// cos δ). Forward it is exactly the lane-wise forward substep; otherwise the slip angles
+    /// come from arctangents and the forces from sign(V_x).
+    fn substep_general(&self, s: &mut CarLanes<f64>, pedal: &Pedal<f64>, sd: f64, cd: f64) {
+        let p = self;
+        if s.vx > 0.0 {
+            let forward = Axles::new(p, pedal, 1.0);
+            p.substep_forward(s, &forward, pedal, sd, cd);
+            return;
+        }
+        let svx = s.vx.signum0();
+        let axles = Axles::new(p, pedal, svx);
+        let f_aero = (p.cd0 + p.cd1 * s.vx.abs()) * svx;
+        let alpha_f = libm::atan2(s.vy + p.a * s.r, s.vx) - s.delta;
+        let alpha_r = libm::atan2(s.vy - p.b * s.r, s.vx);
+        let (fyf, fyr) = (axles.front.force(alpha_f), axles.rear.force(alpha_r));
+        p.integrate(s, &axles, pedal, fyf, fyr, f_aero, sd, cd);
+    }
+
+    /// One substep of lanes that all drive forward (V_x > 0), with the forward axle forces.
+    ///
+    /// tan α follows from velocity ratios without any arctangent: tan α_r = (V_y − b r)/V_x and
+    /// tan α_f = tan(θ − δ) = (t − tan δ)/(1 + t tan δ) with t = (V_y + a r)/V_x. Since |θ| < π/2
+    /// and |δ| < π/2, |α_f| < π/2 exactly when 1 + t tan δ > 0, and sign(α_f) = sign(t − tan δ).
+    #[inline(always)]
+    fn substep_forward<L: Lane>(&self, s: &mut CarLanes<L>, forward: &Axles<L>, pedal: &Pedal<L>, sd: L, cd: L) {
+        let p = self;
+        let f_aero = L::splat(p.cd0) + L::splat(p.cd1) * s.vx.abs();
+        let inv_vx = L::splat(1.0) / s.vx;
+        let t = (s.vy + L::splat(p.a) * s.r) * inv_vx;
+        let tan_delta = sd / cd;
+        let one = L::splat(1.0);
+        let den = one + t * tan_delta;
+        let tau_r = (s.vy - L::splat(p.b) * s.r) * inv_vx;
+        let front_tan = t - tan_delta;
+        let fyf = forward.front.force_from_tan(front_tan / den, den.gt(L::splat(0.0)), front_tan.signum0());
+        let fyr = forward.rear.force_from_tan(tau_r, one.eq(one), tau_r.signum0());
+        p.integrate(s, forward, pedal, fyf, fyr, f_aero, sd, cd);
+    }
+
+    /// Semi-implicit Euler update of one substep from the axle forces.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn integrate<L: Lane>(&self, s: &mut CarLanes<L>, axles: &Axles<L>, pedal: &Pedal<L>, fyf: L, fyr: L, f_aero: L, sd: L, cd: L) {
+        let p = self;
+        let h = L::splat(p.dt_sub);
+        let (fxf, fxr) = (axles.fxf, axles.fxr);
+        let (inv_izz, inv_m) = (L::splat(1.0 / p.izz), L::splat(1.0 / p.m));
+        let r_dot = (L::splat(p.a) * (fxf * sd + fyf * cd) - L::splat(p.b) * fyr) * inv_izz;
+        let vy_dot = (fyf * cd + fxf * sd + fyr) * inv_m - s.r * s.vx;
+        let vx_dot = (fxf * cd - fyf * sd + fxr - f_aero) * inv_m + s.r * s.vy;
+
+        s.r = s.r + r_dot * h;
+        let vx_new = s.vx + vx_dot * h;
+        let zero = L::splat(0.0);
+        let flips = (vx_new * s.vx).lt(zero);
+        let hold = if p.brake_hold { L::and(pedal.coast, flips) } else { L::and(flips, zero.lt(zero)) };
+        s.vx = L::select(hold, zero, vx_new);
+        s.vy = s.vy + vy_dot * h;
+        s.psi = wrap_angle(s.psi + s.r * h);
+        let (sp, cp) = sincos(s.psi);
+        s.x = s.x + (s.vx * cp - s.vy * sp) * h;
+        s.y = s.y + (s.vx * sp + s.vy * cp) * h;
+    }
+
+    /// (sin β_limit, cos β_limit): |β| > β_limit ⟺ |V_y| cos β_limit > V_x sin β_limit.
+    #[inline]
+    pub fn beta_limit_sincos(&self) -> (f64, f64) {
+        libm::sincos(self.beta_limit)
+    }
+}
+
+/// The pedal's forces for one control step: drive (pedal > 0) or brake and coast.
+#[derive(Clone, Copy)]
+struct Pedal<L: Lane> {
+    drive: L::Mask,
+    coast: L::Mask,
+    throttle: L,
+    brake: L,
+}
+
+impl<L: Lane> Pedal<L> {
+    #[inline(always)]
+    fn new(p: &X1Params, pedal: L) -> Self {
+        let zero = L::splat(0.0);
+        let drive = pedal.gt(zero);
+        Pedal {
+            drive,
+            coast: L::or(pedal.lt(zero), pedal.eq(zero)),
+            throttle: L::splat(p.fx_max) * pedal.max(zero),
+            brake: L::splat(p.fx_min) * pedal.min(zero),
+        }
+    }
+}
+
+/// Longitudinal tire forces and Fiala coefficients of both axles for one sign of V_x.
+#[derive(Clone, Copy)]
+struct Axles<L: Lane> {
+    fxf: L,
+    fxr: L,
+    front: FialaAxle<L>,
+    rear: FialaAxle<L>,
+}
+
+impl<L: Lane> Axles<L> {
+    #[inline(always)]
+    fn new(p: &X1Params, pedal: &Pedal<L>, svx: L) -> Self {
+        let fx = pedal.throttle + pedal.brake * svx;
+        let share = L::select(pedal.drive, L::splat(p.drive_front), L::splat(p.brake_front));
+        let (fxf, fxr) = (share * fx, (L::splat(1.0) - share) * fx);
+        let l = L::splat(p.a + p.b);
+        let h_fx = L::splat(p.h_cm) * fx;
+        let fzf = (L::splat(p.m * p.g * p.b) - h_fx) / l;
+        let fzr = (L::splat(p.m * p.g * p.a) + h_fx) / l;
+        Axles { fxf, fxr, front: FialaAxle::new(p.mu_f, p.c_alpha_f, fzf, fxf), rear: FialaAxle::new(p.mu_r, p.c_alpha_r, fzr, fxr) }
+    }
+}
+
+/// The states of W cars in structure-of-arrays form (one lane each), for batched rollouts.
+#[derive(Clone, Copy, Debug)]
+pub struct CarLanes<L> {
+    /// Positions x (m).
+    pub x: L,
+    /// Positions y (m).
+    pub y: L,
+    /// Yaws ψ (rad).
+    pub psi: L,
+    /// Body longitudinal velocities V_x (m/s).
+    pub vx: L,
+    /// Body lateral velocities V_y (m/s).
+    pub vy: L,
+    /// Yaw rates r (rad/s).
+    pub r: L,
+    /// Road-wheel angles δ (rad).
+    pub delta: L,
+    /// Last pedal commands.
+    pub pedal: L,
+}
+
+impl<L: Lane> CarLanes<L> {
+    /// Every lane holds `s`.
+    #[inline(always)]
+    pub fn splat(s: &CarState) -> Self {
+        CarLanes {
+            x: L::splat(s.x),
+            y: L::splat(s.y),
+            psi: L::splat(s.psi),
+            vx: L::splat(s.vx),
+            vy: L::splat(s.vy),
+            r: L::splat(s.r),
+            delta: L::splat(s.delta),
+            pedal: L::splat(s.pedal),
+        }
+    }
+
+    /// The state in lane `i`.
+    #[inline(always)]
+    pub fn lane(&self, i: usize) -> CarState {
+        CarState {
+            x: self.x.get(i),
+            y: self.y.get(i),
+            psi: self.psi.get(i),
+            vx: self.vx.get(i),
+            vy: self.vy.get(i),
+            r: self.r.get(i),
+            delta: self.delta.get(i),
+            pedal: self.pedal.get(i),
+        }
+    }
+
+    /// Writes `s` into lane `i`.
+    #[inline(always)]
+    pub fn set_lane(&mut self, i: usize, s: &CarState) {
+        self.x.set(i, s.x);
+        self.y.set(i, s.y);
+        self.psi.set(i, s.psi);
+        self.vx.set(i, s.vx);
+        self.vy.set(i, s.vy);
+        self.r.set(i, s.r);
+        self.delta.set(i, s.delta);
+        self.pedal.set(i, s.pedal);
+    }
+
+    /// Speeds |v| = √(V_x² + V_y²).
+    #[inline(always)]
+    pub fn speed(&self) -> L {
+        (self.vx * self.vx + self.vy * self.vy).sqrt()
+    }
+
+    /// Lanes whose drift angle exceeds the limit given by its (sin, cos):
+    /// |atan2(V_y, V_x)| > β_limit ⟺ |V_y| cos β_limit > V_x sin β_limit (β_limit in (0, π/2)).
+    #[inline(always)]
+    pub fn drifting(&self, (sin_limit, cos_limit): (f64, f64)) -> L::Mask {
+        (self.vx * L::splat(sin_limit)).lt(self.vy.abs() * L::splat(cos_limit))
     }
 }
 
@@ -234,16 +404,13 @@ impl CarState {
     }
 }
 
-/// Wraps an angle that is at most one turn outside (−π, π] back into it. Cheaper than the
-/// reference's atan2(sin ψ, cos ψ) and equal to it up to rounding (the golden test holds to 1e-9).
+/// Wraps an angle that is at most one turn outside (−π, π] back into it, lane-wise. Cheaper
+/// than the reference's atan2(sin ψ, cos ψ) and equal to it up to rounding (the golden test
+/// holds to 1e-9).
 #[inline(always)]
-fn wrap_angle(psi: f64) -> f64 {
+fn wrap_angle<L: Lane>(psi: L) -> L {
     use core::f64::consts::PI;
-    if psi > PI {
-        psi - 2.0 * PI
-    } else if psi <= -PI {
-        psi + 2.0 * PI
-    } else {
-        psi
-    }
+    let (pi, two_pi) = (L::splat(PI), L::splat(2.0 * PI));
+    let low = L::or(psi.lt(-pi), psi.eq(-pi));
+    L::select(psi.gt(pi), psi - two_pi, L::select(low, psi + two_pi, psi))
 }

@@ -312,13 +312,16 @@ impl Track {
             let cell = (fj as usize) * self.nx + fi as usize;
             let lo = self.cell_start[cell] as usize;
             let hi = self.cell_start[cell + 1] as usize;
+            // Branch-free minimum: the candidates' order is data-dependent, so a branch on
+            // "nearer" mispredicts about half the time.
             let mut best = (f64::MAX, 0.0, 0usize);
             for &k in &self.cell_segs[lo..hi] {
                 let k = k as usize;
                 let (d2, t) = self.segments[k].dist2(x, y);
-                if d2 < best.0 {
-                    best = (d2, t, k);
-                }
+                let nearer = d2 < best.0;
+                best.0 = if nearer { d2 } else { best.0 };
+                best.1 = if nearer { t } else { best.1 };
+                best.2 = if nearer { k } else { best.2 };
             }
             self.finish(best)
         } else {

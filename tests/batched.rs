@@ -1,0 +1,221 @@
+//! The batched paths against the reference path, bit for bit: SIMD-lane car rollouts at every
+//! lane type against clone-and-step, the portable sin/cos against libm, the dense and low-rank
+//! samplers against their formulas, and the planner with batched against reference rollouts.
+
+use mpopi::ais::Proposal;
+use mpopi::env::car::{CarRacing, CarState};
+use mpopi::env::{rollout_by_steps, Environment};
+use mpopi::lanes::{sincos, Lanes, SINCOS_LIMIT};
+use mpopi::random::{stream, Domain, Streams};
+use mpopi::{Method, Planner, PlannerSettings};
+use rand::RngExt;
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test;
+
+/// Three cars in awkward states: racing, stopped with the wheels turned, reversing and sliding
+/// sideways (so some lanes take the general, arctangent path while others stay in lanes).
+fn awkward_race() -> CarRacing {
+    let mut env = CarRacing::new(3).unwrap();
+    let mut states = [CarRacing::initial_state(0), CarRacing::initial_state(1), CarRacing::initial_state(2)];
+    states[0].vx = 31.0;
+    states[0].vy = -2.5;
+    states[0].r = 0.4;
+    states[1] = CarState { vx: 0.0, delta: 0.2, ..states[1] };
+    states[2] = CarState { vx: -1.5, vy: 9.0, r: -1.1, ..states[2] };
+    env.set_cars(&states);
+    env
+}
+
+/// `count` random control sequences in [−1, 1] (some pinned at the bounds, brakes held).
+fn controls(count: usize, horizon: usize, m: usize) -> Vec<f64> {
+    let mut rng = stream(5, Domain::Start);
+    (0..count * horizon * m)
+        .map(|i| match i % 7 {
+            0 => -1.0,
+            _ => rng.random_range(-1.0..=1.0),
+        })
+        .collect()
+}
+
+type Rollout = fn(&CarRacing, &[f64], usize, &mut [f64], Option<&mut Vec<f32>>);
+
+fn assert_same_rollouts(name: &str, env: &CarRacing, rollout: Rollout) {
+    let (count, horizon) = (37, 20); // not a multiple of any lane width
+    let u = controls(count, horizon, env.action_dim());
+    let (mut want, mut got) = (vec![0.0; count], vec![0.0; count]);
+    let (mut want_tr, mut got_tr) = (vec![1.0f32], vec![1.0f32]); // traces are appended
+    rollout_by_steps(env, &u, horizon, &mut want, Some(&mut want_tr));
+    rollout(env, &u, horizon, &mut got, Some(&mut got_tr));
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert_eq!(bits(&got), bits(&want), "{name}: costs differ from clone-and-step");
+    assert_eq!(got_tr, want_tr, "{name}: traces differ from clone-and-step");
+    rollout(env, &u, horizon, &mut got, None);
+    assert_eq!(bits(&got), bits(&want), "{name}: costs without traces differ");
+    assert!(want.iter().all(|c| c.is_finite()));
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn car_rollouts_in_lanes_equal_clone_and_step_at_every_width() {
+    for env in [CarRacing::new(1).unwrap(), CarRacing::new(4).unwrap(), awkward_race()] {
+        assert_same_rollouts("dispatched", &env, |e, u, h, c, t| e.rollout(u, h, c, t));
+        assert_same_rollouts("f64", &env, |e, u, h, c, t| e.rollout_lanes::<f64>(u, h, c, t));
+        assert_same_rollouts("2 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<2>>(u, h, c, t));
+        assert_same_rollouts("8 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<8>>(u, h, c, t));
+        #[cfg(target_arch = "x86_64")]
+        x86_widths(&env);
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+fn x86_widths(env: &CarRacing) {
+    use mpopi::lanes::x86::{F64x2, F64x4, F64x8};
+    #[target_feature(enable = "avx2")]
+    unsafe fn avx2(e: &CarRacing, u: &[f64], h: usize, c: &mut [f64], t: Option<&mut Vec<f32>>) {
+        e.rollout_lanes::<F64x4>(u, h, c, t)
+    }
+    #[target_feature(enable = "avx512f")]
+    unsafe fn avx512(e: &CarRacing, u: &[f64], h: usize, c: &mut [f64], t: Option<&mut Vec<f32>>) {
+        e.rollout_lanes::<F64x8>(u, h, c, t)
+    }
+    assert_same_rollouts("SSE2", env, |e, u, h, c, t| e.rollout_lanes::<F64x2>(u, h, c, t));
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: AVX2 checked just above.
+        assert_same_rollouts("AVX2", env, |e, u, h, c, t| unsafe { avx2(e, u, h, c, t) });
+    }
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: AVX-512F checked just above.
+        assert_same_rollouts("AVX-512", env, |e, u, h, c, t| unsafe { avx512(e, u, h, c, t) });
+    }
+}
+
+fn ulps(a: f64, b: f64) -> u64 {
+    if a == b {
+        return 0;
+    }
+    let key = |x: f64| {
+        let i = x.to_bits() as i64;
+        if i < 0 {
+            i64::MIN - i
+        } else {
+            i
+        }
+    };
+    key(a).abs_diff(key(b))
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn portable_sincos_is_within_two_ulp_of_libm() {
+    use core::f64::consts::FRAC_PI_2;
+    let mut worst = (0u64, 0.0);
+    let mut check = |x: f64| {
+        let (s, c) = sincos(x);
+        let (ls, lc) = libm::sincos(x);
+        let u = ulps(s, ls).max(ulps(c, lc));
+        if u > worst.0 {
+            worst = (u, x);
+        }
+    };
+    // Dense grid over ±4π (yaw, steering and their sums live within ±2π) ...
+    let n = 400_000;
+    for i in 0..=n {
+        check(-4.0 * core::f64::consts::PI + 8.0 * core::f64::consts::PI * i as f64 / n as f64);
+    }
+    // ... the doubles next to multiples of π/2, where the reduction cancels most ...
+    for k in -40i32..=40 {
+        let x = k as f64 * FRAC_PI_2;
+        for d in -3i64..=3 {
+            check(f64::from_bits((x.to_bits() as i64 + d) as u64));
+        }
+    }
+    // ... tiny and large arguments.
+    for e in -30..=4 {
+        check(10f64.powi(e));
+        check(-(10f64.powi(e)) * 1.37);
+    }
+    assert!(worst.0 <= 2, "{} ulp at x = {:e}", worst.0, worst.1);
+    // Beyond the reduction's range, and for non-finite input, each lane falls back to libm.
+    let big = Lanes([2.0 * SINCOS_LIMIT, f64::NAN, 0.5, f64::INFINITY]);
+    let (s, c) = sincos(big);
+    assert_eq!(s.0[0], libm::sin(2.0 * SINCOS_LIMIT));
+    assert_eq!(c.0[0], libm::cos(2.0 * SINCOS_LIMIT));
+    assert!(s.0[1].is_nan() && c.0[1].is_nan() && s.0[3].is_nan());
+    assert_eq!((s.0[2], c.0[2]), sincos(0.5));
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn dense_and_low_rank_samplers_follow_their_formulas() {
+    let n = 7;
+    let mut rng = stream(3, Domain::Start);
+    let mut normals = |k: usize| (0..k).map(|_| rng.random_range(-2.0..2.0)).collect::<Vec<f64>>();
+    // Low rank: ε = √D ∘ z + Σ_j ζ_j v_j.
+    let d: Vec<f64> = (0..n).map(|i| 0.1 + i as f64 * 0.05).collect();
+    let v = normals(2 * n);
+    let mut p = Proposal::diagonal(vec![0.0; n], &vec![1.0; n]);
+    p.set_low_rank(&d, &v).unwrap();
+    assert_eq!(p.extra_normals(), 2);
+    let z = normals(n + 2);
+    let mut eps = vec![0.0; n];
+    p.correlate(&z, &mut eps);
+    for i in 0..n {
+        let want = d[i].sqrt() * z[i] + z[n] * v[i] + z[n + 1] * v[n + i];
+        assert!((eps[i] - want).abs() < 1e-14, "low-rank element {i}");
+    }
+    let cov = p.covariance();
+    assert!((cov[(2, 5)] - (v[2] * v[5] + v[n + 2] * v[n + 5])).abs() < 1e-14);
+    assert!((cov[(3, 3)] - (d[3] + v[3] * v[3] + v[n + 3] * v[n + 3])).abs() < 1e-14);
+    assert!(p.set_low_rank(&vec![0.0; n], &v).is_err(), "D must be positive");
+    // Dense: ε = A z, the same for one row and for a batch of 41 rows (lanes of samples).
+    let mut dense = Proposal::diagonal(vec![0.0; n], &vec![1.0; n]);
+    dense.set_dense(&cov).unwrap();
+    let rows = normals(41 * n);
+    let mut batch = rows.clone();
+    dense.correlate_in_place(&mut batch, &[]);
+    for (k, row) in rows.chunks_exact(n).enumerate() {
+        let mut one = vec![0.0; n];
+        dense.correlate(row, &mut one);
+        assert_eq!(one, batch[k * n..(k + 1) * n], "row {k}: batched dense sampling differs");
+    }
+    let a = dense.covariance();
+    assert!((a - &cov).abs().max() < 1e-12, "A Aᵀ reproduces Σ");
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn planner_with_batched_rollouts_equals_the_reference_path() {
+    let env = awkward_race();
+    for method in [Method::Mppi, Method::Ce, Method::Cma] {
+        let l = if method == Method::Mppi { 1 } else { 3 };
+        let s = PlannerSettings { samples: 70, ais_iterations: l, horizon: 15, ..PlannerSettings::car_racing(method, 3) };
+        let mut batched = Planner::new(&env, s.clone(), 4).unwrap();
+        let mut reference = Planner::new(&env, s, 4).unwrap();
+        reference.set_reference_rollouts(true);
+        let (mut a, mut b) = (env.clone(), env.clone());
+        for step in 0..4 {
+            let ua = batched.plan(&a).to_vec();
+            let ub = reference.plan(&b).to_vec();
+            assert_eq!(ua, ub, "{method:?} step {step}");
+            a.step(&ua);
+            b.step(&ub);
+        }
+    }
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn streams_are_addressed_not_ordered() {
+    let s = Streams::new(11, Domain::Noise);
+    let draw = |step, it, k| s.at(step, it, k).random::<u64>();
+    assert_eq!(draw(3, 1, 17), draw(3, 1, 17), "the same address gives the same draw");
+    let all = [draw(3, 1, 17), draw(3, 1, 18), draw(3, 2, 17), draw(4, 1, 17), draw(3, 0, 0)];
+    for i in 0..all.len() {
+        for j in i + 1..all.len() {
+            assert_ne!(all[i], all[j], "addresses {i} and {j} share a stream");
+        }
+    }
+    let other = Streams::new(11, Domain::Ais).at(3, 1, 17).random::<u64>();
+    assert_ne!(other, all[0], "domains have their own keys");
+    assert_ne!(Streams::new(12, Domain::Noise).at(3, 1, 17).random::<u64>(), all[0], "seeds too");
+}
