@@ -97,11 +97,18 @@ pub fn run_trials<E: Environment>(
 }
 
 /// Runs `work` inside a rayon pool of `threads` threads (at least 1), so every parallel step
-/// inside it (trials, sample chunks) uses that many.
-#[cfg(not(target_arch = "wasm32"))]
+/// inside it (trials, sample chunks) uses that many. On wasm, which has no threads, it just runs.
 pub fn with_threads<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> T {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().expect("a thread pool can be built");
-    pool.install(work)
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().expect("a thread pool can be built");
+        pool.install(work)
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        let _ = threads;
+        work()
+    }
 }
 
 /// Summary statistics of one metric over trials.
