@@ -2,7 +2,7 @@
 // (worker.js). Every field is documented here, in one place.
 //
 // One worker per controller ("a" = left/orange, "b" = right/blue). The worker owns the wasm
-// `Controller` (src/wasm.rs): the environment, the planner and its recording. The main thread
+// `Controller` (src/wasm/controller.rs): the environment, the planner and its recording. The main thread
 // never holds simulation state; it draws the latest frame and sends control messages.
 // Every worker → main message carries the worker's `id` and the `epoch` of the INIT it answers
 // (so frames of a replaced controller can be dropped).
@@ -71,7 +71,7 @@ export const FromWorker = Object.freeze({
   ERROR: 'error',
 });
 
-/** An ITERATION object (Controller.iteration in src/wasm.rs):
+/** An ITERATION object (Controller.iteration, built in src/wasm/frames.rs):
  *  { index (0-based ℓ), count (batches drawn this step), final (this batch formed U),
  *    samples (K), kept (trajectories sent), thinned (kept < K), ess (1/Σw² of this batch's
  *    λ-weights), minCost, selected (distinct samples the AIS step chose: elites/resampled),
@@ -82,7 +82,7 @@ export const FromWorker = Object.freeze({
  *    mean: Float32Array T × trace_len (the proposal mean U′ of this batch, rolled out) } */
 export const INFO_STRIDE = 4;
 
-/** The `config` of INIT, as Controller::new and validate() in src/wasm.rs take it:
+/** The `config` of INIT, as Controller::new and validate() in src/wasm/config.rs take it:
  *  { env: 'car-racing'|'mountain-car', cars: 1..6 (car only), seed: number|string,
  *    max_steps?: number (car only; default 2500), planner: PlannerSettings } where
  *  PlannerSettings = { method: 'mppi'|'mu'|'mu-sigma'|'pmc'|'ce'|'cma', horizon, samples,

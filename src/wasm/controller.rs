@@ -1,0 +1,324 @@
+//! The [`Controller`]: one side of the race (an environment and its planner) that a worker steps.
+
+use super::config::{parse_config, EnvKind};
+use super::frames::iteration_object;
+use super::set;
+use crate::env::car::CarRacing;
+use crate::env::mountain_car::MountainCar;
+use crate::env::Environment;
+use crate::experiment::Digest;
+use crate::planner::{Planner, StepRecord};
+use js_sys::{Array, Float32Array, Float64Array, Object};
+use wasm_bindgen::prelude::*;
+
+/// The environment a controller drives.
+enum World {
+    Car(Box<CarRacing>),
+    Mountain(MountainCar),
+}
+
+/// Names of the values in [`Controller::stats`], in order. Values that do not apply to the
+/// environment are NaN (e.g. `speed` for MountainCar, `position` for car racing).
+pub const STAT_NAMES: [&str; 27] = [
+    "steps",          // control steps taken
+    "time_s",         // simulated seconds (car: steps × 0.1 s; MountainCar: steps)
+    "reward",         // reward of the last step
+    "total_reward",   // cumulative reward
+    "done",           // 1 once the episode is over
+    "success",        // 1 if the finished episode counts as a success
+    "iterations",     // AIS batches drawn in the last control step (≤ L)
+    "rollouts",       // rollouts used in the last control step (K × iterations)
+    "ess",            // effective sample size 1/Σw² of the final weights
+    "min_cost",       // lowest cost of the final batch
+    "degenerate",     // 1 if every final cost was non-finite
+    "samples",        // K
+    "ais_iterations", // L
+    "laps",           // laps counted (car)
+    "lap1_time",      // seconds from the start when lap 1 was completed (car)
+    "lap2_time",      // seconds from the start when lap 2 was completed (car)
+    "speed",          // mean |v| over the cars, m/s (car)
+    "speed_max",      // largest |v| over the cars, m/s (car)
+    "beta_deg",       // largest |β| over the cars, degrees (car)
+    "distance",       // largest distance from the centre line, m (car)
+    "viol_beta",      // steps with some |β| > 45° (car)
+    "viol_track",     // steps with some car off the track (car)
+    "viol_collision", // steps with two cars within 4 m (car)
+    "progress_laps",  // laps driven by the slowest car, by arc length (car)
+    "position",       // x (MountainCar)
+    "velocity",       // v (MountainCar)
+    "cars",           // number of cars (MountainCar: 1)
+];
+
+/// Values per car in [`Controller::state`] for car racing: x, y, ψ, |v|, β, δ.
+pub const CAR_STATE_LEN: usize = 6;
+
+/// One side of the race: an environment and its planner, stepped by the page's worker.
+#[wasm_bindgen]
+pub struct Controller {
+    world: World,
+    planner: Planner,
+    kind: EnvKind,
+    cars: usize,
+    seed: u64,
+    max_steps: Option<usize>,
+    digest: Digest,
+    steps: usize,
+    reward: f64,
+    total_reward: f64,
+    action: Vec<f64>,
+}
+
+#[wasm_bindgen]
+impl Controller {
+    /// Builds a controller from `{ env, cars, seed, max_steps?, planner: {...} }`: resets the
+    /// environment from `seed` and seeds the planner with `seed`, as the CLI's trial 0 does.
+    /// Missing planner fields take the environment's reference defaults for that method.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<Controller, JsError> {
+        let c = parse_config(&config)?;
+        let (world, planner) = match c.kind {
+            EnvKind::CarRacing => {
+                let mut env = CarRacing::new(c.cars).map_err(|m| JsError::new(&m))?;
+                if let Some(s) = c.max_steps {
+                    env = env.with_max_steps(s);
+                }
+                env.reset(c.seed);
+                let planner = Planner::new(&env, c.settings, c.seed).map_err(|e| JsError::new(&e.to_string()))?;
+                (World::Car(Box::new(env)), planner)
+            }
+            EnvKind::MountainCar => {
+                let mut env = MountainCar::new();
+                env.reset(c.seed);
+                let planner = Planner::new(&env, c.settings, c.seed).map_err(|e| JsError::new(&e.to_string()))?;
+                (World::Mountain(env), planner)
+            }
+        };
+        let mut planner = planner;
+        planner.set_recording(true);
+        Ok(Controller {
+            world,
+            planner,
+            kind: c.kind,
+            cars: c.cars,
+            seed: c.seed,
+            max_steps: c.max_steps,
+            digest: Digest::new(),
+            steps: 0,
+            reward: 0.0,
+            total_reward: 0.0,
+            action: Vec::new(),
+        })
+    }
+
+    /// Plans one control step, applies the action and returns the step's reward. Fails once the
+    /// episode is over.
+    pub fn step(&mut self) -> Result<f64, JsError> {
+        if self.done() {
+            return Err(JsError::new("the episode is over: press Reset to start again"));
+        }
+        self.action.clear();
+        match &self.world {
+            World::Car(e) => self.action.extend_from_slice(self.planner.plan(e.as_ref())),
+            World::Mountain(e) => self.action.extend_from_slice(self.planner.plan(e)),
+        }
+        for &a in &self.action {
+            self.digest.push(a);
+        }
+        let r = match &mut self.world {
+            World::Car(e) => e.step(&self.action),
+            World::Mountain(e) => e.step(&self.action),
+        };
+        self.digest.push(r);
+        self.steps += 1;
+        self.reward = r;
+        self.total_reward += r;
+        Ok(r)
+    }
+
+    /// Whether the episode is over (car: 2 laps, a violation limit or the step cap;
+    /// MountainCar: goal or 200 steps).
+    pub fn done(&self) -> bool {
+        match &self.world {
+            World::Car(e) => e.done(),
+            World::Mountain(e) => e.done(),
+        }
+    }
+
+    /// Control steps taken.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The running FNV-1a digest over every action value and reward, as 16 hex digits (the
+    /// CLI's `digest` for a run of the same number of steps).
+    pub fn digest(&self) -> String {
+        format!("{:016x}", self.digest.value())
+    }
+
+    /// The last action applied (2 per car: steer, pedal; MountainCar: force).
+    pub fn action(&self) -> Float64Array {
+        Float64Array::from(&self.action[..])
+    }
+
+    /// Static facts about this controller: `{ env, cars, seed, max_steps, method, label,
+    /// samples, ais_iterations, effective_samples, horizon, trace_len, action_dim, stat_names,
+    /// car_state_len, settings }`.
+    pub fn info(&self) -> Result<JsValue, JsError> {
+        let s = self.planner.settings();
+        let o = Object::new();
+        set(&o, "env", &JsValue::from_str(self.kind.name()));
+        set(&o, "cars", &JsValue::from_f64(self.cars as f64));
+        set(&o, "seed", &JsValue::from_str(&self.seed.to_string()));
+        set(&o, "max_steps", &self.max_steps.map_or(JsValue::NULL, |m| JsValue::from_f64(m as f64)));
+        set(&o, "method", &JsValue::from_str(s.method.name()));
+        set(&o, "label", &JsValue::from_str(s.method.label()));
+        set(&o, "samples", &JsValue::from_f64(s.samples as f64));
+        set(&o, "ais_iterations", &JsValue::from_f64(s.ais_iterations as f64));
+        set(&o, "effective_samples", &JsValue::from_f64(s.effective_samples() as f64));
+        set(&o, "horizon", &JsValue::from_f64(s.horizon as f64));
+        set(&o, "trace_len", &JsValue::from_f64(self.trace_len() as f64));
+        set(&o, "action_dim", &JsValue::from_f64(self.action_dim() as f64));
+        set(&o, "car_state_len", &JsValue::from_f64(CAR_STATE_LEN as f64));
+        let names: Array = STAT_NAMES.iter().map(|n| JsValue::from_str(n)).collect();
+        set(&o, "stat_names", &names);
+        set(&o, "settings", &serde_wasm_bindgen::to_value(s).map_err(|e| JsError::new(&e.to_string()))?);
+        Ok(o.into())
+    }
+
+    /// Per-step metrics in the order of [`STAT_NAMES`] (`info().stat_names`).
+    pub fn stats(&self) -> Float64Array {
+        Float64Array::from(&self.stats_vec()[..])
+    }
+
+    /// The drawable state. Car racing: [`CAR_STATE_LEN`] values per car (x, y in m, ψ in rad,
+    /// |v| in m/s, β in rad, δ in rad). MountainCar: [x, v, sin(3x)].
+    pub fn state(&self) -> Float32Array {
+        let mut out = Vec::new();
+        match &self.world {
+            World::Car(e) => {
+                for c in e.cars() {
+                    out.extend([c.x, c.y, c.psi, c.speed(), c.beta(), c.delta].map(|v| v as f32));
+                }
+            }
+            World::Mountain(e) => {
+                out.extend([e.position, e.velocity, MountainCar::height(e.position)].map(|v| v as f32));
+            }
+        }
+        Float32Array::from(&out[..])
+    }
+
+    /// Number of AIS batches recorded for the last control step (0 before the first step).
+    pub fn iterations(&self) -> usize {
+        self.record().map_or(0, |r| r.iterations.len())
+    }
+
+    /// The planned (weighted-mean) trajectory of the last control step: T × trace_len values
+    /// (car: x, y per car per time step; MountainCar: x per time step).
+    pub fn planned(&self) -> Float32Array {
+        Float32Array::from(self.record().map_or(&[][..], |r| &r.planned[..]))
+    }
+
+    /// One AIS iteration of the last control step, with at most `cap` sampled trajectories
+    /// (chosen evenly by weight rank when K > cap). See `frames::iteration_object` for the layout.
+    pub fn iteration(&self, index: usize, cap: usize) -> Result<Object, JsError> {
+        let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
+        let it = rec.iterations.get(index).ok_or_else(|| {
+            JsError::new(&format!(
+                "iteration {index} does not exist (the last step drew {} batches)",
+                rec.iterations.len()
+            ))
+        })?;
+        Ok(iteration_object(rec, it, index, cap, self.planner.settings()))
+    }
+
+    /// Every AIS iteration of the last control step, as an array of [`Controller::iteration`] objects.
+    pub fn inspect(&self, cap: usize) -> Result<Array, JsError> {
+        let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
+        Ok(rec
+            .iterations
+            .iter()
+            .enumerate()
+            .map(|(i, it)| JsValue::from(iteration_object(rec, it, i, cap, self.planner.settings())))
+            .collect())
+    }
+}
+
+impl Controller {
+    fn record(&self) -> Option<&StepRecord> {
+        self.planner.record().filter(|r| !r.iterations.is_empty())
+    }
+
+    fn trace_len(&self) -> usize {
+        match &self.world {
+            World::Car(e) => e.trace_len(),
+            World::Mountain(e) => e.trace_len(),
+        }
+    }
+
+    fn action_dim(&self) -> usize {
+        match &self.world {
+            World::Car(e) => e.action_dim(),
+            World::Mountain(e) => e.action_dim(),
+        }
+    }
+
+    fn stats_vec(&self) -> Vec<f64> {
+        let st = self.planner.status();
+        let s = self.planner.settings();
+        let nan = f64::NAN;
+        let b = |x: bool| if x { 1.0 } else { 0.0 };
+        let (done, success) = match &self.world {
+            World::Car(e) => (e.done(), e.success()),
+            World::Mountain(e) => (e.done(), e.success()),
+        };
+        let mut v = vec![
+            self.steps as f64,
+            match &self.world {
+                World::Car(e) => self.steps as f64 * e.params().dt,
+                World::Mountain(_) => self.steps as f64,
+            },
+            self.reward,
+            self.total_reward,
+            b(done),
+            b(success),
+            st.iterations as f64,
+            st.rollouts as f64,
+            st.ess,
+            st.min_cost,
+            b(st.degenerate),
+            s.samples as f64,
+            s.ais_iterations as f64,
+        ];
+        match &self.world {
+            World::Car(e) => {
+                let n = e.num_cars();
+                let dt = e.params().dt;
+                let lap = |k: usize| e.lap_steps().get(k).map_or(nan, |&st| st as f64 * dt);
+                let speeds = (0..n).map(|i| e.speed(i));
+                let viol = e.violations();
+                v.extend([
+                    e.laps() as f64,
+                    lap(0),
+                    lap(1),
+                    speeds.clone().sum::<f64>() / n as f64,
+                    speeds.fold(0.0, f64::max),
+                    (0..n).map(|i| e.beta(i).abs()).fold(0.0, f64::max).to_degrees(),
+                    (0..n).map(|i| e.distance(i)).fold(0.0, f64::max),
+                    viol.beta as f64,
+                    viol.track as f64,
+                    viol.collision as f64,
+                    (0..n).map(|i| e.progress_laps(i)).fold(f64::MAX, f64::min),
+                    nan,
+                    nan,
+                    n as f64,
+                ]);
+            }
+            World::Mountain(e) => {
+                v.extend([nan; 11]);
+                v.extend([e.position, e.velocity, 1.0]);
+            }
+        }
+        debug_assert_eq!(v.len(), STAT_NAMES.len());
+        v
+    }
+}
