@@ -612,6 +612,9 @@ window.mpopi = Object.freeze({
   /** Test hook: make one controller's wasm module panic. */
   panic(id, message = 'test panic from the page') { post(app.sides[id], { type: ToWorker.PANIC, message }); },
   csv: csvText,
+  /** Where each side's HUD is drawn: { a: { x, y, w, h, full }, b: … } in CSS px of the canvas
+   *  (full: its lines are not shortened). */
+  hud: () => JSON.parse(JSON.stringify(renderer.hud)),
 });
 
 // --- start -------------------------------------------------------------------------------------

@@ -37,6 +37,9 @@ export class SceneRenderer {
     this.trackLayer = null;
     this.cams = {};
     this.css = null; // CSS size, kept by a ResizeObserver
+    // Where each side's HUD was last drawn (CSS px in the canvas): { a: { x, y, w, h, full }, … };
+    // `full`: its lines were drawn without shortening. Read by the page's layout test.
+    this.hud = {};
     new ResizeObserver((entries) => {
       for (const e of entries) this.css = { width: e.contentRect.width, height: e.contentRect.height };
     }).observe(canvas);
@@ -93,6 +96,7 @@ export class SceneRenderer {
 
   draw(scene) {
     this.resize();
+    this.hud = {};
     const ctx = this.ctx;
     this.setScreen();
     ctx.fillStyle = THEME.bg;
@@ -148,9 +152,41 @@ export class SceneRenderer {
     this.setScreen();
   }
 
+  /** Where the track and the HUD go: the HUD in the infield when it fits there, else beside or
+   *  below the track when that costs the track little scale (small laptop, phone), else the
+   *  infield with a smaller font. Depends only on the canvas size and the static HUD lines, so
+   *  the track does not move while the numbers change. */
+  trackLayout(scene) {
+    const lines = this.hudLines(scene);
+    const need = this.hudNeed(scene, lines);
+    const hudH = this.hudHeight(lines, 1);
+    const W = this.w, H = this.h, gap = 14;
+    const full = this.trackView(0, 0, W, H);
+    const { minx, maxx, miny, maxy } = this.track.bbox;
+    const inW = (228 - 30) * full.s, inH = (134 - 40) * full.s;
+    const infield = () => {
+      const x0 = full.X(30), y0 = full.Y(-40);
+      return { v: full, hud: { x: x0, y: y0, w: inW, h: inH, centre: true } };
+    };
+    if (inW >= need && inH >= hudH) return infield();
+    const m = 6;
+    const sSide = Math.min((W - need - 2 * gap) / (maxx - minx + 2 * m), H / (maxy - miny + 2 * m));
+    const sBelow = Math.min(W / (maxx - minx + 2 * m), (H - hudH - gap) / (maxy - miny + 2 * m));
+    if (Math.max(sSide, sBelow) < 0.85 * full.s) return infield();
+    if (sSide >= sBelow) {
+      const tw = (maxx - minx + 2 * m) * sSide, ox = Math.max(0, (W - tw - 2 * gap - need) / 2);
+      return { v: this.trackView(ox, 0, tw, H), hud: { x: ox + tw + gap, y: (H - hudH) / 2, w: need, h: hudH } };
+    }
+    const th = (maxy - miny + 2 * m) * sBelow, oy = Math.max(0, (H - th - gap - hudH) / 2);
+    const bw = Math.min(420, W - 16);
+    return { v: this.trackView(0, oy, W, th), hud: { x: (W - bw) / 2, y: oy + th + gap, w: bw, h: hudH } };
+  }
+
   drawTrackView(scene) {
-    const v = this.trackView(0, 0, this.w, this.h);
-    // The static track is cached in an offscreen layer.
+    const { v, hud } = this.trackLayout(scene);
+    // The static track is cached in an offscreen layer (redrawn when the layout moves it).
+    const key = `${v.s.toFixed(4)},${v.ox.toFixed(1)},${v.oy.toFixed(1)}`;
+    if (this.trackLayer && this.trackLayer.key !== key) this.trackLayer = null;
     if (!this.trackLayer) {
       const layer = document.createElement('canvas');
       layer.width = this.canvas.width; layer.height = this.canvas.height;
@@ -162,6 +198,7 @@ export class SceneRenderer {
       this.drawTrackSurface(v);
       this.ctx = saved;
       this.trackLayer = layer;
+      layer.key = key;
     }
     const ctx = this.ctx;
     ctx.setTransform(1, 0, 0, 1, 0, 0);
@@ -171,9 +208,8 @@ export class SceneRenderer {
     for (const side of scene.sides) this.drawPlanCar(side, v.s);
     this.setScreen();
     for (const side of scene.sides) this.drawCars(side, v);
-    // HUD in the infield (world box x 28…230, y −134…−40).
-    const x0 = v.X(30), y0 = v.Y(-40), x1 = v.X(228), y1 = v.Y(-134);
-    this.drawHud(scene, x0, y0, x1 - x0, y1 - y0);
+    // HUD: in the infield (world box x 30…228, y −134…−40), centred, or where trackLayout put it.
+    this.drawHud(scene, hud.x, hud.y, hud.w, hud.h, !hud.centre);
   }
 
   /** Camera of a close-up panel: frames the team's cars and their plan (smoothed). */
@@ -200,21 +236,23 @@ export class SceneRenderer {
   drawCloseups(scene) {
     const ctx = this.ctx;
     const n = scene.sides.length;
-    const pw = this.w / n, ph = this.h;
+    // Side by side; stacked on a portrait canvas (phone), so each panel stays wide enough.
+    const stacked = n > 1 && this.h > this.w * 1.1;
+    const pw = stacked ? this.w : this.w / n, ph = stacked ? this.h / n : this.h;
     // One scale for every panel, so the clouds compare at the same zoom.
     const cams = scene.sides.map((side) => this.camera(side, pw, ph));
     const common = Math.min(...cams.filter(Boolean).map((c) => c.s));
     scene.sides.forEach((side, i) => {
-      const x0 = i * pw;
+      const x0 = stacked ? 0 : i * pw, y0 = stacked ? i * ph : 0;
       const cam = cams[i];
       if (!cam) return;
       const s = common;
       const { minx, maxy } = this.track.bbox;
       // Centre of the panel (below the 40 px label, above the 44 px strip) on the camera.
-      const v = { s, minx, maxy, ox: x0 + pw / 2 - (cam.x - minx) * s, oy: 40 + (ph - 84) / 2 - (maxy - cam.y) * s };
+      const v = { s, minx, maxy, ox: x0 + pw / 2 - (cam.x - minx) * s, oy: y0 + 40 + (ph - 84) / 2 - (maxy - cam.y) * s };
       v.X = (x) => v.ox + (x - v.minx) * s; v.Y = (y) => v.oy + (v.maxy - y) * s;
       ctx.save();
-      ctx.beginPath(); ctx.rect(x0, 0, pw, ph); ctx.clip();
+      ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
       this.drawTrackSurface(v);
       this.setWorld(v);
       if (side.showSamples) this.drawSamplesCar(side, s, scene);
@@ -223,20 +261,24 @@ export class SceneRenderer {
       this.drawCars(side, v);
       ctx.restore();
       ctx.save();
-      ctx.beginPath(); ctx.rect(x0, 0, pw, ph); ctx.clip();
-      this.drawPanelLabel(side, x0, 0, pw, ph, scene);
+      ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
+      this.drawPanelLabel(side, x0, y0, pw, ph, scene);
       ctx.restore();
       // Scale bar.
       const meters = s * 50 > pw * 0.4 ? 20 : s * 100 > pw * 0.4 ? 50 : 100;
       ctx.strokeStyle = THEME.muted; ctx.lineWidth = 2;
-      const bx = x0 + pw - 14 - meters * s, by = 56;
+      const bx = x0 + pw - 14 - meters * s, by = y0 + 56;
       ctx.beginPath(); ctx.moveTo(bx, by); ctx.lineTo(bx + meters * s, by); ctx.stroke();
       ctx.fillStyle = THEME.muted; ctx.font = `10px ${FONT}`; ctx.textAlign = 'right';
       ctx.fillText(`${meters} m`, x0 + pw - 14, by + 12);
       ctx.textAlign = 'left';
     });
     ctx.strokeStyle = THEME.line; ctx.lineWidth = 2;
-    for (let i = 1; i < n; i++) { ctx.beginPath(); ctx.moveTo(i * pw, 0); ctx.lineTo(i * pw, ph); ctx.stroke(); }
+    for (let i = 1; i < n; i++) {
+      ctx.beginPath();
+      if (stacked) { ctx.moveTo(0, i * ph); ctx.lineTo(this.w, i * ph); } else { ctx.moveTo(i * pw, 0); ctx.lineTo(i * pw, ph); }
+      ctx.stroke();
+    }
   }
 
   /** Sampled trajectories of one side (world transform set), bucketed by colour. */
@@ -344,9 +386,14 @@ export class SceneRenderer {
     const ctx = this.ctx;
     const W = this.w, H = this.h;
     const pad = 14;
-    const hillH = Math.round(H * 0.42);
+    // The HUD sits over the sky at the top left; on a narrow canvas it takes the full width, so
+    // the hill moves down below it.
+    const hudLines = this.hudLines(scene);
+    const hudW = Math.min(360, W - 2 * pad - 12), narrow = W * 0.5 < Math.min(hudW, this.hudNeed(scene, hudLines));
+    const off = narrow ? this.hudHeight(hudLines, 1) + 4 : 0;
+    const hillH = off + Math.round((H - off) * 0.42);
     const X = (x) => pad + ((x + 1.2) / 1.8) * (W - 2 * pad);
-    const hy0 = 30, hy1 = hillH - 10;
+    const hy0 = off + 30, hy1 = hillH - 10;
     const Y = (h) => hy1 - ((h + 1.05) / 2.1) * (hy1 - hy0);
     // Hill.
     ctx.beginPath();
@@ -440,7 +487,7 @@ export class SceneRenderer {
       ctx.fillText(this.fitText(side.iterLabel || '', W - 2 * pad - used - 30), W - pad - 8, y0 + 14);
       ctx.textAlign = 'left';
     });
-    this.drawHud(scene, pad + 6, 6, Math.min(360, W * 0.5), 0, true);
+    this.drawHud(scene, pad + 6, 6, narrow ? hudW : Math.min(360, W * 0.5), 0, true);
   }
 
   // --- text -----------------------------------------------------------------------------------
@@ -468,7 +515,10 @@ export class SceneRenderer {
     ctx.fillRect(x0, y0 + h - 44, w, 44);
     ctx.fillStyle = THEME.text;
     ctx.font = `11px ${MONO}`;
-    ctx.fillText(this.fitText(side.hudLine || '', w - 20), x0 + 10, y0 + h - 28);
+    const hudText = side.hudLine || '';
+    const shown = this.fitText(hudText, w - 20);
+    ctx.fillText(shown, x0 + 10, y0 + h - 28);
+    this.hud[side.id] = { x: x0, y: y0, w, h, full: shown === hudText };
     this.drawRamp(x0 + 10, y0 + h - 16, Math.min(150, w - 20));
     if (scene.fps != null && side.id === scene.sides[scene.sides.length - 1].id) {
       ctx.fillStyle = THEME.muted; ctx.textAlign = 'right';
@@ -489,18 +539,55 @@ export class SceneRenderer {
     ctx.fillText('high', rx + bw + 5, y + 8);
   }
 
-  drawHud(scene, x, y, w, h, compact = false) {
-    const ctx = this.ctx;
+  /** The HUD's lines: per side its name and its live line, then the time and the thinning note. */
+  hudLines(scene) {
     const lines = [];
     for (const side of scene.sides) {
-      lines.push({ color: side.color, bold: true, text: side.name + (side.detail ? `  ·  ${side.detail}` : '') });
-      lines.push({ color: side.error ? THEME.bad : THEME.text, mono: true, text: side.error ? side.error : side.hudLine });
+      lines.push({ side: side.id, color: side.color, bold: true, text: side.name + (side.detail ? `  ·  ${side.detail}` : '') });
+      lines.push({ side: side.id, color: side.error ? THEME.bad : THEME.text, mono: true, text: side.error ? side.error : side.hudLine });
     }
     lines.push({ color: THEME.muted, text: scene.footLine || '' });
     if (scene.thinNote) lines.push({ color: THEME.muted, text: scene.thinNote });
-    const lh = 16, padX = 10;
-    const boxH = lines.length * lh + 30;
+    return lines;
+  }
+
+  hudFont(line, k = 1) {
+    const px = (n) => `${(n * k).toFixed(2)}px`;
+    return line.bold ? `700 ${px(12)} ${FONT}` : line.mono ? `${px(11)} ${MONO}` : `${px(11)} ${FONT}`;
+  }
+
+  hudHeight(lines, k) { return lines.length * 16 * k + 30; }
+
+  /** Width the HUD needs to show every side's lines unshortened: the name lines and a template of
+   *  the live line (so it does not change with the numbers), between 240 and 420 px. */
+  hudNeed(scene, lines) {
+    const ctx = this.ctx;
+    let widest = 0;
+    for (const l of lines) {
+      if (!l.side) continue;
+      ctx.font = this.hudFont(l);
+      const text = l.mono ? '000.0 ms/step · 00.0k rollouts/s · ESS 000.0' : l.text;
+      widest = Math.max(widest, ctx.measureText(text).width);
+    }
+    return Math.max(240, Math.min(420, Math.ceil(widest) + 22));
+  }
+
+  /** The HUD box at (x, y), at most w wide; centred in the w × h box unless `compact`. Fonts shrink
+   *  (to 80 %) before text is shortened. Records each side's rectangle in `this.hud`. */
+  drawHud(scene, x, y, w, h, compact = false) {
+    const ctx = this.ctx;
+    const lines = this.hudLines(scene);
+    const padX = 10;
     const bw = Math.min(w, 420);
+    let widest = 0;
+    for (const l of lines) {
+      if (!l.side) continue;
+      ctx.font = this.hudFont(l);
+      widest = Math.max(widest, ctx.measureText(l.text || '').width);
+    }
+    const k = Math.max(0.8, Math.min(1, (bw - 2 * padX) / Math.max(1, widest)));
+    const lh = 16 * k;
+    const boxH = this.hudHeight(lines, k);
     const by = compact ? y : y + Math.max(0, (h - boxH) / 2);
     const bx = compact ? x : x + Math.max(0, (w - bw) / 2);
     ctx.fillStyle = 'rgba(13,17,23,0.84)';
@@ -510,12 +597,17 @@ export class SceneRenderer {
     ctx.roundRect(bx, by, bw, boxH, 8);
     ctx.fill(); ctx.stroke();
     lines.forEach((l, i) => {
-      ctx.font = l.bold ? `700 12px ${FONT}` : l.mono ? `11px ${MONO}` : `11px ${FONT}`;
+      ctx.font = this.hudFont(l, k);
       ctx.fillStyle = l.color;
-      let text = l.text;
+      let text = l.text || '';
       while (text.length > 4 && ctx.measureText(text).width > bw - 2 * padX) text = text.slice(0, -2);
-      if (text !== l.text) text = text.slice(0, -1) + '…';
-      ctx.fillText(text, bx + padX, by + 16 + i * lh);
+      if (text !== (l.text || '')) text = text.slice(0, -1) + '…';
+      ctx.fillText(text, bx + padX, by + 16 * k + i * lh);
+      if (l.side) {
+        const r = this.hud[l.side] ||= { x: bx, y: by + 4 * k + i * lh, w: bw, h: 0, full: true };
+        r.h = by + 4 * k + (i + 1) * lh - r.y;
+        if (text !== (l.text || '')) r.full = false;
+      }
     });
     this.drawRamp(bx + padX, by + boxH - 19, bw - 2 * padX);
   }

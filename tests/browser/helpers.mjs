@@ -55,9 +55,11 @@ export async function openBrowser() {
   return { context, close };
 }
 
-/** Opens the page with `query`; collects console errors and page errors (page and workers). */
-export async function openPage(context, query = '') {
+/** Opens the page with `query` (at `viewport` { width, height } when given); collects console
+ *  errors and page errors (page and workers). */
+export async function openPage(context, query = '', { viewport } = {}) {
   const page = await context.newPage();
+  if (viewport) await page.setViewportSize(viewport);
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
