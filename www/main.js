@@ -8,6 +8,7 @@ import { lineChart, histogram, essBars, fmt } from './charts.js';
 import * as ui from './ui.js';
 
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
+const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
 
 const $ = (sel) => document.querySelector(sel);
 
@@ -34,6 +35,7 @@ function makeSide(id) {
     id, color: THEME[id], worker: null, epoch: 0, info: null, S: null, frame: null,
     history: newHistory(), inspection: null, error: null, fatal: false, running: false, done: false,
     msEma: null, ready: false, snapCamera: true,
+    planning: null, // { step, since }: the step being planned and when it was asked for (performance.now())
   };
 }
 
@@ -98,6 +100,7 @@ function onWorkerMessage(side, msg) {
         side.msEma = side.msEma == null ? msg.msPerStep : 0.85 * side.msEma + 0.15 * msg.msPerStep;
       }
       if (side.inspection && side.inspection.step !== msg.step) side.inspection = null;
+      if (side.planning && msg.step >= side.planning.step) side.planning = null;
       app.dirty = true;
       app.chartsDirty = true;
       updateLimit();
@@ -107,7 +110,13 @@ function onWorkerMessage(side, msg) {
       if (msg.seq !== side.seq) break;
       side.running = msg.running;
       side.done = msg.done;
+      // Stopped without taking the step the page was timing (e.g. the episode was over).
+      if (!msg.running && side.planning && msg.steps < side.planning.step) side.planning = null;
       if (!msg.running) onSideStopped();
+      break;
+    case FromWorker.PLANNING:
+      // STEP already started the clock when it was sent; RUN steps start it here.
+      if (!side.planning || side.planning.step !== msg.step) side.planning = { step: msg.step, since: performance.now() };
       break;
     case FromWorker.INSPECTION:
       if (side.frame && msg.step === side.frame.step) side.inspection = msg;
@@ -120,6 +129,7 @@ function onWorkerMessage(side, msg) {
       if (msg.fatal) {
         side.fatal = true;
         side.running = false;
+        side.planning = null;
         showBanner(`${side.id.toUpperCase()} · ${side.info ? side.info.label : 'controller'}: ${msg.message}\nThe other controller keeps running. Press Reset to restart.`);
       } else if (!side.ready) {
         showBanner(`${side.id.toUpperCase()}: ${msg.message}`);
@@ -176,7 +186,12 @@ function pause() {
 function step() {
   app.playing = false;
   app.scrub = null;
-  for (const s of Object.values(app.sides)) if (!s.fatal) command(s, { type: ToWorker.STEP });
+  const now = performance.now();
+  for (const s of Object.values(app.sides)) {
+    if (s.fatal) continue;
+    if (s.ready && s.frame && !s.done) s.planning = { step: s.frame.step + 1, since: now };
+    command(s, { type: ToWorker.STEP });
+  }
   updateTransport();
 }
 
@@ -191,7 +206,7 @@ function applyForm(form, { until = null } = {}) {
   for (const id of ui.SIDES) {
     const side = app.sides[id];
     side.epoch += 1;
-    Object.assign(side, { info: null, S: null, frame: null, history: newHistory(), inspection: null, error: null, running: false, done: false, msEma: null, ready: false, snapCamera: true });
+    Object.assign(side, { info: null, S: null, frame: null, history: newHistory(), inspection: null, error: null, running: false, done: false, msEma: null, ready: false, snapCamera: true, planning: null });
     if (side.fatal || !side.worker) {
       if (side.worker) side.worker.terminate();
       side.worker = spawn(side);
@@ -317,6 +332,22 @@ function rolloutsPerSecond(side) {
   return (r / side.msEma) * 1000;
 }
 
+/** "planning step N… t s" while a side has been planning one step for more than SLOW_STEP_S. */
+function planningText(side) {
+  if (!side.planning || side.fatal || side.done) return null;
+  const t = (performance.now() - side.planning.since) / 1000;
+  return t > SLOW_STEP_S ? `planning step ${side.planning.step}… ${t.toFixed(1)} s` : null;
+}
+
+function hudLineOf(side) {
+  const st = side.frame.stats, S = side.S;
+  const car = side.info.env === 'car-racing';
+  if (side.done) {
+    return car ? `finished: ${st[S.laps]} laps, ${st[S.success] ? 'no violations' : 'with violations or cut short'}` : (st[S.success] ? `goal at step ${st[S.steps]}` : 'out of time');
+  }
+  return planningText(side) || `${fmt(side.msEma, 1)} ms/step · ${fmt(rolloutsPerSecond(side), 0)} rollouts/s · ESS ${fmt(st[S.ess])}`;
+}
+
 function iterationText(side, shown) {
   if (!shown) return 'no step yet';
   const it = shown.it;
@@ -340,19 +371,13 @@ function sceneOf() {
     if (!side.info || !side.frame) continue;
     const shown = shownIteration(side);
     const it = shown ? shown.it : null;
-    const st = side.frame.stats, S = side.S;
     if (it && it.thinned) thin.push(`${it.kept}/${it.samples}`);
-    const rps = rolloutsPerSecond(side);
-    const car = side.info.env === 'car-racing';
-    const status = side.done
-      ? (car ? `finished: ${st[S.laps]} laps, ${st[S.success] ? 'no violations' : 'with violations or cut short'}` : (st[S.success] ? `goal at step ${st[S.steps]}` : 'out of time'))
-      : '';
     sides.push({
       id, color: side.color, info: side.info, state: side.frame.state, planned: side.frame.planned,
       iteration: it, inspecting: insp && shown && shown.from === 'inspection', showSamples: app.show[id],
       name: `${id.toUpperCase()} · ${side.info.label}`,
       detail: `K ${side.info.samples} × L ${side.info.ais_iterations} · T ${side.info.horizon}`,
-      hudLine: status || `${fmt(side.msEma, 1)} ms/step · ${fmt(rps, 0)} rollouts/s · ESS ${fmt(st[S.ess])}`,
+      hudLine: hudLineOf(side), busy: !side.done && planningText(side) != null,
       iterLabel: iterationText(side, shown),
       error: side.fatal ? `crashed: ${side.error}` : null,
       snapCamera: side.snapCamera,
@@ -515,6 +540,9 @@ function loop(t) {
     app.dirty = true;
   }
   if (renderer.resize()) { app.dirty = true; app.chartsDirty = true; }
+  // A slow step's clock in the HUD ticks in tenths of a second.
+  const busy = Object.values(app.sides).map(planningText).join('|');
+  if (busy !== app.busyKey) { app.busyKey = busy; app.dirty = true; }
   const d0 = performance.now();
   if (app.dirty && renderer.track) {
     app.dirty = false;
@@ -594,6 +622,8 @@ function sideStatus(s) {
     fatal: s.fatal,
     historyLength: s.history.steps.length,
     inspectedIterations: s.inspection ? s.inspection.iterations.length : 0,
+    planning: planningText(s),
+    hud: s.info && s.frame ? hudLineOf(s) : null,
   };
 }
 

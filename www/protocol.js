@@ -66,6 +66,9 @@ export const FromWorker = Object.freeze({
   /** { type, id, seq, running, done, steps } — the worker started or stopped playing (seq: of the
    *  RUN/PAUSE/STEP it answers). */
   STATE: 'state',
+  /** { type, id, step } — the worker starts planning control step `step` (the `step` of the FRAME
+   *  that will follow). The page times it, to show a side that is still planning. */
+  PLANNING: 'planning',
   /** { type, id, message, fatal, scope?, parameter? } — a call failed. `fatal`: the wasm module
    *  panicked (message = the panic message); the worker is unusable and must be replaced. */
   ERROR: 'error',

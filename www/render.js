@@ -6,7 +6,7 @@ import { INFO_STRIDE } from './protocol.js';
 export const THEME = {
   bg: '#0d1117', panel: '#161b22', line: '#30363d', text: '#e6edf3', muted: '#8b949e',
   grass: '#0f1a14', asphalt: '#262c36', edge: '#9aa4b2', centre: '#3d4654',
-  a: '#ff9f43', b: '#4ea8ff', bad: '#ff6b6b', good: '#56d364',
+  a: '#ff9f43', b: '#4ea8ff', bad: '#ff6b6b', good: '#56d364', busy: '#f2cc60',
 };
 
 // ColorBrewer RdYlGn (9 classes): index 0 = red (low weight) … 8 = green (high weight).
@@ -513,7 +513,7 @@ export class SceneRenderer {
     // Bottom strip: timing and the colour key.
     ctx.fillStyle = 'rgba(13,17,23,0.82)';
     ctx.fillRect(x0, y0 + h - 44, w, 44);
-    ctx.fillStyle = THEME.text;
+    ctx.fillStyle = side.busy ? THEME.busy : THEME.text;
     ctx.font = `11px ${MONO}`;
     const hudText = side.hudLine || '';
     const shown = this.fitText(hudText, w - 20);
@@ -544,7 +544,7 @@ export class SceneRenderer {
     const lines = [];
     for (const side of scene.sides) {
       lines.push({ side: side.id, color: side.color, bold: true, text: side.name + (side.detail ? `  ·  ${side.detail}` : '') });
-      lines.push({ side: side.id, color: side.error ? THEME.bad : THEME.text, mono: true, text: side.error ? side.error : side.hudLine });
+      lines.push({ side: side.id, color: side.error ? THEME.bad : side.busy ? THEME.busy : THEME.text, mono: true, text: side.error ? side.error : side.hudLine });
     }
     lines.push({ color: THEME.muted, text: scene.footLine || '' });
     if (scene.thinNote) lines.push({ color: THEME.muted, text: scene.thinNote });

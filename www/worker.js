@@ -65,6 +65,7 @@ function frame(msPerStep) {
 }
 
 function stepOnce() {
+  post({ type: FromWorker.PLANNING, step: ctl.steps() + 1 });
   const t0 = performance.now();
   ctl.step();
   frame(performance.now() - t0);
