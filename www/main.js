@@ -296,7 +296,7 @@ function selectTab(name) {
 let bannerSticky = false;
 function showBanner(text, transient = false) {
   const b = $('#banner');
-  b.textContent = text;
+  b.querySelector('.banner-text').textContent = text;
   b.hidden = false;
   bannerSticky = !transient;
   b.classList.toggle('info', false);
@@ -656,7 +656,9 @@ async function main() {
 
   const params = new URLSearchParams(location.search);
   ui.buildSettings($('#settings'), wasm.methods(), onFormChange);
-  let form = params.has('env') ? ui.formFromQuery(wasm, location.search) : ui.defaultForm(wasm);
+  // Every field of the link applies; without env, to the default race's environment.
+  let form = ui.formFromQuery(wasm, location.search);
+  const ignored = ui.ignoredQueryFields(location.search);
   let errors = ui.validateForm(wasm, form);
   let linkError = null;
   if (errors.a || errors.b) {
@@ -666,13 +668,23 @@ async function main() {
     ui.showErrors($('#settings'), errors);
     form = ui.defaultForm(wasm);
   }
+  const option = (sel, v) => [...$(sel).options].some((o) => o.value === v);
+  const skip = (k) => ignored.push(`${k}=${params.get(k)}`);
   if (params.has('speed')) {
     const v = params.get('speed');
-    app.speed = v === 'max' ? Infinity : Number(v) > 0 ? Number(v) : 1;
-    $('#sel-speed').value = v === 'max' ? 'max' : String(app.speed);
+    if (v === 'max' || Number(v) > 0) {
+      app.speed = v === 'max' ? Infinity : Number(v);
+      $('#sel-speed').value = v === 'max' ? 'max' : String(app.speed);
+    } else skip('speed');
   }
-  if (params.has('view')) { app.view = params.get('view'); $('#sel-view').value = app.view; }
-  if (params.has('tab')) selectTab(params.get('tab'));
+  if (params.has('view')) {
+    if (option('#sel-view', params.get('view'))) { app.view = params.get('view'); $('#sel-view').value = app.view; } else skip('view');
+  }
+  if (params.has('tab')) {
+    if (['explain', 'settings'].includes(params.get('tab'))) selectTab(params.get('tab')); else skip('tab');
+  }
+  if (params.has('steps') && !/^[1-9][0-9]*$/.test(params.get('steps'))) skip('steps');
+  if (params.has('paused') && !['0', '1'].includes(params.get('paused'))) skip('paused');
 
   app.applied = ui.cloneForm(form);
   if (!linkError) {
@@ -684,9 +696,16 @@ async function main() {
   app.playing = !paused;
   applyForm(app.applied, { until: Number.isInteger(steps) && steps > 0 ? steps : null });
   if (paused && !(steps > 0)) { app.playing = false; updateTransport(); }
-  if (linkError) showBanner(`This link’s settings are invalid: ${linkError}\nRunning the default race instead; fix the field in Settings and press Apply & reset.`);
+  const notes = [];
+  if (linkError) notes.push(`This link’s settings are invalid: ${linkError}\nRunning the default race instead; fix the field in Settings and press Apply & reset.`);
+  if (ignored.length) notes.push(`Ignored in this link (unknown, or not for this environment): ${ignored.join(', ')}.`);
+  if (notes.length) {
+    showBanner(notes.join('\n'));
+    $('#banner').classList.toggle('info', !linkError);
+  }
   // applyForm wrote the URL of the applied (default) config; keep the extra flags out of it.
 
+  $('#banner .banner-close').onclick = () => hideBanner();
   $('#btn-play').onclick = () => (app.playing ? pause() : play());
   $('#btn-step').onclick = step;
   $('#btn-reset').onclick = reset;
@@ -726,7 +745,5 @@ async function main() {
 main().catch((e) => {
   app.bootError = String(e && e.message ? e.message : e);
   console.error(e);
-  const b = $('#banner');
-  b.textContent = `The page could not start: ${app.bootError}`;
-  b.hidden = false;
+  showBanner(`The page could not start: ${app.bootError}`);
 });

@@ -188,7 +188,7 @@ export function formFromQuery(wasm, query) {
   const form = defaultForm(wasm, env, Number.isInteger(cars) && cars >= 1 && cars <= 6 ? cars : 1);
   form.cars = env === 'car-racing' ? carsText : '1';
   if (p.has('seed')) form.seed = p.get('seed');
-  if (p.has('max_steps')) form.max_steps = p.get('max_steps');
+  if (p.has('max_steps') && env === 'car-racing') form.max_steps = p.get('max_steps');
   if (p.has('lock')) form.lock = p.get('lock') !== '0';
   for (const side of SIDES) {
     const s = form[side];
@@ -207,6 +207,25 @@ export function formFromQuery(wasm, query) {
     }
   }
   return form;
+}
+
+/** Page options a link may carry besides the configuration (main.js reads and checks them). */
+export const PAGE_PARAMS = ['speed', 'view', 'tab', 'steps', 'paused'];
+
+/** Fields of a query string that formFromQuery cannot apply, as `key=value`: names it does not
+ *  know, an unknown env (the default race's car racing is used), and cars / max_steps on
+ *  MountainCar (which has neither). A query without env applies its fields to car racing. */
+export function ignoredQueryFields(query) {
+  const p = new URLSearchParams(query);
+  const known = new Set(['env', 'cars', 'seed', 'max_steps', 'lock', ...PAGE_PARAMS]);
+  for (const side of SIDES) for (const k of [...URL_FIELDS, 'action_std']) known.add(`${side}.${k}`);
+  const mountain = p.get('env') === 'mountain-car';
+  const out = [];
+  for (const [k, v] of p) {
+    const env = k === 'env' && v !== 'car-racing' && v !== 'mountain-car';
+    if (!known.has(k) || env || (mountain && (k === 'cars' || k === 'max_steps'))) out.push(v === '' ? k : `${k}=${v}`);
+  }
+  return out;
 }
 
 /** The CLI command that replays one side's run: the same digest after `steps` steps. */
