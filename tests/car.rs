@@ -584,4 +584,4 @@ fn bit_identical_trajectory_fingerprint() {
     assert_eq!(h, FINGERPRINT, "fingerprint {h:#018x}");
 }
 
-const FINGERPRINT: u64 = 0x827a_c0ae_a379_42bf;
+const FINGERPRINT: u64 = 0x7de4_3a65_195d_8370;

@@ -3,7 +3,12 @@
 import init, { Controller, take_panic, trigger_panic_for_test } from './pkg/mpopi.js';
 import { ToWorker, FromWorker, CONTROL_PERIOD_S, DEFAULT_TRACE_CAP, transferables } from './protocol.js';
 
-const ready = init();
+// The module uses 128-bit wasm SIMD (every current browser has it); an engine without it cannot
+// compile the module, and the page then shows this message instead of a race.
+const ready = init().catch((e) => {
+  throw new Error(`this browser cannot run the planner: its WebAssembly needs 128-bit SIMD `
+    + `(Chrome/Edge 91+, Firefox 89+, Safari 16.4+, node 16.4+). ${e && e.message ? e.message : e}`);
+});
 
 let id = '?';
 let epoch = 0;        // of the last INIT, echoed in every message (frames of a replaced controller are dropped)

@@ -272,13 +272,7 @@ pub fn sincos<L: Lane>(x: L) -> (L, L) {
     // k = round(x·2/π); r = x − k·π/2 in three parts.
     let k = (x * splat(core::f64::consts::FRAC_2_PI) + splat(ROUNDER)) - splat(ROUNDER);
     let r = ((x - k * splat(P1)) - k * splat(P2)) - k * splat(P2T);
-    let z = r * r;
-    let sin_r = r + (z * r) * (splat(S1) + z * (splat(S2) + z * (splat(S3) + z * (splat(S4) + z * (splat(S5) + z * splat(S6))))));
-    let w = z * z;
-    let poly = z * (splat(C1) + z * (splat(C2) + z * splat(C3))) + w * w * (splat(C4) + z * (splat(C5) + z * splat(C6)));
-    let hz = splat(0.5) * z;
-    let one_minus_hz = splat(1.0) - hz;
-    let cos_r = one_minus_hz + (((splat(1.0) - one_minus_hz) - hz) + z * poly);
+    let (sin_r, cos_r) = kernel(r);
     // Quadrant q = k mod 4 from f = k/4 − round(k/4) ∈ {0, ¼, ±½, −¼} (all exact).
     let quarter = k * splat(0.25);
     let f = quarter - ((quarter + splat(ROUNDER)) - splat(ROUNDER));
@@ -301,4 +295,124 @@ pub fn sincos<L: Lane>(x: L) -> (L, L) {
         }
     }
     (s, c)
+}
+
+/// The minimax polynomials for (sin r, cos r) on |r| ≤ π/4 (within 1 ulp there).
+#[inline(always)]
+fn kernel<L: Lane>(r: L) -> (L, L) {
+    let splat = L::splat;
+    let z = r * r;
+    let sin_r = r + (z * r) * (splat(S1) + z * (splat(S2) + z * (splat(S3) + z * (splat(S4) + z * (splat(S5) + z * splat(S6))))));
+    let w = z * z;
+    let poly = z * (splat(C1) + z * (splat(C2) + z * splat(C3))) + w * w * (splat(C4) + z * (splat(C5) + z * splat(C6)));
+    let hz = splat(0.5) * z;
+    let one_minus_hz = splat(1.0) - hz;
+    let cos_r = one_minus_hz + (((splat(1.0) - one_minus_hz) - hz) + z * poly);
+    (sin_r, cos_r)
+}
+
+/// (sin x, cos x) for angles that are usually small (per-substep increments): the polynomials
+/// alone when every lane has |x| ≤ π/4, else [`sincos`]. Within 2 ulp of libm like [`sincos`].
+#[inline(always)]
+pub fn sincos_small<L: Lane>(x: L) -> (L, L) {
+    if L::all(x.abs().lt(L::splat(core::f64::consts::FRAC_PI_4))) {
+        kernel(x)
+    } else {
+        sincos(x)
+    }
+}
+
+/// Two lane vectors used as one of twice the width: more independent work per instruction
+/// stream (to hide division and sin/cos latency) with the same lane-wise bits.
+#[derive(Clone, Copy, Debug)]
+pub struct Pair<L>(pub L, pub L);
+
+macro_rules! pair_op {
+    ($trait:ident, $method:ident) => {
+        impl<L: Lane> $trait for Pair<L> {
+            type Output = Pair<L>;
+            #[inline(always)]
+            fn $method(self, o: Pair<L>) -> Pair<L> {
+                Pair(self.0.$method(o.0), self.1.$method(o.1))
+            }
+        }
+    };
+}
+pair_op!(Add, add);
+pair_op!(Sub, sub);
+pair_op!(Mul, mul);
+pair_op!(Div, div);
+
+impl<L: Lane> Neg for Pair<L> {
+    type Output = Pair<L>;
+    #[inline(always)]
+    fn neg(self) -> Pair<L> {
+        Pair(-self.0, -self.1)
+    }
+}
+
+impl<L: Lane> Lane for Pair<L> {
+    type Mask = (L::Mask, L::Mask);
+    const WIDTH: usize = 2 * L::WIDTH;
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        Pair(L::splat(v), L::splat(v))
+    }
+    #[inline(always)]
+    fn get(self, i: usize) -> f64 {
+        if i < L::WIDTH {
+            self.0.get(i)
+        } else {
+            self.1.get(i - L::WIDTH)
+        }
+    }
+    #[inline(always)]
+    fn set(&mut self, i: usize, v: f64) {
+        if i < L::WIDTH {
+            self.0.set(i, v)
+        } else {
+            self.1.set(i - L::WIDTH, v)
+        }
+    }
+    #[inline(always)]
+    fn from_slice(values: &[f64]) -> Self {
+        Pair(L::from_slice(values), L::from_slice(&values[L::WIDTH..]))
+    }
+    #[inline(always)]
+    fn write_to(self, out: &mut [f64]) {
+        self.0.write_to(out);
+        self.1.write_to(&mut out[L::WIDTH..]);
+    }
+    #[inline(always)]
+    fn lt(self, o: Self) -> Self::Mask {
+        (self.0.lt(o.0), self.1.lt(o.1))
+    }
+    #[inline(always)]
+    fn eq(self, o: Self) -> Self::Mask {
+        (self.0.eq(o.0), self.1.eq(o.1))
+    }
+    #[inline(always)]
+    fn and(a: Self::Mask, b: Self::Mask) -> Self::Mask {
+        (L::and(a.0, b.0), L::and(a.1, b.1))
+    }
+    #[inline(always)]
+    fn or(a: Self::Mask, b: Self::Mask) -> Self::Mask {
+        (L::or(a.0, b.0), L::or(a.1, b.1))
+    }
+    #[inline(always)]
+    fn all(m: Self::Mask) -> bool {
+        L::all(m.0) & L::all(m.1)
+    }
+    #[inline(always)]
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self {
+        Pair(L::select(m.0, a.0, b.0), L::select(m.1, a.1, b.1))
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        Pair(self.0.abs(), self.1.abs())
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Pair(self.0.sqrt(), self.1.sqrt())
+    }
 }

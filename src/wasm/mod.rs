@@ -18,12 +18,14 @@
 //! Files: this one (start-up, panic hook, version, JS object helpers); `config.rs` (parsing and
 //! validating a configuration, reference defaults, the method list); `controller.rs` (the
 //! [`Controller`] type and its stats); `frames.rs` (the track geometry and the iteration objects
-//! of frames and inspections).
+//! of frames and inspections); `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`).
 
+mod bench;
 mod config;
 mod controller;
 mod frames;
 
+pub use bench::bench_car;
 pub use config::{default_settings, methods, validate};
 pub use controller::{Controller, CAR_STATE_LEN, STAT_NAMES};
 pub use frames::track_geometry;

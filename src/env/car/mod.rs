@@ -311,7 +311,7 @@ impl CarRacing {
 
     /// Rolls out sampled control sequences a lane vector at a time (structure of arrays, one
     /// sample per lane): the batched form of [`crate::env::rollout_by_steps`], equal to it to
-    /// the bit for every lane type (the distance query runs lane by lane). Arguments as
+    /// the bit for every lane type. Arguments as
     /// [`Environment::rollout`].
     #[inline(always)]
     pub fn rollout_lanes<L: Lane>(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
@@ -346,12 +346,7 @@ impl CarRacing {
                     buf[..w].iter_mut().enumerate().for_each(|(j, b)| *b = at(j, 1));
                     let pedal = L::from_slice(&buf);
                     self.params.step_lanes(&mut cars[i], steer, pedal);
-                    cars[i].x.write_to(&mut xs);
-                    cars[i].y.write_to(&mut ys);
-                    for j in 0..used {
-                        buf[j] = self.track.distance(xs[j], ys[j], self.mode);
-                    }
-                    dist[i] = L::from_slice(&buf);
+                    dist[i] = self.track.distance_lanes(cars[i].x, cars[i].y, self.mode);
                 }
                 cost = cost - reward_lanes(beta_limit, &cars[..n], &dist[..n]);
                 if let Some((out, base)) = traces.as_mut() {
@@ -490,7 +485,7 @@ impl Environment for CarRacing {
     }
 
     /// Batched: [`CarRacing::rollout_lanes`] in the widest registers this CPU has, chosen at run
-    /// time (AVX-512: 8 lanes, AVX2: 4, SSE2: 2; wasm simd128: 2); every width gives the same bits.
+    /// time (AVX-512: 8 lanes, AVX2: 4, SSE2: 2; wasm: two simd128 registers, 4); every width gives the same bits.
     fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
         #[cfg(target_arch = "x86_64")]
         {
@@ -506,7 +501,7 @@ impl Environment for CarRacing {
         #[cfg(target_arch = "x86_64")]
         return self.rollout_lanes::<crate::lanes::x86::F64x2>(controls, horizon, costs, traces);
         #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-        return self.rollout_lanes::<crate::lanes::wasm::F64x2>(controls, horizon, costs, traces);
+        return self.rollout_lanes::<crate::lanes::Pair<crate::lanes::wasm::F64x2>>(controls, horizon, costs, traces);
         #[allow(unreachable_code)]
         self.rollout_lanes::<Lanes<4>>(controls, horizon, costs, traces)
     }

@@ -4,7 +4,7 @@
 //! batch width agree to the bit.
 
 use super::tire::FialaAxle;
-use crate::lanes::{sincos, Lane};
+use crate::lanes::{sincos, sincos_small, Lane};
 
 /// Degrees to radians with plain arithmetic (no `std` float intrinsics).
 const DEG: f64 = core::f64::consts::PI / 180.0;
@@ -135,6 +135,7 @@ impl X1Params {
         // δ advances by the same angle every substep, so sin δ and cos δ follow by the angle-sum
         // rule from one sincos of δ₀ and one of rate·δt (a rotation; exact when rate = 0).
         let (mut sd, mut cd) = sincos(s.delta);
+        (s.sin_psi, s.cos_psi) = sincos(s.psi);
         let (s_step, c_step) = sincos(rate * h);
         for _ in 0..p.substeps {
             s.delta = s.delta + rate * h;
@@ -149,9 +150,9 @@ impl X1Params {
                 p.substep_forward(s, &forward, &pedal_forces, sd, cd);
                 for i in 0..L::WIDTH {
                     if !<f64 as Lane>::gt(before.vx.get(i), 0.0) {
-                        let mut one = CarLanes::splat(&before.lane(i));
+                        let mut one = before.extract(i);
                         p.substep_general(&mut one, &Pedal::new(p, pedal.get(i)), sd.get(i), cd.get(i));
-                        s.set_lane(i, &one.lane(0));
+                        s.insert(i, &one);
                     }
                 }
             }
@@ -218,8 +219,13 @@ impl X1Params {
         let hold = if p.brake_hold { L::and(pedal.coast, flips) } else { L::and(flips, zero.lt(zero)) };
         s.vx = L::select(hold, zero, vx_new);
         s.vy = s.vy + vy_dot * h;
-        s.psi = wrap_angle(s.psi + s.r * h);
-        let (sp, cp) = sincos(s.psi);
+        // ψ advances by r·δt: its sin and cos follow by the angle-sum rule from the previous
+        // substep's (a rotation by the small angle r·δt).
+        let turn = s.r * h;
+        s.psi = wrap_angle(s.psi + turn);
+        let (st, ct) = sincos_small(turn);
+        (s.sin_psi, s.cos_psi) = (s.sin_psi * ct + s.cos_psi * st, s.cos_psi * ct - s.sin_psi * st);
+        let (sp, cp) = (s.sin_psi, s.cos_psi);
         s.x = s.x + (s.vx * cp - s.vy * sp) * h;
         s.y = s.y + (s.vx * sp + s.vy * cp) * h;
     }
@@ -296,6 +302,11 @@ pub struct CarLanes<L> {
     pub delta: L,
     /// Last pedal commands.
     pub pedal: L,
+    /// sin ψ and cos ψ, carried from substep to substep within a control step (set from ψ at
+    /// the start of each [`X1Params::step_lanes`]).
+    pub sin_psi: L,
+    /// See `sin_psi`.
+    pub cos_psi: L,
 }
 
 impl<L: Lane> CarLanes<L> {
@@ -311,7 +322,26 @@ impl<L: Lane> CarLanes<L> {
             r: L::splat(s.r),
             delta: L::splat(s.delta),
             pedal: L::splat(s.pedal),
+            sin_psi: L::splat(0.0),
+            cos_psi: L::splat(1.0),
         }
+    }
+
+    /// Lane `i` as a one-lane batch, including its carried sin ψ and cos ψ.
+    #[inline(always)]
+    pub fn extract(&self, i: usize) -> CarLanes<f64> {
+        let mut one = CarLanes::splat(&self.lane(i));
+        one.sin_psi = self.sin_psi.get(i);
+        one.cos_psi = self.cos_psi.get(i);
+        one
+    }
+
+    /// Writes a one-lane batch into lane `i`.
+    #[inline(always)]
+    pub fn insert(&mut self, i: usize, one: &CarLanes<f64>) {
+        self.set_lane(i, &one.lane(0));
+        self.sin_psi.set(i, one.sin_psi);
+        self.cos_psi.set(i, one.cos_psi);
     }
 
     /// The state in lane `i`.

@@ -55,7 +55,10 @@ impl FialaAxle<f64> {
     /// angle, where both branches give the same force up to rounding), and it saves an atan.
     #[inline(always)]
     pub fn force(&self, alpha: f64) -> f64 {
-        self.force_from_tan(libm::tan(alpha), alpha.abs() < core::f64::consts::FRAC_PI_2, alpha.signum0())
+        let within = alpha.abs() < core::f64::consts::FRAC_PI_2;
+        // Beyond a quarter turn the force is saturated and τ unused: skip the tangent.
+        let tau = if within { libm::tan(alpha) } else { 0.0 };
+        self.force_from_tan(tau, within, alpha.signum0())
     }
 }
 

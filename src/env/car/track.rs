@@ -5,6 +5,7 @@
 //! point in the cell, so a query scans a handful of segments. Points outside the grid use a
 //! branch-and-bound scan over chunks of segments. Both return exactly the brute-force minimum.
 
+use crate::lanes::Lane;
 use std::sync::OnceLock;
 
 /// The centre line, embedded so the browser build needs no file access (MIT, sisl/MPOPIS).
@@ -327,6 +328,66 @@ impl Track {
         } else {
             self.nearest_far(x, y)
         }
+    }
+
+    /// [`Track::distance`] of every lane at once, to the same bits: inside the grid the lanes
+    /// walk their cells' candidate lists together (a lane whose list is shorter repeats its last
+    /// candidate), so the point–segment arithmetic and the running minimum run lane-wise; lanes
+    /// outside the grid, and the coarse mode, are answered one by one.
+    #[inline(always)]
+    pub fn distance_lanes<L: Lane>(&self, x: L, y: L, mode: DistanceMode) -> L {
+        let w = L::WIDTH;
+        let (mut xs, mut ys, mut out) = ([0.0; 64], [0.0; 64], [0.0; 64]);
+        x.write_to(&mut xs);
+        y.write_to(&mut ys);
+        if mode == DistanceMode::Coarse {
+            for j in 0..w {
+                out[j] = self.coarse_distance(xs[j], ys[j]);
+            }
+            return L::from_slice(&out);
+        }
+        let (mut lo, mut len) = ([0usize; 64], [0usize; 64]);
+        let mut longest = 0;
+        let mut outside = false;
+        for j in 0..w {
+            let fi = (xs[j] - self.gx0) / CELL;
+            let fj = (ys[j] - self.gy0) / CELL;
+            if fi >= 0.0 && fj >= 0.0 && fi < self.nx as f64 && fj < self.ny as f64 {
+                let cell = (fj as usize) * self.nx + fi as usize;
+                lo[j] = self.cell_start[cell] as usize;
+                len[j] = self.cell_start[cell + 1] as usize - lo[j];
+                longest = longest.max(len[j]);
+            } else {
+                outside = true;
+            }
+        }
+        let mut best = L::splat(f64::MAX);
+        let (mut ax, mut ay, mut dx, mut dy, mut inv) = ([0.0; 64], [0.0; 64], [0.0; 64], [0.0; 64], [0.0; 64]);
+        for c in 0..longest {
+            for j in 0..w {
+                // An empty list (outside the grid) reads segment 0; that lane is replaced below.
+                let k = if len[j] > 0 { self.cell_segs[lo[j] + c.min(len[j] - 1)] as usize } else { 0 };
+                let s = &self.segments[k];
+                (ax[j], ay[j], dx[j], dy[j], inv[j]) = (s.ax, s.ay, s.dx, s.dy, s.inv_len2);
+            }
+            let (dxl, dyl) = (L::from_slice(&dx), L::from_slice(&dy));
+            let wx = x - L::from_slice(&ax);
+            let wy = y - L::from_slice(&ay);
+            let t = ((wx * dxl + wy * dyl) * L::from_slice(&inv)).clamp_to(0.0, 1.0);
+            let ex = wx - t * dxl;
+            let ey = wy - t * dyl;
+            let d2 = ex * ex + ey * ey;
+            best = L::select(d2.lt(best), d2, best);
+        }
+        let mut d = best.sqrt();
+        if outside {
+            for j in 0..w {
+                if len[j] == 0 {
+                    d.set(j, self.nearest(xs[j], ys[j]).distance);
+                }
+            }
+        }
+        d
     }
 
     /// Branch-and-bound over segment chunks (points outside the grid); exact.
