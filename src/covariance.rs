@@ -124,6 +124,72 @@ pub fn estimate(estimator: CovEstimator, samples: &DMatrix<f64>) -> Estimate {
     }
 }
 
+/// The shrinkage intensity λ* that [`estimate`] would report, without forming the p × p matrix:
+/// every sum over pairs of coordinates is rewritten as sums over samples, using the m × m Gram
+/// matrix (Σ_ij s_ij² = ‖Xc Xcᵀ‖_F²/m², Σ_{i<j} Σ_k x_ki² x_kj² = Σ_k [(Σ_i x_ki²)² − Σ_i x_ki⁴]/2),
+/// so it costs O(m² p) instead of O(m p²). Equal to `estimate(..).shrinkage` up to rounding.
+pub fn shrinkage(estimator: CovEstimator, samples: &DMatrix<f64>) -> f64 {
+    let (m, p) = samples.shape();
+    if m < 2 || p == 0 || estimator == CovEstimator::Mle {
+        return 0.0;
+    }
+    let mf = m as f64;
+    let xc = centred(samples);
+    let diag: Vec<f64> = (0..p).map(|i| xc.column(i).iter().map(|x| x * x).sum::<f64>() / mf).collect();
+    // Σ_{i<j} (of squared pairwise means) and Σ_{i<j} mean_k y_ki² y_kj² for the rows y of `data`.
+    let pair_sums = |data: &DMatrix<f64>| {
+        let (mut gram_sq, mut fourth) = (0.0, 0.0);
+        for a in 0..m {
+            let ra = data.row(a);
+            let sq: f64 = ra.iter().map(|v| v * v).sum();
+            let quad: f64 = ra.iter().map(|v| v * v * v * v).sum();
+            fourth += (sq * sq - quad) / 2.0;
+            gram_sq += sq * sq;
+            for b in a + 1..m {
+                let g = ra.dot(&data.row(b));
+                gram_sq += 2.0 * g * g;
+            }
+        }
+        (gram_sq / (mf * mf), fourth / mf)
+    };
+    match estimator {
+        CovEstimator::Mle => 0.0,
+        CovEstimator::Lw => {
+            let (frob_sq, fourth) = pair_sums(&xc);
+            let diag_sq: f64 = diag.iter().map(|d| d * d).sum();
+            let off_sq = (frob_sq - diag_sq) / 2.0;
+            ratio(fourth - off_sq, mf * off_sq)
+        }
+        CovEstimator::Ss => {
+            let active: Vec<usize> = (0..p).filter(|&i| diag[i] > 0.0).collect();
+            let mut z = DMatrix::<f64>::zeros(m, active.len());
+            for (a, &i) in active.iter().enumerate() {
+                let sd = diag[i].sqrt();
+                for (dst, src) in z.column_mut(a).iter_mut().zip(xc.column(i).iter()) {
+                    *dst = *src / sd;
+                }
+            }
+            let (frob_sq, fourth) = pair_sums(&z);
+            let r_diag_sq: f64 = (0..active.len()).map(|a| (z.column(a).iter().map(|v| v * v).sum::<f64>() / mf).powi(2)).sum();
+            let r_sq = (frob_sq - r_diag_sq) / 2.0;
+            ratio(fourth - r_sq, mf * r_sq)
+        }
+        CovEstimator::Rblw | CovEstimator::Oas => {
+            let (tr_s2, _) = pair_sums(&xc);
+            let tr: f64 = diag.iter().sum();
+            let mu = tr / p as f64;
+            let diag_sq: f64 = diag.iter().map(|d| d * d).sum();
+            let diag_dev: f64 = diag.iter().map(|d| (d - mu) * (d - mu)).sum();
+            let dev = diag_dev + (tr_s2 - diag_sq);
+            if estimator == CovEstimator::Rblw {
+                rblw_intensity(mf, tr_s2, tr * tr, dev)
+            } else {
+                oas_intensity(mf, p as f64, tr_s2, tr * tr, dev)
+            }
+        }
+    }
+}
+
 /// Uncorrected sample covariance `S = XcᵀXc / m` (the Gaussian MLE); shrinkage 0.
 pub fn sample_covariance(samples: &DMatrix<f64>) -> Estimate {
     let p = samples.ncols();
@@ -216,21 +282,22 @@ pub fn schafer_strimmer(samples: &DMatrix<f64>) -> Estimate {
 /// Rao–Blackwellised Ledoit–Wolf shrinkage towards (tr S / p)·I (Chen et al. 2010, eqs. 17, 19).
 pub fn rblw(samples: &DMatrix<f64>) -> Estimate {
     let mf = samples.nrows() as f64;
-    shrink_to_scaled_identity(samples, |tr_s2, tr_s_sq, dev| {
-        ratio((mf - 2.0) / mf * tr_s2 + tr_s_sq, (mf + 2.0) * dev)
-    })
+    shrink_to_scaled_identity(samples, |tr_s2, tr_s_sq, dev| rblw_intensity(mf, tr_s2, tr_s_sq, dev))
+}
+
+fn rblw_intensity(mf: f64, tr_s2: f64, tr_s_sq: f64, dev: f64) -> f64 {
+    ratio((mf - 2.0) / mf * tr_s2 + tr_s_sq, (mf + 2.0) * dev)
+}
+
+fn oas_intensity(mf: f64, pf: f64, tr_s2: f64, tr_s_sq: f64, dev: f64) -> f64 {
+    ratio((1.0 - 2.0 / pf) * tr_s2 + tr_s_sq, (mf + 1.0 - 2.0 / pf) * dev)
 }
 
 /// Oracle-approximating shrinkage towards (tr S / p)·I (Chen et al. 2010, eq. 23).
 pub fn oas(samples: &DMatrix<f64>) -> Estimate {
     let mf = samples.nrows() as f64;
     let pf = samples.ncols() as f64;
-    shrink_to_scaled_identity(samples, |tr_s2, tr_s_sq, dev| {
-        ratio(
-            (1.0 - 2.0 / pf) * tr_s2 + tr_s_sq,
-            (mf + 1.0 - 2.0 / pf) * dev,
-        )
-    })
+    shrink_to_scaled_identity(samples, |tr_s2, tr_s_sq, dev| oas_intensity(mf, pf, tr_s2, tr_s_sq, dev))
 }
 
 /// Shared body of rblw and oas. `intensity(tr(S²), (tr S)², ‖S − μI‖_F²)` returns λ*.

@@ -739,3 +739,29 @@ fn names_parse_and_serde_agree() {
     assert!(CovEstimator::parse("LW").is_err());
     assert!(CovEstimator::parse("").is_err());
 }
+
+/// The O(m²p) shrinkage intensity CE uses equals the one the full estimators report.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn fast_shrinkage_equals_the_estimators_intensity() {
+    use mpopi::covariance::{estimate, shrinkage};
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for (m, p) in [(5, 3), (8, 40), (30, 120), (60, 20)] {
+        let mut x = DMatrix::from_fn(m, p, |_, _| next());
+        // Correlated columns and one constant column, as elite noise has.
+        for r in 0..m {
+            x[(r, 1)] = 0.7 * x[(r, 0)] + 0.3 * x[(r, 1)];
+            x[(r, p - 1)] = 0.25;
+        }
+        for e in CovEstimator::ALL {
+            let (fast, full) = (shrinkage(e, &x), estimate(e, &x).shrinkage);
+            assert!((fast - full).abs() <= 1e-10 * full.abs().max(1e-3), "{e:?} m={m} p={p}: {fast} vs {full}");
+        }
+    }
+}

@@ -1,7 +1,7 @@
 //! CE: the cross-entropy method, fitting mean and covariance to the elite samples.
 
 use super::{elites_agree, rank_by_cost, Ais, Batch, Flow, Proposal, COV_JITTER};
-use crate::covariance::{estimate, CovEstimator};
+use crate::covariance::{shrinkage, CovEstimator};
 use nalgebra::DMatrix;
 use rand_chacha::ChaCha8Rng;
 
@@ -36,10 +36,7 @@ impl Ais for CrossEntropy {
         }
         let n = batch.dim;
         let elite = DMatrix::from_fn(m, n, |r, c| batch.sample(self.order[r])[c]);
-        let shrinkage = match self.estimator {
-            CovEstimator::Mle => 0.0,
-            estimator => estimate(estimator, &elite).shrinkage,
-        };
+        let shrinkage = shrinkage(self.estimator, &elite);
         let mf = m as f64;
         let means: Vec<f64> = (0..n).map(|c| elite.column(c).iter().sum::<f64>() / mf).collect();
         let root = ((1.0 - shrinkage) / mf).sqrt();

@@ -1,7 +1,9 @@
 // Speed in headless Chromium: control steps per second per controller and the page's frame
-// rate, for the default race at ×1 (real time = 10 steps/s) and as fast as it goes, and for
-// 4 cars per side. The figures are written to test-artifacts/perf.json. The assertions are
-// lenient (the machine is shared); MPOPI_PERF_STRICT=1 demands real time for the default race.
+// rate, for the default race at ×1 (real time = 10 steps/s), the 1-car race at 1125 effective
+// samples (MPPI 1125 against CE 375×3) as fast as it goes, and 4 cars (MPPI 1500 against
+// CE 375×4) at ×1. The figures are written to test-artifacts/perf.json. The assertions are
+// lenient (the machine is shared); MPOPI_PERF_STRICT=1 demands the speed issue's targets:
+// ≥ 30 steps/s per side for the 1-car race, ≥ 10 steps/s per side and ≥ 55 fps for 4 cars.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -39,18 +41,24 @@ test('speed in headless Chromium', async (t) => {
   const { context, close } = await openBrowser();
   t.after(close);
   const results = {};
+  const race1125 = 'env=car-racing&cars=1&a.method=mppi&a.samples=1125&b.method=ce&b.samples=375&b.ais_iterations=3';
+  const cars4 = 'env=car-racing&cars=4&a.method=mppi&a.samples=1500&b.method=ce&b.samples=375&b.ais_iterations=4';
   results.default_x1 = await measure(context, '');
-  results.default_max = await measure(context, 'speed=max');
-  results.cars4_max = await measure(context, 'env=car-racing&cars=4&speed=max');
+  results.race1125_max = await measure(context, `${race1125}&speed=max`);
+  results.cars4_x1 = await measure(context, cars4);
   fs.writeFileSync(path.join(ARTIFACTS, 'perf.json'), JSON.stringify(results, null, 2) + '\n');
   for (const [name, r] of Object.entries(results)) {
     t.diagnostic(`${name}: A ${r.a.method} ${r.a.samples}x${r.a.iterations} ${r.a.stepsPerSecond} steps/s (${r.a.msPerStep} ms/step), `
       + `B ${r.b.method} ${r.b.samples}x${r.b.iterations} ${r.b.stepsPerSecond} steps/s (${r.b.msPerStep} ms/step), fps mean ${r.fpsMean} min ${r.fpsMin}, main thread ${r.drawMsPerFrame} ms/frame drawing`);
   }
   const strict = process.env.MPOPI_PERF_STRICT === '1';
+  const atLeast = (r, name, need) => assert.ok(r.a.stepsPerSecond >= need && r.b.stepsPerSecond >= need,
+    `${name}: ${r.a.stepsPerSecond} / ${r.b.stepsPerSecond} steps/s (need ${need})`);
   const d = results.default_x1;
-  const need = strict ? 9.5 : 4;
-  assert.ok(d.a.stepsPerSecond >= need && d.b.stepsPerSecond >= need, `default race at ×1: ${d.a.stepsPerSecond} / ${d.b.stepsPerSecond} steps/s (need ${need})`);
+  atLeast(d, 'default race at ×1', strict ? 9.5 : 4);
   assert.ok(d.fpsMean >= (strict ? 55 : 30), `frame rate ${d.fpsMean}`);
+  atLeast(results.race1125_max, '1-car race at 1125, as fast as it goes', strict ? 30 : 8);
+  atLeast(results.cars4_x1, '4 cars at ×1', strict ? 10 : 3);
+  if (strict) assert.ok(results.cars4_x1.fpsMean >= 55, `4-car frame rate ${results.cars4_x1.fpsMean}`);
   for (const r of Object.values(results)) assert.deepEqual(r.errors, []);
 });

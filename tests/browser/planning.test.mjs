@@ -8,8 +8,8 @@ import { ARTIFACTS, openBrowser, openPage, status, waitStatus, frames } from './
 test('a side still planning shows it in its HUD', async (t) => {
   const { context, close } = await openBrowser();
   t.after(close);
-  // B is MPPI with 40000 samples: one step takes well over a second; A takes a fraction of one.
-  const { page, errors } = await openPage(context, 'env=car-racing&paused=1&a.samples=300&b.method=mppi&b.samples=40000');
+  // B is MPPI with 40000 samples on 4 cars: one step takes well over a second; A a fraction of one.
+  const { page, errors } = await openPage(context, 'env=car-racing&cars=4&paused=1&a.samples=300&b.method=mppi&b.samples=40000');
   await waitStatus(page, (s) => s.b.samples === 40000);
   assert.equal((await status(page)).b.planning, null);
   await page.click('#btn-step');
