@@ -293,6 +293,12 @@ struct Path {
 }
 
 fn time_steps_with<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, path: Path) -> (f64, f64) {
+    // The fastest of three identical runs (one for short runs): a shared machine only ever adds.
+    let repeats = if steps >= 20 { 3 } else { 1 };
+    (0..repeats).map(|_| time_once(env, settings, steps, path)).fold((f64::INFINITY, 0.0), |best, r| if r.0 < best.0 { r } else { best })
+}
+
+fn time_once<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, path: Path) -> (f64, f64) {
     let mut env = env.clone();
     env.reset(1);
     let mut planner = Planner::new(&env, settings.clone(), 1).expect("bench settings are valid");
@@ -354,9 +360,9 @@ fn distance_share(env: &CarRacing, steps: usize) {
 
 fn bench(args: &[String]) -> Result<(), String> {
     let f = Flags::parse(args, &["threads"], &["quick"])?;
-    let steps = if f.has("quick") { 5 } else { 30 };
+    let steps = if f.has("quick") { 5 } else { 20 };
     let all = f.num("threads")?.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    println!("mpopi bench: median ms per control step over {steps} closed-loop steps (release build recommended)");
+    println!("mpopi bench: median ms per control step over {steps} closed-loop steps from the start, fastest of {} runs", if steps >= 20 { 3 } else { 1 });
     println!("  batched = the environment's batched rollout (car: SIMD lanes, {}), reference = clone and step", lanes_in_use());
     println!("  each row ran in this one process, so the ratios compare like with like");
     println!(

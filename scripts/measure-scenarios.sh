@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Measures the page's scenario presets with the CLI and keeps the raw JSON lines (one per trial,
+# then a summary) in results/scenarios/, so the claims the page makes can be checked and
+# regenerated. Resumable: a file that already ends in a summary line is skipped.
+#   scripts/measure-scenarios.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release --bin mpopi
+BIN=target/release/mpopi
+OUT=results/scenarios
+mkdir -p "$OUT"
+run() { # name, then the mpopi run flags
+  local name=$1; shift
+  if [ -s "$OUT/$name.jsonl" ] && tail -n 1 "$OUT/$name.jsonl" | grep -q '"type":"summary"'; then
+    echo "measure-scenarios: $name done already"; return
+  fi
+  echo "measure-scenarios: $name: mpopi run $*"
+  local t0=$SECONDS
+  "$BIN" run "$@" --json > "$OUT/$name.jsonl.tmp"
+  mv "$OUT/$name.jsonl.tmp" "$OUT/$name.jsonl"
+  echo "measure-scenarios: $name took $((SECONDS - t0)) s"
+}
+run mountain-car-40-mppi      --env mountain-car --planner mppi --samples 40 --trials 300 --seed 1
+run mountain-car-40-ce-20x2   --env mountain-car --planner ce --samples 20 --iterations 2 --trials 300 --seed 1
+run car1-starved-mppi-150     --env car-racing --cars 1 --planner mppi --samples 150 --trials 10 --seed 1
+run car1-starved-cma-50x3     --env car-racing --cars 1 --planner cma --samples 50 --iterations 3 --trials 10 --seed 1
+run car1-1125-mppi-1125       --env car-racing --cars 1 --planner mppi --samples 1125 --trials 10 --seed 1
+run car1-1125-ce-375x3        --env car-racing --cars 1 --planner ce --samples 375 --iterations 3 --trials 10 --seed 1
+run cars4-750-mppi-750        --env car-racing --cars 4 --planner mppi --samples 750 --trials 10 --seed 1
+run cars4-750-ce-150x5        --env car-racing --cars 4 --planner ce --samples 150 --iterations 5 --trials 10 --seed 1
+run cars4-750-ce-375x2        --env car-racing --cars 4 --planner ce --samples 375 --iterations 2 --trials 10 --seed 1
