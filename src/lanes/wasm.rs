@@ -9,34 +9,22 @@ use core::ops::{Add, Div, Mul, Neg, Sub};
 #[derive(Clone, Copy, Debug)]
 pub struct F64x2(pub v128);
 
-impl Add for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn add(self, o: F64x2) -> F64x2 {
-        F64x2(f64x2_add(self.0, o.0))
-    }
+macro_rules! wasm_op {
+    ($trait:ident, $method:ident, $op:ident) => {
+        impl $trait for F64x2 {
+            type Output = F64x2;
+            #[inline(always)]
+            fn $method(self, o: F64x2) -> F64x2 {
+                F64x2($op(self.0, o.0))
+            }
+        }
+    };
 }
-impl Sub for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn sub(self, o: F64x2) -> F64x2 {
-        F64x2(f64x2_sub(self.0, o.0))
-    }
-}
-impl Mul for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn mul(self, o: F64x2) -> F64x2 {
-        F64x2(f64x2_mul(self.0, o.0))
-    }
-}
-impl Div for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn div(self, o: F64x2) -> F64x2 {
-        F64x2(f64x2_div(self.0, o.0))
-    }
-}
+wasm_op!(Add, add, f64x2_add);
+wasm_op!(Sub, sub, f64x2_sub);
+wasm_op!(Mul, mul, f64x2_mul);
+wasm_op!(Div, div, f64x2_div);
+
 impl Neg for F64x2 {
     type Output = F64x2;
     #[inline(always)]
