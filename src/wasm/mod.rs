@@ -18,16 +18,19 @@
 //! Files: this one (start-up, panic hook, version, JS object helpers); `config.rs` (parsing and
 //! validating a configuration, reference defaults, the method list); `controller.rs` (the
 //! [`Controller`] type and its stats); `frames.rs` (the track geometry and the iteration objects
-//! of frames and inspections); `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`).
+//! of frames and inspections); `experiment.rs` (one whole seeded trial, as the CLI runs it, for the Experiment tab);
+//! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`).
 
 mod bench;
 mod config;
 mod controller;
+mod experiment;
 mod frames;
 
 pub use bench::bench_car;
 pub use config::{default_settings, methods, validate};
 pub use controller::{Controller, CAR_STATE_LEN, STAT_NAMES};
+pub use experiment::run_trial;
 pub use frames::track_geometry;
 
 use js_sys::{Object, Reflect};
