@@ -1,0 +1,165 @@
+#!/usr/bin/env node
+// Writes www/scenarios.js, the page's scenario presets, from the measurements in
+// results/scenarios/*.jsonl (made by `mpopi run ... --json`, see the `cli` of each side below;
+// the same runs as scripts/measure-scenarios.sh on main). For every preset it reads both sides'
+// trial lines and summary, compares them with 95 % intervals (mean ± 1.96·SE; Wilson for
+// completion counts) and writes one sentence that claims a difference only where the intervals
+// do not overlap. It also picks the start seed: the measured seed whose paired difference in
+// the preset's main outcome is closest to the median difference (the typical race).
+//   node scripts/scenario-texts.mjs           # writes www/scenarios.js and prints the numbers
+//   node scripts/scenario-texts.mjs --check   # fails if www/scenarios.js is out of date
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+const DIR = path.join(ROOT, 'results', 'scenarios');
+const OUT = path.join(ROOT, 'www', 'scenarios.js');
+
+// The presets: env, cars and each side's planner; `file` is the measurement, `cli` its flags.
+const PRESETS = [
+  { id: 'cars4-750', watch: 'the four cars of each side and the Violations row: with 150 samples per batch, does CE keep all its cars clean while MPPI’s single wide cloud lets one slip? The Lap times row and the reward curve show who is ahead.', title: '4 cars at 750: MPPI 750 vs CE 150×5', env: 'car-racing', cars: 4,
+    a: { method: 'mppi', samples: 750, ais_iterations: 1, file: 'cars4-750-mppi-750' },
+    b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' } },
+  { id: 'car1-starved', watch: 'the lap times and the reward curve: with 150 rollouts per step, CMA-ES’s three adapted batches find a faster line than MPPI’s single batch, and the two cars drift apart lap by lap. Pause and drag AIS iteration to see CMA’s cloud tighten.', title: '1 starved car: MPPI 150 vs CMA-ES 50×3', env: 'car-racing', cars: 1,
+    a: { method: 'mppi', samples: 150, ais_iterations: 1, file: 'car1-starved-mppi-150' },
+    b: { method: 'cma', samples: 50, ais_iterations: 3, file: 'car1-starved-cma-50x3' } },
+  { id: 'mountain-car-40', watch: 'the position curve: both rock back and forth to build up speed; with the same 40 rollouts CE 20×2 usually needs fewer swings before it reaches the goal.', title: 'MountainCar at 40: MPPI 40 vs CE 20×2', env: 'mountain-car', cars: 1,
+    a: { method: 'mppi', samples: 40, ais_iterations: 1, file: 'mountain-car-40-mppi' },
+    b: { method: 'ce', samples: 20, ais_iterations: 2, file: 'mountain-car-40-ce-20x2' } },
+  { id: 'cars4-split', watch: 'whether more AIS iterations with fewer samples each (150×5) or fewer, larger batches (375×2) drive cleaner or faster: the Violations and Lap times rows.', title: '4 cars, CE at 750, two splits: 375×2 vs 150×5', env: 'car-racing', cars: 4,
+    a: { method: 'ce', samples: 375, ais_iterations: 2, file: 'cars4-750-ce-375x2' },
+    b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' } },
+  { id: 'car1-1125', watch: 'the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second — at a generous budget adding samples works as well as adapting.', title: '1 car at 1125: MPPI 1125 vs CE 375×3', env: 'car-racing', cars: 1,
+    a: { method: 'mppi', samples: 1125, ais_iterations: 1, file: 'car1-1125-mppi-1125' },
+    b: { method: 'ce', samples: 375, ais_iterations: 3, file: 'car1-1125-ce-375x3' } },
+];
+
+// The scenario the page opens on: the clearest measured difference that runs in real time on a
+// 2-core machine (see the report of issue 9 for the steps/s measured in headless Chromium).
+const DEFAULT = process.env.MPOPI_DEFAULT_SCENARIO || 'cars4-750';
+const DEFAULT_WHY = process.env.MPOPI_DEFAULT_WHY ? `: ${process.env.MPOPI_DEFAULT_WHY}` : '';
+
+const LABEL = { mppi: 'MPPI', ce: 'CE', cma: 'CMA-ES', pmc: 'PMC', mu: 'μ-AIS', 'mu-sigma': 'μΣ-AIS' };
+const short = (s) => `${LABEL[s.method]} ${s.method === 'mppi' ? s.samples : `${s.samples}×${s.ais_iterations}`}`;
+
+function read(name) {
+  const file = path.join(DIR, `${name}.jsonl`);
+  if (!fs.existsSync(file)) return null;
+  const lines = fs.readFileSync(file, 'utf8').trim().split('\n').map((l) => JSON.parse(l));
+  const summary = lines[lines.length - 1];
+  if (summary.type !== 'summary') return null;
+  return { trials: lines.filter((l) => l.type === 'trial'), summary };
+}
+
+function cli(p, s, n) {
+  const parts = ['mpopi run', `--env ${p.env}`];
+  if (p.env === 'car-racing') parts.push(`--cars ${p.cars}`);
+  parts.push(`--planner ${s.method}`, `--samples ${s.samples}`);
+  if (s.method !== 'mppi') parts.push(`--iterations ${s.ais_iterations}`);
+  parts.push(`--trials ${n}`, '--seed 1', '--json');
+  return parts.join(' ');
+}
+
+/** Wilson 95 % interval of k successes in n. */
+export function wilson(k, n, z = 1.96) {
+  if (n === 0) return [0, 1];
+  const p = k / n, d = 1 + (z * z) / n;
+  const c = (p + (z * z) / (2 * n)) / d, h = (z * Math.sqrt((p * (1 - p)) / n + (z * z) / (4 * n * n))) / d;
+  return [Math.max(0, c - h), Math.min(1, c + h)];
+}
+
+const overlap = (x, y) => x[0] <= y[1] && y[0] <= x[1];
+const num = (v, d) => Number(v.toFixed(d));
+const stat = (sum, key) => (sum[key] && sum[key].n ? { n: sum[key].n, mean: sum[key].mean, lo: sum[key].ci95_low, hi: sum[key].ci95_high } : null);
+const iv = (s, d) => `${s.mean.toFixed(d)} [${s.lo.toFixed(d)}, ${s.hi.toFixed(d)}]`;
+
+/** Compares one mean outcome: { text, winner: 'a'|'b'|null }. `better`: 'low' or 'high'. */
+function compare(p, A, B, key, { what, unit, digits, better }) {
+  const a = stat(A.summary, key), b = stat(B.summary, key);
+  if (!a || !b) return null;
+  const tie = overlap([a.lo, a.hi], [b.lo, b.hi]);
+  const winner = tie ? null : (better === 'low' ? (a.mean < b.mean ? 'a' : 'b') : (a.mean > b.mean ? 'a' : 'b'));
+  return { key, a, b, winner, what, unit, digits };
+}
+
+function build(p) {
+  const A = read(p.a.file), B = read(p.b.file);
+  if (!A || !B) return { ...p, missing: [!A && p.a.file, !B && p.b.file].filter(Boolean) };
+  const n = Math.min(A.trials.length, B.trials.length);
+  const car = p.env === 'car-racing';
+  const ka = A.trials.filter((t) => t.success).length, kb = B.trials.filter((t) => t.success).length;
+  const wa = wilson(ka, A.trials.length), wb = wilson(kb, B.trials.length);
+  const successTie = overlap(wa, wb);
+  const parts = [];
+  const claims = [];
+  const what = car ? 'clean 2-lap finishes' : 'goal reached';
+  const countText = `${what} ${ka}/${A.trials.length} vs ${kb}/${B.trials.length}`;
+  if (ka === A.trials.length && kb === B.trials.length) parts.push(`${countText} (both every time)`);
+  else if (successTie) parts.push(`${countText} (Wilson 95 % intervals overlap: not distinguishable)`);
+  else { const w = ka > kb ? 'a' : 'b'; claims.push(w); parts.push(`${countText} (${short(p[w])} better; Wilson 95 % intervals apart)`); }
+  const cmps = car
+    ? [compare(p, A, B, 'lap_2_time', { what: '2 laps', unit: ' s', digits: 1, better: 'low' }),
+       compare(p, A, B, 'reward_per_step', { what: 'reward/step', unit: '', digits: 2, better: 'high' })]
+    : [compare(p, A, B, 'steps_to_goal', { what: 'steps to the goal', unit: '', digits: 1, better: 'low' })];
+  for (const c of cmps.filter(Boolean)) {
+    const nn = c.a.n === n && c.b.n === n ? '' : ` over ${c.a.n} and ${c.b.n} finished races`;
+    parts.push(`${c.what} ${iv(c.a, c.digits)}${c.unit} vs ${iv(c.b, c.digits)}${c.unit}${nn} (${c.winner ? `${short(p[c.winner])} better` : 'tie'})`);
+    if (c.winner) claims.push(c.winner);
+  }
+  const verdict = claims.length === 0 ? 'tie' : claims.every((c) => c === claims[0]) ? claims[0] : 'mixed';
+  const head = verdict === 'tie' ? `A tie: no difference the 95 % intervals show at n = ${n}`
+    : verdict === 'mixed' ? `Mixed: each side is better on some outcome`
+    : `${short(p[verdict])} does better than ${short(p[verdict === 'a' ? 'b' : 'a'])}`;
+  const sentence = `${head}. ${short(p.a)} vs ${short(p.b)}, ${n} seeds each, mean [95 % interval]: ${parts.join('; ')}.`;
+
+  // The typical seed: paired difference in the main outcome closest to its median.
+  const main = car ? (ka !== kb && !successTie ? 'success' : 'lap_2_time') : 'steps_to_goal';
+  const value = (t) => (main === 'success' ? (t.success ? 1 : 0) : t[main] ?? (car ? 1e9 : 1e9));
+  const bySeed = new Map(B.trials.map((t) => [t.seed, t]));
+  const diffs = A.trials.filter((t) => bySeed.has(t.seed)).map((t) => ({ seed: t.seed, d: value(t) - value(bySeed.get(t.seed)), a: t, b: bySeed.get(t.seed) }));
+  const sorted = diffs.map((x) => x.d).sort((x, y) => x - y);
+  const med = sorted.length % 2 ? sorted[(sorted.length - 1) / 2] : 0.5 * (sorted[sorted.length / 2 - 1] + sorted[sorted.length / 2]);
+  const pick = diffs.reduce((best, x) => (Math.abs(x.d - med) < Math.abs(best.d - med) ? x : best), diffs[0]);
+  const outcome = (t) => (car ? (t.lap_2_time != null ? `${t.lap_2_time.toFixed(1)} s for 2 laps${t.success ? '' : ', with violations'}` : `${t.laps} laps${t.success ? '' : ', with violations'}`)
+    : (t.reached_goal || t.success ? `goal in ${t.steps_to_goal} steps` : 'no goal'));
+  const seedNote = `Start seed ${pick.seed} is a typical race (its ${main === 'success' ? 'completion' : main.replaceAll('_', ' ')} difference is the median one): ${short(p.a)} ${outcome(pick.a)}, ${short(p.b)} ${outcome(pick.b)}.`;
+
+  const numbers = {
+    n, completed: { a: [ka, A.trials.length], b: [kb, B.trials.length] },
+    wilson: { a: wa.map((x) => num(x, 3)), b: wb.map((x) => num(x, 3)) },
+  };
+  for (const c of cmps.filter(Boolean)) numbers[c.key] = { a: [num(c.a.mean, 3), num(c.a.lo, 3), num(c.a.hi, 3)], b: [num(c.b.mean, 3), num(c.b.lo, 3), num(c.b.hi, 3)], winner: c.winner };
+  return {
+    id: p.id, title: p.title, watch: p.watch, env: p.env, cars: p.cars, seed: pick.seed, verdict,
+    a: { method: p.a.method, samples: p.a.samples, ais_iterations: p.a.ais_iterations },
+    b: { method: p.b.method, samples: p.b.samples, ais_iterations: p.b.ais_iterations },
+    sentence, seedNote, numbers,
+    commands: [cli(p, p.a, A.trials.length), cli(p, p.b, B.trials.length)],
+    files: [`results/scenarios/${p.a.file}.jsonl`, `results/scenarios/${p.b.file}.jsonl`],
+  };
+}
+
+const built = PRESETS.map(build);
+const text = `// GENERATED by scripts/scenario-texts.mjs from results/scenarios/*.jsonl — do not edit by hand.
+// The page's scenario presets: each sets env, cars, both planners (other fields: the reference
+// defaults) and a start seed, and says what the measured statistics show (n seeds, mean with its
+// 95 % interval mean ± 1.96·SE, completion counts with Wilson 95 % intervals) and which
+// \`mpopi run\` commands measured it. A difference is claimed only where the intervals are apart.
+// \`verdict\`: 'a' or 'b' (that side wins every outcome that differs), 'mixed', or 'tie'.
+export const SCENARIOS = ${JSON.stringify(built.filter((p) => !p.missing), null, 2)};
+
+/** The scenario the page opens on${DEFAULT_WHY}. */
+export const DEFAULT_SCENARIO = '${built.some((p) => p.id === DEFAULT && !p.missing) ? DEFAULT : built.find((p) => !p.missing).id}';
+`;
+for (const p of built) {
+  if (p.missing) { console.log(`${p.id}: MISSING ${p.missing.join(', ')}`); continue; }
+  console.log(`${p.id} (seed ${p.seed}, verdict ${p.verdict}): ${p.sentence}\n  ${p.seedNote}\n  ${JSON.stringify(p.numbers)}`);
+}
+if (process.argv.includes('--check')) {
+  const old = fs.existsSync(OUT) ? fs.readFileSync(OUT, 'utf8') : '';
+  if (old !== text) { console.error(`${OUT} is out of date: run node scripts/scenario-texts.mjs`); process.exit(1); }
+} else {
+  fs.writeFileSync(OUT, text);
+  console.log(`wrote ${path.relative(ROOT, OUT)}`);
+}
