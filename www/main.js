@@ -6,6 +6,8 @@ import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, statIndex } from './protocol.j
 import { SceneRenderer, THEME } from './render.js';
 import { lineChart, histogram, essBars, fmt } from './charts.js';
 import * as ui from './ui.js';
+import { SCENARIOS, DEFAULT_SCENARIO } from './scenarios.js';
+import { Experiment } from './experiment.js';
 
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
 const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
@@ -26,6 +28,8 @@ const app = {
   chartsDirty: true,
   show: { a: true, b: true },
   bootError: null,
+  scenario: null,  // the preset the applied settings match (any seed), or null
+  experiment: null,
 };
 
 function newHistory() { return { cols: {}, ms: [], digest: [], steps: [] }; }
@@ -198,7 +202,10 @@ function step() {
 /** Builds both controllers from `form` (already valid). Keeps playing if it was playing. */
 function applyForm(form, { until = null } = {}) {
   app.applied = ui.cloneForm(form);
+  app.scenario = ui.matchScenario(wasm, SCENARIOS, app.applied, { anySeed: true });
+  updateScenario();
   updateUrl();
+  if (app.experiment) app.experiment.describe();
   const wasPlaying = app.playing || until != null;
   app.playing = false;
   app.scrub = null;
@@ -240,7 +247,7 @@ function updateTransport() {
 }
 
 function updateUrl() {
-  const q = ui.formToQuery(app.applied);
+  const q = ui.formToQuery(app.applied, { scenario: app.scenario ? app.scenario.id : null });
   history.replaceState(null, '', `${location.pathname}?${q}`);
 }
 
@@ -289,8 +296,77 @@ function updateCli() {
 
 function selectTab(name) {
   for (const t of document.querySelectorAll('.tabs button')) t.setAttribute('aria-selected', String(t.dataset.tab === name));
-  $('#pane-explain').hidden = name !== 'explain';
-  $('#pane-settings').hidden = name !== 'settings';
+  for (const p of ['explain', 'settings', 'experiment']) $(`#pane-${p}`).hidden = name !== p;
+  if (name === 'experiment' && app.experiment) { app.experiment.describe(); app.experiment.render(); }
+}
+
+// --- scenarios -------------------------------------------------------------------------------
+
+const SIDE_NAME = { a: 'A (orange)', b: 'B (blue)' };
+
+/** The header's claim, the scenario menu, its one-line verdict and the "This race" block. */
+function updateScenario() {
+  const sc = app.scenario;
+  const sel = $('#sel-scenario');
+  sel.value = sc ? sc.id : '';
+  const custom = sel.querySelector('option[value=""]');
+  custom.hidden = !!sc;
+  $('#scenario-about').hidden = !sc;
+  if (!sc) {
+    $('#claim').textContent = 'Same budget: adapting the proposal often beats adding samples, not always (see Scenario).';
+    $('#scenario-verdict').textContent = 'not measured: try the Experiment tab';
+    return;
+  }
+  const n = sc.numbers.n;
+  const label = (id) => (sc[id].method === 'mppi' ? `MPPI ${sc[id].samples}` : `${{ ce: 'CE', cma: 'CMA-ES', pmc: 'PMC', mu: 'μ-AIS', 'mu-sigma': 'μΣ-AIS' }[sc[id].method]} ${sc[id].samples}×${sc[id].ais_iterations}`);
+  const adaptive = (id) => sc[id].method !== 'mppi';
+  let claim;
+  if (sc.verdict === 'tie') claim = `Same budget, measured here (n = ${n}): a tie.`;
+  else if (sc.verdict === 'mixed') claim = `Measured here (n = ${n}): mixed.`;
+  else if (adaptive(sc.verdict) && !adaptive(sc.verdict === 'a' ? 'b' : 'a')) claim = `Same budget: here adapting the proposal beats adding samples (n = ${n}).`;
+  else if (!adaptive(sc.verdict)) claim = `Same budget: here adding samples beats adapting (n = ${n}).`;
+  else claim = `Same method and budget: here ${label(sc.verdict)} wins (n = ${n}).`;
+  $('#claim').textContent = claim;
+  const tag = sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : sc.verdict === 'mixed' ? `<b>mixed</b> at n = ${n}`
+    : `<b class="c-${sc.verdict}">${label(sc.verdict)}</b> better, n = ${n}`;
+  $('#scenario-verdict').innerHTML = `${tag} · <a href="#" id="scenario-more">what was measured</a>`;
+  $('#scenario-more').onclick = (e) => { e.preventDefault(); selectTab('explain'); $('#scenario-about').scrollIntoView({ block: 'start' }); };
+  $('#scenario-watch').innerHTML = `<b>Watch:</b> ${sc.watch}`;
+  $('#scenario-sentence').innerHTML = `<b>Measured:</b> ${sc.sentence}`;
+  $('#scenario-seed').textContent = sc.seedNote + (app.applied.seed !== String(sc.seed) ? ` (This race uses seed ${app.applied.seed}.)` : '');
+  $('#scenario-cli').textContent = `${sc.commands.join('\n')}\n# raw results: ${sc.files.join(', ')}`;
+}
+
+function buildScenarioMenu() {
+  const sel = $('#sel-scenario');
+  sel.innerHTML = '';
+  for (const sc of SCENARIOS) sel.append(new Option(sc.title, sc.id));
+  sel.append(new Option('Custom settings', ''));
+  sel.onchange = () => {
+    const sc = SCENARIOS.find((x) => x.id === sel.value);
+    if (!sc) { updateScenario(); return; }
+    openScenario(sc);
+  };
+}
+
+function openScenario(sc, { play: start = true } = {}) {
+  app.form = ui.scenarioForm(wasm, sc);
+  ui.writeSettings($('#settings'), app.form);
+  ui.showErrors($('#settings'), ui.validateForm(wasm, app.form));
+  if (start) app.playing = true;
+  applyForm(app.form);
+}
+
+/** Opens one seed of the experiment in the race (and plays it). */
+function openSeed(seed) {
+  if (app.experiment && app.experiment.running()) return;
+  const form = ui.cloneForm(app.experiment && app.experiment.state ? app.experiment.state.form : app.applied);
+  form.seed = String(seed);
+  app.form = ui.cloneForm(form);
+  ui.writeSettings($('#settings'), app.form);
+  app.playing = true;
+  applyForm(form);
+  document.querySelector('.stage').scrollIntoView({ block: 'nearest' });
 }
 
 let bannerSticky = false;
@@ -642,6 +718,10 @@ window.mpopi = Object.freeze({
   /** Test hook: make one controller's wasm module panic. */
   panic(id, message = 'test panic from the page') { post(app.sides[id], { type: ToWorker.PANIC, message }); },
   csv: csvText,
+  /** The Experiment tab: { running, n, seed, done, total, results: { a: [...], b: [...] }, summary, csv }. */
+  experiment: () => (app.experiment ? JSON.parse(JSON.stringify(app.experiment.snapshot())) : null),
+  /** The scenario presets and the one the race matches. */
+  scenario: () => (app.scenario ? app.scenario.id : null),
   /** Where each side's HUD is drawn: { a: { x, y, w, h, full }, b: … } in CSS px of the canvas
    *  (full: its lines are not shortened). */
   hud: () => JSON.parse(JSON.stringify(renderer.hud)),
@@ -656,9 +736,20 @@ async function main() {
 
   const params = new URLSearchParams(location.search);
   ui.buildSettings($('#settings'), wasm.methods(), onFormChange);
-  // Every field of the link applies; without env, to the default race's environment.
-  let form = ui.formFromQuery(wasm, location.search);
+  buildScenarioMenu();
+  // A link names a scenario (or none: the default one when it sets no field). Every field of
+  // the link applies on top of that scenario; without one, to the environment's defaults.
   const ignored = ui.ignoredQueryFields(location.search);
+  let scenario = null;
+  if (params.has('scenario')) {
+    scenario = SCENARIOS.find((x) => x.id === params.get('scenario')) || null;
+    if (!scenario) ignored.push(`scenario=${params.get('scenario')}`);
+  } else if (!ui.hasConfigFields(location.search)) {
+    scenario = SCENARIOS.find((x) => x.id === DEFAULT_SCENARIO) || SCENARIOS[0];
+  }
+  let form = scenario && !ui.hasConfigFields(location.search)
+    ? ui.scenarioForm(wasm, scenario)
+    : ui.formFromQuery(wasm, location.search, scenario ? ui.scenarioForm(wasm, scenario) : null);
   let errors = ui.validateForm(wasm, form);
   let linkError = null;
   if (errors.a || errors.b) {
@@ -681,9 +772,12 @@ async function main() {
     if (option('#sel-view', params.get('view'))) { app.view = params.get('view'); $('#sel-view').value = app.view; } else skip('view');
   }
   if (params.has('tab')) {
-    if (['explain', 'settings'].includes(params.get('tab'))) selectTab(params.get('tab')); else skip('tab');
+    if (['explain', 'settings', 'experiment'].includes(params.get('tab'))) selectTab(params.get('tab')); else skip('tab');
   }
   if (params.has('steps') && !/^[1-9][0-9]*$/.test(params.get('steps'))) skip('steps');
+  const expN = params.has('exp') && /^[1-9][0-9]*$/.test(params.get('exp')) ? params.get('exp') : null;
+  if (params.has('exp') && !expN) skip('exp');
+  if (params.has('exp_seed') && !/^[0-9]+$/.test(params.get('exp_seed'))) skip('exp_seed');
   if (params.has('paused') && !['0', '1'].includes(params.get('paused'))) skip('paused');
 
   app.applied = ui.cloneForm(form);
@@ -704,6 +798,25 @@ async function main() {
     $('#banner').classList.toggle('info', !linkError);
   }
   // applyForm wrote the URL of the applied (default) config; keep the extra flags out of it.
+
+  app.experiment = new Experiment({
+    seeds: $('#exp-n'), first: $('#exp-seed'), run: $('#exp-run'), error: $('#exp-error'), progress: $('#exp-progress'),
+    status: $('#exp-status'), summary: $('#exp-summary'), plot: $('#exp-plot'), rows: $('#exp-rows'), rowsHead: $('#exp-rows-head'),
+    rowsNote: $('#exp-rows-note'), csv: $('#exp-csv'), link: $('#exp-link'), linkNote: $('#exp-link-note'), linkOut: $('#exp-link-out'), cli: $('#exp-cli'),
+  }, {
+    form: () => app.applied,
+    configOf: ui.configOf,
+    command: (form, side, n) => ui.experimentCommand(form, side, n),
+    query: (form, extra) => ui.formToQuery(form, extra),
+    onStart: () => { if (app.playing) pause(); },
+    openSeed,
+  });
+  if (expN) {
+    $('#exp-n').value = expN;
+    if (params.has('exp_seed') && /^[0-9]+$/.test(params.get('exp_seed'))) $('#exp-seed').value = params.get('exp_seed');
+    selectTab('experiment');
+    app.experiment.start();
+  }
 
   $('#banner .banner-close').onclick = () => hideBanner();
   $('#btn-play').onclick = () => (app.playing ? pause() : play());

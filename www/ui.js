@@ -80,6 +80,28 @@ export function defaultForm(wasm, env = 'car-racing', cars = 1) {
   return { env, cars: String(car ? cars : 1), seed: '1', max_steps: '', lock: true, a: sideFromSettings(a), b: sideFromSettings(b) };
 }
 
+/** The form of a scenario preset (www/scenarios.js): the environment's reference settings of each
+ *  side's method with the preset's K and L, and the preset's start seed. */
+export function scenarioForm(wasm, sc) {
+  const form = defaultForm(wasm, sc.env, sc.cars);
+  for (const side of SIDES) {
+    const p = sc[side];
+    const s = sideFromSettings(wasm.default_settings(sc.env, p.method, sc.env === 'car-racing' ? sc.cars : 1));
+    s.samples = String(p.samples);
+    s.ais_iterations = String(p.method === 'mppi' ? 1 : p.ais_iterations);
+    form[side] = s;
+  }
+  form.seed = String(sc.seed);
+  return form;
+}
+
+/** The scenario whose form equals `form` (seed aside when `anySeed`), or null. */
+export function matchScenario(wasm, scenarios, form, { anySeed = false } = {}) {
+  const norm = (f) => { const g = cloneForm(f); g.lock = true; if (anySeed) g.seed = ''; return JSON.stringify(g); };
+  const want = norm(form);
+  return scenarios.find((sc) => norm(scenarioForm(wasm, sc)) === want) || null;
+}
+
 export function cloneForm(f) { return JSON.parse(JSON.stringify(f)); }
 
 export function sameForm(x, y) { return JSON.stringify(x) === JSON.stringify(y); }
@@ -179,13 +201,17 @@ export function formToQuery(form, extra = {}) {
   return p.toString();
 }
 
-/** A form from a query string (missing fields take the environment's defaults). */
-export function formFromQuery(wasm, query) {
+/** A form from a query string. Missing fields come from `base` (a scenario's form, when the link
+ *  names one) if its env and cars agree with the link's, otherwise from the environment's
+ *  defaults (for car racing without env or cars: the 1-car race at 1125). */
+export function formFromQuery(wasm, query, base = null) {
   const p = new URLSearchParams(query);
-  const env = p.get('env') === 'mountain-car' ? 'mountain-car' : 'car-racing';
-  const carsText = p.get('cars') ?? '1';
+  const baseEnv = base ? base.env : 'car-racing';
+  const env = p.has('env') ? (p.get('env') === 'mountain-car' ? 'mountain-car' : 'car-racing') : baseEnv;
+  const carsText = p.get('cars') ?? (base && base.env === env ? String(base.cars) : '1');
   const cars = Number(carsText);
-  const form = defaultForm(wasm, env, Number.isInteger(cars) && cars >= 1 && cars <= 6 ? cars : 1);
+  const useBase = base && base.env === env && (env !== 'car-racing' || String(base.cars) === carsText.trim());
+  const form = useBase ? cloneForm(base) : defaultForm(wasm, env, Number.isInteger(cars) && cars >= 1 && cars <= 6 ? cars : 1);
   form.cars = env === 'car-racing' ? carsText : '1';
   if (p.has('seed')) form.seed = p.get('seed');
   if (p.has('max_steps') && env === 'car-racing') form.max_steps = p.get('max_steps');
@@ -210,7 +236,12 @@ export function formFromQuery(wasm, query) {
 }
 
 /** Page options a link may carry besides the configuration (main.js reads and checks them). */
-export const PAGE_PARAMS = ['speed', 'view', 'tab', 'steps', 'paused'];
+export const PAGE_PARAMS = ['speed', 'view', 'tab', 'steps', 'paused', 'scenario', 'exp', 'exp_seed'];
+
+/** Whether a query string sets any configuration field (not only page options). */
+export function hasConfigFields(query) {
+  return [...new URLSearchParams(query).keys()].some((k) => !PAGE_PARAMS.includes(k));
+}
 
 /** Fields of a query string that formFromQuery cannot apply, as `key=value`: names it does not
  *  know, an unknown env (the default race's car racing is used), and cars / max_steps on
@@ -229,7 +260,7 @@ export function ignoredQueryFields(query) {
 }
 
 /** The CLI command that replays one side's run: the same digest after `steps` steps. */
-export function cliCommand(form, side, steps) {
+export function cliCommand(form, side, steps, trials = 1) {
   const s = form[side];
   const car = form.env === 'car-racing';
   const parts = ['mpopi run', `--env ${form.env}`];
@@ -242,10 +273,17 @@ export function cliCommand(form, side, steps) {
   if (ELITE.includes(s.method)) parts.push(`--elite-fraction ${s.elite_fraction.trim()}`);
   if (s.method === 'ce') parts.push(`--cov-estimator ${s.cov_estimator}`);
   if (s.method === 'cma') parts.push(`--cma-sigma ${s.cma_sigma.trim()}`);
-  parts.push('--trials 1', `--seed ${String(form.seed).trim()}`);
-  if (car) parts.push(`--max-steps ${steps}`);
+  parts.push(`--trials ${trials}`, `--seed ${String(form.seed).trim()}`);
+  if (car && steps != null) parts.push(`--max-steps ${steps}`);
   parts.push('--json');
   return parts.join(' ');
+}
+
+/** The CLI command that measures the same experiment: `trials` seeds from the form's seed on,
+ *  each episode to its end (or the form's episode cap). */
+export function experimentCommand(form, side, trials) {
+  const cap = String(form.max_steps).trim();
+  return cliCommand(form, side, form.env === 'car-racing' && cap !== '' ? cap : null, trials);
 }
 
 // --- DOM -------------------------------------------------------------------------------------

@@ -1,26 +1,34 @@
-// The default race: it loads cleanly, both controllers advance, the curves and the sampled
-// trajectories are drawn, and the AIS-iteration scrubber changes what is drawn.
+// The default race (the scenario DEFAULT_SCENARIO of www/scenarios.js): it loads cleanly, both
+// controllers advance, the curves and the sampled trajectories are drawn, and the AIS-iteration
+// scrubber changes what is drawn.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
 import { ARTIFACTS, openBrowser, openPage, status, waitStatus, canvasStats, frames } from './helpers.mjs';
+import { SCENARIOS, DEFAULT_SCENARIO } from '../../www/scenarios.js';
+
+const SC = SCENARIOS.find((s) => s.id === DEFAULT_SCENARIO);
 
 const ORANGE = '#ff9f43';
 const BLUE = '#4ea8ff';
 
-test('default race: MPPI 1125 against MPOPI-CE 375 × 3 on one car', async (t) => {
+test(`default race: the scenario ${SC.title}`, async (t) => {
   const { context, close } = await openBrowser();
   t.after(close);
   const { page, errors } = await openPage(context);
 
   await t.test('both controllers advance and the reward curves gain points', async () => {
     const st = await waitStatus(page, (s) => s.a.steps >= 6 && s.b.steps >= 6, null, 25000);
-    assert.equal(st.a.method, 'mppi');
-    assert.equal(st.a.samples, 1125);
-    assert.equal(st.a.iterations, 1);
-    assert.equal(st.b.method, 'ce');
-    assert.equal(st.b.samples, 375);
-    assert.equal(st.b.iterations, 3);
+    assert.equal(st.a.method, SC.a.method);
+    assert.equal(st.a.samples, SC.a.samples);
+    assert.equal(st.a.iterations, SC.a.ais_iterations);
+    assert.equal(st.b.method, SC.b.method);
+    assert.equal(st.b.samples, SC.b.samples);
+    assert.equal(st.b.iterations, SC.b.ais_iterations);
+    assert.equal(await page.evaluate(() => window.mpopi.scenario()), SC.id);
+    assert.equal(await page.inputValue('#sel-scenario'), SC.id);
+    assert.equal(new URL(page.url()).searchParams.get('seed'), String(SC.seed), 'the scenario\u2019s typical seed');
+    assert.match(await page.textContent('#scenario-sentence'), /n = \d+|\d+ seeds/);
     assert.ok(st.a.historyLength >= 6 && st.b.historyLength >= 6, 'per-step metrics are kept');
     assert.match(st.a.digest, /^[0-9a-f]{16}$/);
     assert.ok(st.a.totalReward > 0 && st.b.totalReward > 0, 'the cars drive forward');
@@ -65,7 +73,8 @@ test('default race: MPPI 1125 against MPOPI-CE 375 × 3 on one car', async (t) =
     await page.waitForTimeout(400); // let the close-up cameras settle
     await frames(page, 5);
     const max = Number(await page.getAttribute('#scrub', 'max'));
-    assert.equal(max, 2, 'CE with L = 3 has iterations 0..2');
+    const L = SC.b.ais_iterations;
+    assert.equal(max, L - 1, `B with L = ${L} has iterations 0..${L - 1}`);
     assert.equal(await page.isDisabled('#scrub'), false);
     const last = await canvasStats(page);
     await page.fill('#scrub', '0');
@@ -76,8 +85,9 @@ test('default race: MPPI 1125 against MPOPI-CE 375 × 3 on one car', async (t) =
     const label = await page.textContent('#scrub-label');
     assert.match(label, /ℓ = 0/);
     const text = await page.textContent('.insp[data-side="b"] .insp-text');
-    assert.match(text, /ℓ = 0 of 0–2/);
-    assert.match(text, /75 elites/, 'CE keeps round(0.2 · 375) = 75 elites');
+    assert.match(text, new RegExp(`ℓ = 0 of 0–${L - 1}`));
+    const elites = Math.round(0.2 * SC.b.samples);
+    assert.match(text, new RegExp(`${elites} elites`), `B keeps round(0.2 · ${SC.b.samples}) = ${elites} elites`);
     await page.screenshot({ path: path.join(ARTIFACTS, 'paused-iteration-view.png') });
   });
 
