@@ -18,19 +18,19 @@ const OUT = path.join(ROOT, 'www', 'scenarios.js');
 
 // The presets: env, cars and each side's planner; `file` is the measurement, `cli` its flags.
 const PRESETS = [
-  { id: 'cars4-750', watch: 'the four cars of each side and the Violations row: with 150 samples per batch, does CE keep all its cars clean while MPPI’s single wide cloud lets one slip? The Lap times row and the reward curve show who is ahead.', title: '4 cars at 750: MPPI 750 vs CE 150×5', env: 'car-racing', cars: 4,
+  { id: 'cars4-750', watch: 'the laps counter and the |β| curve: CE’s five adapted batches keep all four of its cars on a clean line, lap after lap; MPPI’s single cloud of 750 samples over 8 action channels drives its cars far slower, and on some seeds one slides past |β| = 45°. CE finishes 2 laps in about 190 s at ×1.', title: '4 cars at 750: MPPI 750 vs CE 150×5', env: 'car-racing', cars: 4,
     a: { method: 'mppi', samples: 750, ais_iterations: 1, file: 'cars4-750-mppi-750' },
     b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' } },
   { id: 'car1-starved', watch: 'the lap times and the reward curve: with 150 rollouts per step, CMA-ES’s three adapted batches find a faster line than MPPI’s single batch, and the two cars drift apart lap by lap. Pause and drag AIS iteration to see CMA’s cloud tighten.', title: '1 starved car: MPPI 150 vs CMA-ES 50×3', env: 'car-racing', cars: 1,
     a: { method: 'mppi', samples: 150, ais_iterations: 1, file: 'car1-starved-mppi-150' },
     b: { method: 'cma', samples: 50, ais_iterations: 3, file: 'car1-starved-cma-50x3' } },
-  { id: 'mountain-car-40', watch: 'the position curve: both rock back and forth to build up speed; with the same 40 rollouts CE 20×2 usually needs fewer swings before it reaches the goal.', title: 'MountainCar at 40: MPPI 40 vs CE 20×2', env: 'mountain-car', cars: 1,
+  { id: 'mountain-car-40', watch: 'the position curve: both rock back and forth to build up speed; with the same 40 rollouts per step CE 20×2 reaches the goal in fewer steps on average (the typical seed shows a small gap; some seeds show none).', title: 'MountainCar at 40: MPPI 40 vs CE 20×2', env: 'mountain-car', cars: 1,
     a: { method: 'mppi', samples: 40, ais_iterations: 1, file: 'mountain-car-40-mppi' },
     b: { method: 'ce', samples: 20, ais_iterations: 2, file: 'mountain-car-40-ce-20x2' } },
   { id: 'cars4-split', watch: 'whether more AIS iterations with fewer samples each (150×5) or fewer, larger batches (375×2) drive cleaner or faster: the Violations and Lap times rows.', title: '4 cars, CE at 750, two splits: 375×2 vs 150×5', env: 'car-racing', cars: 4,
     a: { method: 'ce', samples: 375, ais_iterations: 2, file: 'cars4-750-ce-375x2' },
     b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' } },
-  { id: 'car1-1125', watch: 'the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second — at a generous budget adding samples works as well as adapting.', title: '1 car at 1125: MPPI 1125 vs CE 375×3', env: 'car-racing', cars: 1,
+  { id: 'car1-1125', watch: 'the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second: at this generous budget the measured seeds show no difference between adding samples and adapting.', title: '1 car at 1125: MPPI 1125 vs CE 375×3', env: 'car-racing', cars: 1,
     a: { method: 'mppi', samples: 1125, ais_iterations: 1, file: 'car1-1125-mppi-1125' },
     b: { method: 'ce', samples: 375, ais_iterations: 3, file: 'car1-1125-ce-375x3' } },
 ];
@@ -83,6 +83,30 @@ function compare(p, A, B, key, { what, unit, digits, better }) {
   return { key, a, b, winner, what, unit, digits };
 }
 
+/** The 2-lap time when both sides finished 2 laps at least twice, else the first lap's time. */
+function lapsCompare(p, A, B) {
+  const two = [A, B].every((X) => X.summary.lap_2_time && X.summary.lap_2_time.n >= 2);
+  return two ? compare(p, A, B, 'lap_2_time', { what: '2 laps', unit: ' s', digits: 1, better: 'low' })
+    : compare(p, A, B, 'lap_1_time', { what: 'lap 1', unit: ' s', digits: 1, better: 'low' });
+}
+
+/** How the trials of a side that did not succeed ended (car racing), e.g. "4 stopped by |β| > 45°". */
+function failures(X, car) {
+  const bad = X.trials.filter((t) => !t.success);
+  if (!bad.length) return null;
+  if (!car) return `${bad.length} without the goal in 200 steps`;
+  const beta = bad.filter((t) => t.beta_violations > 0).length;
+  const track = bad.filter((t) => t.beta_violations === 0 && t.track_violations > 0).length;
+  const coll = bad.filter((t) => t.beta_violations === 0 && t.track_violations === 0 && t.collision_violations > 0).length;
+  const slow = bad.length - beta - track - coll;
+  const parts = [];
+  if (beta) parts.push(`${beta} with a car past |β| = 45°`);
+  if (track) parts.push(`${track} with a car off the track`);
+  if (coll) parts.push(`${coll} with cars within 4 m`);
+  if (slow) parts.push(`${slow} clean but short of 2 laps at the episode cap`);
+  return parts.join(', ');
+}
+
 function build(p) {
   const A = read(p.a.file), B = read(p.b.file);
   if (!A || !B) return { ...p, missing: [!A && p.a.file, !B && p.b.file].filter(Boolean) };
@@ -99,7 +123,7 @@ function build(p) {
   else if (successTie) parts.push(`${countText} (Wilson 95 % intervals overlap: not distinguishable)`);
   else { const w = ka > kb ? 'a' : 'b'; claims.push(w); parts.push(`${countText} (${short(p[w])} better; Wilson 95 % intervals apart)`); }
   const cmps = car
-    ? [compare(p, A, B, 'lap_2_time', { what: '2 laps', unit: ' s', digits: 1, better: 'low' }),
+    ? [lapsCompare(p, A, B),
        compare(p, A, B, 'reward_per_step', { what: 'reward/step', unit: '', digits: 2, better: 'high' })]
     : [compare(p, A, B, 'steps_to_goal', { what: 'steps to the goal', unit: '', digits: 1, better: 'low' })];
   for (const c of cmps.filter(Boolean)) {
@@ -111,6 +135,8 @@ function build(p) {
   const head = verdict === 'tie' ? `A tie: no difference the 95 % intervals show at n = ${n}`
     : verdict === 'mixed' ? `Mixed: each side is better on some outcome`
     : `${short(p[verdict])} does better than ${short(p[verdict === 'a' ? 'b' : 'a'])}`;
+  const fails = ['a', 'b'].map((id) => [id, failures(id === 'a' ? A : B, car)]).filter(([, f]) => f);
+  if (fails.length) parts.push(`not successful: ${fails.map(([id, f]) => `${short(p[id])} ${f}`).join('; ')}`);
   const sentence = `${head}. ${short(p.a)} vs ${short(p.b)}, ${n} seeds each, mean [95 % interval]: ${parts.join('; ')}.`;
 
   // The typical seed: paired difference in the main outcome closest to its median.
@@ -120,10 +146,16 @@ function build(p) {
   const diffs = A.trials.filter((t) => bySeed.has(t.seed)).map((t) => ({ seed: t.seed, d: value(t) - value(bySeed.get(t.seed)), a: t, b: bySeed.get(t.seed) }));
   const sorted = diffs.map((x) => x.d).sort((x, y) => x - y);
   const med = sorted.length % 2 ? sorted[(sorted.length - 1) / 2] : 0.5 * (sorted[sorted.length / 2 - 1] + sorted[sorted.length / 2]);
-  const pick = diffs.reduce((best, x) => (Math.abs(x.d - med) < Math.abs(best.d - med) ? x : best), diffs[0]);
-  const outcome = (t) => (car ? (t.lap_2_time != null ? `${t.lap_2_time.toFixed(1)} s for 2 laps${t.success ? '' : ', with violations'}` : `${t.laps} laps${t.success ? '' : ', with violations'}`)
+  // Ties (e.g. every seed has the same completion difference) go to the seed whose reward-per-step
+  // difference is closest to its median.
+  const rd = diffs.map((x) => x.a.reward_per_step - x.b.reward_per_step).sort((x, y) => x - y);
+  const rmed = rd.length % 2 ? rd[(rd.length - 1) / 2] : 0.5 * (rd[rd.length / 2 - 1] + rd[rd.length / 2]);
+  const score = (x) => [Math.abs(x.d - med), Math.abs(x.a.reward_per_step - x.b.reward_per_step - rmed)];
+  const pick = diffs.reduce((best, x) => { const [s1, s2] = score(x), [b1, b2] = score(best); return s1 < b1 - 1e-12 || (Math.abs(s1 - b1) <= 1e-12 && s2 < b2) ? x : best; }, diffs[0]);
+  const outcome = (t) => (car ? (t.lap_2_time != null ? `${t.lap_2_time.toFixed(1)} s for 2 laps${t.success ? '' : ', with violations'}` : `${t.laps} lap${t.laps === 1 ? '' : 's'}${t.beta_violations || t.track_violations || t.collision_violations ? ', with violations' : ''} in ${t.steps} steps`)
     : (t.reached_goal || t.success ? `goal in ${t.steps_to_goal} steps` : 'no goal'));
-  const seedNote = `Start seed ${pick.seed} is a typical race (its ${main === 'success' ? 'completion' : main.replaceAll('_', ' ')} difference is the median one): ${short(p.a)} ${outcome(pick.a)}, ${short(p.b)} ${outcome(pick.b)}.`;
+  const tied = diffs.filter((x) => Math.abs(x.d - med) <= 1e-12).length > 1;
+  const seedNote = `Start seed ${pick.seed} shows the typical outcome (the median paired difference in ${main === 'success' ? 'completion' : main.replaceAll('_', ' ').replace('lap 2 time', '2-lap time')}${tied ? ', then in reward per step' : ''}): ${short(p.a)} ${outcome(pick.a)}, ${short(p.b)} ${outcome(pick.b)}.`;
 
   const numbers = {
     n, completed: { a: [ka, A.trials.length], b: [kb, B.trials.length] },

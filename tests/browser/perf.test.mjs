@@ -1,5 +1,6 @@
 // Speed in headless Chromium: control steps per second per controller and the page's frame
-// rate, for the default race at ×1 (real time = 10 steps/s), the 1-car race at 1125 effective
+// rate, for the default race (the scenario DEFAULT_SCENARIO of www/scenarios.js) at ×1 (real
+// time = 10 steps/s), the 4-car scenario at 750 (MPPI 750 against CE 150×5) at ×1, the 1-car race at 1125 effective
 // samples (MPPI 1125 against CE 375×3) as fast as it goes, and 4 cars (MPPI 1500 against
 // CE 375×4) at ×1. The figures are written to test-artifacts/perf.json. The assertions are
 // lenient (the machine is shared); MPOPI_PERF_STRICT=1 demands the speed issue's targets:
@@ -44,6 +45,7 @@ test('speed in headless Chromium', async (t) => {
   const race1125 = 'env=car-racing&cars=1&a.method=mppi&a.samples=1125&b.method=ce&b.samples=375&b.ais_iterations=3';
   const cars4 = 'env=car-racing&cars=4&a.method=mppi&a.samples=1500&b.method=ce&b.samples=375&b.ais_iterations=4';
   results.default_x1 = await measure(context, '');
+  results.cars4_750_x1 = await measure(context, 'scenario=cars4-750');
   results.race1125_max = await measure(context, `${race1125}&speed=max`);
   results.cars4_x1 = await measure(context, cars4);
   fs.writeFileSync(path.join(ARTIFACTS, 'perf.json'), JSON.stringify(results, null, 2) + '\n');
@@ -59,6 +61,7 @@ test('speed in headless Chromium', async (t) => {
   assert.ok(d.fpsMean >= (strict ? 55 : 30), `frame rate ${d.fpsMean}`);
   atLeast(results.race1125_max, '1-car race at 1125, as fast as it goes', strict ? 30 : 8);
   atLeast(results.cars4_x1, '4 cars at ×1', strict ? 10 : 3);
+  atLeast(results.cars4_750_x1, '4 cars at 750 at ×1', strict ? 10 : 3);
   if (strict) assert.ok(results.cars4_x1.fpsMean >= 55, `4-car frame rate ${results.cars4_x1.fpsMean}`);
   for (const r of Object.values(results)) assert.deepEqual(r.errors, []);
 });
