@@ -27,7 +27,7 @@ const PRESETS = [
   { id: 'mountain-car-40', watch: 'the position curve: both rock back and forth to build up speed; with the same 40 rollouts per step CE 20×2 reaches the goal in fewer steps on average (the typical seed shows a small gap; some seeds show none).', title: 'MountainCar at 40: MPPI 40 vs CE 20×2', env: 'mountain-car', cars: 1,
     a: { method: 'mppi', samples: 40, ais_iterations: 1, file: 'mountain-car-40-mppi' },
     b: { method: 'ce', samples: 20, ais_iterations: 2, file: 'mountain-car-40-ce-20x2' } },
-  { id: 'cars4-split', watch: 'whether more AIS iterations with fewer samples each (150×5) or fewer, larger batches (375×2) drive cleaner or faster: the Violations and Lap times rows.', title: '4 cars, CE at 750, two splits: 375×2 vs 150×5', env: 'car-racing', cars: 4,
+  { id: 'cars4-split', watch: 'the same method and budget split two ways: 150×5 keeps all four cars clean and fast; 375×2, with a single adaptation step, leaves its cars far slower (see the Lap times row), and on some seeds one slides past |β| = 45°.', title: '4 cars, CE at 750, two splits: 375×2 vs 150×5', env: 'car-racing', cars: 4,
     a: { method: 'ce', samples: 375, ais_iterations: 2, file: 'cars4-750-ce-375x2' },
     b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' } },
   { id: 'car1-1125', watch: 'the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second: at this generous budget the measured seeds show no difference between adding samples and adapting.', title: '1 car at 1125: MPPI 1125 vs CE 375×3', env: 'car-racing', cars: 1,
@@ -37,8 +37,9 @@ const PRESETS = [
 
 // The scenario the page opens on: the clearest measured difference that runs in real time on a
 // 2-core machine (see the report of issue 9 for the steps/s measured in headless Chromium).
-const DEFAULT = process.env.MPOPI_DEFAULT_SCENARIO || 'cars4-750';
-const DEFAULT_WHY = process.env.MPOPI_DEFAULT_WHY ? `: ${process.env.MPOPI_DEFAULT_WHY}` : '';
+const DEFAULT = 'cars4-750';
+const DEFAULT_WHY = ': the clearest measured difference (0/10 against 10/10 clean 2-lap finishes) that runs in real time on 2 cores '
+  + '(headless Chromium: 10 steps/s per side at ×1, about 17 as fast as it goes)';
 
 const LABEL = { mppi: 'MPPI', ce: 'CE', cma: 'CMA-ES', pmc: 'PMC', mu: 'μ-AIS', 'mu-sigma': 'μΣ-AIS' };
 const short = (s) => `${LABEL[s.method]} ${s.method === 'mppi' ? s.samples : `${s.samples}×${s.ais_iterations}`}`;

@@ -6,6 +6,84 @@
 // `verdict`: 'a' or 'b' (that side wins every outcome that differs), 'mixed', or 'tie'.
 export const SCENARIOS = [
   {
+    "id": "cars4-750",
+    "title": "4 cars at 750: MPPI 750 vs CE 150×5",
+    "watch": "the laps counter and the |β| curve: CE’s five adapted batches keep all four of its cars on a clean line, lap after lap; MPPI’s single cloud of 750 samples over 8 action channels drives its cars far slower, and on some seeds one slides past |β| = 45°. CE finishes 2 laps in about 190 s at ×1.",
+    "env": "car-racing",
+    "cars": 4,
+    "seed": 7,
+    "verdict": "b",
+    "a": {
+      "method": "mppi",
+      "samples": 750,
+      "ais_iterations": 1
+    },
+    "b": {
+      "method": "ce",
+      "samples": 150,
+      "ais_iterations": 5
+    },
+    "sentence": "CE 150×5 does better than MPPI 750. MPPI 750 vs CE 150×5, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 0/10 vs 10/10 (CE 150×5 better; Wilson 95 % intervals apart); lap 1 147.5 [143.1, 151.8] s vs 95.2 [93.8, 96.5] s over 8 and 10 finished races (CE 150×5 better); reward/step -154.96 [-328.28, 18.36] vs 49.51 [48.43, 50.59] (CE 150×5 better); not successful: MPPI 750 4 with a car past |β| = 45°, 6 clean but short of 2 laps at the episode cap.",
+    "seedNote": "Start seed 7 shows the typical outcome (the median paired difference in completion, then in reward per step): MPPI 750 1 lap in 2500 steps, CE 150×5 188.0 s for 2 laps.",
+    "numbers": {
+      "n": 10,
+      "completed": {
+        "a": [
+          0,
+          10
+        ],
+        "b": [
+          10,
+          10
+        ]
+      },
+      "wilson": {
+        "a": [
+          0,
+          0.278
+        ],
+        "b": [
+          0.722,
+          1
+        ]
+      },
+      "lap_1_time": {
+        "a": [
+          147.463,
+          143.144,
+          151.781
+        ],
+        "b": [
+          95.15,
+          93.831,
+          96.469
+        ],
+        "winner": "b"
+      },
+      "reward_per_step": {
+        "a": [
+          -154.957,
+          -328.277,
+          18.363
+        ],
+        "b": [
+          49.51,
+          48.432,
+          50.587
+        ],
+        "winner": "b"
+      }
+    },
+    "commands": [
+      "mpopi run --env car-racing --cars 4 --planner mppi --samples 750 --trials 10 --seed 1 --json",
+      "mpopi run --env car-racing --cars 4 --planner ce --samples 150 --iterations 5 --trials 10 --seed 1 --json"
+    ],
+    "files": [
+      "results/scenarios/cars4-750-mppi-750.jsonl",
+      "results/scenarios/cars4-750-ce-150x5.jsonl"
+    ]
+  },
+  {
     "id": "car1-starved",
     "title": "1 starved car: MPPI 150 vs CMA-ES 50×3",
     "watch": "the lap times and the reward curve: with 150 rollouts per step, CMA-ES’s three adapted batches find a faster line than MPPI’s single batch, and the two cars drift apart lap by lap. Pause and drag AIS iteration to see CMA’s cloud tighten.",
@@ -24,7 +102,7 @@ export const SCENARIOS = [
       "ais_iterations": 3
     },
     "sentence": "CMA-ES 50×3 does better than MPPI 150. MPPI 150 vs CMA-ES 50×3, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 10/10 vs 10/10 (both every time); 2 laps 101.1 [100.7, 101.5] s vs 96.0 [95.8, 96.2] s (CMA-ES 50×3 better); reward/step 44.50 [44.25, 44.76] vs 47.19 [47.05, 47.33] (CMA-ES 50×3 better).",
-    "seedNote": "Start seed 2 is a typical race (its lap 2 time difference is the median one): MPPI 150 101.6 s for 2 laps, CMA-ES 50×3 96.3 s for 2 laps.",
+    "seedNote": "Start seed 2 shows the typical outcome (the median paired difference in 2-lap time, then in reward per step): MPPI 150 101.6 s for 2 laps, CMA-ES 50×3 96.3 s for 2 laps.",
     "numbers": {
       "n": 10,
       "completed": {
@@ -86,10 +164,10 @@ export const SCENARIOS = [
   {
     "id": "mountain-car-40",
     "title": "MountainCar at 40: MPPI 40 vs CE 20×2",
-    "watch": "the position curve: both rock back and forth to build up speed; with the same 40 rollouts CE 20×2 usually needs fewer swings before it reaches the goal.",
+    "watch": "the position curve: both rock back and forth to build up speed; with the same 40 rollouts per step CE 20×2 reaches the goal in fewer steps on average (the typical seed shows a small gap; some seeds show none).",
     "env": "mountain-car",
     "cars": 1,
-    "seed": 12,
+    "seed": 278,
     "verdict": "b",
     "a": {
       "method": "mppi",
@@ -102,7 +180,7 @@ export const SCENARIOS = [
       "ais_iterations": 2
     },
     "sentence": "CE 20×2 does better than MPPI 40. MPPI 40 vs CE 20×2, 300 seeds each, mean [95 % interval]: goal reached 300/300 vs 300/300 (both every time); steps to the goal 94.9 [92.5, 97.3] vs 81.6 [80.1, 83.2] (CE 20×2 better).",
-    "seedNote": "Start seed 12 is a typical race (its steps to goal difference is the median one): MPPI 40 goal in 103 steps, CE 20×2 goal in 98 steps.",
+    "seedNote": "Start seed 278 shows the typical outcome (the median paired difference in steps to goal, then in reward per step): MPPI 40 goal in 78 steps, CE 20×2 goal in 73 steps.",
     "numbers": {
       "n": 300,
       "completed": {
@@ -149,9 +227,87 @@ export const SCENARIOS = [
     ]
   },
   {
+    "id": "cars4-split",
+    "title": "4 cars, CE at 750, two splits: 375×2 vs 150×5",
+    "watch": "the same method and budget split two ways: 150×5 keeps all four cars clean and fast; 375×2, with a single adaptation step, leaves its cars far slower (see the Lap times row), and on some seeds one slides past |β| = 45°.",
+    "env": "car-racing",
+    "cars": 4,
+    "seed": 6,
+    "verdict": "b",
+    "a": {
+      "method": "ce",
+      "samples": 375,
+      "ais_iterations": 2
+    },
+    "b": {
+      "method": "ce",
+      "samples": 150,
+      "ais_iterations": 5
+    },
+    "sentence": "CE 150×5 does better than CE 375×2. CE 375×2 vs CE 150×5, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 0/10 vs 10/10 (CE 150×5 better; Wilson 95 % intervals apart); lap 1 142.3 [139.8, 144.7] s vs 95.2 [93.8, 96.5] s over 9 and 10 finished races (CE 150×5 better); reward/step -105.56 [-233.46, 22.35] vs 49.51 [48.43, 50.59] (CE 150×5 better); not successful: CE 375×2 4 with a car past |β| = 45°, 6 clean but short of 2 laps at the episode cap.",
+    "seedNote": "Start seed 6 shows the typical outcome (the median paired difference in completion, then in reward per step): CE 375×2 1 lap in 2500 steps, CE 150×5 187.4 s for 2 laps.",
+    "numbers": {
+      "n": 10,
+      "completed": {
+        "a": [
+          0,
+          10
+        ],
+        "b": [
+          10,
+          10
+        ]
+      },
+      "wilson": {
+        "a": [
+          0,
+          0.278
+        ],
+        "b": [
+          0.722,
+          1
+        ]
+      },
+      "lap_1_time": {
+        "a": [
+          142.267,
+          139.841,
+          144.693
+        ],
+        "b": [
+          95.15,
+          93.831,
+          96.469
+        ],
+        "winner": "b"
+      },
+      "reward_per_step": {
+        "a": [
+          -105.556,
+          -233.461,
+          22.348
+        ],
+        "b": [
+          49.51,
+          48.432,
+          50.587
+        ],
+        "winner": "b"
+      }
+    },
+    "commands": [
+      "mpopi run --env car-racing --cars 4 --planner ce --samples 375 --iterations 2 --trials 10 --seed 1 --json",
+      "mpopi run --env car-racing --cars 4 --planner ce --samples 150 --iterations 5 --trials 10 --seed 1 --json"
+    ],
+    "files": [
+      "results/scenarios/cars4-750-ce-375x2.jsonl",
+      "results/scenarios/cars4-750-ce-150x5.jsonl"
+    ]
+  },
+  {
     "id": "car1-1125",
     "title": "1 car at 1125: MPPI 1125 vs CE 375×3",
-    "watch": "the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second — at a generous budget adding samples works as well as adapting.",
+    "watch": "the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second: at this generous budget the measured seeds show no difference between adding samples and adapting.",
     "env": "car-racing",
     "cars": 1,
     "seed": 2,
@@ -167,7 +323,7 @@ export const SCENARIOS = [
       "ais_iterations": 3
     },
     "sentence": "A tie: no difference the 95 % intervals show at n = 10. MPPI 1125 vs CE 375×3, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 10/10 vs 10/10 (both every time); 2 laps 95.4 [95.3, 95.6] s vs 95.5 [95.3, 95.7] s (tie); reward/step 47.39 [47.32, 47.46] vs 47.42 [47.31, 47.54] (tie).",
-    "seedNote": "Start seed 2 is a typical race (its lap 2 time difference is the median one): MPPI 1125 95.4 s for 2 laps, CE 375×3 95.2 s for 2 laps.",
+    "seedNote": "Start seed 2 shows the typical outcome (the median paired difference in 2-lap time): MPPI 1125 95.4 s for 2 laps, CE 375×3 95.2 s for 2 laps.",
     "numbers": {
       "n": 10,
       "completed": {
@@ -228,5 +384,5 @@ export const SCENARIOS = [
   }
 ];
 
-/** The scenario the page opens on. */
-export const DEFAULT_SCENARIO = 'car1-starved';
+/** The scenario the page opens on: the clearest measured difference (0/10 against 10/10 clean 2-lap finishes) that runs in real time on 2 cores (headless Chromium: 10 steps/s per side at ×1, about 17 as fast as it goes). */
+export const DEFAULT_SCENARIO = 'cars4-750';
