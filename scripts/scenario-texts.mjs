@@ -18,7 +18,7 @@ const OUT = path.join(ROOT, 'www', 'scenarios.js');
 
 // The presets: env, cars and each side's planner; `file` is the measurement, `cli` its flags.
 const PRESETS = [
-  { id: 'cars4-750', watch: 'the laps counter and the |β| curve: CE’s five adapted batches keep all four of its cars on a clean line, lap after lap; MPPI’s single cloud of 750 samples over 8 action channels drives its cars far slower, and on some seeds one slides past |β| = 45°. CE finishes 2 laps in about 190 s at ×1.', title: '4 cars at 750: MPPI 750 vs CE 150×5', env: 'car-racing', cars: 4,
+  { id: 'cars4-750', watch: 'the Speed curve and the Laps row: CE’s five adapted batches keep all four of its cars on a clean, fast line (mean speed {mean:b:mean_speed} against {mean:a:mean_speed} m/s over the measured seeds); MPPI’s single cloud of 750 samples over 8 action channels crawls, and on some seeds one of its cars slides past |β| = 45°. On this seed CE finishes 2 laps at {seed:b:lap_2_time} s; MPPI has {seed:a:laps} lap at the {seed:a:steps}-step cap.', title: '4 cars at 750: MPPI 750 vs CE 150×5', env: 'car-racing', cars: 4,
     a: { method: 'mppi', samples: 750, ais_iterations: 1, file: 'cars4-750-mppi-750' },
     b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' } },
   { id: 'car1-starved', watch: 'the lap times and the reward curve: with 150 rollouts per step, CMA-ES’s three adapted batches find a faster line than MPPI’s single batch, and the two cars drift apart lap by lap. Pause and drag AIS iteration to see CMA’s cloud tighten.', title: '1 starved car: MPPI 150 vs CMA-ES 50×3', env: 'car-racing', cars: 1,
@@ -108,6 +108,14 @@ function failures(X, car) {
   return parts.join(', ');
 }
 
+/** Fills {mean:SIDE:FIELD} (the measured mean) and {seed:SIDE:FIELD} (the start seed's value). */
+function fill(text, A, B, pick) {
+  return text.replace(/\{(mean|seed):(a|b):(\w+)\}/g, (_, kind, side, field) => {
+    const v = kind === 'mean' ? (side === 'a' ? A : B).summary[field].mean : pick[side][field];
+    return Number.isInteger(v) ? String(v) : v.toFixed(1);
+  });
+}
+
 function build(p) {
   const A = read(p.a.file), B = read(p.b.file);
   if (!A || !B) return { ...p, missing: [!A && p.a.file, !B && p.b.file].filter(Boolean) };
@@ -164,7 +172,7 @@ function build(p) {
   };
   for (const c of cmps.filter(Boolean)) numbers[c.key] = { a: [num(c.a.mean, 3), num(c.a.lo, 3), num(c.a.hi, 3)], b: [num(c.b.mean, 3), num(c.b.lo, 3), num(c.b.hi, 3)], winner: c.winner };
   return {
-    id: p.id, title: p.title, watch: p.watch, env: p.env, cars: p.cars, seed: pick.seed, verdict,
+    id: p.id, title: p.title, watch: fill(p.watch, A, B, pick), env: p.env, cars: p.cars, seed: pick.seed, verdict,
     a: { method: p.a.method, samples: p.a.samples, ais_iterations: p.a.ais_iterations },
     b: { method: p.b.method, samples: p.b.samples, ais_iterations: p.b.ais_iterations },
     sentence, seedNote, numbers,

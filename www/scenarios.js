@@ -8,7 +8,7 @@ export const SCENARIOS = [
   {
     "id": "cars4-750",
     "title": "4 cars at 750: MPPI 750 vs CE 150×5",
-    "watch": "the laps counter and the |β| curve: CE’s five adapted batches keep all four of its cars on a clean line, lap after lap; MPPI’s single cloud of 750 samples over 8 action channels drives its cars far slower, and on some seeds one slides past |β| = 45°. CE finishes 2 laps in about 190 s at ×1.",
+    "watch": "the Speed curve and the Laps row: CE’s five adapted batches keep all four of its cars on a clean, fast line (mean speed 12.5 against 7.7 m/s over the measured seeds); MPPI’s single cloud of 750 samples over 8 action channels crawls, and on some seeds one of its cars slides past |β| = 45°. On this seed CE finishes 2 laps at 188 s; MPPI has 1 lap at the 2500-step cap.",
     "env": "car-racing",
     "cars": 4,
     "seed": 7,
