@@ -275,7 +275,7 @@ export class Experiment {
     ctx.font = `10px ${FONT}`;
     ctx.fillStyle = '#8b949e';
     ctx.textBaseline = 'middle';
-    ctx.fillText({ lap_2_time: '2 laps (s) per seed · lower is better · × not finished', reward_per_step: 'reward per step per seed (no one finished 2 laps)', steps_to_goal: 'steps to the goal per seed · lower is better · × no goal' }[field], L, 6);
+    ctx.fillText({ lap_2_time: '2 laps (s) per seed · × unfinished', reward_per_step: 'reward/step per seed (none finished)', steps_to_goal: 'steps to goal per seed · × no goal' }[field], L, 6);
     if (!vals.length) return;
     let lo = Math.min(...vals), hi = Math.max(...vals);
     if (hi - lo < 1e-9) { lo -= 1; hi += 1; }

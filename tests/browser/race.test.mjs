@@ -50,8 +50,9 @@ test(`default race: the scenario ${SC.title}`, async (t) => {
   await t.test('the trajectory layer is drawn in the controllers\u2019 colours', async () => {
     await page.click('#btn-play'); // pause
     await waitStatus(page, (s) => s.inspecting && s.a.inspectedIterations > 0 && s.b.inspectedIterations > 0, null, 15000);
-    await page.selectOption('#sel-view', 'track');
-    await page.waitForTimeout(300);
+    // Close-ups: at the start of a 4-car race the clouds are short, too small to count on the whole track.
+    await page.selectOption('#sel-view', 'closeup');
+    await page.waitForTimeout(400);
     await frames(page, 5);
     const withSamples = await canvasStats(page, { orange: ORANGE, blue: BLUE });
     assert.ok(withSamples.counts.orange > 30, `orange plan/car pixels: ${withSamples.counts.orange}`);
