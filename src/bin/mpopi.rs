@@ -351,7 +351,7 @@ fn distance_share(env: &CarRacing, steps: usize) {
         query_time = query_time.min(t0.elapsed().as_secs_f64());
     }
     println!(
-        "  distance query: {:.0} ns each, {:.1}% of an MPPI 1000x1 step with {cars} car(s) (checksum {:.1})",
+        "  scalar distance query: {:.0} ns each, {:.1}% of an MPPI 1000x1 step with {cars} car(s) if made one by one (the batched rollout queries a lane register at once; checksum {:.1})",
         query_time / queries as f64 * 1e9,
         100.0 * query_time / step_time,
         sum
