@@ -71,7 +71,9 @@ pub struct Cma {
     order: Vec<usize>,
     delta_w: Vec<f64>,
     white: Vec<f64>,
-    delta: Vec<f64>,
+    deltas: Vec<f64>,
+    scales: Vec<f64>,
+    whitened: Vec<f64>,
 }
 
 impl Cma {
@@ -90,7 +92,9 @@ impl Cma {
             order: Vec::new(),
             delta_w: vec![0.0; n],
             white: vec![0.0; n],
-            delta: vec![0.0; n],
+            deltas: Vec::new(),
+            scales: Vec::new(),
+            whitened: Vec::new(),
         }
     }
 
@@ -158,38 +162,43 @@ impl Ais for Cma {
         let mut upper = vec![0.0; n * n];
         for i in 0..n {
             for j in i..n {
-                upper[i * n + j] = keep * self.c[(i, j)] + k.c_1 * self.p_c[i] * self.p_c[j];
+                // C is exactly symmetric, so (j, i) — contiguous in the column-major C — is (i, j).
+                upper[i * n + j] = keep * self.c[(j, i)] + k.c_1 * self.p_c[i] * self.p_c[j];
             }
         }
+        // δ = ε/σ of every sample with a non-zero weight, in rank order; those with negative
+        // weights are whitened together: ‖C^{-1/2} δ‖² via A_C⁻¹ δ = σ A⁻¹ δ.
+        self.deltas.clear();
+        self.scales.clear();
         for (rank, &s) in self.order.iter().enumerate() {
-            let w = k.weights[rank];
-            if w == 0.0 {
-                continue;
+            if k.weights[rank] != 0.0 {
+                self.deltas.extend(batch.sample(s).iter().map(|e| e / sigma));
+                self.scales.push(k.weights[rank]);
             }
-            for (d, e) in self.delta.iter_mut().zip(batch.sample(s)) {
-                *d = e / sigma;
+        }
+        self.whitened.clear();
+        for (t, &w) in self.scales.iter().enumerate() {
+            if w < 0.0 {
+                self.whitened.extend_from_slice(&self.deltas[t * n..(t + 1) * n]);
             }
-            let w0 = if w >= 0.0 {
-                w
+        }
+        proposal.whiten_in_place(&mut self.whitened);
+        let mut negative = self.whitened.chunks_exact(n);
+        for w in self.scales.iter_mut() {
+            let w0 = if *w >= 0.0 {
+                *w
             } else {
-                // ‖C^{-1/2} δ‖² via A_C⁻¹ δ = σ A⁻¹ δ.
-                proposal.whiten(&self.delta, &mut self.white);
-                let norm2 = sigma * sigma * self.white.iter().map(|x| x * x).sum::<f64>();
+                let white = negative.next().expect("one whitened row per negative weight");
+                let norm2 = sigma * sigma * white.iter().map(|x| x * x).sum::<f64>();
                 if norm2 > 0.0 {
-                    nf * w / norm2
+                    nf * *w / norm2
                 } else {
                     0.0
                 }
             };
-            let scale = k.c_mu * w0;
-            for i in 0..n {
-                let si = scale * self.delta[i];
-                let row = &mut upper[i * n + i..(i + 1) * n];
-                for (r, d) in row.iter_mut().zip(&self.delta[i..]) {
-                    *r += si * d;
-                }
-            }
+            *w = k.c_mu * w0;
         }
+        rank_mu_update(&mut upper, &self.deltas, &self.scales, n);
         for i in 0..n {
             for j in i..n {
                 let v = upper[i * n + j];
@@ -204,4 +213,37 @@ impl Ais for Cma {
         proposal.mean.iter_mut().zip(&self.delta_w).for_each(|(u, d)| *u += sigma * d);
         Flow::Continue
     }
+}
+
+/// upper[i][j] += Σ_t scale_t δ_t[i] δ_t[j] for j ≥ i, the samples t added in order (rows taken
+/// in blocks that stay in cache; every element sums in the same order at every vector width).
+fn rank_mu_update(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx512f") {
+        // SAFETY: the CPU has AVX-512F, checked just above.
+        return unsafe { rank_mu_avx512(upper, deltas, scales, n) };
+    }
+    rank_mu_blocks(upper, deltas, scales, n)
+}
+
+#[inline(always)]
+fn rank_mu_blocks(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
+    const BLOCK: usize = 16;
+    for i0 in (0..n).step_by(BLOCK) {
+        for (delta, &scale) in deltas.chunks_exact(n).zip(scales) {
+            for i in i0..(i0 + BLOCK).min(n) {
+                let si = scale * delta[i];
+                let row = &mut upper[i * n + i..(i + 1) * n];
+                for (r, d) in row.iter_mut().zip(&delta[i..]) {
+                    *r += si * d;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn rank_mu_avx512(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
+    rank_mu_blocks(upper, deltas, scales, n)
 }

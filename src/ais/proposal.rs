@@ -153,26 +153,40 @@ impl Proposal {
 
     /// Writes y = A⁻¹ v (forward substitution): whitens a vector drawn from N(0, Σ′).
     pub fn whiten(&self, v: &[f64], y: &mut [f64]) {
+        y.copy_from_slice(v);
+        self.whiten_in_place(y);
+    }
+
+    /// Replaces every row v of `rows` (sequences of length mT, one after another) by A⁻¹ v. A
+    /// dense factor is applied to lanes of rows at once, each lane in the scalar order, so the
+    /// result does not depend on the lane width or on how many rows come together.
+    pub fn whiten_in_place(&self, rows: &mut [f64]) {
+        let n = self.dim();
         match &self.factor {
             Factor::Diagonal(s) => {
-                for ((yi, &vi), &si) in y.iter_mut().zip(v).zip(s) {
-                    *yi = vi / si;
+                for row in rows.chunks_exact_mut(n) {
+                    row.iter_mut().zip(s).for_each(|(y, si)| *y /= si);
                 }
             }
             Factor::Dense(a) => {
-                let mut off = 0;
-                for i in 0..v.len() {
-                    let row = &a[off..off + i + 1];
-                    let partial: f64 = row[..i].iter().zip(&y[..i]).map(|(aij, yj)| aij * yj).sum();
-                    y[i] = (v[i] - partial) / row[i];
-                    off += i + 1;
+                #[cfg(target_arch = "x86_64")]
+                {
+                    if std::arch::is_x86_feature_detected!("avx512f") {
+                        // SAFETY: the CPU has AVX-512F, checked just above.
+                        return unsafe { whiten_avx512(a, n, rows) };
+                    }
+                    if std::arch::is_x86_feature_detected!("avx2") {
+                        // SAFETY: the CPU has AVX2, checked just above.
+                        return unsafe { whiten_avx2(a, n, rows) };
+                    }
                 }
+                whiten_lanes::<8>(a, n, rows)
             }
             Factor::LowRank { .. } => {
                 // Not on any hot path (CMA-ES, the one caller, keeps a dense factor).
                 let mut dense = self.clone();
                 dense.set_dense(&self.covariance()).expect("D + VVᵀ with D > 0 is positive definite");
-                dense.whiten(v, y);
+                dense.whiten_in_place(rows);
             }
         }
     }
@@ -260,4 +274,48 @@ fn low_rank(std: &[f64], vectors: &[f64], rows: &mut [f64], extra: &[f64]) {
 #[target_feature(enable = "avx512f")]
 unsafe fn low_rank_avx512(std: &[f64], vectors: &[f64], rows: &mut [f64], extra: &[f64]) {
     low_rank(std, vectors, rows, extra)
+}
+
+/// A⁻¹ v for every row of `rows` by forward substitution, W rows at a time: y_i =
+/// (v_i − Σ_{j<i} A[i][j] y_j) / A[i][i], the sum from −0 in the order of j.
+#[inline(always)]
+fn whiten_lanes<const W: usize>(a: &[f64], n: usize, rows: &mut [f64]) {
+    let count = rows.len() / n;
+    let mut yt = vec![Lanes::<W>::splat(0.0); n];
+    for group in (0..count).step_by(W) {
+        let used = W.min(count - group);
+        for (j, y) in yt.iter_mut().enumerate() {
+            for l in 0..W {
+                // Unused lanes whiten a copy of the last row (finite, discarded).
+                y.0[l] = rows[(group + l.min(used - 1)) * n + j];
+            }
+        }
+        let mut off = 0;
+        for i in 0..n {
+            let row = &a[off..off + i + 1];
+            let mut acc = Lanes::<W>::splat(-0.0);
+            for (&aij, &yj) in row[..i].iter().zip(&yt[..i]) {
+                acc = acc + Lanes::splat(aij) * yj;
+            }
+            yt[i] = (yt[i] - acc) / Lanes::splat(row[i]);
+            off += i + 1;
+        }
+        for (j, y) in yt.iter().enumerate() {
+            for l in 0..used {
+                rows[(group + l) * n + j] = y.0[l];
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn whiten_avx512(a: &[f64], n: usize, rows: &mut [f64]) {
+    whiten_lanes::<32>(a, n, rows)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn whiten_avx2(a: &[f64], n: usize, rows: &mut [f64]) {
+    whiten_lanes::<16>(a, n, rows)
 }
