@@ -234,6 +234,26 @@ fn braking_slows_and_never_reverses() {
     assert!(s.vx.abs() < 0.15);
 }
 
+/// The brake hold acts only at a standstill: a car sliding sideways at 15 m/s whose V_x crosses
+/// zero under brake follows the literal reference dynamics, bit for bit, V_x changing sign.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn brake_hold_leaves_a_spin_to_the_reference_dynamics() {
+    let held = X1Params::default();
+    let literal = X1Params { brake_hold: false, ..X1Params::default() };
+    let spin = CarState { vx: 0.6, vy: 15.0, r: -1.5, delta: 0.1, ..CarState::new(0.0, 0.0, 0.3, 0.6) };
+    let (mut a, mut b) = (spin, spin);
+    let mut crossed = false;
+    for _ in 0..5 {
+        let before = a.vx;
+        held.step(&mut a, 0.5, -1.0);
+        literal.step(&mut b, 0.5, -1.0);
+        assert_eq!(a, b, "a spin must not be held");
+        crossed |= before > 0.0 && a.vx < 0.0 || before < 0.0 && a.vx > 0.0;
+    }
+    assert!(crossed, "this spin's V_x changes sign under brake");
+}
+
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn yaw_stays_wrapped() {
@@ -584,4 +604,4 @@ fn bit_identical_trajectory_fingerprint() {
     assert_eq!(h, FINGERPRINT, "fingerprint {h:#018x}");
 }
 
-const FINGERPRINT: u64 = 0x7de4_3a65_195d_8370;
+const FINGERPRINT: u64 = 0x9a3c_cdc4_1da0_478e;

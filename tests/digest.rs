@@ -12,7 +12,7 @@ use mpopi::{Method, PlannerSettings};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 const MOUNTAIN_CAR_GOLDEN: u64 = 0xfb78_00c8_461c_4f28;
-const CAR_RACING_GOLDEN: u64 = 0x864f_eaad_48c9_8244;
+const CAR_RACING_GOLDEN: u64 = 0x622f_0c1c_0655_307f;
 
 fn mountain_car_digest() -> u64 {
     let mut total = 0u64;

@@ -67,3 +67,14 @@ fn mpopi_ce_with_20_samples_and_2_iterations_reaches_the_goal() {
         assert_eq!(a.digest, b.digest);
     }
 }
+
+/// Actions outside [−1, 1] act as the bound, as in gymnasium's MountainCarContinuous.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn out_of_range_actions_are_clamped() {
+    let (mut a, mut b) = (MountainCar::new(), MountainCar::new());
+    for _ in 0..30 {
+        assert_eq!(a.step(&[7.5]), b.step(&[1.0]));
+    }
+    assert_eq!(a, b);
+}

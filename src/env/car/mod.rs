@@ -9,7 +9,7 @@ pub mod model;
 pub mod tire;
 pub mod track;
 
-pub use model::{CarLanes, CarState, X1Params};
+pub use model::{CarLanes, CarState, X1Params, BRAKE_HOLD_SPEED};
 pub use tire::fiala;
 pub use track::{DistanceMode, Nearest, Track, HALF_WIDTH};
 

@@ -9,6 +9,10 @@ use crate::lanes::{sincos, sincos_small, Lane};
 /// Degrees to radians with plain arithmetic (no `std` float intrinsics).
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
+/// Speed (m/s) below which [`X1Params::brake_hold`] may hold V_x at 0: a standstill, well above
+/// the reference's ±0.11 m/s chatter and far below any slide.
+pub const BRAKE_HOLD_SPEED: f64 = 0.5;
+
 /// Vehicle and integration parameters of Stanford's X1 as used by every MPOPIS run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct X1Params {
@@ -57,8 +61,10 @@ pub struct X1Params {
     /// Gravitational acceleration g: 9.81 m/s².
     pub g: f64,
     /// Brake hold: `true` (default) sets V_x to 0 instead of letting a braking/coasting substep
-    /// flip its sign. The reference lacks this and chatters by ≈ ±0.11 m/s around V_x = 0 under
-    /// sustained brake; `false` reproduces that literally. It never acts while V_x stays clear of 0.
+    /// flip its sign, but only at a standstill (speed |v| below [`BRAKE_HOLD_SPEED`]). The
+    /// reference lacks this and chatters by ≈ ±0.11 m/s around V_x = 0 under sustained brake;
+    /// `false` reproduces that literally. A car sliding or spinning faster than that follows the
+    /// reference dynamics exactly, V_x changing sign included.
     pub brake_hold: bool,
 }
 
@@ -182,20 +188,20 @@ impl X1Params {
     /// One substep of lanes that all drive forward (V_x > 0), with the forward axle forces.
     ///
     /// tan α follows from velocity ratios without any arctangent: tan α_r = (V_y − b r)/V_x and
-    /// tan α_f = tan(θ − δ) = (t − tan δ)/(1 + t tan δ) with t = (V_y + a r)/V_x. Since |θ| < π/2
-    /// and |δ| < π/2, |α_f| < π/2 exactly when 1 + t tan δ > 0, and sign(α_f) = sign(t − tan δ).
+    /// tan α_f = tan(θ − δ) = (t − tan δ)/(1 + t tan δ) with t = (V_y + a r)/V_x, i.e.
+    /// (N cos δ − V_x sin δ)/(V_x cos δ + N sin δ) with N = V_y + a r (one division). Since
+    /// |θ| < π/2 and |δ| < π/2 (so V_x cos δ > 0), |α_f| < π/2 exactly when the denominator is
+    /// positive, and sign(α_f) = sign(numerator).
     #[inline(always)]
     fn substep_forward<L: Lane>(&self, s: &mut CarLanes<L>, forward: &Axles<L>, pedal: &Pedal<L>, sd: L, cd: L) {
         let p = self;
         let f_aero = L::splat(p.cd0) + L::splat(p.cd1) * s.vx.abs();
-        let inv_vx = L::splat(1.0) / s.vx;
-        let t = (s.vy + L::splat(p.a) * s.r) * inv_vx;
-        let tan_delta = sd / cd;
+        let lateral = s.vy + L::splat(p.a) * s.r;
+        let front_num = lateral * cd - s.vx * sd;
+        let front_den = s.vx * cd + lateral * sd;
+        let tau_r = (s.vy - L::splat(p.b) * s.r) / s.vx;
         let one = L::splat(1.0);
-        let den = one + t * tan_delta;
-        let tau_r = (s.vy - L::splat(p.b) * s.r) * inv_vx;
-        let front_tan = t - tan_delta;
-        let fyf = forward.front.force_from_tan(front_tan / den, den.gt(L::splat(0.0)), front_tan.signum0());
+        let fyf = forward.front.force_from_tan(front_num / front_den, front_den.gt(L::splat(0.0)), front_num.signum0());
         let fyr = forward.rear.force_from_tan(tau_r, one.eq(one), tau_r.signum0());
         p.integrate(s, forward, pedal, fyf, fyr, f_aero, sd, cd);
     }
@@ -216,7 +222,8 @@ impl X1Params {
         let vx_new = s.vx + vx_dot * h;
         let zero = L::splat(0.0);
         let flips = (vx_new * s.vx).lt(zero);
-        let hold = if p.brake_hold { L::and(pedal.coast, flips) } else { L::and(flips, zero.lt(zero)) };
+        let standstill = (s.vx * s.vx + s.vy * s.vy).lt(L::splat(BRAKE_HOLD_SPEED * BRAKE_HOLD_SPEED));
+        let hold = if p.brake_hold { L::and(L::and(pedal.coast, flips), standstill) } else { L::and(flips, zero.lt(zero)) };
         s.vx = L::select(hold, zero, vx_new);
         s.vy = s.vy + vy_dot * h;
         // ψ advances by r·δt: its sin and cos follow by the angle-sum rule from the previous
