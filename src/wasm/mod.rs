@@ -19,19 +19,22 @@
 //! validating a configuration, reference defaults, the method list); `controller.rs` (the
 //! [`Controller`] type and its stats); `frames.rs` (the track geometry and the iteration objects
 //! of frames and inspections); `experiment.rs` (one whole seeded trial, as the CLI runs it, for the Experiment tab);
-//! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`).
+//! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`); `seed.rs` (a fresh seed from the
+//! platform's randomness, the page's "New seed").
 
 mod bench;
 mod config;
 mod controller;
 mod experiment;
 mod frames;
+mod seed;
 
 pub use bench::bench_car;
 pub use config::{default_settings, methods, validate};
 pub use controller::{Controller, CAR_STATE_LEN, STAT_NAMES};
 pub use experiment::run_trial;
 pub use frames::track_geometry;
+pub use seed::random_seed;
 
 use js_sys::{Object, Reflect};
 use std::sync::Mutex;
