@@ -23,6 +23,7 @@ const app = {
   view: 'auto',
   cap: DEFAULT_TRACE_CAP,
   scrub: null,     // shown AIS iteration while inspecting (null: the final one)
+  multiples: '',   // '' or the side ('a'|'b') whose AIS iterations are drawn side by side while inspecting
   fps: 0,
   dirty: true,
   chartsDirty: true,
@@ -468,7 +469,17 @@ function sceneOf() {
     env, view: app.view === 'auto' ? (insp ? 'closeup' : 'track') : app.view, sides, fps: app.fps,
     footLine: `${env === 'car-racing' ? `t = ${fmt(t, 1)} s` : `step ${t}`} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}`,
     thinNote: thin.length ? `samples drawn ${thin.join(' · ')}, thinned by rank` : null,
+    multiples: multiplesOf(sides, insp),
   };
+}
+
+/** Every AIS iteration of the side chosen in "Iterations" (while inspecting), or null. */
+function multiplesOf(sides, insp) {
+  const side = app.multiples && app.sides[app.multiples];
+  const scene = sides.find((x) => x.id === app.multiples);
+  if (!insp || !side || !scene || !side.inspection || !side.inspection.iterations.length) return null;
+  const its = side.inspection.iterations;
+  return { side: scene, iterations: its, shown: app.scrub == null ? its.length - 1 : Math.min(app.scrub, its.length - 1), step: side.inspection.step };
 }
 
 function drawInspector() {
@@ -499,6 +510,12 @@ function updateScrubber() {
   $('#scrub-hint').textContent = insp
     ? 'ℓ = 0: unadapted proposal'
     : 'Pause or Step first';
+}
+
+function setMultiples(value) {
+  app.multiples = value === 'a' || value === 'b' ? value : '';
+  $('#sel-multiples').value = app.multiples;
+  app.dirty = true;
 }
 
 // --- summary table and charts ------------------------------------------------------------------
@@ -707,7 +724,7 @@ window.mpopi = Object.freeze({
   /** Read-only status: per controller { steps, totalReward, laps, lastError, digest, ess, msPerStep, … } plus fps. */
   status() {
     const a = sideStatus(app.sides.a), b = sideStatus(app.sides.b);
-    return { fps: app.fps, drawMs: app.drawMs ?? null, playing: app.playing, inspecting: inspecting(), env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
+    return { fps: app.fps, drawMs: app.drawMs ?? null, playing: app.playing, inspecting: inspecting(), multiples: app.multiples, env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
   },
   /** Runs both controllers to `n` steps from now (at the current speed), then pauses. */
   runSteps(n) { const base = Math.min(...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0))); play(base + n); },
@@ -836,6 +853,7 @@ async function main() {
   };
   for (const id of ui.SIDES) $(`#show-${id}`).onchange = (e) => { app.show[id] = e.target.checked; app.dirty = true; };
   $('#scrub').oninput = (e) => { app.scrub = Number(e.target.value); app.dirty = true; };
+  $('#sel-multiples').onchange = (e) => setMultiples(e.target.value);
   for (const t of document.querySelectorAll('.tabs button')) t.onclick = () => selectTab(t.dataset.tab);
   $('#btn-link').onclick = async () => {
     const url = location.href;

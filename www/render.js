@@ -101,7 +101,8 @@ export class SceneRenderer {
     this.setScreen();
     ctx.fillStyle = THEME.bg;
     ctx.fillRect(0, 0, this.w, this.h);
-    if (scene.env === 'mountain-car') this.drawMountain(scene);
+    if (scene.multiples) this.drawMultiples(scene.multiples, scene);
+    else if (scene.env === 'mountain-car') this.drawMountain(scene);
     else if (scene.view === 'closeup') this.drawCloseups(scene);
     else this.drawTrackView(scene);
     let animating = false;
@@ -378,6 +379,117 @@ export class SceneRenderer {
         ctx.fillText(String(c + 1), x + 8, y - 8);
       }
     }
+  }
+
+  // --- small multiples: every AIS iteration of one side --------------------------------------
+
+  /** Every batch of one side's inspected step in a grid of panels, as the paper's Fig. 1: one
+   *  viewport for all panels (the union of every batch's samples), samples coloured by weight
+   *  rank, the elites / resampled samples bold, the proposal mean dashed white, the plan bold in
+   *  the final panel. `m`: { side (a scene side), iterations, shown (index or null), step }. */
+  drawMultiples(m, scene) {
+    const ctx = this.ctx;
+    const side = m.side, its = m.iterations, n = its.length;
+    const car = side.info.env !== 'mountain-car';
+    const W = this.w, H = this.h, head = 40, foot = 26, gap = 6, LABEL = 32;
+    // World box of everything drawn (car: x, y of every car; MountainCar: x over t).
+    let minx = Infinity, maxx = -Infinity, miny = Infinity, maxy = -Infinity;
+    const add = (x, y) => { if (Number.isFinite(x) && Number.isFinite(y)) { minx = Math.min(minx, x); maxx = Math.max(maxx, x); miny = Math.min(miny, y); maxy = Math.max(maxy, y); } };
+    if (car) {
+      for (const it of its) {
+        for (let i = 0; i + 1 < it.traces.length; i += 2) add(it.traces[i], it.traces[i + 1]);
+        for (let i = 0; i + 1 < it.mean.length; i += 2) add(it.mean[i], it.mean[i + 1]);
+      }
+      const st = side.state, L = side.info.car_state_len;
+      for (let c = 0; st && c < side.info.cars; c++) add(st[c * L], st[c * L + 1]);
+      const pad = Math.max(6, 0.06 * Math.max(maxx - minx, maxy - miny));
+      minx -= pad; maxx += pad; miny -= pad; maxy += pad;
+    } else {
+      minx = -1.2; maxx = 0.6; miny = 0; maxy = Math.max(1, side.info.horizon - 1);
+    }
+    const spanX = Math.max(1e-6, maxx - minx), spanY = Math.max(1e-6, maxy - miny);
+    // The grid (columns × rows) that gives the panels the largest common scale.
+    const gw = W - 2 * gap, gh = H - head - foot - gap;
+    let best = null;
+    for (let cols = 1; cols <= n; cols++) {
+      const rows = Math.ceil(n / cols);
+      const pw = (gw - (cols - 1) * gap) / cols, ph = (gh - (rows - 1) * gap) / rows;
+      const s = car ? Math.min(pw / spanX, (ph - LABEL) / spanY) : Math.min(pw, ph - LABEL);
+      if (!best || s > best.s) best = { cols, rows, pw, ph, s };
+    }
+    const { cols, pw, ph } = best;
+    const tl = side.info.trace_len;
+    its.forEach((it, i) => {
+      const x0 = gap + (i % cols) * (pw + gap), y0 = head + Math.floor(i / cols) * (ph + gap);
+      const panelSide = { ...side, iteration: it, inspecting: true };
+      ctx.save();
+      ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
+      ctx.fillStyle = THEME.panel; ctx.fillRect(x0, y0, pw, ph);
+      if (car) {
+        const s = best.s;
+        const v = { s, minx, maxy, ox: x0 + (pw - spanX * s) / 2, oy: y0 + LABEL + (ph - LABEL - spanY * s) / 2 };
+        v.X = (x) => v.ox + (x - v.minx) * s; v.Y = (y) => v.oy + (v.maxy - y) * s;
+        this.drawTrackSurface(v);
+        this.setWorld(v);
+        this.drawSamplesCar(panelSide, s, scene);
+        if (it.final) this.drawPlanCar(side, s);
+        this.setScreen();
+        this.drawCars(side, v);
+      } else {
+        const X = (x) => x0 + 8 + ((x + 1.2) / 1.8) * (pw - 16);
+        const TY = (t) => y0 + LABEL + 6 + (t / maxy) * (ph - LABEL - 14);
+        const per = it.kept ? it.traces.length / it.kept : 0;
+        const highlight = !it.final && it.selected > 0;
+        ctx.setLineDash([4, 4]); ctx.strokeStyle = THEME.good; ctx.lineWidth = 1;
+        ctx.beginPath(); ctx.moveTo(X(0.45), y0 + LABEL + 2); ctx.lineTo(X(0.45), y0 + ph - 6); ctx.stroke(); ctx.setLineDash([]);
+        for (const pass of [0, 1]) {
+          for (let j = 0; j < it.kept; j++) {
+            const sel = it.info[j * INFO_STRIDE + 2] > 0;
+            if ((pass === 1) !== (highlight && sel)) continue;
+            ctx.strokeStyle = RDYLGN[rankBucket(it.info[j * INFO_STRIDE])];
+            ctx.globalAlpha = highlight ? (sel ? 0.95 : 0.22) : 0.6;
+            ctx.lineWidth = highlight && sel ? 1.8 : 1;
+            ctx.beginPath();
+            for (let t = 0; t < per; t++) (t ? ctx.lineTo(X(it.traces[j * per + t]), TY(t)) : ctx.moveTo(X(it.traces[j * per]), TY(0)));
+            ctx.stroke();
+          }
+        }
+        ctx.globalAlpha = 1;
+        const line = (arr, w, c, dash) => {
+          ctx.setLineDash(dash); ctx.strokeStyle = c; ctx.lineWidth = w; ctx.beginPath();
+          for (let t = 0; t < arr.length; t++) (t ? ctx.lineTo(X(arr[t]), TY(t)) : ctx.moveTo(X(arr[0]), TY(0)));
+          ctx.stroke(); ctx.setLineDash([]);
+        };
+        if (it.mean && it.mean.length) line(it.mean, 1.5, '#fff', [4, 3]);
+        if (it.final && side.planned) { line(side.planned, 5, 'rgba(0,0,0,0.7)', []); line(side.planned, 3, side.color, []); }
+      }
+      // Panel label.
+      ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
+      ctx.fillStyle = 'rgba(13,17,23,0.82)';
+      ctx.fillRect(x0, y0, pw, LABEL);
+      ctx.font = `700 12px ${FONT}`; ctx.fillStyle = side.color;
+      ctx.fillText(this.fitText(`ℓ = ${i}${it.final ? ' → plan' : ''}`, pw - 12), x0 + 6, y0 + 13);
+      const sel = it.selected > 0 && !it.final ? ` · ${it.selected} ${side.info.method === 'pmc' ? 'resampled' : 'elites'}` : '';
+      ctx.font = `10.5px ${FONT}`; ctx.fillStyle = THEME.text;
+      ctx.fillText(this.fitText(`ESS ${it.ess.toFixed(1)}${sel}`, pw - 12), x0 + 6, y0 + 27);
+      ctx.restore();
+      ctx.strokeStyle = i === m.shown ? THEME.text : THEME.line;
+      ctx.lineWidth = i === m.shown ? 2 : 1;
+      ctx.strokeRect(x0 + 0.5, y0 + 0.5, pw - 1, ph - 1);
+    });
+    // Title and key.
+    ctx.fillStyle = side.color; ctx.font = `700 13px ${FONT}`;
+    const title = `${side.name}  ·  K ${side.info.samples} × L ${side.info.ais_iterations}`;
+    ctx.fillText(this.fitText(title, W - 20), 10, 17);
+    ctx.fillStyle = THEME.text; ctx.font = `11px ${FONT}`;
+    const sub = `every AIS batch of control step ${m.step}, ${n === 1 ? 'one batch' : `all ${n} in one viewport`}${car ? '' : ' (x over the horizon t ↓)'}`;
+    ctx.fillText(this.fitText(sub, W - 20), 10, 33);
+    const fy = H - foot + 8;
+    this.drawRamp(10, fy, Math.min(240, W - 20));
+    ctx.fillStyle = THEME.muted; ctx.font = `10px ${FONT}`; ctx.textAlign = 'right';
+    const sel = side.info.method === 'pmc' ? 'resampled' : 'elites';
+    ctx.fillText(this.fitText(`bold: ${sel} · dashed: proposal mean U′ · outlined: slider’s ℓ`, W - 270), W - 10, fy + 8);
+    ctx.textAlign = 'left';
   }
 
   // --- MountainCar ----------------------------------------------------------------------------
