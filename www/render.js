@@ -289,7 +289,8 @@ export class SceneRenderer {
     const ctx = this.ctx;
     const tl = side.info.trace_len, cars = side.info.cars;
     const per = it.traces.length / it.kept, T = per / tl;
-    const highlight = side.inspecting && !it.final && it.selected > 0;
+    // `faint` (small multiples): every panel draws its unselected samples alike, final batch too.
+    const highlight = side.inspecting && ((!it.final && it.selected > 0) || side.faint);
     const groups = [];
     for (let j = 0; j < it.kept; j++) {
       const rank = it.info[j * INFO_STRIDE], sel = it.info[j * INFO_STRIDE + 2];
@@ -421,7 +422,7 @@ export class SceneRenderer {
     const tl = side.info.trace_len;
     its.forEach((it, i) => {
       const x0 = gap + (i % cols) * (pw + gap), y0 = head + Math.floor(i / cols) * (ph + gap);
-      const panelSide = { ...side, iteration: it, inspecting: true };
+      const panelSide = { ...side, iteration: it, inspecting: true, faint: true };
       ctx.save();
       ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
       ctx.fillStyle = THEME.panel; ctx.fillRect(x0, y0, pw, ph);
@@ -439,7 +440,7 @@ export class SceneRenderer {
         const X = (x) => x0 + 8 + ((x + 1.2) / 1.8) * (pw - 16);
         const TY = (t) => y0 + LABEL + 6 + (t / maxy) * (ph - LABEL - 14);
         const per = it.kept ? it.traces.length / it.kept : 0;
-        const highlight = !it.final && it.selected > 0;
+        const highlight = true; // unselected samples faint in every panel, as for the cars
         ctx.setLineDash([4, 4]); ctx.strokeStyle = THEME.good; ctx.lineWidth = 1;
         ctx.beginPath(); ctx.moveTo(X(0.45), y0 + LABEL + 2); ctx.lineTo(X(0.45), y0 + ph - 6); ctx.stroke(); ctx.setLineDash([]);
         for (const pass of [0, 1]) {
