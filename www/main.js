@@ -512,6 +512,19 @@ function updateScrubber() {
     : 'Pause or Step first';
 }
 
+/** "New seed": a fresh seed from the platform's randomness (drawn in the wasm core), into the
+ *  seed field, then Reset, so the race, the link and the CLI command carry it. */
+function newSeed() {
+  let seed;
+  try { seed = String(wasm.random_seed()); } catch (e) {
+    showBanner(`No new seed: ${e && e.message ? e.message : e}`, true);
+    return;
+  }
+  app.form.seed = seed;
+  ui.writeSettings($('#settings'), app.form);
+  reset();
+}
+
 function setMultiples(value) {
   app.multiples = value === 'a' || value === 'b' ? value : '';
   $('#sel-multiples').value = app.multiples;
@@ -742,6 +755,8 @@ window.mpopi = Object.freeze({
   /** Where each side's HUD is drawn: { a: { x, y, w, h, full }, b: … } in CSS px of the canvas
    *  (full: its lines are not shortened). */
   hud: () => JSON.parse(JSON.stringify(renderer.hud)),
+  /** The applied seed (as the seed field and the link carry it). */
+  seed: () => (app.applied ? String(app.applied.seed) : null),
 });
 
 // --- start -------------------------------------------------------------------------------------
@@ -854,6 +869,7 @@ async function main() {
   for (const id of ui.SIDES) $(`#show-${id}`).onchange = (e) => { app.show[id] = e.target.checked; app.dirty = true; };
   $('#scrub').oninput = (e) => { app.scrub = Number(e.target.value); app.dirty = true; };
   $('#sel-multiples').onchange = (e) => setMultiples(e.target.value);
+  $('#btn-seed').onclick = newSeed;
   for (const t of document.querySelectorAll('.tabs button')) t.onclick = () => selectTab(t.dataset.tab);
   $('#btn-link').onclick = async () => {
     const url = location.href;
