@@ -8,6 +8,7 @@ import { lineChart, histogram, essBars, fmt } from './charts.js';
 import * as ui from './ui.js';
 import { SCENARIOS, DEFAULT_SCENARIO } from './scenarios.js';
 import { Experiment } from './experiment.js';
+import { Tour } from './tour.js';
 
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
 const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
@@ -31,6 +32,7 @@ const app = {
   bootError: null,
   scenario: null,  // the preset the applied settings match (any seed), or null
   experiment: null,
+  tour: null,
 };
 
 function newHistory() { return { cols: {}, ms: [], digest: [], steps: [] }; }
@@ -167,7 +169,8 @@ function requestInspection() {
 
 // --- transport -------------------------------------------------------------------------------
 
-function play(until = Infinity) {
+/** Plays both sides (to `until` steps, then pauses) at `speed` (default: the Speed menu's). */
+function play(until = Infinity, speed = app.speed) {
   hideBanner(true);
   app.playing = true;
   app.scrub = null;
@@ -175,7 +178,7 @@ function play(until = Infinity) {
   for (const s of Object.values(app.sides)) {
     s.inspection = null;
     if (s.fatal) continue;
-    command(s, { type: ToWorker.RUN, speed: app.speed, limit: limit(), until });
+    command(s, { type: ToWorker.RUN, speed, limit: limit(), until });
   }
   lastLimit = limit();
   updateTransport();
@@ -201,7 +204,7 @@ function step() {
 }
 
 /** Builds both controllers from `form` (already valid). Keeps playing if it was playing. */
-function applyForm(form, { until = null } = {}) {
+function applyForm(form, { until = null, speed = app.speed } = {}) {
   app.applied = ui.cloneForm(form);
   app.scenario = ui.matchScenario(wasm, SCENARIOS, app.applied, { anySeed: true });
   updateScenario();
@@ -223,7 +226,7 @@ function applyForm(form, { until = null } = {}) {
     post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: ui.configOf(app.applied, id) });
     post(side, { type: ToWorker.SET, cap: app.cap });
   }
-  if (wasPlaying) play(until ?? Infinity);
+  if (wasPlaying) play(until ?? Infinity, speed);
   updateTransport();
   updatePending();
   updateCli();
@@ -525,6 +528,28 @@ function newSeed() {
   reset();
 }
 
+/** What the tour needs to know of the race, and what it may do to it. */
+const tourHooks = {
+  scenarios: SCENARIOS,
+  at(sc) {
+    const sides = Object.values(app.sides);
+    return {
+      same: !!(app.scenario && app.scenario.id === sc.id && app.applied.seed === String(sc.seed)),
+      steps: sides.map((s) => (s.frame ? s.frame.step : 0)),
+      stopped: !app.playing && sides.every((s) => s.ready && !s.running),
+      inspected: sides.every((s) => s.frame && s.frame.step > 0 && s.inspection && s.inspection.step === s.frame.step && s.inspection.iterations.length > 0),
+    };
+  },
+  open(sc, step) {
+    app.form = ui.scenarioForm(wasm, sc);
+    ui.writeSettings($('#settings'), app.form);
+    ui.showErrors($('#settings'), ui.validateForm(wasm, app.form));
+    applyForm(app.form, { until: step, speed: Infinity });
+  },
+  runTo(step) { play(step, Infinity); },
+  view({ multiples = '' } = {}) { app.scrub = null; setMultiples(multiples); },
+};
+
 function setMultiples(value) {
   app.multiples = value === 'a' || value === 'b' ? value : '';
   $('#sel-multiples').value = app.multiples;
@@ -755,6 +780,8 @@ window.mpopi = Object.freeze({
   /** Where each side's HUD is drawn: { a: { x, y, w, h, full }, b: … } in CSS px of the canvas
    *  (full: its lines are not shortened). */
   hud: () => JSON.parse(JSON.stringify(renderer.hud)),
+  /** The guided tour: { active, started, index, count, arrived, step, scenario, targets }. */
+  tour: () => (app.tour ? app.tour.snapshot() : null),
   /** The applied seed (as the seed field and the link carry it). */
   seed: () => (app.applied ? String(app.applied.seed) : null),
 });
@@ -870,6 +897,10 @@ async function main() {
   $('#scrub').oninput = (e) => { app.scrub = Number(e.target.value); app.dirty = true; };
   $('#sel-multiples').onchange = (e) => setMultiples(e.target.value);
   $('#btn-seed').onclick = newSeed;
+  app.tour = new Tour({
+    button: $('#btn-tour'), card: $('#tour-card'), count: $('#tour-count'), title: $('#tour-title'), text: $('#tour-text'),
+    status: $('#tour-status'), back: $('#tour-back'), next: $('#tour-next'), explore: $('#tour-explore'), rings: $('#tour-rings'),
+  }, tourHooks);
   for (const t of document.querySelectorAll('.tabs button')) t.onclick = () => selectTab(t.dataset.tab);
   $('#btn-link').onclick = async () => {
     const url = location.href;

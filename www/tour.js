@@ -1,0 +1,213 @@
+// The guided tour ("Show me"): a few stops, each a scenario preset run to a chosen control step
+// and paused, with what to look at outlined and said in an overlay card (Next / Back /
+// "Explore from here", which leaves the tour and keeps the state; "Resume tour" returns).
+//
+// Honesty rule: a stop's text may state only what the scenario's measured texts in
+// scenarios.js (title, watch, sentence) say; every number or measured claim it makes is listed
+// in `claims`, and the tour test checks each one is a verbatim part of those texts. The rest of
+// a stop's text says how to read the page, not what it shows.
+
+/** The stops. `targets`: CSS selectors to outline; `view`: the inspector's state on arrival
+ *  (`multiples`: the side drawn side by side, or ''). */
+export const STOPS = [
+  {
+    scenario: 'cars4-750', step: 30, targets: ['.canvas-wrap'], view: { multiples: '' },
+    title: 'Two clouds of sampled futures',
+    text: 'Each thin line is one sampled future, coloured by weight rank (red low, green high); the bold line is the plan. '
+      + 'Left: MPPI’s single cloud of 750 samples over 8 action channels; right: CE 150×5, which draws 5 batches of 150 and refits the cloud between them.',
+    claims: ['MPPI’s single cloud of 750 samples over 8 action channels', '150×5'],
+  },
+  {
+    scenario: 'cars4-750', step: 30, targets: ['.insp[data-side="a"] .essbars', '.insp[data-side="b"] .essbars'], view: { multiples: '' },
+    title: 'Effective sample size per batch',
+    text: 'ESS = 1/Σw² counts how many samples effectively carry the weight: A has one bar for its single batch of 750, B one bar per batch of 150 (the last one forms the plan). Compare each bar with its K.',
+    claims: [],
+  },
+  {
+    scenario: 'car1-starved', step: 40, targets: ['.canvas-wrap', '#sel-multiples'], view: { multiples: 'b' },
+    title: 'The elites, batch by batch',
+    text: 'All 3 batches of CMA-ES 50×3 in this step in one viewport, elites bold, proposal mean dashed: the scenario’s note says this is where to see CMA’s cloud tighten, so compare the faint lines of ℓ = 0 and ℓ = 2. '
+      + 'Over 10 seeds CMA-ES 50×3 drove 2 laps in 96.0 s on average, MPPI 150 in 101.1 s.',
+    claims: ['CMA-ES 50×3', 'see CMA’s cloud tighten', '96.0', '101.1', 'MPPI 150'],
+  },
+  {
+    scenario: 'car1-starved', step: 40, targets: ['.insp[data-side="a"] .hist'], view: { multiples: '' },
+    title: 'Where the weights sit',
+    text: 'The histogram counts A’s 150 samples by weight w; the red bar on the left holds those with w below 10⁻⁶, which barely move the plan. The taller it is, the more of this step’s rollouts were wasted.',
+    claims: [],
+  },
+  {
+    scenario: 'cars4-750', step: 120, targets: ['[data-chart="speed"]'], view: { multiples: '' },
+    title: 'Four cars: the Speed curve',
+    text: 'Mean speed over each team’s 4 cars in this run so far. Over the 10 measured seeds CE kept all four of its cars on a clean, fast line (mean speed 12.5 against 7.7 m/s), and clean 2-lap finishes were 0/10 vs 10/10 (MPPI 750 vs CE 150×5).',
+    claims: ['all four of its cars on a clean, fast line', 'mean speed 12.5 against 7.7 m/s', '0/10 vs 10/10', 'MPPI 750', 'CE 150×5'],
+  },
+  {
+    scenario: 'car1-1125', step: 30, targets: ['#claim', '#scenario-verdict'], view: { multiples: '' },
+    title: 'Not always',
+    text: 'With 1125 rollouts per step, MPPI 1125 and CE 375×3 drove 2 laps in 95.4 s and 95.5 s on average over 10 seeds: at this generous budget the measured seeds show no difference between adding samples and adapting.',
+    claims: ['1125 rollouts per step', 'MPPI 1125', 'CE 375×3', '95.4', '95.5', 'at this generous budget the measured seeds show no difference between adding samples and adapting'],
+  },
+];
+
+/**
+ * hooks:
+ *  - scenarios: the SCENARIOS list
+ *  - at(sc): { same: the race runs `sc` with its start seed, steps: [a, b] control steps taken,
+ *      stopped: both workers paused, inspected: both have the INSPECTION of their current step }
+ *  - open(sc, step): rebuild the race as the scenario at its seed and run it to `step`
+ *  - runTo(step): run the current race on to `step`
+ *  - view({ multiples }): set the inspector (side by side or not; the slider on the final batch)
+ */
+export class Tour {
+  constructor(els, hooks) {
+    this.els = els;
+    this.hooks = hooks;
+    this.index = 0;
+    this.active = false;   // the card is shown
+    this.started = false;  // a tour was started and not finished (Resume offered)
+    this.arrived = false;
+    this.rings = [];
+    this.timer = null;
+    els.button.onclick = () => (this.active ? null : this.started ? this.resume() : this.start());
+    els.back.onclick = () => this.go(this.index - 1);
+    els.next.onclick = () => (this.index + 1 < STOPS.length ? this.go(this.index + 1) : this.finish());
+    els.explore.onclick = () => this.explore();
+    window.addEventListener('resize', () => this.place());
+    this.updateButton();
+  }
+
+  start() { this.started = true; this.go(0); }
+
+  resume() { this.go(this.index); }
+
+  go(i) {
+    if (i < 0 || i >= STOPS.length) return;
+    this.index = i;
+    this.active = true;
+    this.started = true;
+    this.arrived = false;
+    const stop = STOPS[i];
+    const sc = this.hooks.scenarios.find((x) => x.id === stop.scenario);
+    const now = this.hooks.at(sc);
+    this.hooks.view({ multiples: '' });
+    if (!now.same || Math.max(...now.steps) > stop.step) this.hooks.open(sc, stop.step);
+    else if (Math.min(...now.steps) < stop.step) this.hooks.runTo(stop.step);
+    this.render();
+    clearInterval(this.timer);
+    this.timer = setInterval(() => this.tick(), 100);
+    this.tick();
+  }
+
+  tick() {
+    if (!this.active) return;
+    const stop = STOPS[this.index];
+    if (!this.arrived) {
+      const sc = this.hooks.scenarios.find((x) => x.id === stop.scenario);
+      const now = this.hooks.at(sc);
+      if (now.same && now.steps.every((s) => s === stop.step) && now.stopped && now.inspected) {
+        this.arrived = true;
+        this.hooks.view(stop.view);
+        this.render();
+      }
+    }
+    this.place();
+  }
+
+  /** Leaves the tour; the race, its step and the inspector stay as they are. */
+  explore() {
+    this.active = false;
+    clearInterval(this.timer);
+    this.els.card.hidden = true;
+    this.clearRings();
+    this.updateButton();
+  }
+
+  finish() {
+    this.explore();
+    this.started = false;
+    this.index = 0;
+    this.updateButton();
+  }
+
+  updateButton() {
+    const b = this.els.button;
+    b.textContent = this.active ? 'Tour on' : this.started ? `Resume tour (${this.index + 1}/${STOPS.length})` : 'Show me';
+    b.disabled = this.active;
+    b.title = this.started && !this.active ? 'Back to the tour stop you left' : 'A guided tour in six stops: what to look at, and what was measured';
+  }
+
+  render() {
+    const stop = STOPS[this.index];
+    const e = this.els;
+    e.card.hidden = false;
+    e.count.textContent = `${this.index + 1} / ${STOPS.length}`;
+    e.title.textContent = stop.title;
+    e.text.textContent = stop.text;
+    e.status.textContent = this.arrived ? `Paused at control step ${stop.step}.` : `Running to control step ${stop.step}…`;
+    e.back.disabled = this.index === 0;
+    e.next.textContent = this.index + 1 < STOPS.length ? 'Next' : 'Finish';
+    this.clearRings();
+    if (this.arrived) {
+      for (const sel of stop.targets) {
+        const ring = document.createElement('div');
+        ring.className = 'tour-ring';
+        ring.dataset.target = sel;
+        e.rings.append(ring);
+        this.rings.push(ring);
+      }
+    }
+    this.updateButton();
+    this.place();
+  }
+
+  clearRings() { for (const r of this.rings) r.remove(); this.rings = []; }
+
+  /** Outlines the targets and puts the card in the first corner of the window that covers none. */
+  place() {
+    if (!this.active) return;
+    const rects = [];
+    for (const ring of this.rings) {
+      const el = document.querySelector(ring.dataset.target);
+      const r = el ? el.getBoundingClientRect() : null;
+      ring.hidden = !r || r.width === 0;
+      if (!r) continue;
+      Object.assign(ring.style, { left: `${r.left - 4}px`, top: `${r.top - 4}px`, width: `${r.width + 8}px`, height: `${r.height + 8}px` });
+      rects.push(r);
+    }
+    const card = this.els.card, W = window.innerWidth, H = window.innerHeight, m = 12, gap = 10;
+    const hits = (x, y, w, h) => rects.some((r) => x < r.right && x + w > r.left && y < r.bottom && y + h > r.top);
+    const u = rects.length ? {
+      left: Math.min(...rects.map((r) => r.left)), right: Math.max(...rects.map((r) => r.right)),
+      top: Math.min(...rects.map((r) => r.top)), bottom: Math.max(...rects.map((r) => r.bottom)),
+    } : null;
+    const clampY = (y, h) => Math.max(m, Math.min(H - h - m, y));
+    const clampX = (x, w) => Math.max(m, Math.min(W - w - m, x));
+    // Candidates: beside the outlined area (left, right), below it, above it, then the corners.
+    const full = Math.min(360, W - 2 * m);
+    const cands = [];
+    if (u) {
+      const wl = Math.min(360, u.left - gap - m - 4), wr = Math.min(360, W - u.right - gap - m - 4);
+      if (wl >= 260) cands.push([u.left - gap - 4 - wl, u.top, wl]);
+      if (wr >= 260) cands.push([u.right + gap + 4, u.top, wr]);
+      cands.push([u.left, u.bottom + gap + 4, full], [u.left, null, full]);
+    }
+    cands.push([m, H, full], [W, H, full], [W, m + 60, full], [m, m + 60, full]);
+    let pick = null;
+    for (const [x0, y0, w] of cands) {
+      card.style.width = `${w}px`;
+      const h = card.offsetHeight || 180;
+      const y = y0 == null ? u.top - gap - 4 - h : y0;
+      const x = clampX(x0, w), yy = clampY(y, h);
+      if (!hits(x, yy, w, h)) { pick = [x, yy, w]; break; }
+    }
+    if (!pick) pick = [m, clampY(H, card.offsetHeight || 180), full];
+    Object.assign(card.style, { left: `${pick[0]}px`, top: `${pick[1]}px`, width: `${pick[2]}px` });
+  }
+
+  /** For the tests: where the tour is. */
+  snapshot() {
+    const stop = STOPS[this.index];
+    return { active: this.active, started: this.started, index: this.index, count: STOPS.length, arrived: this.arrived, step: stop.step, scenario: stop.scenario, targets: this.rings.map((r) => r.dataset.target) };
+  }
+}
