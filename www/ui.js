@@ -318,8 +318,10 @@ export function buildSettings(root, methods, onChange) {
   const carsSel = el('select', { id: 'f-cars', 'data-key': 'cars' });
   for (let i = 1; i <= 6; i++) carsSel.append(el('option', { value: String(i), text: `${i} per side` }));
   envRow('cars', 'Cars', carsSel, 'Each planner drives all its cars with one joint action (2 per car).');
-  envRow('seed', 'Seed', el('input', { id: 'f-seed', 'data-key': 'seed', type: 'text', inputmode: 'numeric', autocomplete: 'off' }),
-    'Seeds both planners and the start: the same seed gives the same run, step for step.');
+  envRow('seed', 'Seed', el('div', { class: 'seed-row' },
+    el('input', { id: 'f-seed', 'data-key': 'seed', type: 'text', inputmode: 'numeric', autocomplete: 'off' }),
+    el('button', { id: 'btn-seed', type: 'button', text: 'New', title: 'Draw a fresh seed from the browser’s randomness and restart the race with it (the link carries it)' })),
+    'Seeds both planners and the start: the same seed gives the same run, step for step. New: a fresh random seed, applied at once.');
   envRow('max_steps', 'Episode cap', el('input', { id: 'f-max_steps', 'data-key': 'max_steps', type: 'text', inputmode: 'numeric', placeholder: '2500', autocomplete: 'off' }),
     'Control steps before the race stops (default 2500 = 250 s); 2 laps end it sooner.');
   envRow('lock', 'Equal effective budget', el('input', { id: 'f-lock', type: 'checkbox', 'data-key': 'lock' }),

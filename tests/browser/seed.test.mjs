@@ -9,6 +9,7 @@ test('New seed draws a fresh seed and restarts the race with it', async (t) => {
   t.after(close);
   const { page, errors } = await openPage(context, 'scenario=car1-1125');
   await waitStatus(page, (s) => s.a.steps >= 3);
+  await page.click('#tab-settings');
   const seeds = [];
   for (let k = 0; k < 2; k++) {
     await page.click('#btn-seed');
