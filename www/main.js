@@ -8,6 +8,7 @@ import { lineChart, histogram, essBars, fmt } from './charts.js';
 import * as ui from './ui.js';
 import { SCENARIOS, DEFAULT_SCENARIO } from './scenarios.js';
 import { Experiment } from './experiment.js';
+import { Tour } from './tour.js';
 
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
 const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
@@ -23,6 +24,7 @@ const app = {
   view: 'auto',
   cap: DEFAULT_TRACE_CAP,
   scrub: null,     // shown AIS iteration while inspecting (null: the final one)
+  multiples: '',   // '' or the side ('a'|'b') whose AIS iterations are drawn side by side while inspecting
   fps: 0,
   dirty: true,
   chartsDirty: true,
@@ -30,6 +32,7 @@ const app = {
   bootError: null,
   scenario: null,  // the preset the applied settings match (any seed), or null
   experiment: null,
+  tour: null,
 };
 
 function newHistory() { return { cols: {}, ms: [], digest: [], steps: [] }; }
@@ -166,7 +169,8 @@ function requestInspection() {
 
 // --- transport -------------------------------------------------------------------------------
 
-function play(until = Infinity) {
+/** Plays both sides (to `until` steps, then pauses) at `speed` (default: the Speed menu's). */
+function play(until = Infinity, speed = app.speed) {
   hideBanner(true);
   app.playing = true;
   app.scrub = null;
@@ -174,7 +178,7 @@ function play(until = Infinity) {
   for (const s of Object.values(app.sides)) {
     s.inspection = null;
     if (s.fatal) continue;
-    command(s, { type: ToWorker.RUN, speed: app.speed, limit: limit(), until });
+    command(s, { type: ToWorker.RUN, speed, limit: limit(), until });
   }
   lastLimit = limit();
   updateTransport();
@@ -200,7 +204,7 @@ function step() {
 }
 
 /** Builds both controllers from `form` (already valid). Keeps playing if it was playing. */
-function applyForm(form, { until = null } = {}) {
+function applyForm(form, { until = null, speed = app.speed } = {}) {
   app.applied = ui.cloneForm(form);
   app.scenario = ui.matchScenario(wasm, SCENARIOS, app.applied, { anySeed: true });
   updateScenario();
@@ -222,7 +226,7 @@ function applyForm(form, { until = null } = {}) {
     post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: ui.configOf(app.applied, id) });
     post(side, { type: ToWorker.SET, cap: app.cap });
   }
-  if (wasPlaying) play(until ?? Infinity);
+  if (wasPlaying) play(until ?? Infinity, speed);
   updateTransport();
   updatePending();
   updateCli();
@@ -468,7 +472,17 @@ function sceneOf() {
     env, view: app.view === 'auto' ? (insp ? 'closeup' : 'track') : app.view, sides, fps: app.fps,
     footLine: `${env === 'car-racing' ? `t = ${fmt(t, 1)} s` : `step ${t}`} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}`,
     thinNote: thin.length ? `samples drawn ${thin.join(' · ')}, thinned by rank` : null,
+    multiples: multiplesOf(sides, insp),
   };
+}
+
+/** Every AIS iteration of the side chosen in "Iterations" (while inspecting), or null. */
+function multiplesOf(sides, insp) {
+  const side = app.multiples && app.sides[app.multiples];
+  const scene = sides.find((x) => x.id === app.multiples);
+  if (!insp || !side || !scene || !side.inspection || !side.inspection.iterations.length) return null;
+  const its = side.inspection.iterations;
+  return { side: scene, iterations: its, shown: app.scrub == null ? its.length - 1 : Math.min(app.scrub, its.length - 1), step: side.inspection.step };
 }
 
 function drawInspector() {
@@ -499,6 +513,47 @@ function updateScrubber() {
   $('#scrub-hint').textContent = insp
     ? 'ℓ = 0: unadapted proposal'
     : 'Pause or Step first';
+}
+
+/** "New seed": a fresh seed from the platform's randomness (drawn in the wasm core), into the
+ *  seed field, then Reset, so the race, the link and the CLI command carry it. */
+function newSeed() {
+  let seed;
+  try { seed = String(wasm.random_seed()); } catch (e) {
+    showBanner(`No new seed: ${e && e.message ? e.message : e}`, true);
+    return;
+  }
+  app.form.seed = seed;
+  ui.writeSettings($('#settings'), app.form);
+  reset();
+}
+
+/** What the tour needs to know of the race, and what it may do to it. */
+const tourHooks = {
+  scenarios: SCENARIOS,
+  at(sc) {
+    const sides = Object.values(app.sides);
+    return {
+      same: !!(app.scenario && app.scenario.id === sc.id && app.applied.seed === String(sc.seed)),
+      steps: sides.map((s) => (s.frame ? s.frame.step : 0)),
+      stopped: !app.playing && sides.every((s) => s.ready && !s.running),
+      inspected: sides.every((s) => s.frame && s.frame.step > 0 && s.inspection && s.inspection.step === s.frame.step && s.inspection.iterations.length > 0),
+    };
+  },
+  open(sc, step) {
+    app.form = ui.scenarioForm(wasm, sc);
+    ui.writeSettings($('#settings'), app.form);
+    ui.showErrors($('#settings'), ui.validateForm(wasm, app.form));
+    applyForm(app.form, { until: step, speed: Infinity });
+  },
+  runTo(step) { play(step, Infinity); },
+  view({ multiples = '' } = {}) { app.scrub = null; setMultiples(multiples); },
+};
+
+function setMultiples(value) {
+  app.multiples = value === 'a' || value === 'b' ? value : '';
+  $('#sel-multiples').value = app.multiples;
+  app.dirty = true;
 }
 
 // --- summary table and charts ------------------------------------------------------------------
@@ -707,7 +762,7 @@ window.mpopi = Object.freeze({
   /** Read-only status: per controller { steps, totalReward, laps, lastError, digest, ess, msPerStep, … } plus fps. */
   status() {
     const a = sideStatus(app.sides.a), b = sideStatus(app.sides.b);
-    return { fps: app.fps, drawMs: app.drawMs ?? null, playing: app.playing, inspecting: inspecting(), env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
+    return { fps: app.fps, drawMs: app.drawMs ?? null, playing: app.playing, inspecting: inspecting(), multiples: app.multiples, env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
   },
   /** Runs both controllers to `n` steps from now (at the current speed), then pauses. */
   runSteps(n) { const base = Math.min(...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0))); play(base + n); },
@@ -725,6 +780,10 @@ window.mpopi = Object.freeze({
   /** Where each side's HUD is drawn: { a: { x, y, w, h, full }, b: … } in CSS px of the canvas
    *  (full: its lines are not shortened). */
   hud: () => JSON.parse(JSON.stringify(renderer.hud)),
+  /** The guided tour: { active, started, index, count, arrived, step, scenario, targets }. */
+  tour: () => (app.tour ? app.tour.snapshot() : null),
+  /** The applied seed (as the seed field and the link carry it). */
+  seed: () => (app.applied ? String(app.applied.seed) : null),
 });
 
 // --- start -------------------------------------------------------------------------------------
@@ -836,6 +895,12 @@ async function main() {
   };
   for (const id of ui.SIDES) $(`#show-${id}`).onchange = (e) => { app.show[id] = e.target.checked; app.dirty = true; };
   $('#scrub').oninput = (e) => { app.scrub = Number(e.target.value); app.dirty = true; };
+  $('#sel-multiples').onchange = (e) => setMultiples(e.target.value);
+  $('#btn-seed').onclick = newSeed;
+  app.tour = new Tour({
+    button: $('#btn-tour'), card: $('#tour-card'), count: $('#tour-count'), title: $('#tour-title'), text: $('#tour-text'),
+    status: $('#tour-status'), back: $('#tour-back'), next: $('#tour-next'), explore: $('#tour-explore'), rings: $('#tour-rings'),
+  }, tourHooks);
   for (const t of document.querySelectorAll('.tabs button')) t.onclick = () => selectTab(t.dataset.tab);
   $('#btn-link').onclick = async () => {
     const url = location.href;
