@@ -27,10 +27,10 @@ const PRESETS = [
   { id: 'mountain-car-40', watch: 'the position curve: both rock back and forth to build up speed; with the same 40 rollouts per step CE 20×2 reaches the goal in fewer steps on average (the typical seed shows a small gap; some seeds show none).', title: 'MountainCar at 40: MPPI 40 vs CE 20×2', env: 'mountain-car', cars: 1,
     a: { method: 'mppi', samples: 40, ais_iterations: 1, file: 'mountain-car-40-mppi' },
     b: { method: 'ce', samples: 20, ais_iterations: 2, file: 'mountain-car-40-ce-20x2' } },
-  { id: 'cars4-split', watch: 'the same method and budget split two ways: 150×5 keeps all four cars clean and fast; 375×2, with a single adaptation step, leaves its cars far slower (see the Lap times row), and on some seeds one slides past |β| = 45°.', title: '4 cars, CE at 750, two splits: 375×2 vs 150×5', env: 'car-racing', cars: 4,
+  { id: 'cars4-split', watch: 'the same method and budget split two ways: 150×5 keeps all four cars clean and fast; 375×2, with a single adaptation step, keeps them clean too but far slower (see the Lap times row): none of its races finishes 2 laps within the 2500-step cap.', title: '4 cars, CE at 750, two splits: 375×2 vs 150×5', env: 'car-racing', cars: 4,
     a: { method: 'ce', samples: 375, ais_iterations: 2, file: 'cars4-750-ce-375x2' },
     b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' } },
-  { id: 'car1-1125', watch: 'the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second: at this generous budget the measured seeds show no difference between adding samples and adapting.', title: '1 car at 1125: MPPI 1125 vs CE 375×3', env: 'car-racing', cars: 1,
+  { id: 'car1-1125', watch: 'the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second, and the measured 2-lap times tie; only the reward per step (speed minus distance from the centre line) is slightly higher for CE, by about 0.3 of 47. At this generous budget adapting buys almost nothing.', title: '1 car at 1125: MPPI 1125 vs CE 375×3', env: 'car-racing', cars: 1,
     a: { method: 'mppi', samples: 1125, ais_iterations: 1, file: 'car1-1125-mppi-1125' },
     b: { method: 'ce', samples: 375, ais_iterations: 3, file: 'car1-1125-ce-375x3' } },
 ];

@@ -8,10 +8,10 @@ export const SCENARIOS = [
   {
     "id": "cars4-750",
     "title": "4 cars at 750: MPPI 750 vs CE 150×5",
-    "watch": "the Speed curve and the Laps row: CE’s five adapted batches keep all four of its cars on a clean, fast line (mean speed 12.5 against 7.7 m/s over the measured seeds); MPPI’s single cloud of 750 samples over 8 action channels crawls, and on some seeds one of its cars slides past |β| = 45°. On this seed CE finishes 2 laps at 188 s; MPPI has 1 lap at the 2500-step cap.",
+    "watch": "the Speed curve and the Laps row: CE’s five adapted batches keep all four of its cars on a clean, fast line (mean speed 12.5 against 8.0 m/s over the measured seeds); MPPI’s single cloud of 750 samples over 8 action channels crawls, and on some seeds one of its cars slides past |β| = 45°. On this seed CE finishes 2 laps at 186.6 s; MPPI has 1 lap at the 2500-step cap.",
     "env": "car-racing",
     "cars": 4,
-    "seed": 7,
+    "seed": 6,
     "verdict": "b",
     "a": {
       "method": "mppi",
@@ -23,8 +23,8 @@ export const SCENARIOS = [
       "samples": 150,
       "ais_iterations": 5
     },
-    "sentence": "CE 150×5 does better than MPPI 750. MPPI 750 vs CE 150×5, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 0/10 vs 10/10 (CE 150×5 better; Wilson 95 % intervals apart); lap 1 147.5 [143.1, 151.8] s vs 95.2 [93.8, 96.5] s over 8 and 10 finished races (CE 150×5 better); reward/step -154.96 [-328.28, 18.36] vs 49.51 [48.43, 50.59] (CE 150×5 better); not successful: MPPI 750 4 with a car past |β| = 45°, 6 clean but short of 2 laps at the episode cap.",
-    "seedNote": "Start seed 7 shows the typical outcome (the median paired difference in completion, then in reward per step): MPPI 750 1 lap in 2500 steps, CE 150×5 188.0 s for 2 laps.",
+    "sentence": "CE 150×5 does better than MPPI 750. MPPI 750 vs CE 150×5, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 0/10 vs 10/10 (CE 150×5 better; Wilson 95 % intervals apart); lap 1 144.5 [142.3, 146.7] s vs 95.4 [93.7, 97.1] s over 9 and 10 finished races (CE 150×5 better); reward/step -74.03 [-178.71, 30.65] vs 49.46 [48.59, 50.34] (CE 150×5 better); not successful: MPPI 750 4 with a car past |β| = 45°, 6 clean but short of 2 laps at the episode cap.",
+    "seedNote": "Start seed 6 shows the typical outcome (the median paired difference in completion, then in reward per step): MPPI 750 1 lap in 2500 steps, CE 150×5 186.6 s for 2 laps.",
     "numbers": {
       "n": 10,
       "completed": {
@@ -49,27 +49,27 @@ export const SCENARIOS = [
       },
       "lap_1_time": {
         "a": [
-          147.463,
-          143.144,
-          151.781
+          144.511,
+          142.316,
+          146.706
         ],
         "b": [
-          95.15,
-          93.831,
-          96.469
+          95.41,
+          93.706,
+          97.114
         ],
         "winner": "b"
       },
       "reward_per_step": {
         "a": [
-          -154.957,
-          -328.277,
-          18.363
+          -74.029,
+          -178.713,
+          30.654
         ],
         "b": [
-          49.51,
-          48.432,
-          50.587
+          49.462,
+          48.588,
+          50.335
         ],
         "winner": "b"
       }
@@ -89,7 +89,7 @@ export const SCENARIOS = [
     "watch": "the lap times and the reward curve: with 150 rollouts per step, CMA-ES’s three adapted batches find a faster line than MPPI’s single batch, and the two cars drift apart lap by lap. Pause and drag AIS iteration to see CMA’s cloud tighten.",
     "env": "car-racing",
     "cars": 1,
-    "seed": 2,
+    "seed": 1,
     "verdict": "b",
     "a": {
       "method": "mppi",
@@ -101,8 +101,8 @@ export const SCENARIOS = [
       "samples": 50,
       "ais_iterations": 3
     },
-    "sentence": "CMA-ES 50×3 does better than MPPI 150. MPPI 150 vs CMA-ES 50×3, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 10/10 vs 10/10 (both every time); 2 laps 101.1 [100.7, 101.5] s vs 96.0 [95.8, 96.2] s (CMA-ES 50×3 better); reward/step 44.50 [44.25, 44.76] vs 47.19 [47.05, 47.33] (CMA-ES 50×3 better).",
-    "seedNote": "Start seed 2 shows the typical outcome (the median paired difference in 2-lap time, then in reward per step): MPPI 150 101.6 s for 2 laps, CMA-ES 50×3 96.3 s for 2 laps.",
+    "sentence": "CMA-ES 50×3 does better than MPPI 150. MPPI 150 vs CMA-ES 50×3, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 10/10 vs 10/10 (both every time); 2 laps 101.0 [100.4, 101.5] s vs 95.9 [95.8, 96.0] s (CMA-ES 50×3 better); reward/step 44.68 [44.42, 44.94] vs 47.22 [47.08, 47.37] (CMA-ES 50×3 better).",
+    "seedNote": "Start seed 1 shows the typical outcome (the median paired difference in 2-lap time): MPPI 150 101.2 s for 2 laps, CMA-ES 50×3 96.3 s for 2 laps.",
     "numbers": {
       "n": 10,
       "completed": {
@@ -127,27 +127,27 @@ export const SCENARIOS = [
       },
       "lap_2_time": {
         "a": [
-          101.11,
-          100.742,
-          101.478
+          100.95,
+          100.363,
+          101.537
         ],
         "b": [
-          95.98,
-          95.774,
-          96.186
+          95.89,
+          95.775,
+          96.005
         ],
         "winner": "b"
       },
       "reward_per_step": {
         "a": [
-          44.505,
-          44.251,
-          44.758
+          44.681,
+          44.417,
+          44.945
         ],
         "b": [
-          47.191,
-          47.052,
-          47.33
+          47.225,
+          47.084,
+          47.366
         ],
         "winner": "b"
       }
@@ -229,10 +229,10 @@ export const SCENARIOS = [
   {
     "id": "cars4-split",
     "title": "4 cars, CE at 750, two splits: 375×2 vs 150×5",
-    "watch": "the same method and budget split two ways: 150×5 keeps all four cars clean and fast; 375×2, with a single adaptation step, leaves its cars far slower (see the Lap times row), and on some seeds one slides past |β| = 45°.",
+    "watch": "the same method and budget split two ways: 150×5 keeps all four cars clean and fast; 375×2, with a single adaptation step, keeps them clean too but far slower (see the Lap times row): none of its races finishes 2 laps within the 2500-step cap.",
     "env": "car-racing",
     "cars": 4,
-    "seed": 6,
+    "seed": 1,
     "verdict": "b",
     "a": {
       "method": "ce",
@@ -244,8 +244,8 @@ export const SCENARIOS = [
       "samples": 150,
       "ais_iterations": 5
     },
-    "sentence": "CE 150×5 does better than CE 375×2. CE 375×2 vs CE 150×5, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 0/10 vs 10/10 (CE 150×5 better; Wilson 95 % intervals apart); lap 1 142.3 [139.8, 144.7] s vs 95.2 [93.8, 96.5] s over 9 and 10 finished races (CE 150×5 better); reward/step -105.56 [-233.46, 22.35] vs 49.51 [48.43, 50.59] (CE 150×5 better); not successful: CE 375×2 4 with a car past |β| = 45°, 6 clean but short of 2 laps at the episode cap.",
-    "seedNote": "Start seed 6 shows the typical outcome (the median paired difference in completion, then in reward per step): CE 375×2 1 lap in 2500 steps, CE 150×5 187.4 s for 2 laps.",
+    "sentence": "CE 150×5 does better than CE 375×2. CE 375×2 vs CE 150×5, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 0/10 vs 10/10 (CE 150×5 better; Wilson 95 % intervals apart); lap 1 144.1 [140.9, 147.2] s vs 95.4 [93.7, 97.1] s (CE 150×5 better); reward/step 18.08 [16.60, 19.55] vs 49.46 [48.59, 50.34] (CE 150×5 better); not successful: CE 375×2 10 clean but short of 2 laps at the episode cap.",
+    "seedNote": "Start seed 1 shows the typical outcome (the median paired difference in completion, then in reward per step): CE 375×2 1 lap in 2500 steps, CE 150×5 189.2 s for 2 laps.",
     "numbers": {
       "n": 10,
       "completed": {
@@ -270,27 +270,27 @@ export const SCENARIOS = [
       },
       "lap_1_time": {
         "a": [
-          142.267,
-          139.841,
-          144.693
+          144.06,
+          140.941,
+          147.179
         ],
         "b": [
-          95.15,
-          93.831,
-          96.469
+          95.41,
+          93.706,
+          97.114
         ],
         "winner": "b"
       },
       "reward_per_step": {
         "a": [
-          -105.556,
-          -233.461,
-          22.348
+          18.077,
+          16.6,
+          19.554
         ],
         "b": [
-          49.51,
-          48.432,
-          50.587
+          49.462,
+          48.588,
+          50.335
         ],
         "winner": "b"
       }
@@ -307,11 +307,11 @@ export const SCENARIOS = [
   {
     "id": "car1-1125",
     "title": "1 car at 1125: MPPI 1125 vs CE 375×3",
-    "watch": "the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second: at this generous budget the measured seeds show no difference between adding samples and adapting.",
+    "watch": "the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second, and the measured 2-lap times tie; only the reward per step (speed minus distance from the centre line) is slightly higher for CE, by about 0.3 of 47. At this generous budget adapting buys almost nothing.",
     "env": "car-racing",
     "cars": 1,
-    "seed": 2,
-    "verdict": "tie",
+    "seed": 5,
+    "verdict": "b",
     "a": {
       "method": "mppi",
       "samples": 1125,
@@ -322,8 +322,8 @@ export const SCENARIOS = [
       "samples": 375,
       "ais_iterations": 3
     },
-    "sentence": "A tie: no difference the 95 % intervals show at n = 10. MPPI 1125 vs CE 375×3, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 10/10 vs 10/10 (both every time); 2 laps 95.4 [95.3, 95.6] s vs 95.5 [95.3, 95.7] s (tie); reward/step 47.39 [47.32, 47.46] vs 47.42 [47.31, 47.54] (tie).",
-    "seedNote": "Start seed 2 shows the typical outcome (the median paired difference in 2-lap time): MPPI 1125 95.4 s for 2 laps, CE 375×3 95.2 s for 2 laps.",
+    "sentence": "CE 375×3 does better than MPPI 1125. MPPI 1125 vs CE 375×3, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 10/10 vs 10/10 (both every time); 2 laps 95.5 [95.3, 95.7] s vs 95.5 [95.3, 95.7] s (tie); reward/step 47.23 [47.14, 47.33] vs 47.53 [47.45, 47.61] (CE 375×3 better).",
+    "seedNote": "Start seed 5 shows the typical outcome (the median paired difference in 2-lap time, then in reward per step): MPPI 1125 95.6 s for 2 laps, CE 375×3 95.7 s for 2 laps.",
     "numbers": {
       "n": 10,
       "completed": {
@@ -348,29 +348,29 @@ export const SCENARIOS = [
       },
       "lap_2_time": {
         "a": [
-          95.44,
-          95.277,
-          95.603
+          95.49,
+          95.306,
+          95.674
         ],
         "b": [
-          95.48,
-          95.287,
-          95.673
+          95.49,
+          95.329,
+          95.651
         ],
         "winner": null
       },
       "reward_per_step": {
         "a": [
-          47.39,
-          47.317,
-          47.464
+          47.233,
+          47.136,
+          47.329
         ],
         "b": [
-          47.422,
-          47.305,
-          47.539
+          47.532,
+          47.451,
+          47.612
         ],
-        "winner": null
+        "winner": "b"
       }
     },
     "commands": [

@@ -27,8 +27,8 @@ export const STOPS = [
     scenario: 'car1-starved', step: 40, targets: ['.canvas-wrap', '#sel-multiples'], view: { multiples: 'b' },
     title: 'The elites, batch by batch',
     text: 'All 3 batches of CMA-ES 50×3 in this step in one viewport, elites bold, proposal mean dashed: the scenario’s note says this is where to see CMA’s cloud tighten, so compare the faint lines of ℓ = 0 and ℓ = 2. '
-      + 'Over 10 seeds CMA-ES 50×3 drove 2 laps in 96.0 s on average, MPPI 150 in 101.1 s.',
-    claims: ['CMA-ES 50×3', 'see CMA’s cloud tighten', '96.0', '101.1', 'MPPI 150'],
+      + 'Over 10 seeds CMA-ES 50×3 drove 2 laps in 95.9 s on average, MPPI 150 in 101.0 s.',
+    claims: ['CMA-ES 50×3', 'see CMA’s cloud tighten', '95.9', '101.0', 'MPPI 150'],
   },
   {
     scenario: 'car1-starved', step: 40, targets: ['.insp[data-side="a"] .hist'], view: { multiples: '' },
@@ -39,14 +39,14 @@ export const STOPS = [
   {
     scenario: 'cars4-750', step: 120, targets: ['[data-chart="speed"]'], view: { multiples: '' },
     title: 'Four cars: the Speed curve',
-    text: 'Mean speed over each team’s 4 cars in this run so far. Over the 10 measured seeds CE kept all four of its cars on a clean, fast line (mean speed 12.5 against 7.7 m/s), and clean 2-lap finishes were 0/10 vs 10/10 (MPPI 750 vs CE 150×5).',
-    claims: ['all four of its cars on a clean, fast line', 'mean speed 12.5 against 7.7 m/s', '0/10 vs 10/10', 'MPPI 750', 'CE 150×5'],
+    text: 'Mean speed over each team’s 4 cars in this run so far. Over the 10 measured seeds CE kept all four of its cars on a clean, fast line (mean speed 12.5 against 8.0 m/s), and clean 2-lap finishes were 0/10 vs 10/10 (MPPI 750 vs CE 150×5).',
+    claims: ['all four of its cars on a clean, fast line', 'mean speed 12.5 against 8.0 m/s', '0/10 vs 10/10', 'MPPI 750', 'CE 150×5'],
   },
   {
     scenario: 'car1-1125', step: 30, targets: ['#claim', '#scenario-verdict'], view: { multiples: '' },
     title: 'Not always',
-    text: 'With 1125 rollouts per step, MPPI 1125 and CE 375×3 drove 2 laps in 95.4 s and 95.5 s on average over 10 seeds: at this generous budget the measured seeds show no difference between adding samples and adapting.',
-    claims: ['1125 rollouts per step', 'MPPI 1125', 'CE 375×3', '95.4', '95.5', 'at this generous budget the measured seeds show no difference between adding samples and adapting'],
+    text: 'With 1125 rollouts per step, MPPI 1125 and CE 375×3 drove 2 laps in 95.5 s and 95.5 s on average over 10 seeds, a tie; only the reward per step differs, slightly. At this generous budget adapting buys almost nothing.',
+    claims: ['1125 rollouts per step', 'MPPI 1125', 'CE 375×3', '95.5', 'At this generous budget adapting buys almost nothing'],
   },
 ];
 
