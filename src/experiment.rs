@@ -5,6 +5,7 @@
 //! environment's start and the planner's noise (different [`crate::random`] domains), so results
 //! do not depend on how many threads run the trials.
 
+use crate::disturb::Schedule;
 use crate::env::{Environment, Metric};
 use crate::planner::Planner;
 use crate::settings::{PlannerSettings, SettingsError};
@@ -45,6 +46,17 @@ pub fn run_trial<E: Environment>(
     seed: u64,
     trial: usize,
 ) -> Result<TrialResult, SettingsError> {
+    run_trial_disturbed(env, settings, seed, trial, &Schedule::none())
+}
+
+/// [`run_trial`] with the pushes of `schedule` applied before planning their control steps.
+pub fn run_trial_disturbed<E: Environment>(
+    env: &E,
+    settings: &PlannerSettings,
+    seed: u64,
+    trial: usize,
+    schedule: &Schedule,
+) -> Result<TrialResult, SettingsError> {
     let seed_i = trial_seed(seed, trial);
     let mut env = env.clone();
     env.reset(seed_i);
@@ -52,6 +64,7 @@ pub fn run_trial<E: Environment>(
     let mut digest = Digest::new();
     let (mut total, mut steps) = (0.0, 0usize);
     while !env.done() {
+        schedule.apply(&mut env, steps);
         let action = planner.plan(&env);
         action.iter().for_each(|a| digest.push(*a));
         let r = env.step(action);
@@ -82,8 +95,20 @@ pub fn run_trials<E: Environment>(
     trials: usize,
     threads: usize,
 ) -> Result<Vec<TrialResult>, SettingsError> {
+    run_trials_disturbed(env, settings, seed, trials, threads, &Schedule::none())
+}
+
+/// [`run_trials`] with the same disturbance `schedule` in every trial.
+pub fn run_trials_disturbed<E: Environment>(
+    env: &E,
+    settings: &PlannerSettings,
+    seed: u64,
+    trials: usize,
+    threads: usize,
+    schedule: &Schedule,
+) -> Result<Vec<TrialResult>, SettingsError> {
     settings.validate(env.action_dim())?;
-    let run = |i| run_trial(env, settings, seed, i);
+    let run = |i| run_trial_disturbed(env, settings, seed, i, schedule);
     #[cfg(not(target_arch = "wasm32"))]
     {
         use rayon::prelude::*;

@@ -9,12 +9,16 @@
 //! - [`env`]: the `Environment` trait, MountainCar and car racing; knows nothing of planners.
 //! - [`random`]: counter-based random streams keyed by seed, step, iteration and sample.
 //! - [`lanes`]: f64 lanes with lane-wise IEEE arithmetic and a portable sin/cos (SIMD batches).
+//! - [`budget`]: memory and time estimates of a planner, and the guard that refuses too much.
+//! - [`disturb`]: scheduled pushes (kicks) applied to a run at given control steps.
 //! - [`experiment`]: seeded trials and summaries with confidence intervals (CLI and page).
 //! - `wasm` (wasm32 only): the wasm-bindgen facade the page's workers use.
 #![warn(missing_docs)]
 
 pub mod ais;
+pub mod budget;
 pub mod covariance;
+pub mod disturb;
 pub mod env;
 pub mod experiment;
 pub mod lanes;

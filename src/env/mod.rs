@@ -42,6 +42,11 @@ pub trait Environment: Clone + Send + Sync {
     fn trace(&self, out: &mut Vec<f32>);
     /// Episode outcomes beyond reward and step count, reported per trial by experiments.
     fn metrics(&self) -> Vec<Metric>;
+    /// An outside push of size `value` between two control steps (see [`crate::disturb`]); a
+    /// world without one ignores it.
+    fn kick(&mut self, value: f64) {
+        let _ = value;
+    }
 
     /// Rolls out `costs.len()` control sequences from the current state: `controls` holds them
     /// one after another (each `horizon` × `action_dim` values, already inside the action box);

@@ -87,6 +87,11 @@ impl Environment for MountainCar {
         self.at_goal()
     }
 
+    /// Adds 0.01·`value` to the velocity, within the speed limit.
+    fn kick(&mut self, value: f64) {
+        self.velocity = (self.velocity + 0.01 * value).clamp(-MAX_SPEED, MAX_SPEED);
+    }
+
     fn trace_len(&self) -> usize {
         1
     }

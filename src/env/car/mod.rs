@@ -517,6 +517,14 @@ impl Environment for CarRacing {
         self.laps >= self.target_laps && self.violations == Violations::default()
     }
 
+    /// Adds `value` m/s of lateral velocity V_y and 0.3·`value` rad/s of yaw rate to every car.
+    fn kick(&mut self, value: f64) {
+        for c in &mut self.cars[..self.n] {
+            c.vy += value;
+            c.r += 0.3 * value;
+        }
+    }
+
     fn trace_len(&self) -> usize {
         2 * self.n
     }
