@@ -230,6 +230,70 @@ impl Planner {
             let batch = Batch { noise: &self.noise, costs: &self.costs, dim: n };
             ais::add_weighted_mean(&batch, &self.weights, &mut self.nominal);
         }
+        self.finish_step(env)
+    }
+
+    /// The anytime path of a time budget. MPOPI (L > 1) is [`Planner::plan_with`]: `stop` is
+    /// asked before each further AIS iteration. MPPI draws its one batch in chunks of [`CHUNK`]
+    /// samples (sample j is the same draw as in [`Planner::plan`]) and asks `stop` after each
+    /// chunk; the weights then cover every sample drawn (at most K, at least one chunk).
+    pub fn plan_anytime<E: Environment>(&mut self, env: &E, stop: &mut dyn FnMut(&Progress) -> bool) -> &[f64] {
+        if self.strategy.is_some() && self.settings.ais_iterations > 1 {
+            return self.plan_with(env, stop);
+        }
+        let k = self.settings.samples;
+        let n = self.nominal.len();
+        self.proposal.mean.copy_from_slice(&self.nominal);
+        self.proposal.set_diagonal(&self.variances);
+        if self.recording {
+            self.record.iterations.clear();
+            self.record.trace_len = env.trace_len();
+        }
+        let chunks = k.div_ceil(CHUNK);
+        let mut done = 0;
+        while done < chunks {
+            self.roll_out_chunk(env, done);
+            done += 1;
+            let progress = Progress { iterations: 1, rollouts: (done * CHUNK).min(k) };
+            if stop(&progress) {
+                break;
+            }
+        }
+        let drawn = (done * CHUNK).min(k);
+        let finite = softmax_weights(&self.costs[..drawn], self.settings.lambda, &mut self.weights[..drawn]);
+        if self.recording {
+            let traces = self.chunk_traces[..done].concat();
+            let mut mean_trace = Vec::new();
+            let mean = self.proposal.mean.clone();
+            self.trace_sequence(env, &mean, Some(&mut mean_trace));
+            self.record.iterations.push(IterationRecord {
+                costs: self.costs[..drawn].to_vec(),
+                weights: self.weights[..drawn].to_vec(),
+                selected: vec![0; drawn],
+                mean,
+                traces,
+                mean_trace,
+                ess: effective_sample_size(&self.weights[..drawn]),
+            });
+        }
+        self.status = StepStatus {
+            iterations: 1,
+            rollouts: drawn,
+            ess: effective_sample_size(&self.weights[..drawn]),
+            min_cost: self.costs[..drawn].iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min),
+            degenerate: !finite,
+        };
+        if finite {
+            self.nominal.copy_from_slice(&self.proposal.mean);
+            let batch = Batch { noise: &self.noise[..drawn * n], costs: &self.costs[..drawn], dim: n };
+            ais::add_weighted_mean(&batch, &self.weights[..drawn], &mut self.nominal);
+        }
+        self.finish_step(env)
+    }
+
+    /// Recording of the planned trajectory, the clamped first control and the shift by one.
+    fn finish_step<E: Environment>(&mut self, env: &E) -> &[f64] {
+        let n = self.nominal.len();
         if self.recording {
             self.record.planned.clear();
             let nominal = std::mem::take(&mut self.nominal);
@@ -244,6 +308,34 @@ impl Planner {
         self.nominal[tail..].iter_mut().for_each(|u| *u = 0.0);
         self.step += 1;
         &self.action
+    }
+
+    /// Draws and rolls out chunk `c` of the first batch (the anytime MPPI path, one chunk at a time).
+    fn roll_out_chunk<E: Environment>(&mut self, env: &E, c: usize) {
+        let n = self.nominal.len();
+        let k = self.settings.samples;
+        let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(k));
+        let job = ChunkJob {
+            env,
+            streams: &self.noise_streams,
+            step: self.step,
+            iteration: 0,
+            proposal: &self.proposal,
+            nominal: &self.nominal,
+            inv_variances: &self.inv_variances,
+            bounds: &self.bounds,
+            gamma: self.gamma,
+            horizon: self.settings.horizon,
+            reference: self.reference_rollouts,
+            record_traces: self.recording,
+        };
+        job.run(
+            c,
+            &mut self.noise[lo * n..hi * n],
+            &mut self.controls[lo * n..hi * n],
+            &mut self.costs[lo..hi],
+            &mut self.chunk_traces[c],
+        );
     }
 
     /// Draws the K noise sequences of AIS iteration `iteration` from the proposal and fills

@@ -260,3 +260,61 @@ fn the_sequence_shifts_and_the_freed_slot_is_zero() {
     assert_eq!(u[5], 0.0, "last slot is U₀ = 0 after the shift");
     assert!(u[..5].iter().any(|x| *x != 0.0));
 }
+
+/// The anytime MPPI path of a time budget: stopped after N chunks it has drawn exactly N·CHUNK
+/// samples and weighted all of them, so it plans exactly as `plan` with K = N·CHUNK.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn anytime_mppi_stops_after_whole_chunks_and_weights_every_sample_drawn() {
+    use mpopi::env::car::CarRacing;
+    use mpopi::planner::CHUNK;
+    let big = PlannerSettings { samples: 10 * CHUNK, ..PlannerSettings::car_racing(Method::Mppi, 1) };
+    for n in [1, 3] {
+        let mut env = CarRacing::new(1).unwrap();
+        env.reset(5);
+        let mut twin = env.clone();
+        let mut anytime = Planner::new(&env, big.clone(), 5).unwrap();
+        anytime.set_recording(true);
+        let small = PlannerSettings { samples: n * CHUNK, ..big.clone() };
+        let mut plain = Planner::new(&env, small, 5).unwrap();
+        for _ in 0..4 {
+            let mut asked = 0;
+            let a = anytime
+                .plan_anytime(&env, &mut |p| {
+                    asked += 1;
+                    assert_eq!(p.rollouts, asked * CHUNK);
+                    asked == n
+                })
+                .to_vec();
+            assert_eq!(anytime.status().rollouts, n * CHUNK);
+            assert_eq!(anytime.status().iterations, 1);
+            let rec = &anytime.record().unwrap().iterations[0];
+            assert_eq!(rec.weights.len(), n * CHUNK);
+            assert!((rec.weights.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+            let b = plain.plan(&twin).to_vec();
+            assert_eq!(bits(&a), bits(&b), "{n} chunks differ from K = {}", n * CHUNK);
+            env.step(&a);
+            twin.step(&b);
+        }
+    }
+    // Never stopped, it draws all K and equals `plan`.
+    let mut env = MountainCar::new();
+    env.reset(3);
+    let s = PlannerSettings { samples: 150, ..PlannerSettings::mountain_car(Method::Mppi) };
+    let (mut p, mut q) = (Planner::new(&env, s.clone(), 3).unwrap(), Planner::new(&env, s, 3).unwrap());
+    let a = p.plan_anytime(&env, &mut |_| false).to_vec();
+    assert_eq!(p.status().rollouts, 150);
+    assert_eq!(bits(&a), bits(q.plan(&env)));
+}
+
+/// With L > 1 the anytime path stops between AIS batches.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn anytime_mpopi_stops_between_batches() {
+    let mut env = MountainCar::new();
+    env.reset(3);
+    let s = PlannerSettings { samples: 20, ais_iterations: 5, ..PlannerSettings::mountain_car(Method::Ce) };
+    let mut p = Planner::new(&env, s, 3).unwrap();
+    p.plan_anytime(&env, &mut |pr| pr.iterations == 2);
+    assert_eq!((p.status().iterations, p.status().rollouts), (2, 40));
+}
