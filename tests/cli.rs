@@ -69,3 +69,35 @@ fn human_output_is_a_table_with_a_summary() {
     let widths: Vec<usize> = lines[1..5].iter().map(|l| l.chars().count()).collect();
     assert!(widths.windows(2).all(|w| w[0] == w[1]), "rows are aligned: {widths:?}");
 }
+
+#[test]
+fn settings_beyond_the_native_limits_are_refused_before_anything_runs() {
+    let (code, _, err) = mpopi(&["run", "--env", "car-racing", "--cars", "6", "--planner", "ce", "--samples", "100000", "--horizon", "1000"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("invalid samples: got 100000 (the planner would hold ≈") && err.contains("fit in 8.0 GiB"), "{err}");
+    let (code, _, err) = mpopi(&["run", "--env", "car-racing", "--cars", "6", "--planner", "cma", "--horizon", "1000", "--iterations", "3"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("invalid horizon: got 1000 (one control step would take ≈"), "{err}");
+}
+
+#[test]
+fn a_disturbance_schedule_changes_the_run_and_replays() {
+    let base = ["run", "--env", "car-racing", "--cars", "1", "--planner", "mppi", "--samples", "64", "--trials", "1", "--seed", "2", "--max-steps", "10", "--json"];
+    let digest = |extra: &[&str]| {
+        let args: Vec<&str> = base.iter().copied().chain(extra.iter().copied()).collect();
+        let (code, out, err) = mpopi(&args);
+        assert_eq!(code, 0, "{err}");
+        let t: serde_json::Value = serde_json::from_str(out.lines().next().unwrap()).unwrap();
+        let s: serde_json::Value = serde_json::from_str(out.lines().nth(1).unwrap()).unwrap();
+        (t["digest"].as_str().unwrap().to_string(), s["disturb"].clone())
+    };
+    let (plain, none) = digest(&[]);
+    assert!(none.is_null());
+    let (pushed, schedule) = digest(&["--disturb", "4:kick:3.0"]);
+    assert_eq!(schedule, "4:kick:3");
+    assert_ne!(pushed, plain);
+    assert_eq!(digest(&["--disturb", "4:kick:3"]).0, pushed);
+    let (code, _, err) = mpopi(&["run", "--env", "mountain-car", "--planner", "ce", "--disturb", "4:shove:1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("invalid disturb: got \"4:shove:1\""), "{err}");
+}

@@ -5,7 +5,9 @@ use mpopi::env::car::CarRacing;
 use mpopi::env::mountain_car::MountainCar;
 use mpopi::env::point_mass::PointMass;
 use mpopi::env::{Environment, Metric};
-use mpopi::experiment::{run_trials, Summary, TrialResult};
+use mpopi::budget::{self, Limits, Shape};
+use mpopi::disturb::Schedule;
+use mpopi::experiment::{run_trials_disturbed, Summary, TrialResult};
 use mpopi::{Method, Planner, PlannerSettings};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -16,7 +18,7 @@ usage:
             [--samples K] [--iterations L] [--trials N] [--seed S] [--horizon T]
             [--lambda X] [--lambda-ais X] [--alpha X] [--sigma S[,S...]] [--elite-fraction X]
             [--cov-estimator <mle|lw|ss|rblw|oas>] [--cma-sigma X] [--max-rollouts N]
-            [--max-steps N] [--threads N] [--json]
+            [--max-steps N] [--disturb STEP:kick:VALUE[,...]] [--threads N] [--json]
   mpopi bench [--quick] [--threads N]
 Defaults are the reference's per environment (see README).";
 
@@ -79,7 +81,7 @@ impl Flags {
 
 const RUN_FLAGS: &[&str] = &[
     "env", "cars", "planner", "samples", "iterations", "trials", "seed", "horizon", "lambda", "lambda-ais", "alpha",
-    "sigma", "elite-fraction", "cov-estimator", "cma-sigma", "max-rollouts", "max-steps", "threads",
+    "sigma", "elite-fraction", "cov-estimator", "cma-sigma", "max-rollouts", "max-steps", "threads", "disturb",
 ];
 
 fn run(args: &[String]) -> Result<(), String> {
@@ -89,13 +91,16 @@ fn run(args: &[String]) -> Result<(), String> {
     let seed: u64 = f.num("seed")?.unwrap_or(1);
     let threads = f.num("threads")?.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let json = f.has("json");
+    let schedule = Schedule::parse(f.str("disturb").unwrap_or(""))?;
+    let run = Run { seed, trials, threads, json, schedule: &schedule };
     match f.str("env").ok_or("--env is required")? {
         "mountain-car" => {
             if f.has("cars") || f.has("max-steps") {
                 return Err("--cars and --max-steps apply to car-racing only".into());
             }
             let settings = settings_from(&f, PlannerSettings::mountain_car(method))?;
-            report(&MountainCar::new(), &settings, seed, trials, threads, json)
+            guard(&settings, Shape { action_dim: 1, bodies: 1, trace_len: 0 })?;
+            report(&MountainCar::new(), &settings, &run)
         }
         "car-racing" => {
             let cars: usize = f.num("cars")?.unwrap_or(1);
@@ -104,7 +109,8 @@ fn run(args: &[String]) -> Result<(), String> {
                 env = env.with_max_steps(s);
             }
             let settings = settings_from(&f, PlannerSettings::car_racing(method, cars))?;
-            report(&env, &settings, seed, trials, threads, json)
+            guard(&settings, Shape { action_dim: 2 * cars, bodies: cars, trace_len: 0 })?;
+            report(&env, &settings, &run)
         }
         other => Err(format!("unknown environment '{other}' (expected mountain-car or car-racing)")),
     }
@@ -159,24 +165,33 @@ fn settings_from(f: &Flags, mut s: PlannerSettings) -> Result<PlannerSettings, S
     Ok(s)
 }
 
-fn report<E: Environment + Sync>(
-    env: &E,
-    settings: &PlannerSettings,
+/// What `mpopi run` runs besides the environment and the settings.
+struct Run<'a> {
     seed: u64,
     trials: usize,
     threads: usize,
     json: bool,
-) -> Result<(), String> {
+    schedule: &'a Schedule,
+}
+
+/// Validates the settings, then refuses those beyond the native memory and time limits.
+fn guard(settings: &PlannerSettings, shape: Shape) -> Result<(), String> {
+    settings.validate(shape.action_dim).map_err(|e| e.to_string())?;
+    budget::check(settings, &shape, &Limits::NATIVE).map(|_| ()).map_err(|e| e.to_string())
+}
+
+fn report<E: Environment + Sync>(env: &E, settings: &PlannerSettings, run: &Run) -> Result<(), String> {
+    let Run { seed, trials, threads, json, schedule } = *run;
     if trials == 0 {
         return Err("--trials must be at least 1".into());
     }
-    let results = run_trials(env, settings, seed, trials, threads).map_err(|e| e.to_string())?;
+    let results = run_trials_disturbed(env, settings, seed, trials, threads, schedule).map_err(|e| e.to_string())?;
     let summary = Summary::of(&results);
     if json {
         for r in &results {
             println!("{}", trial_json(r));
         }
-        println!("{}", summary_json(&summary, settings));
+        println!("{}", summary_json(&summary, settings, schedule));
     } else {
         print_table(&results, &summary, settings);
     }
@@ -195,12 +210,15 @@ fn trial_json(r: &TrialResult) -> String {
     o.to_string()
 }
 
-fn summary_json(s: &Summary, settings: &PlannerSettings) -> String {
+fn summary_json(s: &Summary, settings: &PlannerSettings, schedule: &Schedule) -> String {
     let mut o = serde_json::json!({
         "type": "summary", "planner": settings.method.name(), "trials": s.trials,
         "success_rate": s.success_rate, "samples": settings.samples,
         "ais_iterations": settings.ais_iterations, "effective_samples": settings.effective_samples(),
     });
+    if !schedule.is_empty() {
+        o["disturb"] = serde_json::json!(schedule.to_string());
+    }
     for (name, st) in &s.metrics {
         o[name.as_str()] = serde_json::to_value(st).expect("stats serialise");
     }
