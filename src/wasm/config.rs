@@ -2,7 +2,9 @@
 //! reference defaults and the list of methods.
 
 use super::{get, set};
+use crate::budget::{self, Limits, Shape};
 use crate::covariance::CovEstimator;
+use crate::disturb::Schedule;
 use crate::env::car::CarRacing;
 use crate::settings::{Method, PlannerSettings};
 use js_sys::{Array, Object};
@@ -39,13 +41,32 @@ impl EnvKind {
     }
 }
 
-/// A validated configuration: `{ env, cars, seed, max_steps?, planner: {...PlannerSettings} }`.
+/// A validated configuration: `{ env, cars, seed, max_steps?, disturb?, time_budget_ms?,
+/// planner: {...PlannerSettings} }`.
 pub(super) struct Config {
     pub(super) kind: EnvKind,
     pub(super) cars: usize,
     pub(super) seed: u64,
     pub(super) max_steps: Option<usize>,
     pub(super) settings: PlannerSettings,
+    pub(super) schedule: Schedule,
+    pub(super) time_budget_ms: Option<f64>,
+}
+
+/// Largest time budget per control step a race may give (ms).
+pub(super) const MAX_TIME_BUDGET_MS: f64 = 10_000.0;
+
+/// In a time budget, MPPI's one batch may grow to this many samples (or the K given, if more).
+pub(super) const TIME_MODE_SAMPLES: usize = 8192;
+
+impl Config {
+    /// The world's shape for the resource guard (recording on, as the page's controllers run).
+    pub(super) fn shape(&self) -> Shape {
+        match self.kind {
+            EnvKind::CarRacing => Shape { action_dim: 2 * self.cars, bodies: self.cars, trace_len: 2 * self.cars },
+            EnvKind::MountainCar => Shape { action_dim: 1, bodies: 1, trace_len: 1 },
+        }
+    }
 }
 
 /// A rejected configuration: the parameter (a `PlannerSettings` field name, or `env`, `cars`,
@@ -181,6 +202,34 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
         }
     };
 
+    let disturb_v = get(config, "disturb");
+    let schedule = if disturb_v.is_undefined() || disturb_v.is_null() {
+        Schedule::none()
+    } else {
+        let text = disturb_v.as_string().ok_or_else(|| {
+            ConfigError::top("disturb", format!("invalid disturb: got {}, expected text STEP:kick:VALUE[,...]", describe(&disturb_v)))
+        })?;
+        Schedule::parse(&text).map_err(|m| ConfigError::top("disturb", m))?
+    };
+
+    let budget_v = get(config, "time_budget_ms");
+    let time_budget_ms = if budget_v.is_undefined() || budget_v.is_null() {
+        None
+    } else {
+        match budget_v.as_f64() {
+            Some(x) if x.is_finite() && x > 0.0 && x <= MAX_TIME_BUDGET_MS => Some(x),
+            _ => {
+                return Err(ConfigError::top(
+                    "time_budget_ms",
+                    format!(
+                        "invalid time_budget_ms: got {}, expected a number of milliseconds in (0, {MAX_TIME_BUDGET_MS}]",
+                        describe(&budget_v)
+                    ),
+                ))
+            }
+        }
+    };
+
     let planner = get(config, "planner");
     if !planner.is_object() {
         return Err(ConfigError::planner("method", "the configuration needs a planner object with a method".into()));
@@ -190,8 +239,15 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
         EnvKind::CarRacing => 2 * cars,
         EnvKind::MountainCar => 1,
     };
+    let mut settings = settings;
     settings.validate(action_dim).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
-    Ok(Config { kind, cars, seed, max_steps, settings })
+    // In a time budget MPPI's batch grows with the time it gets, up to this capacity.
+    if time_budget_ms.is_some() && settings.method == Method::Mppi {
+        settings.samples = settings.samples.max(TIME_MODE_SAMPLES);
+    }
+    let c = Config { kind, cars, seed, max_steps, settings, schedule, time_budget_ms };
+    budget::check(&c.settings, &c.shape(), &Limits::BROWSER).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
+    Ok(c)
 }
 
 /// The environment's reference settings for the given method, overlaid with the fields given.
@@ -247,7 +303,8 @@ fn parse_settings(kind: EnvKind, cars: usize, planner: &JsValue) -> Result<Plann
 
 /// Checks a configuration without building anything: `null` when it is valid, otherwise
 /// `{ scope: "env" | "planner", parameter, message }` where `parameter` is a `PlannerSettings`
-/// field name (`samples`, `lambda`, ...) or `env`/`cars`/`seed`/`max_steps`, and `message` is the
+/// field name (`samples`, `lambda`, ...) or `env`/`cars`/`seed`/`max_steps`/`disturb`/
+/// `time_budget_ms`, and `message` is the
 /// core's learner-readable explanation (e.g. "invalid samples: got 0, expected a whole number ≥ 1 ...").
 #[wasm_bindgen]
 pub fn validate(config: JsValue) -> JsValue {

@@ -7,7 +7,9 @@ use crate::env::car::CarRacing;
 use crate::env::mountain_car::MountainCar;
 use crate::env::Environment;
 use crate::experiment::Digest;
-use crate::planner::{Planner, StepRecord};
+use crate::disturb::Schedule;
+use crate::planner::{Planner, Progress, StepRecord};
+use web_sys::{Performance, WorkerGlobalScope};
 use js_sys::{Array, Float32Array, Float64Array, Object};
 use wasm_bindgen::prelude::*;
 
@@ -19,7 +21,7 @@ enum World {
 
 /// Names of the values in [`Controller::stats`], in order. Values that do not apply to the
 /// environment are NaN (e.g. `speed` for MountainCar, `position` for car racing).
-pub const STAT_NAMES: [&str; 27] = [
+pub const STAT_NAMES: [&str; 28] = [
     "steps",          // control steps taken
     "time_s",         // simulated seconds (car: steps × 0.1 s; MountainCar: steps)
     "reward",         // reward of the last step
@@ -47,6 +49,7 @@ pub const STAT_NAMES: [&str; 27] = [
     "position",       // x (MountainCar)
     "velocity",       // v (MountainCar)
     "cars",           // number of cars (MountainCar: 1)
+    "kick",           // size of the push applied before the last control step (0: none)
 ];
 
 /// Values per car in [`Controller::state`] for car racing: x, y, ψ, |v|, β, δ.
@@ -66,6 +69,20 @@ pub struct Controller {
     reward: f64,
     total_reward: f64,
     action: Vec<f64>,
+    schedule: Schedule,
+    time_budget_ms: Option<f64>,
+    kick: f64,
+}
+
+/// The worker's clock in milliseconds: `performance.now()` of the worker scope (or of the
+/// window / node global elsewhere, e.g. in tests).
+fn now_ms() -> Option<f64> {
+    let global = js_sys::global();
+    if let Some(scope) = global.dyn_ref::<WorkerGlobalScope>() {
+        return scope.performance().map(|p| p.now());
+    }
+    let perf = js_sys::Reflect::get(&global, &JsValue::from_str("performance")).ok()?;
+    perf.dyn_into::<Performance>().ok().map(|p| p.now())
 }
 
 #[wasm_bindgen]
@@ -107,7 +124,34 @@ impl Controller {
             reward: 0.0,
             total_reward: 0.0,
             action: Vec::new(),
+            schedule: c.schedule,
+            time_budget_ms: c.time_budget_ms,
+            kick: 0.0,
         })
+    }
+
+    /// Schedules a push of `value` (see `crate::disturb`) before control step `step` (0-based:
+    /// when `step` steps have been taken). Fails for a step already planned or a bad value.
+    pub fn disturb(&mut self, step: usize, value: f64) -> Result<(), JsError> {
+        if step < self.steps {
+            return Err(JsError::new(&format!(
+                "invalid disturb: step {step} is already past ({} steps taken)",
+                self.steps
+            )));
+        }
+        let one = Schedule::parse(&format!("{step}:kick:{value}")).map_err(|m| JsError::new(&m))?;
+        let mut all = self.schedule.clone();
+        for d in one.entries() {
+            all.push(*d);
+        }
+        // Re-parse to apply the schedule's own limits.
+        self.schedule = Schedule::parse(&all.to_string()).map_err(|m| JsError::new(&m))?;
+        Ok(())
+    }
+
+    /// The disturbance schedule as `STEP:kick:VALUE,...` (the URL's and the CLI's `--disturb`).
+    pub fn schedule(&self) -> String {
+        self.schedule.to_string()
     }
 
     /// Plans one control step, applies the action and returns the step's reward. Fails once the
@@ -116,10 +160,25 @@ impl Controller {
         if self.done() {
             return Err(JsError::new("the episode is over: press Reset to start again"));
         }
+        self.kick = self.schedule.kick_at(self.steps);
+        match &mut self.world {
+            World::Car(e) => self.schedule.apply(e.as_mut(), self.steps),
+            World::Mountain(e) => self.schedule.apply(e, self.steps),
+        };
         self.action.clear();
-        match &self.world {
-            World::Car(e) => self.action.extend_from_slice(self.planner.plan(e.as_ref())),
-            World::Mountain(e) => self.action.extend_from_slice(self.planner.plan(e)),
+        match self.time_budget_ms {
+            None => match &self.world {
+                World::Car(e) => self.action.extend_from_slice(self.planner.plan(e.as_ref())),
+                World::Mountain(e) => self.action.extend_from_slice(self.planner.plan(e)),
+            },
+            Some(budget) => {
+                let t0 = now_ms().ok_or_else(|| JsError::new("no performance.now() clock here: a time budget needs one"))?;
+                let mut stop = |_: &Progress| now_ms().is_none_or(|t| t - t0 >= budget);
+                match &self.world {
+                    World::Car(e) => self.action.extend_from_slice(self.planner.plan_anytime(e.as_ref(), &mut stop)),
+                    World::Mountain(e) => self.action.extend_from_slice(self.planner.plan_anytime(e, &mut stop)),
+                }
+            }
         }
         for &a in &self.action {
             self.digest.push(a);
@@ -162,7 +221,7 @@ impl Controller {
 
     /// Static facts about this controller: `{ env, cars, seed, max_steps, method, label,
     /// samples, ais_iterations, effective_samples, horizon, trace_len, action_dim, stat_names,
-    /// car_state_len, settings }`.
+    /// car_state_len, disturb, time_budget_ms, settings }`.
     pub fn info(&self) -> Result<JsValue, JsError> {
         let s = self.planner.settings();
         let o = Object::new();
@@ -181,6 +240,8 @@ impl Controller {
         set(&o, "car_state_len", &JsValue::from_f64(CAR_STATE_LEN as f64));
         let names: Array = STAT_NAMES.iter().map(|n| JsValue::from_str(n)).collect();
         set(&o, "stat_names", &names);
+        set(&o, "disturb", &JsValue::from_str(&self.schedule.to_string()));
+        set(&o, "time_budget_ms", &self.time_budget_ms.map_or(JsValue::NULL, JsValue::from_f64));
         set(&o, "settings", &serde_wasm_bindgen::to_value(s).map_err(|e| JsError::new(&e.to_string()))?);
         Ok(o.into())
     }
@@ -318,6 +379,7 @@ impl Controller {
                 v.extend([e.position, e.velocity, 1.0]);
             }
         }
+        v.push(self.kick);
         debug_assert_eq!(v.len(), STAT_NAMES.len());
         v
     }

@@ -1,7 +1,7 @@
 //! Experiments in the page: one whole seeded trial, exactly as `mpopi run` runs it.
 //!
 //! [`run_trial`] takes the same configuration object as the [`Controller`](super::Controller)
-//! (`{ env, cars, seed, max_steps?, planner }`) plus a trial index `i`, and calls the core's
+//! (`{ env, cars, seed, max_steps?, disturb?, planner }`) plus a trial index `i`, and calls the core's
 //! [`crate::experiment::run_trial`] with the run seed `seed` and trial `i`, so the trial uses seed
 //! `seed + i` for the start and the planner and its `digest` equals the one
 //! `mpopi run ... --trials N --seed S --json` prints for trial `i`. The page's Experiment tab runs
@@ -29,6 +29,11 @@ const MAX_TRIAL: f64 = 1_000_000.0;
 #[wasm_bindgen]
 pub fn run_trial(config: JsValue, trial: JsValue) -> Result<Object, JsError> {
     let c = parse_config(&config)?;
+    if c.time_budget_ms.is_some() {
+        return Err(JsError::new(
+            "invalid time_budget_ms: experiments give both sides the same samples (a time budget is not reproducible)",
+        ));
+    }
     let index = match trial.as_f64() {
         Some(x) if x.is_finite() && x >= 0.0 && x.fract() == 0.0 && x <= MAX_TRIAL => x as usize,
         _ => {
@@ -47,9 +52,9 @@ pub fn run_trial(config: JsValue, trial: JsValue) -> Result<Object, JsError> {
             if let Some(s) = c.max_steps {
                 env = env.with_max_steps(s);
             }
-            experiment::run_trial(&env, &c.settings, c.seed, index)
+            experiment::run_trial_disturbed(&env, &c.settings, c.seed, index, &c.schedule)
         }
-        EnvKind::MountainCar => experiment::run_trial(&MountainCar::new(), &c.settings, c.seed, index),
+        EnvKind::MountainCar => experiment::run_trial_disturbed(&MountainCar::new(), &c.settings, c.seed, index, &c.schedule),
     }
     .map_err(|e| JsError::new(&e.to_string()))?;
     Ok(trial_object(&result))
