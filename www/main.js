@@ -11,6 +11,7 @@ import { Experiment } from './experiment.js';
 
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
 const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
+const PUSH_VALUE = 3; // the Push button's kick: 3 m/s sideways and 0.9 rad/s of yaw per car
 
 const $ = (sel) => document.querySelector(sel);
 
@@ -219,7 +220,7 @@ function applyForm(form, { until = null } = {}) {
       side.worker = spawn(side);
       side.fatal = false;
     }
-    post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: ui.configOf(app.applied, id) });
+    post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: ui.configOf(app.applied, id, { race: true }) });
     post(side, { type: ToWorker.SET, cap: app.cap });
   }
   if (wasPlaying) play(until ?? Infinity);
@@ -228,6 +229,26 @@ function applyForm(form, { until = null } = {}) {
   updateCli();
   app.dirty = true;
   app.chartsDirty = true;
+}
+
+/** The same push for both sides: a kick before the same control step (a few steps ahead while
+ *  playing, so that neither side has planned it yet), kept in the run's schedule (URL, CSV, CLI). */
+function push() {
+  const act = Object.values(app.sides).filter((s) => s.ready && !s.fatal && !s.done);
+  if (act.length === 0) return;
+  const at = Math.max(...act.map((s) => (s.frame ? s.frame.step : 0))) + (app.playing ? LEAD + 2 : 0);
+  const entry = `${at}:kick:${PUSH_VALUE}`;
+  for (const f of [app.applied, app.form]) {
+    const prev = String(f.disturb ?? '').trim();
+    f.disturb = prev ? `${prev},${entry}` : entry;
+  }
+  for (const s of act) post(s, { type: ToWorker.DISTURB, step: at, value: PUSH_VALUE });
+  ui.writeSettings($('#settings'), app.form);
+  updateUrl();
+  updateCli();
+  updatePending();
+  showBanner(`Push: both sides get the same kick before step ${at} (${entry}; in the link, the CSV and the CLI command).`, true);
+  $('#banner').classList.add('info');
 }
 
 function reset() {
@@ -290,7 +311,8 @@ function updatePending() {
 function updateCli() {
   const steps = Math.max(1, ...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0)));
   const when = app.applied.env === 'car-racing' ? `after ${steps} steps` : 'once the episode is over';
-  const text = ui.SIDES.map((id) => `# ${id.toUpperCase()}, ${when}:\n${ui.cliCommand(app.applied, id, steps)}`).join('\n');
+  let text = ui.SIDES.map((id) => `# ${id.toUpperCase()}, ${when}:\n${ui.cliCommand(app.applied, id, steps)}`).join('\n');
+  if (app.applied.budget === 'time') text = `# Same-time budget: not reproducible to the bit; these commands replay the same-samples run.\n${text}`;
   if ($('#cli').textContent !== text) $('#cli').textContent = text;
 }
 
@@ -421,6 +443,11 @@ function hudLineOf(side) {
   if (side.done) {
     return car ? `finished: ${st[S.laps]} laps, ${st[S.success] ? 'no violations' : 'with violations or cut short'}` : (st[S.success] ? `goal at step ${st[S.steps]}` : 'out of time');
   }
+  const kick = S.kick != null && st[S.kick] ? `pushed ${fmt(st[S.kick], 1)} · ` : '';
+  if (kick && !planningText(side)) return `${kick}${fmt(side.msEma, 1)} ms/step · ESS ${fmt(st[S.ess])}`;
+  if (app.applied && app.applied.budget === 'time') {
+    return planningText(side) || `${fmt(side.msEma, 1)} ms/step · ${fmt(st[S.rollouts], 0)} rollouts/step · ESS ${fmt(st[S.ess])}`;
+  }
   return planningText(side) || `${fmt(side.msEma, 1)} ms/step · ${fmt(rolloutsPerSecond(side), 0)} rollouts/s · ESS ${fmt(st[S.ess])}`;
 }
 
@@ -516,7 +543,7 @@ const SUMMARY_ROWS = {
     ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
     ['ms / step', (s) => fmt(s.msEma, 1)],
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
-    ['Digest', (s) => s.frame.digest, 'mono'],
+    ['Digest', digestText, 'mono'],
   ],
   'mountain-car': [
  ['Budget K×L', (s) => `${s.info.samples}×${s.info.ais_iterations}=${s.info.effective_samples}`],
@@ -527,9 +554,14 @@ const SUMMARY_ROWS = {
     ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
     ['ms / step', (s) => fmt(s.msEma, 2)],
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
-    ['Digest', (s) => s.frame.digest, 'mono'],
+    ['Digest', digestText, 'mono'],
   ],
 };
+
+/** The digest, or a note that a same-time run is not reproducible to the bit. */
+function digestText(s) {
+  return app.applied && app.applied.budget === 'time' ? `${s.frame.digest} (time budget: not reproducible)` : s.frame.digest;
+}
 
 function lapTimes(st, S) {
   const l1 = st[S.lap1_time], l2 = st[S.lap2_time];
@@ -700,6 +732,10 @@ function sideStatus(s) {
     inspectedIterations: s.inspection ? s.inspection.iterations.length : 0,
     planning: planningText(s),
     hud: s.info && s.frame ? hudLineOf(s) : null,
+    rollouts: st ? st[S.rollouts] : null,
+    kick: st && S.kick != null ? st[S.kick] : null,
+    disturb: s.info ? s.info.disturb : null,
+    timeBudgetMs: s.info ? s.info.time_budget_ms : null,
   };
 }
 
@@ -710,6 +746,7 @@ window.mpopi = Object.freeze({
     return { fps: app.fps, drawMs: app.drawMs ?? null, playing: app.playing, inspecting: inspecting(), env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
   },
   /** Runs both controllers to `n` steps from now (at the current speed), then pauses. */
+  push,
   runSteps(n) { const base = Math.min(...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0))); play(base + n); },
   play: () => play(),
   pause,
@@ -822,6 +859,7 @@ async function main() {
   $('#btn-play').onclick = () => (app.playing ? pause() : play());
   $('#btn-step').onclick = step;
   $('#btn-reset').onclick = reset;
+  $('#btn-push').onclick = push;
   $('#sel-speed').onchange = (e) => {
     app.speed = e.target.value === 'max' ? Infinity : Number(e.target.value);
     for (const s of Object.values(app.sides)) post(s, { type: ToWorker.SPEED, speed: app.speed });

@@ -33,6 +33,9 @@ export const ToWorker = Object.freeze({
   INSPECT: 'inspect',
   /** { type, cap } — live option: trajectories per iteration in FRAMEs (default 200). */
   SET: 'set',
+  /** { type, step, value } — schedule a push (a kick of `value`, src/disturb.rs) before control
+   *  step `step` (0-based: when `step` steps have been taken); ERROR if that step is past. */
+  DISTURB: 'disturb',
   /** { type, message } — test hook: make the wasm module panic with `message`. */
   PANIC: 'panic',
 });
@@ -42,6 +45,7 @@ export const FromWorker = Object.freeze({
   /** { type, id, info } — the Controller is built. `info` is Controller.info():
    *  { env: 'car-racing'|'mountain-car', cars, seed (string), max_steps, method, label, samples,
    *    ais_iterations, effective_samples, horizon, trace_len, action_dim, car_state_len,
+ *    disturb (the schedule, STEP:kick:VALUE,...), time_budget_ms (null: same samples),
    *    stat_names: string[] (the layout of `stats` below), settings: PlannerSettings } */
   READY: 'ready',
   /** { type, id, step, digest, msPerStep, msFrame, stats, state, planned, iteration }
@@ -53,7 +57,7 @@ export const FromWorker = Object.freeze({
    *      steps, time_s, reward, total_reward, done, success, iterations, rollouts, ess,
    *      min_cost, degenerate, samples, ais_iterations, laps, lap1_time, lap2_time, speed,
    *      speed_max, beta_deg, distance, viol_beta, viol_track, viol_collision, progress_laps,
-   *      position, velocity, cars
+   *      position, velocity, cars, kick (the push applied before this step, 0: none)
    *  - state: Float32Array. Car racing: car_state_len (6) values per car: x, y (m), ψ (rad),
    *      |v| (m/s), β (rad), δ (rad). MountainCar: [x, v, sin(3x)].
    *  - planned: Float32Array, T × trace_len: the planned (weighted-mean) trajectory
@@ -87,7 +91,9 @@ export const INFO_STRIDE = 4;
 
 /** The `config` of INIT, as Controller::new and validate() in src/wasm/config.rs take it:
  *  { env: 'car-racing'|'mountain-car', cars: 1..6 (car only), seed: number|string,
- *    max_steps?: number (car only; default 2500), planner: PlannerSettings } where
+ *    max_steps?: number (car only; default 2500), disturb?: 'STEP:kick:VALUE,...' (pushes),
+ *    time_budget_ms?: number (a same-time race: MPPI's batch grows to 8192 samples in that time,
+ *    MPOPI stops its AIS iterations when it is spent), planner: PlannerSettings } where
  *  PlannerSettings = { method: 'mppi'|'mu'|'mu-sigma'|'pmc'|'ce'|'cma', horizon, samples,
  *    ais_iterations, lambda, alpha, action_std: number[] (one per action channel: steer, pedal
  *    per car), lambda_ais, elite_fraction, cov_estimator: 'mle'|'lw'|'ss'|'rblw'|'oas',

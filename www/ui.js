@@ -77,7 +77,7 @@ export function defaultForm(wasm, env = 'car-racing', cars = 1) {
     a.samples = 100; a.ais_iterations = 1;
     b.samples = 20; b.ais_iterations = 5;
   }
-  return { env, cars: String(car ? cars : 1), seed: '1', max_steps: '', lock: true, a: sideFromSettings(a), b: sideFromSettings(b) };
+  return { env, cars: String(car ? cars : 1), seed: '1', max_steps: '', lock: true, budget: 'samples', budget_ms: '50', disturb: '', a: sideFromSettings(a), b: sideFromSettings(b) };
 }
 
 /** The form of a scenario preset (www/scenarios.js): the environment's reference settings of each
@@ -106,8 +106,9 @@ export function cloneForm(f) { return JSON.parse(JSON.stringify(f)); }
 
 export function sameForm(x, y) { return JSON.stringify(x) === JSON.stringify(y); }
 
-/** The Controller config of one side (see protocol.js) from the form model. */
-export function configOf(form, side) {
+/** The Controller config of one side (see protocol.js) from the form model. `race`: for the
+ *  race's controllers (a time budget applies); experiments always give the same samples. */
+export function configOf(form, side, { race = false } = {}) {
   const s = form[side];
   const car = form.env === 'car-racing';
   const cars = numberish(form.cars);
@@ -120,6 +121,8 @@ export function configOf(form, side) {
   planner.action_std = [];
   for (let i = 0; i < n; i++) planner.action_std.push(...std);
   const config = { env: form.env, seed: String(form.seed).trim(), planner };
+  if (String(form.disturb ?? '').trim() !== '') config.disturb = String(form.disturb).trim();
+  if (race && form.budget === 'time') config.time_budget_ms = numberish(form.budget_ms);
   if (car) {
     config.cars = cars;
     if (String(form.max_steps).trim() !== '') config.max_steps = numberish(form.max_steps);
@@ -130,7 +133,7 @@ export function configOf(form, side) {
 /** Row key of the form for a core error's parameter. */
 export function rowOfParameter(err) {
   if (!err) return null;
-  if (err.scope === 'env') return err.parameter;
+  if (err.scope === 'env') return err.parameter === 'time_budget_ms' ? 'budget_ms' : err.parameter;
   if (err.parameter === 'action_std') {
     const m = /channel (\d+)/.exec(err.message);
     return m && Number(m[1]) % 2 === 1 ? 'std1' : 'std0';
@@ -141,7 +144,7 @@ export function rowOfParameter(err) {
 /** Validates both sides: { a: error|null, b: error|null } with the core's messages. */
 export function validateForm(wasm, form) {
   const out = {};
-  for (const side of SIDES) out[side] = wasm.validate(configOf(form, side));
+  for (const side of SIDES) out[side] = wasm.validate(configOf(form, side, { race: true }));
   return out;
 }
 
@@ -197,6 +200,8 @@ export function formToQuery(form, extra = {}) {
     p.set(`${side}.action_std`, form.env === 'car-racing' ? `${s.std0.trim()},${s.std1.trim()}` : s.std0.trim());
   }
   p.set('lock', form.lock ? '1' : '0');
+  if (form.budget === 'time') { p.set('budget', 'time'); p.set('budget_ms', String(form.budget_ms).trim()); }
+  if (String(form.disturb ?? '').trim() !== '') p.set('disturb', String(form.disturb).trim());
   for (const [k, v] of Object.entries(extra)) if (v != null) p.set(k, String(v));
   return p.toString();
 }
@@ -216,6 +221,10 @@ export function formFromQuery(wasm, query, base = null) {
   if (p.has('seed')) form.seed = p.get('seed');
   if (p.has('max_steps') && env === 'car-racing') form.max_steps = p.get('max_steps');
   if (p.has('lock')) form.lock = p.get('lock') !== '0';
+  form.budget = p.get('budget') === 'time' ? 'time' : (p.has('budget') ? 'samples' : (form.budget || 'samples'));
+  if (p.has('budget_ms')) form.budget_ms = p.get('budget_ms');
+  form.budget_ms ??= '50';
+  form.disturb = p.has('disturb') ? p.get('disturb') : (form.disturb ?? '');
   for (const side of SIDES) {
     const s = form[side];
     const method = p.get(`${side}.method`);
@@ -248,7 +257,7 @@ export function hasConfigFields(query) {
  *  MountainCar (which has neither). A query without env applies its fields to car racing. */
 export function ignoredQueryFields(query) {
   const p = new URLSearchParams(query);
-  const known = new Set(['env', 'cars', 'seed', 'max_steps', 'lock', ...PAGE_PARAMS]);
+  const known = new Set(['env', 'cars', 'seed', 'max_steps', 'lock', 'budget', 'budget_ms', 'disturb', ...PAGE_PARAMS]);
   for (const side of SIDES) for (const k of [...URL_FIELDS, 'action_std']) known.add(`${side}.${k}`);
   const mountain = p.get('env') === 'mountain-car';
   const out = [];
@@ -275,6 +284,7 @@ export function cliCommand(form, side, steps, trials = 1) {
   if (s.method === 'cma') parts.push(`--cma-sigma ${s.cma_sigma.trim()}`);
   parts.push(`--trials ${trials}`, `--seed ${String(form.seed).trim()}`);
   if (car && steps != null) parts.push(`--max-steps ${steps}`);
+  if (String(form.disturb ?? '').trim() !== '') parts.push(`--disturb ${String(form.disturb).trim()}`);
   parts.push('--json');
   return parts.join(' ');
 }
@@ -324,6 +334,14 @@ export function buildSettings(root, methods, onChange) {
     'Control steps before the race stops (default 2500 = 250 s); 2 laps end it sooner.');
   envRow('lock', 'Equal effective budget', el('input', { id: 'f-lock', type: 'checkbox', 'data-key': 'lock' }),
     'Editing K or L on one side sets the other side’s K so both use K·L rollouts.');
+  const budgetSel = el('select', { id: 'f-budget', 'data-key': 'budget' },
+    el('option', { value: 'samples', text: 'Same samples' }), el('option', { value: 'time', text: 'Same time' }));
+  envRow('budget', 'Budget per step', budgetSel,
+    'Same samples: each side draws its K·L. Same time: both get the same milliseconds per step (MPPI grows its batch, MPOPI stops its iterations); not reproducible to the bit.');
+  envRow('budget_ms', 'Time per step (ms)', el('input', { id: 'f-budget_ms', 'data-key': 'budget_ms', type: 'text', inputmode: 'decimal', autocomplete: 'off' }),
+    'The milliseconds each side may plan one control step in the same-time mode.');
+  envRow('disturb', 'Pushes', el('input', { id: 'f-disturb', 'data-key': 'disturb', type: 'text', autocomplete: 'off', placeholder: 'e.g. 120:kick:3' }),
+    'STEP:kick:VALUE,…: before that step each car gets VALUE m/s sideways and 0.3·VALUE rad/s of yaw (MountainCar: 0.01·VALUE of velocity). The Push button adds one.');
 
   const grid = el('div', { class: 'set-grid planner-grid' });
   grid.append(el('div', { class: 'set-head' }), el('div', { class: 'set-head side-a', text: 'A' }), el('div', { class: 'set-head side-b', text: 'B' }));
@@ -369,6 +387,11 @@ export function writeSettings(root, form) {
   set('[data-key="seed"]', form.seed);
   set('[data-key="max_steps"]', form.max_steps);
   root.querySelector('[data-key="lock"]').checked = !!form.lock;
+  set('[data-key="budget"]', form.budget || 'samples');
+  set('[data-key="budget_ms"]', form.budget_ms ?? '50');
+  set('[data-key="disturb"]', form.disturb ?? '');
+  root.querySelector('[data-key="budget_ms"]').disabled = form.budget !== 'time';
+  root.querySelector('.set-label[data-row="budget_ms"]').classList.toggle('na', form.budget !== 'time');
   for (const key of ['cars', 'max_steps']) {
     const e = root.querySelector(`[data-key="${key}"]`);
     e.disabled = !car;

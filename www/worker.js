@@ -167,6 +167,9 @@ self.onmessage = async (event) => {
         post(out, transferables(out));
         break;
       }
+      case ToWorker.DISTURB:
+        if (ctl) ctl.disturb(msg.step, msg.value);
+        break;
       case ToWorker.PANIC:
         trigger_panic_for_test(msg.message || 'test panic');
         break;
