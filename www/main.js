@@ -336,6 +336,7 @@ function updateScenario() {
   $('#scenario-about').hidden = !sc;
   if (!sc) {
     $('#claim').textContent = 'Same budget: adapting the proposal often beats adding samples, not always (see Scenario).';
+    $('#claim').title = $('#claim').textContent;
     $('#scenario-verdict').textContent = 'not measured: try the Experiment tab';
     return;
   }
@@ -349,6 +350,7 @@ function updateScenario() {
   else if (!adaptive(sc.verdict)) claim = `Same budget: here adding samples beats adapting (n = ${n}).`;
   else claim = `Same method and budget: here ${label(sc.verdict)} wins (n = ${n}).`;
   $('#claim').textContent = claim;
+  $('#claim').title = claim;
   const tag = sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : sc.verdict === 'mixed' ? `<b>mixed</b> at n = ${n}`
     : `<b class="c-${sc.verdict}">${label(sc.verdict)}</b> better, n = ${n}`;
   $('#scenario-verdict').innerHTML = `${tag} · <a href="#" id="scenario-more">what was measured</a>`;
