@@ -481,7 +481,7 @@ function sceneOf() {
       id, color: side.color, info: side.info, state: side.frame.state, planned: side.frame.planned,
       iteration: it, inspecting: insp && shown && shown.from === 'inspection', showSamples: app.show[id],
       name: `${id.toUpperCase()} · ${side.info.label}`,
-      detail: `K ${side.info.samples} × L ${side.info.ais_iterations} · T ${side.info.horizon}`,
+      detail: `${budgetOf(side.info)} · T ${side.info.horizon}`,
       hudLine: hudLineOf(side), busy: !side.done && planningText(side) != null,
       iterLabel: iterationText(side, shown),
       error: side.fatal ? `crashed: ${side.error}` : null,
@@ -505,7 +505,7 @@ function drawInspector() {
     const side = app.sides[id];
     const box = document.querySelector(`.insp[data-side="${id}"]`);
     const shown = side.info ? shownIteration(side) : null;
-    box.querySelector('h4').textContent = side.info ? `${id.toUpperCase()} · ${side.info.label} · K ${side.info.samples} × L ${side.info.ais_iterations}` : id.toUpperCase();
+    box.querySelector('h4').textContent = side.info ? `${id.toUpperCase()} · ${side.info.label} · ${budgetOf(side.info)}` : id.toUpperCase();
     histogram(box.querySelector('.hist'), shown ? shown.it.weights : null, side.color);
     const its = inspecting() && side.inspection ? side.inspection.iterations : null;
     essBars(box.querySelector('.essbars'), its, shown ? shown.index : 0, side.color);
@@ -534,7 +534,7 @@ function updateScrubber() {
 
 const SUMMARY_ROWS = {
   'car-racing': [
-    ['Budget K×L', (s) => `${s.info.samples}×${s.info.ais_iterations}=${s.info.effective_samples}`],
+    ['Budget K×L', budgetRow],
     ['Steps · time', (s, st, S) => `${st[S.steps]} · ${fmt(st[S.time_s], 1)} s`],
     ['Total reward', (s, st, S) => fmt(st[S.total_reward], 1)],
     ['Reward / step', (s, st, S) => fmt(st[S.steps] ? st[S.total_reward] / st[S.steps] : NaN, 2)],
@@ -542,23 +542,34 @@ const SUMMARY_ROWS = {
     ['Lap times', (s, st, S) => lapTimes(st, S)],
     ['Speed · |β|', (s, st, S) => `${fmt(st[S.speed], 1)} m/s · ${fmt(st[S.beta_deg], 1)}°`],
     ['Violations β·trk·col', (s, st, S) => `${st[S.viol_beta]} / ${st[S.viol_track]} / ${st[S.viol_collision]}`],
-    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
+    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.time_budget_ms == null ? s.info.samples : st[S.rollouts] / st[S.iterations]}`],
     ['ms / step', (s) => fmt(s.msEma, 1)],
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
     ['Digest', digestText, 'mono'],
   ],
   'mountain-car': [
- ['Budget K×L', (s) => `${s.info.samples}×${s.info.ais_iterations}=${s.info.effective_samples}`],
+ ['Budget K×L', budgetRow],
     ['Steps', (s, st, S) => `${st[S.steps]}`],
     ['Total reward', (s, st, S) => fmt(st[S.total_reward], 1)],
     ['Position · velocity', (s, st, S) => `${fmt(st[S.position], 3)} · ${fmt(st[S.velocity], 4)}`],
     ['Goal', (s, st, S) => (st[S.success] ? `reached at step ${st[S.steps]}` : st[S.done] ? 'not reached' : '—')],
-    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
+    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.time_budget_ms == null ? s.info.samples : st[S.rollouts] / st[S.iterations]}`],
     ['ms / step', (s) => fmt(s.msEma, 2)],
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
     ['Digest', digestText, 'mono'],
   ],
 };
+
+/** K × L, or in a same-time race the batch cap and the milliseconds per step. */
+function budgetOf(info) {
+  if (info.time_budget_ms == null) return `K ${info.samples} × L ${info.ais_iterations}`;
+  return `${info.ais_iterations > 1 ? `K ${info.samples} × L ≤ ${info.ais_iterations}` : `K ≤ ${info.samples}`} in ${info.time_budget_ms} ms`;
+}
+
+function budgetRow(s) {
+  const i = s.info;
+  return i.time_budget_ms == null ? `${i.samples}×${i.ais_iterations}=${i.effective_samples}` : `${i.time_budget_ms} ms/step`;
+}
 
 /** The digest, or a note that a same-time run is not reproducible to the bit. */
 function digestText(s) {

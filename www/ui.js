@@ -337,7 +337,7 @@ export function buildSettings(root, methods, onChange) {
   const budgetSel = el('select', { id: 'f-budget', 'data-key': 'budget' },
     el('option', { value: 'samples', text: 'Same samples' }), el('option', { value: 'time', text: 'Same time' }));
   envRow('budget', 'Budget per step', budgetSel,
-    'Same samples: each side draws its K·L. Same time: both get the same milliseconds per step (MPPI grows its batch, MPOPI stops its iterations); not reproducible to the bit.');
+    'Same samples: each side draws its K·L. Same time: both get the same milliseconds per step: MPPI grows its batch (up to 8192), MPOPI draws batches of K until the time or its L is spent (give it a large L); not reproducible to the bit.');
   envRow('budget_ms', 'Time per step (ms)', el('input', { id: 'f-budget_ms', 'data-key': 'budget_ms', type: 'text', inputmode: 'decimal', autocomplete: 'off' }),
     'The milliseconds each side may plan one control step in the same-time mode.');
   envRow('disturb', 'Pushes', el('input', { id: 'f-disturb', 'data-key': 'disturb', type: 'text', autocomplete: 'off', placeholder: 'e.g. 120:kick:3' }),
