@@ -130,7 +130,7 @@ pub fn check(settings: &PlannerSettings, shape: &Shape, limits: &Limits) -> Resu
         let p = blame(true);
         return Err(SettingsError {
             parameter: p,
-            value: format!("{} (one control step would take ≈ {:.0} s)", value(p), seconds),
+            value: format!("{} (one control step would take ≈ {:.1} s)", value(p), seconds),
             allowed: format!(
                 "settings that plan a step in about {} s or less (work grows with K × L × T × {} car(s){}): lower samples, ais_iterations or horizon",
                 limits.max_step_seconds,

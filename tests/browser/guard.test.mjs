@@ -23,7 +23,7 @@ test('settings beyond the tab\u2019s memory or ~10 s per step are refused, not c
 
   await t.test('the minutes-per-step link', async () => {
     const { page, errors } = await openPage(context, 'env=car-racing&cars=6&b.samples=2000&b.horizon=400');
-    assert.match(await page.textContent('[data-err="planner.samples"]'), /B: invalid samples: got 2000 \(one control step would take ≈ \d+ s\)/);
+    assert.match(await page.textContent('[data-err="planner.samples"]'), /B: invalid samples: got 2000 \(one control step would take ≈ [0-9.]+ s\)/);
     const st = await waitStatus(page, (s) => s.a.steps >= 1 && s.b.steps >= 1);
     assert.equal(st.b.fatal, false);
     assert.deepEqual(errors, []);
