@@ -12,6 +12,7 @@ import { Tour } from './tour.js';
 
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
 const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
+const PUSH_VALUE = 3; // the Push button's kick: 3 m/s sideways and 0.9 rad/s of yaw per car
 
 const $ = (sel) => document.querySelector(sel);
 
@@ -223,7 +224,7 @@ function applyForm(form, { until = null, speed = app.speed } = {}) {
       side.worker = spawn(side);
       side.fatal = false;
     }
-    post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: ui.configOf(app.applied, id) });
+    post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: ui.configOf(app.applied, id, { race: true }) });
     post(side, { type: ToWorker.SET, cap: app.cap });
   }
   if (wasPlaying) play(until ?? Infinity, speed);
@@ -232,6 +233,26 @@ function applyForm(form, { until = null, speed = app.speed } = {}) {
   updateCli();
   app.dirty = true;
   app.chartsDirty = true;
+}
+
+/** The same push for both sides: a kick before the same control step (a few steps ahead while
+ *  playing, so that neither side has planned it yet), kept in the run's schedule (URL, CSV, CLI). */
+function push() {
+  const act = Object.values(app.sides).filter((s) => s.ready && !s.fatal && !s.done);
+  if (act.length === 0) return;
+  const at = Math.max(...act.map((s) => (s.frame ? s.frame.step : 0))) + (app.playing ? LEAD + 2 : 0);
+  const entry = `${at}:kick:${PUSH_VALUE}`;
+  for (const f of [app.applied, app.form]) {
+    const prev = String(f.disturb ?? '').trim();
+    f.disturb = prev ? `${prev},${entry}` : entry;
+  }
+  for (const s of act) post(s, { type: ToWorker.DISTURB, step: at, value: PUSH_VALUE });
+  ui.writeSettings($('#settings'), app.form);
+  updateUrl();
+  updateCli();
+  updatePending();
+  showBanner(`Push: both sides get the same kick before step ${at} (${entry}; in the link, the CSV and the CLI command).`, true);
+  $('#banner').classList.add('info');
 }
 
 function reset() {
@@ -294,7 +315,8 @@ function updatePending() {
 function updateCli() {
   const steps = Math.max(1, ...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0)));
   const when = app.applied.env === 'car-racing' ? `after ${steps} steps` : 'once the episode is over';
-  const text = ui.SIDES.map((id) => `# ${id.toUpperCase()}, ${when}:\n${ui.cliCommand(app.applied, id, steps)}`).join('\n');
+  let text = ui.SIDES.map((id) => `# ${id.toUpperCase()}, ${when}:\n${ui.cliCommand(app.applied, id, steps)}`).join('\n');
+  if (app.applied.budget === 'time') text = `# Same-time budget: not reproducible to the bit; these commands replay the same-samples run.\n${text}`;
   if ($('#cli').textContent !== text) $('#cli').textContent = text;
 }
 
@@ -318,6 +340,7 @@ function updateScenario() {
   $('#scenario-about').hidden = !sc;
   if (!sc) {
     $('#claim').textContent = 'Same budget: adapting the proposal often beats adding samples, not always (see Scenario).';
+    $('#claim').title = $('#claim').textContent;
     $('#scenario-verdict').textContent = 'not measured: try the Experiment tab';
     return;
   }
@@ -331,6 +354,7 @@ function updateScenario() {
   else if (!adaptive(sc.verdict)) claim = `Same budget: here adding samples beats adapting (n = ${n}).`;
   else claim = `Same method and budget: here ${label(sc.verdict)} wins (n = ${n}).`;
   $('#claim').textContent = claim;
+  $('#claim').title = claim;
   const tag = sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : sc.verdict === 'mixed' ? `<b>mixed</b> at n = ${n}`
     : `<b class="c-${sc.verdict}">${label(sc.verdict)}</b> better, n = ${n}`;
   $('#scenario-verdict').innerHTML = `${tag} · <a href="#" id="scenario-more">what was measured</a>`;
@@ -425,6 +449,11 @@ function hudLineOf(side) {
   if (side.done) {
     return car ? `finished: ${st[S.laps]} laps, ${st[S.success] ? 'no violations' : 'with violations or cut short'}` : (st[S.success] ? `goal at step ${st[S.steps]}` : 'out of time');
   }
+  const kick = S.kick != null && st[S.kick] ? `pushed ${fmt(st[S.kick], 1)} · ` : '';
+  if (kick && !planningText(side)) return `${kick}${fmt(side.msEma, 1)} ms/step · ESS ${fmt(st[S.ess])}`;
+  if (app.applied && app.applied.budget === 'time') {
+    return planningText(side) || `${fmt(side.msEma, 1)} ms/step · ${fmt(st[S.rollouts], 0)} rollouts/step · ESS ${fmt(st[S.ess])}`;
+  }
   return planningText(side) || `${fmt(side.msEma, 1)} ms/step · ${fmt(rolloutsPerSecond(side), 0)} rollouts/s · ESS ${fmt(st[S.ess])}`;
 }
 
@@ -456,7 +485,7 @@ function sceneOf() {
       id, color: side.color, info: side.info, state: side.frame.state, planned: side.frame.planned,
       iteration: it, inspecting: insp && shown && shown.from === 'inspection', showSamples: app.show[id],
       name: `${id.toUpperCase()} · ${side.info.label}`,
-      detail: `K ${side.info.samples} × L ${side.info.ais_iterations} · T ${side.info.horizon}`,
+      detail: `${budgetOf(side.info)} · T ${side.info.horizon}`,
       hudLine: hudLineOf(side), busy: !side.done && planningText(side) != null,
       iterLabel: iterationText(side, shown),
       error: side.fatal ? `crashed: ${side.error}` : null,
@@ -490,7 +519,7 @@ function drawInspector() {
     const side = app.sides[id];
     const box = document.querySelector(`.insp[data-side="${id}"]`);
     const shown = side.info ? shownIteration(side) : null;
-    box.querySelector('h4').textContent = side.info ? `${id.toUpperCase()} · ${side.info.label} · K ${side.info.samples} × L ${side.info.ais_iterations}` : id.toUpperCase();
+    box.querySelector('h4').textContent = side.info ? `${id.toUpperCase()} · ${side.info.label} · ${budgetOf(side.info)}` : id.toUpperCase();
     histogram(box.querySelector('.hist'), shown ? shown.it.weights : null, side.color);
     const its = inspecting() && side.inspection ? side.inspection.iterations : null;
     essBars(box.querySelector('.essbars'), its, shown ? shown.index : 0, side.color);
@@ -560,7 +589,7 @@ function setMultiples(value) {
 
 const SUMMARY_ROWS = {
   'car-racing': [
-    ['Budget K×L', (s) => `${s.info.samples}×${s.info.ais_iterations}=${s.info.effective_samples}`],
+    ['Budget K×L', budgetRow],
     ['Steps · time', (s, st, S) => `${st[S.steps]} · ${fmt(st[S.time_s], 1)} s`],
     ['Total reward', (s, st, S) => fmt(st[S.total_reward], 1)],
     ['Reward / step', (s, st, S) => fmt(st[S.steps] ? st[S.total_reward] / st[S.steps] : NaN, 2)],
@@ -568,23 +597,39 @@ const SUMMARY_ROWS = {
     ['Lap times', (s, st, S) => lapTimes(st, S)],
     ['Speed · |β|', (s, st, S) => `${fmt(st[S.speed], 1)} m/s · ${fmt(st[S.beta_deg], 1)}°`],
     ['Violations β·trk·col', (s, st, S) => `${st[S.viol_beta]} / ${st[S.viol_track]} / ${st[S.viol_collision]}`],
-    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
+    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.time_budget_ms == null ? s.info.samples : st[S.rollouts] / st[S.iterations]}`],
     ['ms / step', (s) => fmt(s.msEma, 1)],
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
-    ['Digest', (s) => s.frame.digest, 'mono'],
+    ['Digest', digestText, 'mono'],
   ],
   'mountain-car': [
- ['Budget K×L', (s) => `${s.info.samples}×${s.info.ais_iterations}=${s.info.effective_samples}`],
+ ['Budget K×L', budgetRow],
     ['Steps', (s, st, S) => `${st[S.steps]}`],
     ['Total reward', (s, st, S) => fmt(st[S.total_reward], 1)],
     ['Position · velocity', (s, st, S) => `${fmt(st[S.position], 3)} · ${fmt(st[S.velocity], 4)}`],
     ['Goal', (s, st, S) => (st[S.success] ? `reached at step ${st[S.steps]}` : st[S.done] ? 'not reached' : '—')],
-    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
+    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.time_budget_ms == null ? s.info.samples : st[S.rollouts] / st[S.iterations]}`],
     ['ms / step', (s) => fmt(s.msEma, 2)],
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
-    ['Digest', (s) => s.frame.digest, 'mono'],
+    ['Digest', digestText, 'mono'],
   ],
 };
+
+/** K × L, or in a same-time race the batch cap and the milliseconds per step. */
+function budgetOf(info) {
+  if (info.time_budget_ms == null) return `K ${info.samples} × L ${info.ais_iterations}`;
+  return `${info.ais_iterations > 1 ? `K ${info.samples} × L ≤ ${info.ais_iterations}` : `K ≤ ${info.samples}`} in ${info.time_budget_ms} ms`;
+}
+
+function budgetRow(s) {
+  const i = s.info;
+  return i.time_budget_ms == null ? `${i.samples}×${i.ais_iterations}=${i.effective_samples}` : `${i.time_budget_ms} ms/step`;
+}
+
+/** The digest, or a note that a same-time run is not reproducible to the bit. */
+function digestText(s) {
+  return app.applied && app.applied.budget === 'time' ? `${s.frame.digest} (time budget: not reproducible)` : s.frame.digest;
+}
 
 function lapTimes(st, S) {
   const l1 = st[S.lap1_time], l2 = st[S.lap2_time];
@@ -755,6 +800,10 @@ function sideStatus(s) {
     inspectedIterations: s.inspection ? s.inspection.iterations.length : 0,
     planning: planningText(s),
     hud: s.info && s.frame ? hudLineOf(s) : null,
+    rollouts: st ? st[S.rollouts] : null,
+    kick: st && S.kick != null ? st[S.kick] : null,
+    disturb: s.info ? s.info.disturb : null,
+    timeBudgetMs: s.info ? s.info.time_budget_ms : null,
   };
 }
 
@@ -765,6 +814,7 @@ window.mpopi = Object.freeze({
     return { fps: app.fps, drawMs: app.drawMs ?? null, playing: app.playing, inspecting: inspecting(), multiples: app.multiples, env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
   },
   /** Runs both controllers to `n` steps from now (at the current speed), then pauses. */
+  push,
   runSteps(n) { const base = Math.min(...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0))); play(base + n); },
   play: () => play(),
   pause,
@@ -881,6 +931,7 @@ async function main() {
   $('#btn-play').onclick = () => (app.playing ? pause() : play());
   $('#btn-step').onclick = step;
   $('#btn-reset').onclick = reset;
+  $('#btn-push').onclick = push;
   $('#sel-speed').onchange = (e) => {
     app.speed = e.target.value === 'max' ? Infinity : Number(e.target.value);
     for (const s of Object.values(app.sides)) post(s, { type: ToWorker.SPEED, speed: app.speed });
