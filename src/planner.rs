@@ -18,6 +18,7 @@ use crate::random::{Domain, Streams};
 use crate::settings::{PlannerSettings, SettingsError};
 use rand::RngExt;
 use rand_distr::StandardNormal;
+use std::ops::Range;
 
 /// Samples drawn and rolled out together (one parallel task; a multiple of every lane width).
 pub const CHUNK: usize = 64;
@@ -197,7 +198,7 @@ impl Planner {
             self.sample_and_roll_out(env, drawn);
             drawn += 1;
             if self.recording {
-                self.push_record(env);
+                self.push_record(env, k);
             }
             let progress = Progress { iterations: drawn, rollouts: drawn * k };
             let budget_left = self.settings.max_rollouts.is_none_or(|b| progress.rollouts + k <= b);
@@ -252,7 +253,7 @@ impl Planner {
         let chunks = k.div_ceil(CHUNK);
         let mut done = 0;
         while done < chunks {
-            self.roll_out_chunk(env, done);
+            self.roll_out_chunks(env, 0, done..done + 1);
             done += 1;
             let progress = Progress { iterations: 1, rollouts: (done * CHUNK).min(k) };
             if stop(&progress) {
@@ -263,18 +264,8 @@ impl Planner {
         let finite = softmax_weights(&self.costs[..drawn], self.settings.lambda, &mut self.weights[..drawn]);
         if self.recording {
             let traces = self.chunk_traces[..done].concat();
-            let mut mean_trace = Vec::new();
-            let mean = self.proposal.mean.clone();
-            self.trace_sequence(env, &mean, Some(&mut mean_trace));
-            self.record.iterations.push(IterationRecord {
-                costs: self.costs[..drawn].to_vec(),
-                weights: self.weights[..drawn].to_vec(),
-                selected: vec![0; drawn],
-                mean,
-                traces,
-                mean_trace,
-                ess: effective_sample_size(&self.weights[..drawn]),
-            });
+            self.record.iterations.push(IterationRecord { traces, ..IterationRecord::default() });
+            self.push_record(env, drawn);
         }
         self.status = StepStatus {
             iterations: 1,
@@ -310,39 +301,22 @@ impl Planner {
         &self.action
     }
 
-    /// Draws and rolls out chunk `c` of the first batch (the anytime MPPI path, one chunk at a time).
-    fn roll_out_chunk<E: Environment>(&mut self, env: &E, c: usize) {
-        let n = self.nominal.len();
-        let k = self.settings.samples;
-        let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(k));
-        let job = ChunkJob {
-            env,
-            streams: &self.noise_streams,
-            step: self.step,
-            iteration: 0,
-            proposal: &self.proposal,
-            nominal: &self.nominal,
-            inv_variances: &self.inv_variances,
-            bounds: &self.bounds,
-            gamma: self.gamma,
-            horizon: self.settings.horizon,
-            reference: self.reference_rollouts,
-            record_traces: self.recording,
-        };
-        job.run(
-            c,
-            &mut self.noise[lo * n..hi * n],
-            &mut self.controls[lo * n..hi * n],
-            &mut self.costs[lo..hi],
-            &mut self.chunk_traces[c],
-        );
+    /// Draws the K noise sequences of AIS iteration `iteration` from the proposal and fills
+    /// `costs` with their rollout costs (and, when recording, a record with their traces).
+    fn sample_and_roll_out<E: Environment>(&mut self, env: &E, iteration: usize) {
+        self.roll_out_chunks(env, iteration, 0..self.settings.samples.div_ceil(CHUNK));
+        if self.recording {
+            let traces = self.chunk_traces.concat();
+            self.record.iterations.push(IterationRecord { traces, ..IterationRecord::default() });
+        }
     }
 
-    /// Draws the K noise sequences of AIS iteration `iteration` from the proposal and fills
-    /// `costs` with their rollout costs, chunk by chunk (in parallel natively).
-    fn sample_and_roll_out<E: Environment>(&mut self, env: &E, iteration: usize) {
+    /// Draws and rolls out the chunks `chunks` of AIS iteration `iteration` (in parallel natively
+    /// when there is more than one; the anytime MPPI path takes one at a time).
+    fn roll_out_chunks<E: Environment>(&mut self, env: &E, iteration: usize, chunks: Range<usize>) {
         let n = self.nominal.len();
-        let record_traces = self.recording;
+        let k = self.settings.samples;
+        let (lo, hi) = (chunks.start * CHUNK, (chunks.end * CHUNK).min(k));
         let job = ChunkJob {
             env,
             streams: &self.noise_streams,
@@ -355,50 +329,51 @@ impl Planner {
             gamma: self.gamma,
             horizon: self.settings.horizon,
             reference: self.reference_rollouts,
-            record_traces,
+            record_traces: self.recording,
         };
-        let run = |(c, (((noise, controls), costs), traces))| job.run(c, noise, controls, costs, traces);
+        let first = chunks.start;
+        let run = |(c, (((noise, controls), costs), traces))| job.run(first + c, noise, controls, costs, traces);
+        let (noise, controls) = (&mut self.noise[lo * n..hi * n], &mut self.controls[lo * n..hi * n]);
+        let (costs, traces) = (&mut self.costs[lo..hi], &mut self.chunk_traces[chunks]);
         // wasm32 has no threads; natively one chunk is not worth a task.
-        let parallel = cfg!(not(target_arch = "wasm32")) && self.settings.samples > CHUNK;
+        let parallel = cfg!(not(target_arch = "wasm32")) && traces.len() > 1;
         if parallel {
             #[cfg(not(target_arch = "wasm32"))]
             {
                 use rayon::prelude::*;
-                self.noise
+                noise
                     .par_chunks_mut(CHUNK * n)
-                    .zip(self.controls.par_chunks_mut(CHUNK * n))
-                    .zip(self.costs.par_chunks_mut(CHUNK))
-                    .zip(self.chunk_traces.par_iter_mut())
+                    .zip(controls.par_chunks_mut(CHUNK * n))
+                    .zip(costs.par_chunks_mut(CHUNK))
+                    .zip(traces.par_iter_mut())
                     .enumerate()
                     .for_each(run);
             }
         } else {
-            self.noise
+            noise
                 .chunks_mut(CHUNK * n)
-                .zip(self.controls.chunks_mut(CHUNK * n))
-                .zip(self.costs.chunks_mut(CHUNK))
-                .zip(self.chunk_traces.iter_mut())
+                .zip(controls.chunks_mut(CHUNK * n))
+                .zip(costs.chunks_mut(CHUNK))
+                .zip(traces.iter_mut())
                 .enumerate()
                 .for_each(run);
         }
-        if record_traces {
-            let traces = self.chunk_traces.concat();
-            self.record.iterations.push(IterationRecord { traces, ..IterationRecord::default() });
-        }
     }
 
-    /// Fills the newest iteration record with costs, weights, the mean and the mean's trace.
-    fn push_record<E: Environment>(&mut self, env: &E) {
-        let mut weights = vec![0.0; self.costs.len()];
-        softmax_weights(&self.costs, self.settings.lambda, &mut weights);
+    /// Fills the newest iteration record with the costs and weights of its first `drawn`
+    /// samples, the mean and the mean's trace.
+    fn push_record<E: Environment>(&mut self, env: &E, drawn: usize) {
+        let costs = &self.costs[..drawn];
+        let mut weights = vec![0.0; drawn];
+        softmax_weights(costs, self.settings.lambda, &mut weights);
         let mean = self.proposal.mean.clone();
         let mut mean_trace = Vec::new();
         self.trace_sequence(env, &mean, Some(&mut mean_trace));
         let rec = self.record.iterations.last_mut().expect("sample_and_roll_out pushed a record");
         rec.ess = effective_sample_size(&weights);
-        rec.costs = self.costs.clone();
+        rec.costs = self.costs[..drawn].to_vec();
         rec.weights = weights;
-        rec.selected = vec![0; self.costs.len()];
+        rec.selected = vec![0; drawn];
         rec.mean = mean;
         rec.mean_trace = mean_trace;
     }
