@@ -5,7 +5,7 @@
 use mpopi::ais::Proposal;
 use mpopi::env::car::{CarRacing, CarState};
 use mpopi::env::{rollout_by_steps, Environment};
-use mpopi::lanes::{sincos, Lanes, SINCOS_LIMIT};
+use mpopi::lanes::{sincos, Lanes, Pair, SINCOS_LIMIT};
 use mpopi::random::{stream, Domain, Streams};
 use mpopi::{Method, Planner, PlannerSettings};
 use rand::RngExt;
@@ -62,6 +62,7 @@ fn car_rollouts_in_lanes_equal_clone_and_step_at_every_width() {
         assert_same_rollouts("f64", &env, |e, u, h, c, t| e.rollout_lanes::<f64>(u, h, c, t));
         assert_same_rollouts("2 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<2>>(u, h, c, t));
         assert_same_rollouts("8 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<8>>(u, h, c, t));
+        assert_same_rollouts("a pair of 3 lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Pair<Lanes<3>>>(u, h, c, t));
         #[cfg(target_arch = "x86_64")]
         x86_widths(&env);
     }
