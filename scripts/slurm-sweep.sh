@@ -43,10 +43,11 @@
 #     project or scratch space, not /tmp): the tasks write their shards there and the report
 #     job reads them all. The repo (for this script) and MPOPI_BIN must be shared as well.
 #     Build the binary once where the nodes can run it: cargo build --release --bin mpopi.
-#   - Resubmitting the same PRESET OUTDIR TASKS resumes: each task skips the trials already in
-#     its shard file, so after a time-out, node failure or cancelled task, submit again and
-#     only the missing trials run; the report job then merges everything. Keep TASKS the same
-#     across resubmissions of one OUTDIR.
+#   - Resubmitting the same PRESET OUTDIR resumes: mpopi sweep skips every trial already in
+#     any OUTDIR/*.jsonl (and drops a killed task's half-written last line), so after a
+#     time-out, node failure or cancelled task, submit again and only the missing trials run;
+#     the report job then merges everything. TASKS may even change between submissions (new
+#     shard files appear beside the old ones; the report does not depend on the split).
 #   - To rerun only the merge: scripts/slurm-sweep.sh --report OUTDIR (or mpopi report OUTDIR).
 #   - Watch it with squeue -u "$USER"; a task's log is OUTDIR/slurm-logs/<array id>_<index>.out.
 set -euo pipefail

@@ -286,7 +286,7 @@ done < <(files "$work/single/report")
 log "$n of $(files "$work/single/report" | wc -l) report files byte-identical (timing.md aside): $(files "$work/single/report" | sed 's|^\./||' | tr '\n' ' ')"
 
 # The shards: exactly shard-I-of-4, together the single run's trials, each once.
-trials() { jq -c '[.cell, .seed, .digest]' "$@" | LC_ALL=C sort; }
+trials() { jq -c 'select((.type // "trial") == "trial") | [.cell, .seed, .digest]' "$@" | LC_ALL=C sort; }
 shards=()
 for ((i = 1; i <= tasks; i++)); do
   [ -f "$work/array/shard-$i-of-$tasks.jsonl" ] && shards+=("$work/array/shard-$i-of-$tasks.jsonl")
