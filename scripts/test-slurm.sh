@@ -93,6 +93,21 @@ trap 'exit 143' TERM
 
 why="" # why Slurm is unavailable, when it is
 
+apt_install() { # PACKAGE...: install with apt-get (updating its lists if the first try fails)
+  local t0=$SECONDS
+  export DEBIAN_FRONTEND=noninteractive
+  if ! apt-get install -y --no-install-recommends "$@" >> "$work/apt.log" 2>&1; then
+    apt-get update >> "$work/apt.log" 2>&1 || true
+    apt-get install -y --no-install-recommends "$@" >> "$work/apt.log" 2>&1 || return 1
+  fi
+  log "apt-get install $* took $((SECONDS - t0)) s"
+}
+
+if ! command -v jq > /dev/null; then # the trial comparison reads the JSON lines with jq
+  { [ "$(id -u)" -eq 0 ] && command -v apt-get > /dev/null && apt_install jq; } ||
+    { echo "test-slurm: needs jq (apt-get install jq)" >&2; exit 1; }
+fi
+
 install_slurm() {
   local missing=() c
   for c in munged munge slurmctld slurmd sbatch squeue sinfo scontrol scancel; do
@@ -102,15 +117,10 @@ install_slurm() {
   if [ "$(id -u)" -ne 0 ]; then why="not root, and ${missing[*]} not installed"; return 1; fi
   if ! command -v apt-get > /dev/null; then why="no apt-get to install ${missing[*]}"; return 1; fi
   log "installing slurmctld slurmd slurm-client munge (missing: ${missing[*]})"
-  local t0=$SECONDS pkgs=(slurmctld slurmd slurm-client munge)
-  if ! DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${pkgs[@]}" > "$work/apt.log" 2>&1; then
-    DEBIAN_FRONTEND=noninteractive apt-get update >> "$work/apt.log" 2>&1 || true
-    if ! DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${pkgs[@]}" >> "$work/apt.log" 2>&1; then
-      why="apt-get install ${pkgs[*]} failed: $(tail -n 1 "$work/apt.log")"
-      return 1
-    fi
+  if ! apt_install slurmctld slurmd slurm-client munge; then
+    why="apt-get install slurmctld slurmd slurm-client munge failed: $(tail -n 1 "$work/apt.log")"
+    return 1
   fi
-  log "apt-get install took $((SECONDS - t0)) s"
 }
 
 died() { # NAME PID LOG: true (and sets why) when the daemon has exited
