@@ -12,6 +12,7 @@
 //! - [`budget`]: memory and time estimates of a planner, and the guard that refuses too much.
 //! - [`disturb`]: scheduled pushes (kicks) applied to a run at given control steps.
 //! - [`experiment`]: seeded trials and summaries with confidence intervals (CLI and page).
+//! - [`sweep`] (native only): resumable, shardable sweeps of many cells × trials into JSON lines.
 //! - `wasm` (wasm32 only): the wasm-bindgen facade the page's workers use.
 #![warn(missing_docs)]
 
@@ -25,6 +26,8 @@ pub mod lanes;
 pub mod planner;
 pub mod random;
 pub mod settings;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod sweep;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
 

@@ -11,17 +11,20 @@ fn mpopi(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn bad_input_gets_a_clear_error_and_a_non_zero_exit() {
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 9] = [
         (&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "0"], "invalid samples: got 0"),
         (&["run", "--env", "mountain-car", "--planner", "ce", "--lambda", "-1"], "invalid lambda: got -1"),
-        (&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "ten"], "--samples: 'ten' is not a valid number"),
+        (&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "ten"], "invalid value 'ten' for '--samples <K>': 'ten' is not a valid number"),
         (&["run", "--env", "mountain-car", "--planner", "nope"], "unknown planner 'nope'"),
         (&["run", "--env", "moon", "--planner", "ce"], "unknown environment 'moon'"),
         (&["run", "--env", "car-racing", "--cars", "7", "--planner", "ce"], "between 1 and 6"),
-        (&["run", "--env", "mountain-car", "--planner", "ce", "--frobnicate", "1"], "unknown flag --frobnicate"),
+        (&["run", "--env", "mountain-car", "--planner", "ce", "--frobnicate", "1"], "unexpected argument '--frobnicate' found"),
+        (&["run", "--env", "car-racing", "--planner", "ce", "--max-steps", "0"], "invalid max-steps: got 0"),
+        (&["sweep", "--preset", "fig9"], "unknown preset 'fig9' (expected one of: smoke, fig2-mountain-car"),
     ];
     for (args, expected) in cases {
-        let (code, _, err) = mpopi(args);
+        let (code, out, err) = mpopi(args);
+        assert!(out.is_empty(), "{args:?} printed {out:?} before failing");
         assert_eq!(code, 2, "{args:?} exited {code}");
         assert!(err.contains(expected), "{args:?}: stderr {err:?} lacks {expected:?}");
     }
@@ -100,4 +103,21 @@ fn a_disturbance_schedule_changes_the_run_and_replays() {
     let (code, _, err) = mpopi(&["run", "--env", "mountain-car", "--planner", "ce", "--disturb", "4:shove:1"]);
     assert_eq!(code, 2);
     assert!(err.contains("invalid disturb: got \"4:shove:1\""), "{err}");
+}
+
+#[test]
+fn every_command_has_help_with_its_flags_and_defaults() {
+    let (code, out, _) = mpopi(&["run", "--help"]);
+    assert_eq!(code, 0);
+    for needle in ["--samples <K>", "[default: car 150, MountainCar 20]", "--trials <N>", "[default: 10]", "--cov-estimator <NAME>"] {
+        assert!(out.contains(needle), "run --help lacks {needle:?}:\n{out}");
+    }
+    let (code, out, _) = mpopi(&["sweep", "--help"]);
+    assert_eq!(code, 0);
+    for needle in ["--preset <NAME>", "--shard <I/N>", "--print-spec", "trial-major"] {
+        assert!(out.contains(needle), "sweep --help lacks {needle:?}:\n{out}");
+    }
+    let (code, out, _) = mpopi(&["completions", "bash"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("complete") && out.contains("--shard") && out.contains("--max-steps"), "bash completions name the flags");
 }

@@ -139,6 +139,11 @@ impl CarRacing {
         self
     }
 
+    /// The step cap: the episode ends after this many control steps.
+    pub fn max_steps(&self) -> usize {
+        self.max_steps
+    }
+
     /// Sets the number of laps that ends (and, with no violations, wins) the episode; default 2.
     pub fn with_laps(mut self, laps: u32) -> Self {
         self.target_laps = laps;

@@ -1,0 +1,187 @@
+//! `mpopi bench`: median time per control step of every method, batched beside the reference
+//! rollout, one thread beside all, relative to MPPI.
+
+use mpopi::env::car::CarRacing;
+use mpopi::env::mountain_car::MountainCar;
+use mpopi::env::point_mass::PointMass;
+use mpopi::env::Environment;
+use mpopi::{Method, Planner, PlannerSettings};
+use std::time::Instant;
+
+/// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps,
+/// on a pool of `threads` threads. `record` turns on the planner's recording of every AIS
+/// iteration (what the page uses); `reference` rolls out by clone-and-step instead of batches.
+fn time_steps<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, record: bool) -> (f64, f64) {
+    time_steps_with(env, settings, steps, Path { record, reference: false, threads: 1 })
+}
+
+/// How [`time_steps_with`] runs the planner.
+#[derive(Clone, Copy)]
+struct Path {
+    record: bool,
+    reference: bool,
+    threads: usize,
+}
+
+fn time_steps_with<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, path: Path) -> (f64, f64) {
+    // The fastest of three identical runs (one for short runs): a shared machine only ever adds.
+    let repeats = if steps >= 20 { 3 } else { 1 };
+    (0..repeats).map(|_| time_once(env, settings, steps, path)).fold((f64::INFINITY, 0.0), |best, r| if r.0 < best.0 { r } else { best })
+}
+
+fn time_once<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, path: Path) -> (f64, f64) {
+    let mut env = env.clone();
+    env.reset(1);
+    let mut planner = Planner::new(&env, settings.clone(), 1).expect("bench settings are valid");
+    planner.set_recording(path.record);
+    planner.set_reference_rollouts(path.reference);
+    let mut times = Vec::with_capacity(steps);
+    let mut rollout_steps = 0usize;
+    let mut total = 0.0;
+    mpopi::experiment::with_threads(path.threads, || {
+        for _ in 0..steps {
+            let t0 = Instant::now();
+            let a = planner.plan(&env).to_vec();
+            let dt = t0.elapsed().as_secs_f64();
+            times.push(dt);
+            total += dt;
+            rollout_steps += planner.status().rollouts * settings.horizon;
+            env.step(&a);
+            if env.done() {
+                env.reset(1);
+            }
+        }
+    });
+    times.sort_by(f64::total_cmp);
+    (times[times.len() / 2], rollout_steps as f64 / total)
+}
+
+/// Estimates the share of a control step spent in the exact distance query: times as many
+/// queries as one MPPI step makes (K·T·cars, on positions along the track) against the step.
+fn distance_share(env: &CarRacing, steps: usize) {
+    let cars = env.num_cars();
+    let s = PlannerSettings { samples: 1000, ..PlannerSettings::car_racing(Method::Mppi, cars) };
+    let (step_time, _) = time_steps(env, &s, steps, false);
+    let track = env.track();
+    let queries = s.samples * s.horizon * cars;
+    let points: Vec<[f64; 2]> = (0..queries)
+        .map(|i| {
+            let p = track.point_at((i as f64 * 0.37) % track.length());
+            [p[0] + 3.0, p[1] - 2.0]
+        })
+        .collect();
+    // The fastest of five passes: the query is short, so one pass is at the mercy of the machine.
+    let mut query_time = f64::INFINITY;
+    let mut sum = 0.0;
+    for _ in 0..5 {
+        let t0 = Instant::now();
+        sum = 0.0;
+        for p in &points {
+            sum += track.distance(p[0], p[1], mpopi::env::car::DistanceMode::Exact);
+        }
+        query_time = query_time.min(t0.elapsed().as_secs_f64());
+    }
+    println!(
+        "  scalar distance query: {:.0} ns each, {:.1}% of an MPPI 1000x1 step with {cars} car(s) if made one by one (the batched rollout queries a lane register at once; checksum {:.1})",
+        query_time / queries as f64 * 1e9,
+        100.0 * query_time / step_time,
+        sum
+    );
+}
+
+/// Prints the benchmark table: `quick` runs 5 steps per row instead of 20; `all` threads is the
+/// pool the scaling column uses.
+pub fn bench(quick: bool, all: usize) -> Result<(), String> {
+    let steps = if quick { 5 } else { 20 };
+    println!("mpopi bench: median ms per control step over {steps} closed-loop steps from the start, fastest of {} runs", if steps >= 20 { 3 } else { 1 });
+    println!("  batched = the environment's batched rollout (car: SIMD lanes, {}), reference = clone and step", lanes_in_use());
+    println!("  each row ran in this one process, so the ratios compare like with like");
+    println!(
+        "{:<22} {:<14} {:>9} {:>10} {:>10} {:>8} {:>10} {:>8} {:>8} {:>12}",
+        "workload", "planner", "K x L", "batched", "reference", "speedup", format!("{all} thr"), "scaling", "vs MPPI", "rollout-st/s"
+    );
+    let budgets = |method: Method| if method == Method::Mppi { (1000, 1) } else { (200, 5) };
+    let mut mppi_time = 0.0;
+    let mut row = |workload: &str, method: Method, s: &PlannerSettings, env_row: &dyn Fn(Path) -> (f64, f64), compare: bool| {
+        let (one, rate) = env_row(Path { record: false, reference: false, threads: 1 });
+        let (reference, _) = env_row(Path { record: false, reference: true, threads: 1 });
+        let (many, _) = if all > 1 { env_row(Path { record: false, reference: false, threads: all }) } else { (one, rate) };
+        if compare && method == Method::Mppi {
+            mppi_time = one;
+        }
+        let vs = if compare { format!("{:.2}", one / mppi_time) } else { "-".into() };
+        println!(
+            "{:<22} {:<14} {:>9} {:>10.3} {:>10.3} {:>7.2}x {:>10.3} {:>7.2}x {:>8} {:>12.0}",
+            workload,
+            method.label().trim_start_matches("MPOPI "),
+            format!("{}x{}", s.samples, s.ais_iterations),
+            one * 1e3,
+            reference * 1e3,
+            reference / one,
+            many * 1e3,
+            one / many,
+            vs,
+            rate
+        );
+    };
+    for method in Method::ALL {
+        let (k, l) = budgets(method);
+        let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::mountain_car(method) };
+        row("mountain-car T=15", method, &s, &|p| time_steps_with(&MountainCar::new(), &s, steps, p), true);
+    }
+    for method in Method::ALL {
+        let (k, l) = budgets(method);
+        let s = PlannerSettings {
+            samples: k,
+            ais_iterations: l,
+            horizon: 50,
+            lambda: 1.0,
+            lambda_ais: 2.0,
+            action_std: vec![0.5, 0.5],
+            ..PlannerSettings::mountain_car(method)
+        };
+        row("point mass T=50", method, &s, &|p| time_steps_with(&PointMass::new(), &s, steps, p), true);
+    }
+    for (cars, target_k) in [(1, 1125), (4, 1500)] {
+        let env = CarRacing::new(cars).map_err(|e| e.to_string())?;
+        let workload = format!("car racing, {cars} car(s)");
+        let s = PlannerSettings { samples: target_k, ..PlannerSettings::car_racing(Method::Mppi, cars) };
+        row(&workload, Method::Mppi, &s, &|p| time_steps_with(&env, &s, steps, p), false);
+        for method in Method::ALL {
+            let (k, l) = budgets(method);
+            let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::car_racing(method, cars) };
+            row(&workload, method, &s, &|p| time_steps_with(&env, &s, steps, p), true);
+        }
+        distance_share(&env, steps);
+        let s = PlannerSettings { samples: 375, ais_iterations: 3, ..PlannerSettings::car_racing(Method::Ce, cars) };
+        // Alternate off/on three times and keep each side's fastest median, to cancel drift.
+        let (mut off, mut on) = (f64::INFINITY, f64::INFINITY);
+        for _ in 0..3 {
+            off = off.min(time_steps(&env, &s, steps, false).0);
+            on = on.min(time_steps(&env, &s, steps, true).0);
+        }
+        println!(
+            "  recording every iteration (the page's mode), CE 375x3: {:.3} ms/step on vs {:.3} off ({:+.1}%)",
+            on * 1e3,
+            off * 1e3,
+            100.0 * (on / off - 1.0)
+        );
+    }
+    Ok(())
+}
+
+/// The lane registers the car's batched rollout uses on this CPU.
+fn lanes_in_use() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return "AVX-512, 8 lanes";
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return "AVX2, 4 lanes";
+        }
+        return "SSE2, 2 lanes";
+    }
+    #[allow(unreachable_code)]
+    "portable arrays, 4 lanes"
+}

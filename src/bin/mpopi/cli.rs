@@ -1,0 +1,363 @@
+//! The command line's arguments (clap derive) and what each command does with them.
+
+use crate::{bench, output};
+use clap::{Args, CommandFactory, Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use mpopi::experiment::{Summary, TrialResult};
+use mpopi::sweep::{self, CellSpec, Job, LineWriter, Selection, Shard, Spec};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::time::Instant;
+
+#[derive(Parser)]
+#[command(
+    name = "mpopi",
+    version,
+    about = "MPPI and MPOPI (Asmar et al., ICRA 2023): seeded trials, the paper's sweeps, reports and benchmarks",
+    after_help = "Every run is seeded: the same command gives the same digests, natively and in the page."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run seeded closed-loop trials of one planner in one world and print each trial and a summary.
+    Run(RunArgs),
+    /// Run a sweep (a preset or a spec file) into a folder of JSON lines; resumable and shardable.
+    Sweep(SweepArgs),
+    /// Time every method per control step (batched vs reference rollouts, 1 thread vs all).
+    Bench(BenchArgs),
+    /// Print a shell completion script (e.g. `mpopi completions bash > /etc/bash_completion.d/mpopi`).
+    Completions {
+        /// The shell to complete for.
+        shell: clap_complete::Shell,
+    },
+}
+
+/// `mpopi run`: a world, a planner and the planner's parameters (unset ones keep the reference's
+/// defaults for that world; see the README).
+#[derive(Args)]
+#[command(allow_negative_numbers = true)]
+struct RunArgs {
+    /// The world: mountain-car or car-racing.
+    #[arg(long, value_parser = parse_env)]
+    env: String,
+    /// Cars raced together, 1 to 6 (car-racing only) [default: 1].
+    #[arg(long, value_name = "N", value_parser = number::<usize>)]
+    cars: Option<usize>,
+    /// The planner: mppi, mu, mu-sigma, pmc, ce or cma.
+    #[arg(long, value_parser = parse_planner)]
+    planner: String,
+    /// K, samples per batch [default: car 150, MountainCar 20].
+    #[arg(long, value_name = "K", value_parser = number::<usize>)]
+    samples: Option<usize>,
+    /// L, batches per control step; L − 1 AIS updates run between them [default: MPPI 1, car 10, MountainCar 5].
+    #[arg(long, value_name = "L", value_parser = number::<usize>)]
+    iterations: Option<usize>,
+    /// Trials to run; trial i uses seed S + i.
+    #[arg(long, value_name = "N", default_value_t = 10, value_parser = number::<usize>)]
+    trials: usize,
+    /// The run's seed S.
+    #[arg(long, value_name = "S", default_value_t = 1, value_parser = number::<u64>)]
+    seed: u64,
+    /// T, control steps planned ahead [default: car 50, MountainCar 15].
+    #[arg(long, value_name = "T", value_parser = number::<usize>)]
+    horizon: Option<usize>,
+    /// λ, temperature of the final weights [default: car 10, MountainCar 0.1].
+    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    lambda: Option<f64>,
+    /// λ_ais, temperature of the μ-AIS, μΣ-AIS and PMC weights [default: car 20, MountainCar 0.1].
+    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    lambda_ais: Option<f64>,
+    /// α in [0, 1], the control-cost decoupling (1 removes the control cost) [default: 1].
+    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    alpha: Option<f64>,
+    /// Action standard deviations: one value, one per channel, or one pair repeated per car [default: car 0.25,0.316, MountainCar 1.22].
+    #[arg(long, value_name = "S[,S...]", value_parser = numbers)]
+    sigma: Option<Vec<f64>>,
+    /// Fraction of samples CE and CMA-ES keep as elites [default: 0.2].
+    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    elite_fraction: Option<f64>,
+    /// CE's covariance estimator: mle, lw, ss, rblw or oas [default: car ss, MountainCar mle].
+    #[arg(long, value_name = "NAME")]
+    cov_estimator: Option<String>,
+    /// σ₀, CMA-ES's initial step size [default: 0.5].
+    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    cma_sigma: Option<f64>,
+    /// Anytime budget: stop the AIS iterations once this many rollouts are used [default: all L].
+    #[arg(long, value_name = "N", value_parser = number::<usize>)]
+    max_rollouts: Option<usize>,
+    /// Episode cap in control steps (car-racing only) [default: 2500 = 250 s].
+    #[arg(long, value_name = "N", value_parser = number::<usize>)]
+    max_steps: Option<usize>,
+    /// Pushes applied before planning the given control steps, e.g. 120:kick:3.0.
+    #[arg(long, value_name = "STEP:kick:VALUE[,...]")]
+    disturb: Option<String>,
+    /// Threads to use [default: every core].
+    #[arg(long, value_name = "N", value_parser = number::<usize>)]
+    threads: Option<usize>,
+    /// Print one JSON line per trial and a summary line instead of a table (no progress bar).
+    #[arg(long)]
+    json: bool,
+}
+
+/// `mpopi sweep`: which sweep, where its lines go, and which part of it to run.
+#[derive(Args)]
+#[command(after_help = "Trials run trial-major (trial 0 of every cell first), so a sweep stopped early covers every \
+cell evenly. Rerunning the same command skips the trials already in the folder.")]
+struct SweepArgs {
+    /// A built-in sweep (see --list).
+    #[arg(long, value_name = "NAME", conflicts_with = "spec", required_unless_present_any = ["spec", "list"])]
+    preset: Option<String>,
+    /// A spec file (JSON: name, seed, trials, cells with `mpopi run`'s flag names; see --print-spec).
+    #[arg(long, value_name = "FILE")]
+    spec: Option<PathBuf>,
+    /// The output folder [default: results/<sweep name>].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Run only shard I of N: every N-th trial of the sweep's list, starting at the I-th.
+    #[arg(long, value_name = "I/N", value_parser = Shard::parse)]
+    shard: Option<Shard>,
+    /// Threads: trials run side by side, one thread each [default: every core].
+    #[arg(long, value_name = "N", value_parser = number::<usize>)]
+    threads: Option<usize>,
+    /// Run at most N trials per cell (a smaller sweep; rerun with more to extend it).
+    #[arg(long, value_name = "N", value_parser = number::<usize>)]
+    trials: Option<usize>,
+    /// Run only these planners, e.g. mppi,ce,cma.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    planners: Vec<String>,
+    /// Run only cells with these effective sample counts K·L, e.g. 750,1500.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', value_parser = number::<usize>)]
+    effective: Vec<usize>,
+    /// No progress bar (it is also off when stderr is not a terminal).
+    #[arg(long)]
+    quiet: bool,
+    /// Also print every finished trial's line on stdout (no progress bar).
+    #[arg(long)]
+    json: bool,
+    /// List the presets with their cells, trials and a rough one-machine time, and exit.
+    #[arg(long)]
+    list: bool,
+    /// Print the sweep's spec as JSON (a starting point for --spec) and exit.
+    #[arg(long)]
+    print_spec: bool,
+}
+
+/// `mpopi bench`: how long and on how many threads.
+#[derive(Args)]
+struct BenchArgs {
+    /// 5 control steps per row instead of 20.
+    #[arg(long)]
+    quick: bool,
+    /// Threads for the scaling column [default: every core].
+    #[arg(long, value_name = "N", value_parser = number::<usize>)]
+    threads: Option<usize>,
+}
+
+/// Parses and runs the command line; usage errors exit with clap's message and code 2.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(a) => run(a),
+        Command::Sweep(a) => sweep(a),
+        Command::Bench(a) => bench::bench(a.quick, a.threads.unwrap_or_else(cores)),
+        Command::Completions { shell } => {
+            clap_complete::generate(shell, &mut Cli::command(), "mpopi", &mut std::io::stdout());
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}\n\nFor more information, try '--help'.");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn cores() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// A number, or the message the CLI has always given for one that is not.
+fn number<T: std::str::FromStr>(text: &str) -> Result<T, String> {
+    text.trim().parse::<T>().map_err(|_| format!("'{text}' is not a valid number"))
+}
+
+/// A comma-separated list of numbers.
+fn numbers(text: &str) -> Result<Vec<f64>, String> {
+    text.split(',').map(number::<f64>).collect()
+}
+
+fn parse_env(text: &str) -> Result<String, String> {
+    match text {
+        "mountain-car" | "car-racing" => Ok(text.to_string()),
+        other => Err(format!("unknown environment '{other}' (expected mountain-car or car-racing)")),
+    }
+}
+
+fn parse_planner(text: &str) -> Result<String, String> {
+    mpopi::Method::parse(text).map(|m| m.name().to_string())
+}
+
+impl RunArgs {
+    /// The run as one sweep cell: the same validation and defaults as a spec file's cells.
+    fn cell(&self) -> CellSpec {
+        CellSpec {
+            id: None,
+            env: self.env.clone(),
+            cars: self.cars,
+            planner: self.planner.clone(),
+            samples: self.samples,
+            iterations: self.iterations,
+            horizon: self.horizon,
+            lambda: self.lambda,
+            lambda_ais: self.lambda_ais,
+            alpha: self.alpha,
+            sigma: self.sigma.clone(),
+            elite_fraction: self.elite_fraction,
+            cov_estimator: self.cov_estimator.clone(),
+            cma_sigma: self.cma_sigma,
+            max_rollouts: self.max_rollouts,
+            max_steps: self.max_steps,
+            disturb: self.disturb.clone(),
+            trials: None,
+        }
+    }
+}
+
+fn run(a: RunArgs) -> Result<(), String> {
+    if a.trials == 0 {
+        return Err("--trials must be at least 1".into());
+    }
+    let cell = a.cell().build(a.trials)?;
+    let jobs: Vec<Job> = (0..a.trials).map(|trial| Job { cell: 0, trial }).collect();
+    let bar = progress_bar(jobs.len() as u64, a.json);
+    bar.set_message(format!("{} in {}", cell.settings.method.label(), cell.world.name()));
+    let results: Mutex<Vec<TrialResult>> = Mutex::new(Vec::new());
+    let cells = [cell];
+    sweep::run_jobs(a.seed, &cells, &jobs, a.threads.unwrap_or_else(cores), &|_, r, _| {
+        results.lock().expect("no trial panics holding it").push(r);
+        bar.inc(1);
+        Ok(())
+    })?;
+    bar.finish_and_clear();
+    let mut results = results.into_inner().expect("no trial panics holding it");
+    results.sort_by_key(|r| r.trial);
+    let [cell] = cells;
+    let summary = Summary::of(&results);
+    if a.json {
+        for r in &results {
+            let mut o = serde_json::json!({ "type": "trial", "planner": r.planner });
+            for (k, v) in sweep::trial_fields(r) {
+                o[k] = v;
+            }
+            println!("{o}");
+        }
+        println!("{}", output::summary_json(&summary, &cell.settings, &cell.schedule));
+    } else {
+        output::print_table(&results, &summary, &cell.settings);
+    }
+    Ok(())
+}
+
+/// A progress bar on stderr with elapsed time and ETA; hidden when stderr is not a terminal or
+/// `hidden` (quiet or JSON output).
+fn progress_bar(len: u64, hidden: bool) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
+    if hidden || !std::io::stderr().is_terminal() {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {elapsed_precise} [{bar:32}] {percent:>3}%  ETA {eta}  {msg}")
+            .expect("the template is valid")
+            .progress_chars("=> "),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(250));
+    bar
+}
+
+fn sweep(a: SweepArgs) -> Result<(), String> {
+    if a.list {
+        return list_presets();
+    }
+    let spec = match (&a.preset, &a.spec) {
+        (Some(name), _) => sweep::preset(name)?,
+        (None, Some(path)) => Spec::read(path)?,
+        (None, None) => return Err("give --preset NAME or --spec FILE (see mpopi sweep --list)".into()),
+    };
+    if a.print_spec {
+        println!("{}", serde_json::to_string_pretty(&spec).expect("specs serialise"));
+        return Ok(());
+    }
+    for p in &a.planners {
+        mpopi::Method::parse(p).map_err(|e| format!("--planners: {e}"))?;
+    }
+    let selection = Selection { planners: a.planners.clone(), effective: a.effective.clone(), max_trials: a.trials };
+    let cells = spec.cells(&selection)?;
+    let shard = a.shard.unwrap_or(Shard::ALL);
+    let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&spec.name));
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let (todo, skipped, unreadable) = sweep::pending(spec.seed, &cells, shard, &dir)?;
+    let file = dir.join(shard.file_name());
+    let cost: f64 = todo.iter().map(|j| cells[j.cell].trial_cost()).sum();
+    eprintln!(
+        "mpopi sweep {}: {} cells, shard {}/{}: {} trials to run, {} already in {}{}",
+        spec.name,
+        cells.len(),
+        shard.index,
+        shard.count,
+        todo.len(),
+        skipped,
+        dir.display(),
+        if unreadable > 0 { format!(" ({unreadable} unreadable lines ignored)") } else { String::new() }
+    );
+    let writer = LineWriter::open(&file)?;
+    // The bar advances by each trial's estimated cost, so its ETA weighs long cells properly.
+    let scale = 1000.0 / cost.max(1e-9);
+    let bar = progress_bar(1000, a.quiet || a.json);
+    let done = Mutex::new((0usize, 0.0f64));
+    let t0 = Instant::now();
+    let threads = a.threads.unwrap_or_else(cores);
+    sweep::run_jobs(spec.seed, &cells, &todo, threads, &|cell, r, wall| {
+        let line = cell.trial_record(&spec.name, &r, wall);
+        writer.write(&line)?;
+        if a.json {
+            println!("{line}");
+        }
+        let mut d = done.lock().expect("no trial panics holding it");
+        d.0 += 1;
+        d.1 += cell.trial_cost();
+        bar.set_position((d.1 * scale).round() as u64);
+        bar.set_message(format!("{}/{} trials, last {} seed {}", d.0, todo.len(), cell.id, r.seed));
+        Ok(())
+    })?;
+    bar.finish_and_clear();
+    eprintln!(
+        "mpopi sweep {}: ran {} trials in {:.0} s on {threads} thread(s); lines in {}; tables and plots: mpopi report {}",
+        spec.name,
+        todo.len(),
+        t0.elapsed().as_secs_f64(),
+        file.display(),
+        dir.display()
+    );
+    Ok(())
+}
+
+fn list_presets() -> Result<(), String> {
+    println!("{:<19} {:>6} {:>7} {:>11}  what it reproduces", "preset", "cells", "trials", "≤ 1-core h");
+    for (name, description) in sweep::PRESETS {
+        let spec = sweep::preset(name)?;
+        let cells = spec.cells(&Selection::default())?;
+        let trials: usize = cells.iter().map(|c| c.trials).sum();
+        let hours: f64 = cells.iter().map(|c| c.trial_cost() * c.trials as f64).sum::<f64>() / 3600.0;
+        println!("{name:<19} {:>6} {trials:>7} {hours:>11.1}  {description}", cells.len());
+    }
+    println!("(≤ 1-core h: the resource guard's estimate with every trial running to its cap; trials that finish or fail early take less. Measured times are in the README.)");
+    Ok(())
+}

@@ -1,0 +1,613 @@
+//! Sweeps: many cells (a world and planner settings) × many seeded trials, one JSON line per
+//! finished trial, resumable and shardable, so the paper's figures can be rerun on one machine
+//! or a cluster and merged by `mpopi report` (native only: it writes files and uses threads).
+//!
+//! A [`Spec`] lists cells in the CLI's own terms (`mpopi run` flag names); [`preset`] builds the
+//! paper's experiments. Trials are ordered trial-major (trial 0 of every cell, then trial 1, …),
+//! so a sweep stopped early, or a shard, covers every cell evenly. A trial is identified by its
+//! cell's world and settings and its seed: a rerun skips every trial already in the folder.
+
+use crate::budget::{self, Limits, Shape};
+use crate::covariance::CovEstimator;
+use crate::disturb::Schedule;
+use crate::env::car::CarRacing;
+use crate::env::mountain_car::{self, MountainCar};
+use crate::env::Metric;
+use crate::experiment::{run_trial_disturbed, trial_seed, TrialResult};
+use crate::settings::{Method, PlannerSettings};
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+use std::collections::HashSet;
+use std::fs::{self, File, OpenOptions};
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// One cell as written in a spec file: the world and the `mpopi run` flags (unset ones keep the
+/// reference's defaults for that world).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", deny_unknown_fields)]
+pub struct CellSpec {
+    /// A name for the cell; default `<world>-<planner>-<K>x<L>` (e.g. `cars4-ce-150x5`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// `mountain-car` or `car-racing`.
+    pub env: String,
+    /// Cars raced together (car racing only; default 1).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cars: Option<usize>,
+    /// `mppi`, `mu`, `mu-sigma`, `pmc`, `ce` or `cma`.
+    pub planner: String,
+    /// K: samples per batch.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub samples: Option<usize>,
+    /// L: batches per control step.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+    /// T: control steps planned ahead.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub horizon: Option<usize>,
+    /// λ of the final weights.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lambda: Option<f64>,
+    /// λ_ais of μ-AIS, μΣ-AIS and PMC.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lambda_ais: Option<f64>,
+    /// α, the control-cost decoupling.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<f64>,
+    /// Action standard deviations: one value, one per channel, or one per car's channels.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sigma: Option<Vec<f64>>,
+    /// Fraction of samples CE and CMA-ES keep as elites.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub elite_fraction: Option<f64>,
+    /// CE's covariance estimator (`mle`, `lw`, `ss`, `rblw`, `oas`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cov_estimator: Option<String>,
+    /// CMA-ES's initial step size σ₀.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cma_sigma: Option<f64>,
+    /// Anytime budget of rollouts per control step.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_rollouts: Option<usize>,
+    /// Episode cap in control steps (car racing only; default 2500).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<usize>,
+    /// Pushes, `STEP:kick:VALUE[,...]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub disturb: Option<String>,
+    /// Trials of this cell, if not the spec's.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trials: Option<usize>,
+}
+
+/// A world a cell runs in.
+#[derive(Clone, Debug)]
+pub enum World {
+    /// Continuous MountainCar (200-step cap).
+    MountainCar(MountainCar),
+    /// One to six cars on the track.
+    CarRacing(CarRacing),
+}
+
+impl World {
+    /// The world's name as the CLI spells it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            World::MountainCar(_) => "mountain-car",
+            World::CarRacing(_) => "car-racing",
+        }
+    }
+
+    /// Cars in the world (1 for MountainCar).
+    pub fn cars(&self) -> usize {
+        match self {
+            World::MountainCar(_) => 1,
+            World::CarRacing(c) => c.num_cars(),
+        }
+    }
+
+    /// The episode cap in control steps.
+    pub fn max_steps(&self) -> usize {
+        match self {
+            World::MountainCar(_) => mountain_car::MAX_STEPS as usize,
+            World::CarRacing(c) => c.max_steps(),
+        }
+    }
+
+    /// The shape the resource guard needs.
+    pub fn shape(&self) -> Shape {
+        match self {
+            World::MountainCar(_) => Shape { action_dim: 1, bodies: 1, trace_len: 0 },
+            World::CarRacing(c) => Shape { action_dim: 2 * c.num_cars(), bodies: c.num_cars(), trace_len: 0 },
+        }
+    }
+
+    /// Runs trial `trial` of a run seeded `seed` (see [`crate::experiment::run_trial`]).
+    pub fn run_trial(&self, settings: &PlannerSettings, seed: u64, trial: usize, schedule: &Schedule) -> TrialResult {
+        let r = match self {
+            World::MountainCar(e) => run_trial_disturbed(e, settings, seed, trial, schedule),
+            World::CarRacing(e) => run_trial_disturbed(e, settings, seed, trial, schedule),
+        };
+        r.expect("cell settings were validated when the cell was built")
+    }
+}
+
+/// A cell ready to run: its name, world, validated settings and pushes.
+#[derive(Clone, Debug)]
+pub struct Cell {
+    /// The cell's name (unique within a spec).
+    pub id: String,
+    /// The world, with its cap.
+    pub world: World,
+    /// Validated planner settings.
+    pub settings: PlannerSettings,
+    /// Pushes applied in every trial.
+    pub schedule: Schedule,
+    /// Trials this cell runs.
+    pub trials: usize,
+}
+
+impl CellSpec {
+    /// Builds the world and settings: the reference's defaults with this spec's values on top,
+    /// validated and checked against the native resource limits. `trials` is the spec's count.
+    pub fn build(&self, trials: usize) -> Result<Cell, String> {
+        let method = Method::parse(&self.planner)?;
+        let world = match self.env.as_str() {
+            "mountain-car" => {
+                if self.cars.is_some() || self.max_steps.is_some() {
+                    return Err("--cars and --max-steps apply to car-racing only".into());
+                }
+                World::MountainCar(MountainCar::new())
+            }
+            "car-racing" => {
+                let mut env = CarRacing::new(self.cars.unwrap_or(1))?;
+                if let Some(s) = self.max_steps {
+                    if s == 0 {
+                        return Err("invalid max-steps: got 0, expected a whole number ≥ 1 (the episode cap in control steps)".into());
+                    }
+                    env = env.with_max_steps(s);
+                }
+                World::CarRacing(env)
+            }
+            other => return Err(format!("unknown environment '{other}' (expected mountain-car or car-racing)")),
+        };
+        let defaults = match &world {
+            World::MountainCar(_) => PlannerSettings::mountain_car(method),
+            World::CarRacing(c) => PlannerSettings::car_racing(method, c.num_cars()),
+        };
+        let settings = self.apply(defaults)?;
+        let shape = world.shape();
+        settings.validate(shape.action_dim).map_err(|e| e.to_string())?;
+        budget::check(&settings, &shape, &Limits::NATIVE).map_err(|e| e.to_string())?;
+        let schedule = Schedule::parse(self.disturb.as_deref().unwrap_or(""))?;
+        let tag = match &world {
+            World::MountainCar(_) => "mc".to_string(),
+            World::CarRacing(c) => format!("cars{}", c.num_cars()),
+        };
+        let id = self.id.clone().unwrap_or_else(|| format!("{tag}-{}-{}x{}", method.name(), settings.samples, settings.ais_iterations));
+        Ok(Cell { id, world, settings, schedule, trials: self.trials.unwrap_or(trials) })
+    }
+
+    /// The planner settings with this spec's values applied on top of `s`.
+    fn apply(&self, mut s: PlannerSettings) -> Result<PlannerSettings, String> {
+        s.samples = self.samples.unwrap_or(s.samples);
+        s.ais_iterations = self.iterations.unwrap_or(s.ais_iterations);
+        s.horizon = self.horizon.unwrap_or(s.horizon);
+        s.lambda = self.lambda.unwrap_or(s.lambda);
+        s.lambda_ais = self.lambda_ais.unwrap_or(s.lambda_ais);
+        s.alpha = self.alpha.unwrap_or(s.alpha);
+        s.elite_fraction = self.elite_fraction.unwrap_or(s.elite_fraction);
+        s.cma_sigma = self.cma_sigma.unwrap_or(s.cma_sigma);
+        s.max_rollouts = self.max_rollouts.or(s.max_rollouts);
+        if let Some(v) = &self.cov_estimator {
+            s.cov_estimator = CovEstimator::parse(v)?;
+        }
+        if let Some(stds) = &self.sigma {
+            let m = s.action_std.len();
+            s.action_std = match stds.len() {
+                1 => vec![stds[0]; m],
+                k if k == m => stds.clone(),
+                // A per-car pair repeats for every car.
+                k if k > 0 && m.is_multiple_of(k) => stds.iter().cycle().take(m).copied().collect(),
+                k => return Err(format!("--sigma: got {k} values, expected 1 or {m} (one per action channel)")),
+            };
+        }
+        Ok(s)
+    }
+}
+
+impl Cell {
+    /// What identifies this cell's trials across runs and shards: the world, its cap, the full
+    /// settings and the pushes (not the cell's name, so renaming a cell keeps its trials).
+    pub fn identity(&self) -> Value {
+        json!({
+            "env": self.world.name(), "cars": self.world.cars(), "max_steps": self.world.max_steps(),
+            "settings": settings_value(&self.settings), "disturb": self.schedule.to_string(),
+        })
+    }
+
+    /// Estimated single-thread seconds of one trial that runs to the cap (for the progress bar's ETA).
+    pub fn trial_cost(&self) -> f64 {
+        let r = budget::estimate(&self.settings, &self.world.shape());
+        r.step_seconds(&Limits::NATIVE) * self.world.max_steps() as f64
+    }
+
+    /// The JSON line of one finished trial: the sweep, the crate version, the cell's full
+    /// settings, the outcome and every metric, and the trial's wall time.
+    pub fn trial_record(&self, sweep: &str, r: &TrialResult, wall_seconds: f64) -> Value {
+        let mut o = self.identity();
+        let s = &self.settings;
+        o["type"] = json!("trial");
+        o["sweep"] = json!(sweep);
+        o["version"] = json!(env!("CARGO_PKG_VERSION"));
+        o["cell"] = json!(self.id);
+        o["planner"] = json!(s.method.name());
+        o["samples"] = json!(s.samples);
+        o["ais_iterations"] = json!(s.ais_iterations);
+        o["effective_samples"] = json!(s.effective_samples());
+        for (k, v) in trial_fields(r) {
+            o[k] = v;
+        }
+        o["wall_seconds"] = json!((wall_seconds * 1e3).round() / 1e3);
+        o
+    }
+}
+
+/// The settings as JSON, floats exactly (serde_json's float round trip is on).
+fn settings_value(s: &PlannerSettings) -> Value {
+    serde_json::to_value(s).expect("settings serialise")
+}
+
+/// The outcome fields of a trial, as `mpopi run --json` prints them.
+pub fn trial_fields(r: &TrialResult) -> Vec<(&'static str, Value)> {
+    let mut v = vec![
+        ("trial", json!(r.trial)),
+        ("seed", json!(r.seed)),
+        ("total_reward", json!(r.total_reward)),
+        ("steps", json!(r.steps)),
+        ("reward_per_step", json!(r.reward_per_step)),
+        ("success", json!(r.success)),
+        ("digest", json!(format!("{:016x}", r.digest))),
+    ];
+    v.extend(r.metrics.iter().map(|Metric { name, value }| (*name, json!(value))));
+    v
+}
+
+/// A sweep: a name, the run seed (trial i uses seed + i), the trials per cell and the cells.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Spec {
+    /// The sweep's name (written into every line).
+    pub name: String,
+    /// What the sweep measures, in a sentence.
+    #[serde(default)]
+    pub description: String,
+    /// Run seed: trial i of every cell uses seed + i.
+    #[serde(default = "one")]
+    pub seed: u64,
+    /// Trials per cell (a cell may set its own).
+    pub trials: usize,
+    /// The cells.
+    pub cells: Vec<CellSpec>,
+}
+
+fn one() -> u64 {
+    1
+}
+
+/// Which cells and how many trials of a spec to run.
+#[derive(Clone, Debug, Default)]
+pub struct Selection {
+    /// Only these planners (empty: all).
+    pub planners: Vec<String>,
+    /// Only these effective sample counts K·L (empty: all).
+    pub effective: Vec<usize>,
+    /// At most this many trials per cell.
+    pub max_trials: Option<usize>,
+}
+
+/// One trial to run: a cell (index into the built cells) and a trial index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Job {
+    /// Index of the cell.
+    pub cell: usize,
+    /// Trial index within the cell (its seed is the spec's seed + trial).
+    pub trial: usize,
+}
+
+/// Shard `index` of `count` (1-based): every `count`-th job, starting at job `index − 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// 1 … count.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep.
+    pub const ALL: Shard = Shard { index: 1, count: 1 };
+
+    /// Parses `I/N` with 1 ≤ I ≤ N.
+    pub fn parse(text: &str) -> Result<Shard, String> {
+        let bad = || format!("invalid shard: got \"{text}\", expected I/N with 1 ≤ I ≤ N (e.g. 3/16)");
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (i.trim().parse::<usize>().map_err(|_| bad())?, n.trim().parse::<usize>().map_err(|_| bad())?);
+        if index == 0 || count == 0 || index > count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+
+    /// The output file of this shard in a sweep folder.
+    pub fn file_name(&self) -> String {
+        if *self == Shard::ALL {
+            "trials.jsonl".into()
+        } else {
+            format!("shard-{}-of-{}.jsonl", self.index, self.count)
+        }
+    }
+}
+
+impl Spec {
+    /// Reads a spec file (JSON).
+    pub fn read(path: &Path) -> Result<Spec, String> {
+        let text = fs::read_to_string(path).map_err(|e| format!("cannot read spec {}: {e}", path.display()))?;
+        serde_json::from_str(&text).map_err(|e| format!("spec {}: {e}", path.display()))
+    }
+
+    /// Builds every selected cell; errors name the cell. Cell names must be unique.
+    pub fn cells(&self, sel: &Selection) -> Result<Vec<Cell>, String> {
+        let mut cells: Vec<Cell> = Vec::new();
+        for (i, c) in self.cells.iter().enumerate() {
+            let mut cell = c.build(self.trials).map_err(|e| format!("cell {} ({}): {e}", i + 1, c.id.as_deref().unwrap_or(&c.planner)))?;
+            if cells.iter().any(|o| o.id == cell.id) {
+                return Err(format!("cell {}: the name '{}' is used twice; give one an \"id\"", i + 1, cell.id));
+            }
+            if !sel.planners.is_empty() && !sel.planners.iter().any(|p| p == cell.settings.method.name()) {
+                continue;
+            }
+            if !sel.effective.is_empty() && !sel.effective.contains(&cell.settings.effective_samples()) {
+                continue;
+            }
+            if let Some(m) = sel.max_trials {
+                cell.trials = cell.trials.min(m);
+            }
+            cells.push(cell);
+        }
+        if cells.is_empty() {
+            return Err("no cell of the sweep matches the selection".into());
+        }
+        Ok(cells)
+    }
+}
+
+/// Every job of `cells`, trial-major (trial 0 of every cell first), then this shard's share.
+pub fn jobs(cells: &[Cell], shard: Shard) -> Vec<Job> {
+    let most = cells.iter().map(|c| c.trials).max().unwrap_or(0);
+    let all = (0..most).flat_map(|t| (0..cells.len()).filter(move |&c| t < cells[c].trials).map(move |c| Job { cell: c, trial: t }));
+    all.enumerate().filter(|(i, _)| i % shard.count == shard.index - 1).map(|(_, j)| j).collect()
+}
+
+/// The identity key of a trial: its cell's identity and its seed, as canonical JSON text.
+fn trial_key(identity: &Value, seed: u64) -> String {
+    json!({ "cell": identity, "seed": seed }).to_string()
+}
+
+/// The key of a trial line read back from a file (None if the line lacks the identity fields).
+fn line_key(line: &Value) -> Option<String> {
+    let identity = json!({
+        "env": line.get("env")?, "cars": line.get("cars")?, "max_steps": line.get("max_steps")?,
+        "settings": line.get("settings")?, "disturb": line.get("disturb")?,
+    });
+    Some(trial_key(&identity, line.get("seed")?.as_u64()?))
+}
+
+/// Trials already recorded in a sweep folder: the keys of every parsable trial line of every
+/// `*.jsonl` file, and how many lines could not be read (a killed run's last line).
+pub fn finished(dir: &Path) -> Result<(HashSet<String>, usize), String> {
+    let mut keys = HashSet::new();
+    let mut bad = 0;
+    for path in jsonl_files(dir)? {
+        let file = File::open(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        for line in BufReader::new(file).lines() {
+            let line = line.map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            if line.trim().is_empty() {
+                continue;
+            }
+            match serde_json::from_str::<Value>(&line).ok().filter(|v| v["type"] == "trial").and_then(|v| line_key(&v)) {
+                Some(k) => {
+                    keys.insert(k);
+                }
+                None => bad += 1,
+            }
+        }
+    }
+    Ok((keys, bad))
+}
+
+/// The `*.jsonl` files directly in `dir`, sorted by name (none if `dir` does not exist).
+pub fn jsonl_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
+    if !dir.exists() {
+        return Ok(Vec::new());
+    }
+    let mut files: Vec<PathBuf> = fs::read_dir(dir)
+        .map_err(|e| format!("cannot list {}: {e}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "jsonl") && p.is_file())
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
+/// The jobs of this shard not yet in `dir`, with the count skipped and of unreadable lines.
+pub fn pending(seed: u64, cells: &[Cell], shard: Shard, dir: &Path) -> Result<(Vec<Job>, usize, usize), String> {
+    let (done, unreadable) = finished(dir)?;
+    let all = jobs(cells, shard);
+    let total = all.len();
+    let todo: Vec<Job> = all.into_iter().filter(|j| !done.contains(&trial_key(&cells[j.cell].identity(), trial_seed(seed, j.trial)))).collect();
+    let skipped = total - todo.len();
+    Ok((todo, skipped, unreadable))
+}
+
+/// A shard's output file, open for appending whole lines.
+pub struct LineWriter {
+    file: Mutex<File>,
+    path: PathBuf,
+}
+
+impl LineWriter {
+    /// Opens `path` for appending, first cutting off a partial last line left by a killed run,
+    /// so every line in the file stays whole.
+    pub fn open(path: &Path) -> Result<LineWriter, String> {
+        let err = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
+        if let Ok(bytes) = fs::read(path) {
+            let whole = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            if whole < bytes.len() {
+                OpenOptions::new().write(true).open(path).and_then(|f| f.set_len(whole as u64)).map_err(err)?;
+            }
+        }
+        let file = OpenOptions::new().create(true).append(true).open(path).map_err(err)?;
+        Ok(LineWriter { file: Mutex::new(file), path: path.to_path_buf() })
+    }
+
+    /// Appends one line and flushes it, so a killed run loses at most the trials in flight.
+    pub fn write(&self, line: &Value) -> Result<(), String> {
+        let mut f = self.file.lock().expect("no writer panics holding the file");
+        writeln!(f, "{line}").and_then(|_| f.flush()).map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+    }
+}
+
+/// Runs `jobs` of `cells` (trial seeds from `seed`) on `threads` threads and hands each finished
+/// trial, with its wall time in seconds, to `on_trial`; stops at the first error it returns.
+/// Each worker takes the next job in order; with fewer jobs than threads, the spare threads
+/// share out among the workers' sample chunks. Results do not depend on `threads`.
+pub fn run_jobs(
+    seed: u64,
+    cells: &[Cell],
+    jobs: &[Job],
+    threads: usize,
+    on_trial: &(dyn Fn(&Cell, TrialResult, f64) -> Result<(), String> + Sync),
+) -> Result<(), String> {
+    let workers = threads.clamp(1, jobs.len().max(1));
+    let per_worker = (threads / workers).max(1);
+    let next = AtomicUsize::new(0);
+    let failure: Mutex<Option<String>> = Mutex::new(None);
+    let failed = || failure.lock().expect("no worker panics holding it").is_some();
+    let worker = || {
+        crate::experiment::with_threads(per_worker, || loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            if i >= jobs.len() || failed() {
+                return;
+            }
+            let Job { cell, trial } = jobs[i];
+            let cell = &cells[cell];
+            let t0 = Instant::now();
+            let r = cell.world.run_trial(&cell.settings, seed, trial, &cell.schedule);
+            if let Err(e) = on_trial(cell, r, t0.elapsed().as_secs_f64()) {
+                *failure.lock().expect("no worker panics holding it") = Some(e);
+                return;
+            }
+        })
+    };
+    std::thread::scope(|s| {
+        for _ in 1..workers {
+            s.spawn(worker);
+        }
+        worker();
+    });
+    failure.into_inner().expect("no worker panics holding it").map_or(Ok(()), Err)
+}
+
+/// The built-in sweeps: (name, what it reproduces).
+pub const PRESETS: [(&str, &str); 7] = [
+    ("smoke", "a few seconds of MountainCar and a short car cell: checks the pipeline end to end"),
+    ("fig2-mountain-car", "paper Fig. 2: MountainCar, MPPI K = 20·L against every MPOPI method at K = 20, L = 1…9, 1000 trials"),
+    ("fig3-cars-1", "paper Fig. 3a: 1 car, effective 375…2250, MPOPI with K = 375 (L = 2…6) and K = 150 (L = 5, 10, 15), 25 trials"),
+    ("fig3-cars-2", "paper Fig. 3b: the same grid with 2 cars"),
+    ("fig3-cars-3", "paper Fig. 3c: the same grid with 3 cars"),
+    ("table1-cars-4", "paper Table I: 4 cars, effective 750…2250, every method, K = 375 and K = 150 splits, 25 trials"),
+    ("cars-5-6", "paper §V-B: 5 and 6 cars, MPPI up to 6000 samples against CE and CMA-ES at 1500, 25 trials"),
+];
+
+/// The MPOPI methods (every method but MPPI).
+const MPOPI: [&str; 5] = ["mu", "mu-sigma", "pmc", "ce", "cma"];
+
+fn cell(env: &str, cars: Option<usize>, planner: &str, samples: usize, iterations: usize) -> CellSpec {
+    CellSpec {
+        env: env.into(),
+        cars,
+        planner: planner.into(),
+        samples: Some(samples),
+        iterations: Some(iterations),
+        ..CellSpec::default()
+    }
+}
+
+/// The car-racing grid of Fig. 3 and Table I for `cars` cars: MPPI at every effective count of
+/// `effective`, and each of `methods` with K = 375 (L = effective/375) and K = 150 where it
+/// divides (L = effective/150); L = 1 is MPPI itself and is not repeated.
+fn car_grid(cars: usize, effective: &[usize], methods: &[&str]) -> Vec<CellSpec> {
+    let mut cells = Vec::new();
+    for &e in effective {
+        cells.push(cell("car-racing", Some(cars), "mppi", e, 1));
+    }
+    for m in methods {
+        for k in [375, 150] {
+            for &e in effective {
+                if e % k == 0 && e / k > 1 {
+                    cells.push(cell("car-racing", Some(cars), m, k, e / k));
+                }
+            }
+        }
+    }
+    cells
+}
+
+/// A built-in sweep by name (see [`PRESETS`]).
+pub fn preset(name: &str) -> Result<Spec, String> {
+    let description = PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, d)| d.to_string())
+        .ok_or_else(|| format!("unknown preset '{name}' (expected one of: {})", PRESETS.map(|p| p.0).join(", ")))?;
+    let (trials, cells) = match name {
+        "smoke" => {
+            let mut cells = vec![
+                cell("mountain-car", None, "mppi", 20, 1),
+                cell("mountain-car", None, "mppi", 40, 1),
+                cell("mountain-car", None, "ce", 20, 2),
+            ];
+            for (planner, k, l) in [("mppi", 60, 1), ("ce", 30, 2)] {
+                cells.push(CellSpec { max_steps: Some(20), trials: Some(2), ..cell("car-racing", Some(2), planner, k, l) });
+            }
+            (6, cells)
+        }
+        "fig2-mountain-car" => {
+            let mut cells: Vec<CellSpec> = (1..=9).map(|l| cell("mountain-car", None, "mppi", 20 * l, 1)).collect();
+            for m in MPOPI {
+                cells.extend((1..=9).map(|l| cell("mountain-car", None, m, 20, l)));
+            }
+            (1000, cells)
+        }
+        "fig3-cars-1" | "fig3-cars-2" | "fig3-cars-3" => {
+            let cars = name.as_bytes()[name.len() - 1] as usize - b'0' as usize;
+            (25, car_grid(cars, &[375, 750, 1125, 1500, 1875, 2250], &MPOPI))
+        }
+        "table1-cars-4" => (25, car_grid(4, &[750, 1125, 1500, 1875, 2250], &MPOPI)),
+        "cars-5-6" => {
+            let mut cells = Vec::new();
+            for cars in [5, 6] {
+                cells.extend([1500, 3000, 6000].map(|k| cell("car-racing", Some(cars), "mppi", k, 1)));
+                cells.extend(["ce", "cma"].map(|m| cell("car-racing", Some(cars), m, 150, 10)));
+            }
+            (25, cells)
+        }
+        _ => unreachable!("every name in PRESETS has a case"),
+    };
+    Ok(Spec { name: name.into(), description, seed: 1, trials, cells })
+}
