@@ -10,7 +10,7 @@
 use crate::budget::{self, Limits, Shape};
 use crate::covariance::CovEstimator;
 use crate::disturb::Schedule;
-use crate::env::car::CarRacing;
+use crate::env::car::{CarRacing, DistanceMode};
 use crate::env::mountain_car::{self, MountainCar};
 use crate::env::Metric;
 use crate::experiment::{run_trial_disturbed, trial_seed, TrialResult};
@@ -76,6 +76,10 @@ pub struct CellSpec {
     /// Episode cap in control steps (car racing only; default 2500).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_steps: Option<usize>,
+    /// Distance from the centre line: `exact` (the dense line; default) or `coarse` (the
+    /// reference's 48-point chord approximation, which the paper's runs used). Car racing only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distance: Option<String>,
     /// Pushes, `STEP:kick:VALUE[,...]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub disturb: Option<String>,
@@ -158,8 +162,8 @@ impl CellSpec {
         let method = Method::parse(&self.planner)?;
         let world = match self.env.as_str() {
             "mountain-car" => {
-                if self.cars.is_some() || self.max_steps.is_some() {
-                    return Err("--cars and --max-steps apply to car-racing only".into());
+                if self.cars.is_some() || self.max_steps.is_some() || self.distance.is_some() {
+                    return Err("--cars, --max-steps and --distance apply to car-racing only".into());
                 }
                 World::MountainCar(MountainCar::new())
             }
@@ -170,6 +174,11 @@ impl CellSpec {
                         return Err("invalid max-steps: got 0, expected a whole number ≥ 1 (the episode cap in control steps)".into());
                     }
                     env = env.with_max_steps(s);
+                }
+                match self.distance.as_deref() {
+                    None | Some("exact") => {}
+                    Some("coarse") => env = env.with_distance_mode(DistanceMode::Coarse),
+                    Some(other) => return Err(format!("invalid distance: got \"{other}\", expected exact or coarse")),
                 }
                 World::CarRacing(env)
             }
@@ -188,7 +197,8 @@ impl CellSpec {
             World::MountainCar(_) => "mc".to_string(),
             World::CarRacing(c) => format!("cars{}", c.num_cars()),
         };
-        let id = self.id.clone().unwrap_or_else(|| format!("{tag}-{}-{}x{}", method.name(), settings.samples, settings.ais_iterations));
+        let coarse = if self.distance.as_deref() == Some("coarse") { "-coarse" } else { "" };
+        let id = self.id.clone().unwrap_or_else(|| format!("{tag}-{}-{}x{}{coarse}", method.name(), settings.samples, settings.ais_iterations));
         Ok(Cell { id, world, settings, schedule, trials: self.trials.unwrap_or(trials) })
     }
 
@@ -221,13 +231,20 @@ impl CellSpec {
 }
 
 impl Cell {
-    /// What identifies this cell's trials across runs and shards: the world, its cap, the full
-    /// settings and the pushes (not the cell's name, so renaming a cell keeps its trials).
+    /// What identifies this cell's trials across runs and shards: the world, its cap and distance
+    /// mode (named only when coarse), the full settings and the pushes (not the cell's name, so
+    /// renaming a cell keeps its trials).
     pub fn identity(&self) -> Value {
-        json!({
+        let mut o = json!({
             "env": self.world.name(), "cars": self.world.cars(), "max_steps": self.world.max_steps(),
             "settings": settings_value(&self.settings), "disturb": self.schedule.to_string(),
-        })
+        });
+        if let World::CarRacing(c) = &self.world {
+            if c.distance_mode() == DistanceMode::Coarse {
+                o["distance"] = json!("coarse");
+            }
+        }
+        o
     }
 
     /// Estimated single-thread seconds of one trial that runs to the cap (for the progress bar's ETA).
@@ -400,10 +417,13 @@ fn trial_key(identity: &Value, seed: u64) -> String {
 
 /// The key of a trial line read back from a file (None if the line lacks the identity fields).
 fn line_key(line: &Value) -> Option<String> {
-    let identity = json!({
+    let mut identity = json!({
         "env": line.get("env")?, "cars": line.get("cars")?, "max_steps": line.get("max_steps")?,
         "settings": line.get("settings")?, "disturb": line.get("disturb")?,
     });
+    if let Some(d) = line.get("distance") {
+        identity["distance"] = d.clone();
+    }
     Some(trial_key(&identity, line.get("seed")?.as_u64()?))
 }
 
@@ -524,13 +544,14 @@ pub fn run_jobs(
 }
 
 /// The built-in sweeps: (name, what it reproduces).
-pub const PRESETS: [(&str, &str); 7] = [
+pub const PRESETS: [(&str, &str); 8] = [
     ("smoke", "a few seconds of MountainCar and a short car cell: checks the pipeline end to end"),
     ("fig2-mountain-car", "paper Fig. 2: MountainCar, MPPI K = 20·L against every MPOPI method at K = 20, L = 1…9, 1000 trials"),
     ("fig3-cars-1", "paper Fig. 3a: 1 car, effective 375…2250, MPOPI with K = 375 (L = 2…6) and K = 150 (L = 5, 10, 15), 25 trials"),
     ("fig3-cars-2", "paper Fig. 3b: the same grid with 2 cars"),
     ("fig3-cars-3", "paper Fig. 3c: the same grid with 3 cars"),
     ("table1-cars-4", "paper Table I: 4 cars, effective 750…2250, every method, K = 375 and K = 150 splits, 25 trials"),
+    ("table1-cars-4-coarse", "Table I again with the reference's coarse 48-point track distance, which the paper's runs used"),
     ("cars-5-6", "paper §V-B: 5 and 6 cars, MPPI up to 6000 samples against CE and CMA-ES at 1500, 25 trials"),
 ];
 
@@ -599,6 +620,10 @@ pub fn preset(name: &str) -> Result<Spec, String> {
             (25, car_grid(cars, &[375, 750, 1125, 1500, 1875, 2250], &MPOPI))
         }
         "table1-cars-4" => (25, car_grid(4, &[750, 1125, 1500, 1875, 2250], &MPOPI)),
+        "table1-cars-4-coarse" => {
+            let cells = car_grid(4, &[750, 1125, 1500, 1875, 2250], &MPOPI);
+            (25, cells.into_iter().map(|c| CellSpec { distance: Some("coarse".into()), ..c }).collect())
+        }
         "cars-5-6" => {
             let mut cells = Vec::new();
             for cars in [5, 6] {

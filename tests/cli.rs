@@ -11,7 +11,7 @@ fn mpopi(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn bad_input_gets_a_clear_error_and_a_non_zero_exit() {
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 11] = [
         (&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "0"], "invalid samples: got 0"),
         (&["run", "--env", "mountain-car", "--planner", "ce", "--lambda", "-1"], "invalid lambda: got -1"),
         (&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "ten"], "invalid value 'ten' for '--samples <K>': 'ten' is not a valid number"),
@@ -20,6 +20,8 @@ fn bad_input_gets_a_clear_error_and_a_non_zero_exit() {
         (&["run", "--env", "car-racing", "--cars", "7", "--planner", "ce"], "between 1 and 6"),
         (&["run", "--env", "mountain-car", "--planner", "ce", "--frobnicate", "1"], "unexpected argument '--frobnicate' found"),
         (&["run", "--env", "car-racing", "--planner", "ce", "--max-steps", "0"], "invalid max-steps: got 0"),
+        (&["run", "--env", "car-racing", "--planner", "ce", "--distance", "fuzzy"], "invalid distance: got \"fuzzy\", expected exact or coarse"),
+        (&["run", "--env", "mountain-car", "--planner", "ce", "--distance", "coarse"], "--cars, --max-steps and --distance apply to car-racing only"),
         (&["sweep", "--preset", "fig9"], "unknown preset 'fig9' (expected one of: smoke, fig2-mountain-car"),
     ];
     for (args, expected) in cases {

@@ -59,6 +59,13 @@ fn presets_build_the_papers_grids() {
     assert_eq!(of("mppi"), [(750, 1), (1125, 1), (1500, 1), (1875, 1), (2250, 1)]);
     assert_eq!(of("ce"), [(375, 2), (375, 3), (375, 4), (375, 5), (375, 6), (150, 5), (150, 10), (150, 15)]);
     assert!(table.iter().all(|c| c.world.cars() == 4 && c.world.max_steps() == 2500 && c.trials == 25));
+    let coarse = preset("table1-cars-4-coarse").unwrap().cells(&Selection::default()).unwrap();
+    assert_eq!(coarse.len(), table.len());
+    for (c, e) in coarse.iter().zip(&table) {
+        assert_eq!((c.id.clone(), &c.settings), (format!("{}-coarse", e.id), &e.settings));
+        assert_eq!(c.identity()["distance"], "coarse");
+        assert!(e.identity().get("distance").is_none(), "the default (exact) is not named, so older lines keep their identity");
+    }
     let cars1 = preset("fig3-cars-1").unwrap().cells(&Selection::default()).unwrap();
     assert!(cars1.iter().all(|c| c.world.cars() == 1));
     assert_eq!(cars1.iter().filter(|c| c.settings.method.name() == "cma").count(), 8, "K = 375 × L = 2…6 and K = 150 × 5, 10, 15");
@@ -175,4 +182,18 @@ fn a_printed_spec_runs_as_the_preset_and_a_changed_setting_is_a_new_trial() {
     let (_, _, err) = mpopi(&["sweep", "--spec", path.to_str().unwrap(), "--out", o, "--planners", "mppi", "--trials", "2"]);
     assert!(err.contains("2 trials to run, 4 already in"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_coarse_distance_is_the_references_and_changes_the_run() {
+    let run = |distance: &str| {
+        let (code, out, err) = mpopi(&["run", "--env", "car-racing", "--planner", "mppi", "--samples", "64", "--trials", "1", "--max-steps", "30", "--distance", distance, "--json"]);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<Value>(out.lines().next().unwrap()).unwrap()["digest"].as_str().unwrap().to_string()
+    };
+    let (exact, coarse) = (run("exact"), run("coarse"));
+    assert_ne!(exact, coarse, "the reward sees a different distance, so the plans differ");
+    assert_eq!(coarse, run("coarse"));
+    let (_, plain, _) = mpopi(&["run", "--env", "car-racing", "--planner", "mppi", "--samples", "64", "--trials", "1", "--max-steps", "30", "--json"]);
+    assert!(plain.contains(&exact), "exact is the default");
 }

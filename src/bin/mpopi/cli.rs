@@ -94,6 +94,10 @@ struct RunArgs {
     /// Episode cap in control steps (car-racing only) [default: 2500 = 250 s].
     #[arg(long, value_name = "N", value_parser = number::<usize>)]
     max_steps: Option<usize>,
+    /// Distance from the centre line (car-racing only): exact, or coarse, the reference's
+    /// 48-point chord approximation that the paper's runs used [default: exact].
+    #[arg(long, value_name = "exact|coarse")]
+    distance: Option<String>,
     /// Pushes applied before planning the given control steps, e.g. 120:kick:3.0.
     #[arg(long, value_name = "STEP:kick:VALUE[,...]")]
     disturb: Option<String>,
@@ -225,6 +229,7 @@ impl RunArgs {
             cma_sigma: self.cma_sigma,
             max_rollouts: self.max_rollouts,
             max_steps: self.max_steps,
+            distance: self.distance.clone(),
             disturb: self.disturb.clone(),
             trials: None,
         }
