@@ -13,6 +13,7 @@
 //! - [`disturb`]: scheduled pushes (kicks) applied to a run at given control steps.
 //! - [`experiment`]: seeded trials and summaries with confidence intervals (CLI and page).
 //! - [`sweep`] (native only): resumable, shardable sweeps of many cells × trials into JSON lines.
+//! - [`report`] (native only): tables, CSV and SVG plots from a sweep's trial lines.
 //! - `wasm` (wasm32 only): the wasm-bindgen facade the page's workers use.
 #![warn(missing_docs)]
 
@@ -25,6 +26,8 @@ pub mod experiment;
 pub mod lanes;
 pub mod planner;
 pub mod random;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod report;
 pub mod settings;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod sweep;

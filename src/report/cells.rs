@@ -1,0 +1,121 @@
+//! Trials into cells, cells into groups (env, cars, max_steps, sweep), both in report order.
+
+use super::load::{CellKey, Trial};
+use super::stats::CellStats;
+use std::collections::BTreeMap;
+
+/// The planners in the paper's order with their labels there.
+pub(crate) const PLANNERS: [(&str, &str); 6] =
+    [("mppi", "MPPI"), ("mu", "μ-AIS"), ("mu-sigma", "μΣ-AIS"), ("pmc", "PMC"), ("ce", "CE"), ("cma", "CMA-ES")];
+
+/// Position of a planner in [`PLANNERS`] (unknown names after the known ones).
+pub(crate) fn planner_rank(planner: &str) -> usize {
+    PLANNERS.iter().position(|(name, _)| *name == planner).unwrap_or(PLANNERS.len())
+}
+
+/// The paper's label of a planner (an unknown name as it is).
+pub(crate) fn planner_label(planner: &str) -> &str {
+    PLANNERS.iter().find(|(name, _)| *name == planner).map_or(planner, |(_, label)| label)
+}
+
+/// The trials of one cell and their statistics.
+pub(crate) struct Cell {
+    pub key: CellKey,
+    pub planner: String,
+    pub samples: u64,
+    pub ais_iterations: u64,
+    pub effective_samples: u64,
+    /// Sorted by seed.
+    pub trials: Vec<Trial>,
+    pub stats: CellStats,
+}
+
+impl Cell {
+    /// "K×L", e.g. "150×5" (MPPI: "750×1").
+    pub fn split(&self) -> String {
+        format!("{}×{}", self.samples, self.ais_iterations)
+    }
+
+    /// The settings without K, L and the method: cells of one planner that differ only in their
+    /// split share it (one plotted line per planner, K and variant).
+    pub fn variant(&self) -> String {
+        let mut settings: serde_json::Value = serde_json::from_str(&self.key.settings).unwrap_or_default();
+        if let Some(map) = settings.as_object_mut() {
+            for field in ["samples", "ais_iterations", "method"] {
+                map.remove(field);
+            }
+        }
+        format!("{settings} {}", self.key.disturb)
+    }
+}
+
+/// The cells of one (env, cars, max_steps, sweep), sorted by planner order, K, K·L.
+pub(crate) struct Group {
+    pub env: String,
+    pub cars: Option<u64>,
+    pub max_steps: u64,
+    pub sweep: String,
+    pub cells: Vec<Cell>,
+}
+
+impl Group {
+    /// Car racing (laps, violations, speeds) rather than steps to a goal.
+    pub fn is_car_racing(&self) -> bool {
+        self.env == "car-racing"
+    }
+
+    /// "car-racing · 4 cars · cap 2500 steps · sweep table1-cars-4".
+    pub fn title(&self) -> String {
+        let mut title = self.env.clone();
+        if let (true, Some(cars)) = (self.is_car_racing(), self.cars) {
+            title += &format!(" · {cars} car{}", if cars == 1 { "" } else { "s" });
+        }
+        title += &format!(" · cap {} steps", self.max_steps);
+        if !self.sweep.is_empty() {
+            title += &format!(" · sweep {}", self.sweep);
+        }
+        title
+    }
+}
+
+/// Groups the loaded trials: MountainCar first, then car racing, then other environments, each by
+/// cars, step cap and sweep name. A cell whose trials name several sweeps joins the first name.
+pub(crate) fn groups(trials: BTreeMap<(CellKey, u64), Trial>, warnings: &mut Vec<String>) -> Vec<Group> {
+    let mut by_cell: BTreeMap<CellKey, Vec<Trial>> = BTreeMap::new();
+    for ((key, _seed), trial) in trials {
+        by_cell.entry(key).or_default().push(trial);
+    }
+    let mut by_group: BTreeMap<(usize, String, Option<u64>, u64, String), Vec<Cell>> = BTreeMap::new();
+    for (key, trials) in by_cell {
+        let mut sweeps: Vec<&str> = trials.iter().map(|t| t.sweep.as_str()).collect();
+        sweeps.sort();
+        sweeps.dedup();
+        if sweeps.len() > 1 {
+            super::warn(warnings, format!("cell {} is in sweeps {}; reported under {}", key.cell, sweeps.join(", "), sweeps[0]));
+        }
+        let sweep = sweeps[0].to_string();
+        let first = &trials[0];
+        let cell = Cell {
+            planner: first.planner.clone(),
+            samples: first.samples,
+            ais_iterations: first.ais_iterations,
+            effective_samples: first.effective_samples,
+            stats: CellStats::of(&trials),
+            key,
+            trials,
+        };
+        let env_rank = ["mountain-car", "car-racing"].iter().position(|e| *e == cell.key.env).unwrap_or(2);
+        let group = (env_rank, cell.key.env.clone(), cell.key.cars, cell.key.max_steps, sweep);
+        by_group.entry(group).or_default().push(cell);
+    }
+    by_group
+        .into_iter()
+        .map(|((_, env, cars, max_steps, sweep), mut cells)| {
+            cells.sort_by(|a, b| {
+                (planner_rank(&a.planner), &a.planner, a.samples, a.effective_samples, &a.key)
+                    .cmp(&(planner_rank(&b.planner), &b.planner, b.samples, b.effective_samples, &b.key))
+            });
+            Group { env, cars, max_steps, sweep, cells }
+        })
+        .collect()
+}

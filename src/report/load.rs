@@ -1,0 +1,204 @@
+//! Reading a sweep folder: every `*.jsonl` file in it (not in subfolders), one finished trial per
+//! line, kept once per (cell identity, seed) whichever file or order it came in.
+
+use serde_json::{Map, Value};
+use std::collections::btree_map::Entry;
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::Path;
+
+/// What identifies a cell (the contract's (cell, env, cars, max_steps, settings, disturb)); the
+/// field order is the sort order of cells within a group after the planner order.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) struct CellKey {
+    pub env: String,
+    pub cars: Option<u64>,
+    pub max_steps: u64,
+    pub cell: String,
+    /// The planner settings object as canonical JSON (keys sorted at every level).
+    pub settings: String,
+    pub disturb: String,
+}
+
+/// One finished trial line.
+pub(crate) struct Trial {
+    pub sweep: String,
+    pub planner: String,
+    pub samples: u64,
+    pub ais_iterations: u64,
+    pub effective_samples: u64,
+    pub success: bool,
+    pub digest: String,
+    /// Every field of the line, for the metrics.
+    fields: Map<String, Value>,
+    /// The whole line as canonical JSON: among duplicates the smallest (digest, canonical) is
+    /// kept, so the choice does not depend on which file was read first.
+    canonical: String,
+    /// `file:line` where it was read (for warnings only).
+    origin: String,
+}
+
+impl Trial {
+    /// A numeric field; None when absent, null or not a number.
+    pub fn number(&self, name: &str) -> Option<f64> {
+        self.fields.get(name).and_then(Value::as_f64)
+    }
+}
+
+/// The trials of a folder and what happened while reading it.
+pub(crate) struct Loaded {
+    /// Distinct trials by (cell identity, seed).
+    pub trials: BTreeMap<(CellKey, u64), Trial>,
+    /// Names of the `*.jsonl` files read, sorted.
+    pub files: Vec<String>,
+    /// Trial lines accepted, duplicates included.
+    pub lines: usize,
+    /// Trial lines that repeated a trial already read.
+    pub duplicates: usize,
+    /// Duplicates whose digest differed from the first one's.
+    pub digest_conflicts: usize,
+    /// Lines that were not JSON objects or lacked a contract field.
+    pub skipped: usize,
+    /// Every warning, in the order it arose (also printed to stderr then).
+    pub warnings: Vec<String>,
+}
+
+impl Loaded {
+    fn warn(&mut self, message: String) {
+        super::warn(&mut self.warnings, message);
+    }
+
+    fn add(&mut self, key: CellKey, seed: u64, trial: Trial) {
+        self.lines += 1;
+        match self.trials.entry((key, seed)) {
+            Entry::Vacant(slot) => {
+                slot.insert(trial);
+            }
+            Entry::Occupied(mut slot) => {
+                self.duplicates += 1;
+                let old = slot.get();
+                let conflict = (old.digest != trial.digest).then(|| {
+                    format!(
+                        "{}: cell {} seed {seed} has digest {} but {} had {}; keeping digest {}",
+                        trial.origin,
+                        slot.key().0.cell,
+                        trial.digest,
+                        old.origin,
+                        old.digest,
+                        old.digest.as_str().min(trial.digest.as_str())
+                    )
+                });
+                if (&trial.digest, &trial.canonical) < (&old.digest, &old.canonical) {
+                    slot.insert(trial);
+                }
+                if let Some(message) = conflict {
+                    self.digest_conflicts += 1;
+                    self.warn(message);
+                }
+            }
+        }
+    }
+}
+
+/// Reads every `*.jsonl` file directly in `dir` (sorted by name).
+pub(crate) fn load(dir: &Path) -> Result<Loaded, String> {
+    let entries = fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+    let mut files: Vec<String> = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if name.ends_with(".jsonl") && entry.path().is_file() {
+            files.push(name);
+        }
+    }
+    files.sort();
+    let mut loaded = Loaded {
+        trials: BTreeMap::new(),
+        files: Vec::new(),
+        lines: 0,
+        duplicates: 0,
+        digest_conflicts: 0,
+        skipped: 0,
+        warnings: Vec::new(),
+    };
+    for name in &files {
+        let bytes = fs::read(dir.join(name)).map_err(|e| format!("cannot read {name}: {e}"))?;
+        for (index, line) in String::from_utf8_lossy(&bytes).lines().enumerate() {
+            if line.trim().is_empty() {
+                continue;
+            }
+            let origin = format!("{name}:{}", index + 1);
+            match parse(line, &origin) {
+                Ok(Some((key, seed, trial))) => loaded.add(key, seed, trial),
+                Ok(None) => {}
+                Err(why) => {
+                    loaded.skipped += 1;
+                    loaded.warn(format!("{origin}: skipped ({why})"));
+                }
+            }
+        }
+    }
+    loaded.files = files;
+    Ok(loaded)
+}
+
+/// One line: Ok(None) for a JSON object that is not a trial, Err for anything unusable.
+fn parse(line: &str, origin: &str) -> Result<Option<(CellKey, u64, Trial)>, String> {
+    let value: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
+    let Value::Object(fields) = value else { return Err("not a JSON object".into()) };
+    if fields.get("type").and_then(Value::as_str) != Some("trial") {
+        return Ok(None);
+    }
+    let text = |name: &str, default: Option<&str>| -> Result<String, String> {
+        match (fields.get(name), default) {
+            (Some(Value::String(s)), _) => Ok(s.clone()),
+            (None | Some(Value::Null), Some(d)) => Ok(d.to_string()),
+            _ => Err(format!("field {name}: expected a string")),
+        }
+    };
+    let whole = |name: &str| -> Result<u64, String> {
+        fields.get(name).and_then(Value::as_u64).ok_or_else(|| format!("field {name}: expected a whole number"))
+    };
+    let cars = match fields.get("cars") {
+        None | Some(Value::Null) => None,
+        Some(_) => Some(whole("cars")?),
+    };
+    let settings = fields.get("settings").ok_or("field settings: missing")?;
+    let key = CellKey {
+        env: text("env", None)?,
+        cars,
+        max_steps: whole("max_steps")?,
+        cell: text("cell", None)?,
+        settings: canonical(settings),
+        disturb: text("disturb", Some(""))?,
+    };
+    let seed = whole("seed")?;
+    let trial = Trial {
+        sweep: text("sweep", Some(""))?,
+        planner: text("planner", None)?,
+        samples: whole("samples")?,
+        ais_iterations: whole("ais_iterations")?,
+        effective_samples: whole("effective_samples")?,
+        success: fields.get("success").and_then(Value::as_bool).ok_or("field success: expected true or false")?,
+        digest: text("digest", None)?,
+        canonical: canonical(&Value::Object(fields.clone())),
+        origin: origin.to_string(),
+        fields,
+    };
+    Ok(Some((key, seed, trial)))
+}
+
+/// JSON text with object keys sorted at every level, whatever order the writer used.
+fn canonical(value: &Value) -> String {
+    match value {
+        Value::Object(map) => {
+            let mut keys: Vec<&String> = map.keys().collect();
+            keys.sort();
+            let items: Vec<String> =
+                keys.iter().map(|k| format!("{}:{}", Value::String(k.to_string()), canonical(&map[k.as_str()]))).collect();
+            format!("{{{}}}", items.join(","))
+        }
+        Value::Array(items) => format!("[{}]", items.iter().map(canonical).collect::<Vec<_>>().join(",")),
+        other => other.to_string(),
+    }
+}

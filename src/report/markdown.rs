@@ -1,0 +1,151 @@
+//! `report.md`: one table per group, the Table I layout for 4 cars, links to the plots.
+
+use super::cells::{planner_label, Group};
+use super::stats::Rate;
+use super::table1;
+use crate::experiment::Stats;
+
+/// `x` with `decimals` decimals, never "-0.00".
+pub(crate) fn fixed(x: f64, decimals: usize) -> String {
+    let text = format!("{x:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
+}
+
+/// "1 cell", "2 cells".
+pub(crate) fn count(n: usize, noun: &str) -> String {
+    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
+}
+
+/// "k/n (rate [low, high])" with the Wilson 95 % interval.
+pub(crate) fn rate(r: Rate) -> String {
+    let (low, high) = r.interval();
+    format!("{}/{} ({} [{}, {}])", r.k, r.n, fixed(r.value(), 2), fixed(low, 2), fixed(high, 2))
+}
+
+fn mean_ci(stats: &Option<Stats>, decimals: usize) -> String {
+    match stats {
+        Some(s) => format!("{} ± {}", fixed(s.mean, decimals), fixed(s.ci95_high - s.mean, decimals)),
+        None => "—".into(),
+    }
+}
+
+fn median_ci(stats: &Option<Stats>, decimals: usize) -> String {
+    match stats {
+        Some(s) => format!(
+            "{} [{}, {}]",
+            fixed(s.median, decimals),
+            fixed(s.median_ci95_low, decimals),
+            fixed(s.median_ci95_high, decimals)
+        ),
+        None => "—".into(),
+    }
+}
+
+/// Text safe inside a Markdown table cell.
+pub(crate) fn escape(text: &str) -> String {
+    text.replace('|', "\\|")
+}
+
+const INTRO: &str = "\
+How to read the tables:
+- K×L: samples per batch × batches per control step; effective = K·L rollouts per control step; \
+n = distinct trials (seeds) of the cell.
+- mean ± h: h = 1.96·SE, the normal-approximation 95 % interval of the mean.
+- median [a, b]: the distribution-free 95 % interval of the median (order statistics \
+⌈n/2 ∓ 1.96·√(n/4)⌉).
+- k/n (rate [a, b]): k of n trials, with the Wilson 95 % score interval.
+- MountainCar: steps to goal are the episode's control steps, the cap when the goal was not reached.
+- Car racing, reading A \"2 laps, 0 violations\": 2 laps within the step cap with no β, track or \
+collision violation (the trial's success). Reading B \"0 violations\": no β, track or collision \
+violation in the whole episode, whether or not it finished 2 laps before the cap. Lap-2 time is \
+over the trials that finished 2 laps (their count in parentheses).
+";
+
+/// The whole `report.md`; `plots[i]` are the SVG file names drawn for `groups[i]`.
+pub(crate) fn report(groups: &[Group], plots: &[Vec<String>]) -> String {
+    let trials: usize = groups.iter().flat_map(|g| &g.cells).map(|c| c.trials.len()).sum();
+    let cells: usize = groups.iter().map(|g| g.cells.len()).sum();
+    let mut out = format!(
+        "# Sweep report\n\n{} in {} and {}.\n\n{INTRO}",
+        count(trials, "trial"),
+        count(cells, "cell"),
+        count(groups.len(), "group")
+    );
+    for (group, plots) in groups.iter().zip(plots) {
+        out += &format!("\n## {}\n\n", group.title());
+        out += &if group.is_car_racing() { car_table(group) } else { steps_table(group) };
+        for plot in plots {
+            out += &format!("\n![{plot}]({plot})\n");
+        }
+        if group.is_car_racing() && group.cars == Some(4) {
+            out += &table1::tables(group);
+        }
+    }
+    out
+}
+
+fn row_start(cell: &super::cells::Cell) -> String {
+    format!(
+        "| {} | {} | {} | {} |",
+        planner_label(&cell.planner),
+        cell.split(),
+        cell.effective_samples,
+        cell.trials.len()
+    )
+}
+
+fn cell_name(cell: &super::cells::Cell) -> String {
+    if cell.key.disturb.is_empty() {
+        escape(&cell.key.cell)
+    } else {
+        escape(&format!("{} (disturb {})", cell.key.cell, cell.key.disturb))
+    }
+}
+
+fn steps_table(group: &Group) -> String {
+    let reached = if group.env == "mountain-car" { "goal reached" } else { "success" };
+    let mut out = format!(
+        "| planner | K×L | effective | n | steps to goal, mean ± 1.96·SE | steps to goal, median [95 %] | \
+         {reached}, k/n (rate [Wilson 95 %]) | cell |\n|---|---|---:|---:|---:|---:|---:|---|\n"
+    );
+    for cell in &group.cells {
+        let s = &cell.stats;
+        out += &format!(
+            "{} {} | {} | {} | {} |\n",
+            row_start(cell),
+            mean_ci(&s.steps, 1),
+            median_ci(&s.steps, 1),
+            rate(s.success),
+            cell_name(cell)
+        );
+    }
+    out
+}
+
+fn car_table(group: &Group) -> String {
+    let mut out = String::from(
+        "| planner | K×L | effective | n | A: 2 laps, 0 violations | B: 0 violations | reward/step, mean ± 1.96·SE | \
+         lap-2 time (s), median [95 %] (finished) | mean speed (m/s), mean ± 1.96·SE | cell |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
+    );
+    for cell in &group.cells {
+        let s = &cell.stats;
+        let lap_2 = match &s.lap_2_time {
+            Some(l) => format!("{} ({})", median_ci(&s.lap_2_time, 1), l.n),
+            None => "—".into(),
+        };
+        out += &format!(
+            "{} {} | {} | {} | {lap_2} | {} | {} |\n",
+            row_start(cell),
+            rate(s.success),
+            s.zero_violations.map_or("—".into(), rate),
+            mean_ci(&s.reward_per_step, 2),
+            mean_ci(&s.mean_speed, 2),
+            cell_name(cell)
+        );
+    }
+    out
+}
