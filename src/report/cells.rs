@@ -78,6 +78,9 @@ impl Group {
     }
 }
 
+/// (environment rank, env, cars, max_steps, sweep): the order of groups in the report.
+type GroupKey = (usize, String, Option<u64>, u64, String);
+
 /// Groups the loaded trials: MountainCar first, then car racing, then other environments, each by
 /// cars, step cap and sweep name. A cell whose trials name several sweeps joins the first name.
 pub(crate) fn groups(trials: BTreeMap<(CellKey, u64), Trial>, warnings: &mut Vec<String>) -> Vec<Group> {
@@ -85,7 +88,7 @@ pub(crate) fn groups(trials: BTreeMap<(CellKey, u64), Trial>, warnings: &mut Vec
     for ((key, _seed), trial) in trials {
         by_cell.entry(key).or_default().push(trial);
     }
-    let mut by_group: BTreeMap<(usize, String, Option<u64>, u64, String), Vec<Cell>> = BTreeMap::new();
+    let mut by_group: BTreeMap<GroupKey, Vec<Cell>> = BTreeMap::new();
     for (key, trials) in by_cell {
         let mut sweeps: Vec<&str> = trials.iter().map(|t| t.sweep.as_str()).collect();
         sweeps.sort();

@@ -100,6 +100,9 @@ impl Loaded {
     }
 }
 
+/// Unusable lines of one file warned about one by one; the rest get one warning.
+const WARNINGS_PER_FILE: usize = 5;
+
 /// Reads every `*.jsonl` file directly in `dir` (sorted by name).
 pub(crate) fn load(dir: &Path) -> Result<Loaded, String> {
     let entries = fs::read_dir(dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?;
@@ -123,6 +126,7 @@ pub(crate) fn load(dir: &Path) -> Result<Loaded, String> {
     };
     for name in &files {
         let bytes = fs::read(dir.join(name)).map_err(|e| format!("cannot read {name}: {e}"))?;
+        let mut skipped_here = 0;
         for (index, line) in String::from_utf8_lossy(&bytes).lines().enumerate() {
             if line.trim().is_empty() {
                 continue;
@@ -133,9 +137,15 @@ pub(crate) fn load(dir: &Path) -> Result<Loaded, String> {
                 Ok(None) => {}
                 Err(why) => {
                     loaded.skipped += 1;
-                    loaded.warn(format!("{origin}: skipped ({why})"));
+                    skipped_here += 1;
+                    if skipped_here <= WARNINGS_PER_FILE {
+                        loaded.warn(format!("{origin}: skipped ({why})"));
+                    }
                 }
             }
+        }
+        if skipped_here > WARNINGS_PER_FILE {
+            loaded.warn(format!("{name}: {} more unusable lines skipped", skipped_here - WARNINGS_PER_FILE));
         }
     }
     loaded.files = files;
@@ -153,23 +163,22 @@ fn parse(line: &str, origin: &str) -> Result<Option<(CellKey, u64, Trial)>, Stri
         match (fields.get(name), default) {
             (Some(Value::String(s)), _) => Ok(s.clone()),
             (None | Some(Value::Null), Some(d)) => Ok(d.to_string()),
-            _ => Err(format!("field {name}: expected a string")),
+            _ => Err(format!("field {name}: missing or not a string")),
         }
     };
     let whole = |name: &str| -> Result<u64, String> {
-        fields.get(name).and_then(Value::as_u64).ok_or_else(|| format!("field {name}: expected a whole number"))
+        fields.get(name).and_then(Value::as_u64).ok_or_else(|| format!("field {name}: missing or not a whole number"))
     };
     let cars = match fields.get("cars") {
         None | Some(Value::Null) => None,
         Some(_) => Some(whole("cars")?),
     };
-    let settings = fields.get("settings").ok_or("field settings: missing")?;
     let key = CellKey {
         env: text("env", None)?,
         cars,
         max_steps: whole("max_steps")?,
         cell: text("cell", None)?,
-        settings: canonical(settings),
+        settings: canonical(fields.get("settings").ok_or("field settings: missing")?),
         disturb: text("disturb", Some(""))?,
     };
     let seed = whole("seed")?;
@@ -179,7 +188,7 @@ fn parse(line: &str, origin: &str) -> Result<Option<(CellKey, u64, Trial)>, Stri
         samples: whole("samples")?,
         ais_iterations: whole("ais_iterations")?,
         effective_samples: whole("effective_samples")?,
-        success: fields.get("success").and_then(Value::as_bool).ok_or("field success: expected true or false")?,
+        success: fields.get("success").and_then(Value::as_bool).ok_or("field success: missing or not true/false")?,
         digest: text("digest", None)?,
         canonical: canonical(&Value::Object(fields.clone())),
         origin: origin.to_string(),

@@ -102,8 +102,11 @@ pub(crate) fn plots(groups: &[Group]) -> Result<Vec<Vec<Plot>>, String> {
                 measures.push((format!("{stem}-completion"), Measure::Completion));
             }
             for (stem, measure) in measures {
-                let svg = draw(group, measure).map_err(|e| format!("plot {stem}.svg: {e}"))?;
-                plots.push(Plot { file: format!("{stem}.svg"), svg });
+                let lines = series(group, measure);
+                if !lines.is_empty() {
+                    let svg = draw(group, measure, &lines).map_err(|e| format!("plot {stem}.svg: {e}"))?;
+                    plots.push(Plot { file: format!("{stem}.svg"), svg });
+                }
             }
         }
         out.push(plots);
@@ -123,9 +126,12 @@ fn sanitize(text: &str) -> String {
     text.chars().map(|c| if c.is_ascii_alphanumeric() || ".-_".contains(c) { c } else { '-' }).collect()
 }
 
+/// (planner rank, planner, K or 0 for MPPI, settings variant): one line each.
+type LineKey<'a> = (usize, &'a str, u64, String);
+
 /// The group's lines for one measure, in planner order, then K, then settings variant.
 fn series(group: &Group, measure: Measure) -> Vec<Series> {
-    let mut lines: BTreeMap<(usize, &str, u64, String), Vec<(Point, usize)>> = BTreeMap::new();
+    let mut lines: BTreeMap<LineKey, Vec<(Point, usize)>> = BTreeMap::new();
     for cell in &group.cells {
         let s = &cell.stats;
         let value = match measure {
@@ -172,8 +178,8 @@ fn series(group: &Group, measure: Measure) -> Vec<Series> {
     out
 }
 
-fn draw(group: &Group, measure: Measure) -> Result<String, Box<dyn Error>> {
-    let lines = series(group, measure);
+/// One SVG of a group's `lines` (at least one point).
+fn draw(group: &Group, measure: Measure, lines: &[Series]) -> Result<String, Box<dyn Error>> {
     let points = || lines.iter().flat_map(|s| &s.points);
     let (x_min, x_max) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.x), b.max(p.x)));
     let x_pad = 0.04 * (x_max - x_min).max(1.0);
@@ -209,7 +215,7 @@ fn draw(group: &Group, measure: Measure) -> Result<String, Box<dyn Error>> {
             .bold_line_style(RGBColor(215, 215, 215))
             .light_line_style(TRANSPARENT)
             .draw()?;
-        for line in &lines {
+        for line in lines.iter().filter(|l| l.points.len() > 1) {
             let band: Vec<(f64, f64)> = line
                 .points
                 .iter()
@@ -218,7 +224,7 @@ fn draw(group: &Group, measure: Measure) -> Result<String, Box<dyn Error>> {
                 .collect();
             chart.draw_series(std::iter::once(Polygon::new(band, line.colour.mix(0.10).filled())))?;
         }
-        for line in &lines {
+        for line in lines {
             let pixels: Vec<(i32, i32)> = line.points.iter().map(|p| chart.backend_coord(&(p.x, p.y))).collect();
             path(&root, pixels.clone(), line.style, line.colour)?;
             if let [p] = line.points.as_slice() {
@@ -229,7 +235,7 @@ fn draw(group: &Group, measure: Measure) -> Result<String, Box<dyn Error>> {
                 marker(&root, at, line.style, line.colour)?;
             }
         }
-        legend(&root, (WIDTH - LEGEND_WIDTH) as i32, &lines, measure)?;
+        legend(&root, (WIDTH - LEGEND_WIDTH) as i32, lines, measure)?;
         root.present()?;
     }
     Ok(svg)
@@ -252,8 +258,8 @@ fn path(area: &Area, points: Vec<(i32, i32)>, style: usize, colour: RGBColor) ->
     let stroke = colour.stroke_width(2);
     match style % 3 {
         0 => area.draw(&PathElement::new(points, stroke))?,
-        1 => area.draw(&DashedPathElement::new(points.into_iter(), 9, 5, stroke))?,
-        _ => area.draw(&DashedPathElement::new(points.into_iter(), 3, 4, stroke))?,
+        1 => area.draw(&DashedPathElement::new(points, 9, 5, stroke))?,
+        _ => area.draw(&DashedPathElement::new(points, 3, 4, stroke))?,
     }
     Ok(())
 }
@@ -262,12 +268,14 @@ fn path(area: &Area, points: Vec<(i32, i32)>, style: usize, colour: RGBColor) ->
 fn legend(area: &Area, left: i32, lines: &[Series], measure: Measure) -> Result<(), Box<dyn Error>> {
     let text = |size: i32| ("sans-serif", size).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
     area.draw(&Text::new("planner, K per batch", (left + 10, 50), text(15)))?;
+    // 24 px a line, less when that would run past the foot of the image.
+    let spacing = 24.min((HEIGHT as i32 - 150) / lines.len().max(1) as i32);
     let mut y = 78;
     for line in lines {
         path(area, vec![(left + 10, y), (left + 46, y)], line.style, line.colour)?;
         marker(area, (left + 28, y), line.style, line.colour)?;
         area.draw(&Text::new(line.label.clone(), (left + 54, y), text(14)))?;
-        y += 24;
+        y += spacing;
     }
     let band = match measure {
         Measure::Completion => "bands: Wilson 95 % interval",

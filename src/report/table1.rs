@@ -20,11 +20,14 @@ const NOTE: &str = "Each entry: every K×L split measured, k/n (rate [Wilson 95 
 Table I value (Asmar et al., ICRA 2023: 4-car completion rate with zero violations, 25 trials \
 each; its MPPI 0.67 at 750 is not a multiple of 1/25, probably 0.68 = 17/25). — : not measured.\n";
 
+/// The count one table shows for a cell (None: not judged).
+type Reading = fn(&Cell) -> Option<Rate>;
+
 /// Both Table I layouts of a 4-car group: reading A (2 laps, zero violations), reading B (zero
 /// violations to the cap).
 pub(crate) fn tables(group: &Group) -> String {
     let mut out = String::new();
-    let readings: [(&str, fn(&Cell) -> Option<Rate>); 2] = [
+    let readings: [(&str, Reading); 2] = [
         ("A: 2 laps within the cap, zero violations", |c| Some(c.stats.success)),
         ("B: zero violations to the cap", |c| c.stats.zero_violations),
     ];
