@@ -67,7 +67,7 @@ impl Group {
     /// "car-racing · 4 cars · cap 2500 steps · sweep table1-cars-4".
     pub fn title(&self) -> String {
         let mut title = self.env.clone();
-        if let (true, Some(cars)) = (self.is_car_racing(), self.cars) {
+        if let Some(cars) = self.cars.filter(|_| self.is_car_racing()) {
             title += &format!(" · {cars} car{}", if cars == 1 { "" } else { "s" });
         }
         title += &format!(" · cap {} steps", self.max_steps);

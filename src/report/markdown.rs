@@ -1,6 +1,6 @@
 //! `report.md`: one table per group, the Table I layout for 4 cars, links to the plots.
 
-use super::cells::{planner_label, Group};
+use super::cells::{planner_label, Cell, Group};
 use super::stats::Rate;
 use super::table1;
 use crate::experiment::Stats;
@@ -58,10 +58,10 @@ n = distinct trials (seeds) of the cell.
 ⌈n/2 ∓ 1.96·√(n/4)⌉).
 - k/n (rate [a, b]): k of n trials, with the Wilson 95 % score interval.
 - MountainCar: steps to goal are the episode's control steps, the cap when the goal was not reached.
-- Car racing, reading A \"2 laps, 0 violations\": 2 laps within the step cap with no β, track or \
-collision violation (the trial's success). Reading B \"0 violations\": no β, track or collision \
+- Car racing, reading A: 2 laps within the step cap with no β, track or \
+collision violation (the trial's success). Reading B: no β, track or collision \
 violation in the whole episode, whether or not it finished 2 laps before the cap. Lap-2 time is \
-over the trials that finished 2 laps (their count in parentheses).
+over the trials that finished 2 laps (their count in parentheses). A and B are k/n (rate [Wilson 95 %]).
 ";
 
 /// The whole `report.md`; `plots[i]` are the SVG file names drawn for `groups[i]`.
@@ -87,7 +87,7 @@ pub(crate) fn report(groups: &[Group], plots: &[Vec<String>]) -> String {
     out
 }
 
-fn row_start(cell: &super::cells::Cell) -> String {
+fn row_start(cell: &Cell) -> String {
     format!(
         "| {} | {} | {} | {} |",
         planner_label(&cell.planner),
@@ -97,7 +97,7 @@ fn row_start(cell: &super::cells::Cell) -> String {
     )
 }
 
-fn cell_name(cell: &super::cells::Cell) -> String {
+fn cell_name(cell: &Cell) -> String {
     if cell.key.disturb.is_empty() {
         escape(&cell.key.cell)
     } else {
@@ -127,7 +127,8 @@ fn steps_table(group: &Group) -> String {
 
 fn car_table(group: &Group) -> String {
     let mut out = String::from(
-        "| planner | K×L | effective | n | A: 2 laps, 0 violations | B: 0 violations | reward/step, mean ± 1.96·SE | \
+        "| planner | K×L | effective | n | A: 2 laps within the cap, 0 violations | B: 0 violations to the cap | \
+         reward/step, mean ± 1.96·SE | \
          lap-2 time (s), median [95 %] (finished) | mean speed (m/s), mean ± 1.96·SE | cell |\n\
          |---|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
     );
