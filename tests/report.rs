@@ -360,3 +360,34 @@ fn groups_that_would_share_a_plot_name_get_sweep_and_cap_in_it() {
         ]
     );
 }
+
+#[test]
+fn a_cell_is_its_settings_not_its_name_and_coarse_distance_is_another_cell() {
+    let cell = lines(&car(4, "cma", 150, 5, 6, 6));
+    // Seeds 1–3 under the first name, 3–6 under a new one: seed 3 is read twice.
+    let mut renamed: Vec<Value> = cell[2..].to_vec();
+    for line in &mut renamed {
+        line["cell"] = json!("cma-renamed");
+    }
+    let mut coarse = cell.clone();
+    for line in &mut coarse {
+        line["distance"] = json!("coarse");
+        line["digest"] = json!("0123456789abcdef");
+    }
+    let dir = folder("identity");
+    write_lines(&dir.join("a.jsonl"), &cell[..3]);
+    write_lines(&dir.join("b.jsonl"), &renamed);
+    write_lines(&dir.join("c.jsonl"), &coarse);
+    let (out, summary) = report(&dir, "r");
+    assert_eq!(summary.trials, 12, "6 exact-distance trials under two names and 6 coarse ones");
+    assert_eq!(summary.duplicates, 1);
+    assert_eq!(summary.digest_conflicts, 0);
+    assert_eq!(summary.cells, 2);
+    assert_eq!(summary.warnings.len(), 1, "{:?}", summary.warnings);
+    assert!(summary.warnings[0].contains("named car-racing4-cma-150x5, cma-renamed"), "{:?}", summary.warnings);
+    let md = read(&out, "report.md");
+    assert!(md.contains("| CMA-ES | 150×5 | 750 | 6 | 6/6 (1.00 [0.61, 1.00]) |"), "{md}");
+    assert!(md.contains("| car-racing4-cma-150x5 |\n"), "{md}");
+    assert!(md.contains("| car-racing4-cma-150x5 (coarse distance) |\n"), "{md}");
+    assert!(read(&out, "cells.csv").contains(",car-racing4-cma-150x5,,coarse,cma,"));
+}

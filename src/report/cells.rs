@@ -21,6 +21,8 @@ pub(crate) fn planner_label(planner: &str) -> &str {
 /// The trials of one cell and their statistics.
 pub(crate) struct Cell {
     pub key: CellKey,
+    /// The cell's name (the first in sort order if its trials name several).
+    pub name: String,
     pub planner: String,
     pub samples: u64,
     pub ais_iterations: u64,
@@ -45,7 +47,7 @@ impl Cell {
                 map.remove(field);
             }
         }
-        format!("{settings} {}", self.key.disturb)
+        format!("{settings} {} {}", self.key.disturb, self.key.distance)
     }
 }
 
@@ -90,15 +92,18 @@ pub(crate) fn groups(trials: BTreeMap<(CellKey, u64), Trial>, warnings: &mut Vec
     }
     let mut by_group: BTreeMap<GroupKey, Vec<Cell>> = BTreeMap::new();
     for (key, trials) in by_cell {
-        let mut sweeps: Vec<&str> = trials.iter().map(|t| t.sweep.as_str()).collect();
-        sweeps.sort();
-        sweeps.dedup();
+        let names = distinct(trials.iter().map(|t| t.cell.as_str()));
+        let sweeps = distinct(trials.iter().map(|t| t.sweep.as_str()));
+        if names.len() > 1 {
+            super::warn(warnings, format!("one cell's trials are named {}; reported as {}", names.join(", "), names[0]));
+        }
         if sweeps.len() > 1 {
-            super::warn(warnings, format!("cell {} is in sweeps {}; reported under {}", key.cell, sweeps.join(", "), sweeps[0]));
+            super::warn(warnings, format!("cell {} is in sweeps {}; reported under {}", names[0], sweeps.join(", "), sweeps[0]));
         }
         let sweep = sweeps[0].to_string();
         let first = &trials[0];
         let cell = Cell {
+            name: names[0].to_string(),
             planner: first.planner.clone(),
             samples: first.samples,
             ais_iterations: first.ais_iterations,
@@ -115,10 +120,18 @@ pub(crate) fn groups(trials: BTreeMap<(CellKey, u64), Trial>, warnings: &mut Vec
         .into_iter()
         .map(|((_, env, cars, max_steps, sweep), mut cells)| {
             cells.sort_by(|a, b| {
-                (planner_rank(&a.planner), &a.planner, a.samples, a.effective_samples, &a.key)
-                    .cmp(&(planner_rank(&b.planner), &b.planner, b.samples, b.effective_samples, &b.key))
+                (planner_rank(&a.planner), &a.planner, a.samples, a.effective_samples, &a.name, &a.key)
+                    .cmp(&(planner_rank(&b.planner), &b.planner, b.samples, b.effective_samples, &b.name, &b.key))
             });
             Group { env, cars, max_steps, sweep, cells }
         })
         .collect()
+}
+
+/// The distinct values, sorted.
+fn distinct<'a>(values: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut v: Vec<&str> = values.collect();
+    v.sort();
+    v.dedup();
+    v
 }

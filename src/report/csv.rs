@@ -44,7 +44,7 @@ fn stat_fields(stats: &Option<Stats>) -> Vec<String> {
 /// goal reached; car racing: reading A), `zero_violations` reading B.
 pub(crate) fn cells(groups: &[Group]) -> String {
     let mut header: Vec<String> = [
-        "sweep", "env", "cars", "max_steps", "cell", "disturb", "planner", "samples", "ais_iterations",
+        "sweep", "env", "cars", "max_steps", "cell", "disturb", "distance", "planner", "samples", "ais_iterations",
         "effective_samples", "trials",
     ]
     .iter()
@@ -66,8 +66,9 @@ pub(crate) fn cells(groups: &[Group]) -> String {
                 group.env.clone(),
                 group.cars.map_or(String::new(), |c| c.to_string()),
                 group.max_steps.to_string(),
-                cell.key.cell.clone(),
+                cell.name.clone(),
                 cell.key.disturb.clone(),
+                cell.key.distance.clone(),
                 cell.planner.clone(),
                 cell.samples.to_string(),
                 cell.ais_iterations.to_string(),

@@ -7,21 +7,25 @@ use std::collections::BTreeMap;
 use std::fs;
 use std::path::Path;
 
-/// What identifies a cell (the contract's (cell, env, cars, max_steps, settings, disturb)); the
-/// field order is the sort order of cells within a group after the planner order.
+/// What identifies a cell, as `mpopi sweep` resumes it (`sweep::Cell::identity`): the world, its
+/// cap, the full settings, the pushes and the distance mode, not the cell's name (a renamed cell
+/// keeps its trials). Its field order breaks ties when cells are sorted.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub(crate) struct CellKey {
     pub env: String,
     pub cars: Option<u64>,
     pub max_steps: u64,
-    pub cell: String,
     /// The planner settings object as canonical JSON (keys sorted at every level).
     pub settings: String,
     pub disturb: String,
+    /// "" (exact track distance, the default) or e.g. "coarse".
+    pub distance: String,
 }
 
 /// One finished trial line.
 pub(crate) struct Trial {
+    /// The cell's name (a label; not part of its identity).
+    pub cell: String,
     pub sweep: String,
     pub planner: String,
     pub samples: u64,
@@ -81,7 +85,7 @@ impl Loaded {
                     format!(
                         "{}: cell {} seed {seed} has digest {} but {} had {}; keeping digest {}",
                         trial.origin,
-                        slot.key().0.cell,
+                        trial.cell,
                         trial.digest,
                         old.origin,
                         old.digest,
@@ -177,12 +181,13 @@ fn parse(line: &str, origin: &str) -> Result<Option<(CellKey, u64, Trial)>, Stri
         env: text("env", None)?,
         cars,
         max_steps: whole("max_steps")?,
-        cell: text("cell", None)?,
         settings: canonical(fields.get("settings").ok_or("field settings: missing")?),
         disturb: text("disturb", Some(""))?,
+        distance: text("distance", Some(""))?,
     };
     let seed = whole("seed")?;
     let trial = Trial {
+        cell: text("cell", None)?,
         sweep: text("sweep", Some(""))?,
         planner: text("planner", None)?,
         samples: whole("samples")?,

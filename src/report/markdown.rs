@@ -97,12 +97,16 @@ fn row_start(cell: &Cell) -> String {
     )
 }
 
+/// The cell's name, with its pushes and distance mode when it has them.
 fn cell_name(cell: &Cell) -> String {
-    if cell.key.disturb.is_empty() {
-        escape(&cell.key.cell)
-    } else {
-        escape(&format!("{} (disturb {})", cell.key.cell, cell.key.disturb))
+    let mut name = cell.name.clone();
+    if !cell.key.disturb.is_empty() {
+        name += &format!(" (disturb {})", cell.key.disturb);
     }
+    if !cell.key.distance.is_empty() {
+        name += &format!(" ({} distance)", cell.key.distance);
+    }
+    escape(&name)
 }
 
 fn steps_table(group: &Group) -> String {

@@ -1,9 +1,11 @@
 //! `mpopi report DIR`: tables, a CSV and plots from the trial lines of a sweep (native only).
 //!
 //! Input: every `*.jsonl` file directly in DIR, one finished trial per line (the sweep contract:
-//! `type`, `sweep`, `cell`, `env`, `cars`, `max_steps`, `settings`, `disturb`, `planner`,
-//! `samples`, `ais_iterations`, `effective_samples`, `seed`, `success`, `digest`, metrics).
-//! A trial is (cell, env, cars, max_steps, settings, disturb, seed) and is kept once.
+//! `type`, `sweep`, `cell`, `env`, `cars`, `max_steps`, `settings`, `disturb`, optional
+//! `distance`, `planner`, `samples`, `ais_iterations`, `effective_samples`, `seed`, `success`,
+//! `digest`, metrics).
+//! A trial is (env, cars, max_steps, settings, disturb, distance, seed), as `mpopi sweep` resumes
+//! it (the cell's name is a label), and is kept once.
 //! Output: `report.md`, `cells.csv`, SVG plots and `timing.md`; all but `timing.md` are
 //! byte-identical however the trials are split into files and ordered.
 

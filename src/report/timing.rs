@@ -31,7 +31,7 @@ pub(crate) fn timing(groups: &[Group], files: &[String], lines: usize, duplicate
                 "| {} | {} | {} | {} | {} | {mean} |\n",
                 planner_label(&cell.planner),
                 cell.split(),
-                escape(&cell.key.cell),
+                escape(&cell.name),
                 seconds.len(),
                 fixed(total, 1)
             );
