@@ -43,6 +43,7 @@ chmod 755 "$work" # munged wants every directory above its socket searchable by 
 path_taken=""
 daemon_pids=() # newest first
 munged_pid=""
+ctld_pid=""
 jobs_submitted=()
 stopped=0
 
@@ -51,19 +52,23 @@ log() { echo "test-slurm: $*"; }
 stop_all() { # stop the jobs and daemons this script started, by pid; quiet unless asked
   [ "$stopped" = 1 ] && return 0
   stopped=1
+  local shutdown_sent=0
   if [ ${#daemon_pids[@]} -gt 0 ] && [ -n "${SLURM_CONF:-}" ]; then
     if [ ${#jobs_submitted[@]} -gt 0 ]; then
-      scancel "${jobs_submitted[@]}" 2> /dev/null || true
+      timeout 10 scancel "${jobs_submitted[@]}" 2> /dev/null || true
       for _ in $(seq 20); do
         [ -z "$(squeue -h -j "$(IFS=,; echo "${jobs_submitted[*]}")" 2> /dev/null)" ] && break
         sleep 0.5
       done
     fi
-    scontrol shutdown > /dev/null 2>&1 || true # slurmctld and slurmd exit by themselves
+    if [ -n "$ctld_pid" ] && kill -0 "$ctld_pid" 2> /dev/null &&
+      timeout 10 scontrol shutdown > /dev/null 2>&1; then
+      shutdown_sent=1 # slurmctld and slurmd exit by themselves
+    fi
   fi
   local pid
   for pid in "${daemon_pids[@]}"; do # slurmd, slurmctld, munged (which does not stop by itself)
-    if [ "$pid" != "$munged_pid" ]; then
+    if [ "$shutdown_sent" = 1 ] && [ "$pid" != "$munged_pid" ]; then
       for _ in $(seq 20); do kill -0 "$pid" 2> /dev/null || break; sleep 0.25; done
     fi
     kill "$pid" 2> /dev/null || true
@@ -125,7 +130,9 @@ install_slurm() {
 
 died() { # NAME PID LOG: true (and sets why) when the daemon has exited
   kill -0 "$2" 2> /dev/null && return 1
-  why="$1 exited: $(grep -m1 -iE 'fatal|error' "$3" || tail -n 1 "$3")"
+  local line # its first fatal line, else its last error that is not about MPI plugins
+  line=$(grep -m1 -i fatal "$3" || grep -i error "$3" | grep -viE 'pmix|mpi' | tail -n 1 || true)
+  why="$1 exited: ${line:-$(tail -n 1 "$3")}"
   return 0
 }
 
@@ -188,15 +195,16 @@ PartitionName=test Nodes=$node Default=YES MaxTime=INFINITE State=UP
 EOF
   export SLURM_CONF=$s/slurm.conf
   slurmctld -D -c -f "$SLURM_CONF" > "$s/log/slurmctld.out" 2>&1 &
-  daemon_pids=("$!" "${daemon_pids[@]}")
+  ctld_pid=$!
+  daemon_pids=("$ctld_pid" "${daemon_pids[@]}")
   slurmd -D -N "$node" -f "$SLURM_CONF" > "$s/log/slurmd.out" 2>&1 &
   daemon_pids=("$!" "${daemon_pids[@]}")
   local state=""
   for _ in $(seq 120); do
-    state=$(sinfo -h -n "$node" -o %t 2> /dev/null || true)
-    [ "$state" = idle ] && break
+    died slurmctld "$ctld_pid" "$s/log/slurmctld.out" && return 1
     died slurmd "${daemon_pids[0]}" "$s/log/slurmd.out" && return 1
-    died slurmctld "${daemon_pids[1]}" "$s/log/slurmctld.out" && return 1
+    state=$(timeout 5 sinfo -h -n "$node" -o %t 2> /dev/null || true)
+    [ "$state" = idle ] && break
     sleep 0.25
   done
   [ "$state" = idle ] || { why="node $node not idle after 30 s (sinfo: '${state:-no answer}')"; return 1; }
