@@ -145,6 +145,16 @@ fn a_sweep_writes_full_lines_resumes_and_shards_to_the_same_trials() {
     }
     assert_eq!(sweep::jsonl_files(&sharded).unwrap().len(), 3);
     assert_eq!(trial_set(&sharded), trial_set(&whole));
+    // `mpopi report` of the three shards is the report of the whole run, byte for byte.
+    for dir in [&whole, &sharded] {
+        let (code, out, err) = mpopi(&["report", dir.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains("22 trials") && out.contains("report.md"), "{out}");
+    }
+    for f in ["report.md", "cells.csv", "mountain-car.svg"] {
+        let read = |d: &Path| std::fs::read(d.join("report").join(f)).unwrap();
+        assert_eq!(read(&whole), read(&sharded), "{f} differs between 1 and 3 shards");
+    }
     // A sweep's trial is `mpopi run`'s trial: same seed, same digest.
     let (code, out, err) = mpopi(&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "20", "--iterations", "2", "--trials", "6", "--json"]);
     assert_eq!(code, 0, "{err}");

@@ -29,6 +29,8 @@ enum Command {
     Run(RunArgs),
     /// Run a sweep (a preset or a spec file) into a folder of JSON lines; resumable and shardable.
     Sweep(SweepArgs),
+    /// Merge a sweep folder's JSON lines (any set of shards) into Markdown and CSV tables and SVG plots.
+    Report(ReportArgs),
     /// Time every method per control step (batched vs reference rollouts, 1 thread vs all).
     Bench(BenchArgs),
     /// Print a shell completion script (e.g. `mpopi completions bash > /etc/bash_completion.d/mpopi`).
@@ -152,6 +154,19 @@ struct SweepArgs {
     print_spec: bool,
 }
 
+/// `mpopi report`: where the trial lines are and where the tables and plots go.
+#[derive(Args)]
+#[command(after_help = "Writes report.md, cells.csv, one SVG per group with two or more budgets, and timing.md. \
+Everything but timing.md is byte-identical however the trials were split into shards.")]
+struct ReportArgs {
+    /// The sweep folder: every *.jsonl file in it is read (subfolders are not).
+    #[arg(value_name = "DIR")]
+    dir: PathBuf,
+    /// Where the report goes [default: DIR/report].
+    #[arg(long, value_name = "OUT")]
+    out: Option<PathBuf>,
+}
+
 /// `mpopi bench`: how long and on how many threads.
 #[derive(Args)]
 struct BenchArgs {
@@ -169,6 +184,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(a) => run(a),
         Command::Sweep(a) => sweep(a),
+        Command::Report(a) => report(a),
         Command::Bench(a) => bench::bench(a.quick, a.threads.unwrap_or_else(cores)),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut Cli::command(), "mpopi", &mut std::io::stdout());
@@ -364,5 +380,21 @@ fn list_presets() -> Result<(), String> {
         println!("{name:<19} {:>6} {trials:>7} {hours:>11.1}  {description}", cells.len());
     }
     println!("(≤ 1-core h: the resource guard's estimate with every trial running to its cap; trials that finish or fail early take less. Measured times are in the README.)");
+    Ok(())
+}
+
+fn report(a: ReportArgs) -> Result<(), String> {
+    let out = a.out.clone().unwrap_or_else(|| a.dir.join("report"));
+    let s = mpopi::report::write_report(&a.dir, &out)?;
+    println!(
+        "mpopi report: {} trials ({} lines, {} repeats) in {} cells from {} file(s) -> {}: {}",
+        s.trials,
+        s.lines,
+        s.duplicates,
+        s.cells,
+        s.files_read.len(),
+        out.display(),
+        s.files_written.join(", ")
+    );
     Ok(())
 }
