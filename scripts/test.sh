@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test: native (release, so the closed-loop car test runs in full), the same core
+# Runs every test: native (release, so the closed-loop car test runs in full), the smoke sweep
+# as a Slurm job array merged by mpopi report (scripts/test-slurm.sh), the same core
 # tests as wasm in headless node (wasm-bindgen-test), then the page in headless Chromium.
 # Installs what it needs: the wasm32 target, wasm-bindgen-cli pinned to Cargo.lock's
 # wasm-bindgen, npm packages, Debian's chromium (see scripts/build-web.sh, test-browser.sh).
@@ -8,6 +9,9 @@ cd "$(dirname "$0")/.."
 
 echo "== native tests (release)"
 cargo test --release --tests
+
+echo "== a sweep as a Slurm job array (single-node Slurm; falls back to SLURM_ARRAY_TASK_ID)"
+MPOPI_BIN=target/release/mpopi bash scripts/test-slurm.sh
 
 echo "== wasm tests in node"
 bash scripts/build-web.sh  # also installs the wasm32 target and the pinned wasm-bindgen-cli
