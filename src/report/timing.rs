@@ -26,7 +26,7 @@ pub(crate) fn timing(groups: &[Group], files: &[String], lines: usize, duplicate
             let seconds: Vec<f64> = cell.trials.iter().filter_map(|t| t.number("wall_seconds")).collect();
             let total: f64 = seconds.iter().sum();
             all += total;
-            let mean = if seconds.is_empty() { "—".into() } else { fixed(total / seconds.len() as f64, 1) };
+            let mean = if seconds.is_empty() { "—".into() } else { fixed(total / seconds.len() as f64, 3) };
             out += &format!(
                 "| {} | {} | {} | {} | {} | {mean} |\n",
                 planner_label(&cell.planner),
