@@ -123,3 +123,20 @@ fn every_command_has_help_with_its_flags_and_defaults() {
     assert_eq!(code, 0);
     assert!(out.contains("complete") && out.contains("--shard") && out.contains("--max-steps"), "bash completions name the flags");
 }
+
+#[test]
+fn sigma_takes_one_value_one_per_channel_or_a_pair_per_car() {
+    let digest = |sigma: &str| {
+        let (code, out, err) = mpopi(&["run", "--env", "car-racing", "--cars", "2", "--planner", "mppi", "--samples", "32", "--trials", "1", "--max-steps", "5", "--sigma", sigma, "--json"]);
+        assert_eq!(code, 0, "--sigma {sigma}: {err}");
+        serde_json::from_str::<serde_json::Value>(out.lines().next().unwrap()).unwrap()["digest"].clone()
+    };
+    assert_eq!(digest("0.25,0.31622776601683794"), digest("0.25,0.31622776601683794,0.25,0.31622776601683794"));
+    assert_ne!(digest("0.3"), digest("0.25,0.31622776601683794"));
+    let (code, _, err) = mpopi(&["run", "--env", "car-racing", "--planner", "mppi", "--sigma", "0.1,x"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("invalid value '0.1,x' for '--sigma <S[,S...]>': 'x' is not a valid number"), "{err}");
+    let (code, _, err) = mpopi(&["run", "--env", "car-racing", "--cars", "2", "--planner", "mppi", "--sigma", "0.1,0.2,0.3"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--sigma: got 3 values, expected 1 or 4"), "{err}");
+}

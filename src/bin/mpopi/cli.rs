@@ -80,7 +80,7 @@ struct RunArgs {
     alpha: Option<f64>,
     /// Action standard deviations: one value, one per channel, or one pair repeated per car [default: car 0.25,0.316, MountainCar 1.22].
     #[arg(long, value_name = "S[,S...]", value_parser = numbers)]
-    sigma: Option<Vec<f64>>,
+    sigma: Option<Numbers>,
     /// Fraction of samples CE and CMA-ES keep as elites [default: 0.2].
     #[arg(long, value_name = "X", value_parser = number::<f64>)]
     elite_fraction: Option<f64>,
@@ -209,9 +209,13 @@ fn number<T: std::str::FromStr>(text: &str) -> Result<T, String> {
     text.trim().parse::<T>().map_err(|_| format!("'{text}' is not a valid number"))
 }
 
+/// The values of one flag given as a comma-separated list (one clap value, not many).
+#[derive(Clone, Debug)]
+struct Numbers(Vec<f64>);
+
 /// A comma-separated list of numbers.
-fn numbers(text: &str) -> Result<Vec<f64>, String> {
-    text.split(',').map(number::<f64>).collect()
+fn numbers(text: &str) -> Result<Numbers, String> {
+    text.split(',').map(number::<f64>).collect::<Result<_, _>>().map(Numbers)
 }
 
 fn parse_env(text: &str) -> Result<String, String> {
@@ -239,7 +243,7 @@ impl RunArgs {
             lambda: self.lambda,
             lambda_ais: self.lambda_ais,
             alpha: self.alpha,
-            sigma: self.sigma.clone(),
+            sigma: self.sigma.clone().map(|n| n.0),
             elite_fraction: self.elite_fraction,
             cov_estimator: self.cov_estimator.clone(),
             cma_sigma: self.cma_sigma,
