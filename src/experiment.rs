@@ -95,20 +95,8 @@ pub fn run_trials<E: Environment>(
     trials: usize,
     threads: usize,
 ) -> Result<Vec<TrialResult>, SettingsError> {
-    run_trials_disturbed(env, settings, seed, trials, threads, &Schedule::none())
-}
-
-/// [`run_trials`] with the same disturbance `schedule` in every trial.
-pub fn run_trials_disturbed<E: Environment>(
-    env: &E,
-    settings: &PlannerSettings,
-    seed: u64,
-    trials: usize,
-    threads: usize,
-    schedule: &Schedule,
-) -> Result<Vec<TrialResult>, SettingsError> {
     settings.validate(env.action_dim())?;
-    let run = |i| run_trial_disturbed(env, settings, seed, i, schedule);
+    let run = |i| run_trial(env, settings, seed, i);
     #[cfg(not(target_arch = "wasm32"))]
     {
         use rayon::prelude::*;
