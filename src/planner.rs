@@ -429,7 +429,7 @@ impl<E: Environment> ChunkJob<'_, E> {
         let r = self.proposal.extra_normals();
         let mut extra = vec![0.0; r * noise.len() / n];
         for (i, z) in noise.chunks_exact_mut(n).enumerate() {
-            let mut rng = self.streams.at(self.step, self.iteration, c * CHUNK + i);
+            let mut rng = self.streams.noise_at(self.step, self.iteration, c * CHUNK + i);
             z.iter_mut().for_each(|z| *z = rng.sample(StandardNormal));
             extra[i * r..(i + 1) * r].iter_mut().for_each(|z| *z = rng.sample(StandardNormal));
         }

@@ -7,6 +7,8 @@
 //! whatever chunk, natively or in wasm. The planner's limits (K ≤ 100 000, L ≤ 1000,
 //! mT ≤ 12 000) sit far inside these ranges.
 
+use core::convert::Infallible;
+use rand::rand_core::TryRng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -39,6 +41,8 @@ const ITERATION_SHIFT: u32 = 52;
 #[derive(Clone, Debug)]
 pub struct Streams {
     base: ChaCha8Rng,
+    /// The ChaCha key as eight little-endian words (for [`NoiseStream`]).
+    key: [u32; 8],
 }
 
 impl Streams {
@@ -49,7 +53,8 @@ impl Streams {
         for chunk in key.chunks_exact_mut(8) {
             chunk.copy_from_slice(&splitmix64(&mut state).to_le_bytes());
         }
-        Streams { base: ChaCha8Rng::from_seed(key) }
+        let words = core::array::from_fn(|i| u32::from_le_bytes(key[4 * i..4 * i + 4].try_into().expect("4 bytes")));
+        Streams { base: ChaCha8Rng::from_seed(key), key: words }
     }
 
     /// The stream of (control step `step`, AIS iteration `iteration`, sample `sample`).
@@ -59,6 +64,222 @@ impl Streams {
         rng.set_stream(step);
         rng.set_word_pos(((iteration as u128) << ITERATION_SHIFT) | ((sample as u128) << SAMPLE_SHIFT));
         rng
+    }
+}
+
+impl Streams {
+    /// The same stream as [`Streams::at`], from the faster generator of this target: in wasm the
+    /// simd128 [`NoiseStream`] (rand_chacha has no SIMD there), natively rand_chacha's own.
+    #[inline]
+    pub fn noise_at(&self, step: u64, iteration: usize, sample: usize) -> NoiseRng {
+        #[cfg(target_arch = "wasm32")]
+        return self.lanes_at(step, iteration, sample);
+        #[cfg(not(target_arch = "wasm32"))]
+        return self.at(step, iteration, sample);
+    }
+
+    /// The same stream as [`Streams::at`], as a [`NoiseStream`] (on every target, for tests).
+    pub fn lanes_at(&self, step: u64, iteration: usize, sample: usize) -> NoiseStream {
+        debug_assert!(iteration < 1 << 16 && sample < 1 << 24, "stream index out of range");
+        let word = ((iteration as u128) << ITERATION_SHIFT) | ((sample as u128) << SAMPLE_SHIFT);
+        NoiseStream { key: self.key, nonce: step, block: (word / 16) as u64, buf: [0; BUF_WORDS], index: BUF_WORDS }
+    }
+}
+
+/// The generator of [`Streams::noise_at`] on this target (both give the same words).
+#[cfg(target_arch = "wasm32")]
+pub type NoiseRng = NoiseStream;
+/// The generator of [`Streams::noise_at`] on this target (both give the same words).
+#[cfg(not(target_arch = "wasm32"))]
+pub type NoiseRng = ChaCha8Rng;
+
+/// Words of keystream one refill of a [`NoiseStream`] makes: four ChaCha blocks, as rand_chacha.
+const BUF_WORDS: usize = 64;
+
+/// One ChaCha8 stream, the same words as [`ChaCha8Rng`] at the same key, nonce and position (so
+/// every draw keeps its bits; tested), computed four blocks at a time with each state word in a
+/// lane array (`[u32; 4]`, SIMD on every target: rand_chacha's SIMD does not reach wasm). It
+/// starts at a block boundary, as every stream of [`Streams::noise_at`] does.
+#[derive(Clone, Debug)]
+pub struct NoiseStream {
+    key: [u32; 8],
+    nonce: u64,
+    /// The 64-bit block counter of the next refill.
+    block: u64,
+    buf: [u32; BUF_WORDS],
+    /// Next unread word of `buf` (`BUF_WORDS`: empty).
+    index: usize,
+}
+
+/// "expand 32-byte k": ChaCha's first four state words.
+const SIGMA: [u32; 4] = [0x6170_7865, 0x3320_646e, 0x7962_2d32, 0x6b20_6574];
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+type Quad = [u32; 4];
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+#[inline(always)]
+fn add(a: Quad, b: Quad) -> Quad {
+    core::array::from_fn(|i| a[i].wrapping_add(b[i]))
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+#[inline(always)]
+fn xor_rotl(a: Quad, b: Quad, n: u32) -> Quad {
+    core::array::from_fn(|i| (a[i] ^ b[i]).rotate_left(n))
+}
+
+#[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+#[inline(always)]
+fn quarter(x: &mut [Quad; 16], a: usize, b: usize, c: usize, d: usize) {
+    x[a] = add(x[a], x[b]);
+    x[d] = xor_rotl(x[d], x[a], 16);
+    x[c] = add(x[c], x[d]);
+    x[b] = xor_rotl(x[b], x[c], 12);
+    x[a] = add(x[a], x[b]);
+    x[d] = xor_rotl(x[d], x[a], 8);
+    x[c] = add(x[c], x[d]);
+    x[b] = xor_rotl(x[b], x[c], 7);
+}
+
+impl NoiseStream {
+    /// The next four blocks of keystream (counter `block` … `block` + 3) into `buf`.
+    #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+    fn refill(&mut self) {
+        use core::arch::wasm32::*;
+        #[inline(always)]
+        fn quarter(x: &mut [v128; 16], a: usize, b: usize, c: usize, d: usize) {
+            x[a] = u32x4_add(x[a], x[b]);
+            let t = v128_xor(x[d], x[a]);
+            x[d] = i8x16_shuffle::<2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13>(t, t);
+            x[c] = u32x4_add(x[c], x[d]);
+            let t = v128_xor(x[b], x[c]);
+            x[b] = v128_or(u32x4_shl(t, 12), u32x4_shr(t, 20));
+            x[a] = u32x4_add(x[a], x[b]);
+            let t = v128_xor(x[d], x[a]);
+            x[d] = i8x16_shuffle::<3, 0, 1, 2, 7, 4, 5, 6, 11, 8, 9, 10, 15, 12, 13, 14>(t, t);
+            x[c] = u32x4_add(x[c], x[d]);
+            let t = v128_xor(x[b], x[c]);
+            x[b] = v128_or(u32x4_shl(t, 7), u32x4_shr(t, 25));
+        }
+        let mut input = [u32x4_splat(0); 16];
+        for (w, c) in SIGMA.iter().enumerate() {
+            input[w] = u32x4_splat(*c);
+        }
+        for (w, k) in self.key.iter().enumerate() {
+            input[4 + w] = u32x4_splat(*k);
+        }
+        let counter: [u64; 4] = core::array::from_fn(|i| self.block.wrapping_add(i as u64));
+        input[12] = u32x4(counter[0] as u32, counter[1] as u32, counter[2] as u32, counter[3] as u32);
+        input[13] = u32x4((counter[0] >> 32) as u32, (counter[1] >> 32) as u32, (counter[2] >> 32) as u32, (counter[3] >> 32) as u32);
+        input[14] = u32x4_splat(self.nonce as u32);
+        input[15] = u32x4_splat((self.nonce >> 32) as u32);
+        let mut x = input;
+        for _ in 0..4 {
+            quarter(&mut x, 0, 4, 8, 12);
+            quarter(&mut x, 1, 5, 9, 13);
+            quarter(&mut x, 2, 6, 10, 14);
+            quarter(&mut x, 3, 7, 11, 15);
+            quarter(&mut x, 0, 5, 10, 15);
+            quarter(&mut x, 1, 6, 11, 12);
+            quarter(&mut x, 2, 7, 8, 13);
+            quarter(&mut x, 3, 4, 9, 14);
+        }
+        // Lane b of word w belongs to block b: transpose each group of four words.
+        for w in (0..16).step_by(4) {
+            let [a, b, c, d] = [0, 1, 2, 3].map(|i| u32x4_add(x[w + i], input[w + i]));
+            let (t0, t1) = (u32x4_shuffle::<0, 4, 1, 5>(a, b), u32x4_shuffle::<2, 6, 3, 7>(a, b));
+            let (t2, t3) = (u32x4_shuffle::<0, 4, 1, 5>(c, d), u32x4_shuffle::<2, 6, 3, 7>(c, d));
+            let rows = [
+                u64x2_shuffle::<0, 2>(t0, t2),
+                u64x2_shuffle::<1, 3>(t0, t2),
+                u64x2_shuffle::<0, 2>(t1, t3),
+                u64x2_shuffle::<1, 3>(t1, t3),
+            ];
+            for (blk, row) in rows.iter().enumerate() {
+                let at = 16 * blk + w;
+                let out: [u32; 4] = [u32x4_extract_lane::<0>(*row), u32x4_extract_lane::<1>(*row), u32x4_extract_lane::<2>(*row), u32x4_extract_lane::<3>(*row)];
+                self.buf[at..at + 4].copy_from_slice(&out);
+            }
+        }
+        self.block = self.block.wrapping_add(4);
+        self.index = 0;
+    }
+
+    /// The next four blocks of keystream (counter `block` … `block` + 3) into `buf`.
+    #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
+    fn refill(&mut self) {
+        let mut input = [[0u32; 4]; 16];
+        for (w, c) in SIGMA.iter().enumerate() {
+            input[w] = [*c; 4];
+        }
+        for (w, k) in self.key.iter().enumerate() {
+            input[4 + w] = [*k; 4];
+        }
+        let counter: [u64; 4] = core::array::from_fn(|i| self.block.wrapping_add(i as u64));
+        input[12] = counter.map(|c| c as u32);
+        input[13] = counter.map(|c| (c >> 32) as u32);
+        input[14] = [self.nonce as u32; 4];
+        input[15] = [(self.nonce >> 32) as u32; 4];
+        let mut x = input;
+        for _ in 0..4 {
+            quarter(&mut x, 0, 4, 8, 12);
+            quarter(&mut x, 1, 5, 9, 13);
+            quarter(&mut x, 2, 6, 10, 14);
+            quarter(&mut x, 3, 7, 11, 15);
+            quarter(&mut x, 0, 5, 10, 15);
+            quarter(&mut x, 1, 6, 11, 12);
+            quarter(&mut x, 2, 7, 8, 13);
+            quarter(&mut x, 3, 4, 9, 14);
+        }
+        for (w, (xw, iw)) in x.iter().zip(&input).enumerate() {
+            for b in 0..4 {
+                self.buf[16 * b + w] = xw[b].wrapping_add(iw[b]);
+            }
+        }
+        self.block = self.block.wrapping_add(4);
+        self.index = 0;
+    }
+
+    #[inline(always)]
+    fn word(&mut self) -> u32 {
+        if self.index >= BUF_WORDS {
+            self.refill();
+        }
+        let w = self.buf[self.index];
+        self.index += 1;
+        w
+    }
+}
+
+impl TryRng for NoiseStream {
+    type Error = Infallible;
+
+    #[inline]
+    fn try_next_u32(&mut self) -> Result<u32, Infallible> {
+        Ok(self.word())
+    }
+
+    /// Two consecutive words, the first in the low half (as rand_core's block buffer).
+    #[inline]
+    fn try_next_u64(&mut self) -> Result<u64, Infallible> {
+        if self.index + 1 < BUF_WORDS {
+            let (lo, hi) = (self.buf[self.index], self.buf[self.index + 1]);
+            self.index += 2;
+            return Ok(u64::from(lo) | (u64::from(hi) << 32));
+        }
+        let lo = self.word();
+        let hi = self.word();
+        Ok(u64::from(lo) | (u64::from(hi) << 32))
+    }
+
+    /// Whole words, little-endian; a partial last word uses up that word (as rand_core).
+    fn try_fill_bytes(&mut self, dst: &mut [u8]) -> Result<(), Infallible> {
+        for chunk in dst.chunks_mut(4) {
+            let w = self.word().to_le_bytes();
+            chunk.copy_from_slice(&w[..chunk.len()]);
+        }
+        Ok(())
     }
 }
 

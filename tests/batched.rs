@@ -183,6 +183,33 @@ fn dense_and_low_rank_samplers_follow_their_formulas() {
     assert!((a - &cov).abs().max() < 1e-12, "A Aᵀ reproduces Σ");
 }
 
+/// The blocked low-rank sampler (pairs of rows, tiles of elements, a tail of each, an odd last
+/// row) gives every element the bits of the plain sum z·√D + ζ_1 v_1 + ζ_2 v_2 + … in order.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn blocked_low_rank_sampling_keeps_the_order_of_the_sum() {
+    let (n, r, count) = (21, 3, 5);
+    let mut rng = stream(9, Domain::Start);
+    let mut normals = |k: usize| (0..k).map(|_| rng.random_range(-2.0..2.0)).collect::<Vec<f64>>();
+    let d: Vec<f64> = normals(n).iter().map(|x| 0.1 + x * x).collect();
+    let v = normals(r * n);
+    let mut p = Proposal::diagonal(vec![0.0; n], &vec![1.0; n]);
+    p.set_low_rank(&d, &v).unwrap();
+    let rows = normals(count * n);
+    let extra = normals(count * r);
+    let mut batch = rows.clone();
+    p.correlate_in_place(&mut batch, &extra);
+    for k in 0..count {
+        for i in 0..n {
+            let mut want = rows[k * n + i] * d[i].sqrt();
+            for j in 0..r {
+                want += extra[k * r + j] * v[j * n + i];
+            }
+            assert_eq!(batch[k * n + i].to_bits(), want.to_bits(), "row {k}, element {i}");
+        }
+    }
+}
+
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn planner_with_batched_rollouts_equals_the_reference_path() {
@@ -219,4 +246,62 @@ fn streams_are_addressed_not_ordered() {
     let other = Streams::new(11, Domain::Ais).at(3, 1, 17).random::<u64>();
     assert_ne!(other, all[0], "domains have their own keys");
     assert_ne!(Streams::new(12, Domain::Noise).at(3, 1, 17).random::<u64>(), all[0], "seeds too");
+}
+
+/// The planner's lane ChaCha8 (`Streams::noise_at`) gives the words of rand_chacha's ChaCha8Rng
+/// at the same address: 64-bit draws across refills, 32-bit draws that leave a 64-bit draw
+/// straddling a refill, byte fills, large steps (the nonce's high word) and the normals the
+/// planner takes from them.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn lane_chacha_equals_rand_chacha() {
+    use rand::Rng;
+    use rand_distr::StandardNormal;
+    for (seed, step, it, k) in [(1u64, 0u64, 0usize, 0usize), (7, 3, 2, 63), (u64::MAX, 1 << 40, 999, 99_999), (42, 12_345, 1, 64)] {
+        let s = Streams::new(seed, Domain::Noise);
+        let (mut want, mut got) = (s.at(step, it, k), s.lanes_at(step, it, k));
+        for i in 0..300 {
+            assert_eq!(want.next_u64(), got.next_u64(), "u64 {i} at {seed}/{step}/{it}/{k}");
+        }
+        for _ in 0..3 {
+            assert_eq!(want.next_u32(), got.next_u32());
+        }
+        for i in 0..100 {
+            assert_eq!(want.next_u64(), got.next_u64(), "odd-aligned u64 {i}");
+        }
+        let (mut a, mut b) = ([0u8; 37], [0u8; 37]);
+        want.fill_bytes(&mut a);
+        got.fill_bytes(&mut b);
+        assert_eq!(a, b);
+        for i in 0..500 {
+            let (x, y): (f64, f64) = (want.sample(StandardNormal), got.sample(StandardNormal));
+            assert_eq!(x.to_bits(), y.to_bits(), "normal {i}");
+        }
+    }
+}
+
+/// The tiled Cholesky factor has nalgebra's bits (the arithmetic CMA-ES's runs were made with)
+/// for sizes below, at and beyond every tile width, and fails where nalgebra fails.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn tiled_cholesky_equals_nalgebra() {
+    use mpopi::ais::cholesky_in_place;
+    use nalgebra::DMatrix;
+    let mut rng = stream(5, Domain::Start);
+    for n in [1, 2, 7, 8, 9, 31, 33, 70, 130] {
+        let x = DMatrix::from_fn(n + 3, n, |_, _| rng.random_range(-1.0..1.0));
+        let spd = x.transpose() * &x + DMatrix::identity(n, n) * 1e-3;
+        let want = nalgebra::Cholesky::new(spd.clone()).expect("positive definite").l_dirty().clone();
+        let mut got = spd.as_slice().to_vec();
+        assert!(cholesky_in_place(&mut got, n));
+        for j in 0..n {
+            for i in j..n {
+                assert_eq!(got[j * n + i].to_bits(), want[(i, j)].to_bits(), "n = {n}, L[{i}][{j}]");
+            }
+        }
+        let mut bad = spd.clone();
+        bad[(n / 2, n / 2)] = -1.0;
+        let mut got = bad.as_slice().to_vec();
+        assert_eq!(cholesky_in_place(&mut got, n), nalgebra::Cholesky::new(bad).is_some(), "n = {n}: fails where nalgebra fails");
+    }
 }

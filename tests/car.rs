@@ -341,6 +341,37 @@ fn distance_and_progress_match_brute_force() {
     assert!((t.nearest(1e5, -3e4).distance - bd).abs() <= 1e-12 * bd);
 }
 
+/// The grid's narrowed candidate lists must hold the nearest segment of every point of a cell,
+/// its corners and edges included: cells near the centre line (where the lists are narrowed),
+/// probed at corners, edge midpoints, points just inside the edges and random interior points.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn grid_candidates_hold_the_nearest_segment_everywhere_in_a_cell() {
+    let t = Track::shared();
+    let (x0, y0, edge) = t.grid_geometry();
+    let mut rng = Rng(77);
+    let c = t.centre();
+    let eps = 1e-9;
+    for _ in 0..3000 {
+        let p = c[(rng.next() * c.len() as f64) as usize];
+        let (x, y) = (p[0] + rng.range(-24.0, 24.0), p[1] + rng.range(-24.0, 24.0));
+        let (i, j) = (((x - x0) / edge).floor(), ((y - y0) / edge).floor());
+        let (cx, cy) = (x0 + i * edge, y0 + j * edge);
+        let mut probes = vec![(rng.range(0.0, edge), rng.range(0.0, edge)), (rng.range(0.0, edge), rng.range(0.0, edge))];
+        for (u, v) in [(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5)] {
+            probes.push((u * edge, v * edge));
+            probes.push((u * edge + eps, v * edge + eps));
+            probes.push((edge - eps - u * edge, edge - eps - v * edge));
+        }
+        for (dx, dy) in probes {
+            let (qx, qy) = (cx + dx, cy + dy);
+            assert_eq!(t.nearest(qx, qy), t.nearest_brute_force(qx, qy), "({qx}, {qy}) in the cell at ({cx}, {cy})");
+            let lanes = t.distance_lanes(mpopi::lanes::Lanes([qx; 4]), mpopi::lanes::Lanes([qy; 4]), DistanceMode::Exact);
+            assert_eq!(lanes.0[0].to_bits(), t.nearest_brute_force(qx, qy).distance.to_bits());
+        }
+    }
+}
+
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn coarse_distance_is_the_reference_approximation() {

@@ -2,7 +2,7 @@
 // control messages (protocol.js), keeps the per-step metrics they report, and draws the latest
 // frame in a requestAnimationFrame loop.
 import init, * as wasm from './pkg/mpopi.js';
-import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, statIndex } from './protocol.js';
+import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, CONTROL_PERIOD_S, statIndex } from './protocol.js';
 import { SceneRenderer, THEME } from './render.js';
 import { lineChart, histogram, essBars, fmt } from './charts.js';
 import * as ui from './ui.js';
@@ -707,6 +707,28 @@ function drawCharts() {
 
 // --- animation loop ----------------------------------------------------------------------------
 
+/** Whether to hold a redraw for a moment: while racing, each side delivers one frame per
+ *  control period, at its own phase; waiting until every running side has a frame not yet drawn
+ *  (for at most one period at the chosen speed, so never at "max") draws both new states at once
+ *  instead of in two frames: half the painting, which with four cars costs the workers CPU they
+ *  need. Nothing waits on a slow or stopped side for longer than that period. */
+let holdSince = null;
+const drawnFrames = new Map();
+function awaitingPartner(now) {
+  const live = Object.values(app.sides).filter((s) => s.running && !s.done && s.frame);
+  const fresh = live.filter((s) => drawnFrames.get(s) !== s.frame).length;
+  const holdMs = Number.isFinite(app.speed) ? Math.min(100, (1000 * CONTROL_PERIOD_S) / app.speed) : 0;
+  if (live.length < 2 || fresh === 0 || fresh === live.length || holdMs < 20) { holdSince = null; return false; }
+  if (holdSince == null) holdSince = now;
+  if (now - holdSince < holdMs) return true;
+  holdSince = null;
+  return false;
+}
+
+function noteDrawnFrames() {
+  for (const s of Object.values(app.sides)) drawnFrames.set(s, s.frame);
+}
+
 let fpsCount = 0, fpsT0 = performance.now(), lastCharts = 0;
 function loop(t) {
   fpsCount++;
@@ -720,14 +742,19 @@ function loop(t) {
   const busy = Object.values(app.sides).map(planningText).join('|');
   if (busy !== app.busyKey) { app.busyKey = busy; app.dirty = true; }
   const d0 = performance.now();
-  if (app.dirty && renderer.track) {
+  let drew = false;
+  if (app.dirty && renderer.track && !awaitingPartner(t)) {
+    drew = true;
     app.dirty = false;
+    noteDrawnFrames();
     const moving = renderer.draw(sceneOf());
     if (moving) app.dirty = true;
     drawInspector();
     updateScrubber();
   }
-  if (app.chartsDirty && t - lastCharts > 120) {
+  // Charts go with a scene redraw (one canvas commit for both), or on their own when the scene
+  // has not been redrawn for a while.
+  if (app.chartsDirty && t - lastCharts > 120 && (drew || t - lastCharts > 300)) {
     app.chartsDirty = false;
     lastCharts = t;
     drawSummary();

@@ -297,8 +297,11 @@ export class SceneRenderer {
       const g = rankBucket(rank) * 2 + (highlight && sel > 0 ? 1 : 0);
       (groups[g] ||= []).push(j);
     }
-    ctx.lineCap = 'round';
-    ctx.lineJoin = 'round';
+    ctx.lineCap = 'butt';
+    ctx.lineJoin = 'miter';
+    // Points closer than 1.5 px to the last one drawn are skipped (the line moves by less than a
+    // pixel): on the whole track that halves the path calls, in a close-up it drops none.
+    const min2 = (1.5 / s) * (1.5 / s);
     for (const pass of [0, 1]) {
       for (let b = 0; b < RDYLGN.length; b++) {
         const list = groups[b * 2 + pass];
@@ -310,10 +313,7 @@ export class SceneRenderer {
         ctx.beginPath();
         for (const j of list) {
           const o = j * per;
-          for (let c = 0; c < cars; c++) {
-            ctx.moveTo(it.traces[o + 2 * c], it.traces[o + 2 * c + 1]);
-            for (let t = 1; t < T; t++) ctx.lineTo(it.traces[o + t * tl + 2 * c], it.traces[o + t * tl + 2 * c + 1]);
-          }
+          for (let c = 0; c < cars; c++) this.thinLine(it.traces, o + 2 * c, tl, T, min2);
         }
         ctx.stroke();
       }
@@ -326,6 +326,19 @@ export class SceneRenderer {
       ctx.strokeStyle = '#ffffff';
       this.polylines(it.mean, tl, cars);
       ctx.setLineDash([]);
+    }
+  }
+
+  /** One polyline of T points (x at arr[at + t·tl], y next to it), skipping every point within
+   *  √min2 (world units) of the last point drawn; the last point is always drawn. */
+  thinLine(arr, at, tl, T, min2) {
+    const ctx = this.ctx;
+    let px = arr[at], py = arr[at + 1];
+    ctx.moveTo(px, py);
+    for (let t = 1; t < T; t++) {
+      const x = arr[at + t * tl], y = arr[at + t * tl + 1];
+      const dx = x - px, dy = y - py;
+      if (dx * dx + dy * dy >= min2 || t === T - 1) { ctx.lineTo(x, y); px = x; py = y; }
     }
   }
 

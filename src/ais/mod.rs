@@ -16,7 +16,7 @@ pub use cma::{Cma, CmaConstants};
 pub use mu::MeanAis;
 pub use mu_sigma::MeanCovAis;
 pub use pmc::PopulationMonteCarlo;
-pub use proposal::Proposal;
+pub use proposal::{cholesky_in_place, Proposal};
 
 use crate::settings::{Method, PlannerSettings};
 use rand_chacha::ChaCha8Rng;

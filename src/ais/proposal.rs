@@ -88,8 +88,10 @@ impl Proposal {
         if cov.iter().any(|v| !v.is_finite()) {
             return Err("covariance has non-finite entries");
         }
-        let chol = nalgebra::Cholesky::new(cov.clone()).ok_or("covariance is not positive definite")?;
-        let l = chol.l_dirty();
+        let mut l = cov.as_slice().to_vec();
+        if !cholesky_in_place(&mut l, n) {
+            return Err("covariance is not positive definite");
+        }
         let mut packed = match std::mem::replace(&mut self.factor, Factor::Dense(Vec::new())) {
             Factor::Dense(mut p) => {
                 p.clear();
@@ -98,9 +100,7 @@ impl Proposal {
             _ => Vec::with_capacity(n * (n + 1) / 2),
         };
         for i in 0..n {
-            for j in 0..=i {
-                packed.push(l[(i, j)]);
-            }
+            packed.extend((0..=i).map(|j| l[j * n + i]));
         }
         self.factor = Factor::Dense(packed);
         Ok(())
@@ -218,6 +218,96 @@ impl Proposal {
     }
 }
 
+/// The lower Cholesky factor L (Σ = L Lᵀ) of the column-major n × n matrix `a`, in place (the
+/// lower triangle; the upper is left as it was); false when Σ is not positive definite. The
+/// arithmetic of nalgebra's `Cholesky::new` (left-looking by columns: L_ij = (Σ_ij + Σ_k
+/// (−L_jk) L_ik in the order of k) / L_jj, L_jj the square root of that sum at i = j), so the
+/// bits are the same (tested), but each column is summed in registers over tiles of rows.
+pub fn cholesky_in_place(a: &mut [f64], n: usize) -> bool {
+    assert_eq!(a.len(), n * n, "an n × n matrix");
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            // SAFETY: the CPU has AVX-512F, checked just above.
+            return unsafe { cholesky_avx512(a, n) };
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { cholesky_avx2(a, n) };
+        }
+    }
+    cholesky_lanes::<8>(a, n)
+}
+
+/// Columns of L formed together: their sums over the earlier columns share every load.
+const CHOLESKY_BLOCK: usize = 4;
+
+#[inline(always)]
+fn cholesky_lanes<const W: usize>(a: &mut [f64], n: usize) -> bool {
+    const B: usize = CHOLESKY_BLOCK;
+    for j in (0..n).step_by(B) {
+        let bw = B.min(n - j);
+        // 1. Every column j + b of the block (b < bw), rows i ≥ j, gets its terms k < j, in the
+        //    order of k. Rows above a column's diagonal are computed too and never read.
+        let mut i = j;
+        while i + W <= n {
+            let mut acc = [Lanes::<W>::splat(0.0); B];
+            for (b, acc) in acc.iter_mut().enumerate().take(bw) {
+                *acc = Lanes::from_slice(&a[(j + b) * n + i..]);
+            }
+            for k in 0..j {
+                let x = Lanes::<W>::from_slice(&a[k * n + i..]);
+                for (b, acc) in acc.iter_mut().enumerate().take(bw) {
+                    *acc = *acc + Lanes::splat(-a[k * n + j + b]) * x;
+                }
+            }
+            for (b, acc) in acc.iter().enumerate().take(bw) {
+                acc.write_to(&mut a[(j + b) * n + i..]);
+            }
+            i += W;
+        }
+        for i in i..n {
+            for b in 0..bw {
+                let mut acc = a[(j + b) * n + i];
+                for k in 0..j {
+                    acc += -a[k * n + j + b] * a[k * n + i];
+                }
+                a[(j + b) * n + i] = acc;
+            }
+        }
+        // 2. Within the block, column by column: the terms of the block's earlier columns (in
+        //    order, after all k < j), then the pivot and the division.
+        for col in j..j + bw {
+            for kk in j..col {
+                let f = -a[kk * n + col];
+                let (done, rest) = a.split_at_mut(col * n);
+                rest[col..n].iter_mut().zip(&done[kk * n + col..kk * n + n]).for_each(|(y, x)| *y += f * x);
+            }
+            let diag = a[col * n + col];
+            // nalgebra's test: a zero, negative or NaN pivot has no real non-zero square root.
+            if diag.is_nan() || diag <= 0.0 {
+                return false;
+            }
+            let denom = diag.sqrt();
+            a[col * n + col] = denom;
+            a[col * n + col + 1..(col + 1) * n].iter_mut().for_each(|x| *x /= denom);
+        }
+    }
+    true
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+unsafe fn cholesky_avx512(a: &mut [f64], n: usize) -> bool {
+    cholesky_lanes::<16>(a, n)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn cholesky_avx2(a: &mut [f64], n: usize) -> bool {
+    cholesky_lanes::<8>(a, n)
+}
+
 /// ε = A z for every row of `rows`, W samples at a time (A packed lower-triangular by rows).
 #[inline(always)]
 fn dense_lanes<const W: usize>(a: &[f64], n: usize, rows: &mut [f64]) {
@@ -256,17 +346,49 @@ unsafe fn dense_avx2(a: &[f64], n: usize, rows: &mut [f64]) {
     dense_lanes::<16>(a, n, rows)
 }
 
-/// ε = √D ∘ z + Σ_j ζ_j v_j for every row z of `rows` with its ζ in `extra` (elementwise, in
-/// the order of j, so vectorising across elements keeps the bits).
+/// ε = √D ∘ z + Σ_j ζ_j v_j for every row z of `rows` with its ζ in `extra`. Each element is
+/// z·√D then plus ζ_j v_j in the order of j, whatever the blocking: two rows and `TILE`
+/// elements at a time, the sums held in registers, so each v_j is read once per pair of rows.
 #[inline(always)]
 fn low_rank(std: &[f64], vectors: &[f64], rows: &mut [f64], extra: &[f64]) {
+    const TILE: usize = 8;
     let n = std.len();
     let r = vectors.len() / n;
-    for (k, row) in rows.chunks_exact_mut(n).enumerate() {
-        row.iter_mut().zip(std).for_each(|(e, s)| *e *= s);
-        for (v, &zeta) in vectors.chunks_exact(n).zip(&extra[k * r..(k + 1) * r]) {
-            row.iter_mut().zip(v).for_each(|(e, vi)| *e += zeta * vi);
+    let full = n - n % TILE;
+    let last_row = (rows.len() / n).saturating_sub(1);
+    let mut pairs = rows.chunks_exact_mut(2 * n);
+    for (p, pair) in pairs.by_ref().enumerate() {
+        let (a, b) = pair.split_at_mut(n);
+        let (za, zb) = (&extra[2 * p * r..(2 * p + 1) * r], &extra[(2 * p + 1) * r..(2 * p + 2) * r]);
+        for i in (0..full).step_by(TILE) {
+            let s = Lanes::<TILE>::from_slice(&std[i..]);
+            let mut ea = Lanes::<TILE>::from_slice(&a[i..]) * s;
+            let mut eb = Lanes::<TILE>::from_slice(&b[i..]) * s;
+            for (j, (&ca, &cb)) in za.iter().zip(zb).enumerate() {
+                let v = Lanes::<TILE>::from_slice(&vectors[j * n + i..]);
+                ea = ea + Lanes::splat(ca) * v;
+                eb = eb + Lanes::splat(cb) * v;
+            }
+            ea.write_to(&mut a[i..]);
+            eb.write_to(&mut b[i..]);
         }
+        for (row, zeta) in [(a, za), (b, zb)] {
+            low_rank_tail(std, vectors, row, zeta, full);
+        }
+    }
+    let last = pairs.into_remainder();
+    if !last.is_empty() {
+        low_rank_tail(std, vectors, last, &extra[last_row * r..(last_row + 1) * r], 0);
+    }
+}
+
+/// Elements `from..` of one row of [`low_rank`], one at a time (same order of operations).
+#[inline(always)]
+fn low_rank_tail(std: &[f64], vectors: &[f64], row: &mut [f64], zeta: &[f64], from: usize) {
+    let n = std.len();
+    row[from..].iter_mut().zip(&std[from..]).for_each(|(e, s)| *e *= s);
+    for (v, &z) in vectors.chunks_exact(n).zip(zeta) {
+        row[from..].iter_mut().zip(&v[from..]).for_each(|(e, vi)| *e += z * vi);
     }
 }
 

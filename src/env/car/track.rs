@@ -18,6 +18,10 @@ pub const HALF_WIDTH: f64 = 15.0;
 const COARSE_STRIDE: usize = 20;
 /// Grid cell edge (m).
 const CELL: f64 = 2.0;
+/// How many times a cell is quartered when its candidate list is narrowed (see `Track::refine`).
+const SPLITS: usize = 3;
+/// Cells whose centre is farther than this (m) from the centre line are not narrowed.
+const REFINE_WITHIN: f64 = HALF_WIDTH + 5.0;
 /// Cells per block edge in the two-level grid build.
 const BLOCK: usize = 4;
 /// How far (m) the grid extends beyond the track's bounding box.
@@ -241,6 +245,7 @@ impl Track {
             }
         }
         let half_diag = 0.5 * CELL * core::f64::consts::SQRT_2;
+        let mut narrowed = Vec::new();
         let mut starts = Vec::with_capacity(self.nx * self.ny + 1);
         let mut segs: Vec<u16> = Vec::new();
         for j in 0..self.ny {
@@ -250,12 +255,64 @@ impl Track {
                 let cy = self.gy0 + (j as f64 + 0.5) * CELL;
                 let block = &block_lists[(j / BLOCK) * nbx + i / BLOCK];
                 cand(&mut scratch, &mut block.iter().copied(), cx, cy, half_diag);
+                self.refine(&mut scratch, &mut narrowed, cx, cy);
                 segs.extend(scratch.iter().map(|&(_, k)| k));
             }
         }
         starts.push(segs.len() as u32);
         self.cell_start = starts;
         self.cell_segs = segs;
+    }
+
+    /// Narrows a cell's candidates (`list`, in increasing segment order) by splitting the cell
+    /// into quarters `SPLITS` times over: a segment can be nearest to a point q of a square with
+    /// centre c and half-diagonal h only if dist(c, s) ≤ min_s′ dist(c, s′) + 2h, each quarter
+    /// keeps the segments of its parent's list that pass this test, and every q of the cell lies
+    /// in some smallest square, so the union of their lists still holds every segment that is
+    /// nearest (or tied) anywhere in the cell. The increasing order is kept (ties: lowest index).
+    fn refine(&self, list: &mut Vec<(f64, u16)>, keep: &mut Vec<bool>, cx: f64, cy: f64) {
+        // Cars stay within a few widths of the centre line; farther cells keep the coarse list.
+        if list.len() <= 2 || list.iter().all(|&(d, _)| d > REFINE_WITHIN) {
+            return;
+        }
+        let segs: Vec<u16> = list.iter().map(|&(_, k)| k).collect();
+        let all: Vec<u16> = (0..list.len() as u16).collect();
+        keep.clear();
+        keep.resize(list.len(), false);
+        self.split(&segs, &all, cx, cy, CELL, SPLITS, keep);
+        let mut kept = keep.iter();
+        list.retain(|_| *kept.next().unwrap());
+    }
+
+    /// Quarters the square (centre, edge `size`) `depth` more times, each quarter keeping the
+    /// positions (into `segs`) of `list` that pass the test; marks the smallest squares' lists in
+    /// `keep`. See [`Track::refine`].
+    #[allow(clippy::too_many_arguments)]
+    fn split(&self, segs: &[u16], list: &[u16], cx: f64, cy: f64, size: f64, depth: usize, keep: &mut [bool]) {
+        if depth == 0 || list.len() <= 1 {
+            list.iter().for_each(|&i| keep[i as usize] = true);
+            return;
+        }
+        let q = 0.25 * size;
+        let half_diag = 0.25 * size * core::f64::consts::SQRT_2;
+        let mut d2 = vec![0.0; list.len()];
+        let mut child: Vec<u16> = Vec::with_capacity(list.len());
+        for (ox, oy) in [(-q, -q), (q, -q), (-q, q), (q, q)] {
+            let (qx, qy) = (cx + ox, cy + oy);
+            let mut best2 = f64::MAX;
+            for (d, &i) in d2.iter_mut().zip(list) {
+                *d = self.segments[segs[i as usize] as usize].dist2(qx, qy).0;
+                best2 = best2.min(*d);
+            }
+            // The test of `cand` on squared distances (both sides are non-negative); the slack
+            // covers the rounding of either form.
+            let best = best2.sqrt();
+            let bound = best + 2.0 * half_diag + 1e-9 * (1.0 + best);
+            let bound2 = bound * bound;
+            child.clear();
+            child.extend(list.iter().zip(&d2).filter(|&(_, &d)| d <= bound2).map(|(&i, _)| i));
+            self.split(segs, &child, qx, qy, 0.5 * size, depth - 1, keep);
+        }
     }
 
     /// Centre-line points (m), in driving order (clockwise); the loop closes back to the first.
@@ -498,6 +555,11 @@ impl Track {
     /// Approximate grid size: (cells, stored candidate entries), for diagnostics.
     pub fn grid_stats(&self) -> (usize, usize) {
         (self.nx * self.ny, self.cell_segs.len())
+    }
+
+    /// The candidate grid's origin (x, y) and cell edge (m), for tests of its lists.
+    pub fn grid_geometry(&self) -> (f64, f64, f64) {
+        (self.gx0, self.gy0, CELL)
     }
 }
 
