@@ -19,7 +19,7 @@ const COARSE_STRIDE: usize = 20;
 /// Grid cell edge (m).
 const CELL: f64 = 2.0;
 /// How many times a cell is quartered when its candidate list is narrowed (see `Track::refine`).
-const SPLITS: usize = 3;
+const SPLITS: usize = 2;
 /// Cells whose centre is farther than this (m) from the centre line are not narrowed.
 const REFINE_WITHIN: f64 = HALF_WIDTH + 5.0;
 /// Cells per block edge in the two-level grid build.
