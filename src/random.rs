@@ -142,7 +142,37 @@ fn quarter(x: &mut [Quad; 16], a: usize, b: usize, c: usize, d: usize) {
     x[b] = xor_rotl(x[b], x[c], 7);
 }
 
+/// ChaCha8's four double rounds (columns, then diagonals) with the given quarter round.
+#[inline(always)]
+fn double_rounds<V>(x: &mut [V; 16], quarter: fn(&mut [V; 16], usize, usize, usize, usize)) {
+    for _ in 0..4 {
+        quarter(x, 0, 4, 8, 12);
+        quarter(x, 1, 5, 9, 13);
+        quarter(x, 2, 6, 10, 14);
+        quarter(x, 3, 7, 11, 15);
+        quarter(x, 0, 5, 10, 15);
+        quarter(x, 1, 6, 11, 12);
+        quarter(x, 2, 7, 8, 13);
+        quarter(x, 3, 4, 9, 14);
+    }
+}
+
 impl NoiseStream {
+    /// The input state of the next four blocks, word by word, one lane per block: constants,
+    /// key, the 64-bit counter (`block` + lane) and the nonce (the control step).
+    #[inline(always)]
+    fn input(&self) -> [[u32; 4]; 16] {
+        let counter: [u64; 4] = core::array::from_fn(|i| self.block.wrapping_add(i as u64));
+        core::array::from_fn(|w| match w {
+            0..4 => [SIGMA[w]; 4],
+            4..12 => [self.key[w - 4]; 4],
+            12 => counter.map(|c| c as u32),
+            13 => counter.map(|c| (c >> 32) as u32),
+            14 => [self.nonce as u32; 4],
+            _ => [(self.nonce >> 32) as u32; 4],
+        })
+    }
+
     /// The next four blocks of keystream (counter `block` … `block` + 3) into `buf`.
     #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
     fn refill(&mut self) {
@@ -162,29 +192,9 @@ impl NoiseStream {
             let t = v128_xor(x[b], x[c]);
             x[b] = v128_or(u32x4_shl(t, 7), u32x4_shr(t, 25));
         }
-        let mut input = [u32x4_splat(0); 16];
-        for (w, c) in SIGMA.iter().enumerate() {
-            input[w] = u32x4_splat(*c);
-        }
-        for (w, k) in self.key.iter().enumerate() {
-            input[4 + w] = u32x4_splat(*k);
-        }
-        let counter: [u64; 4] = core::array::from_fn(|i| self.block.wrapping_add(i as u64));
-        input[12] = u32x4(counter[0] as u32, counter[1] as u32, counter[2] as u32, counter[3] as u32);
-        input[13] = u32x4((counter[0] >> 32) as u32, (counter[1] >> 32) as u32, (counter[2] >> 32) as u32, (counter[3] >> 32) as u32);
-        input[14] = u32x4_splat(self.nonce as u32);
-        input[15] = u32x4_splat((self.nonce >> 32) as u32);
+        let input = self.input().map(|q| u32x4(q[0], q[1], q[2], q[3]));
         let mut x = input;
-        for _ in 0..4 {
-            quarter(&mut x, 0, 4, 8, 12);
-            quarter(&mut x, 1, 5, 9, 13);
-            quarter(&mut x, 2, 6, 10, 14);
-            quarter(&mut x, 3, 7, 11, 15);
-            quarter(&mut x, 0, 5, 10, 15);
-            quarter(&mut x, 1, 6, 11, 12);
-            quarter(&mut x, 2, 7, 8, 13);
-            quarter(&mut x, 3, 4, 9, 14);
-        }
+        double_rounds(&mut x, quarter);
         // Lane b of word w belongs to block b: transpose each group of four words.
         for w in (0..16).step_by(4) {
             let [a, b, c, d] = [0, 1, 2, 3].map(|i| u32x4_add(x[w + i], input[w + i]));
@@ -209,29 +219,9 @@ impl NoiseStream {
     /// The next four blocks of keystream (counter `block` … `block` + 3) into `buf`.
     #[cfg(not(all(target_arch = "wasm32", target_feature = "simd128")))]
     fn refill(&mut self) {
-        let mut input = [[0u32; 4]; 16];
-        for (w, c) in SIGMA.iter().enumerate() {
-            input[w] = [*c; 4];
-        }
-        for (w, k) in self.key.iter().enumerate() {
-            input[4 + w] = [*k; 4];
-        }
-        let counter: [u64; 4] = core::array::from_fn(|i| self.block.wrapping_add(i as u64));
-        input[12] = counter.map(|c| c as u32);
-        input[13] = counter.map(|c| (c >> 32) as u32);
-        input[14] = [self.nonce as u32; 4];
-        input[15] = [(self.nonce >> 32) as u32; 4];
+        let input = self.input();
         let mut x = input;
-        for _ in 0..4 {
-            quarter(&mut x, 0, 4, 8, 12);
-            quarter(&mut x, 1, 5, 9, 13);
-            quarter(&mut x, 2, 6, 10, 14);
-            quarter(&mut x, 3, 7, 11, 15);
-            quarter(&mut x, 0, 5, 10, 15);
-            quarter(&mut x, 1, 6, 11, 12);
-            quarter(&mut x, 2, 7, 8, 13);
-            quarter(&mut x, 3, 4, 9, 14);
-        }
+        double_rounds(&mut x, quarter);
         for (w, (xw, iw)) in x.iter().zip(&input).enumerate() {
             for b in 0..4 {
                 self.buf[16 * b + w] = xw[b].wrapping_add(iw[b]);
