@@ -219,7 +219,7 @@ impl Proposal {
 }
 
 /// The lower Cholesky factor L (Σ = L Lᵀ) of the column-major n × n matrix `a`, in place (the
-/// lower triangle; the upper is left as it was); false when Σ is not positive definite. The
+/// lower triangle; the upper one is used as scratch); false when Σ is not positive definite. The
 /// arithmetic of nalgebra's `Cholesky::new` (left-looking by columns: L_ij = (Σ_ij + Σ_k
 /// (−L_jk) L_ik in the order of k) / L_jj, L_jj the square root of that sum at i = j), so the
 /// bits are the same (tested), but each column is summed in registers over tiles of rows.
