@@ -59,12 +59,18 @@ impl Streams {
 
     /// The stream of (control step `step`, AIS iteration `iteration`, sample `sample`).
     pub fn at(&self, step: u64, iteration: usize, sample: usize) -> ChaCha8Rng {
-        debug_assert!(iteration < 1 << 16 && sample < 1 << 24, "stream index out of range");
         let mut rng = self.base.clone();
         rng.set_stream(step);
-        rng.set_word_pos(((iteration as u128) << ITERATION_SHIFT) | ((sample as u128) << SAMPLE_SHIFT));
+        rng.set_word_pos(word_pos(iteration, sample));
         rng
     }
+}
+
+/// Where (ℓ, k)'s stream starts inside its step's ChaCha stream, in 32-bit words (a multiple of
+/// 2^28, so a block boundary).
+fn word_pos(iteration: usize, sample: usize) -> u128 {
+    debug_assert!(iteration < 1 << 16 && sample < 1 << 24, "stream index out of range");
+    ((iteration as u128) << ITERATION_SHIFT) | ((sample as u128) << SAMPLE_SHIFT)
 }
 
 impl Streams {
@@ -80,9 +86,8 @@ impl Streams {
 
     /// The same stream as [`Streams::at`], as a [`NoiseStream`] (on every target, for tests).
     pub fn lanes_at(&self, step: u64, iteration: usize, sample: usize) -> NoiseStream {
-        debug_assert!(iteration < 1 << 16 && sample < 1 << 24, "stream index out of range");
-        let word = ((iteration as u128) << ITERATION_SHIFT) | ((sample as u128) << SAMPLE_SHIFT);
-        NoiseStream { key: self.key, nonce: step, block: (word / 16) as u64, buf: [0; BUF_WORDS], index: BUF_WORDS }
+        let block = (word_pos(iteration, sample) / 16) as u64;
+        NoiseStream { key: self.key, nonce: step, block, buf: [0; BUF_WORDS], index: BUF_WORDS }
     }
 }
 
@@ -97,8 +102,9 @@ pub type NoiseRng = ChaCha8Rng;
 const BUF_WORDS: usize = 64;
 
 /// One ChaCha8 stream, the same words as [`ChaCha8Rng`] at the same key, nonce and position (so
-/// every draw keeps its bits; tested), computed four blocks at a time with each state word in a
-/// lane array (`[u32; 4]`, SIMD on every target: rand_chacha's SIMD does not reach wasm). It
+/// every draw keeps its bits; tested), computed four blocks at a time with each state word in
+/// one lane per block: simd128 registers in wasm (where rand_chacha has no SIMD), plain
+/// `[u32; 4]` arrays elsewhere (natively only tests use it; rand_chacha is faster there). It
 /// starts at a block boundary, as every stream of [`Streams::noise_at`] does.
 #[derive(Clone, Debug)]
 pub struct NoiseStream {

@@ -271,7 +271,7 @@ impl Track {
     /// in some smallest square, so the union of their lists still holds every segment that is
     /// nearest (or tied) anywhere in the cell. The increasing order is kept (ties: lowest index).
     fn refine(&self, list: &mut Vec<(f64, u16)>, keep: &mut Vec<bool>, cx: f64, cy: f64) {
-        // Cars stay within a few widths of the centre line; farther cells keep the coarse list.
+        // Sampled cars rarely get more than 5 m beyond the lane; farther cells keep the coarse list.
         if list.len() <= 2 || list.iter().all(|&(d, _)| d > REFINE_WITHIN) {
             return;
         }
