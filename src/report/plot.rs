@@ -1,17 +1,21 @@
 //! SVG plots against effective samples: one line per (planner, K) with its 95 % band, a legend
-//! beside the axes. Drawn with plotters' SVG backend (text stays SVG text, no fonts needed).
+//! beside the axes. The SVG is written directly as text (labels stay SVG text, no fonts needed).
 
 use super::cells::{planner_label, planner_rank, Group};
 use super::markdown::fixed;
-use plotters::element::DashedPathElement;
-use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::collections::BTreeMap;
-use std::error::Error;
+use std::fmt::{Error, Write};
 
-const WIDTH: u32 = 980;
-const HEIGHT: u32 = 600;
-const LEGEND_WIDTH: u32 = 220;
+/// The image's size in pixels.
+const WIDTH: f64 = 980.0;
+const HEIGHT: f64 = 600.0;
+/// The legend's column at the right of the image.
+const LEGEND_WIDTH: f64 = 220.0;
+/// The axes' box in pixels: left, top, right and bottom edges.
+const LEFT: f64 = 86.0;
+const TOP: f64 = 41.0;
+const RIGHT: f64 = WIDTH - LEGEND_WIDTH - 14.0;
+const BOTTOM: f64 = 534.0;
 
 /// One SVG file of a group.
 pub(crate) struct Plot {
@@ -28,6 +32,7 @@ enum Measure {
 }
 
 impl Measure {
+    /// The plot's title before the group's.
     fn title(self) -> &'static str {
         match self {
             Measure::Steps => "Steps to goal",
@@ -36,6 +41,7 @@ impl Measure {
         }
     }
 
+    /// The y axis caption.
     fn axis(self) -> &'static str {
         match self {
             Measure::Steps => "steps to goal (control steps), mean ± 1.96·SE",
@@ -56,7 +62,7 @@ struct Point {
 /// One line: a planner, its K (MPOPI) and settings variant.
 struct Series {
     label: String,
-    colour: RGBColor,
+    colour: &'static str,
     /// Index of this K among the planner's lines: 0 solid with circles, 1 dashed with
     /// triangles, 2 short dashes with crosses, and so on round.
     style: usize,
@@ -65,15 +71,7 @@ struct Series {
 }
 
 /// Okabe–Ito colours, one per planner in the paper's order (unknown planners last).
-const COLOURS: [RGBColor; 7] = [
-    RGBColor(0, 0, 0),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 158, 115),
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(204, 121, 167),
-];
+const COLOURS: [&str; 7] = ["#000000", "#E69F00", "#56B4E9", "#009E73", "#0072B2", "#D55E00", "#CC79A7"];
 
 /// The plots of every group (none for a group with fewer than 2 distinct effective sample
 /// counts). File names are `mountain-car.svg`, `car-racing-N-cars.svg` (and
@@ -114,6 +112,7 @@ pub(crate) fn plots(groups: &[Group]) -> Result<Vec<Vec<Plot>>, String> {
     Ok(out)
 }
 
+/// The file stem before any sweep and cap: the environment, and the cars for car racing.
 fn base_name(group: &Group) -> String {
     match (group.env.as_str(), group.cars) {
         ("car-racing", Some(cars)) => format!("car-racing-{cars}-cars"),
@@ -179,102 +178,122 @@ fn series(group: &Group, measure: Measure) -> Vec<Series> {
 }
 
 /// One SVG of a group's `lines` (at least one point).
-fn draw(group: &Group, measure: Measure, lines: &[Series]) -> Result<String, Box<dyn Error>> {
+fn draw(group: &Group, measure: Measure, lines: &[Series]) -> Result<String, Error> {
     let points = || lines.iter().flat_map(|s| &s.points);
     let (x_min, x_max) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.x), b.max(p.x)));
     let x_pad = 0.04 * (x_max - x_min).max(1.0);
+    let (x_min, x_max) = (x_min - x_pad, x_max + x_pad);
     let (lo, hi) = points().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.low), b.max(p.high)));
     let pad = 0.06 * (hi - lo).max(1e-6 * (1.0 + lo.abs()));
     let (y_min, y_max) = match measure {
         Measure::Completion => ((lo - pad).max(-0.02), (hi + pad).min(1.02)),
         _ => (lo - pad, hi + pad),
     };
-    // Enough decimals to tell apart ticks about a ninth of the range apart.
-    let decimals = (-((y_max - y_min) / 9.0).log10()).ceil().clamp(0.0, 6.0) as usize;
+    let px = |x: f64| LEFT + (x - x_min) / (x_max - x_min) * (RIGHT - LEFT);
+    let py = |y: f64| BOTTOM - (y - y_min) / (y_max - y_min) * (BOTTOM - TOP);
     let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
-        root.fill(&WHITE)?;
-        let (plot_area, _) = root.split_horizontally(WIDTH - LEGEND_WIDTH);
-        let mut chart = ChartBuilder::on(&plot_area)
-            .caption(format!("{}: {}", measure.title(), group.title()), ("sans-serif", 21))
-            .margin(14)
-            .x_label_area_size(52)
-            .y_label_area_size(72)
-            .build_cartesian_2d(x_min - x_pad..x_max + x_pad, y_min..y_max)?;
-        chart
-            .configure_mesh()
-            .x_desc("effective samples K·L per control step")
-            .y_desc(measure.axis())
-            .x_labels(10)
-            .y_labels(9)
-            .x_label_formatter(&|x| fixed(*x, 0))
-            .y_label_formatter(&|y| fixed(*y, decimals))
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 16))
-            .bold_line_style(RGBColor(215, 215, 215))
-            .light_line_style(TRANSPARENT)
-            .draw()?;
-        for line in lines.iter().filter(|l| l.points.len() > 1) {
-            let band: Vec<(f64, f64)> = line
-                .points
-                .iter()
-                .map(|p| (p.x, p.high))
-                .chain(line.points.iter().rev().map(|p| (p.x, p.low)))
-                .collect();
-            chart.draw_series(std::iter::once(Polygon::new(band, line.colour.mix(0.10).filled())))?;
-        }
-        for line in lines {
-            let pixels: Vec<(i32, i32)> = line.points.iter().map(|p| chart.backend_coord(&(p.x, p.y))).collect();
-            path(&root, pixels.clone(), line.style, line.colour)?;
-            if let [p] = line.points.as_slice() {
-                let ends = vec![chart.backend_coord(&(p.x, p.low)), chart.backend_coord(&(p.x, p.high))];
-                root.draw(&PathElement::new(ends, line.colour.stroke_width(2)))?;
-            }
-            for at in pixels {
-                marker(&root, at, line.style, line.colour)?;
-            }
-        }
-        legend(&root, (WIDTH - LEGEND_WIDTH) as i32, lines, measure)?;
-        root.present()?;
+    writeln!(svg, r#"<svg width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" xmlns="http://www.w3.org/2000/svg">"#)?;
+    writeln!(svg, r##"<rect width="{WIDTH}" height="{HEIGHT}" fill="#FFFFFF"/>"##)?;
+    let centre = (LEFT + RIGHT) / 2.0;
+    let title = format!("{}: {}", measure.title(), group.title());
+    text(&mut svg, ((WIDTH - LEGEND_WIDTH) / 2.0, 27.0), 17.0, r#"text-anchor="middle""#, &title)?;
+    text(&mut svg, (centre, 580.0), 13.0, r#"text-anchor="middle""#, "effective samples K·L per control step")?;
+    let y_caption = format!(r#"text-anchor="middle" transform="rotate(270, 20, {0})""#, (TOP + BOTTOM) / 2.0);
+    text(&mut svg, (20.0, (TOP + BOTTOM) / 2.0), 13.0, &y_caption, measure.axis())?;
+    // Grid line, tick and label at each round value: up to 10 along x, 9 along y.
+    let (xs, x_step) = ticks(x_min, x_max, 10);
+    for x in xs {
+        let at = px(x);
+        writeln!(svg, r##"<line x1="{at:.1}" y1="{TOP}" x2="{at:.1}" y2="{BOTTOM}" stroke="#D7D7D7"/>"##)?;
+        writeln!(svg, r##"<line x1="{at:.1}" y1="{BOTTOM}" x2="{at:.1}" y2="{}" stroke="#000000"/>"##, BOTTOM + 5.0)?;
+        text(&mut svg, (at, BOTTOM + 17.0), 12.0, r#"text-anchor="middle""#, &fixed(x, decimals(x_step)))?;
     }
+    let (ys, y_step) = ticks(y_min, y_max, 9);
+    for y in ys {
+        let at = py(y);
+        writeln!(svg, r##"<line x1="{LEFT}" y1="{at:.1}" x2="{RIGHT}" y2="{at:.1}" stroke="#D7D7D7"/>"##)?;
+        writeln!(svg, r##"<line x1="{}" y1="{at:.1}" x2="{LEFT}" y2="{at:.1}" stroke="#000000"/>"##, LEFT - 5.0)?;
+        text(&mut svg, (LEFT - 9.0, at), 12.0, r#"text-anchor="end""#, &fixed(y, decimals(y_step)))?;
+    }
+    writeln!(svg, r##"<line x1="{LEFT}" y1="{TOP}" x2="{LEFT}" y2="{BOTTOM}" stroke="#000000"/>"##)?;
+    writeln!(svg, r##"<line x1="{LEFT}" y1="{BOTTOM}" x2="{RIGHT}" y2="{BOTTOM}" stroke="#000000"/>"##)?;
+    for line in lines.iter().filter(|l| l.points.len() > 1) {
+        let upper = line.points.iter().map(|p| (px(p.x), py(p.high)));
+        let band: Vec<(f64, f64)> = upper.chain(line.points.iter().rev().map(|p| (px(p.x), py(p.low)))).collect();
+        writeln!(svg, r#"<polygon opacity="0.1" fill="{}" points="{}"/>"#, line.colour, pixels(&band))?;
+    }
+    for line in lines {
+        let at: Vec<(f64, f64)> = line.points.iter().map(|p| (px(p.x), py(p.y))).collect();
+        match line.points.as_slice() {
+            // One point: its interval as an error bar instead of a band.
+            [p] => path(&mut svg, &[(px(p.x), py(p.low)), (px(p.x), py(p.high))], 0, line.colour)?,
+            _ => path(&mut svg, &at, line.style, line.colour)?,
+        }
+        for &point in &at {
+            marker(&mut svg, point, line.style, line.colour)?;
+        }
+    }
+    legend(&mut svg, WIDTH - LEGEND_WIDTH, lines, measure)?;
+    svg.push_str("</svg>\n");
     Ok(svg)
 }
 
-type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
-
-/// The marker of a line's style at pixel `at`.
-fn marker(area: &Area, at: (i32, i32), style: usize, colour: RGBColor) -> Result<(), Box<dyn Error>> {
-    match style % 3 {
-        0 => area.draw(&Circle::new(at, 4, colour.filled()))?,
-        1 => area.draw(&TriangleMarker::new(at, 5, colour.filled()))?,
-        _ => area.draw(&Cross::new(at, 4, colour.stroke_width(2)))?,
-    }
-    Ok(())
+/// The multiples in [min, max] of the smallest step 1, 2 or 5 × 10^k giving at most `most`, and
+/// that step.
+fn ticks(min: f64, max: f64, most: usize) -> (Vec<f64>, f64) {
+    let base = 10f64.powf(((max - min) / most as f64).log10().floor());
+    let count = |step: f64| (max / step).floor() - (min / step).ceil() + 1.0;
+    let step = [1.0, 2.0, 5.0, 10.0].map(|f| f * base).into_iter().find(|&s| count(s) <= most as f64).unwrap_or(10.0 * base);
+    let first = (min / step).ceil() as i64;
+    ((first..=(max / step).floor() as i64).map(|k| k as f64 * step).collect(), step)
 }
 
-/// The path of a line's style through pixel `points`.
-fn path(area: &Area, points: Vec<(i32, i32)>, style: usize, colour: RGBColor) -> Result<(), Box<dyn Error>> {
-    let stroke = colour.stroke_width(2);
+/// Decimals that show ticks `step` apart (a step of 1, 2 or 5 × 10^k).
+fn decimals(step: f64) -> usize {
+    (-step.log10().floor()).clamp(0.0, 9.0) as usize
+}
+
+/// Pixel points as an SVG `points` list.
+fn pixels(points: &[(f64, f64)]) -> String {
+    points.iter().map(|(x, y)| format!("{x:.1},{y:.1}")).collect::<Vec<_>>().join(" ")
+}
+
+/// `content` as SVG text centred vertically on pixel `at`; `attributes` adds the anchor (and
+/// any transform).
+fn text(svg: &mut String, at: (f64, f64), size: f64, attributes: &str, content: &str) -> Result<(), Error> {
+    let content = content.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+    let (x, y) = at;
+    writeln!(svg, r#"<text x="{x:.1}" y="{y:.1}" dy="0.35em" font-family="sans-serif" font-size="{size}" {attributes}>"#)?;
+    writeln!(svg, "{content}\n</text>")
+}
+
+/// The marker of a line's style at pixel `at`.
+fn marker(svg: &mut String, at: (f64, f64), style: usize, colour: &str) -> Result<(), Error> {
+    let (x, y) = at;
     match style % 3 {
-        0 => area.draw(&PathElement::new(points, stroke))?,
-        1 => area.draw(&DashedPathElement::new(points, 9, 5, stroke))?,
-        _ => area.draw(&DashedPathElement::new(points, 3, 4, stroke))?,
+        0 => writeln!(svg, r#"<circle cx="{x:.1}" cy="{y:.1}" r="4" fill="{colour}"/>"#),
+        1 => writeln!(svg, r#"<polygon fill="{colour}" points="{}"/>"#, pixels(&[(x, y - 5.5), (x - 4.8, y + 2.8), (x + 4.8, y + 2.8)])),
+        _ => writeln!(svg, r#"<path d="M{:.1},{:.1} l8,8 m-8,0 l8,-8" stroke="{colour}" stroke-width="2"/>"#, x - 4.0, y - 4.0),
     }
-    Ok(())
+}
+
+/// The path of a line's style through pixel `points`: solid, dashed or short dashes.
+fn path(svg: &mut String, points: &[(f64, f64)], style: usize, colour: &str) -> Result<(), Error> {
+    let dashes = ["", r#" stroke-dasharray="9 5""#, r#" stroke-dasharray="3 4""#][style % 3];
+    writeln!(svg, r#"<polyline fill="none" stroke="{colour}" stroke-width="2"{dashes} points="{}"/>"#, pixels(points))
 }
 
 /// The legend in the column right of the axes, from pixel x = `left`.
-fn legend(area: &Area, left: i32, lines: &[Series], measure: Measure) -> Result<(), Box<dyn Error>> {
-    let text = |size: i32| ("sans-serif", size).into_font().color(&BLACK).pos(Pos::new(HPos::Left, VPos::Center));
-    area.draw(&Text::new("planner, K per batch", (left + 10, 50), text(15)))?;
+fn legend(svg: &mut String, left: f64, lines: &[Series], measure: Measure) -> Result<(), Error> {
+    let start = r#"text-anchor="start""#;
+    text(svg, (left + 10.0, 50.0), 12.0, start, "planner, K per batch")?;
     // 24 px a line, less when that would run past the foot of the image.
-    let spacing = 24.min((HEIGHT as i32 - 150) / lines.len().max(1) as i32);
-    let mut y = 78;
+    let spacing = 24f64.min(((HEIGHT - 150.0) / lines.len().max(1) as f64).floor());
+    let mut y = 78.0;
     for line in lines {
-        path(area, vec![(left + 10, y), (left + 46, y)], line.style, line.colour)?;
-        marker(area, (left + 28, y), line.style, line.colour)?;
-        area.draw(&Text::new(line.label.clone(), (left + 54, y), text(14)))?;
+        path(svg, &[(left + 10.0, y), (left + 46.0, y)], line.style, line.colour)?;
+        marker(svg, (left + 28.0, y), line.style, line.colour)?;
+        text(svg, (left + 54.0, y), 11.5, start, &line.label)?;
         y += spacing;
     }
     let band = match measure {
@@ -283,7 +302,6 @@ fn legend(area: &Area, left: i32, lines: &[Series], measure: Measure) -> Result<
     };
     let (fewest, most) = lines.iter().flat_map(|l| &l.trials).fold((usize::MAX, 0), |(a, b), &n| (a.min(n), b.max(n)));
     let trials = if fewest == most { format!("n = {most} trials per point") } else { format!("n = {fewest}–{most} trials per point") };
-    area.draw(&Text::new(band, (left + 10, y + 14), text(13)))?;
-    area.draw(&Text::new(trials, (left + 10, y + 34), text(13)))?;
-    Ok(())
+    text(svg, (left + 10.0, y + 14.0), 11.0, start, band)?;
+    text(svg, (left + 10.0, y + 34.0), 11.0, start, &trials)
 }

@@ -1,0 +1,88 @@
+//! The committed results replay: trial lines under `results/` rerun to the digest they record,
+//! so the tables and plots built from them describe what this code does. A sample keeps the test
+//! short: a spread of every MountainCar sweep's lines, and each car sweep's cheapest trials.
+#![cfg(not(target_arch = "wasm32"))]
+
+use mpopi::disturb::Schedule;
+use mpopi::env::car::{CarRacing, DistanceMode};
+use mpopi::env::mountain_car::MountainCar;
+use mpopi::experiment::{run_trial_disturbed, TrialResult};
+use mpopi::PlannerSettings;
+use serde_json::Value;
+use std::path::Path;
+
+/// MountainCar lines replayed per sweep (spread evenly over the file), and car lines per sweep
+/// (the cheapest by recorded wall time, if under `CAR_SECONDS` each).
+const MOUNTAIN_CAR_LINES: usize = 150;
+const CAR_LINES: usize = 2;
+const CAR_SECONDS: f64 = 15.0;
+
+/// The trial lines of every sweep folder's `.jsonl` files (lines that record their settings).
+fn sweeps() -> Vec<(String, Vec<Value>)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("results");
+    let mut out = Vec::new();
+    for dir in std::fs::read_dir(&root).expect("results/ exists") {
+        let dir = dir.unwrap().path();
+        let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|f| f.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "jsonl")).collect();
+        files.sort();
+        let mut lines = Vec::new();
+        for f in files {
+            for line in std::fs::read_to_string(&f).unwrap().lines() {
+                let v: Value = serde_json::from_str(line).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+                if v["type"] == "trial" && v.get("settings").is_some() {
+                    lines.push(v);
+                }
+            }
+        }
+        if !lines.is_empty() {
+            out.push((dir.file_name().unwrap().to_string_lossy().into_owned(), lines));
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
+/// Reruns one trial line: its world, cap, distance mode, pushes, settings and seed.
+fn replay(line: &Value) -> TrialResult {
+    let settings: PlannerSettings = serde_json::from_value(line["settings"].clone()).expect("settings parse");
+    let seed = line["seed"].as_u64().unwrap();
+    let schedule = Schedule::parse(line["disturb"].as_str().unwrap_or("")).unwrap();
+    match line["env"].as_str().unwrap() {
+        "mountain-car" => run_trial_disturbed(&MountainCar::new(), &settings, seed, 0, &schedule).unwrap(),
+        "car-racing" => {
+            let mut env = CarRacing::new(line["cars"].as_u64().unwrap() as usize).unwrap().with_max_steps(line["max_steps"].as_u64().unwrap() as usize);
+            if line["distance"] == "coarse" {
+                env = env.with_distance_mode(DistanceMode::Coarse);
+            }
+            run_trial_disturbed(&env, &settings, seed, 0, &schedule).unwrap()
+        }
+        other => panic!("unknown env {other}"),
+    }
+}
+
+#[test]
+fn committed_trial_lines_replay_to_their_digests() {
+    let mut checked = 0;
+    let mut wrong = Vec::new();
+    for (sweep, lines) in sweeps() {
+        let sample: Vec<&Value> = if lines[0]["env"] == "mountain-car" {
+            let every = lines.len().div_ceil(MOUNTAIN_CAR_LINES);
+            lines.iter().step_by(every).collect()
+        } else {
+            let mut cheap: Vec<&Value> = lines.iter().filter(|l| l["wall_seconds"].as_f64().is_some_and(|s| s < CAR_SECONDS)).collect();
+            cheap.sort_by(|a, b| a["wall_seconds"].as_f64().unwrap().total_cmp(&b["wall_seconds"].as_f64().unwrap()));
+            cheap.truncate(CAR_LINES);
+            cheap
+        };
+        for line in sample {
+            let r = replay(line);
+            checked += 1;
+            let got = format!("{:016x}", r.digest);
+            if got != line["digest"].as_str().unwrap() {
+                wrong.push(format!("{sweep}: {} trial {} recorded {} but replays to {got}", line["cell"], line["trial"], line["digest"]));
+            }
+        }
+    }
+    assert!(checked >= MOUNTAIN_CAR_LINES, "only {checked} lines found under results/");
+    assert!(wrong.is_empty(), "{} of {checked} committed lines do not replay:\n{}", wrong.len(), wrong.join("\n"));
+}
