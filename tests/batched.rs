@@ -306,6 +306,85 @@ fn tiled_cholesky_equals_nalgebra() {
     }
 }
 
+/// Dense sampling (two rows of A at a time, lanes of samples) gives every element the bits of
+/// the plain sum Σ_{j≤i} A_ij z_j in order of j, and whitening those of forward substitution
+/// y_i = (v_i − Σ_{j<i} A_ij y_j) / A_ii; odd n and a part-filled lane group included.
+/// `set_dense_upper` factors the same matrix as `set_dense`.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn tiled_dense_sampling_and_whitening_keep_the_order_of_the_sum() {
+    use mpopi::ais::cholesky_in_place;
+    use nalgebra::DMatrix;
+    let mut rng = stream(11, Domain::Start);
+    for (n, count) in [(1, 3), (2, 1), (9, 5), (37, 41), (64, 33)] {
+        let x = DMatrix::from_fn(n + 2, n, |_, _| rng.random_range(-1.0..1.0));
+        let cov = x.transpose() * &x + DMatrix::identity(n, n) * 1e-2;
+        let mut l = cov.as_slice().to_vec();
+        assert!(cholesky_in_place(&mut l, n));
+        let a = |i: usize, j: usize| l[j * n + i];
+        let mut p = Proposal::diagonal(vec![0.0; n], &vec![1.0; n]);
+        p.set_dense(&cov).unwrap();
+        let rows: Vec<f64> = (0..count * n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let mut eps = rows.clone();
+        p.correlate_in_place(&mut eps, &[]);
+        let mut white = rows.clone();
+        p.whiten_in_place(&mut white);
+        for k in 0..count {
+            let (z, e, w) = (&rows[k * n..(k + 1) * n], &eps[k * n..(k + 1) * n], &white[k * n..(k + 1) * n]);
+            for i in 0..n {
+                let sum = (0..=i).fold(0.0, |acc, j| acc + a(i, j) * z[j]);
+                assert_eq!(e[i].to_bits(), sum.to_bits(), "n = {n}, sample {k}, element {i}");
+                let sub = (0..i).fold(-0.0, |acc, j| acc + a(i, j) * w[j]);
+                assert_eq!(w[i].to_bits(), ((z[i] - sub) / a(i, i)).to_bits(), "n = {n}, whitened {k}, element {i}");
+            }
+        }
+        // The upper triangle row-major, scaled, with junk below the diagonal (never read).
+        let scale = 0.37;
+        let upper: Vec<f64> = (0..n * n).map(|at| if at % n >= at / n { cov[(at / n, at % n)] } else { f64::NAN }).collect();
+        let mut q = Proposal::diagonal(vec![0.0; n], &vec![1.0; n]);
+        q.set_dense_upper(&upper, scale).unwrap();
+        p.set_dense(&(&cov * scale)).unwrap();
+        let (mut ep, mut eq) = (rows.clone(), rows.clone());
+        p.correlate_in_place(&mut ep, &[]);
+        q.correlate_in_place(&mut eq, &[]);
+        assert!(ep.iter().zip(&eq).all(|(x, y)| x.to_bits() == y.to_bits()), "n = {n}: set_dense_upper = set_dense");
+        let mut bad = upper.clone();
+        bad[n - 1] = f64::INFINITY;
+        assert!(q.set_dense_upper(&bad, scale).is_err(), "a non-finite entry is refused");
+    }
+}
+
+/// CMA-ES's rank-μ update in register tiles equals the plain loop: for each sample t in order,
+/// upper[i][j] += (s_t δ_t[i]) δ_t[j] for every j ≥ i (tiles straddling the diagonal, tails and
+/// negative weights included).
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn tiled_rank_mu_update_equals_the_plain_loop() {
+    use mpopi::ais::rank_mu_update;
+    let mut rng = stream(12, Domain::Start);
+    for (n, count) in [(1, 2), (5, 0), (7, 3), (37, 13), (64, 9), (100, 5)] {
+        let upper: Vec<f64> = (0..n * n).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let deltas: Vec<f64> = (0..n * count).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let scales: Vec<f64> = (0..count).map(|_| rng.random_range(-0.5..1.0)).collect();
+        let mut want = upper.clone();
+        for (d, &s) in deltas.chunks_exact(n).zip(&scales) {
+            for i in 0..n {
+                let si = s * d[i];
+                for j in i..n {
+                    want[i * n + j] += si * d[j];
+                }
+            }
+        }
+        let mut got = upper.clone();
+        rank_mu_update(&mut got, &deltas, &scales, n);
+        for i in 0..n {
+            for j in i..n {
+                assert_eq!(got[i * n + j].to_bits(), want[i * n + j].to_bits(), "n = {n}, ({i}, {j})");
+            }
+        }
+    }
+}
+
 /// rand_distr's normals take num-traits' ln and exp (in the ziggurat's tail and wedge). They
 /// must be libm's on every target: a dependency that turns on num-traits' `std` feature (plotters
 /// did) switches them natively to the C library's, which differs from libm in the last bit on

@@ -9,7 +9,7 @@
 //! both whiten a draw from N(0, C) exactly, and they coincide while C is diagonal.
 
 use super::{elites_agree, rank_by_cost, Ais, Batch, Flow, Proposal};
-use nalgebra::DMatrix;
+use crate::lanes::{Lane, Lanes};
 use rand_chacha::ChaCha8Rng;
 
 /// The CMA-ES constants for dimension n, K samples and μ elites (Alg. 8.9's formulas).
@@ -65,7 +65,9 @@ pub struct Cma {
     sigma0: f64,
     base_variances: Vec<f64>,
     sigma: f64,
-    c: DMatrix<f64>,
+    /// C, symmetric, kept as its upper triangle row-major (n × n; below the diagonal unused).
+    c: Vec<f64>,
+    upper: Vec<f64>,
     p_sigma: Vec<f64>,
     p_c: Vec<f64>,
     order: Vec<usize>,
@@ -86,7 +88,8 @@ impl Cma {
             sigma0,
             base_variances: base_variances.to_vec(),
             sigma: sigma0,
-            c: DMatrix::zeros(n, n),
+            c: vec![0.0; n * n],
+            upper: vec![0.0; n * n],
             p_sigma: vec![0.0; n],
             p_c: vec![0.0; n],
             order: Vec::new(),
@@ -108,7 +111,10 @@ impl Ais for Cma {
     fn begin(&mut self, proposal: &mut Proposal, iterations: usize) {
         let n = self.base_variances.len();
         self.sigma = self.sigma0;
-        self.c = DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(&self.base_variances));
+        self.c.iter_mut().for_each(|c| *c = 0.0);
+        for (i, &v) in self.base_variances.iter().enumerate() {
+            self.c[i * n + i] = v;
+        }
         self.p_sigma.iter_mut().for_each(|p| *p = 0.0);
         self.p_c.iter_mut().for_each(|p| *p = 0.0);
         // With L = 1 CMA-ES must equal MPPI, so only scale the first batch when it will adapt.
@@ -159,11 +165,12 @@ impl Ais for Cma {
         // C ← (1 − c1 − cμ) C + c1 (p_c p_cᵀ + (1 − h) c_c (2 − c_c) C) + cμ Σ w⁰_i δ_i δ_iᵀ,
         // computed on the upper triangle and mirrored.
         let keep = 1.0 - k.c_1 - k.c_mu + k.c_1 * (1.0 - h) * k.c_c * (2.0 - k.c_c);
-        let mut upper = vec![0.0; n * n];
+        let upper = &mut self.upper;
         for i in 0..n {
-            for j in i..n {
-                // C is exactly symmetric, so (j, i) — contiguous in the column-major C — is (i, j).
-                upper[i * n + j] = keep * self.c[(j, i)] + k.c_1 * self.p_c[i] * self.p_c[j];
+            let (row, c) = (&mut upper[i * n + i..(i + 1) * n], &self.c[i * n + i..(i + 1) * n]);
+            let pi = k.c_1 * self.p_c[i];
+            for ((u, &c), &pj) in row.iter_mut().zip(c).zip(&self.p_c[i..]) {
+                *u = keep * c + pi * pj;
             }
         }
         // δ = ε/σ of every sample with a non-zero weight, in rank order; those with negative
@@ -198,16 +205,10 @@ impl Ais for Cma {
             };
             *w = k.c_mu * w0;
         }
-        rank_mu_update(&mut upper, &self.deltas, &self.scales, n);
-        for i in 0..n {
-            for j in i..n {
-                let v = upper[i * n + j];
-                self.c[(i, j)] = v;
-                self.c[(j, i)] = v;
-            }
-        }
+        rank_mu_update(&mut self.upper, &self.deltas, &self.scales, n);
+        std::mem::swap(&mut self.c, &mut self.upper);
         let s2 = self.sigma * self.sigma;
-        if !s2.is_finite() || proposal.set_dense(&(&self.c * s2)).is_err() {
+        if !s2.is_finite() || proposal.set_dense_upper(&self.c, s2).is_err() {
             return Flow::Stop;
         }
         proposal.mean.iter_mut().zip(&self.delta_w).for_each(|(u, d)| *u += sigma * d);
@@ -215,28 +216,56 @@ impl Ais for Cma {
     }
 }
 
-/// upper[i][j] += Σ_t scale_t δ_t[i] δ_t[j] for j ≥ i, the samples t added in order (rows taken
-/// in blocks that stay in cache; every element sums in the same order at every vector width).
-fn rank_mu_update(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
+/// upper[i][j] += Σ_t (scale_t δ_t[i]) δ_t[j] for j ≥ i, the samples t added in order. Tiles of
+/// `ROWS` rows × W columns are summed in registers over every t (a symmetric rank-k update), so
+/// each δ_t[j..j+W] is loaded once per tile; every element sums in the same order at every W.
+/// Entries below the diagonal that a tile straddles are written too, and never read.
+pub fn rank_mu_update(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
+    assert!(upper.len() == n * n && deltas.len() == scales.len() * n, "an n × n matrix and one δ of length n per scale");
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx512f") {
         // SAFETY: the CPU has AVX-512F, checked just above.
         return unsafe { rank_mu_avx512(upper, deltas, scales, n) };
     }
-    rank_mu_blocks(upper, deltas, scales, n)
+    rank_mu_tiles::<8>(upper, deltas, scales, n)
 }
 
 #[inline(always)]
-fn rank_mu_blocks(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
-    const BLOCK: usize = 16;
-    for i0 in (0..n).step_by(BLOCK) {
-        for (delta, &scale) in deltas.chunks_exact(n).zip(scales) {
-            for i in i0..(i0 + BLOCK).min(n) {
-                let si = scale * delta[i];
-                let row = &mut upper[i * n + i..(i + 1) * n];
-                for (r, d) in row.iter_mut().zip(&delta[i..]) {
-                    *r += si * d;
+fn rank_mu_tiles<const W: usize>(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
+    const ROWS: usize = 4;
+    let count = scales.len();
+    let full = n - n % W;
+    let mut si = vec![0.0; ROWS * count];
+    for i0 in (0..n).step_by(ROWS) {
+        let rows = ROWS.min(n - i0);
+        for r in 0..rows {
+            for (t, &scale) in scales.iter().enumerate() {
+                si[r * count + t] = scale * deltas[t * n + i0 + r];
+            }
+        }
+        for j0 in ((i0 - i0 % W)..full).step_by(W) {
+            let mut acc = [Lanes::<W>::splat(0.0); ROWS];
+            for (r, acc) in acc.iter_mut().enumerate().take(rows) {
+                *acc = Lanes::from_slice(&upper[(i0 + r) * n + j0..]);
+            }
+            for t in 0..count {
+                let d = Lanes::<W>::from_slice(&deltas[t * n + j0..]);
+                for (r, acc) in acc.iter_mut().enumerate().take(rows) {
+                    *acc = *acc + Lanes::splat(si[r * count + t]) * d;
                 }
+            }
+            for (r, acc) in acc.iter().enumerate().take(rows) {
+                acc.write_to(&mut upper[(i0 + r) * n + j0..]);
+            }
+        }
+        for r in 0..rows {
+            let i = i0 + r;
+            for j in full.max(i)..n {
+                let mut acc = upper[i * n + j];
+                for t in 0..count {
+                    acc += si[r * count + t] * deltas[t * n + j];
+                }
+                upper[i * n + j] = acc;
             }
         }
     }
@@ -245,5 +274,5 @@ fn rank_mu_blocks(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 unsafe fn rank_mu_avx512(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
-    rank_mu_blocks(upper, deltas, scales, n)
+    rank_mu_tiles::<32>(upper, deltas, scales, n)
 }

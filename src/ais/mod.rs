@@ -12,7 +12,7 @@ mod pmc;
 mod proposal;
 
 pub use ce::CrossEntropy;
-pub use cma::{Cma, CmaConstants};
+pub use cma::{rank_mu_update, Cma, CmaConstants};
 pub use mu::MeanAis;
 pub use mu_sigma::MeanCovAis;
 pub use pmc::PopulationMonteCarlo;

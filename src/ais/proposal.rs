@@ -88,7 +88,26 @@ impl Proposal {
         if cov.iter().any(|v| !v.is_finite()) {
             return Err("covariance has non-finite entries");
         }
-        let mut l = cov.as_slice().to_vec();
+        self.factor_lower(cov.as_slice().to_vec())
+    }
+
+    /// Replaces Σ′ by `scale`·C for a symmetric C given by its upper triangle, row-major in
+    /// `upper` (n × n; entries below the diagonal are ignored). The same bits as
+    /// [`Proposal::set_dense`] of the matrix `scale`·C, without forming it.
+    pub fn set_dense_upper(&mut self, upper: &[f64], scale: f64) -> Result<(), &'static str> {
+        let n = self.dim();
+        assert_eq!(upper.len(), n * n, "covariance size must match the sequence length");
+        // Row-major upper = column-major lower: what the Cholesky reads.
+        let l: Vec<f64> = upper.iter().map(|v| v * scale).collect();
+        if (0..n).any(|i| l[i * n + i..(i + 1) * n].iter().any(|v| !v.is_finite())) {
+            return Err("covariance has non-finite entries");
+        }
+        self.factor_lower(l)
+    }
+
+    /// Factors the covariance whose lower triangle is in column-major `l` (finite) and packs A.
+    fn factor_lower(&mut self, mut l: Vec<f64>) -> Result<(), &'static str> {
+        let n = self.dim();
         if !cholesky_in_place(&mut l, n) {
             return Err("covariance is not positive definite");
         }
@@ -320,16 +339,30 @@ fn dense_lanes<const W: usize>(a: &[f64], n: usize, rows: &mut [f64]) {
                 z.0[l] = rows[(group + l) * n + j];
             }
         }
-        let mut off = 0;
-        for i in 0..n {
+        // Two rows of A at a time share every load of z; each row sums in the order of j.
+        let mut i = 0;
+        while i + 2 <= n {
+            let (ra, rb) = (&a[i * (i + 1) / 2..][..i + 1], &a[(i + 1) * (i + 2) / 2..][..i + 2]);
+            let (mut acc_a, mut acc_b) = (Lanes::<W>::splat(0.0), Lanes::<W>::splat(0.0));
+            for ((&aij, &bij), &zj) in ra.iter().zip(rb).zip(&zt) {
+                acc_a = acc_a + Lanes::splat(aij) * zj;
+                acc_b = acc_b + Lanes::splat(bij) * zj;
+            }
+            acc_b = acc_b + Lanes::splat(rb[i + 1]) * zt[i + 1];
+            for l in 0..used {
+                rows[(group + l) * n + i] = acc_a.0[l];
+                rows[(group + l) * n + i + 1] = acc_b.0[l];
+            }
+            i += 2;
+        }
+        if i < n {
             let mut acc = Lanes::<W>::splat(0.0);
-            for (&aij, &zj) in a[off..off + i + 1].iter().zip(&zt) {
+            for (&aij, &zj) in a[i * (i + 1) / 2..][..i + 1].iter().zip(&zt) {
                 acc = acc + Lanes::splat(aij) * zj;
             }
             for l in 0..used {
                 rows[(group + l) * n + i] = acc.0[l];
             }
-            off += i + 1;
         }
     }
 }
@@ -412,15 +445,30 @@ fn whiten_lanes<const W: usize>(a: &[f64], n: usize, rows: &mut [f64]) {
                 y.0[l] = rows[(group + l.min(used - 1)) * n + j];
             }
         }
-        let mut off = 0;
-        for i in 0..n {
-            let row = &a[off..off + i + 1];
-            let mut acc = Lanes::<W>::splat(-0.0);
-            for (&aij, &yj) in row[..i].iter().zip(&yt[..i]) {
-                acc = acc + Lanes::splat(aij) * yj;
+        // Two rows at a time: both sums over j < i share the loads of y; row i + 1 then adds
+        // its term in y_i, so each sum keeps the order of j.
+        let mut i = 0;
+        while i < n {
+            let ra = &a[i * (i + 1) / 2..][..i + 1];
+            let mut acc_a = Lanes::<W>::splat(-0.0);
+            if i + 1 < n {
+                let rb = &a[(i + 1) * (i + 2) / 2..][..i + 2];
+                let mut acc_b = Lanes::<W>::splat(-0.0);
+                for ((&aij, &bij), &yj) in ra[..i].iter().zip(rb).zip(&yt[..i]) {
+                    acc_a = acc_a + Lanes::splat(aij) * yj;
+                    acc_b = acc_b + Lanes::splat(bij) * yj;
+                }
+                yt[i] = (yt[i] - acc_a) / Lanes::splat(ra[i]);
+                acc_b = acc_b + Lanes::splat(rb[i]) * yt[i];
+                yt[i + 1] = (yt[i + 1] - acc_b) / Lanes::splat(rb[i + 1]);
+                i += 2;
+            } else {
+                for (&aij, &yj) in ra[..i].iter().zip(&yt[..i]) {
+                    acc_a = acc_a + Lanes::splat(aij) * yj;
+                }
+                yt[i] = (yt[i] - acc_a) / Lanes::splat(ra[i]);
+                i += 1;
             }
-            yt[i] = (yt[i] - acc) / Lanes::splat(row[i]);
-            off += i + 1;
         }
         for (j, y) in yt.iter().enumerate() {
             for l in 0..used {
