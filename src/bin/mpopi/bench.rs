@@ -8,14 +8,17 @@ use mpopi::env::Environment;
 use mpopi::{Method, Planner, PlannerSettings};
 use std::time::Instant;
 
-/// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps,
-/// on a pool of `threads` threads. `record` turns on the planner's recording of every AIS
-/// iteration (what the page uses); `reference` rolls out by clone-and-step instead of batches.
+/// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps
+/// on one thread with the batched rollout; `record` turns on the planner's recording of every
+/// AIS iteration (what the page uses).
 fn time_steps<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, record: bool) -> (f64, f64) {
-    time_steps_with(env, settings, steps, Path { record, reference: false, threads: 1 })
+    time_paths(env, settings, steps, &[Path { record, reference: false, threads: 1 }])[0]
 }
 
-/// How [`time_steps_with`] runs the planner.
+/// Times a row's paths: what [`time_paths`] returns for one workload.
+type TimePaths<'a> = dyn Fn(&[Path]) -> Vec<(f64, f64)> + 'a;
+
+/// How [`time_paths`] runs one planner.
 #[derive(Clone, Copy)]
 struct Path {
     record: bool,
@@ -23,37 +26,82 @@ struct Path {
     threads: usize,
 }
 
-fn time_steps_with<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, path: Path) -> (f64, f64) {
-    // The fastest of three identical runs (one for short runs): a shared machine only ever adds.
+/// Median seconds per control step and rollout-steps per second of each path, all run in
+/// lockstep: one planner per path (same seed), and at every control step each plans the same
+/// state in turn (the order rotating), so drift on a shared machine hits every path alike. The
+/// paths must agree to the bit (a seed's run depends on neither threads, rollout path nor
+/// recording), and this checks it. The fastest of three such runs (one for short runs).
+fn time_paths<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, paths: &[Path]) -> Vec<(f64, f64)> {
     let repeats = if steps >= 20 { 3 } else { 1 };
-    (0..repeats).map(|_| time_once(env, settings, steps, path)).fold((f64::INFINITY, 0.0), |best, r| if r.0 < best.0 { r } else { best })
-}
-
-fn time_once<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, path: Path) -> (f64, f64) {
-    let mut env = env.clone();
-    env.reset(1);
-    let mut planner = Planner::new(&env, settings.clone(), 1).expect("bench settings are valid");
-    planner.set_recording(path.record);
-    planner.set_reference_rollouts(path.reference);
-    let mut times = Vec::with_capacity(steps);
-    let mut rollout_steps = 0usize;
-    let mut total = 0.0;
-    mpopi::experiment::with_threads(path.threads, || {
-        for _ in 0..steps {
-            let t0 = Instant::now();
-            let a = planner.plan(&env).to_vec();
-            let dt = t0.elapsed().as_secs_f64();
-            times.push(dt);
-            total += dt;
-            rollout_steps += planner.status().rollouts * settings.horizon;
-            env.step(&a);
-            if env.done() {
-                env.reset(1);
+    let mut best = vec![(f64::INFINITY, 0.0); paths.len()];
+    for _ in 0..repeats {
+        for (b, r) in best.iter_mut().zip(time_lockstep(env, settings, steps, paths)) {
+            if r.0 < b.0 {
+                *b = r;
             }
         }
-    });
-    times.sort_by(f64::total_cmp);
-    (times[times.len() / 2], rollout_steps as f64 / total)
+    }
+    best
+}
+
+fn time_lockstep<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, paths: &[Path]) -> Vec<(f64, f64)> {
+    let mut env = env.clone();
+    env.reset(1);
+    let mut runs: Vec<_> = paths
+        .iter()
+        .map(|p| {
+            let mut planner = Planner::new(&env, settings.clone(), 1).expect("bench settings are valid");
+            planner.set_recording(p.record);
+            planner.set_reference_rollouts(p.reference);
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(p.threads.max(1)).build().expect("a thread pool can be built");
+            (planner, pool, Vec::with_capacity(steps), 0usize, 0.0)
+        })
+        .collect();
+    let mut action = Vec::new();
+    for step in 0..steps {
+        for turn in 0..runs.len() {
+            let (planner, pool, times, rollout_steps, total) = &mut runs[(step + turn) % paths.len()];
+            let t0 = Instant::now();
+            let a = pool.install(|| planner.plan(&env).to_vec());
+            let dt = t0.elapsed().as_secs_f64();
+            times.push(dt);
+            *total += dt;
+            *rollout_steps += planner.status().rollouts * settings.horizon;
+            if turn == 0 {
+                action = a;
+            } else {
+                assert!(a.iter().map(|x| x.to_bits()).eq(action.iter().map(|x| x.to_bits())), "the bench's paths planned different actions");
+            }
+        }
+        env.step(&action);
+        if env.done() {
+            env.reset(1);
+        }
+    }
+    runs.into_iter()
+        .map(|(_, _, mut times, rollout_steps, total)| {
+            times.sort_by(f64::total_cmp);
+            (times[times.len() / 2], rollout_steps as f64 / total)
+        })
+        .collect()
+}
+
+/// What `all` threads can give on this machine at most: `all` independent one-thread runs of
+/// the same steps at once, against one alone (three rounds, fastest of each). On a machine whose
+/// cores share their execution units or memory with each other (or with other tenants), they
+/// slow each other down, and no parallel step scales better than `all` × alone / together.
+fn parallel_ceiling<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, all: usize) -> (f64, f64) {
+    let one = [Path { record: false, reference: false, threads: 1 }];
+    let (mut alone, mut together) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..3 {
+        alone = alone.min(time_lockstep(env, settings, steps, &one)[0].0);
+        let runs: Vec<f64> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..all).map(|_| scope.spawn(|| time_lockstep(env, settings, steps, &one)[0].0)).collect();
+            handles.into_iter().map(|h| h.join().expect("a bench thread finished")).collect()
+        });
+        together = together.min(runs.iter().sum::<f64>() / all as f64);
+    }
+    (together / alone, all as f64 * alone / together)
 }
 
 /// Estimates the share of a control step spent in the exact distance query: times as many
@@ -95,17 +143,21 @@ pub fn bench(quick: bool, all: usize) -> Result<(), String> {
     let steps = if quick { 5 } else { 20 };
     println!("mpopi bench: median ms per control step over {steps} closed-loop steps from the start, fastest of {} runs", if steps >= 20 { 3 } else { 1 });
     println!("  batched = the environment's batched rollout (car: SIMD lanes, {}), reference = clone and step", lanes_in_use());
-    println!("  each row ran in this one process, so the ratios compare like with like");
+    println!("  each row's paths ran in lockstep (one planner each, the same states, turns rotating), so the ratios compare like with like");
     println!(
         "{:<22} {:<14} {:>9} {:>10} {:>10} {:>8} {:>10} {:>8} {:>8} {:>12}",
         "workload", "planner", "K x L", "batched", "reference", "speedup", format!("{all} thr"), "scaling", "vs MPPI", "rollout-st/s"
     );
     let budgets = |method: Method| if method == Method::Mppi { (1000, 1) } else { (200, 5) };
     let mut mppi_time = 0.0;
-    let mut row = |workload: &str, method: Method, s: &PlannerSettings, env_row: &dyn Fn(Path) -> (f64, f64), compare: bool| {
-        let (one, rate) = env_row(Path { record: false, reference: false, threads: 1 });
-        let (reference, _) = env_row(Path { record: false, reference: true, threads: 1 });
-        let (many, _) = if all > 1 { env_row(Path { record: false, reference: false, threads: all }) } else { (one, rate) };
+    let mut row = |workload: &str, method: Method, s: &PlannerSettings, env_row: &TimePaths, compare: bool| {
+        let mut paths = vec![Path { record: false, reference: false, threads: 1 }, Path { record: false, reference: true, threads: 1 }];
+        if all > 1 {
+            paths.push(Path { record: false, reference: false, threads: all });
+        }
+        let times = env_row(&paths);
+        let ((one, rate), (reference, _)) = (times[0], times[1]);
+        let (many, _) = times.get(2).copied().unwrap_or((one, rate));
         if compare && method == Method::Mppi {
             mppi_time = one;
         }
@@ -127,7 +179,7 @@ pub fn bench(quick: bool, all: usize) -> Result<(), String> {
     for method in Method::ALL {
         let (k, l) = budgets(method);
         let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::mountain_car(method) };
-        row("mountain-car T=15", method, &s, &|p| time_steps_with(&MountainCar::new(), &s, steps, p), true);
+        row("mountain-car T=15", method, &s, &|p| time_paths(&MountainCar::new(), &s, steps, p), true);
     }
     for method in Method::ALL {
         let (k, l) = budgets(method);
@@ -140,25 +192,33 @@ pub fn bench(quick: bool, all: usize) -> Result<(), String> {
             action_std: vec![0.5, 0.5],
             ..PlannerSettings::mountain_car(method)
         };
-        row("point mass T=50", method, &s, &|p| time_steps_with(&PointMass::new(), &s, steps, p), true);
+        row("point mass T=50", method, &s, &|p| time_paths(&PointMass::new(), &s, steps, p), true);
     }
     for (cars, target_k) in [(1, 1125), (4, 1500)] {
         let env = CarRacing::new(cars).map_err(|e| e.to_string())?;
         let workload = format!("car racing, {cars} car(s)");
         let s = PlannerSettings { samples: target_k, ..PlannerSettings::car_racing(Method::Mppi, cars) };
-        row(&workload, Method::Mppi, &s, &|p| time_steps_with(&env, &s, steps, p), false);
+        row(&workload, Method::Mppi, &s, &|p| time_paths(&env, &s, steps, p), false);
         for method in Method::ALL {
             let (k, l) = budgets(method);
             let s = PlannerSettings { samples: k, ais_iterations: l, ..PlannerSettings::car_racing(method, cars) };
-            row(&workload, method, &s, &|p| time_steps_with(&env, &s, steps, p), true);
+            row(&workload, method, &s, &|p| time_paths(&env, &s, steps, p), true);
         }
         distance_share(&env, steps);
+        if all > 1 {
+            let s = PlannerSettings { samples: 1000, ..PlannerSettings::car_racing(Method::Mppi, cars) };
+            let (slowdown, ceiling) = parallel_ceiling(&env, &s, steps, all);
+            println!(
+                "  parallel ceiling, MPPI 1000x1: {all} independent 1-thread runs at once each take {slowdown:.2}x as long as one alone, so {all} threads can scale a step by at most {ceiling:.2}x on this machine"
+            );
+        }
         let s = PlannerSettings { samples: 375, ais_iterations: 3, ..PlannerSettings::car_racing(Method::Ce, cars) };
-        // Alternate off/on three times and keep each side's fastest median, to cancel drift.
+        // Off and on in lockstep, three rounds, each side's fastest median.
         let (mut off, mut on) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..3 {
-            off = off.min(time_steps(&env, &s, steps, false).0);
-            on = on.min(time_steps(&env, &s, steps, true).0);
+            let t = time_paths(&env, &s, steps, &[Path { record: false, reference: false, threads: 1 }, Path { record: true, reference: false, threads: 1 }]);
+            off = off.min(t[0].0);
+            on = on.min(t[1].0);
         }
         println!(
             "  recording every iteration (the page's mode), CE 375x3: {:.3} ms/step on vs {:.3} off ({:+.1}%)",
