@@ -362,7 +362,7 @@ fn tiled_dense_sampling_and_whitening_keep_the_order_of_the_sum() {
 fn tiled_rank_mu_update_equals_the_plain_loop() {
     use mpopi::ais::rank_mu_update;
     let mut rng = stream(12, Domain::Start);
-    for (n, count) in [(1, 2), (5, 0), (7, 3), (37, 13), (64, 9), (100, 5)] {
+    for (n, count) in [(1, 2), (5, 0), (7, 3), (37, 13), (48, 4), (61, 6), (64, 9), (100, 5)] {
         let upper: Vec<f64> = (0..n * n).map(|_| rng.random_range(-1.0..1.0)).collect();
         let deltas: Vec<f64> = (0..n * count).map(|_| rng.random_range(-2.0..2.0)).collect();
         let scales: Vec<f64> = (0..count).map(|_| rng.random_range(-0.5..1.0)).collect();

@@ -234,39 +234,59 @@ pub fn rank_mu_update(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usiz
 fn rank_mu_tiles<const W: usize>(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
     const ROWS: usize = 4;
     let count = scales.len();
-    let full = n - n % W;
+    let (full, full8) = (n - n % W, n - n % 8);
     let mut si = vec![0.0; ROWS * count];
-    for i0 in (0..n).step_by(ROWS) {
-        let rows = ROWS.min(n - i0);
+    let mut i0 = 0;
+    while i0 < n {
+        // Whole blocks of ROWS rows, then single rows: the tile's height is a constant, so its
+        // sums stay in registers.
+        let rows = if n - i0 >= ROWS { ROWS } else { 1 };
         for r in 0..rows {
             for (t, &scale) in scales.iter().enumerate() {
                 si[r * count + t] = scale * deltas[t * n + i0 + r];
             }
         }
-        for j0 in ((i0 - i0 % W)..full).step_by(W) {
-            let mut acc = [Lanes::<W>::splat(0.0); ROWS];
-            for (r, acc) in acc.iter_mut().enumerate().take(rows) {
-                *acc = Lanes::from_slice(&upper[(i0 + r) * n + j0..]);
-            }
-            for t in 0..count {
-                let d = Lanes::<W>::from_slice(&deltas[t * n + j0..]);
-                for (r, acc) in acc.iter_mut().enumerate().take(rows) {
-                    *acc = *acc + Lanes::splat(si[r * count + t]) * d;
-                }
-            }
-            for (r, acc) in acc.iter().enumerate().take(rows) {
-                acc.write_to(&mut upper[(i0 + r) * n + j0..]);
-            }
+        // Columns in blocks of W, then of 8 (the narrow tail of n), then one by one.
+        let (wide, narrow) = (i0 - i0 % W, full.max(i0 - i0 % 8));
+        if rows == ROWS {
+            rank_mu_rows::<W, ROWS>(upper, deltas, &si, n, i0, wide..full);
+            rank_mu_rows::<8, ROWS>(upper, deltas, &si, n, i0, narrow..full8);
+        } else {
+            rank_mu_rows::<W, 1>(upper, deltas, &si, n, i0, wide..full);
+            rank_mu_rows::<8, 1>(upper, deltas, &si, n, i0, narrow..full8);
         }
         for r in 0..rows {
             let i = i0 + r;
-            for j in full.max(i)..n {
+            for j in full8.max(i)..n {
                 let mut acc = upper[i * n + j];
                 for t in 0..count {
                     acc += si[r * count + t] * deltas[t * n + j];
                 }
                 upper[i * n + j] = acc;
             }
+        }
+        i0 += rows;
+    }
+}
+
+/// Rows i0..i0+R of [`rank_mu_tiles`] over the W-column blocks of `columns` (a multiple of W
+/// long), R × W sums in registers across every sample; `si[r·count + t]` = scale_t δ_t[i0 + r].
+#[inline(always)]
+fn rank_mu_rows<const W: usize, const R: usize>(upper: &mut [f64], deltas: &[f64], si: &[f64], n: usize, i0: usize, columns: std::ops::Range<usize>) {
+    let count = deltas.len() / n;
+    for j0 in columns.step_by(W) {
+        let mut acc = [Lanes::<W>::splat(0.0); R];
+        for (r, acc) in acc.iter_mut().enumerate() {
+            *acc = Lanes::from_slice(&upper[(i0 + r) * n + j0..]);
+        }
+        for t in 0..count {
+            let d = Lanes::<W>::from_slice(&deltas[t * n + j0..]);
+            for (r, acc) in acc.iter_mut().enumerate() {
+                *acc = *acc + Lanes::splat(si[r * count + t]) * d;
+            }
+        }
+        for (r, acc) in acc.iter().enumerate() {
+            acc.write_to(&mut upper[(i0 + r) * n + j0..]);
         }
     }
 }
