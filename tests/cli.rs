@@ -47,6 +47,10 @@ fn json_lines_carry_trials_and_a_summary() {
         for f in ["total_reward", "steps", "reward_per_step", "success", "digest", "steps_to_goal", "reached_goal"] {
             assert!(!t[f].is_null(), "trial field {f} missing: {t}");
         }
+        // The line names its world and full settings, so it replays on its own.
+        assert_eq!(t["env"], "mountain-car");
+        let settings: mpopi::PlannerSettings = serde_json::from_value(t["settings"].clone()).expect("settings parse");
+        assert_eq!((settings.method, settings.samples, settings.ais_iterations), (mpopi::Method::Ce, 20, 2));
     }
     let s = &lines[4];
     assert_eq!(s["type"], "summary");

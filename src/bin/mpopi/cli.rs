@@ -278,7 +278,11 @@ fn run(a: RunArgs) -> Result<(), String> {
     let summary = Summary::of(&results);
     if a.json {
         for r in &results {
-            let mut o = serde_json::json!({ "type": "trial", "planner": r.planner });
+            // The cell's world, cap, settings and pushes first, as in a sweep's lines, so a
+            // line can be replayed (and checked, as tests/results.rs does) on its own.
+            let mut o = cell.identity();
+            o["type"] = serde_json::json!("trial");
+            o["planner"] = serde_json::json!(r.planner);
             for (k, v) in sweep::trial_fields(r) {
                 o[k] = v;
             }
