@@ -67,6 +67,7 @@ pub struct Cma {
     sigma: f64,
     /// C, symmetric, kept as its upper triangle row-major (n × n; below the diagonal unused).
     c: Vec<f64>,
+    /// The next C while an update forms it (then swapped with `c`).
     upper: Vec<f64>,
     p_sigma: Vec<f64>,
     p_c: Vec<f64>,
@@ -163,7 +164,7 @@ impl Ais for Cma {
             *p = (1.0 - k.c_c) * *p + h * cc * d;
         }
         // C ← (1 − c1 − cμ) C + c1 (p_c p_cᵀ + (1 − h) c_c (2 − c_c) C) + cμ Σ w⁰_i δ_i δ_iᵀ,
-        // computed on the upper triangle and mirrored.
+        // computed on the upper triangle only (the Cholesky reads no other part).
         let keep = 1.0 - k.c_1 - k.c_mu + k.c_1 * (1.0 - h) * k.c_c * (2.0 - k.c_c);
         let upper = &mut self.upper;
         for i in 0..n {
