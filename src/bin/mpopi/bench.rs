@@ -8,13 +8,6 @@ use mpopi::env::Environment;
 use mpopi::{Method, Planner, PlannerSettings};
 use std::time::Instant;
 
-/// Median seconds per control step and rollout-steps per second over `steps` closed-loop steps
-/// on one thread with the batched rollout; `record` turns on the planner's recording of every
-/// AIS iteration (what the page uses).
-fn time_steps<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, record: bool) -> (f64, f64) {
-    time_paths(env, settings, steps, &[Path { record, reference: false, threads: 1 }])[0]
-}
-
 /// Times a row's paths: what [`time_paths`] returns for one workload.
 type TimePaths<'a> = dyn Fn(&[Path]) -> Vec<(f64, f64)> + 'a;
 
@@ -25,6 +18,9 @@ struct Path {
     reference: bool,
     threads: usize,
 }
+
+/// The plain path: batched rollouts, one thread, no recording; the others vary one field.
+const BATCHED: Path = Path { record: false, reference: false, threads: 1 };
 
 /// Median seconds per control step and rollout-steps per second of each path, all run in
 /// lockstep: one planner per path (same seed), and at every control step each plans the same
@@ -91,7 +87,7 @@ fn time_lockstep<E: Environment>(env: &E, settings: &PlannerSettings, steps: usi
 /// cores share their execution units or memory with each other (or with other tenants), they
 /// slow each other down, and no parallel step scales better than `all` × alone / together.
 fn parallel_ceiling<E: Environment>(env: &E, settings: &PlannerSettings, steps: usize, all: usize) -> (f64, f64) {
-    let one = [Path { record: false, reference: false, threads: 1 }];
+    let one = [BATCHED];
     let (mut alone, mut together) = (f64::INFINITY, f64::INFINITY);
     for _ in 0..3 {
         alone = alone.min(time_lockstep(env, settings, steps, &one)[0].0);
@@ -109,7 +105,7 @@ fn parallel_ceiling<E: Environment>(env: &E, settings: &PlannerSettings, steps: 
 fn distance_share(env: &CarRacing, steps: usize) {
     let cars = env.num_cars();
     let s = PlannerSettings { samples: 1000, ..PlannerSettings::car_racing(Method::Mppi, cars) };
-    let (step_time, _) = time_steps(env, &s, steps, false);
+    let (step_time, _) = time_paths(env, &s, steps, &[BATCHED])[0];
     let track = env.track();
     let queries = s.samples * s.horizon * cars;
     let points: Vec<[f64; 2]> = (0..queries)
@@ -151,9 +147,9 @@ pub fn bench(quick: bool, all: usize) -> Result<(), String> {
     let budgets = |method: Method| if method == Method::Mppi { (1000, 1) } else { (200, 5) };
     let mut mppi_time = 0.0;
     let mut row = |workload: &str, method: Method, s: &PlannerSettings, env_row: &TimePaths, compare: bool| {
-        let mut paths = vec![Path { record: false, reference: false, threads: 1 }, Path { record: false, reference: true, threads: 1 }];
+        let mut paths = vec![BATCHED, Path { reference: true, ..BATCHED }];
         if all > 1 {
-            paths.push(Path { record: false, reference: false, threads: all });
+            paths.push(Path { threads: all, ..BATCHED });
         }
         let times = env_row(&paths);
         let ((one, rate), (reference, _)) = (times[0], times[1]);
@@ -216,7 +212,7 @@ pub fn bench(quick: bool, all: usize) -> Result<(), String> {
         // Off and on in lockstep, three rounds, each side's fastest median.
         let (mut off, mut on) = (f64::INFINITY, f64::INFINITY);
         for _ in 0..3 {
-            let t = time_paths(&env, &s, steps, &[Path { record: false, reference: false, threads: 1 }, Path { record: true, reference: false, threads: 1 }]);
+            let t = time_paths(&env, &s, steps, &[BATCHED, Path { record: true, ..BATCHED }]);
             off = off.min(t[0].0);
             on = on.min(t[1].0);
         }
