@@ -40,9 +40,11 @@ pub struct Limits {
 
 impl Limits {
     /// The CLI: 8 GiB, 10 s per step, native single-thread costs.
-    pub const NATIVE: Limits = Limits { max_bytes: 8 << 30, max_step_seconds: 10.0, ns_per_body_step: 150.0, ns_per_flop: 1.0 };
+    pub const NATIVE: Limits =
+        Limits { max_bytes: 8 << 30, max_step_seconds: 10.0, ns_per_body_step: 150.0, ns_per_flop: 1.0 };
     /// A browser tab's worker: 1 GiB, 10 s per step, wasm costs (about twice native).
-    pub const BROWSER: Limits = Limits { max_bytes: 1 << 30, max_step_seconds: 10.0, ns_per_body_step: 300.0, ns_per_flop: 2.0 };
+    pub const BROWSER: Limits =
+        Limits { max_bytes: 1 << 30, max_step_seconds: 10.0, ns_per_body_step: 300.0, ns_per_flop: 2.0 };
 }
 
 /// What one planner is estimated to cost.

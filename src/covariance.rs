@@ -63,13 +63,8 @@ pub enum CovEstimator {
 
 impl CovEstimator {
     /// All estimators, in declaration order: mle, lw, ss, rblw, oas.
-    pub const ALL: [CovEstimator; 5] = [
-        CovEstimator::Mle,
-        CovEstimator::Lw,
-        CovEstimator::Ss,
-        CovEstimator::Rblw,
-        CovEstimator::Oas,
-    ];
+    pub const ALL: [CovEstimator; 5] =
+        [CovEstimator::Mle, CovEstimator::Lw, CovEstimator::Ss, CovEstimator::Rblw, CovEstimator::Oas];
 
     /// Whether the shrinkage target is (tr S / p)·I (rblw, oas) rather than diag(S) (lw, ss;
     /// mle does not shrink).
@@ -90,17 +85,10 @@ impl CovEstimator {
 
     /// Parses a short name (exact, lower case); the error message lists the allowed names.
     pub fn parse(name: &str) -> Result<Self, String> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|e| e.name() == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Self::ALL.iter().map(|e| e.name()).collect();
-                format!(
-                    "unknown covariance estimator '{name}' (expected one of: {})",
-                    names.join(", ")
-                )
-            })
+        Self::ALL.iter().copied().find(|e| e.name() == name).ok_or_else(|| {
+            let names: Vec<&str> = Self::ALL.iter().map(|e| e.name()).collect();
+            format!("unknown covariance estimator '{name}' (expected one of: {})", names.join(", "))
+        })
     }
 }
 
@@ -170,7 +158,8 @@ pub fn shrinkage(estimator: CovEstimator, samples: &DMatrix<f64>) -> f64 {
                 }
             }
             let (frob_sq, fourth) = pair_sums(&z);
-            let r_diag_sq: f64 = (0..active.len()).map(|a| (z.column(a).iter().map(|v| v * v).sum::<f64>() / mf).powi(2)).sum();
+            let r_diag_sq: f64 =
+                (0..active.len()).map(|a| (z.column(a).iter().map(|v| v * v).sum::<f64>() / mf).powi(2)).sum();
             let r_sq = (frob_sq - r_diag_sq) / 2.0;
             ratio(fourth - r_sq, mf * r_sq)
         }
@@ -197,10 +186,7 @@ pub fn sample_covariance(samples: &DMatrix<f64>) -> Estimate {
         return zero(p);
     }
     let xc = centred(samples);
-    Estimate {
-        cov: scatter(&xc),
-        shrinkage: 0.0,
-    }
+    Estimate { cov: scatter(&xc), shrinkage: 0.0 }
 }
 
 /// Ledoit–Wolf shrinkage of S towards its diagonal ("target D"), λ* as in the module docs.
@@ -234,10 +220,7 @@ pub fn ledoit_wolf(samples: &DMatrix<f64>) -> Estimate {
     }
     let lambda = ratio(fourth - off_sq, mf * off_sq);
     shrink_to_diagonal(&mut s, lambda);
-    Estimate {
-        cov: s,
-        shrinkage: lambda,
-    }
+    Estimate { cov: s, shrinkage: lambda }
 }
 
 /// Schäfer–Strimmer shrinkage of the correlations towards zero, i.e. of S towards diag(S).
@@ -273,10 +256,7 @@ pub fn schafer_strimmer(samples: &DMatrix<f64>) -> Estimate {
     }
     let lambda = ratio(var_sum, mf * r_sq);
     shrink_to_diagonal(&mut s, lambda);
-    Estimate {
-        cov: s,
-        shrinkage: lambda,
-    }
+    Estimate { cov: s, shrinkage: lambda }
 }
 
 /// Rao–Blackwellised Ledoit–Wolf shrinkage towards (tr S / p)·I (Chen et al. 2010, eqs. 17, 19).
@@ -301,10 +281,7 @@ pub fn oas(samples: &DMatrix<f64>) -> Estimate {
 }
 
 /// Shared body of rblw and oas. `intensity(tr(S²), (tr S)², ‖S − μI‖_F²)` returns λ*.
-fn shrink_to_scaled_identity(
-    samples: &DMatrix<f64>,
-    intensity: impl FnOnce(f64, f64, f64) -> f64,
-) -> Estimate {
+fn shrink_to_scaled_identity(samples: &DMatrix<f64>, intensity: impl FnOnce(f64, f64, f64) -> f64) -> Estimate {
     let (m, p) = samples.shape();
     if m < 2 || p == 0 {
         return zero(p);
@@ -335,18 +312,12 @@ fn shrink_to_scaled_identity(
         }
         s[(j, j)] = keep * s[(j, j)] + lambda * mu;
     }
-    Estimate {
-        cov: s,
-        shrinkage: lambda,
-    }
+    Estimate { cov: s, shrinkage: lambda }
 }
 
 /// The p × p zero matrix with shrinkage 0 (the answer for m ≤ 1).
 fn zero(p: usize) -> Estimate {
-    Estimate {
-        cov: DMatrix::zeros(p, p),
-        shrinkage: 0.0,
-    }
+    Estimate { cov: DMatrix::zeros(p, p), shrinkage: 0.0 }
 }
 
 /// Column-centred copy of `samples` (requires m ≥ 1).

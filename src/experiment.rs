@@ -114,7 +114,8 @@ pub fn run_trials<E: Environment>(
 pub fn with_threads<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> T {
     #[cfg(not(target_arch = "wasm32"))]
     {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().expect("a thread pool can be built");
+        let pool =
+            rayon::ThreadPoolBuilder::new().num_threads(threads.max(1)).build().expect("a thread pool can be built");
         pool.install(work)
     }
     #[cfg(target_arch = "wasm32")]
@@ -160,7 +161,8 @@ impl Stats {
         let n = v.len();
         let nf = n as f64;
         let mean = v.iter().sum::<f64>() / nf;
-        let std = if n > 1 { (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (nf - 1.0)).sqrt() } else { 0.0 };
+        let std =
+            if n > 1 { (v.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (nf - 1.0)).sqrt() } else { 0.0 };
         let half = 1.96 * std / nf.sqrt();
         let median = if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) };
         let (lo, hi) = median_ci_ranks(n);

@@ -214,7 +214,12 @@ impl NoiseStream {
             ];
             for (blk, row) in rows.iter().enumerate() {
                 let at = 16 * blk + w;
-                let out: [u32; 4] = [u32x4_extract_lane::<0>(*row), u32x4_extract_lane::<1>(*row), u32x4_extract_lane::<2>(*row), u32x4_extract_lane::<3>(*row)];
+                let out: [u32; 4] = [
+                    u32x4_extract_lane::<0>(*row),
+                    u32x4_extract_lane::<1>(*row),
+                    u32x4_extract_lane::<2>(*row),
+                    u32x4_extract_lane::<3>(*row),
+                ];
                 self.buf[at..at + 4].copy_from_slice(&out);
             }
         }

@@ -227,7 +227,11 @@ impl PlannerSettings {
         }
         if let Some(b) = self.max_rollouts {
             if b < self.samples {
-                return err("max_rollouts", b.to_string(), &format!("at least one batch: ≥ samples = {}", self.samples));
+                return err(
+                    "max_rollouts",
+                    b.to_string(),
+                    &format!("at least one batch: ≥ samples = {}", self.samples),
+                );
             }
         }
         Ok(())

@@ -171,7 +171,10 @@ impl CellSpec {
                 let mut env = CarRacing::new(self.cars.unwrap_or(1))?;
                 if let Some(s) = self.max_steps {
                     if s == 0 {
-                        return Err("invalid max-steps: got 0, expected a whole number ≥ 1 (the episode cap in control steps)".into());
+                        return Err(
+                            "invalid max-steps: got 0, expected a whole number ≥ 1 (the episode cap in control steps)"
+                                .into(),
+                        );
                     }
                     env = env.with_max_steps(s);
                 }
@@ -198,7 +201,9 @@ impl CellSpec {
             World::CarRacing(c) => format!("cars{}", c.num_cars()),
         };
         let coarse = if self.distance.as_deref() == Some("coarse") { "-coarse" } else { "" };
-        let id = self.id.clone().unwrap_or_else(|| format!("{tag}-{}-{}x{}{coarse}", method.name(), settings.samples, settings.ais_iterations));
+        let id = self.id.clone().unwrap_or_else(|| {
+            format!("{tag}-{}-{}x{}{coarse}", method.name(), settings.samples, settings.ais_iterations)
+        });
         Ok(Cell { id, world, settings, schedule, trials: self.trials.unwrap_or(trials) })
     }
 
@@ -353,7 +358,8 @@ impl Shard {
     pub fn parse(text: &str) -> Result<Shard, String> {
         let bad = || format!("invalid shard: got \"{text}\", expected I/N with 1 ≤ I ≤ N (e.g. 3/16)");
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
-        let (index, count) = (i.trim().parse::<usize>().map_err(|_| bad())?, n.trim().parse::<usize>().map_err(|_| bad())?);
+        let (index, count) =
+            (i.trim().parse::<usize>().map_err(|_| bad())?, n.trim().parse::<usize>().map_err(|_| bad())?);
         if index == 0 || count == 0 || index > count {
             return Err(bad());
         }
@@ -381,7 +387,9 @@ impl Spec {
     pub fn cells(&self, sel: &Selection) -> Result<Vec<Cell>, String> {
         let mut cells: Vec<Cell> = Vec::new();
         for (i, c) in self.cells.iter().enumerate() {
-            let mut cell = c.build(self.trials).map_err(|e| format!("cell {} ({}): {e}", i + 1, c.id.as_deref().unwrap_or(&c.planner)))?;
+            let mut cell = c
+                .build(self.trials)
+                .map_err(|e| format!("cell {} ({}): {e}", i + 1, c.id.as_deref().unwrap_or(&c.planner)))?;
             if cells.iter().any(|o| o.id == cell.id) {
                 return Err(format!("cell {}: the name '{}' is used twice; give one an \"id\"", i + 1, cell.id));
             }
@@ -406,7 +414,8 @@ impl Spec {
 /// Every job of `cells`, trial-major (trial 0 of every cell first), then this shard's share.
 pub fn jobs(cells: &[Cell], shard: Shard) -> Vec<Job> {
     let most = cells.iter().map(|c| c.trials).max().unwrap_or(0);
-    let all = (0..most).flat_map(|t| (0..cells.len()).filter(move |&c| t < cells[c].trials).map(move |c| Job { cell: c, trial: t }));
+    let all = (0..most)
+        .flat_map(|t| (0..cells.len()).filter(move |&c| t < cells[c].trials).map(move |c| Job { cell: c, trial: t }));
     all.enumerate().filter(|(i, _)| i % shard.count == shard.index - 1).map(|(_, j)| j).collect()
 }
 
@@ -439,7 +448,8 @@ pub fn finished(dir: &Path) -> Result<(HashSet<String>, usize), String> {
             if line.trim().is_empty() {
                 continue;
             }
-            match serde_json::from_str::<Value>(&line).ok().filter(|v| v["type"] == "trial").and_then(|v| line_key(&v)) {
+            match serde_json::from_str::<Value>(&line).ok().filter(|v| v["type"] == "trial").and_then(|v| line_key(&v))
+            {
                 Some(k) => {
                     keys.insert(k);
                 }
@@ -469,7 +479,10 @@ pub fn pending(seed: u64, cells: &[Cell], shard: Shard, dir: &Path) -> Result<(V
     let (done, unreadable) = finished(dir)?;
     let all = jobs(cells, shard);
     let total = all.len();
-    let todo: Vec<Job> = all.into_iter().filter(|j| !done.contains(&trial_key(&cells[j.cell].identity(), trial_seed(seed, j.trial)))).collect();
+    let todo: Vec<Job> = all
+        .into_iter()
+        .filter(|j| !done.contains(&trial_key(&cells[j.cell].identity(), trial_seed(seed, j.trial))))
+        .collect();
     let skipped = total - todo.len();
     Ok((todo, skipped, unreadable))
 }
@@ -546,12 +559,21 @@ pub fn run_jobs(
 /// The built-in sweeps: (name, what it reproduces).
 pub const PRESETS: [(&str, &str); 8] = [
     ("smoke", "a few seconds of MountainCar and a short car cell: checks the pipeline end to end"),
-    ("fig2-mountain-car", "paper Fig. 2: MountainCar, MPPI K = 20·L against every MPOPI method at K = 20, L = 1…9, 1000 trials"),
-    ("fig3-cars-1", "paper Fig. 3a: 1 car, effective 375…2250, MPOPI with K = 375 (L = 2…6) and K = 150 (L = 5, 10, 15), 25 trials"),
+    (
+        "fig2-mountain-car",
+        "paper Fig. 2: MountainCar, MPPI K = 20·L against every MPOPI method at K = 20, L = 1…9, 1000 trials",
+    ),
+    (
+        "fig3-cars-1",
+        "paper Fig. 3a: 1 car, effective 375…2250, MPOPI with K = 375 (L = 2…6) and K = 150 (L = 5, 10, 15), 25 trials",
+    ),
     ("fig3-cars-2", "paper Fig. 3b: the same grid with 2 cars"),
     ("fig3-cars-3", "paper Fig. 3c: the same grid with 3 cars"),
     ("table1-cars-4", "paper Table I: 4 cars, effective 750…2250, every method, K = 375 and K = 150 splits, 25 trials"),
-    ("table1-cars-4-coarse", "Table I again with the reference's coarse 48-point track distance, which the paper's runs used"),
+    (
+        "table1-cars-4-coarse",
+        "Table I again with the reference's coarse 48-point track distance, which the paper's runs used",
+    ),
     ("cars-5-6", "paper §V-B: 5 and 6 cars, MPPI up to 6000 samples against CE and CMA-ES at 1500, 25 trials"),
 ];
 
@@ -604,7 +626,11 @@ pub fn preset(name: &str) -> Result<Spec, String> {
                 cell("mountain-car", None, "ce", 20, 2),
             ];
             for (planner, k, l) in [("mppi", 60, 1), ("ce", 30, 2)] {
-                cells.push(CellSpec { max_steps: Some(20), trials: Some(2), ..cell("car-racing", Some(2), planner, k, l) });
+                cells.push(CellSpec {
+                    max_steps: Some(20),
+                    trials: Some(2),
+                    ..cell("car-racing", Some(2), planner, k, l)
+                });
             }
             (6, cells)
         }

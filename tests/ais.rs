@@ -1,6 +1,8 @@
 //! Each AIS update against its formula on a small hand-made batch.
 
-use mpopi::ais::{Ais, Batch, Cma, CrossEntropy, Flow, MeanAis, MeanCovAis, PopulationMonteCarlo, Proposal, COV_JITTER};
+use mpopi::ais::{
+    Ais, Batch, Cma, CrossEntropy, Flow, MeanAis, MeanCovAis, PopulationMonteCarlo, Proposal, COV_JITTER,
+};
 use mpopi::covariance::{sample_covariance, CovEstimator};
 use mpopi::random::{stream, Domain};
 use nalgebra::DMatrix;

@@ -216,7 +216,8 @@ fn planner_with_batched_rollouts_equals_the_reference_path() {
     let env = awkward_race();
     for method in [Method::Mppi, Method::Ce, Method::Cma] {
         let l = if method == Method::Mppi { 1 } else { 3 };
-        let s = PlannerSettings { samples: 70, ais_iterations: l, horizon: 15, ..PlannerSettings::car_racing(method, 3) };
+        let s =
+            PlannerSettings { samples: 70, ais_iterations: l, horizon: 15, ..PlannerSettings::car_racing(method, 3) };
         let mut batched = Planner::new(&env, s.clone(), 4).unwrap();
         let mut reference = Planner::new(&env, s, 4).unwrap();
         reference.set_reference_rollouts(true);
@@ -257,7 +258,9 @@ fn streams_are_addressed_not_ordered() {
 fn lane_chacha_equals_rand_chacha() {
     use rand::Rng;
     use rand_distr::StandardNormal;
-    for (seed, step, it, k) in [(1u64, 0u64, 0usize, 0usize), (7, 3, 2, 63), (u64::MAX, 1 << 40, 999, 99_999), (42, 12_345, 1, 64)] {
+    for (seed, step, it, k) in
+        [(1u64, 0u64, 0usize, 0usize), (7, 3, 2, 63), (u64::MAX, 1 << 40, 999, 99_999), (42, 12_345, 1, 64)]
+    {
         let s = Streams::new(seed, Domain::Noise);
         let (mut want, mut got) = (s.at(step, it, k), s.lanes_at(step, it, k));
         for i in 0..300 {
@@ -302,7 +305,11 @@ fn tiled_cholesky_equals_nalgebra() {
         let mut bad = spd.clone();
         bad[(n / 2, n / 2)] = -1.0;
         let mut got = bad.as_slice().to_vec();
-        assert_eq!(cholesky_in_place(&mut got, n), nalgebra::Cholesky::new(bad).is_some(), "n = {n}: fails where nalgebra fails");
+        assert_eq!(
+            cholesky_in_place(&mut got, n),
+            nalgebra::Cholesky::new(bad).is_some(),
+            "n = {n}: fails where nalgebra fails"
+        );
     }
 }
 
@@ -340,7 +347,8 @@ fn tiled_dense_sampling_and_whitening_keep_the_order_of_the_sum() {
         }
         // The upper triangle row-major, scaled, with junk below the diagonal (never read).
         let scale = 0.37;
-        let upper: Vec<f64> = (0..n * n).map(|at| if at % n >= at / n { cov[(at / n, at % n)] } else { f64::NAN }).collect();
+        let upper: Vec<f64> =
+            (0..n * n).map(|at| if at % n >= at / n { cov[(at / n, at % n)] } else { f64::NAN }).collect();
         let mut q = Proposal::diagonal(vec![0.0; n], &vec![1.0; n]);
         q.set_dense_upper(&upper, scale).unwrap();
         p.set_dense(&(&cov * scale)).unwrap();
@@ -398,14 +406,25 @@ fn normal_sampler_maths_is_libm_on_every_target() {
     for _ in 0..10_000 {
         let u: f64 = rng.random_range(1e-300..1.0);
         let x = -30.0 * u;
-        assert_eq!(Float::ln(u).to_bits(), libm::log(u).to_bits(), "ln({u:e}): num-traits does not use libm (is its std feature on?)");
-        assert_eq!(Float::exp(x).to_bits(), libm::exp(x).to_bits(), "exp({x:e}): num-traits does not use libm (is its std feature on?)");
+        assert_eq!(
+            Float::ln(u).to_bits(),
+            libm::log(u).to_bits(),
+            "ln({u:e}): num-traits does not use libm (is its std feature on?)"
+        );
+        assert_eq!(
+            Float::exp(x).to_bits(),
+            libm::exp(x).to_bits(),
+            "exp({x:e}): num-traits does not use libm (is its std feature on?)"
+        );
         platform_differs += usize::from(u.ln() != libm::log(u));
     }
     // With glibc, std's ln differs from libm's on some of these inputs, so the checks above can
     // fail; in wasm std's maths is libm itself.
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    assert!(platform_differs > 0, "glibc's ln agreed with libm's on every input: the test would not see the difference");
+    assert!(
+        platform_differs > 0,
+        "glibc's ln agreed with libm's on every input: the test would not see the difference"
+    );
     #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
     let _ = platform_differs;
 }

@@ -51,13 +51,21 @@ fn the_page_races_and_the_reference_settings_pass() {
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn the_capacity_overflow_link_is_refused_by_memory_naming_samples() {
     // ?env=car-racing&cars=6&b.method=ce&b.samples=100000&b.horizon=1000
-    let s = PlannerSettings { samples: 100_000, horizon: 1000, ais_iterations: 3, ..PlannerSettings::car_racing(Method::Ce, 6) };
+    let s = PlannerSettings {
+        samples: 100_000,
+        horizon: 1000,
+        ais_iterations: 3,
+        ..PlannerSettings::car_racing(Method::Ce, 6)
+    };
     s.validate(12).unwrap();
     for limits in [Limits::BROWSER, Limits::NATIVE] {
         let e = check(&s, &cars(6, true), &limits).unwrap_err();
         assert_eq!(e.parameter, "samples");
         let msg = e.to_string();
-        assert!(msg.contains("invalid samples: got 100000") && msg.contains("would hold ≈") && msg.contains("GiB"), "{msg}");
+        assert!(
+            msg.contains("invalid samples: got 100000") && msg.contains("would hold ≈") && msg.contains("GiB"),
+            "{msg}"
+        );
     }
 }
 
@@ -65,14 +73,24 @@ fn the_capacity_overflow_link_is_refused_by_memory_naming_samples() {
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn a_step_of_minutes_is_refused_by_time_and_the_native_limit_is_higher() {
     // ?env=car-racing&cars=6&b.samples=2000&b.horizon=400 (CE 2000 × 3): natively ≈ 15 s a step.
-    let s = PlannerSettings { samples: 2000, horizon: 400, ais_iterations: 3, ..PlannerSettings::car_racing(Method::Ce, 6) };
+    let s = PlannerSettings {
+        samples: 2000,
+        horizon: 400,
+        ais_iterations: 3,
+        ..PlannerSettings::car_racing(Method::Ce, 6)
+    };
     let e = check(&s, &cars(6, true), &Limits::BROWSER).unwrap_err();
     assert_eq!(e.parameter, "samples");
     assert!(e.to_string().contains("one control step would take ≈"), "{e}");
     // Memory alone fits in the tab: it is the time that refuses it.
     assert!(estimate(&s, &cars(6, true)).bytes < (1u64 << 30) as f64);
     // A long horizon with ordinary K blames the horizon.
-    let t = PlannerSettings { samples: 150, horizon: 1000, ais_iterations: 10, ..PlannerSettings::car_racing(Method::Cma, 6) };
+    let t = PlannerSettings {
+        samples: 150,
+        horizon: 1000,
+        ais_iterations: 10,
+        ..PlannerSettings::car_racing(Method::Cma, 6)
+    };
     assert_eq!(check(&t, &cars(6, false), &Limits::NATIVE).unwrap_err().parameter, "horizon");
     // The CLI's 8 GiB takes what a tab's 1 GiB refuses.
     let big = PlannerSettings { samples: 50_000, horizon: 100, ..PlannerSettings::car_racing(Method::Mppi, 6) };

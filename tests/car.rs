@@ -5,8 +5,7 @@
 use wasm_bindgen_test::wasm_bindgen_test;
 
 use mpopi::env::car::{
-    fiala, CarRacing, CarState, DistanceMode, Track, Violations, X1Params, COLLISION_PENALTY,
-    HALF_WIDTH, TRACK_PENALTY,
+    fiala, CarRacing, CarState, DistanceMode, Track, Violations, X1Params, COLLISION_PENALTY, HALF_WIDTH, TRACK_PENALTY,
 };
 use mpopi::env::Environment;
 use serde_json::Value;
@@ -357,7 +356,8 @@ fn grid_candidates_hold_the_nearest_segment_everywhere_in_a_cell() {
         let (x, y) = (p[0] + rng.range(-24.0, 24.0), p[1] + rng.range(-24.0, 24.0));
         let (i, j) = (((x - x0) / edge).floor(), ((y - y0) / edge).floor());
         let (cx, cy) = (x0 + i * edge, y0 + j * edge);
-        let mut probes = vec![(rng.range(0.0, edge), rng.range(0.0, edge)), (rng.range(0.0, edge), rng.range(0.0, edge))];
+        let mut probes =
+            vec![(rng.range(0.0, edge), rng.range(0.0, edge)), (rng.range(0.0, edge), rng.range(0.0, edge))];
         for (u, v) in [(0.0, 0.0), (0.5, 0.0), (0.0, 0.5), (0.5, 0.5)] {
             probes.push((u * edge, v * edge));
             probes.push((u * edge + eps, v * edge + eps));
@@ -366,7 +366,8 @@ fn grid_candidates_hold_the_nearest_segment_everywhere_in_a_cell() {
         for (dx, dy) in probes {
             let (qx, qy) = (cx + dx, cy + dy);
             assert_eq!(t.nearest(qx, qy), t.nearest_brute_force(qx, qy), "({qx}, {qy}) in the cell at ({cx}, {cy})");
-            let lanes = t.distance_lanes(mpopi::lanes::Lanes([qx; 4]), mpopi::lanes::Lanes([qy; 4]), DistanceMode::Exact);
+            let lanes =
+                t.distance_lanes(mpopi::lanes::Lanes([qx; 4]), mpopi::lanes::Lanes([qy; 4]), DistanceMode::Exact);
             assert_eq!(lanes.0[0].to_bits(), t.nearest_brute_force(qx, qy).distance.to_bits());
         }
     }

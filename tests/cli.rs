@@ -6,7 +6,11 @@ use std::process::Command;
 
 fn mpopi(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_mpopi")).args(args).output().expect("mpopi runs");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 #[test]
@@ -14,14 +18,26 @@ fn bad_input_gets_a_clear_error_and_a_non_zero_exit() {
     let cases: [(&[&str], &str); 11] = [
         (&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "0"], "invalid samples: got 0"),
         (&["run", "--env", "mountain-car", "--planner", "ce", "--lambda", "-1"], "invalid lambda: got -1"),
-        (&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "ten"], "invalid value 'ten' for '--samples <K>': 'ten' is not a valid number"),
+        (
+            &["run", "--env", "mountain-car", "--planner", "ce", "--samples", "ten"],
+            "invalid value 'ten' for '--samples <K>': 'ten' is not a valid number",
+        ),
         (&["run", "--env", "mountain-car", "--planner", "nope"], "unknown planner 'nope'"),
         (&["run", "--env", "moon", "--planner", "ce"], "unknown environment 'moon'"),
         (&["run", "--env", "car-racing", "--cars", "7", "--planner", "ce"], "between 1 and 6"),
-        (&["run", "--env", "mountain-car", "--planner", "ce", "--frobnicate", "1"], "unexpected argument '--frobnicate' found"),
+        (
+            &["run", "--env", "mountain-car", "--planner", "ce", "--frobnicate", "1"],
+            "unexpected argument '--frobnicate' found",
+        ),
         (&["run", "--env", "car-racing", "--planner", "ce", "--max-steps", "0"], "invalid max-steps: got 0"),
-        (&["run", "--env", "car-racing", "--planner", "ce", "--distance", "fuzzy"], "invalid distance: got \"fuzzy\", expected exact or coarse"),
-        (&["run", "--env", "mountain-car", "--planner", "ce", "--distance", "coarse"], "--cars, --max-steps and --distance apply to car-racing only"),
+        (
+            &["run", "--env", "car-racing", "--planner", "ce", "--distance", "fuzzy"],
+            "invalid distance: got \"fuzzy\", expected exact or coarse",
+        ),
+        (
+            &["run", "--env", "mountain-car", "--planner", "ce", "--distance", "coarse"],
+            "--cars, --max-steps and --distance apply to car-racing only",
+        ),
         (&["sweep", "--preset", "fig9"], "unknown preset 'fig9' (expected one of: smoke, fig2-mountain-car"),
     ];
     for (args, expected) in cases {
@@ -34,10 +50,26 @@ fn bad_input_gets_a_clear_error_and_a_non_zero_exit() {
 
 #[test]
 fn json_lines_carry_trials_and_a_summary() {
-    let args = ["run", "--env", "mountain-car", "--planner", "ce", "--samples", "20", "--iterations", "2", "--trials", "4", "--seed", "3", "--json"];
+    let args = [
+        "run",
+        "--env",
+        "mountain-car",
+        "--planner",
+        "ce",
+        "--samples",
+        "20",
+        "--iterations",
+        "2",
+        "--trials",
+        "4",
+        "--seed",
+        "3",
+        "--json",
+    ];
     let (code, out, err) = mpopi(&args);
     assert_eq!(code, 0, "{err}");
-    let lines: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).expect("each line is JSON")).collect();
+    let lines: Vec<serde_json::Value> =
+        out.lines().map(|l| serde_json::from_str(l).expect("each line is JSON")).collect();
     assert_eq!(lines.len(), 5);
     for (i, t) in lines[..4].iter().enumerate() {
         assert_eq!(t["type"], "trial");
@@ -61,13 +93,19 @@ fn json_lines_carry_trials_and_a_summary() {
     assert!(steps["median_ci95_low"].as_f64().unwrap() <= steps["median"].as_f64().unwrap());
     // One thread or two: the same runs, digest for digest.
     let (_, one, _) = mpopi(&[&args[..], &["--threads", "1"]].concat());
-    let digests = |o: &str| o.lines().filter(|l| l.contains("\"trial\"")).map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["digest"].clone()).collect::<Vec<_>>();
+    let digests = |o: &str| {
+        o.lines()
+            .filter(|l| l.contains("\"trial\""))
+            .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["digest"].clone())
+            .collect::<Vec<_>>()
+    };
     assert_eq!(digests(&out), digests(&one));
 }
 
 #[test]
 fn human_output_is_a_table_with_a_summary() {
-    let (code, out, err) = mpopi(&["run", "--env", "mountain-car", "--planner", "mppi", "--samples", "40", "--trials", "3"]);
+    let (code, out, err) =
+        mpopi(&["run", "--env", "mountain-car", "--planner", "mppi", "--samples", "40", "--trials", "3"]);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
     assert!(lines[0].starts_with("MPPI  K = 40  L = 1"), "{}", lines[0]);
@@ -81,17 +119,61 @@ fn human_output_is_a_table_with_a_summary() {
 
 #[test]
 fn settings_beyond_the_native_limits_are_refused_before_anything_runs() {
-    let (code, _, err) = mpopi(&["run", "--env", "car-racing", "--cars", "6", "--planner", "ce", "--samples", "100000", "--horizon", "1000"]);
+    let (code, _, err) = mpopi(&[
+        "run",
+        "--env",
+        "car-racing",
+        "--cars",
+        "6",
+        "--planner",
+        "ce",
+        "--samples",
+        "100000",
+        "--horizon",
+        "1000",
+    ]);
     assert_eq!(code, 2);
-    assert!(err.contains("invalid samples: got 100000 (the planner would hold ≈") && err.contains("fit in 8.0 GiB"), "{err}");
-    let (code, _, err) = mpopi(&["run", "--env", "car-racing", "--cars", "6", "--planner", "cma", "--horizon", "1000", "--iterations", "3"]);
+    assert!(
+        err.contains("invalid samples: got 100000 (the planner would hold ≈") && err.contains("fit in 8.0 GiB"),
+        "{err}"
+    );
+    let (code, _, err) = mpopi(&[
+        "run",
+        "--env",
+        "car-racing",
+        "--cars",
+        "6",
+        "--planner",
+        "cma",
+        "--horizon",
+        "1000",
+        "--iterations",
+        "3",
+    ]);
     assert_eq!(code, 2);
     assert!(err.contains("invalid horizon: got 1000 (one control step would take ≈"), "{err}");
 }
 
 #[test]
 fn a_disturbance_schedule_changes_the_run_and_replays() {
-    let base = ["run", "--env", "car-racing", "--cars", "1", "--planner", "mppi", "--samples", "64", "--trials", "1", "--seed", "2", "--max-steps", "10", "--json"];
+    let base = [
+        "run",
+        "--env",
+        "car-racing",
+        "--cars",
+        "1",
+        "--planner",
+        "mppi",
+        "--samples",
+        "64",
+        "--trials",
+        "1",
+        "--seed",
+        "2",
+        "--max-steps",
+        "10",
+        "--json",
+    ];
     let digest = |extra: &[&str]| {
         let args: Vec<&str> = base.iter().copied().chain(extra.iter().copied()).collect();
         let (code, out, err) = mpopi(&args);
@@ -115,7 +197,13 @@ fn a_disturbance_schedule_changes_the_run_and_replays() {
 fn every_command_has_help_with_its_flags_and_defaults() {
     let (code, out, _) = mpopi(&["run", "--help"]);
     assert_eq!(code, 0);
-    for needle in ["--samples <K>", "[default: car 150, MountainCar 20]", "--trials <N>", "[default: 10]", "--cov-estimator <NAME>"] {
+    for needle in [
+        "--samples <K>",
+        "[default: car 150, MountainCar 20]",
+        "--trials <N>",
+        "[default: 10]",
+        "--cov-estimator <NAME>",
+    ] {
         assert!(out.contains(needle), "run --help lacks {needle:?}:\n{out}");
     }
     let (code, out, _) = mpopi(&["sweep", "--help"]);
@@ -125,13 +213,33 @@ fn every_command_has_help_with_its_flags_and_defaults() {
     }
     let (code, out, _) = mpopi(&["completions", "bash"]);
     assert_eq!(code, 0);
-    assert!(out.contains("complete") && out.contains("--shard") && out.contains("--max-steps"), "bash completions name the flags");
+    assert!(
+        out.contains("complete") && out.contains("--shard") && out.contains("--max-steps"),
+        "bash completions name the flags"
+    );
 }
 
 #[test]
 fn sigma_takes_one_value_one_per_channel_or_a_pair_per_car() {
     let digest = |sigma: &str| {
-        let (code, out, err) = mpopi(&["run", "--env", "car-racing", "--cars", "2", "--planner", "mppi", "--samples", "32", "--trials", "1", "--max-steps", "5", "--sigma", sigma, "--json"]);
+        let (code, out, err) = mpopi(&[
+            "run",
+            "--env",
+            "car-racing",
+            "--cars",
+            "2",
+            "--planner",
+            "mppi",
+            "--samples",
+            "32",
+            "--trials",
+            "1",
+            "--max-steps",
+            "5",
+            "--sigma",
+            sigma,
+            "--json",
+        ]);
         assert_eq!(code, 0, "--sigma {sigma}: {err}");
         serde_json::from_str::<serde_json::Value>(out.lines().next().unwrap()).unwrap()["digest"].clone()
     };
@@ -140,7 +248,8 @@ fn sigma_takes_one_value_one_per_channel_or_a_pair_per_car() {
     let (code, _, err) = mpopi(&["run", "--env", "car-racing", "--planner", "mppi", "--sigma", "0.1,x"]);
     assert_eq!(code, 2);
     assert!(err.contains("invalid value '0.1,x' for '--sigma <S[,S...]>': 'x' is not a valid number"), "{err}");
-    let (code, _, err) = mpopi(&["run", "--env", "car-racing", "--cars", "2", "--planner", "mppi", "--sigma", "0.1,0.2,0.3"]);
+    let (code, _, err) =
+        mpopi(&["run", "--env", "car-racing", "--cars", "2", "--planner", "mppi", "--sigma", "0.1,0.2,0.3"]);
     assert_eq!(code, 2);
     assert!(err.contains("--sigma: got 3 values, expected 1 or 4"), "{err}");
 }

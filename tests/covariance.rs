@@ -280,12 +280,7 @@ use expected::*;
 /// in summation order, i.e. by a few ulps).
 const TOL: f64 = 1e-12;
 
-fn check<const N: usize, const Q: usize>(
-    label: &str,
-    estimator: CovEstimator,
-    data: &Data<N>,
-    want: &Expected<Q>,
-) {
+fn check<const N: usize, const Q: usize>(label: &str, estimator: CovEstimator, data: &Data<N>, want: &Expected<Q>) {
     let got = estimate(estimator, &data.matrix());
     let p = data.p;
     assert_eq!(got.cov.shape(), (p, p), "{label}: shape");
@@ -298,10 +293,7 @@ fn check<const N: usize, const Q: usize>(
     for i in 0..p {
         for j in 0..p {
             let (g, w) = (got.cov[(i, j)], want.cov[i * p + j]);
-            assert!(
-                (g - w).abs() <= TOL,
-                "{label}: cov[{i},{j}] = {g} != expected {w}"
-            );
+            assert!((g - w).abs() <= TOL, "{label}: cov[{i},{j}] = {g} != expected {w}");
         }
     }
 }
@@ -444,21 +436,13 @@ fn shrinkage_in_unit_interval_and_estimate_is_the_convex_combination() {
         for e in CovEstimator::ALL {
             let est = estimate(e, &x);
             let lam = est.shrinkage;
-            assert!(
-                (0.0..=1.0).contains(&lam),
-                "{} on {m}x{p}: λ = {lam}",
-                e.name()
-            );
+            assert!((0.0..=1.0).contains(&lam), "{} on {m}x{p}: λ = {lam}", e.name());
             if e == CovEstimator::Mle {
                 assert_eq!(lam, 0.0);
             }
             let want = &s * (1.0 - lam) + target(e, &s) * lam;
             let err = (&est.cov - &want).amax();
-            assert!(
-                err <= 1e-12 * scale,
-                "{} on {m}x{p}: |Σ̂ − ((1−λ)S + λF)| = {err}",
-                e.name()
-            );
+            assert!(err <= 1e-12 * scale, "{} on {m}x{p}: |Σ̂ − ((1−λ)S + λF)| = {err}", e.name());
         }
     }
 }
@@ -471,11 +455,7 @@ fn shrinkage_is_strictly_inside_unit_interval_for_generic_data() {
         let x = random_samples(12, 5, 0.6, 500 + seed);
         for e in &CovEstimator::ALL[1..] {
             let lam = estimate(*e, &x).shrinkage;
-            assert!(
-                lam > 0.0 && lam < 1.0,
-                "{} seed {seed}: λ = {lam}",
-                e.name()
-            );
+            assert!(lam > 0.0 && lam < 1.0, "{} seed {seed}: λ = {lam}", e.name());
         }
     }
 }
@@ -492,19 +472,10 @@ fn estimates_are_symmetric_and_positive_semidefinite() {
         for e in CovEstimator::ALL {
             let c = estimate(e, &x).cov;
             assert_eq!(c.shape(), (p, p));
-            assert_eq!(
-                c,
-                c.transpose(),
-                "{} on {m}x{p}: not exactly symmetric",
-                e.name()
-            );
+            assert_eq!(c, c.transpose(), "{} on {m}x{p}: not exactly symmetric", e.name());
             let scale = c.diagonal().iter().fold(0.0f64, |a, &b| a.max(b));
             for i in 0..p {
-                assert!(
-                    c[(i, i)] >= 0.0,
-                    "{} on {m}x{p}: negative variance",
-                    e.name()
-                );
+                assert!(c[(i, i)] >= 0.0, "{} on {m}x{p}: negative variance", e.name());
             }
             for _ in 0..20 {
                 let v = DMatrix::from_fn(p, 1, |_, _| rng.uniform());
@@ -565,21 +536,9 @@ fn estimates_are_invariant_to_shifting_the_samples() {
 // ---------------------------------------------------------------------------------------------
 
 fn assert_finite(label: &str, est: &Estimate) {
-    assert!(
-        est.shrinkage.is_finite(),
-        "{label}: shrinkage {}",
-        est.shrinkage
-    );
-    assert!(
-        (0.0..=1.0).contains(&est.shrinkage),
-        "{label}: shrinkage {}",
-        est.shrinkage
-    );
-    assert!(
-        est.cov.iter().all(|v| v.is_finite()),
-        "{label}: non-finite cov {}",
-        est.cov
-    );
+    assert!(est.shrinkage.is_finite(), "{label}: shrinkage {}", est.shrinkage);
+    assert!((0.0..=1.0).contains(&est.shrinkage), "{label}: shrinkage {}", est.shrinkage);
+    assert!(est.cov.iter().all(|v| v.is_finite()), "{label}: non-finite cov {}", est.cov);
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
@@ -661,11 +620,7 @@ fn constant_column_is_finite_and_ss_ignores_it() {
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn only_one_varying_column_gives_no_ss_shrinkage() {
     // ss has fewer than two standardisable columns: no correlations, λ* = 0, Σ̂ = S.
-    let x = DMatrix::from_row_slice(
-        4,
-        3,
-        &[1.0, 0.0, 7.0, 1.0, 1.0, 7.0, 1.0, 3.0, 7.0, 1.0, 4.0, 7.0],
-    );
+    let x = DMatrix::from_row_slice(4, 3, &[1.0, 0.0, 7.0, 1.0, 1.0, 7.0, 1.0, 3.0, 7.0, 1.0, 4.0, 7.0]);
     let s = sample_covariance(&x).cov;
     let est = schafer_strimmer(&x);
     assert_finite("ss", &est);
@@ -711,10 +666,7 @@ fn tiny_variances_do_not_underflow_into_nan() {
     let ss_small = schafer_strimmer(&unit.map(|v| v * 1e-150)).shrinkage;
     let ss_unit = schafer_strimmer(&unit).shrinkage;
     assert!(ss_unit > 0.0 && ss_unit < 1.0);
-    assert!(
-        (ss_small - ss_unit).abs() <= 1e-12,
-        "{ss_small} vs {ss_unit}"
-    );
+    assert!((ss_small - ss_unit).abs() <= 1e-12, "{ss_small} vs {ss_unit}");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -20,7 +20,13 @@ fn schedules_parse_print_and_name_the_bad_entry() {
     assert_eq!(s.kick_at(120), 3.0);
     assert_eq!(s.kick_at(121), 0.0);
     assert!(Schedule::parse("").unwrap().is_empty());
-    for (bad, why) in [("12:shove:1", "only KIND"), ("x:kick:1", "STEP"), ("1:kick", "three parts"), ("1:kick:nan", "finite"), ("1:kick:99", "finite")] {
+    for (bad, why) in [
+        ("12:shove:1", "only KIND"),
+        ("x:kick:1", "STEP"),
+        ("1:kick", "three parts"),
+        ("1:kick:nan", "finite"),
+        ("1:kick:99", "finite"),
+    ] {
         let e = Schedule::parse(bad).unwrap_err();
         assert!(e.starts_with("invalid disturb") && e.contains(bad) && e.contains(why), "{e}");
     }
@@ -59,7 +65,10 @@ fn a_disturbed_car_run_replays_to_the_bit_and_differs_from_the_undisturbed_one()
     assert_ne!(one.digest, plain.digest, "the kick changed nothing");
     // An empty schedule is the undisturbed run, and a push after the episode changes nothing.
     assert_eq!(run_trial_disturbed(&env, &s, 4, 0, &Schedule::none()).unwrap().digest, plain.digest);
-    assert_eq!(run_trial_disturbed(&env, &s, 4, 0, &Schedule::parse("50:kick:3").unwrap()).unwrap().digest, plain.digest);
+    assert_eq!(
+        run_trial_disturbed(&env, &s, 4, 0, &Schedule::parse("50:kick:3").unwrap()).unwrap().digest,
+        plain.digest
+    );
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]

@@ -243,7 +243,13 @@ fn ais_iterations_improve_closed_loop_reward_at_equal_k() {
             }
         }
         eprintln!("{}: mean return L=1 {:.1}, L=5 {:.1}", method.name(), one / 10.0, five / 10.0);
-        assert!(five > one, "{}: mean return with L = 5 ({}) not above L = 1 ({})", method.name(), five / 10.0, one / 10.0);
+        assert!(
+            five > one,
+            "{}: mean return with L = 5 ({}) not above L = 1 ({})",
+            method.name(),
+            five / 10.0,
+            one / 10.0
+        );
     }
 }
 

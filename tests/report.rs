@@ -181,7 +181,9 @@ fn the_split_into_files_and_their_order_do_not_change_the_report() {
             assert_eq!(read(&out_one, name), read(&out_three, name), "{name} differs between 1 and 3 shards");
         }
     }
-    assert!(read(&out_three, "timing.md").contains("3 files (shard-1-of-3.jsonl, shard-2-of-3.jsonl, shard-3-of-3.jsonl)"));
+    assert!(
+        read(&out_three, "timing.md").contains("3 files (shard-1-of-3.jsonl, shard-2-of-3.jsonl, shard-3-of-3.jsonl)")
+    );
 }
 
 #[test]
@@ -265,7 +267,11 @@ fn four_car_tables_show_measured_counts_beside_the_paper() {
     let b = section("### Table I layout, reading B");
     assert!(a.contains("| effective | MPPI | μ-AIS | μΣ-AIS | PMC | CE | CMA-ES |"), "{a}");
     let row = |table: &str, effective: &str| -> String {
-        table.lines().find(|l| l.starts_with(&format!("| {effective} |"))).unwrap_or_else(|| panic!("no row {effective}")).to_string()
+        table
+            .lines()
+            .find(|l| l.starts_with(&format!("| {effective} |")))
+            .unwrap_or_else(|| panic!("no row {effective}"))
+            .to_string()
     };
     // Reading A at 750: MPPI 17/25, CE 25/25 with K=150 and 24/25 with K=375; nothing else measured.
     assert_eq!(
@@ -307,7 +313,14 @@ fn plots_are_svg_with_one_band_and_line_per_series() {
     let (out, summary) = report(&dir, "r");
     assert_eq!(
         summary.files_written,
-        ["car-racing-4-cars-completion.svg", "car-racing-4-cars.svg", "cells.csv", "mountain-car.svg", "report.md", "timing.md"]
+        [
+            "car-racing-4-cars-completion.svg",
+            "car-racing-4-cars.svg",
+            "cells.csv",
+            "mountain-car.svg",
+            "report.md",
+            "timing.md"
+        ]
     );
     let md = read(&out, "report.md");
     assert!(md.contains("![car-racing-4-cars.svg](car-racing-4-cars.svg)"));
@@ -337,8 +350,10 @@ fn plots_are_svg_with_one_band_and_line_per_series() {
 
 #[test]
 fn groups_that_would_share_a_plot_name_get_sweep_and_cap_in_it() {
-    let mut all: Vec<Value> = [car(4, "mppi", 750, 1, 5, 5), car(4, "mppi", 1500, 1, 5, 5)].iter().flat_map(lines).collect();
-    let mut other: Vec<Value> = [car(4, "ce", 150, 5, 5, 5), car(4, "ce", 150, 10, 5, 5)].iter().flat_map(lines).collect();
+    let mut all: Vec<Value> =
+        [car(4, "mppi", 750, 1, 5, 5), car(4, "mppi", 1500, 1, 5, 5)].iter().flat_map(lines).collect();
+    let mut other: Vec<Value> =
+        [car(4, "ce", 150, 5, 5, 5), car(4, "ce", 150, 10, 5, 5)].iter().flat_map(lines).collect();
     for line in &mut other {
         line["sweep"] = json!("table 1/long");
         line["max_steps"] = json!(3000);

@@ -23,7 +23,11 @@ fn sweeps() -> Vec<(String, Vec<Value>)> {
     let mut out = Vec::new();
     for dir in std::fs::read_dir(&root).expect("results/ exists") {
         let dir = dir.unwrap().path();
-        let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|f| f.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "jsonl")).collect();
+        let mut files: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|f| f.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "jsonl"))
+            .collect();
         files.sort();
         let mut lines = Vec::new();
         for f in files {
@@ -50,7 +54,9 @@ fn replay(line: &Value) -> TrialResult {
     match line["env"].as_str().unwrap() {
         "mountain-car" => run_trial_disturbed(&MountainCar::new(), &settings, seed, 0, &schedule).unwrap(),
         "car-racing" => {
-            let mut env = CarRacing::new(line["cars"].as_u64().unwrap() as usize).unwrap().with_max_steps(line["max_steps"].as_u64().unwrap() as usize);
+            let mut env = CarRacing::new(line["cars"].as_u64().unwrap() as usize)
+                .unwrap()
+                .with_max_steps(line["max_steps"].as_u64().unwrap() as usize);
             if line["distance"] == "coarse" {
                 env = env.with_distance_mode(DistanceMode::Coarse);
             }
@@ -69,7 +75,8 @@ fn committed_trial_lines_replay_to_their_digests() {
             let every = lines.len().div_ceil(MOUNTAIN_CAR_LINES);
             lines.iter().step_by(every).collect()
         } else {
-            let mut cheap: Vec<&Value> = lines.iter().filter(|l| l["wall_seconds"].as_f64().is_some_and(|s| s < CAR_SECONDS)).collect();
+            let mut cheap: Vec<&Value> =
+                lines.iter().filter(|l| l["wall_seconds"].as_f64().is_some_and(|s| s < CAR_SECONDS)).collect();
             cheap.sort_by(|a, b| a["wall_seconds"].as_f64().unwrap().total_cmp(&b["wall_seconds"].as_f64().unwrap()));
             cheap.truncate(CAR_LINES);
             cheap
@@ -79,7 +86,10 @@ fn committed_trial_lines_replay_to_their_digests() {
             checked += 1;
             let got = format!("{:016x}", r.digest);
             if got != line["digest"].as_str().unwrap() {
-                wrong.push(format!("{sweep}: {} trial {} recorded {} but replays to {got}", line["cell"], line["trial"], line["digest"]));
+                wrong.push(format!(
+                    "{sweep}: {} trial {} recorded {} but replays to {got}",
+                    line["cell"], line["trial"], line["digest"]
+                ));
             }
         }
     }

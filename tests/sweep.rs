@@ -11,7 +11,11 @@ use std::process::Command;
 
 fn mpopi(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_mpopi")).args(args).output().expect("mpopi runs");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 fn temp_dir(name: &str) -> PathBuf {
@@ -25,13 +29,24 @@ fn lines(dir: &Path) -> Vec<Value> {
     sweep::jsonl_files(dir)
         .unwrap()
         .iter()
-        .flat_map(|f| std::fs::read_to_string(f).unwrap().lines().map(|l| serde_json::from_str::<Value>(l).unwrap()).collect::<Vec<_>>())
+        .flat_map(|f| {
+            std::fs::read_to_string(f)
+                .unwrap()
+                .lines()
+                .map(|l| serde_json::from_str::<Value>(l).unwrap())
+                .collect::<Vec<_>>()
+        })
         .collect()
 }
 
 /// (cell, seed, digest) of every line: equal sets mean the same trials with the same runs.
 fn trial_set(dir: &Path) -> BTreeSet<(String, u64, String)> {
-    lines(dir).iter().map(|l| (l["cell"].as_str().unwrap().into(), l["seed"].as_u64().unwrap(), l["digest"].as_str().unwrap().into())).collect()
+    lines(dir)
+        .iter()
+        .map(|l| {
+            (l["cell"].as_str().unwrap().into(), l["seed"].as_u64().unwrap(), l["digest"].as_str().unwrap().into())
+        })
+        .collect()
 }
 
 #[test]
@@ -54,7 +69,11 @@ fn presets_build_the_papers_grids() {
     }
     let table = preset("table1-cars-4").unwrap().cells(&Selection::default()).unwrap();
     let of = |planner: &str| {
-        table.iter().filter(|c| c.settings.method.name() == planner).map(|c| (c.settings.samples, c.settings.ais_iterations)).collect::<Vec<_>>()
+        table
+            .iter()
+            .filter(|c| c.settings.method.name() == planner)
+            .map(|c| (c.settings.samples, c.settings.ais_iterations))
+            .collect::<Vec<_>>()
     };
     assert_eq!(of("mppi"), [(750, 1), (1125, 1), (1500, 1), (1875, 1), (2250, 1)]);
     assert_eq!(of("ce"), [(375, 2), (375, 3), (375, 4), (375, 5), (375, 6), (150, 5), (150, 10), (150, 15)]);
@@ -64,11 +83,18 @@ fn presets_build_the_papers_grids() {
     for (c, e) in coarse.iter().zip(&table) {
         assert_eq!((c.id.clone(), &c.settings), (format!("{}-coarse", e.id), &e.settings));
         assert_eq!(c.identity()["distance"], "coarse");
-        assert!(e.identity().get("distance").is_none(), "the default (exact) is not named, so older lines keep their identity");
+        assert!(
+            e.identity().get("distance").is_none(),
+            "the default (exact) is not named, so older lines keep their identity"
+        );
     }
     let cars1 = preset("fig3-cars-1").unwrap().cells(&Selection::default()).unwrap();
     assert!(cars1.iter().all(|c| c.world.cars() == 1));
-    assert_eq!(cars1.iter().filter(|c| c.settings.method.name() == "cma").count(), 8, "K = 375 × L = 2…6 and K = 150 × 5, 10, 15");
+    assert_eq!(
+        cars1.iter().filter(|c| c.settings.method.name() == "cma").count(),
+        8,
+        "K = 375 × L = 2…6 and K = 150 × 5, 10, 15"
+    );
 }
 
 #[test]
@@ -92,17 +118,33 @@ fn selection_and_bad_specs() {
     let spec = preset("table1-cars-4").unwrap();
     let sel = Selection { planners: vec!["mppi".into(), "ce".into()], effective: vec![750, 1500], max_trials: Some(3) };
     let ids: Vec<String> = spec.cells(&sel).unwrap().iter().map(|c| format!("{}:{}", c.id, c.trials)).collect();
-    assert_eq!(ids, ["cars4-mppi-750x1:3", "cars4-mppi-1500x1:3", "cars4-ce-375x2:3", "cars4-ce-375x4:3", "cars4-ce-150x5:3", "cars4-ce-150x10:3"]);
-    let bad = |cells: Vec<CellSpec>| Spec { name: "bad".into(), description: String::new(), seed: 1, trials: 1, cells }.cells(&Selection::default()).unwrap_err();
+    assert_eq!(
+        ids,
+        [
+            "cars4-mppi-750x1:3",
+            "cars4-mppi-1500x1:3",
+            "cars4-ce-375x2:3",
+            "cars4-ce-375x4:3",
+            "cars4-ce-150x5:3",
+            "cars4-ce-150x10:3"
+        ]
+    );
+    let bad = |cells: Vec<CellSpec>| {
+        Spec { name: "bad".into(), description: String::new(), seed: 1, trials: 1, cells }
+            .cells(&Selection::default())
+            .unwrap_err()
+    };
     let mc = CellSpec { env: "mountain-car".into(), planner: "ce".into(), ..CellSpec::default() };
     assert!(bad(vec![mc.clone(), mc.clone()]).contains("the name 'mc-ce-20x5' is used twice"));
     assert!(bad(vec![CellSpec { samples: Some(0), ..mc.clone() }]).contains("cell 1 (ce): invalid samples: got 0"));
     assert!(bad(vec![CellSpec { planner: "nope".into(), ..mc.clone() }]).contains("unknown planner 'nope'"));
     assert!(bad(vec![CellSpec { cars: Some(2), ..mc }]).contains("apply to car-racing only"));
-    assert!(serde_json::from_str::<Spec>(r#"{"name":"x","trials":1,"cells":[{"env":"mountain-car","planner":"ce","samplez":3}]}"#)
-        .unwrap_err()
-        .to_string()
-        .contains("unknown field `samplez`"));
+    assert!(serde_json::from_str::<Spec>(
+        r#"{"name":"x","trials":1,"cells":[{"env":"mountain-car","planner":"ce","samplez":3}]}"#
+    )
+    .unwrap_err()
+    .to_string()
+    .contains("unknown field `samplez`"));
 }
 
 #[test]
@@ -117,7 +159,23 @@ fn a_sweep_writes_full_lines_resumes_and_shards_to_the_same_trials() {
         assert_eq!(l["type"], "trial");
         assert_eq!(l["sweep"], "smoke");
         assert_eq!(l["version"], env!("CARGO_PKG_VERSION"));
-        for f in ["cell", "env", "cars", "max_steps", "settings", "disturb", "planner", "samples", "ais_iterations", "effective_samples", "seed", "digest", "steps", "success", "wall_seconds"] {
+        for f in [
+            "cell",
+            "env",
+            "cars",
+            "max_steps",
+            "settings",
+            "disturb",
+            "planner",
+            "samples",
+            "ais_iterations",
+            "effective_samples",
+            "seed",
+            "digest",
+            "steps",
+            "success",
+            "wall_seconds",
+        ] {
             assert!(!l[f].is_null(), "line lacks {f}: {l}");
         }
         assert_eq!(l["settings"]["samples"], l["samples"]);
@@ -135,12 +193,33 @@ fn a_sweep_writes_full_lines_resumes_and_shards_to_the_same_trials() {
     let (code, _, err) = mpopi(&["sweep", "--preset", "smoke", "--out", w]);
     assert_eq!(code, 0);
     assert!(err.contains("1 trials to run, 21 already in") && err.contains("(1 unreadable lines ignored)"), "{err}");
-    assert_eq!(trial_set(&whole), first.iter().map(|l| (l["cell"].as_str().unwrap().into(), l["seed"].as_u64().unwrap(), l["digest"].as_str().unwrap().into())).collect());
+    assert_eq!(
+        trial_set(&whole),
+        first
+            .iter()
+            .map(|l| (
+                l["cell"].as_str().unwrap().into(),
+                l["seed"].as_u64().unwrap(),
+                l["digest"].as_str().unwrap().into()
+            ))
+            .collect()
+    );
     assert_eq!(std::fs::read_to_string(&file).unwrap().lines().count(), 22);
     // Three shards, one thread each, hold the same trials with the same digests.
     let sharded = temp_dir("sharded");
     for i in 1..=3 {
-        let (code, _, err) = mpopi(&["sweep", "--preset", "smoke", "--out", sharded.to_str().unwrap(), "--shard", &format!("{i}/3"), "--threads", "1", "--quiet"]);
+        let (code, _, err) = mpopi(&[
+            "sweep",
+            "--preset",
+            "smoke",
+            "--out",
+            sharded.to_str().unwrap(),
+            "--shard",
+            &format!("{i}/3"),
+            "--threads",
+            "1",
+            "--quiet",
+        ]);
         assert_eq!(code, 0, "{err}");
     }
     assert_eq!(sweep::jsonl_files(&sharded).unwrap().len(), 3);
@@ -156,7 +235,20 @@ fn a_sweep_writes_full_lines_resumes_and_shards_to_the_same_trials() {
         assert_eq!(read(&whole), read(&sharded), "{f} differs between 1 and 3 shards");
     }
     // A sweep's trial is `mpopi run`'s trial: same seed, same digest.
-    let (code, out, err) = mpopi(&["run", "--env", "mountain-car", "--planner", "ce", "--samples", "20", "--iterations", "2", "--trials", "6", "--json"]);
+    let (code, out, err) = mpopi(&[
+        "run",
+        "--env",
+        "mountain-car",
+        "--planner",
+        "ce",
+        "--samples",
+        "20",
+        "--iterations",
+        "2",
+        "--trials",
+        "6",
+        "--json",
+    ]);
     assert_eq!(code, 0, "{err}");
     let run: BTreeSet<(String, u64, String)> = out
         .lines()
@@ -180,7 +272,8 @@ fn a_printed_spec_runs_as_the_preset_and_a_changed_setting_is_a_new_trial() {
     std::fs::write(&path, &spec).unwrap();
     let out = dir.join("out");
     let o = out.to_str().unwrap();
-    let (code, _, err) = mpopi(&["sweep", "--spec", path.to_str().unwrap(), "--out", o, "--planners", "mppi", "--trials", "2"]);
+    let (code, _, err) =
+        mpopi(&["sweep", "--spec", path.to_str().unwrap(), "--out", o, "--planners", "mppi", "--trials", "2"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("3 cells") && err.contains("6 trials to run"), "{err}");
     // The same cells under the preset's name: already done. A new λ is a different trial.
@@ -189,7 +282,8 @@ fn a_printed_spec_runs_as_the_preset_and_a_changed_setting_is_a_new_trial() {
     let mut changed = parsed.clone();
     changed.cells[0].lambda = Some(0.2);
     std::fs::write(&path, serde_json::to_string(&changed).unwrap()).unwrap();
-    let (_, _, err) = mpopi(&["sweep", "--spec", path.to_str().unwrap(), "--out", o, "--planners", "mppi", "--trials", "2"]);
+    let (_, _, err) =
+        mpopi(&["sweep", "--spec", path.to_str().unwrap(), "--out", o, "--planners", "mppi", "--trials", "2"]);
     assert!(err.contains("2 trials to run, 4 already in"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -197,13 +291,41 @@ fn a_printed_spec_runs_as_the_preset_and_a_changed_setting_is_a_new_trial() {
 #[test]
 fn the_coarse_distance_is_the_references_and_changes_the_run() {
     let run = |distance: &str| {
-        let (code, out, err) = mpopi(&["run", "--env", "car-racing", "--planner", "mppi", "--samples", "64", "--trials", "1", "--max-steps", "30", "--distance", distance, "--json"]);
+        let (code, out, err) = mpopi(&[
+            "run",
+            "--env",
+            "car-racing",
+            "--planner",
+            "mppi",
+            "--samples",
+            "64",
+            "--trials",
+            "1",
+            "--max-steps",
+            "30",
+            "--distance",
+            distance,
+            "--json",
+        ]);
         assert_eq!(code, 0, "{err}");
         serde_json::from_str::<Value>(out.lines().next().unwrap()).unwrap()["digest"].as_str().unwrap().to_string()
     };
     let (exact, coarse) = (run("exact"), run("coarse"));
     assert_ne!(exact, coarse, "the reward sees a different distance, so the plans differ");
     assert_eq!(coarse, run("coarse"));
-    let (_, plain, _) = mpopi(&["run", "--env", "car-racing", "--planner", "mppi", "--samples", "64", "--trials", "1", "--max-steps", "30", "--json"]);
+    let (_, plain, _) = mpopi(&[
+        "run",
+        "--env",
+        "car-racing",
+        "--planner",
+        "mppi",
+        "--samples",
+        "64",
+        "--trials",
+        "1",
+        "--max-steps",
+        "30",
+        "--json",
+    ]);
     assert!(plain.contains(&exact), "exact is the default");
 }

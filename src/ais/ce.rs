@@ -25,7 +25,14 @@ impl CrossEntropy {
 }
 
 impl Ais for CrossEntropy {
-    fn update(&mut self, proposal: &mut Proposal, batch: &Batch, _: usize, selected: &mut [u32], _: &mut ChaCha8Rng) -> Flow {
+    fn update(
+        &mut self,
+        proposal: &mut Proposal,
+        batch: &Batch,
+        _: usize,
+        selected: &mut [u32],
+        _: &mut ChaCha8Rng,
+    ) -> Flow {
         rank_by_cost(batch.costs, &mut self.order);
         let m = self.elites.min(batch.len());
         for &i in &self.order[..m] {
@@ -45,7 +52,8 @@ impl Ais for CrossEntropy {
             vectors.extend((0..n).map(|c| root * (elite[(r, c)] - means[c])));
         }
         // diag(S) of the centred elites, then the estimator's diagonal target T.
-        let mut target: Vec<f64> = (0..n).map(|c| elite.column(c).iter().map(|x| (x - means[c]) * (x - means[c])).sum::<f64>() / mf).collect();
+        let mut target: Vec<f64> =
+            (0..n).map(|c| elite.column(c).iter().map(|x| (x - means[c]) * (x - means[c])).sum::<f64>() / mf).collect();
         if self.estimator.shrinks_to_scaled_identity() {
             let mu = target.iter().sum::<f64>() / n as f64;
             target.iter_mut().for_each(|t| *t = mu);

@@ -127,7 +127,14 @@ impl Ais for Cma {
         debug_assert_eq!(proposal.dim(), n);
     }
 
-    fn update(&mut self, proposal: &mut Proposal, batch: &Batch, iteration: usize, selected: &mut [u32], _: &mut ChaCha8Rng) -> Flow {
+    fn update(
+        &mut self,
+        proposal: &mut Proposal,
+        batch: &Batch,
+        iteration: usize,
+        selected: &mut [u32],
+        _: &mut ChaCha8Rng,
+    ) -> Flow {
         let n = batch.dim;
         let nf = n as f64;
         let k = &self.k;
@@ -222,7 +229,10 @@ impl Ais for Cma {
 /// each δ_t[j..j+W] is loaded once per tile; every element sums in the same order at every W.
 /// Entries below the diagonal that a tile straddles are written too, and never read.
 pub fn rank_mu_update(upper: &mut [f64], deltas: &[f64], scales: &[f64], n: usize) {
-    assert!(upper.len() == n * n && deltas.len() == scales.len() * n, "an n × n matrix and one δ of length n per scale");
+    assert!(
+        upper.len() == n * n && deltas.len() == scales.len() * n,
+        "an n × n matrix and one δ of length n per scale"
+    );
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx512f") {
         // SAFETY: the CPU has AVX-512F, checked just above.
@@ -273,7 +283,14 @@ fn rank_mu_tiles<const W: usize>(upper: &mut [f64], deltas: &[f64], scales: &[f6
 /// Rows i0..i0+R of [`rank_mu_tiles`] over the W-column blocks of `columns` (a multiple of W
 /// long), R × W sums in registers across every sample; `si[r·count + t]` = scale_t δ_t[i0 + r].
 #[inline(always)]
-fn rank_mu_rows<const W: usize, const R: usize>(upper: &mut [f64], deltas: &[f64], si: &[f64], n: usize, i0: usize, columns: std::ops::Range<usize>) {
+fn rank_mu_rows<const W: usize, const R: usize>(
+    upper: &mut [f64],
+    deltas: &[f64],
+    si: &[f64],
+    n: usize,
+    i0: usize,
+    columns: std::ops::Range<usize>,
+) {
     let count = deltas.len() / n;
     for j0 in columns.step_by(W) {
         let mut acc = [Lanes::<W>::splat(0.0); R];

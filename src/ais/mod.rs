@@ -89,7 +89,9 @@ pub fn strategy(settings: &PlannerSettings, base_variances: &[f64]) -> Option<Bo
         Method::MuSigma => Some(Box::new(MeanCovAis::new(settings.lambda_ais))),
         Method::Pmc => Some(Box::new(PopulationMonteCarlo::new(settings.lambda_ais))),
         Method::Ce => Some(Box::new(CrossEntropy::new(settings.elites(), settings.cov_estimator))),
-        Method::Cma => Some(Box::new(Cma::new(settings.samples, settings.elites(), settings.cma_sigma, base_variances))),
+        Method::Cma => {
+            Some(Box::new(Cma::new(settings.samples, settings.elites(), settings.cma_sigma, base_variances)))
+        }
     }
 }
 

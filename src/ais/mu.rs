@@ -17,7 +17,14 @@ impl MeanAis {
 }
 
 impl Ais for MeanAis {
-    fn update(&mut self, proposal: &mut Proposal, batch: &Batch, _: usize, selected: &mut [u32], _: &mut ChaCha8Rng) -> Flow {
+    fn update(
+        &mut self,
+        proposal: &mut Proposal,
+        batch: &Batch,
+        _: usize,
+        selected: &mut [u32],
+        _: &mut ChaCha8Rng,
+    ) -> Flow {
         if !ais_weights(batch, self.lambda_ais, &mut self.weights, selected) {
             return Flow::Stop;
         }

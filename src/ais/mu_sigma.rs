@@ -19,7 +19,13 @@ impl MeanCovAis {
 
 /// Σ_k w_k (ε_k − μ)(ε_k − μ)ᵀ + jitter·I over the samples with non-zero weight, set on the
 /// proposal in its diagonal-plus-low-rank form: v_k = √w_k (ε_k − μ), D = jitter·I.
-pub(super) fn set_weighted_covariance(proposal: &mut Proposal, batch: &Batch, weights: &[f64], mu: &[f64], jitter: f64) -> Result<(), &'static str> {
+pub(super) fn set_weighted_covariance(
+    proposal: &mut Proposal,
+    batch: &Batch,
+    weights: &[f64],
+    mu: &[f64],
+    jitter: f64,
+) -> Result<(), &'static str> {
     let n = batch.dim;
     let mut vectors = Vec::new();
     for (k, &w) in weights.iter().enumerate() {
@@ -32,7 +38,14 @@ pub(super) fn set_weighted_covariance(proposal: &mut Proposal, batch: &Batch, we
 }
 
 impl Ais for MeanCovAis {
-    fn update(&mut self, proposal: &mut Proposal, batch: &Batch, _: usize, selected: &mut [u32], _: &mut ChaCha8Rng) -> Flow {
+    fn update(
+        &mut self,
+        proposal: &mut Proposal,
+        batch: &Batch,
+        _: usize,
+        selected: &mut [u32],
+        _: &mut ChaCha8Rng,
+    ) -> Flow {
         if !ais_weights(batch, self.lambda_ais, &mut self.weights, selected) {
             return Flow::Stop;
         }

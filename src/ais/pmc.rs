@@ -23,7 +23,14 @@ impl PopulationMonteCarlo {
 }
 
 impl Ais for PopulationMonteCarlo {
-    fn update(&mut self, proposal: &mut Proposal, batch: &Batch, _: usize, selected: &mut [u32], rng: &mut ChaCha8Rng) -> Flow {
+    fn update(
+        &mut self,
+        proposal: &mut Proposal,
+        batch: &Batch,
+        _: usize,
+        selected: &mut [u32],
+        rng: &mut ChaCha8Rng,
+    ) -> Flow {
         let k = batch.len();
         self.weights.resize(k, 0.0);
         if k < 2 || !softmax_weights(batch.costs, self.lambda_ais, &mut self.weights) {

@@ -61,7 +61,10 @@ impl Proposal {
     /// or a variance is not positive (then Σ′ would not be positive definite).
     pub fn set_low_rank(&mut self, variances: &[f64], vectors: &[f64]) -> Result<(), &'static str> {
         let n = self.dim();
-        assert!(variances.len() == n && vectors.len().is_multiple_of(n.max(1)), "low-rank covariance size must match the sequence length");
+        assert!(
+            variances.len() == n && vectors.len().is_multiple_of(n.max(1)),
+            "low-rank covariance size must match the sequence length"
+        );
         if variances.iter().chain(vectors).any(|v| !v.is_finite()) {
             return Err("covariance has non-finite entries");
         }
@@ -214,7 +217,9 @@ impl Proposal {
     pub fn covariance(&self) -> DMatrix<f64> {
         let n = self.dim();
         match &self.factor {
-            Factor::Diagonal(s) => DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(n, s.iter().map(|x| x * x))),
+            Factor::Diagonal(s) => {
+                DMatrix::from_diagonal(&nalgebra::DVector::from_iterator(n, s.iter().map(|x| x * x)))
+            }
             Factor::Dense(a) => {
                 let row = |i: usize| &a[i * (i + 1) / 2..i * (i + 1) / 2 + i + 1];
                 DMatrix::from_fn(n, n, |i, j| {

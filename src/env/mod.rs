@@ -58,7 +58,13 @@ pub trait Environment: Clone + Send + Sync {
 }
 
 /// The reference rollout: each sequence on its own clone of `env`, one `step` per control.
-pub fn rollout_by_steps<E: Environment>(env: &E, controls: &[f64], horizon: usize, costs: &mut [f64], mut traces: Option<&mut Vec<f32>>) {
+pub fn rollout_by_steps<E: Environment>(
+    env: &E,
+    controls: &[f64],
+    horizon: usize,
+    costs: &mut [f64],
+    mut traces: Option<&mut Vec<f32>>,
+) {
     let m = env.action_dim();
     for (k, cost) in costs.iter_mut().enumerate() {
         let mut sim = env.clone();

@@ -71,7 +71,8 @@ impl Environment for MountainCar {
     /// clamp already; a caller stepping the world directly gets the same dynamics).
     fn step(&mut self, action: &[f64]) -> f64 {
         let a = action[0].clamp(-1.0, 1.0);
-        self.velocity = (self.velocity + POWER * a - GRAVITY * libm::cos(3.0 * self.position)).clamp(-MAX_SPEED, MAX_SPEED);
+        self.velocity =
+            (self.velocity + POWER * a - GRAVITY * libm::cos(3.0 * self.position)).clamp(-MAX_SPEED, MAX_SPEED);
         self.position = (self.position + self.velocity).clamp(POSITION_RANGE.0, POSITION_RANGE.1);
         if self.position == POSITION_RANGE.0 && self.velocity < 0.0 {
             self.velocity = 0.0;

@@ -302,9 +302,11 @@ pub fn sincos<L: Lane>(x: L) -> (L, L) {
 fn kernel<L: Lane>(r: L) -> (L, L) {
     let splat = L::splat;
     let z = r * r;
-    let sin_r = r + (z * r) * (splat(S1) + z * (splat(S2) + z * (splat(S3) + z * (splat(S4) + z * (splat(S5) + z * splat(S6))))));
+    let sin_r = r
+        + (z * r) * (splat(S1) + z * (splat(S2) + z * (splat(S3) + z * (splat(S4) + z * (splat(S5) + z * splat(S6))))));
     let w = z * z;
-    let poly = z * (splat(C1) + z * (splat(C2) + z * splat(C3))) + w * w * (splat(C4) + z * (splat(C5) + z * splat(C6)));
+    let poly =
+        z * (splat(C1) + z * (splat(C2) + z * splat(C3))) + w * w * (splat(C4) + z * (splat(C5) + z * splat(C6)));
     let hz = splat(0.5) * z;
     let one_minus_hz = splat(1.0) - hz;
     let cos_r = one_minus_hz + (((splat(1.0) - one_minus_hz) - hz) + z * poly);

@@ -95,10 +95,16 @@ pub(crate) fn groups(trials: BTreeMap<(CellKey, u64), Trial>, warnings: &mut Vec
         let names = distinct(trials.iter().map(|t| t.cell.as_str()));
         let sweeps = distinct(trials.iter().map(|t| t.sweep.as_str()));
         if names.len() > 1 {
-            super::warn(warnings, format!("one cell's trials are named {}; reported as {}", names.join(", "), names[0]));
+            super::warn(
+                warnings,
+                format!("one cell's trials are named {}; reported as {}", names.join(", "), names[0]),
+            );
         }
         if sweeps.len() > 1 {
-            super::warn(warnings, format!("cell {} is in sweeps {}; reported under {}", names[0], sweeps.join(", "), sweeps[0]));
+            super::warn(
+                warnings,
+                format!("cell {} is in sweeps {}; reported under {}", names[0], sweeps.join(", "), sweeps[0]),
+            );
         }
         let sweep = sweeps[0].to_string();
         let first = &trials[0];
@@ -120,8 +126,14 @@ pub(crate) fn groups(trials: BTreeMap<(CellKey, u64), Trial>, warnings: &mut Vec
         .into_iter()
         .map(|((_, env, cars, max_steps, sweep), mut cells)| {
             cells.sort_by(|a, b| {
-                (planner_rank(&a.planner), &a.planner, a.samples, a.effective_samples, &a.name, &a.key)
-                    .cmp(&(planner_rank(&b.planner), &b.planner, b.samples, b.effective_samples, &b.name, &b.key))
+                (planner_rank(&a.planner), &a.planner, a.samples, a.effective_samples, &a.name, &a.key).cmp(&(
+                    planner_rank(&b.planner),
+                    &b.planner,
+                    b.samples,
+                    b.effective_samples,
+                    &b.name,
+                    &b.key,
+                ))
             });
             Group { env, cars, max_steps, sweep, cells }
         })

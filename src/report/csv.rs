@@ -44,8 +44,18 @@ fn stat_fields(stats: &Option<Stats>) -> Vec<String> {
 /// goal reached; car racing: reading A), `zero_violations` reading B.
 pub(crate) fn cells(groups: &[Group]) -> String {
     let mut header: Vec<String> = [
-        "sweep", "env", "cars", "max_steps", "cell", "disturb", "distance", "planner", "samples", "ais_iterations",
-        "effective_samples", "trials",
+        "sweep",
+        "env",
+        "cars",
+        "max_steps",
+        "cell",
+        "disturb",
+        "distance",
+        "planner",
+        "samples",
+        "ais_iterations",
+        "effective_samples",
+        "trials",
     ]
     .iter()
     .map(|s| s.to_string())

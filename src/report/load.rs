@@ -208,8 +208,10 @@ fn canonical(value: &Value) -> String {
         Value::Object(map) => {
             let mut keys: Vec<&String> = map.keys().collect();
             keys.sort();
-            let items: Vec<String> =
-                keys.iter().map(|k| format!("{}:{}", Value::String(k.to_string()), canonical(&map[k.as_str()]))).collect();
+            let items: Vec<String> = keys
+                .iter()
+                .map(|k| format!("{}:{}", Value::String(k.to_string()), canonical(&map[k.as_str()])))
+                .collect();
             format!("{{{}}}", items.join(","))
         }
         Value::Array(items) => format!("[{}]", items.iter().map(canonical).collect::<Vec<_>>().join(",")),

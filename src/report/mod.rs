@@ -68,10 +68,7 @@ pub fn write_report(input: &Path, out: &Path) -> Result<ReportSummary, String> {
     let mut files: Vec<(String, String)> = vec![
         ("report.md".into(), markdown::report(&groups, &plot_names)),
         ("cells.csv".into(), csv::cells(&groups)),
-        (
-            "timing.md".into(),
-            timing::timing(&groups, &loaded.files, loaded.lines, loaded.duplicates, loaded.skipped),
-        ),
+        ("timing.md".into(), timing::timing(&groups, &loaded.files, loaded.lines, loaded.duplicates, loaded.skipped)),
     ];
     files.extend(plots.into_iter().flatten().map(|p| (p.file, p.svg)));
     fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;

@@ -95,7 +95,8 @@ pub(crate) fn plots(groups: &[Group]) -> Result<Vec<Vec<Plot>>, String> {
             } else {
                 base.clone()
             };
-            let mut measures = vec![(stem.clone(), if group.is_car_racing() { Measure::RewardPerStep } else { Measure::Steps })];
+            let mut measures =
+                vec![(stem.clone(), if group.is_car_racing() { Measure::RewardPerStep } else { Measure::Steps })];
             if group.is_car_racing() && group.cars.is_some_and(|c| c >= 4) {
                 measures.push((format!("{stem}-completion"), Measure::Completion));
             }
@@ -192,7 +193,10 @@ fn draw(group: &Group, measure: Measure, lines: &[Series]) -> Result<String, Err
     let px = |x: f64| LEFT + (x - x_min) / (x_max - x_min) * (RIGHT - LEFT);
     let py = |y: f64| BOTTOM - (y - y_min) / (y_max - y_min) * (BOTTOM - TOP);
     let mut svg = String::new();
-    writeln!(svg, r#"<svg width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" xmlns="http://www.w3.org/2000/svg">"#)?;
+    writeln!(
+        svg,
+        r#"<svg width="{WIDTH}" height="{HEIGHT}" viewBox="0 0 {WIDTH} {HEIGHT}" xmlns="http://www.w3.org/2000/svg">"#
+    )?;
     writeln!(svg, r##"<rect width="{WIDTH}" height="{HEIGHT}" fill="#FFFFFF"/>"##)?;
     let centre = (LEFT + RIGHT) / 2.0;
     let title = format!("{}: {}", measure.title(), group.title());
@@ -243,7 +247,8 @@ fn draw(group: &Group, measure: Measure, lines: &[Series]) -> Result<String, Err
 fn ticks(min: f64, max: f64, most: usize) -> (Vec<f64>, f64) {
     let base = 10f64.powf(((max - min) / most as f64).log10().floor());
     let count = |step: f64| (max / step).floor() - (min / step).ceil() + 1.0;
-    let step = [1.0, 2.0, 5.0, 10.0].map(|f| f * base).into_iter().find(|&s| count(s) <= most as f64).unwrap_or(10.0 * base);
+    let step =
+        [1.0, 2.0, 5.0, 10.0].map(|f| f * base).into_iter().find(|&s| count(s) <= most as f64).unwrap_or(10.0 * base);
     let first = (min / step).ceil() as i64;
     ((first..=(max / step).floor() as i64).map(|k| k as f64 * step).collect(), step)
 }
@@ -263,7 +268,10 @@ fn pixels(points: &[(f64, f64)]) -> String {
 fn text(svg: &mut String, at: (f64, f64), size: f64, attributes: &str, content: &str) -> Result<(), Error> {
     let content = content.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
     let (x, y) = at;
-    writeln!(svg, r#"<text x="{x:.1}" y="{y:.1}" dy="0.35em" font-family="sans-serif" font-size="{size}" {attributes}>"#)?;
+    writeln!(
+        svg,
+        r#"<text x="{x:.1}" y="{y:.1}" dy="0.35em" font-family="sans-serif" font-size="{size}" {attributes}>"#
+    )?;
     writeln!(svg, "{content}\n</text>")
 }
 
@@ -272,8 +280,17 @@ fn marker(svg: &mut String, at: (f64, f64), style: usize, colour: &str) -> Resul
     let (x, y) = at;
     match style % 3 {
         0 => writeln!(svg, r#"<circle cx="{x:.1}" cy="{y:.1}" r="4" fill="{colour}"/>"#),
-        1 => writeln!(svg, r#"<polygon fill="{colour}" points="{}"/>"#, pixels(&[(x, y - 5.5), (x - 4.8, y + 2.8), (x + 4.8, y + 2.8)])),
-        _ => writeln!(svg, r#"<path d="M{:.1},{:.1} l8,8 m-8,0 l8,-8" stroke="{colour}" stroke-width="2"/>"#, x - 4.0, y - 4.0),
+        1 => writeln!(
+            svg,
+            r#"<polygon fill="{colour}" points="{}"/>"#,
+            pixels(&[(x, y - 5.5), (x - 4.8, y + 2.8), (x + 4.8, y + 2.8)])
+        ),
+        _ => writeln!(
+            svg,
+            r#"<path d="M{:.1},{:.1} l8,8 m-8,0 l8,-8" stroke="{colour}" stroke-width="2"/>"#,
+            x - 4.0,
+            y - 4.0
+        ),
     }
 }
 
@@ -301,7 +318,11 @@ fn legend(svg: &mut String, left: f64, lines: &[Series], measure: Measure) -> Re
         _ => "bands: mean ± 1.96·SE",
     };
     let (fewest, most) = lines.iter().flat_map(|l| &l.trials).fold((usize::MAX, 0), |(a, b), &n| (a.min(n), b.max(n)));
-    let trials = if fewest == most { format!("n = {most} trials per point") } else { format!("n = {fewest}–{most} trials per point") };
+    let trials = if fewest == most {
+        format!("n = {most} trials per point")
+    } else {
+        format!("n = {fewest}–{most} trials per point")
+    };
     text(svg, (left + 10.0, y + 14.0), 11.0, start, band)?;
     text(svg, (left + 10.0, y + 34.0), 11.0, start, &trials)
 }

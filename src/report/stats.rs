@@ -28,7 +28,11 @@ pub(crate) struct Rate {
 impl Rate {
     /// k / n (0 when n = 0).
     pub fn value(self) -> f64 {
-        if self.n == 0 { 0.0 } else { self.k as f64 / self.n as f64 }
+        if self.n == 0 {
+            0.0
+        } else {
+            self.k as f64 / self.n as f64
+        }
     }
 
     /// The Wilson 95 % interval.

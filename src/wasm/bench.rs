@@ -9,19 +9,30 @@ use wasm_bindgen::prelude::*;
 
 /// `performance.now()` in ms (node and browsers, window or worker).
 fn now() -> Result<f64, JsError> {
-    let performance = Reflect::get(&js_sys::global(), &JsValue::from_str("performance")).map_err(|_| JsError::new("no performance clock"))?;
+    let performance = Reflect::get(&js_sys::global(), &JsValue::from_str("performance"))
+        .map_err(|_| JsError::new("no performance clock"))?;
     let f: Function = Reflect::get(&performance, &JsValue::from_str("now"))
         .map_err(|_| JsError::new("no performance.now"))?
         .dyn_into()
         .map_err(|_| JsError::new("performance.now is not a function"))?;
-    f.call0(&performance).map_err(|_| JsError::new("performance.now failed"))?.as_f64().ok_or_else(|| JsError::new("performance.now gave no number"))
+    f.call0(&performance)
+        .map_err(|_| JsError::new("performance.now failed"))?
+        .as_f64()
+        .ok_or_else(|| JsError::new("performance.now gave no number"))
 }
 
 /// Median milliseconds per control step of `steps` closed-loop car-racing steps (`cars` cars,
 /// `method` with K = `samples`, L = `iterations`, seed 1, recording off), rolling out batched
 /// (SIMD lanes) or, with `reference`, by clone and step.
 #[wasm_bindgen]
-pub fn bench_car(cars: usize, method: &str, samples: usize, iterations: usize, steps: usize, reference: bool) -> Result<f64, JsError> {
+pub fn bench_car(
+    cars: usize,
+    method: &str,
+    samples: usize,
+    iterations: usize,
+    steps: usize,
+    reference: bool,
+) -> Result<f64, JsError> {
     let method = Method::parse(method).map_err(|e| JsError::new(&e))?;
     let mut env = CarRacing::new(cars).map_err(|e| JsError::new(&e))?;
     let s = PlannerSettings { samples, ais_iterations: iterations, ..PlannerSettings::car_racing(method, cars) };

@@ -207,7 +207,10 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
         Schedule::none()
     } else {
         let text = disturb_v.as_string().ok_or_else(|| {
-            ConfigError::top("disturb", format!("invalid disturb: got {}, expected text STEP:kick:VALUE[,...]", describe(&disturb_v)))
+            ConfigError::top(
+                "disturb",
+                format!("invalid disturb: got {}, expected text STEP:kick:VALUE[,...]", describe(&disturb_v)),
+            )
         })?;
         Schedule::parse(&text).map_err(|m| ConfigError::top("disturb", m))?
     };
@@ -218,15 +221,13 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
     } else {
         match budget_v.as_f64() {
             Some(x) if x.is_finite() && x > 0.0 && x <= MAX_TIME_BUDGET_MS => Some(x),
-            _ => {
-                return Err(ConfigError::top(
-                    "time_budget_ms",
-                    format!(
-                        "invalid time_budget_ms: got {}, expected a number of milliseconds in (0, {MAX_TIME_BUDGET_MS}]",
-                        describe(&budget_v)
-                    ),
-                ))
-            }
+            _ => return Err(ConfigError::top(
+                "time_budget_ms",
+                format!(
+                    "invalid time_budget_ms: got {}, expected a number of milliseconds in (0, {MAX_TIME_BUDGET_MS}]",
+                    describe(&budget_v)
+                ),
+            )),
         }
     };
 
@@ -246,7 +247,8 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
         settings.samples = settings.samples.max(TIME_MODE_SAMPLES);
     }
     let c = Config { kind, cars, seed, max_steps, settings, schedule, time_budget_ms };
-    budget::check(&c.settings, &c.shape(), &Limits::BROWSER).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
+    budget::check(&c.settings, &c.shape(), &Limits::BROWSER)
+        .map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
     Ok(c)
 }
 

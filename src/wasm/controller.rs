@@ -3,15 +3,15 @@
 use super::config::{parse_config, EnvKind};
 use super::frames::iteration_object;
 use super::set;
+use crate::disturb::Schedule;
 use crate::env::car::CarRacing;
 use crate::env::mountain_car::MountainCar;
 use crate::env::Environment;
 use crate::experiment::Digest;
-use crate::disturb::Schedule;
 use crate::planner::{Planner, Progress, StepRecord};
-use web_sys::{Performance, WorkerGlobalScope};
 use js_sys::{Array, Float32Array, Float64Array, Object};
 use wasm_bindgen::prelude::*;
+use web_sys::{Performance, WorkerGlobalScope};
 
 /// The environment a controller drives.
 enum World {
@@ -172,7 +172,8 @@ impl Controller {
                 World::Mountain(e) => self.action.extend_from_slice(self.planner.plan(e)),
             },
             Some(budget) => {
-                let t0 = now_ms().ok_or_else(|| JsError::new("no performance.now() clock here: a time budget needs one"))?;
+                let t0 =
+                    now_ms().ok_or_else(|| JsError::new("no performance.now() clock here: a time budget needs one"))?;
                 let mut stop = |_: &Progress| now_ms().is_none_or(|t| t - t0 >= budget);
                 match &self.world {
                     World::Car(e) => self.action.extend_from_slice(self.planner.plan_anytime(e.as_ref(), &mut stop)),

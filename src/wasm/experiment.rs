@@ -54,7 +54,9 @@ pub fn run_trial(config: JsValue, trial: JsValue) -> Result<Object, JsError> {
             }
             experiment::run_trial_disturbed(&env, &c.settings, c.seed, index, &c.schedule)
         }
-        EnvKind::MountainCar => experiment::run_trial_disturbed(&MountainCar::new(), &c.settings, c.seed, index, &c.schedule),
+        EnvKind::MountainCar => {
+            experiment::run_trial_disturbed(&MountainCar::new(), &c.settings, c.seed, index, &c.schedule)
+        }
     }
     .map_err(|e| JsError::new(&e.to_string()))?;
     Ok(trial_object(&result))

@@ -25,7 +25,6 @@ pub fn track_geometry() -> Float32Array {
     Float32Array::from(&out[..])
 }
 
-
 /// Builds the JS object of one recorded iteration:
 ///
 /// - `index`, `count` (batches in this step), `final` (true on the batch that formed U),
@@ -38,7 +37,13 @@ pub fn track_geometry() -> Float32Array {
 ///   weight, times selected by the AIS step, cost — same order as `traces`;
 /// - `weights`: Float32Array of all K weights (sample order), for the histogram;
 /// - `mean`: Float32Array, T × trace_len: the proposal mean U′ of this batch rolled out.
-pub(super) fn iteration_object(rec: &StepRecord, it: &IterationRecord, index: usize, cap: usize, s: &PlannerSettings) -> Object {
+pub(super) fn iteration_object(
+    rec: &StepRecord,
+    it: &IterationRecord,
+    index: usize,
+    cap: usize,
+    s: &PlannerSettings,
+) -> Object {
     let k = it.costs.len();
     let per = s.horizon * rec.trace_len;
     // Rank by cost (ascending = weight descending, without the ties of underflowed weights).

@@ -49,7 +49,10 @@ fn time_lockstep<E: Environment>(env: &E, settings: &PlannerSettings, steps: usi
             let mut planner = Planner::new(&env, settings.clone(), 1).expect("bench settings are valid");
             planner.set_recording(p.record);
             planner.set_reference_rollouts(p.reference);
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(p.threads.max(1)).build().expect("a thread pool can be built");
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(p.threads.max(1))
+                .build()
+                .expect("a thread pool can be built");
             (planner, pool, Vec::with_capacity(steps), 0usize, 0.0)
         })
         .collect();
@@ -66,7 +69,10 @@ fn time_lockstep<E: Environment>(env: &E, settings: &PlannerSettings, steps: usi
             if turn == 0 {
                 action = a;
             } else {
-                assert!(a.iter().map(|x| x.to_bits()).eq(action.iter().map(|x| x.to_bits())), "the bench's paths planned different actions");
+                assert!(
+                    a.iter().map(|x| x.to_bits()).eq(action.iter().map(|x| x.to_bits())),
+                    "the bench's paths planned different actions"
+                );
             }
         }
         env.step(&action);
@@ -92,7 +98,8 @@ fn parallel_ceiling<E: Environment>(env: &E, settings: &PlannerSettings, steps: 
     for _ in 0..3 {
         alone = alone.min(time_lockstep(env, settings, steps, &one)[0].0);
         let runs: Vec<f64> = std::thread::scope(|scope| {
-            let handles: Vec<_> = (0..all).map(|_| scope.spawn(|| time_lockstep(env, settings, steps, &one)[0].0)).collect();
+            let handles: Vec<_> =
+                (0..all).map(|_| scope.spawn(|| time_lockstep(env, settings, steps, &one)[0].0)).collect();
             handles.into_iter().map(|h| h.join().expect("a bench thread finished")).collect()
         });
         together = together.min(runs.iter().sum::<f64>() / all as f64);
@@ -137,12 +144,27 @@ fn distance_share(env: &CarRacing, steps: usize) {
 /// pool the scaling column uses.
 pub fn bench(quick: bool, all: usize) -> Result<(), String> {
     let steps = if quick { 5 } else { 20 };
-    println!("mpopi bench: median ms per control step over {steps} closed-loop steps from the start, fastest of {} runs", if steps >= 20 { 3 } else { 1 });
-    println!("  batched = the environment's batched rollout (car: SIMD lanes, {}), reference = clone and step", lanes_in_use());
+    println!(
+        "mpopi bench: median ms per control step over {steps} closed-loop steps from the start, fastest of {} runs",
+        if steps >= 20 { 3 } else { 1 }
+    );
+    println!(
+        "  batched = the environment's batched rollout (car: SIMD lanes, {}), reference = clone and step",
+        lanes_in_use()
+    );
     println!("  each row's paths ran in lockstep (one planner each, the same states, turns rotating), so the ratios compare like with like");
     println!(
         "{:<22} {:<14} {:>9} {:>10} {:>10} {:>8} {:>10} {:>8} {:>8} {:>12}",
-        "workload", "planner", "K x L", "batched", "reference", "speedup", format!("{all} thr"), "scaling", "vs MPPI", "rollout-st/s"
+        "workload",
+        "planner",
+        "K x L",
+        "batched",
+        "reference",
+        "speedup",
+        format!("{all} thr"),
+        "scaling",
+        "vs MPPI",
+        "rollout-st/s"
     );
     let budgets = |method: Method| if method == Method::Mppi { (1000, 1) } else { (200, 5) };
     let mut mppi_time = 0.0;

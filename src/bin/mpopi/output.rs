@@ -31,8 +31,16 @@ pub fn print_table(results: &[TrialResult], s: &Summary, settings: &PlannerSetti
         settings.horizon,
         settings.lambda
     );
-    let metric_names: Vec<&str> = results.first().map(|r| r.metrics.iter().map(|m| m.name).collect()).unwrap_or_default();
-    let mut header = vec!["trial".to_string(), "seed".into(), "total_reward".into(), "steps".into(), "reward/step".into(), "success".into()];
+    let metric_names: Vec<&str> =
+        results.first().map(|r| r.metrics.iter().map(|m| m.name).collect()).unwrap_or_default();
+    let mut header = vec![
+        "trial".to_string(),
+        "seed".into(),
+        "total_reward".into(),
+        "steps".into(),
+        "reward/step".into(),
+        "success".into(),
+    ];
     header.extend(metric_names.iter().map(|s| s.to_string()));
     let mut rows: Vec<Vec<String>> = results
         .iter()
@@ -69,8 +77,9 @@ pub fn print_table(results: &[TrialResult], s: &Summary, settings: &PlannerSetti
         }
         rows.push(row);
     }
-    let widths: Vec<usize> =
-        (0..header.len()).map(|c| rows.iter().map(|r| r.get(c).map_or(0, |x| x.chars().count())).max().unwrap_or(0).max(header[c].len())).collect();
+    let widths: Vec<usize> = (0..header.len())
+        .map(|c| rows.iter().map(|r| r.get(c).map_or(0, |x| x.chars().count())).max().unwrap_or(0).max(header[c].len()))
+        .collect();
     let line = |r: &[String]| r.iter().zip(&widths).map(|(x, w)| format!("{x:>w$}")).collect::<Vec<_>>().join("  ");
     println!("{}", line(&header));
     for (i, r) in rows.iter().enumerate() {

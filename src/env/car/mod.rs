@@ -319,7 +319,13 @@ impl CarRacing {
     /// the bit for every lane type. Arguments as
     /// [`Environment::rollout`].
     #[inline(always)]
-    pub fn rollout_lanes<L: Lane>(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
+    pub fn rollout_lanes<L: Lane>(
+        &self,
+        controls: &[f64],
+        horizon: usize,
+        costs: &mut [f64],
+        traces: Option<&mut Vec<f32>>,
+    ) {
         let n = self.n;
         let m = 2 * n;
         let seq = horizon * m;
@@ -373,7 +379,13 @@ impl CarRacing {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
-    unsafe fn rollout_avx512(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
+    unsafe fn rollout_avx512(
+        &self,
+        controls: &[f64],
+        horizon: usize,
+        costs: &mut [f64],
+        traces: Option<&mut Vec<f32>>,
+    ) {
         self.rollout_lanes::<crate::lanes::x86::F64x8>(controls, horizon, costs, traces)
     }
 

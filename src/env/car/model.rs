@@ -209,7 +209,17 @@ impl X1Params {
     /// Semi-implicit Euler update of one substep from the axle forces.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn integrate<L: Lane>(&self, s: &mut CarLanes<L>, axles: &Axles<L>, pedal: &Pedal<L>, fyf: L, fyr: L, f_aero: L, sd: L, cd: L) {
+    fn integrate<L: Lane>(
+        &self,
+        s: &mut CarLanes<L>,
+        axles: &Axles<L>,
+        pedal: &Pedal<L>,
+        fyf: L,
+        fyr: L,
+        f_aero: L,
+        sd: L,
+        cd: L,
+    ) {
         let p = self;
         let h = L::splat(p.dt_sub);
         let (fxf, fxr) = (axles.fxf, axles.fxr);
@@ -223,7 +233,8 @@ impl X1Params {
         let zero = L::splat(0.0);
         let flips = (vx_new * s.vx).lt(zero);
         let standstill = (s.vx * s.vx + s.vy * s.vy).lt(L::splat(BRAKE_HOLD_SPEED * BRAKE_HOLD_SPEED));
-        let hold = if p.brake_hold { L::and(L::and(pedal.coast, flips), standstill) } else { L::and(flips, zero.lt(zero)) };
+        let hold =
+            if p.brake_hold { L::and(L::and(pedal.coast, flips), standstill) } else { L::and(flips, zero.lt(zero)) };
         s.vx = L::select(hold, zero, vx_new);
         s.vy = s.vy + vy_dot * h;
         // ψ advances by r·δt: its sin and cos follow by the angle-sum rule from the previous
@@ -286,7 +297,12 @@ impl<L: Lane> Axles<L> {
         let h_fx = L::splat(p.h_cm) * fx;
         let fzf = (L::splat(p.m * p.g * p.b) - h_fx) / l;
         let fzr = (L::splat(p.m * p.g * p.a) + h_fx) / l;
-        Axles { fxf, fxr, front: FialaAxle::new(p.mu_f, p.c_alpha_f, fzf, fxf), rear: FialaAxle::new(p.mu_r, p.c_alpha_r, fzr, fxr) }
+        Axles {
+            fxf,
+            fxr,
+            front: FialaAxle::new(p.mu_f, p.c_alpha_f, fzf, fxf),
+            rear: FialaAxle::new(p.mu_r, p.c_alpha_r, fzr, fxr),
+        }
     }
 }
 

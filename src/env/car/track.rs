@@ -221,17 +221,18 @@ impl Track {
         self.gy0 = y0 - GRID_MARGIN;
         self.nx = nbx * BLOCK;
         self.ny = nby * BLOCK;
-        let cand = |dist: &mut Vec<(f64, u16)>, from: &mut dyn Iterator<Item = u16>, cx: f64, cy: f64, half_diag: f64| {
-            dist.clear();
-            let mut best = f64::MAX;
-            for k in from {
-                let d = self.segments[k as usize].dist2(cx, cy).0.sqrt();
-                best = best.min(d);
-                dist.push((d, k));
-            }
-            let bound = best + 2.0 * half_diag + 1e-9 * (1.0 + best);
-            dist.retain(|&(d, _)| d <= bound);
-        };
+        let cand =
+            |dist: &mut Vec<(f64, u16)>, from: &mut dyn Iterator<Item = u16>, cx: f64, cy: f64, half_diag: f64| {
+                dist.clear();
+                let mut best = f64::MAX;
+                for k in from {
+                    let d = self.segments[k as usize].dist2(cx, cy).0.sqrt();
+                    best = best.min(d);
+                    dist.push((d, k));
+                }
+                let bound = best + 2.0 * half_diag + 1e-9 * (1.0 + best);
+                dist.retain(|&(d, _)| d <= bound);
+            };
         let mut block_lists: Vec<Vec<u16>> = Vec::with_capacity(nbx * nby);
         let mut scratch = Vec::with_capacity(self.segments.len());
         let block_half_diag = 0.5 * bsize * core::f64::consts::SQRT_2;
