@@ -142,6 +142,26 @@ impl PlannerSettings {
         }
     }
 
+    /// The paper's MuJoCo settings (Table II) for a robot with `action_dim` motors: T = 50,
+    /// λ = 1, α = 1, Σ = 0.25·I per step (std 0.5), CE with Schäfer–Strimmer and elite fraction
+    /// 0.2; MPPI K = 250, MPOPI K = 50, L = 5 (the smallest budget).
+    pub fn mujoco(method: Method, action_dim: usize) -> PlannerSettings {
+        PlannerSettings {
+            method,
+            horizon: 50,
+            samples: if method == Method::Mppi { 250 } else { 50 },
+            ais_iterations: if method == Method::Mppi { 1 } else { 5 },
+            lambda: 1.0,
+            alpha: 1.0,
+            action_std: vec![0.5; action_dim],
+            lambda_ais: 20.0,
+            elite_fraction: 0.2,
+            cov_estimator: CovEstimator::Ss,
+            cma_sigma: 0.5,
+            max_rollouts: None,
+        }
+    }
+
     /// Number of elites CE and CMA-ES keep: round(K · elite_fraction), as the reference.
     pub fn elites(&self) -> usize {
         libm::round(self.samples as f64 * self.elite_fraction) as usize

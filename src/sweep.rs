@@ -12,6 +12,9 @@ use crate::covariance::CovEstimator;
 use crate::disturb::Schedule;
 use crate::env::car::{CarRacing, DistanceMode};
 use crate::env::mountain_car::{self, MountainCar};
+#[cfg(feature = "mujoco")]
+use crate::env::mujoco::native::MujocoEnv;
+use crate::env::mujoco::Robot;
 use crate::env::Metric;
 use crate::experiment::{run_trial_disturbed, trial_seed, TrialResult};
 use crate::settings::{Method, PlannerSettings};
@@ -95,6 +98,9 @@ pub enum World {
     MountainCar(MountainCar),
     /// One to six cars on the track.
     CarRacing(CarRacing),
+    /// HalfCheetah-v4 or Ant-v4 on native MuJoCo (250 steps; the `mujoco` feature).
+    #[cfg(feature = "mujoco")]
+    Mujoco(Box<MujocoEnv>),
 }
 
 impl World {
@@ -103,6 +109,8 @@ impl World {
         match self {
             World::MountainCar(_) => "mountain-car",
             World::CarRacing(_) => "car-racing",
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => e.robot().name(),
         }
     }
 
@@ -111,6 +119,8 @@ impl World {
         match self {
             World::MountainCar(_) => 1,
             World::CarRacing(c) => c.num_cars(),
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(_) => 1,
         }
     }
 
@@ -119,6 +129,8 @@ impl World {
         match self {
             World::MountainCar(_) => mountain_car::MAX_STEPS as usize,
             World::CarRacing(c) => c.max_steps(),
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => e.max_steps(),
         }
     }
 
@@ -127,6 +139,8 @@ impl World {
         match self {
             World::MountainCar(_) => Shape { action_dim: 1, bodies: 1, trace_len: 0 },
             World::CarRacing(c) => Shape { action_dim: 2 * c.num_cars(), bodies: c.num_cars(), trace_len: 0 },
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => Shape { action_dim: e.robot().action_dim(), bodies: 1, trace_len: 0 },
         }
     }
 
@@ -135,9 +149,39 @@ impl World {
         let r = match self {
             World::MountainCar(e) => run_trial_disturbed(e, settings, seed, trial, schedule),
             World::CarRacing(e) => run_trial_disturbed(e, settings, seed, trial, schedule),
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => run_trial_disturbed(e.as_ref(), settings, seed, trial, schedule),
         };
         r.expect("cell settings were validated when the cell was built")
     }
+}
+
+/// Every environment name the CLI and spec files accept.
+pub const ENVIRONMENTS: &str = "mountain-car, car-racing, half-cheetah or ant";
+
+/// What a binary built without the `mujoco` feature says for half-cheetah and ant.
+pub const MUJOCO_MISSING: &str = "this mpopi was built without MuJoCo; build it with \
+`bash scripts/mujoco.sh cargo build --release --features mujoco` (fetches MuJoCo 3.3.7 into .mujoco/)";
+
+/// The MuJoCo world of `robot` with an optional episode cap.
+#[cfg(feature = "mujoco")]
+fn mujoco_world(robot: Robot, max_steps: Option<usize>) -> Result<World, String> {
+    let mut env = MujocoEnv::new(robot)?;
+    if let Some(s) = max_steps {
+        if s == 0 {
+            return Err(
+                "invalid max-steps: got 0, expected a whole number ≥ 1 (the episode cap in control steps)".into()
+            );
+        }
+        env = env.with_max_steps(s);
+    }
+    Ok(World::Mujoco(Box::new(env)))
+}
+
+/// Without the `mujoco` feature there is no MuJoCo world: say how to build one.
+#[cfg(not(feature = "mujoco"))]
+fn mujoco_world(robot: Robot, _max_steps: Option<usize>) -> Result<World, String> {
+    Err(format!("{} needs MuJoCo: {MUJOCO_MISSING}", robot.name()))
 }
 
 /// A cell ready to run: its name, world, validated settings and pushes.
@@ -185,11 +229,19 @@ impl CellSpec {
                 }
                 World::CarRacing(env)
             }
-            other => return Err(format!("unknown environment '{other}' (expected mountain-car or car-racing)")),
+            name if Robot::parse(name).is_some() => {
+                if self.cars.is_some() || self.distance.is_some() {
+                    return Err("--cars and --distance apply to car-racing only".into());
+                }
+                mujoco_world(Robot::parse(name).expect("matched above"), self.max_steps)?
+            }
+            other => return Err(format!("unknown environment '{other}' (expected {ENVIRONMENTS})")),
         };
         let defaults = match &world {
             World::MountainCar(_) => PlannerSettings::mountain_car(method),
             World::CarRacing(c) => PlannerSettings::car_racing(method, c.num_cars()),
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => PlannerSettings::mujoco(method, e.robot().action_dim()),
         };
         let settings = self.apply(defaults)?;
         let shape = world.shape();
@@ -199,6 +251,8 @@ impl CellSpec {
         let tag = match &world {
             World::MountainCar(_) => "mc".to_string(),
             World::CarRacing(c) => format!("cars{}", c.num_cars()),
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => e.robot().name().to_string(),
         };
         let coarse = if self.distance.as_deref() == Some("coarse") { "-coarse" } else { "" };
         let id = self.id.clone().unwrap_or_else(|| {
@@ -557,7 +611,7 @@ pub fn run_jobs(
 }
 
 /// The built-in sweeps: (name, what it reproduces).
-pub const PRESETS: [(&str, &str); 8] = [
+pub const PRESETS: [(&str, &str); 10] = [
     ("smoke", "a few seconds of MountainCar and a short car cell: checks the pipeline end to end"),
     (
         "fig2-mountain-car",
@@ -575,7 +629,16 @@ pub const PRESETS: [(&str, &str); 8] = [
         "Table I again with the reference's coarse 48-point track distance, which the paper's runs used",
     ),
     ("cars-5-6", "paper §V-B: 5 and 6 cars, MPPI up to 6000 samples against CE and CMA-ES at 1500, 25 trials"),
+    (
+        "table2-half-cheetah",
+        "paper Table II: HalfCheetah-v4 (MuJoCo), MPPI K = 250…3000 against CE at the same K·L, 10 trials of 250 steps",
+    ),
+    ("table2-ant", "paper Table II: Ant-v4 (MuJoCo), the same cells as HalfCheetah, 10 trials of 250 steps"),
 ];
+
+/// Table II's cells: MPPI with K = K·L, and MPOPI-CE with the paper's (K, L) at each budget.
+pub const TABLE2_CELLS: [(usize, usize, usize); 5] =
+    [(250, 50, 5), (500, 100, 5), (1000, 125, 8), (1500, 150, 10), (3000, 200, 15)];
 
 /// The MPOPI methods (every method but MPPI).
 const MPOPI: [&str; 5] = ["mu", "mu-sigma", "pmc", "ce", "cma"];
@@ -657,6 +720,13 @@ pub fn preset(name: &str) -> Result<Spec, String> {
                 cells.extend(["ce", "cma"].map(|m| cell("car-racing", Some(cars), m, 150, 10)));
             }
             (25, cells)
+        }
+        "table2-half-cheetah" | "table2-ant" => {
+            let env = if name == "table2-ant" { "ant" } else { "half-cheetah" };
+            let mut cells: Vec<CellSpec> =
+                TABLE2_CELLS.iter().map(|&(e, _, _)| cell(env, None, "mppi", e, 1)).collect();
+            cells.extend(TABLE2_CELLS.iter().map(|&(_, k, l)| cell(env, None, "ce", k, l)));
+            (10, cells)
         }
         _ => unreachable!("every name in PRESETS has a case"),
     };

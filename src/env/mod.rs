@@ -8,6 +8,7 @@
 
 pub mod car;
 pub mod mountain_car;
+pub mod mujoco;
 pub mod point_mass;
 
 /// A named scalar outcome of one episode (e.g. `steps`, `max_speed`), for tables and JSON.

@@ -221,13 +221,15 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
     } else {
         match budget_v.as_f64() {
             Some(x) if x.is_finite() && x > 0.0 && x <= MAX_TIME_BUDGET_MS => Some(x),
-            _ => return Err(ConfigError::top(
-                "time_budget_ms",
-                format!(
+            _ => {
+                return Err(ConfigError::top(
+                    "time_budget_ms",
+                    format!(
                     "invalid time_budget_ms: got {}, expected a number of milliseconds in (0, {MAX_TIME_BUDGET_MS}]",
                     describe(&budget_v)
                 ),
-            )),
+                ))
+            }
         }
     };
 

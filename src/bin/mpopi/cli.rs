@@ -45,7 +45,7 @@ enum Command {
 #[derive(Args)]
 #[command(allow_negative_numbers = true)]
 struct RunArgs {
-    /// The world: mountain-car or car-racing.
+    /// The world: mountain-car, car-racing, or (built with the mujoco feature) half-cheetah or ant.
     #[arg(long, value_parser = parse_env)]
     env: String,
     /// Cars raced together, 1 to 6 (car-racing only) [default: 1].
@@ -220,8 +220,8 @@ fn numbers(text: &str) -> Result<Numbers, String> {
 
 fn parse_env(text: &str) -> Result<String, String> {
     match text {
-        "mountain-car" | "car-racing" => Ok(text.to_string()),
-        other => Err(format!("unknown environment '{other}' (expected mountain-car or car-racing)")),
+        "mountain-car" | "car-racing" | "half-cheetah" | "ant" => Ok(text.to_string()),
+        other => Err(format!("unknown environment '{other}' (expected {})", sweep::ENVIRONMENTS)),
     }
 }
 

@@ -1,0 +1,120 @@
+//! MuJoCo worlds of the paper's Table II: gymnasium's HalfCheetah-v4 and Ant-v4.
+//!
+//! This module holds what both simulators share: the two robots' model files, action boxes and
+//! reward rules (gymnasium v4, frame_skip 5, reset noise 0, Ant without termination). The
+//! simulation itself is MuJoCo's: natively the C library through `mujoco-rs` ([`native`], behind
+//! the `mujoco` cargo feature), in the page the official WebAssembly build driven from the
+//! worker. Either one reports, per control step, the [`Reading`] before and after its
+//! `frame_skip` substeps, and [`Robot::reward`] turns that into the step's reward.
+//!
+//! Model files: `data/mujoco/*.xml`, byte-exact from gymnasium 1.4.0 (MIT, © 2016 OpenAI,
+//! © 2022 Farama Foundation; `data/mujoco/gymnasium-LICENSE.txt`).
+
+#[cfg(all(feature = "mujoco", not(target_arch = "wasm32")))]
+pub mod native;
+
+/// Control steps of one Table II episode (the paper's 250).
+pub const EPISODE_STEPS: usize = 250;
+
+/// MuJoCo substeps per control step (gymnasium v4's `frame_skip` for both robots).
+pub const FRAME_SKIP: usize = 5;
+
+/// One of the two Table II robots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Robot {
+    /// HalfCheetah-v4: a planar runner, 6 motors, reward = forward speed − 0.1·|a|².
+    HalfCheetah,
+    /// Ant-v4: a quadruped, 8 motors, reward = forward speed + healthy − 0.5·|a|².
+    Ant,
+}
+
+/// What a simulator reads off its state for the reward: the forward position and health.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reading {
+    /// HalfCheetah: `qpos[0]`; Ant: the torso body's `xpos[0]` as MuJoCo leaves it after the step.
+    pub x: f64,
+    /// Every entry of (qpos, qvel) is finite and, for Ant, 0.2 ≤ qpos[2] ≤ 1.0.
+    pub healthy: bool,
+}
+
+impl Robot {
+    /// Both robots, in the order the CLI lists them.
+    pub const ALL: [Robot; 2] = [Robot::HalfCheetah, Robot::Ant];
+
+    /// The environment's name on the command line and in result lines.
+    pub fn name(self) -> &'static str {
+        match self {
+            Robot::HalfCheetah => "half-cheetah",
+            Robot::Ant => "ant",
+        }
+    }
+
+    /// The robot for a CLI name, if it is one.
+    pub fn parse(name: &str) -> Option<Robot> {
+        Robot::ALL.into_iter().find(|r| r.name() == name)
+    }
+
+    /// The model file (MJCF XML) as gymnasium ships it.
+    pub fn model_xml(self) -> &'static str {
+        match self {
+            Robot::HalfCheetah => include_str!("../../../data/mujoco/half_cheetah.xml"),
+            Robot::Ant => include_str!("../../../data/mujoco/ant.xml"),
+        }
+    }
+
+    /// Number of motors m (= the action dimension).
+    pub fn action_dim(self) -> usize {
+        match self {
+            Robot::HalfCheetah => 6,
+            Robot::Ant => 8,
+        }
+    }
+
+    /// Weight of the control cost Σa² in the reward.
+    pub fn ctrl_cost_weight(self) -> f64 {
+        match self {
+            Robot::HalfCheetah => 0.1,
+            Robot::Ant => 0.5,
+        }
+    }
+
+    /// Whether (qpos, qvel) is a healthy state: finite, and for Ant a torso height in [0.2, 1.0].
+    pub fn healthy(self, qpos: &[f64], qvel: &[f64]) -> bool {
+        let finite = qpos.iter().chain(qvel).all(|v| v.is_finite());
+        match self {
+            Robot::HalfCheetah => finite,
+            Robot::Ant => finite && (0.2..=1.0).contains(&qpos[2]),
+        }
+    }
+
+    /// The reward of one control step of length `dt` with `action` (as given to the step),
+    /// in gymnasium v4's order of operations.
+    pub fn reward(self, before: Reading, after: Reading, dt: f64, action: &[f64]) -> f64 {
+        let x_velocity = (after.x - before.x) / dt;
+        let ctrl_cost = self.ctrl_cost_weight() * sum_of_squares(action);
+        match self {
+            Robot::HalfCheetah => x_velocity - ctrl_cost,
+            Robot::Ant => (x_velocity + if after.healthy { 1.0 } else { 0.0 }) - ctrl_cost,
+        }
+    }
+}
+
+/// Σ a² summed as numpy's `np.sum(np.square(a))` does for these lengths (pairwise: eight
+/// partial sums for 8 or more values, a plain loop below), so rewards match gymnasium's bits.
+pub fn sum_of_squares(a: &[f64]) -> f64 {
+    if a.len() < 8 {
+        return a.iter().fold(0.0, |s, v| s + v * v);
+    }
+    let mut r = [0.0; 8];
+    let whole = a.len() - a.len() % 8;
+    for block in a[..whole].chunks_exact(8) {
+        for (ri, v) in r.iter_mut().zip(block) {
+            *ri += v * v;
+        }
+    }
+    let mut s = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+    for v in &a[whole..] {
+        s += v * v;
+    }
+    s
+}

@@ -1,0 +1,239 @@
+//! The Table II robots simulated by MuJoCo's C library (3.3.7, through `mujoco-rs`).
+//!
+//! [`MujocoEnv`] owns one `MjData`, the real simulator. A batch of rollouts copies that data
+//! whole (`mj_copyData`: positions, velocities, warm start, everything) into a scratch `MjData`
+//! per worker and steps it, so a rollout of the actions that are then applied predicts the real
+//! run to the bit. Samples roll out in parallel, one task per sample on the caller's rayon pool;
+//! each sample depends only on the start state and its controls, so results do not depend on
+//! the thread count.
+
+use super::{Reading, Robot, EPISODE_STEPS, FRAME_SKIP};
+use crate::env::{Environment, Metric};
+use mujoco_rs::prelude::{MjData, MjModel, MjtObj};
+use rayon::prelude::*;
+use std::sync::{Arc, Mutex};
+
+/// Simulator data over a shared model.
+type Data = MjData<Arc<MjModel>>;
+
+/// HalfCheetah-v4 or Ant-v4 as an [`Environment`], on native MuJoCo.
+pub struct MujocoEnv {
+    robot: Robot,
+    model: Arc<MjModel>,
+    data: Data,
+    torso: usize,
+    dt: f64,
+    max_steps: usize,
+    steps: usize,
+    start_x: f64,
+    healthy_steps: usize,
+    /// Scratch simulators for rollouts, shared by every clone (taken and given back per sample).
+    scratch: Arc<Mutex<Vec<Data>>>,
+}
+
+impl Clone for MujocoEnv {
+    fn clone(&self) -> Self {
+        MujocoEnv {
+            robot: self.robot,
+            model: self.model.clone(),
+            data: self.data.clone(),
+            torso: self.torso,
+            dt: self.dt,
+            max_steps: self.max_steps,
+            steps: self.steps,
+            start_x: self.start_x,
+            healthy_steps: self.healthy_steps,
+            scratch: self.scratch.clone(),
+        }
+    }
+}
+
+impl std::fmt::Debug for MujocoEnv {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "MujocoEnv({}, step {} of {})", self.robot.name(), self.steps, self.max_steps)
+    }
+}
+
+impl MujocoEnv {
+    /// Loads the robot's model and resets it (a 250-step episode).
+    pub fn new(robot: Robot) -> Result<MujocoEnv, String> {
+        let model = MjModel::from_xml_string(robot.model_xml())
+            .map_err(|e| format!("MuJoCo could not load the {} model: {e}", robot.name()))?;
+        let model = Arc::new(model);
+        let torso = model.name_to_id(MjtObj::mjOBJ_BODY, "torso");
+        if torso < 0 || model.ffi().nu as usize != robot.action_dim() {
+            return Err(format!("the {} model lacks its torso or has the wrong number of motors", robot.name()));
+        }
+        let dt = model.opt().timestep * FRAME_SKIP as f64;
+        let data = MjData::new(model.clone());
+        let mut env = MujocoEnv {
+            robot,
+            model,
+            data,
+            torso: torso as usize,
+            dt,
+            max_steps: EPISODE_STEPS,
+            steps: 0,
+            start_x: 0.0,
+            healthy_steps: 0,
+            scratch: Arc::new(Mutex::new(Vec::new())),
+        };
+        env.reset(0);
+        Ok(env)
+    }
+
+    /// The same world with another episode cap (control steps).
+    pub fn with_max_steps(mut self, max_steps: usize) -> MujocoEnv {
+        self.max_steps = max_steps;
+        self
+    }
+
+    /// Which robot this is.
+    pub fn robot(&self) -> Robot {
+        self.robot
+    }
+
+    /// The episode cap in control steps.
+    pub fn max_steps(&self) -> usize {
+        self.max_steps
+    }
+
+    /// Generalised positions qpos of the real simulator.
+    pub fn qpos(&self) -> &[f64] {
+        self.data.qpos()
+    }
+
+    /// Generalised velocities qvel of the real simulator.
+    pub fn qvel(&self) -> &[f64] {
+        self.data.qvel()
+    }
+
+    /// Whether the current state is healthy (always, for HalfCheetah, while finite).
+    pub fn healthy(&self) -> bool {
+        self.robot.healthy(self.data.qpos(), self.data.qvel())
+    }
+
+    /// Seconds per control step (the model's timestep × frame_skip = 0.05).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Applies `action` for one control step on `data` and returns the reward.
+    fn advance(robot: Robot, torso: usize, dt: f64, data: &mut Data, action: &[f64]) -> f64 {
+        let before = reading(robot, torso, data);
+        data.ctrl_mut().copy_from_slice(action);
+        for _ in 0..FRAME_SKIP {
+            data.step();
+        }
+        let after = reading(robot, torso, data);
+        robot.reward(before, after, dt, action)
+    }
+
+    /// A scratch simulator holding an exact copy of the real one.
+    fn scratch_copy(&self) -> Data {
+        let taken = self.scratch.lock().expect("no rollout panics holding the pool").pop();
+        let mut sim = taken.unwrap_or_else(|| MjData::new(self.model.clone()));
+        self.data.copy_to(&mut sim);
+        sim
+    }
+}
+
+/// The reward's reading of `data`: forward position and health.
+fn reading(robot: Robot, torso: usize, data: &Data) -> Reading {
+    let x = match robot {
+        Robot::HalfCheetah => data.qpos()[0],
+        Robot::Ant => data.xpos()[torso][0],
+    };
+    Reading { x, healthy: robot.healthy(data.qpos(), data.qvel()) }
+}
+
+/// Appends the torso's position (x, y, z) to `out`.
+fn torso_trace(torso: usize, data: &Data, out: &mut Vec<f32>) {
+    out.extend(data.xpos()[torso].iter().map(|&v| v as f32));
+}
+
+impl Environment for MujocoEnv {
+    fn action_dim(&self) -> usize {
+        self.robot.action_dim()
+    }
+
+    fn action_bounds(&self, _channel: usize) -> (f64, f64) {
+        (-1.0, 1.0)
+    }
+
+    /// gymnasium's reset with reset noise 0: `mj_resetData`, then `mj_forward`. The seed is unused.
+    fn reset(&mut self, _seed: u64) {
+        self.data.reset();
+        self.data.forward();
+        self.steps = 0;
+        self.healthy_steps = 0;
+        self.start_x = reading(self.robot, self.torso, &self.data).x;
+    }
+
+    fn step(&mut self, action: &[f64]) -> f64 {
+        let r = Self::advance(self.robot, self.torso, self.dt, &mut self.data, action);
+        self.steps += 1;
+        if self.healthy() {
+            self.healthy_steps += 1;
+        }
+        r
+    }
+
+    fn done(&self) -> bool {
+        self.steps >= self.max_steps
+    }
+
+    /// HalfCheetah cannot fail; Ant succeeds when it stayed healthy at every step.
+    fn success(&self) -> bool {
+        self.healthy_steps == self.steps
+    }
+
+    fn trace_len(&self) -> usize {
+        3
+    }
+
+    fn trace(&self, out: &mut Vec<f32>) {
+        torso_trace(self.torso, &self.data, out);
+    }
+
+    fn metrics(&self) -> Vec<Metric> {
+        let distance = reading(self.robot, self.torso, &self.data).x - self.start_x;
+        let time = self.steps as f64 * self.dt;
+        vec![
+            Metric { name: "forward_distance", value: Some(distance) },
+            Metric { name: "mean_forward_speed", value: (self.steps > 0).then(|| distance / time) },
+            Metric { name: "healthy_steps", value: Some(self.healthy_steps as f64) },
+        ]
+    }
+
+    fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
+        let m = self.robot.action_dim();
+        let per_sample = horizon * m;
+        let trace_len = if traces.is_some() { horizon * 3 } else { 0 };
+        let mut sample_traces = vec![0.0f32; costs.len() * trace_len];
+        let (robot, torso, dt) = (self.robot, self.torso, self.dt);
+        let roll = |((cost, u), out): ((&mut f64, &[f64]), &mut [f32])| {
+            let mut sim = self.scratch_copy();
+            let mut total = 0.0;
+            let mut trace = Vec::with_capacity(out.len());
+            for t in 0..horizon {
+                total -= Self::advance(robot, torso, dt, &mut sim, &u[t * m..(t + 1) * m]);
+                if !out.is_empty() {
+                    torso_trace(torso, &sim, &mut trace);
+                }
+            }
+            out.copy_from_slice(&trace);
+            *cost = total;
+            self.scratch.lock().expect("no rollout panics holding the pool").push(sim);
+        };
+        let chunk_traces: Vec<&mut [f32]> = if trace_len == 0 {
+            costs.iter().map(|_| &mut [][..]).collect()
+        } else {
+            sample_traces.chunks_mut(trace_len).collect()
+        };
+        costs.par_iter_mut().zip(controls.par_chunks(per_sample)).zip(chunk_traces).for_each(roll);
+        if let Some(out) = traces {
+            out.extend_from_slice(&sample_traces);
+        }
+    }
+}

@@ -1,0 +1,137 @@
+//! The Table II robots on native MuJoCo (feature `mujoco`): the model files, rewards against
+//! gymnasium's, the exact state copy behind every rollout, and independence of the thread count.
+#![cfg(feature = "mujoco")]
+
+use mpopi::env::mujoco::native::MujocoEnv;
+use mpopi::env::mujoco::Robot;
+use mpopi::env::Environment;
+use mpopi::experiment::{run_trial, with_threads};
+use mpopi::{Method, Planner, PlannerSettings};
+use serde_json::Value;
+use sha2::{Digest, Sha256};
+
+const FIXTURE: &str = include_str!("data/mujoco-gymnasium.json");
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array().expect("array").iter().map(|x| x.as_f64().expect("number")).collect()
+}
+
+#[test]
+fn model_files_are_gymnasiums_byte_for_byte() {
+    for (robot, sha) in [
+        (Robot::HalfCheetah, "11797a5d69e8ac955e89ca6fdd3a0087f1c990094fda401ac51420de1b6c5494"),
+        (Robot::Ant, "cd5f83ef0ea35b0969e65d360c5bacd5b74ccaef6b27e4433b5168c605e3e2be"),
+    ] {
+        let digest = Sha256::digest(robot.model_xml().as_bytes());
+        let hex: String = digest.iter().map(|b| format!("{b:02x}")).collect();
+        assert_eq!(hex, sha, "{} model file changed", robot.name());
+    }
+}
+
+/// Replays the fixture's actions and returns the largest |reward − gymnasium's| and
+/// |qpos − gymnasium's| over all steps, and the health flags.
+fn replay(robot: Robot) -> (f64, f64, Vec<bool>, Vec<bool>) {
+    let fixture: Value = serde_json::from_str(FIXTURE).expect("fixture JSON");
+    let rec = &fixture[robot.name()];
+    let mut env = MujocoEnv::new(robot).expect("model loads");
+    let (mut reward_err, mut qpos_err) = (0.0f64, 0.0f64);
+    let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+    let steps = rec["actions"].as_array().expect("actions");
+    assert_eq!(steps.len(), 60);
+    for (t, action) in steps.iter().enumerate() {
+        let r = env.step(&floats(action));
+        reward_err = reward_err.max((r - rec["rewards"][t].as_f64().unwrap()).abs());
+        for (a, b) in env.qpos().iter().zip(floats(&rec["qpos"][t])) {
+            qpos_err = qpos_err.max((a - b).abs());
+        }
+        ours.push(env.healthy());
+        theirs.push(rec["healthy"][t].as_bool().unwrap());
+    }
+    (reward_err, qpos_err, ours, theirs)
+}
+
+#[test]
+fn half_cheetah_rewards_and_qpos_match_gymnasium() {
+    let (reward_err, qpos_err, _, _) = replay(Robot::HalfCheetah);
+    assert!(reward_err <= 1e-9 && qpos_err <= 1e-9, "reward error {reward_err:e}, qpos error {qpos_err:e}");
+}
+
+#[test]
+fn ant_rewards_qpos_and_health_match_gymnasium() {
+    let (reward_err, qpos_err, ours, theirs) = replay(Robot::Ant);
+    assert!(reward_err <= 1e-9 && qpos_err <= 1e-9, "reward error {reward_err:e}, qpos error {qpos_err:e}");
+    assert_eq!(ours, theirs);
+    assert!(theirs.contains(&false), "the fixture covers unhealthy steps");
+}
+
+/// A rollout of a control sequence predicts the real steps of the same controls to the bit: it
+/// starts from an exact copy of the simulator (warm start included), mid-episode.
+#[test]
+fn a_rollout_predicts_the_real_run_to_the_bit() {
+    for robot in Robot::ALL {
+        let m = robot.action_dim();
+        let mut env = MujocoEnv::new(robot).unwrap();
+        for t in 0..7 {
+            let a: Vec<f64> = (0..m).map(|j| (0.7 * t as f64 + j as f64).sin()).collect();
+            env.step(&a);
+        }
+        let horizon = 12;
+        let controls: Vec<f64> = (0..2 * horizon * m).map(|i| (0.37 * i as f64).cos()).collect();
+        let mut costs = [0.0; 2];
+        let mut traces = Vec::new();
+        env.rollout(&controls, horizon, &mut costs, Some(&mut traces));
+        for (k, &cost) in costs.iter().enumerate() {
+            let mut real = env.clone();
+            let (mut total, mut trace) = (0.0, Vec::new());
+            for t in 0..horizon {
+                total -= real.step(&controls[(k * horizon + t) * m..(k * horizon + t + 1) * m]);
+                real.trace(&mut trace);
+            }
+            assert_eq!(cost.to_bits(), total.to_bits(), "{} sample {k}", robot.name());
+            assert_eq!(&traces[k * horizon * 3..(k + 1) * horizon * 3], &trace[..]);
+        }
+        assert_eq!(costs, {
+            let mut again = [0.0; 2];
+            env.rollout(&controls, horizon, &mut again, None);
+            again
+        });
+    }
+}
+
+/// The planner's steps and a whole short trial give the same bits on 1 and 2 threads.
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    for (robot, method, k, l) in [(Robot::HalfCheetah, Method::Ce, 50, 3), (Robot::Ant, Method::Mppi, 70, 1)] {
+        let env = MujocoEnv::new(robot).unwrap().with_max_steps(3);
+        let mut settings = PlannerSettings::mujoco(method, robot.action_dim());
+        settings.samples = k;
+        settings.ais_iterations = l;
+        settings.horizon = 10;
+        let one = with_threads(1, || run_trial(&env, &settings, 7, 0).unwrap());
+        let two = with_threads(2, || run_trial(&env, &settings, 7, 0).unwrap());
+        assert_eq!(one.digest, two.digest, "{}", robot.name());
+        assert_eq!(one.total_reward.to_bits(), two.total_reward.to_bits());
+        let mut p = Planner::new(&env, settings.clone(), 3).unwrap();
+        let a1 = with_threads(1, || p.plan(&env).to_vec());
+        let mut q = Planner::new(&env, settings, 3).unwrap();
+        let a2 = with_threads(2, || q.plan(&env).to_vec());
+        assert_eq!(a1, a2);
+    }
+}
+
+#[test]
+fn an_episode_is_250_steps_and_reports_its_distance() {
+    let mut env = MujocoEnv::new(Robot::HalfCheetah).unwrap();
+    let mut steps = 0;
+    while !env.done() {
+        env.step(&[0.3, -0.2, 0.1, 0.0, 0.5, -0.4]);
+        steps += 1;
+    }
+    assert_eq!(steps, 250);
+    let metrics = env.metrics();
+    let distance = metrics.iter().find(|m| m.name == "forward_distance").unwrap().value.unwrap();
+    assert!(distance.is_finite() && distance != 0.0);
+    env.reset(5);
+    assert!(!env.done());
+    assert_eq!(env.qpos()[0], 0.0);
+}
