@@ -15,7 +15,7 @@ use crate::env::mountain_car::{self, MountainCar};
 #[cfg(feature = "mujoco")]
 use crate::env::mujoco::native::MujocoEnv;
 use crate::env::mujoco::Robot;
-use crate::env::Metric;
+use crate::env::{Environment, Metric};
 use crate::experiment::{run_trial_disturbed, trial_seed, TrialResult};
 use crate::settings::{Method, PlannerSettings};
 use serde::{Deserialize, Serialize};
@@ -141,6 +141,62 @@ impl World {
             World::CarRacing(c) => Shape { action_dim: 2 * c.num_cars(), bodies: c.num_cars(), trace_len: 0 },
             #[cfg(feature = "mujoco")]
             World::Mujoco(e) => Shape { action_dim: e.robot().action_dim(), bodies: 1, trace_len: 0 },
+        }
+    }
+
+    /// Whether this is a MuJoCo world (whose simulator clamps controls itself).
+    pub fn is_mujoco(&self) -> bool {
+        match self {
+            World::MountainCar(_) | World::CarRacing(_) => false,
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(_) => true,
+        }
+    }
+
+    /// Bounds of action channel `c`.
+    pub fn action_bounds(&self, c: usize) -> (f64, f64) {
+        match self {
+            World::MountainCar(e) => e.action_bounds(c),
+            World::CarRacing(e) => e.action_bounds(c),
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => e.action_bounds(c),
+        }
+    }
+
+    /// Restarts the episode from the reset state of `seed`.
+    pub fn reset(&mut self, seed: u64) {
+        match self {
+            World::MountainCar(e) => e.reset(seed),
+            World::CarRacing(e) => e.reset(seed),
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => e.reset(seed),
+        }
+    }
+
+    /// Applies one action and returns the reward (`mpopi rollout`).
+    pub fn step(&mut self, action: &[f64]) -> f64 {
+        match self {
+            World::MountainCar(e) => e.step(action),
+            World::CarRacing(e) => e.step(action),
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => e.step(action),
+        }
+    }
+
+    /// The full state as named JSON fields: MountainCar `position`, `velocity`; car racing
+    /// `cars` ([x, y, ψ, V_x, V_y, r, δ, pedal] per car); MuJoCo `qpos`, `qvel` (and Ant `healthy`).
+    pub fn state_fields(&self) -> Vec<(&'static str, Value)> {
+        match self {
+            World::MountainCar(e) => vec![("position", json!(e.position)), ("velocity", json!(e.velocity))],
+            World::CarRacing(e) => vec![("cars", json!(e.cars().iter().map(|c| c.to_array()).collect::<Vec<_>>()))],
+            #[cfg(feature = "mujoco")]
+            World::Mujoco(e) => {
+                let mut v = vec![("qpos", json!(e.qpos())), ("qvel", json!(e.qvel()))];
+                if e.robot() == Robot::Ant {
+                    v.push(("healthy", json!(e.healthy())));
+                }
+                v
+            }
         }
     }
 

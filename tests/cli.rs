@@ -253,3 +253,75 @@ fn sigma_takes_one_value_one_per_channel_or_a_pair_per_car() {
     assert_eq!(code, 2);
     assert!(err.contains("--sigma: got 3 values, expected 1 or 4"), "{err}");
 }
+
+/// Writes `text` to a fresh file in the system's temporary folder and returns its path.
+fn temp_file(name: &str, text: &str) -> String {
+    let path = std::env::temp_dir().join(format!("mpopi-cli-{}-{name}", std::process::id()));
+    std::fs::write(&path, text).expect("temp file");
+    path.to_string_lossy().into()
+}
+
+#[test]
+fn rollout_prints_the_state_after_every_step() {
+    let file = temp_file("mc.json", "[[1.0], [-0.5], [0.25]]");
+    let (code, out, err) = mpopi(&["rollout", "--env", "mountain-car", "--seed", "3", "--actions", &file, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 3);
+    // The same actions stepped through the library give the same bits.
+    use mpopi::env::mountain_car::MountainCar;
+    use mpopi::env::Environment;
+    let mut env = MountainCar::new();
+    env.reset(3);
+    for (line, a) in lines.iter().zip([1.0, -0.5, 0.25]) {
+        let r = env.step(&[a]);
+        assert_eq!(line["reward"].as_f64().unwrap().to_bits(), r.to_bits());
+        assert_eq!(line["position"].as_f64().unwrap().to_bits(), env.position.to_bits());
+        assert_eq!(line["velocity"].as_f64().unwrap().to_bits(), env.velocity.to_bits());
+    }
+    let file = temp_file("car.json", "[[0.5, 0.1], [0.5, -0.1]]");
+    let (code, _, err) = mpopi(&["rollout", "--env", "car-racing", "--cars", "2", "--actions", &file]);
+    assert_eq!(code, 2);
+    assert!(err.contains("got 2 action values, expected 4 for car-racing"), "two cars take four values: {err}");
+    let file = temp_file("car2.json", "[[0.5, 0.1, 0.2, 0.0]]");
+    let (code, out, _) = mpopi(&["rollout", "--env", "car-racing", "--cars", "2", "--actions", &file, "--json"]);
+    assert_eq!(code, 0);
+    let line: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert_eq!(line["cars"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn rollout_refuses_bad_action_files_with_a_clear_message() {
+    let cases = [
+        ("[[0.1, 0.2]]", "step 1: got 2 action values, expected 1 for mountain-car"),
+        ("[[0.1], [\"x\"]]", "step 2, channel 0: \"x\" is not a finite number"),
+        ("[[NaN]]", "expected a JSON array of per-step action arrays"),
+        ("[[1e999]]", "expected a JSON array of per-step action arrays"),
+        ("[[0.1], [1.5]]", "step 2, channel 0: 1.5 is outside the action box [-1, 1]"),
+        ("{\"a\": 1}", "expected a JSON array of per-step action arrays"),
+    ];
+    for (i, (text, expected)) in cases.into_iter().enumerate() {
+        let file = temp_file(&format!("bad{i}.json"), text);
+        let (code, out, err) = mpopi(&["rollout", "--env", "mountain-car", "--actions", &file]);
+        assert_eq!((code, out.as_str()), (2, ""), "{text}");
+        assert!(err.contains(expected), "{text}: stderr {err:?} lacks {expected:?}");
+    }
+    let (code, _, err) = mpopi(&["rollout", "--env", "mountain-car", "--actions", "/no/such/file.json"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read actions file /no/such/file.json"), "{err}");
+}
+
+/// Built without the `mujoco` feature, the MuJoCo worlds say how to get them and exit 2.
+#[cfg(not(feature = "mujoco"))]
+#[test]
+fn mujoco_worlds_without_the_feature_say_how_to_build_them() {
+    for args in [
+        &["run", "--env", "half-cheetah", "--planner", "ce"][..],
+        &["rollout", "--env", "ant", "--actions", "-"][..],
+        &["sweep", "--preset", "table2-ant", "--out", "/tmp/mpopi-no-mujoco"][..],
+    ] {
+        let (code, out, err) = mpopi(args);
+        assert_eq!((code, out.as_str()), (2, ""), "{args:?}");
+        assert!(err.contains("built without MuJoCo") && err.contains("--features mujoco"), "{args:?}: {err}");
+    }
+}

@@ -135,3 +135,51 @@ fn an_episode_is_250_steps_and_reports_its_distance() {
     assert!(!env.done());
     assert_eq!(env.qpos()[0], 0.0);
 }
+
+/// `mpopi rollout` replays gymnasium's action sequence and prints its rewards, qpos, qvel and
+/// (Ant) health step by step.
+#[test]
+fn the_rollout_command_replays_gymnasiums_actions() {
+    let fixture: Value = serde_json::from_str(FIXTURE).expect("fixture JSON");
+    for robot in Robot::ALL {
+        let rec = &fixture[robot.name()];
+        let path = std::env::temp_dir().join(format!("mpopi-mujoco-{}-{}.json", std::process::id(), robot.name()));
+        std::fs::write(&path, rec["actions"].to_string()).unwrap();
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mpopi"))
+            .args(["rollout", "--env", robot.name(), "--json", "--actions"])
+            .arg(&path)
+            .output()
+            .expect("mpopi runs");
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let lines: Vec<Value> =
+            String::from_utf8(out.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(lines.len(), 60);
+        for (t, line) in lines.iter().enumerate() {
+            assert_eq!(line["step"], t + 1);
+            assert!((line["reward"].as_f64().unwrap() - rec["rewards"][t].as_f64().unwrap()).abs() <= 1e-9);
+            for key in ["qpos", "qvel"] {
+                for (a, b) in floats(&line[key]).iter().zip(floats(&rec[key][t])) {
+                    assert!((a - b).abs() <= 1e-9, "{} step {} {key}: {a} vs {b}", robot.name(), t + 1);
+                }
+            }
+            match robot {
+                Robot::Ant => assert_eq!(line["healthy"], rec["healthy"][t]),
+                Robot::HalfCheetah => assert!(line.get("healthy").is_none()),
+            }
+        }
+    }
+}
+
+#[test]
+fn the_rollout_command_refuses_a_wrong_length_and_a_missing_file() {
+    let path = std::env::temp_dir().join(format!("mpopi-mujoco-{}-short.json", std::process::id()));
+    std::fs::write(&path, "[[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]]").unwrap();
+    for (args, expected) in [
+        (vec!["--env", "half-cheetah", "--actions", path.to_str().unwrap()], "got 7 action values, expected 6"),
+        (vec!["--env", "ant", "--actions", "/no/such/actions.json"], "cannot read actions file"),
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mpopi")).arg("rollout").args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&out.stderr).contains(expected));
+    }
+}

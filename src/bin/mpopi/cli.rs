@@ -1,6 +1,6 @@
 //! The command line's arguments (clap derive) and what each command does with them.
 
-use crate::{bench, output};
+use crate::{bench, output, rollout};
 use clap::{Args, CommandFactory, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use mpopi::experiment::{Summary, TrialResult};
@@ -31,6 +31,8 @@ enum Command {
     Sweep(SweepArgs),
     /// Merge a sweep folder's JSON lines (any set of shards) into Markdown and CSV tables and SVG plots.
     Report(ReportArgs),
+    /// Replay a given action sequence from the reset state and print the state after every step.
+    Rollout(RolloutArgs),
     /// Time every method per control step (batched vs reference rollouts, 1 thread vs all).
     Bench(BenchArgs),
     /// Print a shell completion script (e.g. `mpopi completions bash > /etc/bash_completion.d/mpopi`).
@@ -167,6 +169,31 @@ struct ReportArgs {
     out: Option<PathBuf>,
 }
 
+/// `mpopi rollout`: a world and a file of actions.
+#[derive(Args)]
+#[command(after_help = "The file holds a JSON array of per-step action arrays, e.g. [[0.1, -0.2], [0.0, 0.3]]. \
+Each line gives `step` (steps taken), `reward` and the state: qpos, qvel (and Ant's healthy) for the MuJoCo \
+worlds, position and velocity for MountainCar, [x, y, psi, vx, vy, r, delta, pedal] per car for car racing. \
+MuJoCo worlds take actions as given (MuJoCo clamps the controls, the control cost uses the given values, as \
+gymnasium); the others refuse values outside their action box.")]
+struct RolloutArgs {
+    /// The world: mountain-car, car-racing, half-cheetah or ant.
+    #[arg(long, value_parser = parse_env)]
+    env: String,
+    /// Cars (car-racing only) [default: 1].
+    #[arg(long, value_name = "N", value_parser = number::<usize>)]
+    cars: Option<usize>,
+    /// The reset's seed (MountainCar's start position; the others start deterministically).
+    #[arg(long, value_name = "S", default_value_t = 1, value_parser = number::<u64>)]
+    seed: u64,
+    /// The actions file (`-` for standard input).
+    #[arg(long, value_name = "FILE")]
+    actions: PathBuf,
+    /// One JSON line per step, every float exactly (serde_json round-trips them).
+    #[arg(long)]
+    json: bool,
+}
+
 /// `mpopi bench`: how long and on how many threads.
 #[derive(Args)]
 struct BenchArgs {
@@ -185,6 +212,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run(a),
         Command::Sweep(a) => sweep(a),
         Command::Report(a) => report(a),
+        Command::Rollout(a) => rollout::rollout(&a.env, a.cars, a.seed, &a.actions, a.json),
         Command::Bench(a) => bench::bench(a.quick, a.threads.unwrap_or_else(cores)),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut Cli::command(), "mpopi", &mut std::io::stdout());
