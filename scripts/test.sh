@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs every test: native (release, so the closed-loop car test runs in full), the smoke sweep
+# Runs every test: native (release, so the closed-loop car test runs in full), the MuJoCo worlds
+# (scripts/mujoco.sh fetches MuJoCo 3.3.7 into .mujoco/ and builds with the feature), the smoke sweep
 # as a Slurm job array merged by mpopi report (scripts/test-slurm.sh), the same core
 # tests as wasm in headless node (wasm-bindgen-test), then the page in headless Chromium.
 # Installs what it needs: the wasm32 target, wasm-bindgen-cli pinned to Cargo.lock's
@@ -9,6 +10,10 @@ cd "$(dirname "$0")/.."
 
 echo "== native tests (release)"
 cargo test --release --tests
+
+echo "== the MuJoCo worlds (feature mujoco, MuJoCo 3.3.7 from PyPI's wheel; digests unchanged by it)"
+bash scripts/mujoco.sh cargo test --release --features mujoco --test mujoco --test cli --test digest --test batched
+bash scripts/mujoco.sh cargo test --release --features mujoco --test results committed_mujoco_lines
 
 echo "== a sweep as a Slurm job array (single-node Slurm; falls back to SLURM_ARRAY_TASK_ID)"
 MPOPI_BIN=target/release/mpopi bash scripts/test-slurm.sh

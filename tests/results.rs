@@ -62,15 +62,46 @@ fn replay(line: &Value) -> TrialResult {
             }
             run_trial_disturbed(&env, &settings, seed, 0, &schedule).unwrap()
         }
+        #[cfg(feature = "mujoco")]
+        name @ ("half-cheetah" | "ant") => {
+            use mpopi::env::mujoco::{native::MujocoEnv, Robot};
+            let env = MujocoEnv::new(Robot::parse(name).unwrap())
+                .unwrap()
+                .with_max_steps(line["max_steps"].as_u64().unwrap() as usize);
+            mpopi::experiment::with_threads(2, || run_trial_disturbed(&env, &settings, seed, 0, &schedule).unwrap())
+        }
         other => panic!("unknown env {other}"),
     }
+}
+
+/// Whether a line is of a MuJoCo world (replayed only with the `mujoco` feature, one line per
+/// sweep: a trial takes about a minute).
+fn is_mujoco(line: &Value) -> bool {
+    matches!(line["env"].as_str(), Some("half-cheetah" | "ant"))
+}
+
+/// The cheapest MuJoCo trial line of each Table II sweep replays to its digest.
+#[cfg(feature = "mujoco")]
+#[test]
+fn committed_mujoco_lines_replay_to_their_digests() {
+    let mut checked = 0;
+    for (sweep, lines) in sweeps().into_iter().filter(|(_, lines)| is_mujoco(&lines[0])) {
+        let line = lines
+            .iter()
+            .min_by(|a, b| a["wall_seconds"].as_f64().unwrap().total_cmp(&b["wall_seconds"].as_f64().unwrap()))
+            .unwrap();
+        let got = format!("{:016x}", replay(line).digest);
+        assert_eq!(got, line["digest"].as_str().unwrap(), "{sweep}: {} trial {}", line["cell"], line["trial"]);
+        checked += 1;
+    }
+    assert!(checked >= 1, "no MuJoCo sweep under results/");
 }
 
 #[test]
 fn committed_trial_lines_replay_to_their_digests() {
     let mut checked = 0;
     let mut wrong = Vec::new();
-    for (sweep, lines) in sweeps() {
+    for (sweep, lines) in sweeps().into_iter().filter(|(_, lines)| !is_mujoco(&lines[0])) {
         let sample: Vec<&Value> = if lines[0]["env"] == "mountain-car" {
             let every = lines.len().div_ceil(MOUNTAIN_CAR_LINES);
             lines.iter().step_by(every).collect()

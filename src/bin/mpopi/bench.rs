@@ -142,8 +142,14 @@ fn distance_share(env: &CarRacing, steps: usize) {
 
 /// Prints the benchmark table: `quick` runs 5 steps per row instead of 20; `all` threads is the
 /// pool the scaling column uses.
-pub fn bench(quick: bool, all: usize) -> Result<(), String> {
+pub fn bench(quick: bool, all: usize, only_mujoco: bool) -> Result<(), String> {
     let steps = if quick { 5 } else { 20 };
+    if only_mujoco {
+        #[cfg(feature = "mujoco")]
+        return mujoco_rows(steps, all);
+        #[cfg(not(feature = "mujoco"))]
+        return Err(format!("--mujoco: {}", mpopi::sweep::MUJOCO_MISSING));
+    }
     println!(
         "mpopi bench: median ms per control step over {steps} closed-loop steps from the start, fastest of {} runs",
         if steps >= 20 { 3 } else { 1 }
@@ -244,6 +250,88 @@ pub fn bench(quick: bool, all: usize) -> Result<(), String> {
             off * 1e3,
             100.0 * (on / off - 1.0)
         );
+    }
+    #[cfg(feature = "mujoco")]
+    mujoco_rows(steps, all)?;
+    Ok(())
+}
+
+/// MuJoCo rows: the planner's control step on 1 and `all` threads beside a bare loop of as many
+/// `mj_step` calls (K·L rollouts of T control steps of 5 substeps, each from a copy of the same
+/// state, controls sin(0.01 i + j)) on as many threads: the physical limit of this build.
+#[cfg(feature = "mujoco")]
+fn mujoco_rows(steps: usize, all: usize) -> Result<(), String> {
+    use mpopi::env::mujoco::{native::MujocoEnv, Robot, FRAME_SKIP};
+    use mujoco_rs::prelude::MjData;
+    println!(
+        "MuJoCo 3.3.7 (native): ms per control step, planner against a bare loop of the same mj_step calls (median of {steps} steps)"
+    );
+    println!(
+        "{:<14} {:<8} {:>7} {:>10} {:>10} {:>9} {:>10} {:>10} {:>9} {:>9}",
+        "robot",
+        "planner",
+        "K x L",
+        "1 thr",
+        "bare 1",
+        "overhead",
+        format!("{all} thr"),
+        format!("bare {all}"),
+        "overhead",
+        "scaling"
+    );
+    for robot in Robot::ALL {
+        let env = MujocoEnv::new(robot)?;
+        for (method, k, l) in [(Method::Mppi, 250, 1), (Method::Ce, 50, 5)] {
+            let s = PlannerSettings {
+                samples: k,
+                ais_iterations: l,
+                ..PlannerSettings::mujoco(method, robot.action_dim())
+            };
+            let times = time_paths(&env, &s, steps, &[BATCHED, Path { threads: all, ..BATCHED }]);
+            let bare = |threads: usize| {
+                let rollouts = k * l;
+                let mut best = f64::INFINITY;
+                for _ in 0..3 {
+                    let t0 = Instant::now();
+                    std::thread::scope(|scope| {
+                        for w in 0..threads {
+                            let env = &env;
+                            scope.spawn(move || {
+                                let mut data = MjData::new(env.model().clone());
+                                for r in (w..rollouts).step_by(threads) {
+                                    env.data().copy_to(&mut data);
+                                    for i in 0..s.horizon {
+                                        for (j, c) in data.ctrl_mut().iter_mut().enumerate() {
+                                            *c = (0.01 * (r * s.horizon + i) as f64 + j as f64).sin();
+                                        }
+                                        for _ in 0..FRAME_SKIP {
+                                            data.step();
+                                        }
+                                    }
+                                }
+                            });
+                        }
+                    });
+                    best = best.min(t0.elapsed().as_secs_f64());
+                }
+                best
+            };
+            let (one, many) = (times[0].0, times[1].0);
+            let (bare_one, bare_many) = (bare(1), bare(all));
+            println!(
+                "{:<14} {:<8} {:>7} {:>10.1} {:>10.1} {:>8.1}% {:>10.1} {:>10.1} {:>8.1}% {:>8.2}x",
+                robot.name(),
+                method.name(),
+                format!("{k}x{l}"),
+                one * 1e3,
+                bare_one * 1e3,
+                100.0 * (one / bare_one - 1.0),
+                many * 1e3,
+                bare_many * 1e3,
+                100.0 * (many / bare_many - 1.0),
+                one / many
+            );
+        }
     }
     Ok(())
 }

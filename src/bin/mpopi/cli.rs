@@ -203,6 +203,10 @@ struct BenchArgs {
     /// Threads for the scaling column [default: every core].
     #[arg(long, value_name = "N", value_parser = number::<usize>)]
     threads: Option<usize>,
+    /// Only the MuJoCo rows (HalfCheetah and Ant; needs the mujoco feature, whose build adds
+    /// them after the other rows).
+    #[arg(long)]
+    mujoco: bool,
 }
 
 /// Parses and runs the command line; usage errors exit with clap's message and code 2.
@@ -213,7 +217,7 @@ pub fn main() -> ExitCode {
         Command::Sweep(a) => sweep(a),
         Command::Report(a) => report(a),
         Command::Rollout(a) => rollout::rollout(&a.env, a.cars, a.seed, &a.actions, a.json),
-        Command::Bench(a) => bench::bench(a.quick, a.threads.unwrap_or_else(cores)),
+        Command::Bench(a) => bench::bench(a.quick, a.threads.unwrap_or_else(cores), a.mujoco),
         Command::Completions { shell } => {
             clap_complete::generate(shell, &mut Cli::command(), "mpopi", &mut std::io::stdout());
             Ok(())

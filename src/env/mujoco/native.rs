@@ -113,6 +113,16 @@ impl MujocoEnv {
         self.robot.healthy(self.data.qpos(), self.data.qvel())
     }
 
+    /// The compiled model, shared by every clone and scratch simulator.
+    pub fn model(&self) -> &Arc<MjModel> {
+        &self.model
+    }
+
+    /// The real simulator's data (for benchmarks that step MuJoCo directly from this state).
+    pub fn data(&self) -> &MjData<Arc<MjModel>> {
+        &self.data
+    }
+
     /// Seconds per control step (the model's timestep × frame_skip = 0.05).
     pub fn dt(&self) -> f64 {
         self.dt
