@@ -406,3 +406,48 @@ fn a_cell_is_its_settings_not_its_name_and_coarse_distance_is_another_cell() {
     assert!(md.contains("| car-racing4-cma-150x5 (coarse distance) |\n"), "{md}");
     assert!(read(&out, "cells.csv").contains(",car-racing4-cma-150x5,,coarse,cma,"));
 }
+
+/// A Table II line: `env` with one planner's (K, L) and a given total reward.
+fn mujoco_line(env: &str, planner: &str, k: u64, l: u64, seed: u64, total: f64) -> Value {
+    json!({
+        "type": "trial", "sweep": format!("table2-{env}"), "version": "0.1.0",
+        "cell": format!("{env}-{planner}-{k}x{l}"), "env": env, "cars": 1, "max_steps": 250,
+        "planner": planner, "samples": k, "ais_iterations": l, "effective_samples": k * l,
+        "settings": {"method": planner, "samples": k, "ais_iterations": l, "horizon": 50, "lambda": 1.0},
+        "disturb": "", "trial": seed - 1, "seed": seed, "success": true,
+        "digest": format!("{:016x}", k * 1000 + l * 100 + seed), "wall_seconds": 90.0,
+        "total_reward": total, "steps": 250, "reward_per_step": total / 250.0,
+        "forward_distance": total / 20.0, "mean_forward_speed": total / 250.0, "healthy_steps": 250.0,
+    })
+}
+
+#[test]
+fn mujoco_groups_get_the_table_ii_layout_with_the_paper_and_a_verdict() {
+    let dir = folder("table2");
+    let mut lines = Vec::new();
+    for seed in 1..=4u64 {
+        let s = seed as f64;
+        // 250: CE far above MPPI (apart); 500: the two overlap; 1000: only MPPI, far below the paper.
+        lines.push(mujoco_line("half-cheetah", "mppi", 250, 1, seed, 1500.0 + 10.0 * s));
+        lines.push(mujoco_line("half-cheetah", "ce", 50, 5, seed, 2200.0 + 10.0 * s));
+        lines.push(mujoco_line("half-cheetah", "mppi", 500, 1, seed, 2000.0 + 100.0 * s));
+        lines.push(mujoco_line("half-cheetah", "ce", 100, 5, seed, 2050.0 + 100.0 * s));
+        lines.push(mujoco_line("half-cheetah", "mppi", 1000, 1, seed, 900.0 + 2.0 * s));
+    }
+    write_lines(&dir.join("trials.jsonl"), &lines);
+    let (out, summary) = report(&dir, "table2");
+    assert_eq!(summary.cells, 5);
+    let md = read(&out, "report.md");
+    let row = |effective: &str| md.lines().find(|l| l.starts_with(&format!("| {effective} |"))).unwrap().to_string();
+    let r250 = row("250");
+    assert!(r250.contains("250×1: 1525 ± 13 (n = 4), overlaps") && r250.contains("| 1554 ± 224 |"), "{r250}");
+    assert!(r250.contains("50×5: 2225 ± 13 (n = 4), overlaps") && r250.contains("| 2154 ± 223 |"), "{r250}");
+    assert!(r250.ends_with("| +700 (CE better, intervals apart) |"), "{r250}");
+    assert!(row("500").ends_with("| +50 (intervals overlap) |"), "{}", row("500"));
+    let r1000 = row("1000");
+    assert!(r1000.contains("1000×1: 905 ± 3 (n = 4), below") && r1000.contains("| — | 3358 ± 328 | — |"), "{r1000}");
+    assert!(row("3000").starts_with("| 3000 | — | 2440 ± 108 | — | 4737 ± 315 | — |"));
+    assert!(md.contains("| MPOPI-CE | 50×5 | 250 | 4 |"));
+    let svg = read(&out, "half-cheetah.svg");
+    assert!(svg.contains("Total reward"), "the plot shows Table II's measure");
+}

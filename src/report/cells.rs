@@ -66,6 +66,11 @@ impl Group {
         self.env == "car-racing"
     }
 
+    /// Whether the group is a MuJoCo world (HalfCheetah or Ant: Table II).
+    pub fn is_mujoco(&self) -> bool {
+        self.env == "half-cheetah" || self.env == "ant"
+    }
+
     /// "car-racing · 4 cars · cap 2500 steps · sweep table1-cars-4".
     pub fn title(&self) -> String {
         let mut title = self.env.clone();

@@ -2,7 +2,7 @@
 
 use super::cells::{planner_label, Cell, Group};
 use super::stats::Rate;
-use super::table1;
+use super::{table1, table2};
 use crate::experiment::Stats;
 
 /// `x` with `decimals` decimals, never "-0.00".
@@ -76,7 +76,13 @@ pub(crate) fn report(groups: &[Group], plots: &[Vec<String>]) -> String {
     );
     for (group, plots) in groups.iter().zip(plots) {
         out += &format!("\n## {}\n\n", group.title());
-        out += &if group.is_car_racing() { car_table(group) } else { steps_table(group) };
+        out += &if group.is_car_racing() {
+            car_table(group)
+        } else if group.is_mujoco() {
+            table2::table(group)
+        } else {
+            steps_table(group)
+        };
         for plot in plots {
             out += &format!("\n![{plot}]({plot})\n");
         }

@@ -16,6 +16,7 @@ mod markdown;
 mod plot;
 mod stats;
 mod table1;
+mod table2;
 mod timing;
 
 pub use stats::wilson;

@@ -28,6 +28,7 @@ pub(crate) struct Plot {
 enum Measure {
     Steps,
     RewardPerStep,
+    TotalReward,
     Completion,
 }
 
@@ -37,6 +38,7 @@ impl Measure {
         match self {
             Measure::Steps => "Steps to goal",
             Measure::RewardPerStep => "Reward per step",
+            Measure::TotalReward => "Total reward",
             Measure::Completion => "2 laps, zero violations",
         }
     }
@@ -46,6 +48,7 @@ impl Measure {
         match self {
             Measure::Steps => "steps to goal (control steps), mean ± 1.96·SE",
             Measure::RewardPerStep => "reward per control step, mean ± 1.96·SE",
+            Measure::TotalReward => "total reward of the episode, mean ± 1.96·SE",
             Measure::Completion => "fraction of trials (Wilson 95 %)",
         }
     }
@@ -95,8 +98,14 @@ pub(crate) fn plots(groups: &[Group]) -> Result<Vec<Vec<Plot>>, String> {
             } else {
                 base.clone()
             };
-            let mut measures =
-                vec![(stem.clone(), if group.is_car_racing() { Measure::RewardPerStep } else { Measure::Steps })];
+            let measure = if group.is_car_racing() {
+                Measure::RewardPerStep
+            } else if group.is_mujoco() {
+                Measure::TotalReward
+            } else {
+                Measure::Steps
+            };
+            let mut measures = vec![(stem.clone(), measure)];
             if group.is_car_racing() && group.cars.is_some_and(|c| c >= 4) {
                 measures.push((format!("{stem}-completion"), Measure::Completion));
             }
@@ -137,6 +146,7 @@ fn series(group: &Group, measure: Measure) -> Vec<Series> {
         let value = match measure {
             Measure::Steps => s.steps.as_ref().map(|s| (s.mean, s.ci95_low, s.ci95_high)),
             Measure::RewardPerStep => s.reward_per_step.as_ref().map(|s| (s.mean, s.ci95_low, s.ci95_high)),
+            Measure::TotalReward => s.total_reward.as_ref().map(|s| (s.mean, s.ci95_low, s.ci95_high)),
             Measure::Completion => {
                 let (low, high) = s.success.interval();
                 Some((s.success.value(), low, high))

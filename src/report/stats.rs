@@ -50,6 +50,8 @@ pub(crate) struct CellStats {
     /// Control steps of the episode (MountainCar: to the goal, the cap if not reached).
     pub steps: Option<Stats>,
     pub reward_per_step: Option<Stats>,
+    /// Total reward of the episode (Table II's measure).
+    pub total_reward: Option<Stats>,
     /// Over the trials that finished 2 laps.
     pub lap_2_time: Option<Stats>,
     pub mean_speed: Option<Stats>,
@@ -74,6 +76,7 @@ impl CellStats {
                 .then(|| Rate { k: judged.iter().filter(|&&clean| clean).count(), n: judged.len() }),
             steps: metric("steps"),
             reward_per_step: metric("reward_per_step"),
+            total_reward: metric("total_reward"),
             lap_2_time: metric("lap_2_time"),
             mean_speed: metric("mean_speed"),
         }
