@@ -183,3 +183,30 @@ fn the_rollout_command_refuses_a_wrong_length_and_a_missing_file() {
         assert!(String::from_utf8_lossy(&out.stderr).contains(expected));
     }
 }
+
+/// The Table II presets hold the paper's cells: MPPI K = 250…3000 and CE's (K, L) at each.
+#[test]
+fn table_ii_presets_hold_the_papers_cells() {
+    use mpopi::sweep::{preset, Selection};
+    for (name, env) in [("table2-half-cheetah", "half-cheetah"), ("table2-ant", "ant")] {
+        let cells = preset(name).unwrap().cells(&Selection::default()).unwrap();
+        let of = |planner: &str| {
+            cells
+                .iter()
+                .filter(|c| c.settings.method.name() == planner)
+                .map(|c| (c.settings.samples, c.settings.ais_iterations))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(of("mppi"), [(250, 1), (500, 1), (1000, 1), (1500, 1), (3000, 1)]);
+        assert_eq!(of("ce"), [(50, 5), (100, 5), (125, 8), (150, 10), (200, 15)]);
+        for c in &cells {
+            let s = &c.settings;
+            assert_eq!((c.world.name(), c.world.max_steps(), c.trials), (env, 250, 10));
+            assert_eq!((s.horizon, s.lambda, s.alpha, s.elite_fraction), (50, 1.0, 1.0, 0.2));
+            assert!(
+                s.action_std.iter().all(|&v| v == 0.5) && s.action_std.len() == Robot::parse(env).unwrap().action_dim()
+            );
+            assert_eq!(s.cov_estimator, mpopi::covariance::CovEstimator::Ss);
+        }
+    }
+}

@@ -53,7 +53,13 @@ fn trial_set(dir: &Path) -> BTreeSet<(String, u64, String)> {
 fn presets_build_the_papers_grids() {
     for (name, _) in sweep::PRESETS {
         let spec = preset(name).unwrap();
-        assert!(spec.cells(&Selection::default()).is_ok(), "{name} builds");
+        let cells = spec.cells(&Selection::default());
+        if name.starts_with("table2-") && cfg!(not(feature = "mujoco")) {
+            let err = cells.err().expect("MuJoCo cells need the feature");
+            assert!(err.contains(sweep::MUJOCO_MISSING), "{name}: {err}");
+        } else {
+            assert!(cells.is_ok(), "{name} builds");
+        }
     }
     let fig2 = preset("fig2-mountain-car").unwrap().cells(&Selection::default()).unwrap();
     assert_eq!(fig2.len(), 54);
