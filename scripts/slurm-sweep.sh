@@ -25,6 +25,10 @@
 # `--task` does the same explicitly; without TASKS it takes SLURM_ARRAY_TASK_COUNT. This is
 # also how to run the tasks without Slurm: SLURM_ARRAY_TASK_ID=0..N-1, one process each.
 #
+# The MuJoCo presets (table2-half-cheetah, table2-ant) need a binary built with the mujoco
+# feature (`bash scripts/mujoco.sh cargo build --release --features mujoco`); it finds MuJoCo
+# through an rpath to this repo's .mujoco/lib, which must then be on the shared filesystem too.
+#
 # Options, from the environment:
 #   MPOPI_BIN         the mpopi binary (default: this repo's target/release/mpopi). It must
 #                     be reachable at the same path on the compute nodes.

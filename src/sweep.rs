@@ -364,6 +364,11 @@ impl Cell {
 
     /// Estimated single-thread seconds of one trial that runs to the cap (for the progress bar's ETA).
     pub fn trial_cost(&self) -> f64 {
+        #[cfg(feature = "mujoco")]
+        if let World::Mujoco(e) = &self.world {
+            let rollout_steps = (self.settings.effective_samples() * self.settings.horizon) as f64;
+            return rollout_steps * e.robot().seconds_per_step() * self.world.max_steps() as f64;
+        }
         let r = budget::estimate(&self.settings, &self.world.shape());
         r.step_seconds(&Limits::NATIVE) * self.world.max_steps() as f64
     }

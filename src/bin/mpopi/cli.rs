@@ -414,12 +414,19 @@ fn list_presets() -> Result<(), String> {
     println!("{:<19} {:>6} {:>7} {:>11}  what it reproduces", "preset", "cells", "trials", "≤ 1-core h");
     for (name, description) in sweep::PRESETS {
         let spec = sweep::preset(name)?;
-        let cells = spec.cells(&Selection::default())?;
+        let cells = match spec.cells(&Selection::default()) {
+            Ok(cells) => cells,
+            Err(e) if e.contains(sweep::MUJOCO_MISSING) => {
+                println!("{name:<19} {:>6} {:>7} {:>11}  {description}", spec.cells.len(), "-", "(mujoco)");
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
         let trials: usize = cells.iter().map(|c| c.trials).sum();
         let hours: f64 = cells.iter().map(|c| c.trial_cost() * c.trials as f64).sum::<f64>() / 3600.0;
         println!("{name:<19} {:>6} {trials:>7} {hours:>11.1}  {description}", cells.len());
     }
-    println!("(≤ 1-core h: the resource guard's estimate with every trial running to its cap; trials that finish or fail early take less. Measured times are in the README.)");
+    println!("(≤ 1-core h: the resource guard's estimate with every trial running to its cap; trials that finish or fail early take less; MuJoCo cells from measured µs per mj_step. (mujoco): this build lacks the feature. Measured times are in the README.)");
     Ok(())
 }
 

@@ -70,6 +70,15 @@ impl Robot {
         }
     }
 
+    /// Measured single-core seconds of one control step (5 `mj_step`s) of native MuJoCo 3.3.7 on
+    /// this project's machine, for time estimates: HalfCheetah 35 µs, Ant 250 µs.
+    pub fn seconds_per_step(self) -> f64 {
+        match self {
+            Robot::HalfCheetah => 35e-6,
+            Robot::Ant => 250e-6,
+        }
+    }
+
     /// Weight of the control cost Σa² in the reward.
     pub fn ctrl_cost_weight(self) -> f64 {
         match self {
