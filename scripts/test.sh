@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
-# Runs every test: native (release, so the closed-loop car test runs in full), the smoke sweep
-# as a Slurm job array merged by mpopi report (scripts/test-slurm.sh), the same core
-# tests as wasm in headless node (wasm-bindgen-test), then the page in headless Chromium.
+# Runs the style checks first (scripts/check.sh: rustfmt, then clippy -D warnings natively, with
+# the `mujoco` feature and for wasm32), then every test: native (release, so the closed-loop car
+# test runs in full), the smoke sweep as a Slurm job array merged by mpopi report
+# (scripts/test-slurm.sh), the same core tests as wasm in headless node (wasm-bindgen-test), then
+# the page in headless Chromium.
 # Installs what it needs: the wasm32 target, wasm-bindgen-cli pinned to Cargo.lock's
-# wasm-bindgen, npm packages, Debian's chromium (see scripts/build-web.sh, test-browser.sh).
+# wasm-bindgen, npm packages, Debian's chromium, MuJoCo into .mujoco/ (see scripts/build-web.sh,
+# test-browser.sh, mujoco.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+echo "== style: rustfmt and clippy (scripts/check.sh)"
+bash scripts/check.sh
 
 echo "== native tests (release)"
 cargo test --release --tests

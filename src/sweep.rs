@@ -97,7 +97,7 @@ pub enum World {
     /// Continuous MountainCar (200-step cap).
     MountainCar(MountainCar),
     /// One to six cars on the track.
-    CarRacing(CarRacing),
+    CarRacing(Box<CarRacing>),
     /// HalfCheetah-v4 or Ant-v4 on native MuJoCo (250 steps; the `mujoco` feature).
     #[cfg(feature = "mujoco")]
     Mujoco(Box<MujocoEnv>),
@@ -148,7 +148,7 @@ impl World {
     pub fn run_trial(&self, settings: &PlannerSettings, seed: u64, trial: usize, schedule: &Schedule) -> TrialResult {
         let r = match self {
             World::MountainCar(e) => run_trial_disturbed(e, settings, seed, trial, schedule),
-            World::CarRacing(e) => run_trial_disturbed(e, settings, seed, trial, schedule),
+            World::CarRacing(e) => run_trial_disturbed(e.as_ref(), settings, seed, trial, schedule),
             #[cfg(feature = "mujoco")]
             World::Mujoco(e) => run_trial_disturbed(e.as_ref(), settings, seed, trial, schedule),
         };
@@ -227,7 +227,7 @@ impl CellSpec {
                     Some("coarse") => env = env.with_distance_mode(DistanceMode::Coarse),
                     Some(other) => return Err(format!("invalid distance: got \"{other}\", expected exact or coarse")),
                 }
-                World::CarRacing(env)
+                World::CarRacing(Box::new(env))
             }
             name if Robot::parse(name).is_some() => {
                 if self.cars.is_some() || self.distance.is_some() {

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The style checks scripts/test.sh runs before any test (so CI's .ci/run fails on them first):
+# rustfmt (rustfmt.toml) and clippy with every warning an error, on all targets (lib, bin,
+# tests) of the default build, the `mujoco` feature build (scripts/mujoco.sh fetches MuJoCo
+# into .mujoco/ first) and the wasm32 build the page uses.
+#   scripts/check.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "== cargo fmt --check"
+cargo fmt --check
+
+echo "== cargo clippy --all-targets -- -D warnings"
+cargo clippy --all-targets -- -D warnings
+
+echo "== cargo clippy --all-targets --features mujoco -- -D warnings"
+bash scripts/mujoco.sh
+cargo clippy --all-targets --features mujoco -- -D warnings
+
+echo "== cargo clippy --target wasm32-unknown-unknown --all-targets -- -D warnings"
+if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
+  rustup target add wasm32-unknown-unknown
+fi
+cargo clippy --target wasm32-unknown-unknown --all-targets -- -D warnings
