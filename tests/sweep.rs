@@ -53,7 +53,12 @@ fn trial_set(dir: &Path) -> BTreeSet<(String, u64, String)> {
 fn presets_build_the_papers_grids() {
     for (name, _) in sweep::PRESETS {
         let spec = preset(name).unwrap();
-        assert!(spec.cells(&Selection::default()).is_ok(), "{name} builds");
+        match spec.cells(&Selection::default()) {
+            Ok(_) => {}
+            // The Table II presets need MuJoCo; without the feature they say how to get it.
+            Err(e) if !cfg!(feature = "mujoco") && e.contains(sweep::MUJOCO_MISSING) => {}
+            Err(e) => panic!("{name} builds: {e}"),
+        }
     }
     let fig2 = preset("fig2-mountain-car").unwrap().cells(&Selection::default()).unwrap();
     assert_eq!(fig2.len(), 54);
