@@ -19,7 +19,7 @@ use crate::env::Metric;
 use crate::experiment::{run_trial_disturbed, trial_seed, TrialResult};
 use crate::settings::{Method, PlannerSettings};
 use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
+use serde_json::{json, Map, Value};
 use std::collections::HashSet;
 use std::fs::{self, File, OpenOptions};
 use std::io::{BufRead, BufReader, Write};
@@ -290,20 +290,22 @@ impl CellSpec {
 }
 
 impl Cell {
-    /// What identifies this cell's trials across runs and shards: the world, its cap and distance
-    /// mode (named only when coarse), the full settings and the pushes (not the cell's name, so
-    /// renaming a cell keeps its trials).
-    pub fn identity(&self) -> Value {
-        let mut o = json!({
-            "env": self.world.name(), "cars": self.world.cars(), "max_steps": self.world.max_steps(),
-            "settings": settings_value(&self.settings), "disturb": self.schedule.to_string(),
-        });
-        if let World::CarRacing(c) = &self.world {
-            if c.distance_mode() == DistanceMode::Coarse {
-                o["distance"] = json!("coarse");
-            }
+    /// What identifies this cell's trials across runs and shards (see [`CellKey`]).
+    pub fn key(&self) -> CellKey {
+        let coarse = matches!(&self.world, World::CarRacing(c) if c.distance_mode() == DistanceMode::Coarse);
+        CellKey {
+            env: self.world.name().to_string(),
+            cars: Some(self.world.cars() as u64),
+            max_steps: self.world.max_steps() as u64,
+            settings: canonical(&settings_value(&self.settings)),
+            disturb: self.schedule.to_string(),
+            distance: if coarse { "coarse".into() } else { String::new() },
         }
-        o
+    }
+
+    /// The cell's [`CellKey`] as the JSON fields every trial line starts with.
+    pub fn identity(&self) -> Value {
+        self.key().fields()
     }
 
     /// Estimated single-thread seconds of one trial that runs to the cap (for the progress bar's ETA).
@@ -473,26 +475,101 @@ pub fn jobs(cells: &[Cell], shard: Shard) -> Vec<Job> {
     all.enumerate().filter(|(i, _)| i % shard.count == shard.index - 1).map(|(_, j)| j).collect()
 }
 
-/// The identity key of a trial: its cell's identity and its seed, as canonical JSON text.
-fn trial_key(identity: &Value, seed: u64) -> String {
-    json!({ "cell": identity, "seed": seed }).to_string()
+/// What identifies a cell, in `mpopi sweep`'s resume and in `mpopi report`: the world, its cap,
+/// the full settings, the pushes and the distance mode, not the cell's name (a renamed cell keeps
+/// its trials). A trial is its cell's key and its seed. Field order breaks ties when cells sort.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct CellKey {
+    /// The world's name (`mountain-car`, `car-racing`, …).
+    pub env: String,
+    /// Cars in the world; None when a line has no `cars`.
+    pub cars: Option<u64>,
+    /// The episode cap in control steps.
+    pub max_steps: u64,
+    /// The planner settings object as canonical JSON (keys sorted at every level).
+    pub settings: String,
+    /// The pushes, as `Schedule` prints them ("" for none).
+    pub disturb: String,
+    /// "" (exact track distance, the default) or e.g. "coarse".
+    pub distance: String,
 }
 
-/// The key of a trial line read back from a file (None if the line lacks the identity fields).
-fn line_key(line: &Value) -> Option<String> {
-    let mut identity = json!({
-        "env": line.get("env")?, "cars": line.get("cars")?, "max_steps": line.get("max_steps")?,
-        "settings": line.get("settings")?, "disturb": line.get("disturb")?,
-    });
-    if let Some(d) = line.get("distance") {
-        identity["distance"] = d.clone();
+impl CellKey {
+    /// The key as JSON fields: `env`, `cars`, `max_steps`, `settings`, `disturb`, and `distance`
+    /// only when it is not the default.
+    pub fn fields(&self) -> Value {
+        let settings: Value = serde_json::from_str(&self.settings).expect("canonical JSON");
+        let mut o = json!({
+            "env": self.env, "cars": self.cars, "max_steps": self.max_steps,
+            "settings": settings, "disturb": self.disturb,
+        });
+        if !self.distance.is_empty() {
+            o["distance"] = json!(self.distance);
+        }
+        o
     }
-    Some(trial_key(&identity, line.get("seed")?.as_u64()?))
+
+    /// The key of a trial line's fields: absent `cars` is None, absent `disturb` and `distance`
+    /// are ""; Err names the first field missing or of the wrong type.
+    pub fn read(fields: &Map<String, Value>) -> Result<CellKey, String> {
+        let cars = match fields.get("cars") {
+            None | Some(Value::Null) => None,
+            Some(_) => Some(whole(fields, "cars")?),
+        };
+        Ok(CellKey {
+            env: text(fields, "env", None)?,
+            cars,
+            max_steps: whole(fields, "max_steps")?,
+            settings: canonical(fields.get("settings").ok_or("field settings: missing")?),
+            disturb: text(fields, "disturb", Some(""))?,
+            distance: text(fields, "distance", Some(""))?,
+        })
+    }
+}
+
+/// A line's string field; `default` when it is absent or null (Err if there is no default).
+pub(crate) fn text(fields: &Map<String, Value>, name: &str, default: Option<&str>) -> Result<String, String> {
+    match (fields.get(name), default) {
+        (Some(Value::String(s)), _) => Ok(s.clone()),
+        (None | Some(Value::Null), Some(d)) => Ok(d.to_string()),
+        _ => Err(format!("field {name}: missing or not a string")),
+    }
+}
+
+/// A line's whole-number field.
+pub(crate) fn whole(fields: &Map<String, Value>, name: &str) -> Result<u64, String> {
+    fields.get(name).and_then(Value::as_u64).ok_or_else(|| format!("field {name}: missing or not a whole number"))
+}
+
+/// JSON text with object keys sorted at every level, whatever order the writer used.
+pub(crate) fn canonical(value: &Value) -> String {
+    match value {
+        Value::Object(map) => {
+            let mut keys: Vec<&String> = map.keys().collect();
+            keys.sort();
+            let items: Vec<String> = keys
+                .iter()
+                .map(|k| format!("{}:{}", Value::String(k.to_string()), canonical(&map[k.as_str()])))
+                .collect();
+            format!("{{{}}}", items.join(","))
+        }
+        Value::Array(items) => format!("[{}]", items.iter().map(canonical).collect::<Vec<_>>().join(",")),
+        other => other.to_string(),
+    }
+}
+
+/// The (cell key, seed) of a trial line (None if it is not a trial or lacks an identity field).
+fn line_trial(line: &str) -> Option<(CellKey, u64)> {
+    let Ok(Value::Object(fields)) = serde_json::from_str::<Value>(line) else { return None };
+    if fields.get("type").and_then(Value::as_str) != Some("trial") {
+        return None;
+    }
+    Some((CellKey::read(&fields).ok()?, whole(&fields, "seed").ok()?))
 }
 
 /// Trials already recorded in a sweep folder: the keys of every parsable trial line of every
 /// `*.jsonl` file, and how many lines could not be read (a killed run's last line).
-pub fn finished(dir: &Path) -> Result<(HashSet<String>, usize), String> {
+pub fn finished(dir: &Path) -> Result<(HashSet<(CellKey, u64)>, usize), String> {
     let mut keys = HashSet::new();
     let mut bad = 0;
     for path in jsonl_files(dir)? {
@@ -502,8 +579,7 @@ pub fn finished(dir: &Path) -> Result<(HashSet<String>, usize), String> {
             if line.trim().is_empty() {
                 continue;
             }
-            match serde_json::from_str::<Value>(&line).ok().filter(|v| v["type"] == "trial").and_then(|v| line_key(&v))
-            {
+            match line_trial(&line) {
                 Some(k) => {
                     keys.insert(k);
                 }
@@ -533,10 +609,9 @@ pub fn pending(seed: u64, cells: &[Cell], shard: Shard, dir: &Path) -> Result<(V
     let (done, unreadable) = finished(dir)?;
     let all = jobs(cells, shard);
     let total = all.len();
-    let todo: Vec<Job> = all
-        .into_iter()
-        .filter(|j| !done.contains(&trial_key(&cells[j.cell].identity(), trial_seed(seed, j.trial))))
-        .collect();
+    let keys: Vec<CellKey> = cells.iter().map(Cell::key).collect();
+    let todo: Vec<Job> =
+        all.into_iter().filter(|j| !done.contains(&(keys[j.cell].clone(), trial_seed(seed, j.trial)))).collect();
     let skipped = total - todo.len();
     Ok((todo, skipped, unreadable))
 }

@@ -1,7 +1,8 @@
 //! Trials into cells, cells into groups (env, cars, max_steps, sweep), both in report order.
 
-use super::load::{CellKey, Trial};
+use super::load::Trial;
 use super::stats::CellStats;
+use crate::sweep::CellKey;
 use std::collections::BTreeMap;
 
 /// The planners in the paper's order with their labels there.

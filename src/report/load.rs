@@ -1,26 +1,12 @@
 //! Reading a sweep folder: every `*.jsonl` file in it (not in subfolders), one finished trial per
 //! line, kept once per (cell identity, seed) whichever file or order it came in.
 
+use crate::sweep::{canonical, text, whole, CellKey};
 use serde_json::{Map, Value};
 use std::collections::btree_map::Entry;
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::Path;
-
-/// What identifies a cell, as `mpopi sweep` resumes it (`sweep::Cell::identity`): the world, its
-/// cap, the full settings, the pushes and the distance mode, not the cell's name (a renamed cell
-/// keeps its trials). Its field order breaks ties when cells are sorted.
-#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub(crate) struct CellKey {
-    pub env: String,
-    pub cars: Option<u64>,
-    pub max_steps: u64,
-    /// The planner settings object as canonical JSON (keys sorted at every level).
-    pub settings: String,
-    pub disturb: String,
-    /// "" (exact track distance, the default) or e.g. "coarse".
-    pub distance: String,
-}
 
 /// One finished trial line.
 pub(crate) struct Trial {
@@ -163,58 +149,20 @@ fn parse(line: &str, origin: &str) -> Result<Option<(CellKey, u64, Trial)>, Stri
     if fields.get("type").and_then(Value::as_str) != Some("trial") {
         return Ok(None);
     }
-    let text = |name: &str, default: Option<&str>| -> Result<String, String> {
-        match (fields.get(name), default) {
-            (Some(Value::String(s)), _) => Ok(s.clone()),
-            (None | Some(Value::Null), Some(d)) => Ok(d.to_string()),
-            _ => Err(format!("field {name}: missing or not a string")),
-        }
-    };
-    let whole = |name: &str| -> Result<u64, String> {
-        fields.get(name).and_then(Value::as_u64).ok_or_else(|| format!("field {name}: missing or not a whole number"))
-    };
-    let cars = match fields.get("cars") {
-        None | Some(Value::Null) => None,
-        Some(_) => Some(whole("cars")?),
-    };
-    let key = CellKey {
-        env: text("env", None)?,
-        cars,
-        max_steps: whole("max_steps")?,
-        settings: canonical(fields.get("settings").ok_or("field settings: missing")?),
-        disturb: text("disturb", Some(""))?,
-        distance: text("distance", Some(""))?,
-    };
-    let seed = whole("seed")?;
+    let key = CellKey::read(&fields)?;
+    let seed = whole(&fields, "seed")?;
     let trial = Trial {
-        cell: text("cell", None)?,
-        sweep: text("sweep", Some(""))?,
-        planner: text("planner", None)?,
-        samples: whole("samples")?,
-        ais_iterations: whole("ais_iterations")?,
-        effective_samples: whole("effective_samples")?,
+        cell: text(&fields, "cell", None)?,
+        sweep: text(&fields, "sweep", Some(""))?,
+        planner: text(&fields, "planner", None)?,
+        samples: whole(&fields, "samples")?,
+        ais_iterations: whole(&fields, "ais_iterations")?,
+        effective_samples: whole(&fields, "effective_samples")?,
         success: fields.get("success").and_then(Value::as_bool).ok_or("field success: missing or not true/false")?,
-        digest: text("digest", None)?,
+        digest: text(&fields, "digest", None)?,
         canonical: canonical(&Value::Object(fields.clone())),
         origin: origin.to_string(),
         fields,
     };
     Ok(Some((key, seed, trial)))
-}
-
-/// JSON text with object keys sorted at every level, whatever order the writer used.
-fn canonical(value: &Value) -> String {
-    match value {
-        Value::Object(map) => {
-            let mut keys: Vec<&String> = map.keys().collect();
-            keys.sort();
-            let items: Vec<String> = keys
-                .iter()
-                .map(|k| format!("{}:{}", Value::String(k.to_string()), canonical(&map[k.as_str()])))
-                .collect();
-            format!("{{{}}}", items.join(","))
-        }
-        Value::Array(items) => format!("[{}]", items.iter().map(canonical).collect::<Vec<_>>().join(",")),
-        other => other.to_string(),
-    }
 }

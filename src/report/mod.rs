@@ -4,8 +4,9 @@
 //! `type`, `sweep`, `cell`, `env`, `cars`, `max_steps`, `settings`, `disturb`, optional
 //! `distance`, `planner`, `samples`, `ais_iterations`, `effective_samples`, `seed`, `success`,
 //! `digest`, metrics).
-//! A trial is (env, cars, max_steps, settings, disturb, distance, seed), as `mpopi sweep` resumes
-//! it (the cell's name is a label), and is kept once.
+//! A trial is its cell's [`CellKey`](crate::sweep::CellKey) (env, cars, max_steps, settings,
+//! disturb, distance) and its seed, the key `mpopi sweep` resumes by (the cell's name is a
+//! label), and is kept once.
 //! Output: `report.md`, `cells.csv`, SVG plots and `timing.md`; all but `timing.md` are
 //! byte-identical however the trials are split into files and ordered.
 
@@ -16,6 +17,7 @@ mod markdown;
 mod plot;
 mod stats;
 mod table1;
+mod text;
 mod timing;
 
 pub use stats::wilson;
