@@ -2,8 +2,8 @@
 //! not apply), fixed 6 decimals.
 
 use super::cells::Group;
-use super::markdown::fixed;
 use super::stats::Rate;
+use super::text::fixed;
 use crate::experiment::Stats;
 
 const RATES: [&str; 2] = ["success", "zero_violations"];

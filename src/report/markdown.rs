@@ -1,29 +1,9 @@
 //! `report.md`: one table per group, the Table I layout for 4 cars, links to the plots.
 
 use super::cells::{planner_label, Cell, Group};
-use super::stats::Rate;
 use super::table1;
+use super::text::{count, escape, fixed, rate};
 use crate::experiment::Stats;
-
-/// `x` with `decimals` decimals, never "-0.00".
-pub(crate) fn fixed(x: f64, decimals: usize) -> String {
-    let text = format!("{x:.decimals$}");
-    match text.strip_prefix('-') {
-        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
-        _ => text,
-    }
-}
-
-/// "1 cell", "2 cells".
-pub(crate) fn count(n: usize, noun: &str) -> String {
-    format!("{n} {noun}{}", if n == 1 { "" } else { "s" })
-}
-
-/// "k/n (rate [low, high])" with the Wilson 95 % interval.
-pub(crate) fn rate(r: Rate) -> String {
-    let (low, high) = r.interval();
-    format!("{}/{} ({} [{}, {}])", r.k, r.n, fixed(r.value(), 2), fixed(low, 2), fixed(high, 2))
-}
 
 fn mean_ci(stats: &Option<Stats>, decimals: usize) -> String {
     match stats {
@@ -42,11 +22,6 @@ fn median_ci(stats: &Option<Stats>, decimals: usize) -> String {
         ),
         None => "—".into(),
     }
-}
-
-/// Text safe inside a Markdown table cell.
-pub(crate) fn escape(text: &str) -> String {
-    text.replace('|', "\\|")
 }
 
 const INTRO: &str = "\

@@ -2,7 +2,7 @@
 //! beside the axes. The SVG is written directly as text (labels stay SVG text, no fonts needed).
 
 use super::cells::{planner_label, planner_rank, Group};
-use super::markdown::fixed;
+use super::text::fixed;
 use std::collections::BTreeMap;
 use std::fmt::{Error, Write};
 

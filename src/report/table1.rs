@@ -2,8 +2,8 @@
 //! planners), once per reading, with the paper's value beside each entry.
 
 use super::cells::{Cell, Group, PLANNERS};
-use super::markdown::{fixed, rate};
 use super::stats::Rate;
+use super::text::{fixed, rate};
 
 /// Table I of Asmar et al., "Model Predictive Optimized Path Integral Strategies" (ICRA 2023):
 /// 4-car completion rate with zero violations, 25 trials per entry, by effective samples, in the

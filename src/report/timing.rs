@@ -2,7 +2,7 @@
 //! between runs over the same trials).
 
 use super::cells::{planner_label, Group};
-use super::markdown::{count, escape, fixed};
+use super::text::{count, escape, fixed};
 
 /// The whole `timing.md`: `files` are the names read; `lines`, `duplicates` and `skipped` count
 /// trial lines read, repeated trials dropped and unusable lines.
