@@ -3,7 +3,7 @@
 # the `mujoco` feature and for wasm32), then every test: native (release, so the closed-loop car
 # test runs in full), the smoke sweep as a Slurm job array merged by mpopi report
 # (scripts/test-slurm.sh), the same core tests as wasm in headless node (wasm-bindgen-test), then
-# the page in headless Chromium.
+# the page and the static site of scripts/build-site.sh in headless Chromium.
 # Installs what it needs: the wasm32 target, wasm-bindgen-cli pinned to Cargo.lock's
 # wasm-bindgen, npm packages, Debian's chromium, MuJoCo into .mujoco/ (see scripts/build-web.sh,
 # test-browser.sh, mujoco.sh).
