@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Browser tests of the page: builds the wasm module, makes sure Debian's chromium and the
 # pinned playwright-core are installed, serves www/ on a free localhost port and runs
-# `node --test tests/browser/`. Screenshots and perf.json land in test-artifacts/.
+# `node --test tests/browser/`. Screenshots and perf.json land in test-artifacts/; the default
+# race's screenshot, when this run wrote one, is copied to docs/page.png (the README's picture).
 # The static site of scripts/build-site.sh is built into a temporary folder for site.test.mjs.
 #   scripts/test-browser.sh
 # MPOPI_SKIP_CLI=1 skips building the native CLI (then the CLI digest cross-check is skipped).
@@ -38,10 +39,15 @@ done
 echo "test-browser: serving www/ at http://127.0.0.1:$PORT"
 
 mkdir -p test-artifacts
+touch "$SITE/started"
 status=0
 MPOPI_BASE_URL="http://127.0.0.1:$PORT" CHROMIUM="$(command -v chromium)" node --test tests/browser/ || status=$?
 kill "$SERVER" 2>/dev/null || true
 wait "$SERVER" 2>/dev/null || true
+if [ test-artifacts/default-view.png -nt "$SITE/started" ]; then
+  cp test-artifacts/default-view.png docs/page.png
+  echo "test-browser: docs/page.png refreshed from test-artifacts/default-view.png"
+fi
 rm -rf "$SITE"
 trap - EXIT
 echo "test-browser: screenshots and perf.json in test-artifacts/"
