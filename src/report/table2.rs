@@ -2,7 +2,7 @@
 //! effective samples, MPPI beside MPOPI-CE, each with the paper's value and a verdict.
 
 use super::cells::{Cell, Group};
-use super::markdown::fixed;
+use super::text::{escape, fixed};
 use crate::experiment::Stats;
 
 /// Table II of Asmar et al. (ICRA 2023): mean total reward ± 1.96·s/√n over 10 trials of 250
@@ -127,7 +127,7 @@ pub(crate) fn table(group: &Group) -> String {
             distance.map_or("—".into(), |d| format!("{} ± {}", fixed(d.mean, 1), fixed(d.mean - d.ci95_low, 1))),
             cell.stats.success.k,
             cell.stats.success.n,
-            super::markdown::escape(&cell.name),
+            escape(&cell.name),
         );
     }
     out
