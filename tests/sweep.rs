@@ -55,7 +55,7 @@ fn presets_build_the_papers_grids() {
         let spec = preset(name).unwrap();
         let cells = spec.cells(&Selection::default());
         if name.starts_with("table2-") && cfg!(not(feature = "mujoco")) {
-            let err = cells.err().expect("MuJoCo cells need the feature");
+            let err = cells.expect_err("MuJoCo cells need the feature");
             assert!(err.contains(sweep::MUJOCO_MISSING), "{name}: {err}");
         } else {
             assert!(cells.is_ok(), "{name} builds");

@@ -5,9 +5,12 @@ use super::cells::{Cell, Group};
 use super::text::{escape, fixed};
 use crate::experiment::Stats;
 
+/// One budget of Table II: (effective samples, MPPI (mean, ±), MPOPI-CE (mean, ±)).
+type PaperRow = (u64, (f64, f64), (f64, f64));
+
 /// Table II of Asmar et al. (ICRA 2023): mean total reward ± 1.96·s/√n over 10 trials of 250
 /// steps, by effective samples: (effective, MPPI, MPOPI-CE), for HalfCheetah-v4 then Ant-v4.
-const PAPER: [(&str, [(u64, (f64, f64), (f64, f64)); 5]); 2] = [
+const PAPER: [(&str, [PaperRow; 5]); 2] = [
     (
         "half-cheetah",
         [
