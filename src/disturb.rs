@@ -5,8 +5,15 @@
 //! the disturbance through [`Environment::kick`](crate::env::Environment::kick), so a disturbed
 //! run replays to the bit. The one kind is `kick`: car racing adds VALUE m/s of lateral velocity
 //! and 0.3·VALUE rad/s of yaw rate to every car; MountainCar adds 0.01·VALUE to the velocity.
+//!
+//! A schedule may also change a planner parameter mid-run: `STEP:set:FIELD=VALUE` (e.g.
+//! `120:set:lambda=50`) gives the planner that setting from control step STEP on, continuing
+//! from its state ([`crate::Planner::continued`]), so such a run replays to the bit too. FIELD
+//! is a [`PlannerSettings`] field (`action_std` takes its values separated by `/`).
 
+use crate::covariance::CovEstimator;
 use crate::env::Environment;
+use crate::settings::{Method, PlannerSettings, SettingsError};
 use std::fmt;
 
 /// Most disturbances one schedule may hold.
@@ -24,27 +31,103 @@ pub struct Disturbance {
     pub value: f64,
 }
 
-/// Every push of a run, sorted by step (several may share a step: they add up).
+/// A planner parameter that changes from a control step on (`STEP:set:FIELD=VALUE`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Change {
+    /// The first control step planned with the new value.
+    pub step: usize,
+    /// The [`PlannerSettings`] field, e.g. `lambda`.
+    pub field: String,
+    /// Its new value as written (checked by [`Change::apply`]).
+    pub value: String,
+}
+
+/// The planner fields a [`Change`] may set.
+pub const SETTABLE: [&str; 11] = [
+    "method",
+    "samples",
+    "ais_iterations",
+    "horizon",
+    "lambda",
+    "lambda_ais",
+    "alpha",
+    "action_std",
+    "elite_fraction",
+    "cov_estimator",
+    "cma_sigma",
+];
+
+impl Change {
+    /// Writes this change into `s`; the error says what the field takes.
+    pub fn apply(&self, s: &mut PlannerSettings) -> Result<(), String> {
+        let v = self.value.trim();
+        let bad = |what: &str| format!("{} {what}", self.field);
+        let whole = || v.parse::<usize>().map_err(|_| bad("a whole number"));
+        let number = || v.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| bad("a finite number"));
+        match self.field.as_str() {
+            "method" => s.method = Method::parse(v).map_err(|m| bad(&m))?,
+            "samples" => s.samples = whole()?,
+            "ais_iterations" => s.ais_iterations = whole()?,
+            "horizon" => s.horizon = whole()?,
+            "lambda" => s.lambda = number()?,
+            "lambda_ais" => s.lambda_ais = number()?,
+            "alpha" => s.alpha = number()?,
+            "elite_fraction" => s.elite_fraction = number()?,
+            "cma_sigma" => s.cma_sigma = number()?,
+            "cov_estimator" => s.cov_estimator = CovEstimator::parse(v).map_err(|m| bad(&m))?,
+            "action_std" => {
+                let parts: Result<Vec<f64>, _> = v.split('/').map(|x| x.trim().parse::<f64>()).collect();
+                let parts = parts.map_err(|_| bad("numbers separated by '/'"))?;
+                let m = s.action_std.len();
+                if parts.is_empty() || !m.is_multiple_of(parts.len()) {
+                    return Err(bad(&format!("1 or {m} numbers (or a divisor of {m}) separated by '/'")));
+                }
+                s.action_std = (0..m).map(|i| parts[i % parts.len()]).collect();
+            }
+            _ => return Err(format!("FIELD one of: {}", SETTABLE.join(", "))),
+        }
+        Ok(())
+    }
+}
+
+/// Every push and parameter change of a run, sorted by step (pushes at one step add up;
+/// changes at one step apply in order).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Schedule(Vec<Disturbance>);
+pub struct Schedule {
+    kicks: Vec<Disturbance>,
+    changes: Vec<Change>,
+}
 
 impl Schedule {
     /// The empty schedule: an undisturbed run.
     pub fn none() -> Schedule {
-        Schedule(Vec::new())
+        Schedule::default()
     }
 
-    /// Parses `STEP:KIND:VALUE[,...]` (e.g. `120:kick:3.0`); empty text is the empty schedule.
-    /// The error names the `disturb` parameter, the bad entry and what is allowed.
+    /// Parses `STEP:kick:VALUE` and `STEP:set:FIELD=VALUE` entries separated by commas (e.g.
+    /// `120:kick:3.0,200:set:lambda=50`); empty text is the empty schedule. The error names the
+    /// `disturb` parameter, the bad entry and what is allowed.
     pub fn parse(text: &str) -> Result<Schedule, String> {
         let mut out = Vec::new();
+        let mut changes = Vec::new();
         for entry in text.split(',').map(str::trim).filter(|e| !e.is_empty()) {
-            let bad = |why: &str| format!("invalid disturb: got \"{entry}\", expected STEP:kick:VALUE ({why})");
+            let shown: String = entry.chars().take(60).collect();
+            let shown = if shown.len() < entry.len() { format!("{shown}…") } else { shown };
+            let bad = |why: &str| {
+                format!("invalid disturb: got \"{shown}\", expected STEP:kick:VALUE or STEP:set:FIELD=VALUE ({why})")
+            };
             let parts: Vec<&str> = entry.split(':').map(str::trim).collect();
             let [step, kind, value] = parts[..] else { return Err(bad("three parts separated by ':'")) };
             let step: usize = step.parse().map_err(|_| bad("STEP a whole number ≥ 0"))?;
+            if kind == "set" {
+                let Some((field, v)) = value.split_once('=') else { return Err(bad("set takes FIELD=VALUE")) };
+                let change = Change { step, field: field.trim().to_string(), value: v.trim().to_string() };
+                change.apply(&mut PlannerSettings::default()).map_err(|why| bad(&why))?;
+                changes.push(change);
+                continue;
+            }
             if kind != "kick" {
-                return Err(bad("the only KIND is kick"));
+                return Err(bad("the only KINDs are kick and set"));
             }
             let value: f64 = value.parse().map_err(|_| bad("VALUE a number"))?;
             if !value.is_finite() || value.abs() > MAX_KICK {
@@ -52,54 +135,112 @@ impl Schedule {
             }
             out.push(Disturbance { step, value });
         }
-        if out.len() > MAX_DISTURBANCES {
-            return Err(format!("invalid disturb: got {} pushes, expected at most {MAX_DISTURBANCES}", out.len()));
+        if out.len() + changes.len() > MAX_DISTURBANCES {
+            return Err(format!(
+                "invalid disturb: got {} entries, expected at most {MAX_DISTURBANCES}",
+                out.len() + changes.len()
+            ));
         }
         out.sort_by_key(|d| d.step);
-        Ok(Schedule(out))
+        changes.sort_by_key(|c| c.step);
+        Ok(Schedule { kicks: out, changes })
     }
 
     /// Adds a push (kept sorted by step; a push at an existing step goes after it).
     pub fn push(&mut self, d: Disturbance) {
-        let at = self.0.partition_point(|x| x.step <= d.step);
-        self.0.insert(at, d);
+        let at = self.kicks.partition_point(|x| x.step <= d.step);
+        self.kicks.insert(at, d);
     }
 
-    /// Whether there is no push at all.
+    /// Adds a parameter change (kept sorted by step; after the changes already at its step).
+    pub fn push_change(&mut self, c: Change) {
+        let at = self.changes.partition_point(|x| x.step <= c.step);
+        self.changes.insert(at, c);
+    }
+
+    /// Whether there is no push and no change at all.
     pub fn is_empty(&self) -> bool {
-        self.0.is_empty()
+        self.kicks.is_empty() && self.changes.is_empty()
     }
 
     /// The pushes, sorted by step.
     pub fn entries(&self) -> &[Disturbance] {
-        &self.0
+        &self.kicks
+    }
+
+    /// The parameter changes, sorted by step.
+    pub fn changes(&self) -> &[Change] {
+        &self.changes
     }
 
     /// Sum of the kicks that hit control step `step` (0.0 when none).
     pub fn kick_at(&self, step: usize) -> f64 {
-        self.0.iter().filter(|d| d.step == step).map(|d| d.value).sum()
+        self.kicks.iter().filter(|d| d.step == step).map(|d| d.value).sum()
     }
 
     /// Applies every push scheduled for control step `step` to `env`; returns how many did.
     pub fn apply<E: Environment>(&self, env: &mut E, step: usize) -> usize {
         let mut n = 0;
-        for d in self.0.iter().filter(|d| d.step == step) {
+        for d in self.kicks.iter().filter(|d| d.step == step) {
             env.kick(d.value);
             n += 1;
         }
         n
     }
+
+    /// The settings from control step `step` on, if a change hits that step: `current` with
+    /// every change of that step written in, validated for `action_dim` channels.
+    pub fn settings_at(
+        &self,
+        step: usize,
+        current: &PlannerSettings,
+        action_dim: usize,
+    ) -> Result<Option<PlannerSettings>, SettingsError> {
+        let mut hits = self.changes.iter().filter(|c| c.step == step).peekable();
+        if hits.peek().is_none() {
+            return Ok(None);
+        }
+        let mut s = current.clone();
+        let mut text = Vec::new();
+        let refuse = |text: &[String], allowed: String| SettingsError {
+            parameter: "disturb",
+            value: format!("\"{}\"", text.join(",")),
+            allowed,
+        };
+        for c in hits {
+            text.push(format!("{}:set:{}={}", c.step, c.field, c.value));
+            c.apply(&mut s).map_err(|why| refuse(&text, why))?;
+        }
+        s.validate(action_dim).map_err(|e| refuse(&text, format!("settings that are valid together ({e})")))?;
+        Ok(Some(s))
+    }
+
+    /// Checks every change against the settings it would meet (each step's changes on top of the
+    /// previous ones), so a bad change is refused before the run starts.
+    pub fn check(&self, settings: &PlannerSettings, action_dim: usize) -> Result<(), SettingsError> {
+        self.check_from(0, settings, action_dim)
+    }
+
+    /// [`Schedule::check`] of the changes from control step `from` on, starting from `settings`
+    /// (those in force at `from`).
+    pub fn check_from(&self, from: usize, settings: &PlannerSettings, action_dim: usize) -> Result<(), SettingsError> {
+        let mut s = settings.clone();
+        let mut steps: Vec<usize> = self.changes.iter().map(|c| c.step).filter(|&st| st >= from).collect();
+        steps.dedup();
+        for step in steps {
+            if let Some(next) = self.settings_at(step, &s, action_dim)? {
+                s = next;
+            }
+        }
+        Ok(())
+    }
 }
 
 impl fmt::Display for Schedule {
-    /// The `STEP:kick:VALUE,...` text that [`Schedule::parse`] reads back.
+    /// The `STEP:kick:VALUE,...,STEP:set:FIELD=VALUE,...` text that [`Schedule::parse`] reads back.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, d) in self.0.iter().enumerate() {
-            if i > 0 {
-                f.write_str(",")?;
-            }
-            write!(f, "{}:kick:{}", d.step, d.value)?;
-        }
-        Ok(())
+        let kicks = self.kicks.iter().map(|d| format!("{}:kick:{}", d.step, d.value));
+        let changes = self.changes.iter().map(|c| format!("{}:set:{}={}", c.step, c.field, c.value));
+        f.write_str(&kicks.chain(changes).collect::<Vec<_>>().join(","))
     }
 }

@@ -49,7 +49,8 @@ pub fn run_trial<E: Environment>(
     run_trial_disturbed(env, settings, seed, trial, &Schedule::none())
 }
 
-/// [`run_trial`] with the pushes of `schedule` applied before planning their control steps.
+/// [`run_trial`] with the pushes and parameter changes of `schedule` applied before planning
+/// their control steps (a change continues the planner from its state: [`Planner::continued`]).
 pub fn run_trial_disturbed<E: Environment>(
     env: &E,
     settings: &PlannerSettings,
@@ -60,11 +61,15 @@ pub fn run_trial_disturbed<E: Environment>(
     let seed_i = trial_seed(seed, trial);
     let mut env = env.clone();
     env.reset(seed_i);
+    schedule.check(settings, env.action_dim())?;
     let mut planner = Planner::new(&env, settings.clone(), seed_i)?;
     let mut digest = Digest::new();
     let (mut total, mut steps) = (0.0, 0usize);
     while !env.done() {
         schedule.apply(&mut env, steps);
+        if let Some(next) = schedule.settings_at(steps, planner.settings(), env.action_dim())? {
+            planner = planner.continued(&env, next)?;
+        }
         let action = planner.plan(&env);
         action.iter().for_each(|a| digest.push(*a));
         let r = env.step(action);

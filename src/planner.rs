@@ -13,7 +13,7 @@
 //! same run whatever the thread count or target.
 
 use crate::ais::{self, effective_sample_size, softmax_weights, Ais, Batch, Flow, Proposal};
-use crate::env::{rollout_by_steps, Environment};
+use crate::env::{rollout_by_steps, rollout_terms, Environment};
 use crate::random::{Domain, Streams};
 use crate::settings::{PlannerSettings, SettingsError};
 use rand::RngExt;
@@ -63,8 +63,23 @@ pub struct IterationRecord {
     pub traces: Vec<f32>,
     /// Trace of the proposal mean U′ rolled out: T × trace_len.
     pub mean_trace: Vec<f32>,
+    /// The clamped controls every sample was rolled out with: K × T × m values, sample-major.
+    pub controls: Vec<f64>,
     /// 1/Σw² of `weights`.
     pub ess: f64,
+}
+
+/// One sample's cost split into the environment's terms (see [`StepRecord::sample_terms`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampleTerms {
+    /// S_k as the planner weighted it.
+    pub cost: f64,
+    /// −Σ_t r_t of the rollout alone (S_k without the control cost), the same bits the rollout gave.
+    pub rollout_cost: f64,
+    /// Each term's share of `rollout_cost`, in the order of [`crate::env::Environment::cost_terms`].
+    pub terms: Vec<f64>,
+    /// S_k − rollout cost: the control cost λ(1−α)·U′ᵀΣ⁻¹(ε + U′ − U) (0 when α = 1).
+    pub control_cost: f64,
 }
 
 /// The recorded last control step: its iterations and the planned (weighted-mean) trajectory.
@@ -76,11 +91,39 @@ pub struct StepRecord {
     pub planned: Vec<f32>,
     /// Values per trace point (the environment's `trace_len`).
     pub trace_len: usize,
+    /// T: control steps per sampled sequence.
+    pub horizon: usize,
+    /// The new nominal sequence (before the shift), clamped to the action box: T × m values.
+    pub plan_controls: Vec<f64>,
+}
+
+impl StepRecord {
+    /// Rolls sample `sample` of iteration `iteration` out again from `env` (the state this step
+    /// was planned from) with its recorded controls and splits its cost into the environment's
+    /// terms; None when there is no such sample.
+    pub fn sample_terms<E: Environment>(&self, env: &E, iteration: usize, sample: usize) -> Option<SampleTerms> {
+        let it = self.iterations.get(iteration)?;
+        let n = self.horizon * env.action_dim();
+        let controls = it.controls.get(sample * n..(sample + 1) * n)?;
+        let cost = *it.costs.get(sample)?;
+        let mut terms = vec![0.0; env.cost_terms().len()];
+        let rollout_cost = rollout_terms(env, controls, self.horizon, &mut terms);
+        Some(SampleTerms { cost, rollout_cost, terms, control_cost: cost - rollout_cost })
+    }
+
+    /// The planned sequence's rollout cost from `env` (the state it was planned from) and its
+    /// terms; the control cost is not part of it (0 when α = 1).
+    pub fn plan_terms<E: Environment>(&self, env: &E) -> SampleTerms {
+        let mut terms = vec![0.0; env.cost_terms().len()];
+        let cost = rollout_terms(env, &self.plan_controls, self.horizon, &mut terms);
+        SampleTerms { cost, rollout_cost: cost, terms, control_cost: 0.0 }
+    }
 }
 
 /// An MPPI/MPOPI planner with its nominal sequence U, its RNG and preallocated buffers.
 pub struct Planner {
     settings: PlannerSettings,
+    seed: u64,
     m: usize,
     bounds: Vec<(f64, f64)>,
     nominal: Vec<f64>,
@@ -137,8 +180,49 @@ impl Planner {
             status: StepStatus::default(),
             recording: false,
             record: StepRecord::default(),
+            seed,
             settings,
         })
+    }
+
+    /// A planner with `settings` that continues from this one's state: the same seed and control
+    /// step (so the same noise streams), and this nominal sequence U (cut, or padded with U₀ = 0,
+    /// to the new horizon); recording and the rollout path carry over. A change of settings
+    /// between two control steps (see [`crate::disturb`]).
+    pub fn continued<E: Environment>(&self, env: &E, settings: PlannerSettings) -> Result<Planner, SettingsError> {
+        self.successor(env, settings, &self.nominal, self.step)
+    }
+
+    /// The last control step planned again, on a new planner, with `settings` (e.g. another
+    /// method) from `env`, the state it was planned from, and `nominal`, the U it started from:
+    /// the same seed and step, so the same noise streams. Returns that planner after the step
+    /// (recording on: its record holds the batches); this planner is not touched.
+    pub fn replan_last<E: Environment>(
+        &self,
+        env: &E,
+        nominal: &[f64],
+        settings: PlannerSettings,
+    ) -> Result<Planner, SettingsError> {
+        let mut other = self.successor(env, settings, nominal, self.step.saturating_sub(1))?;
+        other.recording = true;
+        other.plan(env);
+        Ok(other)
+    }
+
+    fn successor<E: Environment>(
+        &self,
+        env: &E,
+        settings: PlannerSettings,
+        nominal: &[f64],
+        step: u64,
+    ) -> Result<Planner, SettingsError> {
+        let mut next = Planner::new(env, settings, self.seed)?;
+        let n = next.nominal.len().min(nominal.len());
+        next.nominal[..n].copy_from_slice(&nominal[..n]);
+        next.step = step;
+        next.recording = self.recording;
+        next.reference_rollouts = self.reference_rollouts;
+        Ok(next)
     }
 
     /// The validated settings.
@@ -190,8 +274,7 @@ impl Planner {
             s.begin(&mut self.proposal, iterations);
         }
         if self.recording {
-            self.record.iterations.clear();
-            self.record.trace_len = env.trace_len();
+            self.begin_record(env);
         }
         let mut drawn = 0;
         loop {
@@ -247,8 +330,7 @@ impl Planner {
         self.proposal.mean.copy_from_slice(&self.nominal);
         self.proposal.set_diagonal(&self.variances);
         if self.recording {
-            self.record.iterations.clear();
-            self.record.trace_len = env.trace_len();
+            self.begin_record(env);
         }
         let chunks = k.div_ceil(CHUNK);
         let mut done = 0;
@@ -264,7 +346,8 @@ impl Planner {
         let finite = softmax_weights(&self.costs[..drawn], self.settings.lambda, &mut self.weights[..drawn]);
         if self.recording {
             let traces = self.chunk_traces[..done].concat();
-            self.record.iterations.push(IterationRecord { traces, ..IterationRecord::default() });
+            let controls = self.controls[..drawn * n].to_vec();
+            self.record.iterations.push(IterationRecord { traces, controls, ..IterationRecord::default() });
             self.push_record(env, drawn);
         }
         self.status = StepStatus {
@@ -282,6 +365,13 @@ impl Planner {
         self.finish_step(env)
     }
 
+    /// Clears the record for a new control step.
+    fn begin_record<E: Environment>(&mut self, env: &E) {
+        self.record.iterations.clear();
+        self.record.trace_len = env.trace_len();
+        self.record.horizon = self.settings.horizon;
+    }
+
     /// Recording of the planned trajectory, the clamped first control and the shift by one.
     fn finish_step<E: Environment>(&mut self, env: &E) -> &[f64] {
         let n = self.nominal.len();
@@ -289,6 +379,12 @@ impl Planner {
             self.record.planned.clear();
             let nominal = std::mem::take(&mut self.nominal);
             self.trace_sequence(env, &nominal, None);
+            self.record.plan_controls.clear();
+            for u in nominal.chunks_exact(self.m) {
+                let at = self.record.plan_controls.len();
+                self.record.plan_controls.resize(at + self.m, 0.0);
+                clamp_to_box(&self.bounds, &mut self.record.plan_controls[at..], |c| u[c]);
+            }
             self.nominal = nominal;
         }
         let nominal = &self.nominal;
@@ -307,7 +403,8 @@ impl Planner {
         self.roll_out_chunks(env, iteration, 0..self.settings.samples.div_ceil(CHUNK));
         if self.recording {
             let traces = self.chunk_traces.concat();
-            self.record.iterations.push(IterationRecord { traces, ..IterationRecord::default() });
+            let controls = self.controls.clone();
+            self.record.iterations.push(IterationRecord { traces, controls, ..IterationRecord::default() });
         }
     }
 

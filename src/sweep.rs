@@ -248,6 +248,7 @@ impl CellSpec {
         settings.validate(shape.action_dim).map_err(|e| e.to_string())?;
         budget::check(&settings, &shape, &Limits::NATIVE).map_err(|e| e.to_string())?;
         let schedule = Schedule::parse(self.disturb.as_deref().unwrap_or(""))?;
+        schedule.check(&settings, shape.action_dim).map_err(|e| e.to_string())?;
         let tag = match &world {
             World::MountainCar(_) => "mc".to_string(),
             World::CarRacing(c) => format!("cars{}", c.num_cars()),

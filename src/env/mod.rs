@@ -49,6 +49,19 @@ pub trait Environment: Clone + Send + Sync {
         let _ = value;
     }
 
+    /// Names of the terms a step's cost (−reward) splits into, for teaching; empty (the default)
+    /// when the world does not split it.
+    fn cost_terms(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    /// [`Environment::step`] that also adds each term's share of the step's cost to `terms` (one
+    /// slot per [`Environment::cost_terms`] name). Returns the same reward as `step`, to the bit.
+    fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
+        let _ = terms;
+        self.step(action)
+    }
+
     /// Rolls out `costs.len()` control sequences from the current state: `controls` holds them
     /// one after another (each `horizon` × `action_dim` values, already inside the action box);
     /// `costs[k]` gets −Σ_t r_t of sequence k, and `traces`, when given, gets each rollout's
@@ -56,6 +69,19 @@ pub trait Environment: Clone + Send + Sync {
     fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
         rollout_by_steps(self, controls, horizon, costs, traces);
     }
+}
+
+/// Rolls one control sequence (`horizon` × `action_dim` values, inside the action box) out on a
+/// clone of `env` and returns its cost −Σ_t r_t, the same bits as [`rollout_by_steps`]; each
+/// term's share of that cost is added to `terms` (see [`Environment::cost_terms`]).
+pub fn rollout_terms<E: Environment>(env: &E, controls: &[f64], horizon: usize, terms: &mut [f64]) -> f64 {
+    let m = env.action_dim();
+    let mut sim = env.clone();
+    let mut total = 0.0;
+    for t in 0..horizon {
+        total -= sim.step_terms(&controls[t * m..(t + 1) * m], terms);
+    }
+    total
 }
 
 /// The reference rollout: each sequence on its own clone of `env`, one `step` per control.

@@ -46,6 +46,21 @@ impl MountainCar {
         self.position >= GOAL_POSITION && self.velocity >= 0.0
     }
 
+    /// One step of the dynamics; returns the reward's terms (goal bonus, |v|, −1 or 0 once over)
+    /// whose sum, in this order, is the step's reward.
+    fn advance(&mut self, action: &[f64]) -> (f64, f64, f64) {
+        let a = action[0].clamp(-1.0, 1.0);
+        self.velocity =
+            (self.velocity + POWER * a - GRAVITY * libm::cos(3.0 * self.position)).clamp(-MAX_SPEED, MAX_SPEED);
+        self.position = (self.position + self.velocity).clamp(POSITION_RANGE.0, POSITION_RANGE.1);
+        if self.position == POSITION_RANGE.0 && self.velocity < 0.0 {
+            self.velocity = 0.0;
+        }
+        self.steps += 1;
+        let goal = if self.at_goal() { 100_000.0 } else { 0.0 };
+        (goal, self.velocity.abs(), if self.done() { 0.0 } else { -1.0 })
+    }
+
     /// Height of the hill at x, sin(3x): what the page draws.
     pub fn height(x: f64) -> f64 {
         libm::sin(3.0 * x)
@@ -70,16 +85,21 @@ impl Environment for MountainCar {
     /// The force is clamped to [−1, 1] first, as in gymnasium's MountainCarContinuous (planners
     /// clamp already; a caller stepping the world directly gets the same dynamics).
     fn step(&mut self, action: &[f64]) -> f64 {
-        let a = action[0].clamp(-1.0, 1.0);
-        self.velocity =
-            (self.velocity + POWER * a - GRAVITY * libm::cos(3.0 * self.position)).clamp(-MAX_SPEED, MAX_SPEED);
-        self.position = (self.position + self.velocity).clamp(POSITION_RANGE.0, POSITION_RANGE.1);
-        if self.position == POSITION_RANGE.0 && self.velocity < 0.0 {
-            self.velocity = 0.0;
-        }
-        self.steps += 1;
-        let goal = if self.at_goal() { 100_000.0 } else { 0.0 };
-        goal + self.velocity.abs() + if self.done() { 0.0 } else { -1.0 }
+        let (goal, speed, time) = self.advance(action);
+        goal + speed + time
+    }
+
+    /// Terms: the goal bonus (−100000 once), the speed bonus (−|v|) and the time cost (+1).
+    fn cost_terms(&self) -> &'static [&'static str] {
+        &["goal bonus", "speed bonus", "time"]
+    }
+
+    fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
+        let (goal, speed, time) = self.advance(action);
+        terms[0] -= goal;
+        terms[1] -= speed;
+        terms[2] -= time;
+        goal + speed + time
     }
 
     fn done(&self) -> bool {

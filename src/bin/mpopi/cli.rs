@@ -100,8 +100,9 @@ struct RunArgs {
     /// 48-point chord approximation that the paper's runs used [default: exact].
     #[arg(long, value_name = "exact|coarse")]
     distance: Option<String>,
-    /// Pushes applied before planning the given control steps, e.g. 120:kick:3.0.
-    #[arg(long, value_name = "STEP:kick:VALUE[,...]")]
+    /// Pushes and parameter changes applied before planning the given control steps, e.g.
+    /// 120:kick:3.0 or 200:set:lambda=50 (FIELD: a planner setting; action_std values split by /).
+    #[arg(long, value_name = "STEP:kick:VALUE|STEP:set:FIELD=VALUE[,...]")]
     disturb: Option<String>,
     /// Threads to use [default: every core].
     #[arg(long, value_name = "N", value_parser = number::<usize>)]

@@ -270,6 +270,57 @@ impl CarRacing {
         self.prev_min_y = min_y;
     }
 
+    /// One control step of every car: the dynamics, distances, progress, laps and violation
+    /// counts; returns the step's reward terms ([`RewardTerms::total`] is the reward).
+    fn advance(&mut self, action: &[f64]) -> RewardTerms {
+        let n = self.n;
+        debug_assert!(action.len() >= 2 * n, "action needs 2 values per car");
+        let len = self.track.length();
+        let mut min_y = f64::MAX;
+        let mut min_r2 = f64::MAX;
+        for i in 0..n {
+            let c = &mut self.cars[i];
+            self.params.step(c, action[2 * i], action[2 * i + 1]);
+            let near = self.track.nearest(c.x, c.y);
+            self.dist[i] = match self.mode {
+                DistanceMode::Exact => near.distance,
+                DistanceMode::Coarse => self.track.coarse_distance(c.x, c.y),
+            };
+            let mut ds = near.progress - self.progress[i];
+            if ds > 0.5 * len {
+                ds -= len;
+            } else if ds < -0.5 * len {
+                ds += len;
+            }
+            self.travelled[i] += ds;
+            self.progress[i] = near.progress;
+            min_y = min_y.min(c.y);
+            min_r2 = min_r2.min(c.x * c.x + c.y * c.y);
+            let v = c.speed();
+            let b = c.beta().abs();
+            self.speed_sum += v;
+            self.speed_max = self.speed_max.max(v);
+            self.beta_sum += b;
+            self.beta_max = self.beta_max.max(b);
+        }
+        self.steps += 1;
+
+        // Lap rule of the reference (multi-car: min y and min distance from the origin).
+        if self.prev_min_y < 0.0 && min_y >= 0.0 && min_r2.sqrt() <= LAP_RADIUS {
+            if (self.laps as usize) < LAP_RECORDS {
+                self.lap_steps[self.laps as usize] = self.steps;
+            }
+            self.laps += 1;
+        }
+        self.prev_min_y = min_y;
+
+        let t = Self::terms(&self.params, &self.cars[..n], &self.dist[..n]);
+        self.violations.beta += (t.drifting_cars > 0) as u32;
+        self.violations.track += (t.off_track_cars > 0) as u32;
+        self.violations.collision += (t.colliding_pairs > 0) as u32;
+        t
+    }
+
     /// Reward terms of hand-given states (one per car), distances measured in the env's mode.
     pub fn reward_terms(&self, states: &[CarState]) -> RewardTerms {
         assert!(states.len() <= MAX_CARS, "at most {MAX_CARS} cars");
@@ -453,51 +504,26 @@ impl Environment for CarRacing {
     }
 
     fn step(&mut self, action: &[f64]) -> f64 {
-        let n = self.n;
-        debug_assert!(action.len() >= 2 * n, "action needs 2 values per car");
-        let len = self.track.length();
-        let mut min_y = f64::MAX;
-        let mut min_r2 = f64::MAX;
-        for i in 0..n {
-            let c = &mut self.cars[i];
-            self.params.step(c, action[2 * i], action[2 * i + 1]);
-            let near = self.track.nearest(c.x, c.y);
-            self.dist[i] = match self.mode {
-                DistanceMode::Exact => near.distance,
-                DistanceMode::Coarse => self.track.coarse_distance(c.x, c.y),
-            };
-            let mut ds = near.progress - self.progress[i];
-            if ds > 0.5 * len {
-                ds -= len;
-            } else if ds < -0.5 * len {
-                ds += len;
-            }
-            self.travelled[i] += ds;
-            self.progress[i] = near.progress;
-            min_y = min_y.min(c.y);
-            min_r2 = min_r2.min(c.x * c.x + c.y * c.y);
-            let v = c.speed();
-            let b = c.beta().abs();
-            self.speed_sum += v;
-            self.speed_max = self.speed_max.max(v);
-            self.beta_sum += b;
-            self.beta_max = self.beta_max.max(b);
-        }
-        self.steps += 1;
+        self.advance(action).total()
+    }
 
-        // Lap rule of the reference (multi-car: min y and min distance from the origin).
-        if self.prev_min_y < 0.0 && min_y >= 0.0 && min_r2.sqrt() <= LAP_RADIUS {
-            if (self.laps as usize) < LAP_RECORDS {
-                self.lap_steps[self.laps as usize] = self.steps;
-            }
-            self.laps += 1;
+    /// Terms: speed bonus (−Σ 2|v|), distance from the centre line, drift (β), off-track and,
+    /// with several cars, the pair-distance and collision terms.
+    fn cost_terms(&self) -> &'static [&'static str] {
+        const ALL: [&str; 6] = ["speed bonus", "centre distance", "drift β", "off track", "pair distance", "collision"];
+        if self.n > 1 {
+            &ALL
+        } else {
+            &ALL[..4]
         }
-        self.prev_min_y = min_y;
+    }
 
-        let t = Self::terms(&self.params, &self.cars[..n], &self.dist[..n]);
-        self.violations.beta += (t.drifting_cars > 0) as u32;
-        self.violations.track += (t.off_track_cars > 0) as u32;
-        self.violations.collision += (t.colliding_pairs > 0) as u32;
+    fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
+        let t = self.advance(action);
+        let parts = [t.speed, t.distance, t.beta, t.track, t.pair_distance, t.collision];
+        for (out, part) in terms.iter_mut().zip(parts) {
+            *out -= part;
+        }
         t.total()
     }
 
