@@ -61,9 +61,9 @@ pub(super) const TIME_MODE_SAMPLES: usize = 8192;
 
 impl Config {
     /// The world's shape for the resource guard (recording on, as the page's controllers run).
-    pub(super) fn shape(&self) -> Shape {
-        match self.kind {
-            EnvKind::CarRacing => Shape { action_dim: 2 * self.cars, bodies: self.cars, trace_len: 2 * self.cars },
+    fn shape_of(kind: EnvKind, cars: usize) -> Shape {
+        match kind {
+            EnvKind::CarRacing => Shape { action_dim: 2 * cars, bodies: cars, trace_len: 2 * cars },
             EnvKind::MountainCar => Shape { action_dim: 1, bodies: 1, trace_len: 1 },
         }
     }
@@ -233,25 +233,39 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
         }
     };
 
-    let planner = get(config, "planner");
+    let settings = planner_settings(kind, cars, &get(config, "planner"), time_budget_ms.is_some())?;
+    schedule.check(&settings, action_dim(kind, cars)).map_err(|e| ConfigError::top("disturb", e.to_string()))?;
+    Ok(Config { kind, cars, seed, max_steps, settings, schedule, time_budget_ms })
+}
+
+/// Action channels of a world: 2 per car, or MountainCar's 1.
+pub(super) fn action_dim(kind: EnvKind, cars: usize) -> usize {
+    match kind {
+        EnvKind::CarRacing => 2 * cars,
+        EnvKind::MountainCar => 1,
+    }
+}
+
+/// The planner object of a configuration (`{ method, ...PlannerSettings }`) read, validated and
+/// checked against the browser's resource guard; `time_budget`: MPPI's batch gets its capacity.
+pub(super) fn planner_settings(
+    kind: EnvKind,
+    cars: usize,
+    planner: &JsValue,
+    time_budget: bool,
+) -> Result<PlannerSettings, ConfigError> {
     if !planner.is_object() {
         return Err(ConfigError::planner("method", "the configuration needs a planner object with a method".into()));
     }
-    let settings = parse_settings(kind, cars, &planner)?;
-    let action_dim = match kind {
-        EnvKind::CarRacing => 2 * cars,
-        EnvKind::MountainCar => 1,
-    };
-    let mut settings = settings;
-    settings.validate(action_dim).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
+    let mut settings = parse_settings(kind, cars, planner)?;
+    settings.validate(action_dim(kind, cars)).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
     // In a time budget MPPI's batch grows with the time it gets, up to this capacity.
-    if time_budget_ms.is_some() && settings.method == Method::Mppi {
+    if time_budget && settings.method == Method::Mppi {
         settings.samples = settings.samples.max(TIME_MODE_SAMPLES);
     }
-    let c = Config { kind, cars, seed, max_steps, settings, schedule, time_budget_ms };
-    budget::check(&c.settings, &c.shape(), &Limits::BROWSER)
-        .map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
-    Ok(c)
+    let shape = Config::shape_of(kind, cars);
+    budget::check(&settings, &shape, &Limits::BROWSER).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
+    Ok(settings)
 }
 
 /// The environment's reference settings for the given method, overlaid with the fields given.

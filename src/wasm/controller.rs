@@ -1,6 +1,6 @@
 //! The [`Controller`]: one side of the race (an environment and its planner) that a worker steps.
 
-use super::config::{parse_config, EnvKind};
+use super::config::{action_dim, parse_config, planner_settings, EnvKind};
 use super::frames::iteration_object;
 use super::set;
 use crate::disturb::Schedule;
@@ -8,12 +8,14 @@ use crate::env::car::CarRacing;
 use crate::env::mountain_car::MountainCar;
 use crate::env::Environment;
 use crate::experiment::Digest;
-use crate::planner::{Planner, Progress, StepRecord};
+use crate::planner::{IterationRecord, Planner, Progress, StepRecord};
+use crate::settings::PlannerSettings;
 use js_sys::{Array, Float32Array, Float64Array, Object};
 use wasm_bindgen::prelude::*;
 use web_sys::{Performance, WorkerGlobalScope};
 
 /// The environment a controller drives.
+#[derive(Clone)]
 enum World {
     Car(Box<CarRacing>),
     Mountain(MountainCar),
@@ -72,6 +74,11 @@ pub struct Controller {
     schedule: Schedule,
     time_budget_ms: Option<f64>,
     kick: f64,
+    /// The world and the nominal U the last control step was planned from (for its inspection
+    /// and the one-state re-plan).
+    before: Option<(World, Vec<f64>)>,
+    /// A scheduled parameter change took effect at the last step (`info()` has changed).
+    changed: bool,
 }
 
 /// The worker's clock in milliseconds: `performance.now()` of the worker scope (or of the
@@ -127,6 +134,8 @@ impl Controller {
             schedule: c.schedule,
             time_budget_ms: c.time_budget_ms,
             kick: 0.0,
+            before: None,
+            changed: false,
         })
     }
 
@@ -149,6 +158,36 @@ impl Controller {
         Ok(())
     }
 
+    /// Schedules planner parameter changes, `FIELD=VALUE[,...]` (see `crate::disturb`), from
+    /// control step `step` on. Fails for a step already planned, or a value the planner would refuse
+    /// there; then the schedule is unchanged.
+    pub fn change(&mut self, step: usize, assignment: &str) -> Result<(), JsError> {
+        if step < self.steps {
+            return Err(JsError::new(&format!(
+                "invalid change: step {step} is already past ({} steps taken)",
+                self.steps
+            )));
+        }
+        let entries: Vec<String> = assignment.split(',').map(|a| format!("{step}:set:{}", a.trim())).collect();
+        let one = Schedule::parse(&entries.join(",")).map_err(|m| JsError::new(&m))?;
+        let mut all = self.schedule.clone();
+        for c in one.changes() {
+            all.push_change(c.clone());
+        }
+        let all = Schedule::parse(&all.to_string()).map_err(|m| JsError::new(&m))?;
+        // Checked from the settings in force now: earlier changes are already applied.
+        all.check_from(self.steps, self.planner.settings(), action_dim(self.kind, self.cars))
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        self.schedule = all;
+        Ok(())
+    }
+
+    /// Whether a scheduled parameter change took effect at the last control step (then
+    /// `info()` describes the new settings).
+    pub fn settings_changed(&self) -> bool {
+        self.changed
+    }
+
     /// The disturbance schedule as `STEP:kick:VALUE,...` (the URL's and the CLI's `--disturb`).
     pub fn schedule(&self) -> String {
         self.schedule.to_string()
@@ -165,6 +204,17 @@ impl Controller {
             World::Car(e) => self.schedule.apply(e.as_mut(), self.steps),
             World::Mountain(e) => self.schedule.apply(e, self.steps),
         };
+        let m = action_dim(self.kind, self.cars);
+        let changed = self.schedule.settings_at(self.steps, self.planner.settings(), m);
+        if let Some(next) = changed.map_err(|e| JsError::new(&e.to_string()))? {
+            let next = match &self.world {
+                World::Car(e) => self.planner.continued(e.as_ref(), next),
+                World::Mountain(e) => self.planner.continued(e, next),
+            };
+            self.planner = next.map_err(|e| JsError::new(&e.to_string()))?;
+        }
+        self.changed = self.schedule.changes().iter().any(|c| c.step == self.steps);
+        self.before = Some((self.world.clone(), self.planner.nominal().to_vec()));
         self.action.clear();
         match self.time_budget_ms {
             None => match &self.world {
@@ -242,6 +292,8 @@ impl Controller {
         let names: Array = STAT_NAMES.iter().map(|n| JsValue::from_str(n)).collect();
         set(&o, "stat_names", &names);
         set(&o, "disturb", &JsValue::from_str(&self.schedule.to_string()));
+        let terms: Array = self.cost_terms().iter().map(|n| JsValue::from_str(n)).collect();
+        set(&o, "cost_terms", &terms);
         set(&o, "time_budget_ms", &self.time_budget_ms.map_or(JsValue::NULL, JsValue::from_f64));
         set(&o, "settings", &serde_wasm_bindgen::to_value(s).map_err(|e| JsError::new(&e.to_string()))?);
         Ok(o.into())
@@ -290,22 +342,110 @@ impl Controller {
                 rec.iterations.len()
             ))
         })?;
-        Ok(iteration_object(rec, it, index, cap, self.planner.settings()))
+        Ok(iteration_object(rec, it, index, cap, self.planner.settings()).0)
     }
 
-    /// Every AIS iteration of the last control step, as an array of [`Controller::iteration`] objects.
+    /// Every AIS iteration of the last control step, as an array of [`Controller::iteration`]
+    /// objects, each kept sample's cost split into its terms (see [`Controller::with_terms`]).
     pub fn inspect(&self, cap: usize) -> Result<Array, JsError> {
         let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
-        Ok(rec
-            .iterations
-            .iter()
-            .enumerate()
-            .map(|(i, it)| JsValue::from(iteration_object(rec, it, i, cap, self.planner.settings())))
-            .collect())
+        Ok(self.inspection(rec, self.planner.settings(), cap))
+    }
+
+    /// The plan of the last control step rolled out from the state it was planned from, split
+    /// into cost terms: Float64Array of `info().cost_terms` values, then the total (its sum).
+    pub fn plan_terms(&self) -> Result<Float64Array, JsError> {
+        let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
+        Ok(self.plan_terms_of(rec))
+    }
+
+    /// The last control step planned again by a copy with `planner` settings (`{ method, ... }`,
+    /// as in a configuration) from the same state and the same nominal plan U, with the same
+    /// noise streams; the race is not touched. Returns `{ step, label, method, samples,
+    /// ais_iterations, horizon, iterations (as `inspect`), planned }`.
+    pub fn replan(&self, planner: JsValue, cap: usize) -> Result<Object, JsError> {
+        let (world, nominal) =
+            self.before.as_ref().ok_or_else(|| JsError::new("nothing to re-plan yet: take a step first"))?;
+        let settings = planner_settings(self.kind, self.cars, &planner, false)?;
+        let other = match world {
+            World::Car(e) => self.planner.replan_last(e.as_ref(), nominal, settings),
+            World::Mountain(e) => self.planner.replan_last(e, nominal, settings),
+        };
+        let other = other.map_err(|e| JsError::new(&e.to_string()))?;
+        let rec = other.record().ok_or_else(|| JsError::new("the re-plan recorded nothing"))?;
+        let s = other.settings();
+        let o = Object::new();
+        set(&o, "step", &JsValue::from_f64(self.steps as f64));
+        set(&o, "label", &JsValue::from_str(s.method.label()));
+        set(&o, "method", &JsValue::from_str(s.method.name()));
+        set(&o, "samples", &JsValue::from_f64(s.samples as f64));
+        set(&o, "ais_iterations", &JsValue::from_f64(s.ais_iterations as f64));
+        set(&o, "horizon", &JsValue::from_f64(s.horizon as f64));
+        set(&o, "iterations", &self.inspection(rec, s, cap));
+        set(&o, "planned", &Float32Array::from(&rec.planned[..]));
+        set(&o, "planTerms", &self.plan_terms_of(rec));
+        Ok(o)
     }
 }
 
 impl Controller {
+    /// Every iteration of `rec` as inspection objects, with their samples' cost terms.
+    fn inspection(&self, rec: &StepRecord, s: &PlannerSettings, cap: usize) -> Array {
+        rec.iterations
+            .iter()
+            .enumerate()
+            .map(|(i, it)| {
+                let (o, samples) = iteration_object(rec, it, i, cap, s);
+                self.with_terms(&o, rec, it, i, &samples);
+                JsValue::from(o)
+            })
+            .collect()
+    }
+
+    /// Adds to an inspected iteration `terms` (Float64Array, kept × (terms + 1): each cost term
+    /// of `info().cost_terms`, then the control cost; their sum is S_k) and `cost` (Float64Array,
+    /// kept: S_k in full precision), both in the order of `traces`.
+    fn with_terms(&self, o: &Object, rec: &StepRecord, it: &IterationRecord, index: usize, samples: &[usize]) {
+        let Some((world, _)) = &self.before else { return };
+        let width = self.cost_terms().len() + 1;
+        let mut terms = Vec::with_capacity(samples.len() * width);
+        let mut cost = Vec::with_capacity(samples.len());
+        for &k in samples {
+            let split = match world {
+                World::Car(e) => rec.sample_terms(e.as_ref(), index, k),
+                World::Mountain(e) => rec.sample_terms(e, index, k),
+            };
+            match split {
+                Some(t) => {
+                    terms.extend_from_slice(&t.terms);
+                    terms.push(t.control_cost);
+                }
+                None => terms.extend(std::iter::repeat_n(f64::NAN, width)),
+            }
+            cost.push(it.costs.get(k).copied().unwrap_or(f64::NAN));
+        }
+        set(o, "terms", &Float64Array::from(&terms[..]));
+        set(o, "cost", &Float64Array::from(&cost[..]));
+    }
+
+    fn plan_terms_of(&self, rec: &StepRecord) -> Float64Array {
+        let Some((world, _)) = &self.before else { return Float64Array::new_with_length(0) };
+        let t = match world {
+            World::Car(e) => rec.plan_terms(e.as_ref()),
+            World::Mountain(e) => rec.plan_terms(e),
+        };
+        let mut out = t.terms;
+        out.push(t.cost);
+        Float64Array::from(&out[..])
+    }
+
+    fn cost_terms(&self) -> &'static [&'static str] {
+        match &self.world {
+            World::Car(e) => e.cost_terms(),
+            World::Mountain(e) => e.cost_terms(),
+        }
+    }
+
     fn record(&self) -> Option<&StepRecord> {
         self.planner.record().filter(|r| !r.iterations.is_empty())
     }

@@ -4,7 +4,7 @@
 use super::set;
 use crate::planner::{IterationRecord, StepRecord};
 use crate::settings::{Method, PlannerSettings};
-use js_sys::{Float32Array, Object};
+use js_sys::{Float32Array, Object, Uint32Array};
 use wasm_bindgen::prelude::*;
 
 /// The track as one `Float32Array`: `[n, centre x0, y0, …, left x0, y0, …, right x0, y0, …]`
@@ -36,14 +36,17 @@ pub fn track_geometry() -> Float32Array {
 /// - `info`: Float32Array, kept × 4: rank fraction (0 = best/highest weight … 1 = worst),
 ///   weight, times selected by the AIS step, cost — same order as `traces`;
 /// - `weights`: Float32Array of all K weights (sample order), for the histogram;
-/// - `mean`: Float32Array, T × trace_len: the proposal mean U′ of this batch rolled out.
+/// - `mean`: Float32Array, T × trace_len: the proposal mean U′ of this batch rolled out;
+/// - `sample`: Uint32Array, kept: each kept trajectory's sample number k (same order as `traces`).
+///
+/// Also returns those sample numbers.
 pub(super) fn iteration_object(
     rec: &StepRecord,
     it: &IterationRecord,
     index: usize,
     cap: usize,
     s: &PlannerSettings,
-) -> Object {
+) -> (Object, Vec<usize>) {
     let k = it.costs.len();
     let per = s.horizon * rec.trace_len;
     // Rank by cost (ascending = weight descending, without the ties of underflowed weights).
@@ -62,8 +65,10 @@ pub(super) fn iteration_object(
     let mut traces = Vec::with_capacity(kept * per);
     let mut info = Vec::with_capacity(kept * 4);
     let denom = (k.max(2) - 1) as f64;
+    let mut samples = Vec::with_capacity(kept);
     for &rank in ranks.iter().rev() {
         let i = order[rank];
+        samples.push(i);
         if it.traces.len() >= (i + 1) * per {
             traces.extend_from_slice(&it.traces[i * per..(i + 1) * per]);
         }
@@ -99,5 +104,7 @@ pub(super) fn iteration_object(
     set(&o, "info", &Float32Array::from(&info[..]));
     set(&o, "weights", &Float32Array::from(&weights[..]));
     set(&o, "mean", &Float32Array::from(&it.mean_trace[..]));
-    o
+    let numbers: Vec<u32> = samples.iter().map(|&i| i as u32).collect();
+    set(&o, "sample", &Uint32Array::from(&numbers[..]));
+    (o, samples)
 }
