@@ -56,7 +56,7 @@ function robustRange(all) {
 }
 
 /** Line chart of several series { xs, ys, color } against the step index. */
-export function lineChart(canvas, { series, xMax, unit = '', zero = false }) {
+export function lineChart(canvas, { series, xMax, unit = '', zero = false, marks = [] }) {
   const { ctx, w, h } = fit(canvas);
   ctx.clearRect(0, 0, w, h);
   const left = 44, right = 8, top = 6, bottom = 16;
@@ -83,6 +83,12 @@ export function lineChart(canvas, { series, xMax, unit = '', zero = false }) {
   ctx.textAlign = 'right';
   ctx.fillText(`${xm} steps`, w - right, h - 4);
   ctx.textAlign = 'left';
+  // Steps where a side's planner settings changed mid-race (dashed, in that side's colour).
+  for (const m of marks) {
+    const px = Math.round(X(m.step)) + 0.5;
+    ctx.strokeStyle = m.color; ctx.setLineDash([3, 3]); ctx.lineWidth = 1;
+    ctx.beginPath(); ctx.moveTo(px, top); ctx.lineTo(px, top + ph); ctx.stroke(); ctx.setLineDash([]);
+  }
   // Series (decimated to about one point per pixel).
   for (const s of series) {
     const n = s.ys.length;
@@ -159,14 +165,29 @@ export function histogram(canvas, weights, color) {
     const x = left + (b + (l - lowEdge) / (highEdge - lowEdge)) * bw;
     ctx.strokeStyle = color; ctx.setLineDash([3, 2]); ctx.lineWidth = 1;
     ctx.beginPath(); ctx.moveTo(x, top - 2); ctx.lineTo(x, top + ph); ctx.stroke(); ctx.setLineDash([]);
-    ctx.fillStyle = color; ctx.textAlign = x > w - 40 ? 'right' : 'left';
-    ctx.fillText('1/K', x + (x > w - 40 ? -3 : 3), top - 3);
+    // Beside the line, half-way down, on the panel colour: clear of the bar counts above the bars.
+    const right = x > w - 40, ly = top + ph / 2;
+    ctx.font = `9px ${FONT}`;
+    const tw = ctx.measureText('1/K').width;
+    ctx.fillStyle = THEME.panel;
+    ctx.fillRect(right ? x - tw - 5 : x + 2, ly - 9, tw + 4, 12);
+    ctx.fillStyle = color; ctx.textAlign = right ? 'right' : 'left';
+    ctx.fillText('1/K', x + (right ? -3 : 3), ly);
   }
   ctx.textAlign = 'left';
 }
 
-/** ESS of every AIS iteration of a step as bars; the shown iteration is highlighted. */
-export function essBars(canvas, iterations, shown, color) {
+/** The largest ESS/K over every iteration of the given inspections: the one scale both sides'
+ *  ESS bars share (at least 2 %, so ESS ≈ 1 still shows as a sliver). */
+export function essScale(...lists) {
+  let max = 0.02;
+  for (const its of lists) for (const it of its || []) if (it.samples > 0) max = Math.max(max, it.ess / it.samples);
+  return Math.min(1, max);
+}
+
+/** ESS of every AIS iteration of a step as a fraction of its K, on the shared scale `scale` (the
+ *  bar height of ESS/K = scale); the shown iteration is highlighted. */
+export function essBars(canvas, iterations, shown, color, scale = 1) {
   const { ctx, w, h } = fit(canvas);
   ctx.clearRect(0, 0, w, h);
   if (!iterations || !iterations.length) {
@@ -174,20 +195,27 @@ export function essBars(canvas, iterations, shown, color) {
     ctx.fillText('pause to compare', 4, h / 2);
     return;
   }
-  const top = 12, bottom = 14, left = 4, right = 4;
+  const top = 22, bottom = 14, left = 4, right = 4;
   const pw = w - left - right, ph = h - top - bottom;
-  const max = Math.max(1, ...iterations.map((it) => it.ess));
   const n = iterations.length, bw = pw / n;
-  ctx.font = `9px ${FONT}`; ctx.textAlign = 'center';
+  ctx.font = `9px ${FONT}`;
+  ctx.fillStyle = THEME.muted; ctx.textAlign = 'left';
+  ctx.fillText(`0–${fmtShare(scale)} of K, both sides`, left, 9);
+  ctx.textAlign = 'center';
   iterations.forEach((it, i) => {
-    const bh = (it.ess / max) * ph;
+    const share = it.samples > 0 ? it.ess / it.samples : 0;
+    const bh = Math.max(1, (share / scale) * ph);
     ctx.fillStyle = color;
     ctx.globalAlpha = i === shown ? 1 : 0.35;
     ctx.fillRect(left + i * bw + 1, top + ph - bh, Math.max(1, bw - 2), bh);
     ctx.globalAlpha = 1;
     ctx.fillStyle = i === shown ? THEME.text : THEME.muted;
-    if (bw > 16 || i === shown) ctx.fillText(fmt(it.ess, 1), left + (i + 0.5) * bw, Math.max(9, top + ph - bh - 2));
+    if (bw > 34 || i === shown) ctx.fillText(`${fmt(it.ess, 1)}/${it.samples}`, left + (i + 0.5) * bw, Math.max(19, top + ph - bh - 2));
     if (bw > 10 || i === shown) ctx.fillText(`ℓ${i}`, left + (i + 0.5) * bw, h - 3);
   });
   ctx.textAlign = 'left';
+}
+
+function fmtShare(x) {
+  return x >= 0.1 ? `${Math.round(100 * x)} %` : `${(100 * x).toFixed(1)} %`;
 }

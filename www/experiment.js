@@ -42,12 +42,14 @@ const ROWS = {
   'mountain-car': [
     ['Goal reached', 'rate'],
     ['Steps to goal', 'mean', 'steps_to_goal', 1, 'low'],
-    ['Reward / step', 'mean', 'reward_per_step', 1, 'high'],
+    ['Reward / step w/o bonus', 'mean', 'reward_per_step_no_bonus', 3, 'high'],
   ],
 };
 
 function value(r, field) {
   if (field === 'violations') return (r.beta_violations ?? 0) + (r.track_violations ?? 0) + (r.collision_violations ?? 0);
+  // MountainCar's 100 000 for the goal swamps the −1 per step: the reward without it.
+  if (field === 'reward_per_step_no_bonus') return r.steps ? (r.total_reward - (r.success ? 100000 : 0)) / r.steps : null;
   return r[field];
 }
 
@@ -220,7 +222,7 @@ export class Experiment {
       let a, b, verdict = '';
       if (kind === 'rate') {
         a = rateText(sum.a); b = rateText(sum.b);
-        if (sum.a.n && sum.b.n) verdict = overlap(sum.a.wilson, sum.b.wilson) ? 'overlap: no difference' : `${sum.a.k / sum.a.n > sum.b.k / sum.b.n ? 'A' : 'B'} better`;
+        if (sum.a.n > 1 && sum.b.n > 1) verdict = overlap(sum.a.wilson, sum.b.wilson) ? 'overlap: no difference' : `${sum.a.k / sum.a.n > sum.b.k / sum.b.n ? 'A' : 'B'} better`;
       } else {
         const x = sum.a[field], y = sum.b[field];
         a = ciText(x, digits, sum.a.n); b = ciText(y, digits, sum.b.n);
@@ -375,11 +377,14 @@ function labelOf(s) {
 function rateText(s) {
   if (!s.n) return '—';
   const [lo, hi] = s.wilson;
+  // One seed is no sample: no interval.
+  if (s.n < 2) return `${s.k}/${s.n}<small>one seed: no interval</small>`;
   return `${s.k}/${s.n}<small>[${(100 * lo).toFixed(0)}, ${(100 * hi).toFixed(0)}] %</small>`;
 }
 
 function ciText(x, digits, n) {
   if (!x) return n ? `— <small>none of ${n}</small>` : '—';
   const of = x.n < n ? ` (${x.n} of ${n})` : '';
+  if (x.n < 2) return `${x.mean.toFixed(digits)}<small>one seed: no interval${of}</small>`;
   return `${x.mean.toFixed(digits)}<small>[${x.lo.toFixed(digits)}, ${x.hi.toFixed(digits)}]${of}</small>`;
 }

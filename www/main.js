@@ -4,11 +4,12 @@
 import init, * as wasm from './pkg/mpopi.js';
 import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, CONTROL_PERIOD_S, statIndex } from './protocol.js';
 import { SceneRenderer, THEME } from './render.js';
-import { lineChart, histogram, essBars, fmt } from './charts.js';
+import { lineChart, histogram, essBars, essScale, fmt } from './charts.js';
 import * as ui from './ui.js';
 import { SCENARIOS, DEFAULT_SCENARIO } from './scenarios.js';
 import { Experiment } from './experiment.js';
 import { Tour } from './tour.js';
+import { hitTest, nextPick, sampleFacts, spread, adaptation, essNote } from './inspect.js';
 
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
 const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
@@ -34,6 +35,9 @@ const app = {
   scenario: null,  // the preset the applied settings match (any seed), or null
   experiment: null,
   tour: null,
+  pick: null,      // the inspected sample while paused: { side, j } (j: index among the kept, or 'plan')
+  compare: null,   // the one-state comparison: the side whose step the other method re-plans, or null
+  lockNote: null,  // the equal-budget lock's refusal, shown beside the field
 };
 
 function newHistory() { return { cols: {}, ms: [], digest: [], steps: [] }; }
@@ -42,7 +46,7 @@ function makeSide(id) {
   return {
     id, color: THEME[id], worker: null, epoch: 0, info: null, S: null, frame: null,
     history: newHistory(), inspection: null, error: null, fatal: false, running: false, done: false,
-    msEma: null, ready: false, snapCamera: true,
+    msEma: null, ready: false, snapCamera: true, times: [],
     planning: null, // { step, since }: the step being planned and when it was asked for (performance.now())
   };
 }
@@ -106,8 +110,11 @@ function onWorkerMessage(side, msg) {
         h.ms.push(msg.msPerStep);
         h.digest.push(msg.digest);
         side.msEma = side.msEma == null ? msg.msPerStep : 0.85 * side.msEma + 0.15 * msg.msPerStep;
+        side.times.push(performance.now());
+        if (side.times.length > 60) side.times.shift();
       }
       if (side.inspection && side.inspection.step !== msg.step) side.inspection = null;
+      if (side.replan && side.replan.step !== msg.step) side.replan = null;
       if (side.planning && msg.step >= side.planning.step) side.planning = null;
       app.dirty = true;
       app.chartsDirty = true;
@@ -131,9 +138,19 @@ function onWorkerMessage(side, msg) {
       app.dirty = true;
       updateScrubber();
       break;
+    case FromWorker.REPLANNED:
+      if (side.frame && msg.step === side.frame.step) side.replan = msg.result;
+      app.dirty = true;
+      break;
+    case FromWorker.INFO:
+      side.info = msg.info;
+      updateSummaryHead();
+      app.dirty = true;
+      break;
     case FromWorker.ERROR:
       if (side.fatal) break; // keep the panic message
       side.error = msg.message;
+      if (msg.scope === 'change') showBanner(`${side.id.toUpperCase()}: the change was refused: ${msg.message}`, true);
       if (msg.fatal) {
         side.fatal = true;
         side.running = false;
@@ -150,14 +167,41 @@ function onWorkerMessage(side, msg) {
   }
 }
 
-/** A worker stopped (pause, step, `until`, episode over): when both did, look inside the step. */
+/** A worker stopped (pause, step, `until`, episode over): when both did, bring them to the same
+ *  control step (a paused side may be up to LEAD steps behind), then look inside that step. */
 function onSideStopped() {
   const sides = Object.values(app.sides);
   if (app.playing && sides.every((s) => !s.running)) {
     app.playing = false;
     updateTransport();
   }
-  if (!app.playing) requestInspection();
+  if (!app.playing && !alignSteps()) requestInspection();
+}
+
+/** While paused: runs every live side that is behind up to the step of the one ahead (as fast as
+ *  it goes); true while one has to catch up. */
+function alignSteps() {
+  const live = Object.values(app.sides).filter((s) => s.ready && !s.fatal && !s.done && s.frame);
+  if (live.some((s) => s.running)) return true;
+  const ahead = Math.max(...Object.values(app.sides).filter((s) => s.ready && !s.fatal && s.frame).map((s) => s.frame.step));
+  const behind = live.filter((s) => s.frame.step < ahead);
+  for (const s of behind) command(s, { type: ToWorker.RUN, speed: Infinity, limit: Infinity, until: ahead });
+  return behind.length > 0;
+}
+
+/** Control steps per second of wall time over the last second or so, for the side that is
+ *  slowest (what the race reaches), as a multiple of real time; null when not measured. */
+function reachedSpeed() {
+  const now = performance.now();
+  let worst = null;
+  for (const s of Object.values(app.sides)) {
+    if (!s.running || s.done || s.times.length < 3) continue;
+    const recent = s.times.filter((t) => now - t < 2000);
+    if (recent.length < 3) return 0;
+    const rate = ((recent.length - 1) * 1000) / (recent[recent.length - 1] - recent[0]) / (1 / CONTROL_PERIOD_S);
+    worst = worst == null ? rate : Math.min(worst, rate);
+  }
+  return worst;
 }
 
 function requestInspection() {
@@ -170,8 +214,16 @@ function requestInspection() {
 
 // --- transport -------------------------------------------------------------------------------
 
-/** Plays both sides (to `until` steps, then pauses) at `speed` (default: the Speed menu's). */
+/** Whether every side's episode is over (nothing left to play). */
+function allDone() {
+  const sides = Object.values(app.sides);
+  return sides.every((s) => s.ready && s.frame) && sides.every((s) => s.done || s.fatal);
+}
+
+/** Plays both sides (to `until` steps, then pauses) at `speed` (default: the Speed menu's). Once
+ *  both episodes are over, Play runs the race again from the start. */
 function play(until = Infinity, speed = app.speed) {
+  if (allDone() && until === Infinity) { applyForm(app.applied, { until: Infinity, speed }); return; }
   hideBanner(true);
   app.playing = true;
   app.scrub = null;
@@ -207,6 +259,7 @@ function step() {
 /** Builds both controllers from `form` (already valid). Keeps playing if it was playing. */
 function applyForm(form, { until = null, speed = app.speed } = {}) {
   app.applied = ui.cloneForm(form);
+  app.current = null;
   app.scenario = ui.matchScenario(wasm, SCENARIOS, app.applied, { anySeed: true });
   updateScenario();
   updateUrl();
@@ -218,7 +271,7 @@ function applyForm(form, { until = null, speed = app.speed } = {}) {
   for (const id of ui.SIDES) {
     const side = app.sides[id];
     side.epoch += 1;
-    Object.assign(side, { info: null, S: null, frame: null, history: newHistory(), inspection: null, error: null, running: false, done: false, msEma: null, ready: false, snapCamera: true, planning: null });
+    Object.assign(side, { info: null, S: null, frame: null, history: newHistory(), inspection: null, error: null, running: false, done: false, msEma: null, ready: false, snapCamera: true, planning: null, times: [], replan: null });
     if (side.fatal || !side.worker) {
       if (side.worker) side.worker.terminate();
       side.worker = spawn(side);
@@ -235,6 +288,51 @@ function applyForm(form, { until = null, speed = app.speed } = {}) {
   app.chartsDirty = true;
 }
 
+/** Planner settings changed mid-race, from the next control step on, without a reset: `edits`
+ *  ({ a?: { field: text }, b?: … }, form keys) or, when null, every planner field where the
+ *  Settings form differs from the race. Each becomes a schedule entry STEP:set:SIDE.FIELD=VALUE
+ *  of the run (link, CSV, CLI), so the run still replays to the bit. */
+function changeLive(edits) {
+  const act = Object.values(app.sides).filter((s) => s.ready && !s.fatal && !s.done);
+  if (!act.length) return;
+  const next = ui.cloneForm(app.current || app.applied);
+  if (edits) {
+    for (const [id, fields] of Object.entries(edits)) Object.assign(next[id], fields);
+  } else {
+    const envKeys = ['env', 'cars', 'seed', 'max_steps', 'budget', 'budget_ms'];
+    const moved = envKeys.filter((k) => String(app.form[k]) !== String(app.applied[k]));
+    if (moved.length) { showBanner(`Only planner settings change mid-race; ${moved.join(', ')} need Apply & reset.`, true); return; }
+    for (const id of ui.SIDES) next[id] = { ...app.form[id] };
+  }
+  const errors = ui.validateForm(wasm, next);
+  if (errors.a || errors.b) { ui.showErrors($('#settings'), errors); showBanner(`Not changed: ${(errors.a || errors.b).message}`, true); return; }
+  if (!edits && app.lockNote) { showBanner(`Not changed: ${app.lockNote.message}`, true); return; }
+  const at = Math.max(...act.map((s) => (s.frame ? s.frame.step : 0))) + (app.playing ? LEAD + 2 : 0);
+  const entries = [];
+  for (const id of ui.SIDES) {
+    const list = ui.assignments(app.current || app.applied, next, id);
+    if (!list.length) continue;
+    post(app.sides[id], { type: ToWorker.CHANGE, step: at, assignment: list.join(',') });
+    entries.push(...list.map((x) => `${at}:set:${id}.${x}`));
+  }
+  if (!entries.length) return;
+  const disturb = [String(app.applied.disturb ?? '').trim(), ...entries].filter(Boolean).join(',');
+  // The run keeps its start settings (the link replays from them) and gains the changes; the
+  // form shows the settings now in force.
+  app.applied = { ...app.applied, disturb };
+  app.current = { ...next, disturb };
+  app.form = { ...ui.cloneForm(app.form), ...ui.cloneForm(next), disturb };
+  ui.writeSettings($('#settings'), app.form);
+  app.scenario = ui.matchScenario(wasm, SCENARIOS, app.applied, { anySeed: true });
+  updateScenario();
+  updateUrl();
+  updateCli();
+  updatePending();
+  showBanner(`From step ${at}: ${entries.join(', ')} (no reset; in the link, the CSV and the CLI command).`, true);
+  $('#banner').classList.add('info');
+  app.chartsDirty = true;
+}
+
 /** The same push for both sides: a kick before the same control step (a few steps ahead while
  *  playing, so that neither side has planned it yet), kept in the run's schedule (URL, CSV, CLI). */
 function push() {
@@ -242,7 +340,7 @@ function push() {
   if (act.length === 0) return;
   const at = Math.max(...act.map((s) => (s.frame ? s.frame.step : 0))) + (app.playing ? LEAD + 2 : 0);
   const entry = `${at}:kick:${PUSH_VALUE}`;
-  for (const f of [app.applied, app.form]) {
+  for (const f of [app.applied, app.form, app.current].filter(Boolean)) {
     const prev = String(f.disturb ?? '').trim();
     f.disturb = prev ? `${prev},${entry}` : entry;
   }
@@ -256,8 +354,7 @@ function push() {
 }
 
 function reset() {
-  const errors = ui.validateForm(wasm, app.form);
-  const ok = ui.showErrors($('#settings'), errors);
+  const ok = showFormErrors();
   if (!ok) {
     selectTab('settings');
     showBanner('A setting is invalid (see the message next to it); the race keeps running with the previous settings.', true);
@@ -268,7 +365,9 @@ function reset() {
 }
 
 function updateTransport() {
-  $('#btn-play').textContent = app.playing ? 'Pause' : 'Play';
+  const over = !app.playing && allDone();
+  $('#btn-play').textContent = app.playing ? 'Pause' : over ? 'Run again' : 'Play';
+  $('#btn-play').title = over ? 'Both episodes are over: run the race again from the start (as Reset)' : 'Play / pause (space)';
 }
 
 function updateUrl() {
@@ -287,24 +386,35 @@ function onFormChange(kind, side, key, value) {
       Object.assign(app.form, { seed, lock });
     } else if (key === 'lock') {
       f.lock = value;
-      if (value) ui.applyLock(f, 'a');
+      if (value) app.lockNote = ui.lockOrRefuse(wasm, f, 'a');
     } else {
       f[key] = value;
     }
   } else if (key === 'method') {
     ui.switchMethod(f, side, value);
-    ui.applyLock(f, side);
+    app.lockNote = ui.lockOrRefuse(wasm, f, side, 'method');
   } else {
     f[side][key] = value;
-    if (key === 'samples' || key === 'ais_iterations') ui.applyLock(f, side);
+    if (key === 'samples' || key === 'ais_iterations') app.lockNote = ui.lockOrRefuse(wasm, f, side, key);
   }
   ui.writeSettings($('#settings'), app.form);
-  ui.showErrors($('#settings'), ui.validateForm(wasm, app.form));
+  showFormErrors();
   updatePending();
 }
 
+/** The core's messages beside the fields, the equal-budget lock's refusal and the warnings for
+ *  legal but degenerate values. */
+function showFormErrors() {
+  const errors = ui.validateForm(wasm, app.form);
+  const ok = ui.showErrors($('#settings'), errors);
+  if (app.lockNote && app.form.lock && ui.effective(app.form.a) !== ui.effective(app.form.b)) ui.showNote($('#settings'), app.lockNote, 'err');
+  else app.lockNote = null;
+  for (const w of ui.warnings(app.form)) ui.showNote($('#settings'), w, 'warn');
+  return ok && !app.lockNote;
+}
+
 function updatePending() {
-  const a = ui.cloneForm(app.form), b = ui.cloneForm(app.applied || app.form);
+  const a = ui.cloneForm(app.form), b = ui.cloneForm(app.current || app.applied || app.form);
   a.lock = b.lock = true;
   const pending = !ui.sameForm(a, b);
   $('#pending').hidden = !pending;
@@ -348,14 +458,16 @@ function updateScenario() {
   const label = (id) => (sc[id].method === 'mppi' ? `MPPI ${sc[id].samples}` : `${{ ce: 'CE', cma: 'CMA-ES', pmc: 'PMC', mu: 'μ-AIS', 'mu-sigma': 'μΣ-AIS' }[sc[id].method]} ${sc[id].samples}×${sc[id].ais_iterations}`);
   const adaptive = (id) => sc[id].method !== 'mppi';
   let claim;
-  if (sc.verdict === 'tie') claim = `Same budget, measured here (n = ${n}): a tie.`;
+  if (sc.strength === 'small') claim = `Same budget (n = ${n}): a near tie here; ${label(sc.verdict)} is ahead only slightly, on reward per step.`;
+  else if (sc.verdict === 'tie') claim = `Same budget, measured here (n = ${n}): a tie.`;
   else if (sc.verdict === 'mixed') claim = `Measured here (n = ${n}): mixed.`;
-  else if (adaptive(sc.verdict) && !adaptive(sc.verdict === 'a' ? 'b' : 'a')) claim = `Same budget: here adapting the proposal beats adding samples (n = ${n}).`;
+  else if (adaptive(sc.verdict) && !adaptive(sc.verdict === 'a' ? 'b' : 'a')) claim = `Same budget (n = ${n}): here adapting the proposal beats adding samples.`;
   else if (!adaptive(sc.verdict)) claim = `Same budget: here adding samples beats adapting (n = ${n}).`;
   else claim = `Same method and budget: here ${label(sc.verdict)} wins (n = ${n}).`;
   $('#claim').textContent = claim;
   $('#claim').title = claim;
-  const tag = sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : sc.verdict === 'mixed' ? `<b>mixed</b> at n = ${n}`
+  const tag = sc.strength === 'small' ? `<b>near tie</b>: <span class="c-${sc.verdict}">${label(sc.verdict)}</span> slightly ahead on reward/step only, n = ${n}`
+    : sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : sc.verdict === 'mixed' ? `<b>mixed</b> at n = ${n}`
     : `<b class="c-${sc.verdict}">${label(sc.verdict)}</b> better, n = ${n}`;
   $('#scenario-verdict').innerHTML = `${tag} · <a href="#" id="scenario-more">what was measured</a>`;
   $('#scenario-more').onclick = (e) => { e.preventDefault(); selectTab('explain'); $('#scenario-about').scrollIntoView({ block: 'start' }); };
@@ -446,9 +558,7 @@ function planningText(side) {
 function hudLineOf(side) {
   const st = side.frame.stats, S = side.S;
   const car = side.info.env === 'car-racing';
-  if (side.done) {
-    return car ? `finished: ${st[S.laps]} laps, ${st[S.success] ? 'no violations' : 'with violations or cut short'}` : (st[S.success] ? `goal at step ${st[S.steps]}` : 'out of time');
-  }
+  if (side.done) return endReason(st, S, car);
   const kick = S.kick != null && st[S.kick] ? `pushed ${fmt(st[S.kick], 1)} · ` : '';
   if (kick && !planningText(side)) return `${kick}${fmt(side.msEma, 1)} ms/step · ESS ${fmt(st[S.ess])}`;
   if (app.applied && app.applied.budget === 'time') {
@@ -457,10 +567,20 @@ function hudLineOf(side) {
   return planningText(side) || `${fmt(side.msEma, 1)} ms/step · ${fmt(rolloutsPerSecond(side), 0)} rollouts/s · ESS ${fmt(st[S.ess])}`;
 }
 
+/** Why an episode ended, in a few words (short enough for every HUD width). */
+function endReason(st, S, car) {
+  if (!car) return st[S.success] ? `goal: ${st[S.steps] - 1} steps to goal` : 'out of time: 200 steps';
+  if (st[S.success]) return `over: ${st[S.laps]} laps, clean`;
+  if (st[S.laps] >= 2) return `over: ${st[S.laps]} laps, ${st[S.viol_beta] + st[S.viol_track] + st[S.viol_collision]} violation steps`;
+  if (st[S.viol_track] > 10) return 'over: off track > 1 s';
+  if (st[S.viol_beta] > 50) return 'over: drifting > 5 s';
+  return `over: step cap ${st[S.steps]}`;
+}
+
 function iterationText(side, shown) {
   if (!shown) return 'no step yet';
   const it = shown.it;
-  const parts = [`ℓ = ${shown.index} of 0–${shown.count - 1}`];
+  const parts = [shown.count === 1 ? 'one batch (ℓ = 0)' : `ℓ = ${shown.index} of ${shown.count} batches`];
   if (it.final) parts.push('final batch → plan');
   parts.push(`ESS ${fmt(it.ess)} of ${it.samples}`);
   if (it.final && it.selected > 0 && shown.count < side.info.ais_iterations) {
@@ -481,7 +601,12 @@ function sceneOf() {
     const shown = shownIteration(side);
     const it = shown ? shown.it : null;
     if (it && it.thinned) thin.push(`${it.kept}/${it.samples}`);
+    const car = side.info.env === 'car-racing';
+    const its = shown && shown.from === 'inspection' ? side.inspection.iterations : null;
     sides.push({
+      band: its && car && it.kept > 1 ? spread(it, side.info) : null,
+      prevMean: its && car && shown.index > 0 ? its[shown.index - 1].mean : null,
+      pick: app.pick && app.pick.side === id && its ? app.pick.j : null,
       id, color: side.color, info: side.info, state: side.frame.state, planned: side.frame.planned,
       iteration: it, inspecting: insp && shown && shown.from === 'inspection', showSamples: app.show[id],
       name: `${id.toUpperCase()} · ${side.info.label}`,
@@ -496,13 +621,47 @@ function sceneOf() {
   const a = app.sides.a;
   const t = a.frame && a.S ? a.frame.stats[a.S.time_s] : 0;
   const env = app.applied ? app.applied.env : 'car-racing';
-  const speed = app.speed === Infinity ? 'max' : `×${app.speed}`;
-  return {
-    env, view: app.view === 'auto' ? (insp ? 'closeup' : 'track') : app.view, sides, fps: app.fps,
-    footLine: `${env === 'car-racing' ? `t = ${fmt(t, 1)} s` : `step ${t}`} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}`,
+  const reached = app.playing ? reachedSpeed() : null;
+  const asked = app.speed === Infinity ? 'max' : `×${app.speed}`;
+  // The speed actually reached (the slowest side sets it) beside the one asked for.
+  const speed = reached == null ? asked : `${asked}, reached ×${reached < 0.95 * app.speed || app.speed === Infinity ? fmt(reached, 1) : app.speed}`;
+  const over = allDone() ? ' · both episodes over: Run again or Reset' : '';
+  const compared = compareSides(sides, insp);
+  const scene = {
+    env, view: compared ? 'closeup' : app.view === 'auto' ? (insp ? 'closeup' : 'track') : app.view, sides: compared || sides, fps: app.fps,
+    footLine: `${env === 'car-racing' ? `t = ${fmt(t, 1)} s` : `step ${t}`} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}${over}`,
     thinNote: thin.length ? `samples drawn ${thin.join(' · ')}, thinned by rank` : null,
-    multiples: multiplesOf(sides, insp),
+    multiples: compared ? null : multiplesOf(sides, insp),
   };
+  app.lastScene = scene;
+  return scene;
+}
+
+/** The one-state comparison: side X's step as it ran, beside the same step re-planned by the
+ *  other side's method from X's state and nominal plan (a copy in X's worker), or null. */
+function compareSides(sides, insp) {
+  const from = app.compare && app.sides[app.compare];
+  const own = from && sides.find((x) => x.id === app.compare);
+  if (!insp || !own || !from.replan || from.replan.step !== from.frame.step || !from.replan.iterations.length) return null;
+  const other = app.compare === 'a' ? 'b' : 'a';
+  const r = from.replan, its = r.iterations;
+  const i = app.scrub == null ? its.length - 1 : Math.min(app.scrub, its.length - 1);
+  const it = its[i];
+  const info = { ...from.info, method: r.method, label: r.label, samples: r.samples, ais_iterations: r.ais_iterations, horizon: r.horizon, settings: app.sides[other].info.settings };
+  const shown = { it, index: i, count: its.length, from: 'inspection' };
+  const id = `${app.compare}2`;
+  const car = info.env === 'car-racing';
+  const twin = {
+    ...own, id, color: THEME[other], info, planned: r.planned, iteration: it, inspecting: true, showSamples: true,
+    band: car && it.kept > 1 ? spread(it, info) : null,
+    prevMean: car && i > 0 ? its[i - 1].mean : null,
+    pick: app.pick && app.pick.side === id ? app.pick.j : null,
+    name: `${other.toUpperCase()}’s ${r.label.replace('MPOPI ', '')} from ${app.compare.toUpperCase()}’s state`,
+    detail: `K ${r.samples} × L ${r.ais_iterations} · T ${r.horizon} · a copy: the race is untouched`,
+    hudLine: `step ${r.step}: same state, same plan U, same noise`,
+    iterLabel: iterationText({ info }, shown), snapCamera: own.snapCamera,
+  };
+  return [{ ...own, name: `${own.name} (as it ran)` }, twin];
 }
 
 /** Every AIS iteration of the side chosen in "Iterations" (while inspecting), or null. */
@@ -511,22 +670,106 @@ function multiplesOf(sides, insp) {
   const scene = sides.find((x) => x.id === app.multiples);
   if (!insp || !side || !scene || !side.inspection || !side.inspection.iterations.length) return null;
   const its = side.inspection.iterations;
-  return { side: scene, iterations: its, shown: app.scrub == null ? its.length - 1 : Math.min(app.scrub, its.length - 1), step: side.inspection.step };
+  const car = side.info.env === 'car-racing';
+  return {
+    side: scene, iterations: its, shown: app.scrub == null ? its.length - 1 : Math.min(app.scrub, its.length - 1), step: side.inspection.step,
+    bands: car ? its.map((it) => (it.kept > 1 ? spread(it, side.info) : null)) : null,
+    changes: car ? its.map((_, i) => adaptation(its, i, side.info)) : null,
+  };
+}
+
+/** What the inspector box of side `id` shows: the side itself or, in the one-state comparison,
+ *  for the other side's box, its method re-planned from the compared side's state. */
+function inspectorSource(id) {
+  const from = app.compare && app.sides[app.compare];
+  const twin = app.lastScene && app.lastScene.sides.find((x) => x.id.length > 1);
+  if (!from || id === app.compare || !twin || !from.replan || !inspecting()) return app.sides[id];
+  const its = from.replan.iterations;
+  return { ...app.sides[id], info: twin.info, inspection: { step: from.replan.step, iterations: its }, frame: from.frame, title: twin.name };
 }
 
 function drawInspector() {
+  const sources = Object.fromEntries(ui.SIDES.map((id) => [id, inspectorSource(id)]));
   for (const id of ui.SIDES) {
-    const side = app.sides[id];
+    const side = sources[id];
     const box = document.querySelector(`.insp[data-side="${id}"]`);
     const shown = side.info ? shownIteration(side) : null;
-    box.querySelector('h4').textContent = side.info ? `${id.toUpperCase()} · ${side.info.label} · ${budgetOf(side.info)}` : id.toUpperCase();
+    box.querySelector('h4').textContent = side.title || (side.info ? `${id.toUpperCase()} · ${side.info.label} · ${budgetOf(side.info)}` : id.toUpperCase());
     histogram(box.querySelector('.hist'), shown ? shown.it.weights : null, side.color);
     const its = inspecting() && side.inspection ? side.inspection.iterations : null;
-    essBars(box.querySelector('.essbars'), its, shown ? shown.index : 0, side.color);
+    const scale = essScale(...ui.SIDES.map((x) => (inspecting() && sources[x].inspection ? sources[x].inspection.iterations : null)));
+    essBars(box.querySelector('.essbars'), its, shown ? shown.index : 0, side.color, scale);
     let text = side.info ? iterationText(side, shown) : '';
     if (shown && shown.it.thinned) text += ` · ${shown.it.kept} of ${shown.it.samples} trajectories drawn`;
+    const change = its && shown ? adaptation(its, shown.index, side.info) : null;
+    if (change) {
+      text += ` · ±1σ band ${fmt(change.band, 1)} m${shown.index > 0 ? ` (ℓ = 0: ${fmt(change.band0, 1)} m)` : ''}`;
+      if (change.move != null) text += ` · mean moved ${fmt(change.move, 2)} m since ℓ = ${shown.index - 1}`;
+    }
     box.querySelector('.insp-text').textContent = text;
+    const note = its && shown ? essNote(shown.it, side.info.settings.lambda) : null;
+    const noteEl = box.querySelector('.ess-note');
+    noteEl.hidden = !note;
+    if (note && noteEl.firstChild.textContent !== note) noteEl.firstChild.textContent = note;
+    const cmp = document.querySelector(`.btn-compare[data-side="${id}"]`);
+    const other = id === 'a' ? 'b' : 'a';
+    cmp.disabled = !inspecting() || !side.inspection || !app.sides[other].info;
+    cmp.textContent = app.compare === id ? 'Back to the race' : `What would ${other.toUpperCase()} do from ${id.toUpperCase()}’s state?`;
+    cmp.classList.toggle('attention', app.compare === id);
   }
+  drawSampleCard();
+}
+
+/** The sample card: the picked sample's (or the plan's) cost terms, weight, rank and role. */
+function drawSampleCard() {
+  const card = $('#sample-card');
+  const scene = app.lastScene;
+  const s = app.pick && scene && inspecting() ? scene.sides.find((x) => x.id === app.pick.side) : null;
+  card.hidden = !inspecting();
+  for (const id of ['#sample-better', '#sample-worse', '#sample-close']) $(id).hidden = !s;
+  if (!s || (app.pick.j !== 'plan' && (!s.iteration || !s.iteration.terms || app.pick.j >= s.iteration.kept))) {
+    app.card = null;
+    const hint = '<p class="help">Point at (or tap) a sampled line or a plan to see its cost terms, weight and rank; <kbd>]</kbd> <kbd>[</kbd> step through the samples by rank, <kbd>Esc</kbd> closes.</p>';
+    const body = card.querySelector('.sample-body');
+    if (body.innerHTML !== hint) body.innerHTML = hint;
+    return;
+  }
+  const owner = app.sides[s.id[0]];
+  const planTerms = s.id.length > 1 ? owner.replan && owner.replan.planTerms : owner.inspection && owner.inspection.planTerms;
+  const f = sampleFacts(s, app.pick, owner.info.cost_terms, planTerms);
+  app.card = f;
+  const colour = s.id.length > 1 ? (s.id[0] === 'a' ? 'b' : 'a') : s.id;
+  const sign = (v) => (v > 0 ? `+${fmt(v, 1)}` : fmt(v, 1));
+  const chips = f.terms.filter(([, v]) => v !== 0).map(([n, v]) => `<span class="term" data-term="${n}">${n} <b>${sign(v)}</b></span>`);
+  const zero = f.terms.filter(([, v]) => v === 0).map(([n]) => n);
+  const html = `<p><i class="swatch s-pick"></i><b class="c-${colour}">${f.title}</b> · ${f.lines.join(' · ')}</p>`
+    + `<p class="terms">cost S = <b data-term="total">${fmt(f.total, 1)}</b> = ${chips.join(' ')}${zero.length ? ` <span class="help">(0: ${zero.join(', ')})</span>` : ''} <span class="help">cost = −reward</span></p>`;
+  const body = card.querySelector('.sample-body');
+  if (body.innerHTML !== html) body.innerHTML = html;
+  card.hidden = false;
+}
+
+/** Moves the pick one sample by rank (dir +1: worse, −1: better) on the picked side, or starts
+ *  on the first side's plan. */
+function movePick(dir) {
+  const scene = app.lastScene;
+  if (!scene || !inspecting()) return;
+  const s = (app.pick && scene.sides.find((x) => x.id === app.pick.side)) || scene.sides.find((x) => x.iteration && x.iteration.terms);
+  if (!s) return;
+  app.pick = nextPick(s, app.pick, dir);
+  app.dirty = true;
+}
+
+/** Re-plans side `id`'s paused step with the other side's settings (on a copy in its worker), or
+ *  leaves the comparison. */
+function toggleCompare(id) {
+  if (app.compare === id) { app.compare = null; app.pick = null; app.dirty = true; return; }
+  const side = app.sides[id], other = id === 'a' ? 'b' : 'a';
+  app.compare = id;
+  app.pick = null;
+  side.replan = null;
+  post(side, { type: ToWorker.REPLAN, planner: ui.configOf(app.applied, other).planner, cap: app.cap });
+  app.dirty = true;
 }
 
 function updateScrubber() {
@@ -539,9 +782,11 @@ function updateScrubber() {
   const value = app.scrub == null ? max - 1 : Math.min(app.scrub, max - 1);
   scrub.value = String(value);
   $('#scrub-label').textContent = insp ? `ℓ = ${value} (0–${max - 1})` : 'ℓ = —';
-  $('#scrub-hint').textContent = insp
-    ? 'ℓ = 0: unadapted proposal'
-    : 'Pause or Step first';
+  $('#scrub-hint').textContent = !insp ? 'Pause or Step first'
+    : max === 1 ? 'one batch: nothing adapts (MPPI, or L = 1)'
+    : value === 0 ? 'ℓ = 0: the unadapted proposal N(U, Σ)'
+    : value === max - 1 ? `ℓ = ${value}: the last batch, refitted ${value}×; it forms the plan`
+    : `ℓ = ${value}: drawn from the proposal refitted ${value}×`;
 }
 
 /** "New seed": a fresh seed from the platform's randomness (drawn in the wasm core), into the
@@ -587,6 +832,10 @@ function setMultiples(value) {
 
 // --- summary table and charts ------------------------------------------------------------------
 
+/** MountainCar's reward for reaching the goal (src/env/mountain_car.rs); the scenario is judged by
+ *  reaching the goal and the steps to it, so rewards are shown without it. */
+const MC_GOAL_BONUS = 100000;
+
 const SUMMARY_ROWS = {
   'car-racing': [
     ['Budget K×L', budgetRow],
@@ -605,14 +854,33 @@ const SUMMARY_ROWS = {
   'mountain-car': [
  ['Budget K×L', budgetRow],
     ['Steps', (s, st, S) => `${st[S.steps]}`],
-    ['Total reward', (s, st, S) => fmt(st[S.total_reward], 1)],
+    ['Goal', (s, st, S) => (st[S.success] ? `${st[S.steps] - 1} steps to goal` : st[S.done] ? 'not reached' : '—')],
+    ['Reward w/o bonus', (s, st, S) => fmt(st[S.total_reward] - (st[S.success] ? MC_GOAL_BONUS : 0), 2)],
     ['Position · velocity', (s, st, S) => `${fmt(st[S.position], 3)} · ${fmt(st[S.velocity], 4)}`],
-    ['Goal', (s, st, S) => (st[S.success] ? `reached at step ${st[S.steps]}` : st[S.done] ? 'not reached' : '—')],
     ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.time_budget_ms == null ? s.info.samples : st[S.rollouts] / st[S.iterations]}`],
     ['ms / step', (s) => fmt(s.msEma, 2)],
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
     ['Digest', digestText, 'mono'],
   ],
+};
+
+/** What each row of the summary table means (its tooltip). */
+const ROW_TIPS = {
+  'Budget K×L': 'Samples per batch K × batches per step L = rollouts per control step',
+  'Steps · time': 'Control steps taken and simulated time (0.1 s per step)',
+  'Steps': 'Control steps taken (actions applied)',
+  'Total reward': 'Sum of the rewards so far (reward = −cost)',
+  'Reward / step': 'Total reward divided by steps: speed bonus minus distance from the centre line, minus penalties',
+  'Laps': 'Laps counted at the start line; in brackets the slowest car’s share of a lap, by distance',
+  'Lap times': 'Time of lap 1, then of lap 2',
+  'Speed · |β|': 'Mean speed over the cars and the largest drift angle β',
+  'Violations β·trk·col': 'Steps with some car drifting past |β| = 45° / some car off the track / two cars within 4 m',
+  'ESS (final)': 'Effective sample size 1/Σw² of the final batch, of its K samples',
+  'ms / step': 'Wall time to plan and take one control step (in this browser)',
+  'Rollouts / s': 'Simulated futures per second of wall time',
+  'Digest': 'Running FNV-1a hash of every action and reward: equal digests mean the same run to the bit (the CLI prints it too)',
+  'Position · velocity': 'MountainCar state x and v',
+  'Goal': 'Steps to the goal, counted as the reference does (actions before the one that reached it)',
 };
 
 /** K × L, or in a same-time race the batch cap and the milliseconds per step. */
@@ -642,6 +910,9 @@ function updateSummaryHead() {
     const s = app.sides[id];
     $(`#sum-${id}`).textContent = s.info ? `${id.toUpperCase()} · ${s.info.label.replace('MPOPI ', '')}` : id.toUpperCase();
   }
+  // Which colour is which planner, above the race.
+  const who = (id) => { const s = app.sides[id]; return s.info ? `${s.info.label.replace('MPOPI ', '')} ${budgetOf(s.info).replace('K ', '').replace(' × L ', '×')}` : '…'; };
+  $('#legend').innerHTML = ui.SIDES.map((id) => `<span class="c-${id}" title="${id.toUpperCase()}: ${who(id)}"><i class="swatch s-${id}"></i>${id.toUpperCase()} ${who(id)}</span>`).join(' ');
 }
 
 function drawSummary() {
@@ -649,7 +920,7 @@ function drawSummary() {
   const rows = SUMMARY_ROWS[env];
   const body = $('#summary tbody');
   if (body.dataset.env !== env) {
-    body.innerHTML = rows.map(([label, , cls]) => `<tr><td>${label}</td><td class="${cls || ''}"></td><td class="${cls || ''}"></td></tr>`).join('');
+    body.innerHTML = rows.map(([label, , cls]) => `<tr title="${ROW_TIPS[label] || ''}"><td>${label}</td><td class="${cls || ''}"></td><td class="${cls || ''}"></td></tr>`).join('');
     body.dataset.env = env;
   }
   rows.forEach(([, f], r) => {
@@ -671,9 +942,8 @@ const CHARTS = {
     ['ess', 'Effective sample size (final batch)', ''],
   ],
   'mountain-car': [
-    ['reward', 'Reward per step', ''],
-    ['total_reward', 'Cumulative reward', ''],
-    ['position', 'Position x', ''],
+    ['position', 'Position x (goal at 0.45)', ''],
+    ['total_reward', 'Cumulative reward without the 100 000 goal bonus', 'bonus'],
     ['velocity', 'Velocity v', ''],
     ['ess', 'Effective sample size (final batch)', ''],
   ],
@@ -688,17 +958,21 @@ function drawCharts() {
     root.dataset.env = env;
   }
   const xMax = Math.max(10, ...Object.values(app.sides).map((s) => s.history.steps.length));
+  const bonus = Object.fromEntries(defs.map(([k, , how]) => [k, how === 'bonus']));
   for (const [k] of defs) {
     const box = root.querySelector(`[data-chart="${k}"]`);
     const series = [];
     const vals = [];
     for (const id of ui.SIDES) {
       const s = app.sides[id];
-      const ys = s.history.cols[k] || [];
+      const raw = s.history.cols[k] || [];
+      // MountainCar's goal bonus would flatten the curve: it is drawn without it.
+      const ys = bonus[k] ? raw.map((v) => (v > MC_GOAL_BONUS / 2 ? v - MC_GOAL_BONUS : v)) : raw;
       series.push({ xs: s.history.steps, ys, color: s.color });
       vals.push(`<span class="c-${id}">${ys.length ? fmt(ys[ys.length - 1], k === 'velocity' ? 4 : k === 'position' ? 3 : 1) : '—'}</span>`);
     }
-    lineChart(box.querySelector('canvas'), { series, xMax, zero: k === 'ess' });
+    const marks = app.applied ? ui.SIDES.flatMap((id) => ui.changeSteps(app.applied.disturb, id).map((step) => ({ step, color: app.sides[id].color }))) : [];
+    lineChart(box.querySelector('canvas'), { series, xMax, zero: k === 'ess', marks });
     const v = vals.join(' · ');
     const el = box.querySelector('.vals');
     if (el.innerHTML !== v) el.innerHTML = v;
@@ -812,6 +1086,7 @@ function sideStatus(s) {
     label: s.info ? s.info.label : null,
     samples: s.info ? s.info.samples : null,
     iterations: s.info ? s.info.ais_iterations : null,
+    lambda: s.info ? s.info.settings.lambda : null,
     steps: s.frame ? s.frame.step : 0,
     totalReward: st ? st[S.total_reward] : 0,
     laps: st && S.laps != null && Number.isFinite(st[S.laps]) ? st[S.laps] : 0,
@@ -838,7 +1113,7 @@ window.mpopi = Object.freeze({
   /** Read-only status: per controller { steps, totalReward, laps, lastError, digest, ess, msPerStep, … } plus fps. */
   status() {
     const a = sideStatus(app.sides.a), b = sideStatus(app.sides.b);
-    return { fps: app.fps, drawMs: app.drawMs ?? null, playing: app.playing, inspecting: inspecting(), multiples: app.multiples, env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
+    return { fps: app.fps, drawMs: app.drawMs ?? null, reachedSpeed: app.playing ? reachedSpeed() : null, playing: app.playing, inspecting: inspecting(), multiples: app.multiples, env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
   },
   /** Runs both controllers to `n` steps from now (at the current speed), then pauses. */
   push,
@@ -859,6 +1134,19 @@ window.mpopi = Object.freeze({
   hud: () => JSON.parse(JSON.stringify(renderer.hud)),
   /** The guided tour: { active, started, index, count, arrived, step, scenario, targets }. */
   tour: () => (app.tour ? app.tour.snapshot() : null),
+  /** The sample card while paused: { title, lines, terms: [[name, value]], total, j } or null, and
+   *  the pick ({ side, j }). */
+  card: () => (app.card ? JSON.parse(JSON.stringify({ ...app.card, pick: app.pick })) : null),
+  /** The one-state comparison: { from, step, label, iterations } once its re-plan arrived, else null. */
+  compare: () => {
+    const s = app.compare && app.sides[app.compare];
+    return s && s.replan ? { from: app.compare, step: s.replan.step, label: s.replan.label, iterations: s.replan.iterations.length, drawn: (app.lastScene ? app.lastScene.sides.map((x) => x.id) : []) } : null;
+  },
+  /** Where the cars were last drawn, as boxes in page CSS px: [{ side, x, y, w, h }]. */
+  cars: () => {
+    const r = document.querySelector('#scene').getBoundingClientRect();
+    return renderer.carBoxes.map((b) => ({ side: b.side, x: b.x + r.left, y: b.y + r.top, w: b.w, h: b.h }));
+  },
   /** The applied seed (as the seed field and the link carry it). */
   seed: () => (app.applied ? String(app.applied.seed) : null),
 });
@@ -889,14 +1177,18 @@ async function main() {
   let errors = ui.validateForm(wasm, form);
   let linkError = null;
   if (errors.a || errors.b) {
-    linkError = (errors.a || errors.b).message;
+    const rejected = ui.rejectedFields(wasm, location.search, scenario ? ui.scenarioForm(wasm, scenario) : null);
+    linkError = rejected.length ? rejected.join('\n') : ui.cut((errors.a || errors.b).message, 200);
     app.form = form;
     ui.writeSettings($('#settings'), form);
     ui.showErrors($('#settings'), errors);
-    form = ui.defaultForm(wasm);
+    // The page's own default race (the one it opens on), not an environment's defaults.
+    const home = SCENARIOS.find((x) => x.id === DEFAULT_SCENARIO) || SCENARIOS[0];
+    form = ui.scenarioForm(wasm, home);
+    app.linkFallback = home.title;
   }
   const option = (sel, v) => [...$(sel).options].some((o) => o.value === v);
-  const skip = (k) => ignored.push(`${k}=${params.get(k)}`);
+  const skip = (k) => ignored.push(`${k}=${ui.cut(params.get(k), 40)}`);
   if (params.has('speed')) {
     const v = params.get('speed');
     if (v === 'max' || Number(v) > 0) {
@@ -927,8 +1219,8 @@ async function main() {
   applyForm(app.applied, { until: Number.isInteger(steps) && steps > 0 ? steps : null });
   if (paused && !(steps > 0)) { app.playing = false; updateTransport(); }
   const notes = [];
-  if (linkError) notes.push(`This link’s settings are invalid: ${linkError}\nRunning the default race instead; fix the field in Settings and press Apply & reset.`);
-  if (ignored.length) notes.push(`Ignored in this link (unknown, or not for this environment): ${ignored.join(', ')}.`);
+  if (linkError) notes.push(`This link’s settings are invalid: ${linkError}\nRunning the page’s default race instead (${app.linkFallback}); fix the fields in Settings and press Apply & reset.`);
+  if (ignored.length) notes.push(`Ignored in this link (unknown, or not for this environment): ${ignored.map((x) => ui.cut(x, 60)).join(', ')}.`);
   if (notes.length) {
     showBanner(notes.join('\n'));
     $('#banner').classList.toggle('info', !linkError);
@@ -992,7 +1284,25 @@ async function main() {
     if (e.target.closest('input, select, textarea')) return;
     if (e.key === ' ') { e.preventDefault(); app.playing ? pause() : play(); }
     else if (e.key === 'ArrowRight') { e.preventDefault(); step(); }
+    else if (e.key === ']' || e.key === '[') { e.preventDefault(); movePick(e.key === ']' ? 1 : -1); }
+    else if (e.key === 'Escape' && app.pick) { app.pick = null; app.dirty = true; }
   });
+  // Point at (or tap) a sample or a plan while paused: the sample card shows its cost terms.
+  const pickAt = (e, sticky) => {
+    if (!inspecting() || !app.lastScene) return;
+    const r = $('#scene').getBoundingClientRect();
+    const hit = hitTest(app.lastScene.sides, renderer.views, e.clientX - r.left, e.clientY - r.top);
+    if (hit && (!app.pick || hit.side !== app.pick.side || hit.j !== app.pick.j)) { app.pick = hit; app.dirty = true; }
+    else if (!hit && sticky && app.pick) { app.pick = null; app.dirty = true; }
+  };
+  $('#scene').addEventListener('pointermove', (e) => { if (e.pointerType === 'mouse') pickAt(e, false); });
+  $('#scene').addEventListener('click', (e) => pickAt(e, true));
+  $('#sample-better').onclick = () => movePick(-1);
+  $('#sample-worse').onclick = () => movePick(1);
+  $('#sample-close').onclick = () => { app.pick = null; app.dirty = true; };
+  for (const b of document.querySelectorAll('.btn-compare')) b.onclick = () => toggleCompare(b.dataset.side);
+  for (const b of document.querySelectorAll('.btn-lambda')) b.onclick = () => changeLive({ [b.dataset.side]: { lambda: '1000' } });
+  $('#btn-live').onclick = () => changeLive(null);
   window.addEventListener('resize', () => { app.dirty = true; app.chartsDirty = true; });
   updatePending();
   requestAnimationFrame(loop);

@@ -36,6 +36,14 @@ export const ToWorker = Object.freeze({
   /** { type, step, value } — schedule a push (a kick of `value`, src/disturb.rs) before control
    *  step `step` (0-based: when `step` steps have been taken); ERROR if that step is past. */
   DISTURB: 'disturb',
+  /** { type, step, assignment } — change a planner parameter (`FIELD=VALUE`, src/disturb.rs) from
+   *  control step `step` on, part of the run's schedule (`STEP:set:FIELD=VALUE`); ERROR (with
+   *  scope 'change') if the step is past or the planner would refuse the value (nothing changes). */
+  CHANGE: 'change',
+  /** { type, planner, cap } — re-plan the last control step on a copy, from the same state and
+   *  nominal plan, with `planner` (PlannerSettings, e.g. the other side's); replies REPLANNED.
+   *  The race is not touched. */
+  REPLAN: 'replan',
   /** { type, message } — test hook: make the wasm module panic with `message`. */
   PANIC: 'panic',
 });
@@ -45,7 +53,8 @@ export const FromWorker = Object.freeze({
   /** { type, id, info } — the Controller is built. `info` is Controller.info():
    *  { env: 'car-racing'|'mountain-car', cars, seed (string), max_steps, method, label, samples,
    *    ais_iterations, effective_samples, horizon, trace_len, action_dim, car_state_len,
- *    disturb (the schedule, STEP:kick:VALUE,...), time_budget_ms (null: same samples),
+ *    disturb (the schedule, STEP:kick:VALUE,...,STEP:set:FIELD=VALUE,...), time_budget_ms (null: same samples),
+ *    cost_terms: string[] (the names a sample's cost splits into; empty: not split),
    *    stat_names: string[] (the layout of `stats` below), settings: PlannerSettings } */
   READY: 'ready',
   /** { type, id, step, digest, msPerStep, msFrame, stats, state, planned, iteration }
@@ -65,8 +74,14 @@ export const FromWorker = Object.freeze({
    *  - iteration: the final AIS batch of this step (an ITERATION object, below) or null at step 0
    *  Transfer list: every typed array's buffer. */
   FRAME: 'frame',
-  /** { type, id, step, iterations: ITERATION[] } — all batches of the last control step. */
+  /** { type, id, step, iterations: ITERATION[], planTerms } — all batches of the last control
+   *  step; `planTerms`: Float64Array, the plan's cost terms (info.cost_terms) then its total. */
   INSPECTION: 'inspection',
+  /** { type, id, step, result } — a REPLAN's answer: result = { step, label, method, samples,
+   *  ais_iterations, horizon, iterations: ITERATION[], planned, planTerms } (Controller.replan). */
+  REPLANNED: 'replanned',
+  /** { type, id, info } — a scheduled parameter change took effect: the new Controller.info(). */
+  INFO: 'info',
   /** { type, id, seq, running, done, steps } — the worker started or stopped playing (seq: of the
    *  RUN/PAUSE/STEP it answers). */
   STATE: 'state',
@@ -83,10 +98,14 @@ export const FromWorker = Object.freeze({
  *    samples (K), kept (trajectories sent), thinned (kept < K), ess (1/Σw² of this batch's
  *    λ-weights), minCost, selected (distinct samples the AIS step chose: elites/resampled),
  *    selectedTotal (with multiplicity), elites (CE/CMA elite count, else 0),
+ *    sample: Uint32Array kept (each kept trajectory's sample number k),
  *    traces: Float32Array kept × T × trace_len, ordered worst-ranked → best (draw in order),
  *    info: Float32Array kept × 4 = [rank (0 best … 1 worst), weight, times selected, cost],
  *    weights: Float32Array K (every sample's weight, for the histogram),
- *    mean: Float32Array T × trace_len (the proposal mean U′ of this batch, rolled out) } */
+ *    mean: Float32Array T × trace_len (the proposal mean U′ of this batch, rolled out),
+ *    and in INSPECTION / REPLANNED only: terms: Float64Array kept × (cost_terms + 1) (each cost
+ *    term of info.cost_terms, then the control cost; they sum to S_k), cost: Float64Array kept
+ *    (S_k in full precision) } */
 export const INFO_STRIDE = 4;
 
 /** The `config` of INIT, as Controller::new and validate() in src/wasm/config.rs take it:
@@ -107,10 +126,11 @@ export const DEFAULT_TRACE_CAP = 200;
 export function transferables(msg) {
   const out = [];
   const add = (a) => { if (a && a.buffer instanceof ArrayBuffer) out.push(a.buffer); };
-  const addIter = (it) => { if (it) for (const k of ['traces', 'info', 'weights', 'mean']) add(it[k]); };
-  for (const k of ['stats', 'state', 'planned']) add(msg[k]);
+  const addIter = (it) => { if (it) for (const k of ['traces', 'info', 'weights', 'mean', 'sample', 'terms', 'cost']) add(it[k]); };
+  for (const k of ['stats', 'state', 'planned', 'planTerms']) add(msg[k]);
   addIter(msg.iteration);
   if (msg.iterations) msg.iterations.forEach(addIter);
+  if (msg.result) { add(msg.result.planned); add(msg.result.planTerms); msg.result.iterations.forEach(addIter); }
   return out;
 }
 

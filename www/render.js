@@ -40,6 +40,10 @@ export class SceneRenderer {
     // Where each side's HUD was last drawn (CSS px in the canvas): { a: { x, y, w, h, full }, … };
     // `full`: its lines were drawn without shortening. Read by the page's layout test.
     this.hud = {};
+    // World → CSS px of each side as last drawn ({ [id]: { X, Y, s } }), for picking a sample.
+    this.views = {};
+    // Where the cars were last drawn (CSS px boxes), for the layout test: nothing may cover them.
+    this.carBoxes = [];
     new ResizeObserver((entries) => {
       for (const e of entries) this.css = { width: e.contentRect.width, height: e.contentRect.height };
     }).observe(canvas);
@@ -97,6 +101,8 @@ export class SceneRenderer {
   draw(scene) {
     this.resize();
     this.hud = {};
+    this.views = {};
+    this.carBoxes = [];
     const ctx = this.ctx;
     this.setScreen();
     ctx.fillStyle = THEME.bg;
@@ -207,8 +213,9 @@ export class SceneRenderer {
     this.setWorld(v);
     for (const side of scene.sides) if (side.showSamples) this.drawSamplesCar(side, v.s, scene);
     for (const side of scene.sides) this.drawPlanCar(side, v.s);
+    for (const side of scene.sides) this.drawPick(side, v.s);
     this.setScreen();
-    for (const side of scene.sides) this.drawCars(side, v);
+    for (const side of scene.sides) { this.drawCars(side, v); this.views[side.id] = v; }
     // HUD: in the infield (world box x 30…228, y −134…−40), centred, or where trackLayout put it.
     this.drawHud(scene, hud.x, hud.y, hud.w, hud.h, !hud.centre);
   }
@@ -258,8 +265,10 @@ export class SceneRenderer {
       this.setWorld(v);
       if (side.showSamples) this.drawSamplesCar(side, s, scene);
       this.drawPlanCar(side, s);
+      this.drawPick(side, s);
       this.setScreen();
       this.drawCars(side, v);
+      this.views[side.id] = v;
       ctx.restore();
       ctx.save();
       ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
@@ -299,6 +308,7 @@ export class SceneRenderer {
     }
     ctx.lineCap = 'butt';
     ctx.lineJoin = 'miter';
+    if (side.band) this.drawBand(side, s);
     // Points closer than 1.5 px to the last one drawn are skipped (the line moves by less than a
     // pixel): on the whole track that halves the path calls, in a close-up it drops none.
     const min2 = (1.5 / s) * (1.5 / s);
@@ -307,9 +317,10 @@ export class SceneRenderer {
         const list = groups[b * 2 + pass];
         if (!list) continue;
         ctx.strokeStyle = RDYLGN[b];
-        if (!highlight) { ctx.globalAlpha = 0.55; ctx.lineWidth = 1 / s; }
-        else if (pass) { ctx.globalAlpha = 0.95; ctx.lineWidth = 1.7 / s; }
-        else { ctx.globalAlpha = 0.22; ctx.lineWidth = 0.8 / s; }
+        const dim = side.pick != null ? 0.4 : 1; // one sample picked: the others step back
+        if (!highlight) { ctx.globalAlpha = 0.55 * dim; ctx.lineWidth = 1 / s; }
+        else if (pass) { ctx.globalAlpha = 0.95 * dim; ctx.lineWidth = 1.7 / s; }
+        else { ctx.globalAlpha = 0.22 * dim; ctx.lineWidth = 0.8 / s; }
         ctx.beginPath();
         for (const j of list) {
           const o = j * per;
@@ -319,6 +330,14 @@ export class SceneRenderer {
       }
     }
     ctx.globalAlpha = 1;
+    // The previous batch's proposal mean (dashed grey): how far the mean moved.
+    if (side.prevMean && side.prevMean.length >= tl) {
+      ctx.setLineDash([2 / s, 3 / s]);
+      ctx.lineWidth = 1.4 / s;
+      ctx.strokeStyle = '#9aa4ae';
+      this.polylines(side.prevMean, tl, cars);
+      ctx.setLineDash([]);
+    }
     // Proposal mean U′ of this batch (dashed).
     if (it.mean && it.mean.length >= tl && (side.inspecting || scene.showMean)) {
       ctx.setLineDash([4 / s, 3 / s]);
@@ -352,6 +371,58 @@ export class SceneRenderer {
     ctx.stroke();
   }
 
+  /** The ±1σ band of a batch around its proposal mean: per car a strip of half-width
+   *  side.band[t·cars + c] (m) along the mean trace, filled faintly in the side's colour. */
+  drawBand(side, s) {
+    const it = side.iteration, ctx = this.ctx, tl = side.info.trace_len, cars = side.info.cars;
+    const m = it.mean, T = m.length / tl;
+    if (T < 2) return;
+    ctx.save();
+    ctx.fillStyle = side.color; ctx.globalAlpha = 0.22;
+    ctx.strokeStyle = side.color; ctx.lineWidth = 0.8 / s;
+    for (let c = 0; c < cars; c++) {
+      const left = [], right = [];
+      for (let t = 0; t < T; t++) {
+        const a = Math.max(0, t - 1), b = Math.min(T - 1, t + 1);
+        let nx = -(m[b * tl + 2 * c + 1] - m[a * tl + 2 * c + 1]), ny = m[b * tl + 2 * c] - m[a * tl + 2 * c];
+        const len = Math.hypot(nx, ny) || 1;
+        nx /= len; ny /= len;
+        const r = side.band[t * cars + c], x = m[t * tl + 2 * c], y = m[t * tl + 2 * c + 1];
+        left.push([x + r * nx, y + r * ny]); right.push([x - r * nx, y - r * ny]);
+      }
+      ctx.beginPath();
+      left.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y)));
+      for (let i = right.length - 1; i >= 0; i--) ctx.lineTo(right[i][0], right[i][1]);
+      ctx.closePath();
+      ctx.fill();
+      ctx.globalAlpha = 0.6;
+      ctx.stroke();
+      ctx.globalAlpha = 0.22;
+    }
+    ctx.restore();
+  }
+
+  /** The picked sample (or the plan) drawn on top: white halo, then the side's colour. */
+  drawPick(side, s) {
+    if (side.pick == null || side.pick === undefined) return;
+    const tl = side.info.trace_len, cars = side.info.cars, ctx = this.ctx;
+    let arr = null, at = 0;
+    if (side.pick === 'plan') arr = side.planned;
+    else if (side.iteration && side.iteration.kept > side.pick) { arr = side.iteration.traces; at = side.pick * (arr.length / side.iteration.kept); }
+    if (!arr || !arr.length) return;
+    const T = side.pick === 'plan' ? arr.length / tl : arr.length / side.iteration.kept / tl;
+    ctx.lineCap = 'round'; ctx.lineJoin = 'round';
+    for (const [color, width] of [['#000000', 9], ['#ffffff', 6], [side.pick === 'plan' ? side.color : '#ff4fd8', 3]]) {
+      ctx.strokeStyle = color; ctx.lineWidth = width / s;
+      ctx.beginPath();
+      for (let c = 0; c < cars; c++) {
+        ctx.moveTo(arr[at + 2 * c], arr[at + 2 * c + 1]);
+        for (let t = 1; t < T; t++) ctx.lineTo(arr[at + t * tl + 2 * c], arr[at + t * tl + 2 * c + 1]);
+      }
+      ctx.stroke();
+    }
+  }
+
   drawPlanCar(side, s) {
     const p = side.planned;
     if (!p || !p.length) return;
@@ -372,6 +443,7 @@ export class SceneRenderer {
     for (let c = 0; c < side.info.cars; c++) {
       const x = v.X(st[c * L]), y = v.Y(st[c * L + 1]), psi = st[c * L + 2];
       const len = Math.max(14, 2.76 * v.s * 1.4), wid = len * 0.62;
+      this.carBoxes.push({ side: side.id, x: x - len / 2, y: y - len / 2, w: len, h: len });
       ctx.save();
       ctx.translate(x, y);
       ctx.rotate(-psi);
@@ -435,7 +507,8 @@ export class SceneRenderer {
     const tl = side.info.trace_len;
     its.forEach((it, i) => {
       const x0 = gap + (i % cols) * (pw + gap), y0 = head + Math.floor(i / cols) * (ph + gap);
-      const panelSide = { ...side, iteration: it, inspecting: true, faint: true };
+      const panelSide = { ...side, iteration: it, inspecting: true, faint: true, pick: null,
+        band: m.bands ? m.bands[i] : null, prevMean: car && i > 0 ? its[i - 1].mean : null };
       ctx.save();
       ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
       ctx.fillStyle = THEME.panel; ctx.fillRect(x0, y0, pw, ph);
@@ -485,7 +558,8 @@ export class SceneRenderer {
       ctx.fillText(this.fitText(`ℓ = ${i}${it.final ? ' → plan' : ''}`, pw - 12), x0 + 6, y0 + 13);
       const sel = it.selected > 0 && !it.final ? ` · ${it.selected} ${side.info.method === 'pmc' ? 'resampled' : 'elites'}` : '';
       ctx.font = `10.5px ${FONT}`; ctx.fillStyle = THEME.text;
-      ctx.fillText(this.fitText(`ESS ${it.ess.toFixed(1)}${sel}`, pw - 12), x0 + 6, y0 + 27);
+      const moved = m.changes && m.changes[i] ? ` · ±1σ ${m.changes[i].band.toFixed(1)} m${m.changes[i].move != null ? ` · mean moved ${m.changes[i].move.toFixed(2)} m` : ''}` : '';
+      ctx.fillText(this.fitText(`ESS ${it.ess.toFixed(1)}${sel}${moved}`, pw - 12), x0 + 6, y0 + 27);
       ctx.restore();
       ctx.strokeStyle = i === m.shown ? THEME.text : THEME.line;
       ctx.lineWidth = i === m.shown ? 2 : 1;
@@ -502,7 +576,8 @@ export class SceneRenderer {
     this.drawRamp(10, fy, Math.min(240, W - 20));
     ctx.fillStyle = THEME.muted; ctx.font = `10px ${FONT}`; ctx.textAlign = 'right';
     const sel = side.info.method === 'pmc' ? 'resampled' : 'elites';
-    ctx.fillText(this.fitText(`bold: ${sel} · dashed: proposal mean U′ · outlined: slider’s ℓ`, W - 270), W - 10, fy + 8);
+    const legend = car ? `bold: ${sel} · white dashed: mean U′ · grey: ℓ − 1’s · band: ±1σ` : `bold: ${sel} · dashed: proposal mean U′ · outlined: slider’s ℓ`;
+    ctx.fillText(this.fitText(legend, W - 270), W - 10, fy + 8);
     ctx.textAlign = 'left';
   }
 

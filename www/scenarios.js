@@ -3,7 +3,8 @@
 // defaults) and a start seed, and says what the measured statistics show (n seeds, mean with its
 // 95 % interval mean ± 1.96·SE, completion counts with Wilson 95 % intervals) and which
 // `mpopi run` commands measured it. A difference is claimed only where the intervals are apart.
-// `verdict`: 'a' or 'b' (that side wins every outcome that differs), 'mixed', or 'tie'.
+// `verdict`: 'a' or 'b' (that side wins every outcome that differs), 'mixed', or 'tie';
+// `strength`: 'small' when a win is only in reward per step by under 2 %, else 'clear' (or the verdict).
 export const SCENARIOS = [
   {
     "id": "cars4-750",
@@ -13,6 +14,7 @@ export const SCENARIOS = [
     "cars": 4,
     "seed": 6,
     "verdict": "b",
+    "strength": "clear",
     "a": {
       "method": "mppi",
       "samples": 750,
@@ -91,6 +93,7 @@ export const SCENARIOS = [
     "cars": 1,
     "seed": 1,
     "verdict": "b",
+    "strength": "clear",
     "a": {
       "method": "mppi",
       "samples": 150,
@@ -169,6 +172,7 @@ export const SCENARIOS = [
     "cars": 1,
     "seed": 278,
     "verdict": "b",
+    "strength": "clear",
     "a": {
       "method": "mppi",
       "samples": 40,
@@ -234,6 +238,7 @@ export const SCENARIOS = [
     "cars": 4,
     "seed": 1,
     "verdict": "b",
+    "strength": "clear",
     "a": {
       "method": "ce",
       "samples": 375,
@@ -312,6 +317,7 @@ export const SCENARIOS = [
     "cars": 1,
     "seed": 5,
     "verdict": "b",
+    "strength": "small",
     "a": {
       "method": "mppi",
       "samples": 1125,
@@ -322,7 +328,7 @@ export const SCENARIOS = [
       "samples": 375,
       "ais_iterations": 3
     },
-    "sentence": "CE 375×3 does better than MPPI 1125. MPPI 1125 vs CE 375×3, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 10/10 vs 10/10 (both every time); 2 laps 95.5 [95.3, 95.7] s vs 95.5 [95.3, 95.7] s (tie); reward/step 47.23 [47.14, 47.33] vs 47.53 [47.45, 47.61] (CE 375×3 better).",
+    "sentence": "A near tie: equal finishes and lap times; CE 375×3 is ahead only on reward per step, and only slightly. MPPI 1125 vs CE 375×3, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 10/10 vs 10/10 (both every time); 2 laps 95.5 [95.3, 95.7] s vs 95.5 [95.3, 95.7] s (tie); reward/step 47.23 [47.14, 47.33] vs 47.53 [47.45, 47.61] (CE 375×3 better).",
     "seedNote": "Start seed 5 shows the typical outcome (the median paired difference in 2-lap time, then in reward per step): MPPI 1125 95.6 s for 2 laps, CE 375×3 95.7 s for 2 laps.",
     "numbers": {
       "n": 10,

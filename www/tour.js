@@ -14,7 +14,7 @@ export const STOPS = [
     scenario: 'cars4-750', step: 30, targets: ['.canvas-wrap'], view: { multiples: '' },
     title: 'Two clouds of sampled futures',
     text: 'Each thin line is one sampled future, coloured by weight rank (red low, green high); the bold line is the plan. '
-      + 'Left: MPPI’s single cloud of 750 samples over 8 action channels; right: CE 150×5, which draws 5 batches of 150 and refits the cloud between them.',
+      + 'A (orange): MPPI’s single cloud of 750 samples over 8 action channels; B (blue): CE 150×5, which draws 5 batches of 150 and refits the cloud between them.',
     claims: ['MPPI’s single cloud of 750 samples over 8 action channels', '150×5'],
   },
   {
@@ -45,8 +45,8 @@ export const STOPS = [
   {
     scenario: 'car1-1125', step: 30, targets: ['#claim', '#scenario-verdict'], view: { multiples: '' },
     title: 'Not always',
-    text: 'With 1125 rollouts per step, MPPI 1125 and CE 375×3 drove 2 laps in 95.5 s and 95.5 s on average over 10 seeds, a tie; only the reward per step differs, slightly. At this generous budget adapting buys almost nothing.',
-    claims: ['1125 rollouts per step', 'MPPI 1125', 'CE 375×3', '95.5', 'At this generous budget adapting buys almost nothing'],
+    text: 'With 1125 rollouts per step, MPPI 1125 and CE 375×3 drove 2 laps in 95.5 s and 95.5 s on average over 10 seeds: a near tie, CE 375×3 is ahead only on reward per step, and only slightly (the header and the tag say the same). At this generous budget adapting buys almost nothing.',
+    claims: ['1125 rollouts per step', 'MPPI 1125', 'CE 375×3', '95.5', 'ahead only on reward per step, and only slightly', 'At this generous budget adapting buys almost nothing'],
   },
 ];
 
@@ -149,6 +149,7 @@ export class Tour {
     e.next.textContent = this.index + 1 < STOPS.length ? 'Next' : 'Finish';
     this.clearRings();
     if (this.arrived) {
+      this.scrollToTargets(stop);
       for (const sel of stop.targets) {
         const ring = document.createElement('div');
         ring.className = 'tour-ring';
@@ -159,6 +160,17 @@ export class Tour {
     }
     this.updateButton();
     this.place();
+  }
+
+  /** Brings what the stop outlines into view (a phone stacks the panels below the race): all of
+   *  it, with room above for the card when that fits, else its top. */
+  scrollToTargets(stop) {
+    const rs = stop.targets.map((sel) => document.querySelector(sel)).filter(Boolean).map((el) => el.getBoundingClientRect());
+    if (!rs.length) return;
+    const top = Math.min(...rs.map((r) => r.top)), bottom = Math.max(...rs.map((r) => r.bottom)), H = window.innerHeight;
+    if (top >= 0 && bottom <= H) return;
+    const card = this.els.card.offsetHeight || 180;
+    window.scrollBy(0, bottom - top + card + 36 <= H ? bottom - (H - 12) : top - 12);
   }
 
   clearRings() { for (const r of this.rings) r.remove(); this.rings = []; }

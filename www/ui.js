@@ -121,13 +121,48 @@ export function configOf(form, side, { race = false } = {}) {
   planner.action_std = [];
   for (let i = 0; i < n; i++) planner.action_std.push(...std);
   const config = { env: form.env, seed: String(form.seed).trim(), planner };
-  if (String(form.disturb ?? '').trim() !== '') config.disturb = String(form.disturb).trim();
+  const disturb = sideSchedule(form.disturb, side);
+  if (disturb !== '') config.disturb = disturb;
   if (race && form.budget === 'time') config.time_budget_ms = numberish(form.budget_ms);
   if (car) {
     config.cars = cars;
     if (String(form.max_steps).trim() !== '') config.max_steps = numberish(form.max_steps);
   }
   return config;
+}
+
+/** The core's FIELD=VALUE assignments that take side `side` from form `from` to form `to`
+ *  (method first; the noise std as action_std=σ₁/σ₂). */
+export function assignments(from, to, side) {
+  const a = from[side], b = to[side], out = [];
+  if (a.method !== b.method) out.push(`method=${b.method}`);
+  for (const k of NUMERIC) if (String(a[k]).trim() !== String(b[k]).trim()) out.push(`${k}=${String(b[k]).trim()}`);
+  if (a.cov_estimator !== b.cov_estimator) out.push(`cov_estimator=${b.cov_estimator}`);
+  const car = to.env === 'car-racing';
+  const std = (s) => (car ? `${String(s.std0).trim()}/${String(s.std1).trim()}` : String(s.std0).trim());
+  if (std(a) !== std(b)) out.push(`action_std=${std(b)}`);
+  return out;
+}
+
+/** One side's schedule from the page's (`disturb` in the link): every push, and the parameter
+ *  changes `STEP:set:SIDE.FIELD=VALUE` of that side with the `SIDE.` dropped (the core's and the
+ *  CLI's form); a change without a side applies to both. */
+export function sideSchedule(text, side) {
+  const out = [];
+  for (const raw of String(text ?? '').split(',')) {
+    const entry = raw.trim();
+    if (!entry) continue;
+    const m = /^([^:]*):\s*set\s*:\s*([ab])\.(.*)$/.exec(entry);
+    if (!m) out.push(entry);
+    else if (m[2] === side) out.push(`${m[1]}:set:${m[3]}`);
+  }
+  return out.join(',');
+}
+
+/** The steps of a side's parameter changes in the page's schedule, sorted. */
+export function changeSteps(text, side) {
+  const steps = sideSchedule(text, side).split(',').filter((e) => /:\s*set\s*:/.test(e)).map((e) => Number(e.split(':')[0]));
+  return [...new Set(steps.filter(Number.isInteger))].sort((x, y) => x - y);
 }
 
 /** Row key of the form for a core error's parameter. */
@@ -165,6 +200,52 @@ export function applyLock(form, edited) {
   const l = o.method === 'mppi' ? 1 : numberish(o.ais_iterations);
   if (!Number.isInteger(l) || l < 1) return;
   o.samples = String(Math.max(1, Math.round(eff / l)));
+}
+
+/** The equal-budget lock after side `edited` changed K, L or its method: the other side's K is set
+ *  so that K·L match, unless the edited side is invalid (the core's message shows) or the matching
+ *  K would be refused; then neither side changes and the refusal is returned as
+ *  { side, row, message } (null when the lock applied or is off). */
+export function lockOrRefuse(wasm, form, edited, row = 'samples') {
+  if (!form.lock) return null;
+  const other = edited === 'a' ? 'b' : 'a';
+  if (validateForm(wasm, form)[edited]) return null;
+  const trial = cloneForm(form);
+  applyLock(trial, edited);
+  const err = validateForm(wasm, trial)[other];
+  if (err && !validateForm(wasm, form)[other]) {
+    const eff = effective(form[edited]);
+    return {
+      side: edited, row,
+      message: `${edited.toUpperCase()}: the equal-budget lock would give ${other.toUpperCase()} K = ${trial[other].samples} for K·L = ${eff}, which ${other.toUpperCase()} refuses (${err.message}); nothing was changed on ${other.toUpperCase()}. Lower this value or untick the lock.`,
+    };
+  }
+  form[other].samples = trial[other].samples;
+  return null;
+}
+
+/** Legal values that make the planner degenerate, as { side, row, message } warnings. */
+export function warnings(form) {
+  const out = [];
+  for (const side of SIDES) {
+    const lambda = numberish(form[side].lambda);
+    if (typeof lambda === 'number' && lambda >= 1e5) {
+      out.push({ side, row: 'lambda', message: `${side.toUpperCase()}: λ = ${form[side].lambda} is legal but degenerate: every weight exp(−(S − min S)/λ) is then about 1/K, so the plan is the plain average of all samples, good and bad alike (ESS ≈ K).` });
+    }
+  }
+  return out;
+}
+
+/** Shows one note ({ side, row, message }) beside its field; `kind`: 'err' or 'warn'. */
+export function showNote(root, note, kind) {
+  const slot = root.querySelector(`[data-err="planner.${note.row}"]`) || root.querySelector('[data-err="planner.method"]');
+  if (!slot) return;
+  const hadText = slot.textContent !== '';
+  slot.textContent = hadText ? `${slot.textContent}\n${note.message}` : note.message;
+  if (!hadText && kind === 'warn') slot.classList.add('warn');
+  slot.classList.add('on');
+  const input = root.querySelector(`[data-side="${note.side}"][data-key="${note.row}"]`);
+  if (input && kind === 'err') input.classList.add('invalid');
 }
 
 /** Switching a side's method: MPPI forces L = 1 (keeping the budget in K); leaving MPPI splits
@@ -244,6 +325,29 @@ export function formFromQuery(wasm, query, base = null) {
   return form;
 }
 
+/** `text` cut to `max` characters (with an ellipsis and the full length). */
+export function cut(text, max) {
+  const s = String(text);
+  return s.length <= max ? s : `${s.slice(0, max)}… (${s.length} characters)`;
+}
+
+/** Every configuration field of a link that is refused on its own (applied alone on top of
+ *  `base`, with the link's env and cars), as "field=value: the core's message", values cut. */
+export function rejectedFields(wasm, query, base = null) {
+  const p = new URLSearchParams(query);
+  const out = [];
+  for (const [k, v] of p) {
+    if (PAGE_PARAMS.includes(k) || k === 'env' || k === 'lock') continue;
+    const one = new URLSearchParams();
+    for (const keep of ['env', 'cars']) if (p.has(keep) && keep !== k) one.set(keep, p.get(keep));
+    one.set(k, v);
+    const errs = validateForm(wasm, formFromQuery(wasm, one.toString(), base));
+    const err = errs.a || errs.b;
+    if (err) out.push(`${k}=${cut(v, 40)}: ${cut(err.message, 300)}`);
+  }
+  return out;
+}
+
 /** Page options a link may carry besides the configuration (main.js reads and checks them). */
 export const PAGE_PARAMS = ['speed', 'view', 'tab', 'steps', 'paused', 'scenario', 'exp', 'exp_seed'];
 
@@ -284,7 +388,8 @@ export function cliCommand(form, side, steps, trials = 1) {
   if (s.method === 'cma') parts.push(`--cma-sigma ${s.cma_sigma.trim()}`);
   parts.push(`--trials ${trials}`, `--seed ${String(form.seed).trim()}`);
   if (car && steps != null) parts.push(`--max-steps ${steps}`);
-  if (String(form.disturb ?? '').trim() !== '') parts.push(`--disturb ${String(form.disturb).trim()}`);
+  const disturb = sideSchedule(form.disturb, side);
+  if (disturb !== '') parts.push(`--disturb ${disturb}`);
   parts.push('--json');
   return parts.join(' ');
 }
@@ -342,8 +447,8 @@ export function buildSettings(root, methods, onChange) {
     'Same samples: each side draws its K·L. Same time: both get the same milliseconds per step: MPPI grows its batch (up to 8192), MPOPI draws batches of K until the time or its L is spent (give it a large L); not reproducible to the bit.');
   envRow('budget_ms', 'Time per step (ms)', el('input', { id: 'f-budget_ms', 'data-key': 'budget_ms', type: 'text', inputmode: 'decimal', autocomplete: 'off' }),
     'The milliseconds each side may plan one control step in the same-time mode.');
-  envRow('disturb', 'Pushes', el('input', { id: 'f-disturb', 'data-key': 'disturb', type: 'text', autocomplete: 'off', placeholder: 'e.g. 120:kick:3' }),
-    'STEP:kick:VALUE,…: before that step each car gets VALUE m/s sideways and 0.3·VALUE rad/s of yaw (MountainCar: 0.01·VALUE of velocity). The Push button adds one.');
+  envRow('disturb', 'Pushes and changes', el('input', { id: 'f-disturb', 'data-key': 'disturb', type: 'text', autocomplete: 'off', placeholder: 'e.g. 120:kick:3,200:set:b.lambda=50' }),
+    'STEP:kick:VALUE,…: before that step each car gets VALUE m/s sideways and 0.3·VALUE rad/s of yaw (MountainCar: 0.01·VALUE of velocity); the Push button adds one. STEP:set:b.lambda=50 changes a planner setting of one side (a. or b.) from that step on, without a reset; Apply from the next step adds them.');
 
   const grid = el('div', { class: 'set-grid planner-grid' });
   grid.append(el('div', { class: 'set-head' }), el('div', { class: 'set-head side-a', text: 'A' }), el('div', { class: 'set-head side-b', text: 'B' }));
@@ -447,6 +552,7 @@ export function showErrors(root, errors) {
       : root.querySelector(`[data-side="${side}"][data-key="${row}"]`);
     if (input) input.classList.add('invalid');
   }
+  root.querySelectorAll('.err.warn').forEach((e) => e.classList.remove('warn'));
   for (const [slot, texts] of byRow) { slot.textContent = texts.join('\n'); slot.classList.add('on'); }
   return !errors.a && !errors.b;
 }

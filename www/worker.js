@@ -73,6 +73,7 @@ function stepOnce() {
   post({ type: FromWorker.PLANNING, step: ctl.steps() + 1 });
   const t0 = performance.now();
   ctl.step();
+  if (ctl.settings_changed()) post({ type: FromWorker.INFO, info: ctl.info() });
   frame(performance.now() - t0);
 }
 
@@ -163,10 +164,20 @@ self.onmessage = async (event) => {
           post({ type: FromWorker.INSPECTION, step: ctl ? ctl.steps() : 0, iterations: [] });
           break;
         }
-        const out = { type: FromWorker.INSPECTION, step: ctl.steps(), iterations: ctl.inspect(msg.cap ?? cap) };
+        const out = { type: FromWorker.INSPECTION, step: ctl.steps(), iterations: ctl.inspect(msg.cap ?? cap), planTerms: ctl.plan_terms() };
         post(out, transferables(out));
         break;
       }
+      case ToWorker.REPLAN: {
+        if (!ctl) break;
+        const out = { type: FromWorker.REPLANNED, step: ctl.steps(), result: ctl.replan(msg.planner, msg.cap ?? cap) };
+        post(out, transferables(out));
+        break;
+      }
+      case ToWorker.CHANGE:
+        if (!ctl) break;
+        try { ctl.change(msg.step, msg.assignment); } catch (e) { fail(e, { scope: 'change' }); }
+        break;
       case ToWorker.DISTURB:
         if (ctl) ctl.disturb(msg.step, msg.value);
         break;

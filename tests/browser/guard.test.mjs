@@ -13,7 +13,7 @@ test('settings beyond the tab\u2019s memory or ~10 s per step are refused, not c
     const { page, errors } = await openPage(context, 'env=car-racing&cars=6&b.method=ce&b.samples=100000&b.horizon=1000');
     const err = page.locator('[data-err="planner.samples"]');
     assert.match(await err.textContent(), /B: invalid samples: got 100000 \(the planner would hold ≈ [0-9.]+ GiB\), expected settings that fit in 1\.0 GiB/);
-    assert.match(await page.textContent('#banner'), /This link’s settings are invalid: invalid samples/);
+    assert.match(await page.textContent('#banner'), /This link’s settings are invalid: b\.samples=100000: invalid samples/);
     const st = await waitStatus(page, (s) => s.a.steps >= 2 && s.b.steps >= 2);
     assert.equal(st.b.fatal, false);
     assert.equal(st.b.lastError, null);

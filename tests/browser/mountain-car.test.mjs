@@ -25,7 +25,10 @@ test('MountainCar mode runs', async (t) => {
   // Both reach the goal (x ≥ 0.45) well within the 200-step cap.
   const end = await waitStatus(page, (s) => s.a.done && s.b.done, null, 60000);
   // The summary table is refreshed a few times a second.
-  await page.waitForFunction(() => (document.querySelector('#summary').textContent.match(/reached at step/g) || []).length === 2, null, { timeout: 5000 });
+  // One count everywhere: steps to the goal as the reference counts them (actions − 1).
+  await page.waitForFunction(() => (document.querySelector('#summary').textContent.match(/\d+ steps to goal/g) || []).length === 2, null, { timeout: 5000 });
+  const goal = await page.textContent('#summary');
+  assert.ok(goal.includes(`${end.a.steps - 1} steps to goal`) && goal.includes(`${end.b.steps - 1} steps to goal`), goal);
   assert.ok(end.a.steps < 200 && end.b.steps < 200, `goal reached: ${end.a.steps}, ${end.b.steps} steps`);
   assert.deepEqual(errors, []);
 });

@@ -86,7 +86,7 @@ test(`default race: the scenario ${SC.title}`, async (t) => {
     const label = await page.textContent('#scrub-label');
     assert.match(label, /ℓ = 0/);
     const text = await page.textContent('.insp[data-side="b"] .insp-text');
-    assert.match(text, new RegExp(`ℓ = 0 of 0–${L - 1}`));
+    assert.match(text, new RegExp(`ℓ = 0 of ${L} batches`));
     const elites = Math.round(0.2 * SC.b.samples);
     assert.match(text, new RegExp(`${elites} elites`), `B keeps round(0.2 · ${SC.b.samples}) = ${elites} elites`);
     await page.screenshot({ path: path.join(ARTIFACTS, 'paused-iteration-view.png') });

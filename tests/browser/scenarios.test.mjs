@@ -44,8 +44,10 @@ test('scenario presets', async (t) => {
       assert.equal(url.get('scenario'), sc.id);
       assert.equal(await page.inputValue('#sel-scenario'), sc.id);
       const claim = await page.textContent('#claim');
-      if (sc.verdict === 'tie') assert.match(claim, /tie/);
+      // One verdict, the same words: a tie or a small win reads as (near) tie in the header too.
+      if (sc.verdict === 'tie' || sc.strength === 'small') assert.match(claim, /tie/);
       else assert.doesNotMatch(claim, /tie/);
+      if (sc.strength === 'small') assert.match(await page.textContent('#scenario-verdict'), /near tie/);
       assert.equal(await page.textContent('#scenario-sentence'), `Measured: ${sc.sentence}`);
       assert.match(await page.textContent('#scenario-cli'), /mpopi run .*--trials \d+ --seed 1 --json/);
       await page.screenshot({ path: path.join(ARTIFACTS, `scenario-${sc.id}.png`) });

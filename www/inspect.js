@@ -1,0 +1,143 @@
+// What a learner asks of one paused control step, computed from the snapshots the workers sent
+// (the page holds no simulation state): which drawn sample is under the pointer, one sample's
+// cost terms, weight and rank, how the proposal moved between AIS iterations (the mean's move and
+// a ±1σ band of the batch around the mean), and why ESS may stay near 1.
+import { INFO_STRIDE } from './protocol.js';
+import { fmt } from './charts.js';
+
+/** The kept sample (index j among `it.traces`, or 'plan') of the scene sides nearest to the
+ *  canvas point (x, y) in CSS px, within `radius` px: { side, j } or null. `views[id]` maps world
+ *  to CSS px (X, Y) for each side drawn. */
+export function hitTest(sides, views, x, y, radius = 8) {
+  let best = null, bestD = radius * radius;
+  for (const s of sides) {
+    const v = views[s.id];
+    if (!v || s.info.env === 'mountain-car') continue;
+    const tl = s.info.trace_len, cars = s.info.cars;
+    const near = (arr, at, T) => {
+      let d = Infinity;
+      for (let t = 0; t < T; t++) {
+        for (let c = 0; c < cars; c++) {
+          const dx = v.X(arr[at + t * tl + 2 * c]) - x, dy = v.Y(arr[at + t * tl + 2 * c + 1]) - y;
+          d = Math.min(d, dx * dx + dy * dy);
+        }
+      }
+      return d;
+    };
+    if (s.planned && s.planned.length) {
+      const d = near(s.planned, 0, s.planned.length / tl);
+      if (d < bestD) { bestD = d; best = { side: s.id, j: 'plan' }; }
+    }
+    const it = s.iteration;
+    if (!it || !it.terms || !s.showSamples) continue;
+    const per = it.traces.length / it.kept, T = per / tl;
+    for (let j = it.kept - 1; j >= 0; j--) {
+      const d = near(it.traces, j * per, T);
+      if (d < bestD) { bestD = d; best = { side: s.id, j }; }
+    }
+  }
+  return best;
+}
+
+/** The next pick by rank from `pick` in a side's shown iteration: dir = +1 toward worse samples,
+ *  −1 toward better ones; the plan comes before the best sample. */
+export function nextPick(side, pick, dir) {
+  const it = side.iteration;
+  if (!it || !it.terms || !it.kept) return { side: side.id, j: 'plan' };
+  // Kept samples are ordered worst → best: the best is j = kept − 1.
+  const order = ['plan', ...Array.from({ length: it.kept }, (_, i) => it.kept - 1 - i)];
+  const at = pick && pick.side === side.id ? order.indexOf(pick.j) : -1;
+  const next = at < 0 ? (dir > 0 ? 1 : 0) : Math.max(0, Math.min(order.length - 1, at + dir));
+  return { side: side.id, j: order[Math.min(next, order.length - 1)] };
+}
+
+/** Everything the sample card shows for `pick` in scene side `s`: { title, lines[], terms:
+ *  [[name, value]], total }, values in cost units (cost = −reward). */
+export function sampleFacts(s, pick, termNames, planTerms) {
+  const it = s.iteration;
+  const names = termNames || [];
+  if (pick.j === 'plan') {
+    const terms = planTerms && planTerms.length === names.length + 1 ? names.map((n, i) => [n, planTerms[i]]) : [];
+    return {
+      title: `${s.name}: the plan`,
+      lines: ['The weighted mean of the final batch (bold line), rolled out from this state: the control the car applies first comes from it.'],
+      terms, total: planTerms && planTerms.length ? planTerms[planTerms.length - 1] : NaN, j: 'plan',
+    };
+  }
+  const j = pick.j, K = it.samples;
+  const rankFrac = it.info[j * INFO_STRIDE], w = it.info[j * INFO_STRIDE + 1], sel = it.info[j * INFO_STRIDE + 2];
+  const rank = Math.round(rankFrac * (K - 1)) + 1;
+  const width = names.length + 1;
+  const terms = names.map((n, i) => [n, it.terms[j * width + i]]);
+  const control = it.terms[j * width + names.length];
+  if (control !== 0 && Number.isFinite(control)) terms.push(['control cost', control]);
+  const method = s.info.method;
+  let role;
+  if (it.final) role = `final batch: it moves the plan with weight w = ${fmtW(w)}${it.count > 1 ? ' (the AIS step does not run after the last batch)' : ''}`;
+  else if (method === 'pmc') role = sel > 0 ? `resampled ${sel}× by PMC: the next proposal is built from it` : 'not resampled by PMC: the next proposal ignores it';
+  else if (method === 'ce' || method === 'cma') role = sel > 0 ? `elite (best ${it.elites} of ${K}): ${method === 'ce' ? 'CE' : 'CMA-ES'} refits the next proposal to it` : `not an elite (the best ${it.elites} of ${K} are)`;
+  else role = sel > 0 ? 'used by the AIS update (weight > 0)' : 'no weight in the AIS update';
+  return {
+    title: `${s.name} · ℓ = ${it.index} · sample #${it.sample ? it.sample[j] : '?'}`,
+    lines: [`rank ${rank} of ${K} by cost (1 = best) · weight w = ${fmtW(w)} (uniform 1/K = ${fmtW(1 / K)})`, role],
+    terms, total: it.cost ? it.cost[j] : NaN, j,
+  };
+}
+
+function fmtW(w) {
+  if (!Number.isFinite(w)) return '—';
+  if (w === 0) return '0 (underflow)';
+  return w >= 0.001 ? w.toFixed(3) : w.toExponential(1);
+}
+
+/** Per car and time step of one batch: the spread of its kept samples around the proposal mean
+ *  trace (RMS distance, metres), for the ±1σ band: Float32Array T × cars. */
+export function spread(it, info) {
+  const tl = info.trace_len, cars = info.cars;
+  const T = it.mean.length / tl, per = it.traces.length / Math.max(1, it.kept);
+  const out = new Float32Array(T * cars);
+  if (!it.kept) return out;
+  for (let t = 0; t < T; t++) {
+    for (let c = 0; c < cars; c++) {
+      const mx = it.mean[t * tl + 2 * c], my = it.mean[t * tl + 2 * c + 1];
+      let ss = 0;
+      for (let j = 0; j < it.kept; j++) {
+        const dx = it.traces[j * per + t * tl + 2 * c] - mx, dy = it.traces[j * per + t * tl + 2 * c + 1] - my;
+        ss += dx * dx + dy * dy;
+      }
+      out[t * cars + c] = Math.sqrt(ss / it.kept);
+    }
+  }
+  return out;
+}
+
+/** How iteration `i` of `its` changed from i − 1: { move (RMS distance between the two mean
+ *  traces, m), band (mean ±1σ half-width over the horizon, m), band0 (the same at ℓ = 0) } (car
+ *  only; null for MountainCar or a lone batch's move). */
+export function adaptation(its, i, info) {
+  if (!its || !its[i] || info.env === 'mountain-car') return null;
+  const avg = (a) => a.reduce((x, y) => x + y, 0) / Math.max(1, a.length);
+  const band = avg(spread(its[i], info));
+  const band0 = avg(spread(its[0], info));
+  let move = null;
+  if (i > 0) {
+    const a = its[i].mean, b = its[i - 1].mean;
+    let ss = 0;
+    for (let k = 0; k + 1 < a.length; k += 2) ss += (a[k] - b[k]) ** 2 + (a[k + 1] - b[k + 1]) ** 2;
+    move = Math.sqrt(ss / Math.max(1, a.length / 2));
+  }
+  return { move, band, band0 };
+}
+
+/** One line on why ESS is near 1, from the shown batch's weights: how much weight the runner-up
+ *  gets against the best sample, and the cost gap that means at this λ; null when ESS is not
+ *  near 1. */
+export function essNote(it, lambda) {
+  if (!it || it.ess >= 1.5 || !it.weights || it.weights.length < 2) return null;
+  let w1 = 0, w2 = 0;
+  for (const w of it.weights) { if (w > w1) { w2 = w1; w1 = w; } else if (w > w2) w2 = w; }
+  if (!(w1 > 0)) return null;
+  const share = w2 > 0 ? `e^(−${fmt(Math.log(w1 / w2), 1)}) ≈ ${(w2 / w1).toExponential(0)}` : 'less than 10⁻³⁸';
+  const gap = w2 > 0 ? `${fmt(lambda * Math.log(w1 / w2), 1)}` : `over ${fmt(87 * lambda, 0)}`;
+  return `ESS ≈ 1 of ${it.samples}: the runner-up costs ${gap} more than the best; at λ = ${lambda} that leaves it ${share} of the best one's weight, so one sample makes the plan.`;
+}
