@@ -855,8 +855,8 @@ const SUMMARY_ROWS = {
  ['Budget K×L', budgetRow],
     ['Steps', (s, st, S) => `${st[S.steps]}`],
     ['Goal', (s, st, S) => (st[S.success] ? `${st[S.steps] - 1} steps to goal` : st[S.done] ? 'not reached' : '—')],
-    ['Reward w/o bonus', (s, st, S) => fmt(st[S.total_reward] - (st[S.success] ? MC_GOAL_BONUS : 0), 2)],
-    ['Position · velocity', (s, st, S) => `${fmt(st[S.position], 3)} · ${fmt(st[S.velocity], 4)}`],
+    ['Reward − goal', (s, st, S) => fmt(st[S.total_reward] - (st[S.success] ? MC_GOAL_BONUS : 0), 2)],
+    ['x · v', (s, st, S) => `${fmt(st[S.position], 3)} · ${fmt(st[S.velocity], 4)}`],
     ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.time_budget_ms == null ? s.info.samples : st[S.rollouts] / st[S.iterations]}`],
     ['ms / step', (s) => fmt(s.msEma, 2)],
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
@@ -879,7 +879,8 @@ const ROW_TIPS = {
   'ms / step': 'Wall time to plan and take one control step (in this browser)',
   'Rollouts / s': 'Simulated futures per second of wall time',
   'Digest': 'Running FNV-1a hash of every action and reward: equal digests mean the same run to the bit (the CLI prints it too)',
-  'Position · velocity': 'MountainCar state x and v',
+  'x · v': 'MountainCar state: position x and velocity v',
+  'Reward − goal': 'Total reward without the 100 000 for reaching the goal (which would swamp the −1 per step)',
   'Goal': 'Steps to the goal, counted as the reference does (actions before the one that reached it)',
 };
 
@@ -912,7 +913,8 @@ function updateSummaryHead() {
   }
   // Which colour is which planner, above the race.
   const who = (id) => { const s = app.sides[id]; return s.info ? `${s.info.label.replace('MPOPI ', '')} ${budgetOf(s.info).replace('K ', '').replace(' × L ', '×')}` : '…'; };
-  $('#legend').innerHTML = ui.SIDES.map((id) => `<span class="c-${id}" title="${id.toUpperCase()}: ${who(id)}"><i class="swatch s-${id}"></i>${id.toUpperCase()} ${who(id)}</span>`).join(' ');
+  const short = (id) => (app.sides[id].info ? app.sides[id].info.label.replace('MPOPI ', '') : '…');
+  $('#legend').innerHTML = ui.SIDES.map((id) => `<span class="c-${id}" title="${id.toUpperCase()} (this colour): ${who(id)}"><i class="swatch s-${id}"></i>${id.toUpperCase()} ${short(id)}</span>`).join(' ');
 }
 
 function drawSummary() {
@@ -1060,15 +1062,21 @@ function fileStem() {
 /** Per-step metrics of both controllers as CSV text. */
 function csvText() {
   const names = (app.sides.a.info || app.sides.b.info || { stat_names: [] }).stat_names;
-  const lines = [['controller', 'planner', ...names, 'ms_per_step', 'digest'].join(',')];
+  const lines = [['controller', 'planner', ...names, 'ms_per_step', 'digest', 'set'].join(',')];
   for (const id of ui.SIDES) {
     const s = app.sides[id];
     if (!s.info) continue;
     const h = s.history;
+    // The parameter changes of the run's schedule that took effect at each step (FIELD=VALUE;…).
+    const changes = new Map();
+    for (const e of ui.sideSchedule(app.applied ? app.applied.disturb : '', id).split(',')) {
+      const m = /^(\d+):set:(.*)$/.exec(e.trim());
+      if (m) changes.set(Number(m[1]), [...(changes.get(Number(m[1])) || []), m[2]]);
+    }
     for (let i = 0; i < h.steps.length; i++) {
       const row = [id, s.info.method];
       for (const n of names) { const v = h.cols[n] ? h.cols[n][i] : NaN; row.push(Number.isFinite(v) ? String(v) : ''); }
-      row.push(h.ms[i].toFixed(3), h.digest[i]);
+      row.push(h.ms[i].toFixed(3), h.digest[i], (changes.get(h.steps[i] - 1) || []).join(';'));
       lines.push(row.join(','));
     }
   }

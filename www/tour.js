@@ -37,6 +37,13 @@ export const STOPS = [
     claims: [],
   },
   {
+    scenario: 'car1-starved', step: 40, targets: ['#sample-card'], view: { multiples: '' },
+    title: 'Ask the step yourself',
+    text: 'Point at any thin line or a plan (or press ] and [) and the card under the slider splits that sample’s cost into its terms: speed bonus, distance from the centre line, drift and off-track penalties, with its weight, rank and whether CMA-ES kept it as an elite. '
+      + '“What would B do from A’s state?” re-plans this very step with B’s method from A’s state and plan, on a copy: the two clouds then differ only by the method, and the race is untouched.',
+    claims: [],
+  },
+  {
     scenario: 'cars4-750', step: 120, targets: ['[data-chart="speed"]'], view: { multiples: '' },
     title: 'Four cars: the Speed curve',
     text: 'Mean speed over each team’s 4 cars in this run so far. Over the 10 measured seeds CE kept all four of its cars on a clean, fast line (mean speed 12.5 against 8.0 m/s), and clean 2-lap finishes were 0/10 vs 10/10 (MPPI 750 vs CE 150×5).',
@@ -134,7 +141,7 @@ export class Tour {
     const b = this.els.button;
     b.textContent = this.active ? 'Tour on' : this.started ? `Resume tour (${this.index + 1}/${STOPS.length})` : 'Show me';
     b.disabled = this.active;
-    b.title = this.started && !this.active ? 'Back to the tour stop you left' : 'A guided tour in six stops: what to look at, and what was measured';
+    b.title = this.started && !this.active ? 'Back to the tour stop you left' : `A guided tour in ${STOPS.length} stops: what to look at, and what was measured`;
   }
 
   render() {

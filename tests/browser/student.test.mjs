@@ -199,6 +199,8 @@ test('a planner setting changed mid-race is part of the run and replays', async 
     const b = rows.filter((r) => r[0] === 'b');
     assert.equal(b.find((r) => Number(r[s]) === 4)[k], '100');
     assert.equal(b.find((r) => Number(r[s]) === 5)[k], '60');
+    const set = head.indexOf('set');
+    assert.deepEqual(rows.filter((r) => r[set]).map((r) => [r[0], Number(r[s]), r[set]]), [['b', 5, 'samples=60;lambda=40']]);
   });
 
   const cli = process.env.MPOPI_CLI || path.join(ROOT, 'target', 'release', 'mpopi');
