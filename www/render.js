@@ -558,7 +558,7 @@ export class SceneRenderer {
       ctx.fillText(this.fitText(`ℓ = ${i}${it.final ? ' → plan' : ''}`, pw - 12), x0 + 6, y0 + 13);
       const sel = it.selected > 0 && !it.final ? ` · ${it.selected} ${side.info.method === 'pmc' ? 'resampled' : 'elites'}` : '';
       ctx.font = `10.5px ${FONT}`; ctx.fillStyle = THEME.text;
-      const moved = m.changes && m.changes[i] ? ` · ±1σ ${m.changes[i].band.toFixed(1)} m${m.changes[i].move != null ? ` · mean moved ${m.changes[i].move.toFixed(2)} m` : ''}` : '';
+      const moved = m.changes && m.changes[i] ? ` · ±1σ ${m.changes[i].band.toFixed(1)} m${m.changes[i].move != null ? ` · moved ${m.changes[i].move.toFixed(2)} m` : ''}` : '';
       ctx.fillText(this.fitText(`ESS ${it.ess.toFixed(1)}${sel}${moved}`, pw - 12), x0 + 6, y0 + 27);
       ctx.restore();
       ctx.strokeStyle = i === m.shown ? THEME.text : THEME.line;

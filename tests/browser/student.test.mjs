@@ -226,6 +226,7 @@ test('screenshots: the inspector, the adaptation view and the one-state comparis
     // The inspector: B's third-best sample picked.
     await page.keyboard.press(']');
     await page.keyboard.press(']');
+    await frames(page, 3);
     const card = await page.evaluate(() => window.mpopi.card());
     assert.ok(card, 'a sample is picked');
     await frames(page, 4);
