@@ -7,16 +7,18 @@ import { fmt } from './charts.js';
 
 /** The kept sample (index j among `it.traces`, or 'plan') of the scene sides nearest to the
  *  canvas point (x, y) in CSS px, within `radius` px: { side, j } or null. `views[id]` maps world
- *  to CSS px (X, Y) for each side drawn. */
+ *  to CSS px (X, Y) for each side drawn; MountainCar's strips map x at future step t (X, TY). */
 export function hitTest(sides, views, x, y, radius = 8) {
   let best = null, bestD = radius * radius;
   for (const s of sides) {
     const v = views[s.id];
-    if (!v || s.info.env === 'mountain-car') continue;
-    const tl = s.info.trace_len, cars = s.info.cars;
+    if (!v) continue;
+    const mc = s.info.env === 'mountain-car';
+    const tl = s.info.trace_len, cars = mc ? 0 : s.info.cars;
     const near = (arr, at, T) => {
       let d = Infinity;
       for (let t = 0; t < T; t++) {
+        if (mc) { const dx = v.X(arr[at + t]) - x, dy = v.TY(t) - y; d = Math.min(d, dx * dx + dy * dy); }
         for (let c = 0; c < cars; c++) {
           const dx = v.X(arr[at + t * tl + 2 * c]) - x, dy = v.Y(arr[at + t * tl + 2 * c + 1]) - y;
           d = Math.min(d, dx * dx + dy * dy);

@@ -941,13 +941,13 @@ const CHARTS = {
     ['total_reward', 'Cumulative reward', ''],
     ['speed', 'Speed (m/s, mean over cars)', ''],
     ['beta_deg', '|β| drift angle (°, max over cars)', ''],
-    ['ess', 'Effective sample size (final batch)', ''],
+    ['ess', 'ESS as % of K (final batch)', 'share'],
   ],
   'mountain-car': [
     ['position', 'Position x (goal at 0.45)', ''],
     ['total_reward', 'Cumulative reward without the 100 000 goal bonus', 'bonus'],
     ['velocity', 'Velocity v', ''],
-    ['ess', 'Effective sample size (final batch)', ''],
+    ['ess', 'ESS as % of K (final batch)', 'share'],
   ],
 };
 
@@ -961,6 +961,7 @@ function drawCharts() {
   }
   const xMax = Math.max(10, ...Object.values(app.sides).map((s) => s.history.steps.length));
   const bonus = Object.fromEntries(defs.map(([k, , how]) => [k, how === 'bonus']));
+  const share = Object.fromEntries(defs.map(([k, , how]) => [k, how === 'share']));
   for (const [k] of defs) {
     const box = root.querySelector(`[data-chart="${k}"]`);
     const series = [];
@@ -969,7 +970,10 @@ function drawCharts() {
       const s = app.sides[id];
       const raw = s.history.cols[k] || [];
       // MountainCar's goal bonus would flatten the curve: it is drawn without it.
-      const ys = bonus[k] ? raw.map((v) => (v > MC_GOAL_BONUS / 2 ? v - MC_GOAL_BONUS : v)) : raw;
+      // ESS as a share of the batch's K: one scale for both sides, whatever their K.
+      const ks = s.history.cols.rollouts && s.history.cols.iterations;
+      const ys = bonus[k] ? raw.map((v) => (v > MC_GOAL_BONUS / 2 ? v - MC_GOAL_BONUS : v))
+        : share[k] && ks ? raw.map((v, i) => (100 * v * s.history.cols.iterations[i]) / s.history.cols.rollouts[i]) : raw;
       series.push({ xs: s.history.steps, ys, color: s.color });
       vals.push(`<span class="c-${id}">${ys.length ? fmt(ys[ys.length - 1], k === 'velocity' ? 4 : k === 'position' ? 3 : 1) : '—'}</span>`);
     }

@@ -663,6 +663,15 @@ export class SceneRenderer {
           ctx.stroke();
         }
         ctx.globalAlpha = 1;
+        if (typeof side.pick === 'number' && side.pick < it.kept) {
+          // The picked sample on top: dark halo, then magenta.
+          for (const [w, c] of [[6, '#000'], [3, '#ff4fd8']]) {
+            ctx.strokeStyle = c; ctx.lineWidth = w;
+            ctx.beginPath();
+            for (let t = 0; t < per; t++) (t ? ctx.lineTo(X(it.traces[side.pick * per + t]), TY(t)) : ctx.moveTo(X(it.traces[side.pick * per]), TY(0)));
+            ctx.stroke();
+          }
+        }
         if (side.inspecting && it.mean) {
           ctx.setLineDash([4, 3]); ctx.strokeStyle = '#fff'; ctx.lineWidth = 1.5;
           ctx.beginPath();
@@ -670,9 +679,11 @@ export class SceneRenderer {
           ctx.stroke(); ctx.setLineDash([]);
         }
       }
+      // Screen position of x at future step t in this strip, for picking a sample.
+      this.views[side.id] = { X, Y: null, TY };
       const p = side.planned;
       if (p && p.length) {
-        for (const [w, c] of [[5, 'rgba(0,0,0,0.7)'], [3, side.color]]) {
+        for (const [w, c] of (side.pick === 'plan' ? [[8, '#fff'], [5, 'rgba(0,0,0,0.7)'], [3, side.color]] : [[5, 'rgba(0,0,0,0.7)'], [3, side.color]])) {
           ctx.strokeStyle = c; ctx.lineWidth = w;
           ctx.beginPath();
           for (let t = 0; t < p.length; t++) (t ? ctx.lineTo(X(p[t]), TY(t)) : ctx.moveTo(X(p[0]), TY(0)));
