@@ -1149,6 +1149,8 @@ window.mpopi = Object.freeze({
   /** The sample card while paused: { title, lines, terms: [[name, value]], total, j } or null, and
    *  the pick ({ side, j }). */
   card: () => (app.card ? JSON.parse(JSON.stringify({ ...app.card, pick: app.pick })) : null),
+  /** The picked sample: { side, j } or null (set at once by the pointer, drawn at the next frame). */
+  pick: () => (app.pick ? { ...app.pick } : null),
   /** The one-state comparison: { from, step, label, iterations } once its re-plan arrived, else null. */
   compare: () => {
     const s = app.compare && app.sides[app.compare];

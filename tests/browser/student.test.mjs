@@ -106,6 +106,38 @@ test('the inspector shows one sample’s cost terms, as the core recorded them',
   assert.deepEqual(errors, []);
 });
 
+test('MountainCar: pointing at a future in its strip shows that sample’s terms', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'env=mountain-car&seed=2&paused=1');
+  await stepTo(page, 5);
+  await inspected(page);
+  await page.keyboard.press(']');
+  await frames(page);
+  const card = await page.evaluate(() => window.mpopi.card());
+  assert.deepEqual(card.terms.map(([n]) => n), ['goal bonus', 'speed bonus', 'time']);
+  assert.equal(card.terms[2][1], 15, 'T = 15 steps of time cost, none at the goal');
+  assert.ok(Math.abs(card.terms.reduce((x, [, v]) => x + v, 0) - card.total) < 1e-9 * Math.max(1, Math.abs(card.total)));
+  // The mouse over A's strip picks a sample or the plan there.
+  await page.keyboard.press('Escape');
+  // Sweep the pointer over the canvas (in the page, as mouse pointermove events) until it picks.
+  const hit = await page.evaluate(() => {
+    const c = document.querySelector('#scene'), r = c.getBoundingClientRect();
+    for (let y = r.top + 0.4 * r.height; y < r.bottom; y += 3) {
+      for (let x = r.left + 10; x < r.right - 10; x += 3) {
+        c.dispatchEvent(new PointerEvent('pointermove', { clientX: x, clientY: y, pointerType: 'mouse', bubbles: true }));
+        const p = window.mpopi.pick();
+        if (p) return p;
+      }
+    }
+    return null;
+  });
+  assert.ok(hit && hit.side === 'a', `the pointer picks a line of A’s strip: ${JSON.stringify(hit)}`);
+  await frames(page);
+  assert.ok((await page.evaluate(() => window.mpopi.card())).title.startsWith('A · MPPI'));
+  assert.deepEqual(errors, []);
+});
+
 test('the adaptation view and the ESS ≈ 1 note with its larger λ', async (t) => {
   const { context, close } = await openBrowser();
   t.after(close);
