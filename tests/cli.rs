@@ -191,6 +191,16 @@ fn a_disturbance_schedule_changes_the_run_and_replays() {
     let (code, _, err) = mpopi(&["run", "--env", "mountain-car", "--planner", "ce", "--disturb", "4:shove:1"]);
     assert_eq!(code, 2);
     assert!(err.contains("invalid disturb: got \"4:shove:1\""), "{err}");
+    // A parameter changed mid-run is part of the schedule: it changes the run and replays, and a
+    // change the planner would refuse there is refused before anything runs.
+    let (changed, schedule) = digest(&["--disturb", "5:set:lambda=500,5:set:samples=32"]);
+    assert_eq!(schedule, "5:set:lambda=500,5:set:samples=32");
+    assert_ne!(changed, plain);
+    assert_eq!(digest(&["--disturb", "5:set:lambda=500,5:set:samples=32"]).0, changed);
+    let (code, _, err) =
+        mpopi(&["run", "--env", "mountain-car", "--planner", "mppi", "--disturb", "3:set:ais_iterations=4"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("invalid disturb: got \"3:set:ais_iterations=4\""), "{err}");
 }
 
 #[test]
