@@ -475,9 +475,8 @@ pub fn jobs(cells: &[Cell], shard: Shard) -> Vec<Job> {
     all.enumerate().filter(|(i, _)| i % shard.count == shard.index - 1).map(|(_, j)| j).collect()
 }
 
-/// What identifies a cell, in `mpopi sweep`'s resume and in `mpopi report`: the world, its cap,
-/// the full settings, the pushes and the distance mode, not the cell's name (a renamed cell keeps
-/// its trials). A trial is its cell's key and its seed. Field order breaks ties when cells sort.
+/// What identifies a cell for `mpopi sweep`'s resume and `mpopi report` (a trial is its cell's key
+/// and seed): world, cap, settings, pushes, distance mode; not the name. Field order sorts cells.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct CellKey {
     /// The world's name (`mountain-car`, `car-racing`, …).
