@@ -20,8 +20,21 @@ use rand::RngExt;
 use rand_distr::StandardNormal;
 use std::ops::Range;
 
-/// Samples drawn and rolled out together (one parallel task; a multiple of every lane width).
+/// Samples drawn and rolled out together (a multiple of every lane width): the unit of the anytime
+/// path and of recorded traces; natively an unrecorded batch runs in pieces of `piece_len`.
 pub const CHUNK: usize = 64;
+
+/// Samples per parallel piece of a batch of `len` on `threads` threads: about a quarter of an
+/// even share, a multiple of the widest lanes (AVX-512: 8 f64), at least 16 and at most
+/// [`CHUNK`]. K = 150 or 200 is 3 or 4 chunks of 64, the last one short: on two threads one rolled
+/// out two full chunks while the other had the short one, a critical path of 86 of 150 and 128
+/// of 200 samples; in pieces of 24 and 32 it is 78 and 104. Bits do not depend on pieces.
+#[cfg(not(target_arch = "wasm32"))]
+fn piece_len(len: usize, threads: usize) -> usize {
+    const LANES: usize = 8;
+    let pieces = len.div_ceil(CHUNK).max(4 * threads);
+    len.div_ceil(pieces).next_multiple_of(LANES).clamp(2 * LANES, CHUNK)
+}
 
 /// How the last control step's planning ended.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
@@ -331,29 +344,41 @@ impl Planner {
             reference: self.reference_rollouts,
             record_traces: self.recording,
         };
-        let first = chunks.start;
-        let run = |(c, (((noise, controls), costs), traces))| job.run(first + c, noise, controls, costs, traces);
         let (noise, controls) = (&mut self.noise[lo * n..hi * n], &mut self.controls[lo * n..hi * n]);
-        let (costs, traces) = (&mut self.costs[lo..hi], &mut self.chunk_traces[chunks]);
+        let costs = &mut self.costs[lo..hi];
         // wasm32 has no threads; natively one chunk is not worth a task.
-        let parallel = cfg!(not(target_arch = "wasm32")) && traces.len() > 1;
+        let parallel = cfg!(not(target_arch = "wasm32")) && hi - lo > CHUNK;
+        // A recorded batch keeps each chunk's traces; otherwise natively the samples are split
+        // evenly over the threads.
+        #[cfg(not(target_arch = "wasm32"))]
+        let size = if parallel && !self.recording { piece_len(hi - lo, rayon::current_num_threads()) } else { CHUNK };
+        #[cfg(target_arch = "wasm32")]
+        let size = CHUNK;
+        let mut unrecorded: Vec<Vec<f32>> = Vec::new();
+        let traces = if self.recording {
+            &mut self.chunk_traces[chunks]
+        } else {
+            unrecorded.resize_with((hi - lo).div_ceil(size), Vec::new);
+            &mut unrecorded[..]
+        };
+        let run = |(p, (((noise, controls), costs), traces))| job.run(lo + p * size, noise, controls, costs, traces);
         if parallel {
             #[cfg(not(target_arch = "wasm32"))]
             {
                 use rayon::prelude::*;
                 noise
-                    .par_chunks_mut(CHUNK * n)
-                    .zip(controls.par_chunks_mut(CHUNK * n))
-                    .zip(costs.par_chunks_mut(CHUNK))
+                    .par_chunks_mut(size * n)
+                    .zip(controls.par_chunks_mut(size * n))
+                    .zip(costs.par_chunks_mut(size))
                     .zip(traces.par_iter_mut())
                     .enumerate()
                     .for_each(run);
             }
         } else {
             noise
-                .chunks_mut(CHUNK * n)
-                .zip(controls.chunks_mut(CHUNK * n))
-                .zip(costs.chunks_mut(CHUNK))
+                .chunks_mut(size * n)
+                .zip(controls.chunks_mut(size * n))
+                .zip(costs.chunks_mut(size))
                 .zip(traces.iter_mut())
                 .enumerate()
                 .for_each(run);
@@ -421,15 +446,16 @@ struct ChunkJob<'a, E> {
 }
 
 impl<E: Environment> ChunkJob<'_, E> {
-    /// Chunk `c`: draws its samples' ε from their own streams, clamps U′ + ε into the action box,
-    /// rolls them out and adds the control cost γ U′ᵀΣ⁻¹(ε + U′ − U).
-    fn run(&self, c: usize, noise: &mut [f64], controls: &mut [f64], costs: &mut [f64], traces: &mut Vec<f32>) {
+    /// The samples from sample `first` on (as many as `costs` holds): draws their ε from their own
+    /// streams, clamps U′ + ε into the action box, rolls them out and adds the control cost
+    /// γ U′ᵀΣ⁻¹(ε + U′ − U). Each sample's bits depend on neither `first` nor the group it is in.
+    fn run(&self, first: usize, noise: &mut [f64], controls: &mut [f64], costs: &mut [f64], traces: &mut Vec<f32>) {
         let n = self.nominal.len();
         let m = self.bounds.len();
         let r = self.proposal.extra_normals();
         let mut extra = vec![0.0; r * noise.len() / n];
         for (i, z) in noise.chunks_exact_mut(n).enumerate() {
-            let mut rng = self.streams.noise_at(self.step, self.iteration, c * CHUNK + i);
+            let mut rng = self.streams.noise_at(self.step, self.iteration, first + i);
             z.iter_mut().for_each(|z| *z = rng.sample(StandardNormal));
             extra[i * r..(i + 1) * r].iter_mut().for_each(|z| *z = rng.sample(StandardNormal));
         }
