@@ -50,7 +50,11 @@ test('scripts/build-site.sh OUT: the site loads from a subfolder with no console
   page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()}`));
   page.on('response', (r) => { if (r.status() >= 400) errors.push(`HTTP ${r.status()}: ${r.url()}`); });
   await page.goto(url);
-  await page.waitForFunction(() => window.mpopi && window.mpopi.status().a.steps >= 3 && window.mpopi.status().b.steps >= 3,
-    null, { timeout: 30000, polling: 100 });
+  try {
+    await page.waitForFunction(() => window.mpopi && window.mpopi.status().a.steps >= 3 && window.mpopi.status().b.steps >= 3,
+      null, { timeout: 30000, polling: 100 });
+  } catch (e) {
+    assert.fail(`the page did not step: ${e.message}; errors: ${JSON.stringify(errors)}`);
+  }
   assert.deepEqual(errors, []);
 });
