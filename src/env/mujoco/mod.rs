@@ -80,10 +80,15 @@ impl Robot {
 
     /// Whether (qpos, qvel) is a healthy state: finite, and for Ant a torso height in [0.2, 1.0].
     pub fn healthy(self, qpos: &[f64], qvel: &[f64]) -> bool {
-        let finite = qpos.iter().chain(qvel).all(|v| v.is_finite());
+        self.healthy_given(qpos.iter().chain(qvel).all(|v| v.is_finite()), qpos[2])
+    }
+
+    /// The same rule from its two inputs: whether every entry of (qpos, qvel) is finite, and
+    /// `qpos[2]` (Ant's torso height; unused for HalfCheetah).
+    pub fn healthy_given(self, finite: bool, qpos2: f64) -> bool {
         match self {
             Robot::HalfCheetah => finite,
-            Robot::Ant => finite && (0.2..=1.0).contains(&qpos[2]),
+            Robot::Ant => finite && (0.2..=1.0).contains(&qpos2),
         }
     }
 
