@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The car workloads of `mpopi bench`, timed inside the page's wasm module (simd128) in node, one
-# thread, with the batched (SIMD lanes) and the reference (clone and step) rollouts.
+# thread, with the batched (SIMD lanes) and the reference (clone and step) rollouts; then the
+# page's MuJoCo planner steps (HalfCheetah, Table II's MPPI 250 and CE 50x5) beside a bare loop of
+# the same number of mj_step calls in the same MuJoCo wasm build (npm mujoco-js 0.0.7).
 #   scripts/bench-wasm.sh [--quick]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,7 +11,8 @@ STEPS=30
 [ "${1:-}" = "--quick" ] && STEPS=5
 node --input-type=module -e "
 import { readFileSync } from 'node:fs';
-import init, { bench_car } from './www/pkg/mpopi.js';
+import init, { bench_car, bench_mujoco, mujoco_model_xml } from './www/pkg/mpopi.js';
+import { installMujoco } from './www/mujoco-sim.js';
 await init({ module_or_path: readFileSync('./www/pkg/mpopi_bg.wasm') });
 const steps = $STEPS;
 console.log('mpopi wasm bench (node ' + process.version + ', simd128, one thread): median ms per control step over ' + steps + ' steps');
@@ -21,5 +24,32 @@ for (const [cars, method, k, l] of rows) {
   const reference = bench_car(cars, method, k, l, steps, true);
   console.log(('car racing, ' + cars + ' car(s)').padEnd(22) + method.padEnd(10) + (k + 'x' + l).padStart(9) +
     batched.toFixed(2).padStart(10) + reference.toFixed(2).padStart(11) + ((reference / batched).toFixed(2) + 'x').padStart(9));
+}
+const { mujoco } = await installMujoco('../node_modules/mujoco-js/dist/mujoco_wasm.js', mujoco_model_xml, ['half-cheetah']);
+mujoco.FS.writeFile('/mpopi/bench.xml', mujoco_model_xml('half-cheetah'));
+const model = mujoco.MjModel.loadFromXML('/mpopi/bench.xml');
+const data = new mujoco.MjData(model);
+/** Milliseconds of n mj_step calls on one MjData, controls sin(0.01 i + j) changed every 5. */
+function bare(n) {
+  mujoco.mj_resetData(model, data);
+  mujoco.mj_forward(model, data);
+  const ctrl = data.ctrl;
+  const t0 = performance.now();
+  for (let i = 0; i < n; i++) {
+    if (i % 5 === 0) for (let j = 0; j < model.nu; j++) ctrl[j] = Math.sin(0.01 * i + j);
+    mujoco.mj_step(model, data);
+  }
+  return performance.now() - t0;
+}
+const mjSteps = Math.max(2, Math.min(steps, 5));
+console.log('');
+console.log('MuJoCo HalfCheetah (mujoco-js 0.0.7 = 3.3.8 wasm, T = 50): median ms per control step over ' + mjSteps + ' steps, recording off');
+console.log('planner'.padEnd(10) + 'K x L'.padStart(9) + 'planner'.padStart(10) + 'mj_steps'.padStart(10) + 'bare loop'.padStart(11) + 'overhead'.padStart(10) + 'steps/s'.padStart(9));
+for (const [method, k, l] of [['mppi', 250, 1], ['ce', 50, 5]]) {
+  const ms = bench_mujoco('half-cheetah', method, k, l, mjSteps);
+  const n = k * l * 50 * 5 + 5; // every rollout's substeps and the real step
+  const loop = Math.min(bare(n), bare(n));
+  console.log(method.padEnd(10) + (k + 'x' + l).padStart(9) + ms.toFixed(1).padStart(10) + String(n).padStart(10) + loop.toFixed(1).padStart(11) +
+    ((ms / loop).toFixed(2) + 'x').padStart(10) + (1000 / ms).toFixed(2).padStart(9));
 }
 "

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the page's wasm module into www/pkg (release, no wasm-opt). Idempotent.
+# Builds the page's wasm module into www/pkg (release, no wasm-opt) and copies MuJoCo's wasm
+# build into www/vendor. Idempotent.
 #   scripts/build-web.sh
 # Needs: rustup (adds wasm32-unknown-unknown), cargo; installs wasm-bindgen-cli at the exact
 # version of the wasm-bindgen crate in Cargo.lock when `wasm-bindgen --version` differs.
@@ -28,4 +29,9 @@ fi
 cargo build --release --lib --target wasm32-unknown-unknown
 # Do not run wasm-opt: Debian's binaryen corrupts wasm-bindgen 0.2.130 output.
 wasm-bindgen --target web --out-dir www/pkg --no-typescript target/wasm32-unknown-unknown/release/mpopi.wasm
+# MuJoCo's official wasm build (npm mujoco-js, pinned in package.json / package-lock.json) for the
+# MuJoCo scenarios; the worker imports it only when one is chosen.
+if [ ! -f node_modules/mujoco-js/dist/mujoco_wasm.js ]; then npm ci --no-audit --no-fund; fi
+mkdir -p www/vendor
+cp node_modules/mujoco-js/dist/mujoco_wasm.js www/vendor/mujoco_wasm.js
 echo "build-web: www/pkg ready ($(du -k www/pkg/mpopi_bg.wasm | cut -f1) KiB wasm, wasm-bindgen $V)"

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test: native (release, so the closed-loop car test runs in full), the smoke sweep
 # as a Slurm job array merged by mpopi report (scripts/test-slurm.sh), the same core
-# tests as wasm in headless node (wasm-bindgen-test), then the page in headless Chromium.
+# tests as wasm in headless node (wasm-bindgen-test), the page's MuJoCo path in node, then the
+# page in headless Chromium.
 # Installs what it needs: the wasm32 target, wasm-bindgen-cli pinned to Cargo.lock's
 # wasm-bindgen, npm packages, Debian's chromium (see scripts/build-web.sh, test-browser.sh).
 set -euo pipefail
@@ -18,6 +19,9 @@ bash scripts/build-web.sh  # also installs the wasm32 target and the pinned wasm
 export PATH="$HOME/.cargo/bin:$PATH"
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test --release --target wasm32-unknown-unknown --tests
+
+echo "== the page's MuJoCo path in node (the core's planner over mujoco-js)"
+node --test tests/mujoco-node.test.mjs
 
 echo "== browser tests"
 bash scripts/test-browser.sh

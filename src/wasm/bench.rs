@@ -1,7 +1,10 @@
 //! The wasm benchmark: the native `mpopi bench` car workloads timed inside the wasm module, so
-//! `scripts/bench-wasm.sh` can print wasm-in-node figures beside the native ones.
+//! `scripts/bench-wasm.sh` can print wasm-in-node figures beside the native ones, and the page's
+//! MuJoCo planner steps (the JS simulator of `www/mujoco-sim.js` must be installed).
 
+use super::mujoco::MujocoWeb;
 use crate::env::car::CarRacing;
+use crate::env::mujoco::Robot;
 use crate::env::Environment;
 use crate::{Method, Planner, PlannerSettings};
 use js_sys::{Function, Reflect};
@@ -48,6 +51,36 @@ pub fn bench_car(
         if env.done() {
             env.reset(1);
         }
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
+}
+
+/// Median milliseconds per control step of `steps` closed-loop steps of a MuJoCo robot
+/// ("half-cheetah" or "ant") planned by `method` with K = `samples`, L = `iterations` and the
+/// Table II settings otherwise (seed 1, recording off, as the page's batches but without drawing).
+#[wasm_bindgen]
+pub fn bench_mujoco(
+    robot: &str,
+    method: &str,
+    samples: usize,
+    iterations: usize,
+    steps: usize,
+) -> Result<f64, JsError> {
+    let robot = Robot::parse(robot)
+        .ok_or_else(|| JsError::new(&format!("unknown robot '{robot}' (expected half-cheetah or ant)")))?;
+    let method = Method::parse(method).map_err(|e| JsError::new(&e))?;
+    let mut env = MujocoWeb::new(robot).map_err(|e| JsError::new(&e))?;
+    let s =
+        PlannerSettings { samples, ais_iterations: iterations, ..PlannerSettings::mujoco(method, robot.action_dim()) };
+    env.reset(1);
+    let mut planner = Planner::new(&env, s, 1).map_err(|e| JsError::new(&e.to_string()))?;
+    let mut times = Vec::with_capacity(steps);
+    for _ in 0..steps.max(1) {
+        let t0 = now()?;
+        let a = planner.plan(&env).to_vec();
+        times.push(now()? - t0);
+        env.step(&a);
     }
     times.sort_by(f64::total_cmp);
     Ok(times[times.len() / 2])

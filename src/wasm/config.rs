@@ -6,6 +6,7 @@ use crate::budget::{self, Limits, Shape};
 use crate::covariance::CovEstimator;
 use crate::disturb::Schedule;
 use crate::env::car::CarRacing;
+use crate::env::mujoco::Robot;
 use crate::settings::{Method, PlannerSettings};
 use js_sys::{Array, Object};
 use wasm_bindgen::prelude::*;
@@ -15,6 +16,8 @@ use wasm_bindgen::prelude::*;
 pub(super) enum EnvKind {
     CarRacing,
     MountainCar,
+    /// A Table II robot, simulated by MuJoCo's wasm build in JS (`super::mujoco`).
+    Mujoco(Robot),
 }
 
 impl EnvKind {
@@ -22,7 +25,7 @@ impl EnvKind {
         match name {
             "car-racing" => Some(EnvKind::CarRacing),
             "mountain-car" => Some(EnvKind::MountainCar),
-            _ => None,
+            _ => Robot::parse(name).map(EnvKind::Mujoco),
         }
     }
 
@@ -30,6 +33,7 @@ impl EnvKind {
         match self {
             EnvKind::CarRacing => "car-racing",
             EnvKind::MountainCar => "mountain-car",
+            EnvKind::Mujoco(r) => r.name(),
         }
     }
 
@@ -37,6 +41,16 @@ impl EnvKind {
         match self {
             EnvKind::CarRacing => PlannerSettings::car_racing(method, cars),
             EnvKind::MountainCar => PlannerSettings::mountain_car(method),
+            EnvKind::Mujoco(r) => PlannerSettings::mujoco(method, r.action_dim()),
+        }
+    }
+
+    /// m: action channels of the world.
+    pub(super) fn action_dim(self, cars: usize) -> usize {
+        match self {
+            EnvKind::CarRacing => 2 * cars,
+            EnvKind::MountainCar => 1,
+            EnvKind::Mujoco(r) => r.action_dim(),
         }
     }
 }
@@ -65,6 +79,12 @@ impl Config {
         match self.kind {
             EnvKind::CarRacing => Shape { action_dim: 2 * self.cars, bodies: self.cars, trace_len: 2 * self.cars },
             EnvKind::MountainCar => Shape { action_dim: 1, bodies: 1, trace_len: 1 },
+            // A MuJoCo control step (5 substeps of about 20 µs, Ant about 80 µs, in wasm) costs
+            // as much as this many car-steps of the guard's model.
+            EnvKind::Mujoco(r) => {
+                let bodies = if r == Robot::Ant { 1400 } else { 400 };
+                Shape { action_dim: r.action_dim(), bodies, trace_len: 3 }
+            }
         }
     }
 }
@@ -144,12 +164,15 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
     }
     let env_v = get(config, "env");
     let kind = env_v.as_string().and_then(|s| EnvKind::parse(&s)).ok_or_else(|| {
-        ConfigError::top("env", format!("invalid env: got {}, expected car-racing or mountain-car", describe(&env_v)))
+        ConfigError::top(
+            "env",
+            format!("invalid env: got {}, expected car-racing, mountain-car, half-cheetah or ant", describe(&env_v)),
+        )
     })?;
 
     let cars_v = get(config, "cars");
     let cars = match kind {
-        EnvKind::MountainCar => 1,
+        EnvKind::MountainCar | EnvKind::Mujoco(_) => 1,
         EnvKind::CarRacing if cars_v.is_undefined() || cars_v.is_null() => 1,
         EnvKind::CarRacing => {
             let n = whole(&cars_v).ok_or_else(|| {
@@ -238,10 +261,7 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
         return Err(ConfigError::planner("method", "the configuration needs a planner object with a method".into()));
     }
     let settings = parse_settings(kind, cars, &planner)?;
-    let action_dim = match kind {
-        EnvKind::CarRacing => 2 * cars,
-        EnvKind::MountainCar => 1,
-    };
+    let action_dim = kind.action_dim(cars);
     let mut settings = settings;
     settings.validate(action_dim).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
     // In a time budget MPPI's batch grows with the time it gets, up to this capacity.
@@ -318,12 +338,13 @@ pub fn validate(config: JsValue) -> JsValue {
     }
 }
 
-/// The reference settings of `method` on `env` ("car-racing" with `cars` cars, or
-/// "mountain-car"), as a plain `PlannerSettings` object.
+/// The reference settings of `method` on `env` ("car-racing" with `cars` cars, "mountain-car",
+/// or the Table II settings of "half-cheetah" and "ant"), as a plain `PlannerSettings` object.
 #[wasm_bindgen]
 pub fn default_settings(env: &str, method: &str, cars: usize) -> Result<JsValue, JsError> {
-    let kind = EnvKind::parse(env)
-        .ok_or_else(|| JsError::new(&format!("unknown env '{env}' (expected car-racing or mountain-car)")))?;
+    let kind = EnvKind::parse(env).ok_or_else(|| {
+        JsError::new(&format!("unknown env '{env}' (expected car-racing, mountain-car, half-cheetah or ant)"))
+    })?;
     let method = Method::parse(method).map_err(|m| JsError::new(&m))?;
     if kind == EnvKind::CarRacing {
         CarRacing::new(cars).map_err(|m| JsError::new(&m))?;

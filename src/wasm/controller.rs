@@ -2,6 +2,7 @@
 
 use super::config::{parse_config, EnvKind};
 use super::frames::iteration_object;
+use super::mujoco::MujocoWeb;
 use super::set;
 use crate::disturb::Schedule;
 use crate::env::car::CarRacing;
@@ -17,13 +18,14 @@ use web_sys::{Performance, WorkerGlobalScope};
 enum World {
     Car(Box<CarRacing>),
     Mountain(MountainCar),
+    Mujoco(Box<MujocoWeb>),
 }
 
 /// Names of the values in [`Controller::stats`], in order. Values that do not apply to the
 /// environment are NaN (e.g. `speed` for MountainCar, `position` for car racing).
 pub const STAT_NAMES: [&str; 28] = [
     "steps",          // control steps taken
-    "time_s",         // simulated seconds (car: steps × 0.1 s; MountainCar: steps)
+    "time_s",         // simulated seconds (car: steps × 0.1 s; MuJoCo: × 0.05 s; MountainCar: steps)
     "reward",         // reward of the last step
     "total_reward",   // cumulative reward
     "done",           // 1 once the episode is over
@@ -38,7 +40,7 @@ pub const STAT_NAMES: [&str; 28] = [
     "laps",           // laps counted (car)
     "lap1_time",      // seconds from the start when lap 1 was completed (car)
     "lap2_time",      // seconds from the start when lap 2 was completed (car)
-    "speed",          // mean |v| over the cars, m/s (car)
+    "speed",          // mean |v| over the cars, m/s (car); forward speed of the last step (MuJoCo)
     "speed_max",      // largest |v| over the cars, m/s (car)
     "beta_deg",       // largest |β| over the cars, degrees (car)
     "distance",       // largest distance from the centre line, m (car)
@@ -46,7 +48,7 @@ pub const STAT_NAMES: [&str; 28] = [
     "viol_track",     // steps with some car off the track (car)
     "viol_collision", // steps with two cars within 4 m (car)
     "progress_laps",  // laps driven by the slowest car, by arc length (car)
-    "position",       // x (MountainCar)
+    "position",       // x (MountainCar; MuJoCo: the reward's forward position)
     "velocity",       // v (MountainCar)
     "cars",           // number of cars (MountainCar: 1)
     "kick",           // size of the push applied before the last control step (0: none)
@@ -109,6 +111,15 @@ impl Controller {
                 let planner = Planner::new(&env, c.settings, c.seed).map_err(|e| JsError::new(&e.to_string()))?;
                 (World::Mountain(env), planner)
             }
+            EnvKind::Mujoco(robot) => {
+                let mut env = MujocoWeb::new(robot).map_err(|m| JsError::new(&m))?;
+                if let Some(s) = c.max_steps {
+                    env = env.with_max_steps(s);
+                }
+                env.reset(c.seed);
+                let planner = Planner::new(&env, c.settings, c.seed).map_err(|e| JsError::new(&e.to_string()))?;
+                (World::Mujoco(Box::new(env)), planner)
+            }
         };
         let mut planner = planner;
         planner.set_recording(true);
@@ -164,12 +175,14 @@ impl Controller {
         match &mut self.world {
             World::Car(e) => self.schedule.apply(e.as_mut(), self.steps),
             World::Mountain(e) => self.schedule.apply(e, self.steps),
+            World::Mujoco(e) => self.schedule.apply(e.as_mut(), self.steps),
         };
         self.action.clear();
         match self.time_budget_ms {
             None => match &self.world {
                 World::Car(e) => self.action.extend_from_slice(self.planner.plan(e.as_ref())),
                 World::Mountain(e) => self.action.extend_from_slice(self.planner.plan(e)),
+                World::Mujoco(e) => self.action.extend_from_slice(self.planner.plan(e.as_ref())),
             },
             Some(budget) => {
                 let t0 =
@@ -178,6 +191,7 @@ impl Controller {
                 match &self.world {
                     World::Car(e) => self.action.extend_from_slice(self.planner.plan_anytime(e.as_ref(), &mut stop)),
                     World::Mountain(e) => self.action.extend_from_slice(self.planner.plan_anytime(e, &mut stop)),
+                    World::Mujoco(e) => self.action.extend_from_slice(self.planner.plan_anytime(e.as_ref(), &mut stop)),
                 }
             }
         }
@@ -187,6 +201,7 @@ impl Controller {
         let r = match &mut self.world {
             World::Car(e) => e.step(&self.action),
             World::Mountain(e) => e.step(&self.action),
+            World::Mujoco(e) => e.step(&self.action),
         };
         self.digest.push(r);
         self.steps += 1;
@@ -201,6 +216,7 @@ impl Controller {
         match &self.world {
             World::Car(e) => e.done(),
             World::Mountain(e) => e.done(),
+            World::Mujoco(e) => e.done(),
         }
     }
 
@@ -222,7 +238,8 @@ impl Controller {
 
     /// Static facts about this controller: `{ env, cars, seed, max_steps, method, label,
     /// samples, ais_iterations, effective_samples, horizon, trace_len, action_dim, stat_names,
-    /// car_state_len, disturb, time_budget_ms, settings }`.
+    /// car_state_len, disturb, time_budget_ms, control_period_s (simulated seconds per control
+    /// step: car 0.1, MuJoCo 0.05, MountainCar 1), settings }`.
     pub fn info(&self) -> Result<JsValue, JsError> {
         let s = self.planner.settings();
         let o = Object::new();
@@ -243,6 +260,7 @@ impl Controller {
         set(&o, "stat_names", &names);
         set(&o, "disturb", &JsValue::from_str(&self.schedule.to_string()));
         set(&o, "time_budget_ms", &self.time_budget_ms.map_or(JsValue::NULL, JsValue::from_f64));
+        set(&o, "control_period_s", &JsValue::from_f64(self.control_period_s()));
         set(&o, "settings", &serde_wasm_bindgen::to_value(s).map_err(|e| JsError::new(&e.to_string()))?);
         Ok(o.into())
     }
@@ -253,7 +271,8 @@ impl Controller {
     }
 
     /// The drawable state. Car racing: [`CAR_STATE_LEN`] values per car (x, y in m, ψ in rad,
-    /// |v| in m/s, β in rad, δ in rad). MountainCar: [x, v, sin(3x)].
+    /// |v| in m/s, β in rad, δ in rad). MountainCar: [x, v, sin(3x)]. MuJoCo: qpos (the
+    /// worker draws the bodies from it with `mj_kinematics`).
     pub fn state(&self) -> Float32Array {
         let mut out = Vec::new();
         match &self.world {
@@ -265,6 +284,7 @@ impl Controller {
             World::Mountain(e) => {
                 out.extend([e.position, e.velocity, MountainCar::height(e.position)].map(|v| v as f32));
             }
+            World::Mujoco(e) => out.extend(e.qpos().iter().map(|&v| v as f32)),
         }
         Float32Array::from(&out[..])
     }
@@ -314,6 +334,15 @@ impl Controller {
         match &self.world {
             World::Car(e) => e.trace_len(),
             World::Mountain(e) => e.trace_len(),
+            World::Mujoco(e) => e.trace_len(),
+        }
+    }
+
+    fn control_period_s(&self) -> f64 {
+        match &self.world {
+            World::Car(e) => e.params().dt,
+            World::Mountain(_) => 1.0,
+            World::Mujoco(e) => e.dt(),
         }
     }
 
@@ -321,6 +350,7 @@ impl Controller {
         match &self.world {
             World::Car(e) => e.action_dim(),
             World::Mountain(e) => e.action_dim(),
+            World::Mujoco(e) => e.action_dim(),
         }
     }
 
@@ -332,12 +362,14 @@ impl Controller {
         let (done, success) = match &self.world {
             World::Car(e) => (e.done(), e.success()),
             World::Mountain(e) => (e.done(), e.success()),
+            World::Mujoco(e) => (e.done(), e.success()),
         };
         let mut v = vec![
             self.steps as f64,
             match &self.world {
                 World::Car(e) => self.steps as f64 * e.params().dt,
                 World::Mountain(_) => self.steps as f64,
+                World::Mujoco(e) => self.steps as f64 * e.dt(),
             },
             self.reward,
             self.total_reward,
@@ -378,6 +410,11 @@ impl Controller {
             World::Mountain(e) => {
                 v.extend([nan; 11]);
                 v.extend([e.position, e.velocity, 1.0]);
+            }
+            World::Mujoco(e) => {
+                v.extend([nan; 3]);
+                v.extend([e.forward_speed(), nan, nan, nan, nan, nan, nan, nan]);
+                v.extend([e.x(), nan, 1.0]);
             }
         }
         v.push(self.kick);

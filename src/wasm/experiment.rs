@@ -8,6 +8,7 @@
 //! these on a pool of module workers, one trial per call (no drawing, no recording).
 
 use super::config::{parse_config, EnvKind};
+use super::mujoco::MujocoWeb;
 use super::set;
 use crate::env::car::CarRacing;
 use crate::env::mountain_car::MountainCar;
@@ -56,6 +57,13 @@ pub fn run_trial(config: JsValue, trial: JsValue) -> Result<Object, JsError> {
         }
         EnvKind::MountainCar => {
             experiment::run_trial_disturbed(&MountainCar::new(), &c.settings, c.seed, index, &c.schedule)
+        }
+        EnvKind::Mujoco(robot) => {
+            let mut env = MujocoWeb::new(robot).map_err(|m| JsError::new(&m))?;
+            if let Some(s) = c.max_steps {
+                env = env.with_max_steps(s);
+            }
+            experiment::run_trial_disturbed(&env, &c.settings, c.seed, index, &c.schedule)
         }
     }
     .map_err(|e| JsError::new(&e.to_string()))?;

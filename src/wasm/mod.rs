@@ -19,7 +19,8 @@
 //! validating a configuration, reference defaults, the method list); `controller.rs` (the
 //! [`Controller`] type and its stats); `frames.rs` (the track geometry and the iteration objects
 //! of frames and inspections); `experiment.rs` (one whole seeded trial, as the CLI runs it, for the Experiment tab);
-//! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`); `seed.rs` (a fresh seed from the
+//! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`); `mujoco.rs` (HalfCheetah and Ant
+//! over MuJoCo's wasm build, which the worker drives from JS); `seed.rs` (a fresh seed from the
 //! platform's randomness, the page's "New seed").
 
 mod bench;
@@ -27,13 +28,15 @@ mod config;
 mod controller;
 mod experiment;
 mod frames;
+mod mujoco;
 mod seed;
 
-pub use bench::bench_car;
+pub use bench::{bench_car, bench_mujoco};
 pub use config::{default_settings, methods, validate};
 pub use controller::{Controller, CAR_STATE_LEN, STAT_NAMES};
 pub use experiment::run_trial;
 pub use frames::track_geometry;
+pub use mujoco::{mujoco_model_xml, MujocoWeb};
 pub use seed::random_seed;
 
 use js_sys::{Object, Reflect};

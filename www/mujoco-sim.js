@@ -1,0 +1,155 @@
+// The MuJoCo simulator the Rust core drives (src/wasm/mujoco.rs), over the official WebAssembly
+// build (npm mujoco-js 0.0.7 = MuJoCo 3.3.8). It keeps no state of the world: the core passes
+// MuJoCo's full integration state (mj_getState, mjSTATE_INTEGRATION) into every call, and each
+// call loads it into a scratch MjData, steps FRAME_SKIP substeps per control and writes back
+// what the reward needs. Functions the core imports live on globalThis.mpopiMujoco.
+//
+//   const sim = await installMujoco(specifier, xmlOf, ['half-cheetah']);
+//   // specifier: where mujoco_wasm.js is (import() resolves it from this file);
+//   // xmlOf(name): the model XML (the core's mujoco_model_xml).
+
+export const ROBOTS = ['half-cheetah', 'ant']; // index = the core's robot id (Robot::ALL)
+export const FRAME_SKIP = 5;
+export const READING_LEN = 6; // qpos[0], finite (1/0), qpos[2], torso x, y, z
+
+let mujoco = null;
+const sims = [];
+
+/** One robot: its model, a scratch MjData for stepping and one for drawing, reused buffers. */
+function makeSim(mj, name, xml, spec) {
+  const path = `/mpopi/${name}.xml`;
+  mj.FS.writeFile(path, xml);
+  const model = mj.MjModel.loadFromXML(path);
+  const data = new mj.MjData(model);
+  const view = new mj.MjData(model);
+  const nstate = mj.mj_stateSize(model, spec);
+  const torso = mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY.value, 'torso');
+  const buffer = new mj.DoubleBuffer(nstate);
+  return { name, model, data, view, nstate, torso, buffer, spec, nq: model.nq, nv: model.nv, nu: model.nu };
+}
+
+/** Typed-array views of `data` (made again if the MuJoCo heap grew and detached them). */
+function views(sim) {
+  if (!sim.v || sim.v.qpos.buffer.byteLength === 0) {
+    const d = sim.data;
+    sim.v = { qpos: d.qpos, qvel: d.qvel, ctrl: d.ctrl, xpos: d.xpos };
+  }
+  return sim.v;
+}
+
+/** Writes the reading of the scratch data's state into out[at .. at + READING_LEN]. */
+function read(sim, out, at) {
+  const { qpos, qvel, xpos } = views(sim);
+  let finite = true;
+  for (let i = 0; i < sim.nq; i++) if (!Number.isFinite(qpos[i])) finite = false;
+  for (let i = 0; i < sim.nv; i++) if (!Number.isFinite(qvel[i])) finite = false;
+  const t = 3 * sim.torso;
+  out[at] = qpos[0];
+  out[at + 1] = finite ? 1 : 0;
+  out[at + 2] = qpos[2];
+  out[at + 3] = xpos[t];
+  out[at + 4] = xpos[t + 1];
+  out[at + 5] = xpos[t + 2];
+}
+
+function simOf(robot) {
+  const sim = sims[robot];
+  if (!sim) throw new Error(`the ${ROBOTS[robot] ?? `robot ${robot}`} model is not loaded (installMujoco)`);
+  return sim;
+}
+
+function saveState(sim, state) {
+  mujoco.mj_getState(sim.model, sim.data, sim.buffer, sim.spec);
+  state.set(sim.buffer.GetView());
+}
+
+function advance(sim, ctrlSource, at) {
+  const { ctrl } = views(sim);
+  for (let j = 0; j < sim.nu; j++) ctrl[j] = ctrlSource[at + j];
+  for (let s = 0; s < FRAME_SKIP; s++) mujoco.mj_step(sim.model, sim.data);
+}
+
+/** The functions src/wasm/mujoco.rs imports (js_namespace = mpopiMujoco). */
+const api = {
+  dims(robot, out) {
+    const sim = simOf(robot);
+    out[0] = sim.nstate;
+    out[1] = sim.nq;
+    out[2] = sim.nv;
+    out[3] = sim.model.opt.timestep;
+  },
+  reset(robot, state, reading) {
+    const sim = simOf(robot);
+    mujoco.mj_resetData(sim.model, sim.data);
+    mujoco.mj_forward(sim.model, sim.data);
+    saveState(sim, state);
+    read(sim, reading, 0);
+  },
+  step(robot, state, ctrl, reading) {
+    const sim = simOf(robot);
+    mujoco.mj_setState(sim.model, sim.data, state, sim.spec);
+    advance(sim, ctrl, 0);
+    saveState(sim, state);
+    read(sim, reading, 0);
+  },
+  rollout(robot, state, controls, horizon, out) {
+    const sim = simOf(robot);
+    const samples = controls.length / (horizon * sim.nu);
+    for (let k = 0; k < samples; k++) {
+      mujoco.mj_setState(sim.model, sim.data, state, sim.spec);
+      for (let t = 0; t < horizon; t++) {
+        advance(sim, controls, (k * horizon + t) * sim.nu);
+        read(sim, out, (k * horizon + t) * READING_LEN);
+      }
+    }
+  },
+};
+
+/** Loads MuJoCo (once) and the models of `robots`, and installs globalThis.mpopiMujoco. */
+export async function installMujoco(specifier, xmlOf, robots = ROBOTS) {
+  if (!mujoco) {
+    const { default: load } = await import(specifier);
+    mujoco = await load();
+    mujoco.FS.mkdir('/mpopi');
+    mujoco.FS.mount(mujoco.MEMFS, { root: '.' }, '/mpopi');
+  }
+  const spec = mujoco.mjtState.mjSTATE_INTEGRATION.value;
+  for (const name of robots) {
+    const id = ROBOTS.indexOf(name);
+    if (id < 0) throw new Error(`unknown robot '${name}' (expected ${ROBOTS.join(' or ')})`);
+    if (!sims[id]) sims[id] = makeSim(mujoco, name, xmlOf(name), spec);
+  }
+  globalThis.mpopiMujoco = api;
+  return { mujoco, sims, api };
+}
+
+/** The static drawing facts of `name`: per geom its type (MuJoCo's mjtGeom), size (3) and rgba (4). */
+export function geomInfo(name) {
+  const sim = simOf(ROBOTS.indexOf(name));
+  const m = sim.model;
+  return {
+    ngeom: m.ngeom,
+    type: Int32Array.from(m.geom_type),
+    size: Float32Array.from(m.geom_size),
+    rgba: Float32Array.from(m.geom_rgba),
+  };
+}
+
+/** Geom poses of robot `name` at generalised positions `qpos` (mj_kinematics on a drawing
+ *  MjData): Float32Array ngeom × 12 = position (3) then the rotation matrix (9, row-major). */
+export function geomPoses(name, qpos) {
+  const sim = simOf(ROBOTS.indexOf(name));
+  const d = sim.view;
+  const q = d.qpos;
+  for (let i = 0; i < sim.nq; i++) q[i] = qpos[i];
+  mujoco.mj_kinematics(sim.model, d);
+  const pos = d.geom_xpos;
+  const mat = d.geom_xmat;
+  const n = sim.model.ngeom;
+  const out = new Float32Array(12 * n);
+  for (let g = 0; g < n; g++) {
+    for (let i = 0; i < 3; i++) out[12 * g + i] = pos[3 * g + i];
+    for (let i = 0; i < 9; i++) out[12 * g + 3 + i] = mat[9 * g + i];
+  }
+  return out;
+}
