@@ -6,10 +6,12 @@ import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, CONTROL_PERIOD_S, statIndex } 
 import { SceneRenderer, THEME } from './render.js';
 import { lineChart, histogram, essBars, fmt } from './charts.js';
 import * as ui from './ui.js';
-import { SCENARIOS, DEFAULT_SCENARIO } from './scenarios.js';
+import { SCENARIOS as MEASURED, DEFAULT_SCENARIO } from './scenarios.js';
+import { MUJOCO_SCENARIOS } from './scenarios-mujoco.js';
 import { Experiment } from './experiment.js';
 import { Tour } from './tour.js';
 
+const SCENARIOS = [...MEASURED, ...MUJOCO_SCENARIOS];
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
 const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
 const PUSH_VALUE = 3; // the Push button's kick: 3 m/s sideways and 0.9 rad/s of yaw per car
@@ -72,8 +74,10 @@ function activeSides() { return Object.values(app.sides).filter((s) => s.ready &
 
 function limit() {
   const act = activeSides();
-  if (act.length < 2) return Infinity;
-  return Math.min(...act.map((s) => (s.frame ? s.frame.step : 0))) + LEAD;
+  // A side still loading (a MuJoCo worker takes seconds) holds the other at its first steps.
+  const loading = Object.values(app.sides).filter((s) => s.worker && !s.ready && !s.fatal && !s.error);
+  if (act.length + loading.length < 2) return Infinity;
+  return Math.min(...act.map((s) => (s.frame ? s.frame.step : 0)), ...loading.map(() => 0)) + LEAD;
 }
 
 let lastLimit = null;
@@ -157,7 +161,20 @@ function onSideStopped() {
     app.playing = false;
     updateTransport();
   }
-  if (!app.playing) requestInspection();
+  if (!app.playing && !alignPaused()) requestInspection();
+}
+
+/** MuJoCo steps take about a second: paused with the sides at different steps, the side behind
+ *  takes the missing ones, so both show the same control step. True while it catches up. */
+function alignPaused() {
+  const env = app.applied && app.applied.env;
+  if (env !== 'half-cheetah' && env !== 'ant') return false;
+  const sides = Object.values(app.sides).filter((s) => s.ready && !s.fatal && !s.done && s.frame);
+  if (sides.some((s) => s.running)) return true;
+  const target = Math.max(...sides.map((s) => s.frame.step));
+  const behind = sides.filter((s) => s.frame.step < target);
+  for (const s of behind) command(s, { type: ToWorker.RUN, speed: Infinity, limit: Infinity, until: target });
+  return behind.length > 0;
 }
 
 function requestInspection() {
@@ -348,14 +365,15 @@ function updateScenario() {
   const label = (id) => (sc[id].method === 'mppi' ? `MPPI ${sc[id].samples}` : `${{ ce: 'CE', cma: 'CMA-ES', pmc: 'PMC', mu: 'μ-AIS', 'mu-sigma': 'μΣ-AIS' }[sc[id].method]} ${sc[id].samples}×${sc[id].ais_iterations}`);
   const adaptive = (id) => sc[id].method !== 'mppi';
   let claim;
-  if (sc.verdict === 'tie') claim = `Same budget, measured here (n = ${n}): a tie.`;
+  if (sc.claim) claim = sc.claim;
+  else if (sc.verdict === 'tie') claim = `Same budget, measured here (n = ${n}): a tie.`;
   else if (sc.verdict === 'mixed') claim = `Measured here (n = ${n}): mixed.`;
   else if (adaptive(sc.verdict) && !adaptive(sc.verdict === 'a' ? 'b' : 'a')) claim = `Same budget: here adapting the proposal beats adding samples (n = ${n}).`;
   else if (!adaptive(sc.verdict)) claim = `Same budget: here adding samples beats adapting (n = ${n}).`;
   else claim = `Same method and budget: here ${label(sc.verdict)} wins (n = ${n}).`;
   $('#claim').textContent = claim;
   $('#claim').title = claim;
-  const tag = sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : sc.verdict === 'mixed' ? `<b>mixed</b> at n = ${n}`
+  const tag = sc.claim ? `<b>one seed</b>, not a measurement` : sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : sc.verdict === 'mixed' ? `<b>mixed</b> at n = ${n}`
     : `<b class="c-${sc.verdict}">${label(sc.verdict)}</b> better, n = ${n}`;
   $('#scenario-verdict').innerHTML = `${tag} · <a href="#" id="scenario-more">what was measured</a>`;
   $('#scenario-more').onclick = (e) => { e.preventDefault(); selectTab('explain'); $('#scenario-about').scrollIntoView({ block: 'start' }); };
@@ -447,8 +465,10 @@ function hudLineOf(side) {
   const st = side.frame.stats, S = side.S;
   const car = side.info.env === 'car-racing';
   if (side.done) {
+    if (side.info.env !== 'mountain-car' && !car) return `finished: ${st[S.steps]} steps, total reward ${fmt(st[S.total_reward], 1)}`;
     return car ? `finished: ${st[S.laps]} laps, ${st[S.success] ? 'no violations' : 'with violations or cut short'}` : (st[S.success] ? `goal at step ${st[S.steps]}` : 'out of time');
   }
+  if (side.info.replay) return `replay · step ${st[S.steps]} of ${side.info.replay.steps} · native digest ${side.info.replay.digest}`;
   const kick = S.kick != null && st[S.kick] ? `pushed ${fmt(st[S.kick], 1)} · ` : '';
   if (kick && !planningText(side)) return `${kick}${fmt(side.msEma, 1)} ms/step · ESS ${fmt(st[S.ess])}`;
   if (app.applied && app.applied.budget === 'time') {
@@ -458,7 +478,7 @@ function hudLineOf(side) {
 }
 
 function iterationText(side, shown) {
-  if (!shown) return 'no step yet';
+  if (!shown) return side.info && side.info.replay ? 'replay of a native run: nothing is planned in this tab' : 'no step yet';
   const it = shown.it;
   const parts = [`ℓ = ${shown.index} of 0–${shown.count - 1}`];
   if (it.final) parts.push('final batch → plan');
@@ -482,7 +502,7 @@ function sceneOf() {
     const it = shown ? shown.it : null;
     if (it && it.thinned) thin.push(`${it.kept}/${it.samples}`);
     sides.push({
-      id, color: side.color, info: side.info, state: side.frame.state, planned: side.frame.planned,
+      id, color: side.color, info: side.info, state: side.frame.state, planned: side.frame.planned, bodies: side.frame.bodies,
       iteration: it, inspecting: insp && shown && shown.from === 'inspection', showSamples: app.show[id],
       name: `${id.toUpperCase()} · ${side.info.label}`,
       detail: `${budgetOf(side.info)} · T ${side.info.horizon}`,
@@ -499,7 +519,7 @@ function sceneOf() {
   const speed = app.speed === Infinity ? 'max' : `×${app.speed}`;
   return {
     env, view: app.view === 'auto' ? (insp ? 'closeup' : 'track') : app.view, sides, fps: app.fps,
-    footLine: `${env === 'car-racing' ? `t = ${fmt(t, 1)} s` : `step ${t}`} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}`,
+    footLine: `${env !== 'mountain-car' ? `t = ${fmt(t, 2)} s` : `step ${t}`} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}`,
     thinNote: thin.length ? `samples drawn ${thin.join(' · ')}, thinned by rank` : null,
     multiples: multiplesOf(sides, insp),
   };
@@ -602,6 +622,18 @@ const SUMMARY_ROWS = {
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
     ['Digest', digestText, 'mono'],
   ],
+  'half-cheetah': [
+    ['Budget K×L', budgetRow],
+    ['Steps · time', (s, st, S) => `${st[S.steps]} · ${fmt(st[S.time_s], 2)} s`],
+    ['Total reward', (s, st, S) => fmt(st[S.total_reward], 1)],
+    ['Reward / step', (s, st, S) => fmt(st[S.steps] ? st[S.total_reward] / st[S.steps] : NaN, 2)],
+    ['Torso x', (s, st, S) => `${fmt(st[S.position], 2)} m`],
+    ['Forward speed', (s, st, S) => `${fmt(st[S.speed], 2)} m/s`],
+    ['Shown', (s) => (s.info.replay ? `native run, seed ${s.info.replay.seed}` : 'live')],
+    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
+    ['ms / step', (s) => fmt(s.msEma, 1)],
+    ['Digest', digestText, 'mono'],
+  ],
   'mountain-car': [
  ['Budget K×L', budgetRow],
     ['Steps', (s, st, S) => `${st[S.steps]}`],
@@ -662,12 +694,21 @@ function drawSummary() {
   });
 }
 
+SUMMARY_ROWS.ant = SUMMARY_ROWS['half-cheetah'];
+
 const CHARTS = {
   'car-racing': [
     ['reward', 'Reward per step', ''],
     ['total_reward', 'Cumulative reward', ''],
     ['speed', 'Speed (m/s, mean over cars)', ''],
     ['beta_deg', '|β| drift angle (°, max over cars)', ''],
+    ['ess', 'Effective sample size (final batch)', ''],
+  ],
+  'half-cheetah': [
+    ['reward', 'Reward per step', ''],
+    ['total_reward', 'Cumulative reward', ''],
+    ['speed', 'Forward speed (m/s)', ''],
+    ['position', 'Torso x (m)', ''],
     ['ess', 'Effective sample size (final batch)', ''],
   ],
   'mountain-car': [
@@ -678,6 +719,8 @@ const CHARTS = {
     ['ess', 'Effective sample size (final batch)', ''],
   ],
 };
+
+CHARTS.ant = CHARTS['half-cheetah'];
 
 function drawCharts() {
   const env = app.applied ? app.applied.env : 'car-racing';

@@ -43,9 +43,13 @@ export const ToWorker = Object.freeze({
 /** Messages a worker sends to the main thread (`type` field). */
 export const FromWorker = Object.freeze({
   /** { type, id, info } — the Controller is built. `info` is Controller.info():
-   *  { env: 'car-racing'|'mountain-car', cars, seed (string), max_steps, method, label, samples,
+   *  { env: 'car-racing'|'mountain-car'|'half-cheetah'|'ant', cars, seed (string), max_steps, method, label, samples,
    *    ais_iterations, effective_samples, horizon, trace_len, action_dim, car_state_len,
  *    disturb (the schedule, STEP:kick:VALUE,...), time_budget_ms (null: same samples),
+ *    control_period_s (simulated seconds per control step; MuJoCo's 0.05 paces its RUN),
+ *    MuJoCo only (www/mujoco-worker.js): geoms { ngeom, type: Int32Array, size: Float32Array
+ *    (3 per geom), rgba: Float32Array (4 per geom) } and, for a replay, replay { seed, mujoco,
+ *    digest, steps } (the native run played; no planning, no AIS iterations),
    *    stat_names: string[] (the layout of `stats` below), settings: PlannerSettings } */
   READY: 'ready',
   /** { type, id, step, digest, msPerStep, msFrame, stats, state, planned, iteration }
@@ -59,10 +63,12 @@ export const FromWorker = Object.freeze({
    *      speed_max, beta_deg, distance, viol_beta, viol_track, viol_collision, progress_laps,
    *      position, velocity, cars, kick (the push applied before this step, 0: none)
    *  - state: Float32Array. Car racing: car_state_len (6) values per car: x, y (m), ψ (rad),
-   *      |v| (m/s), β (rad), δ (rad). MountainCar: [x, v, sin(3x)].
+   *      |v| (m/s), β (rad), δ (rad). MountainCar: [x, v, sin(3x)]. MuJoCo: qpos.
    *  - planned: Float32Array, T × trace_len: the planned (weighted-mean) trajectory
    *      (car: x, y of every car at each future step; MountainCar: x at each future step)
    *  - iteration: the final AIS batch of this step (an ITERATION object, below) or null at step 0
+   *  - bodies (MuJoCo only): Float32Array ngeom × 12, each geom's position (3) and row-major
+   *      rotation (9) at this qpos (mj_kinematics in the worker), for the side view
    *  Transfer list: every typed array's buffer. */
   FRAME: 'frame',
   /** { type, id, step, iterations: ITERATION[] } — all batches of the last control step. */
@@ -90,7 +96,8 @@ export const FromWorker = Object.freeze({
 export const INFO_STRIDE = 4;
 
 /** The `config` of INIT, as Controller::new and validate() in src/wasm/config.rs take it:
- *  { env: 'car-racing'|'mountain-car', cars: 1..6 (car only), seed: number|string,
+ *  { env: 'car-racing'|'mountain-car'|'half-cheetah'|'ant', cars: 1..6 (car only), seed: number|string,
+ *    replay?: true (MuJoCo: play the committed native run of these settings, www/data/),
  *    max_steps?: number (car only; default 2500), disturb?: 'STEP:kick:VALUE,...' (pushes),
  *    time_budget_ms?: number (a same-time race: MPPI's batch grows to 8192 samples in that time,
  *    MPOPI stops its AIS iterations when it is spent), planner: PlannerSettings } where

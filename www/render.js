@@ -101,6 +101,7 @@ export class SceneRenderer {
     this.setScreen();
     ctx.fillStyle = THEME.bg;
     ctx.fillRect(0, 0, this.w, this.h);
+    if (scene.env === 'half-cheetah' || scene.env === 'ant') return this.drawMujoco(scene);
     if (scene.multiples) this.drawMultiples(scene.multiples, scene);
     else if (scene.env === 'mountain-car') this.drawMountain(scene);
     else if (scene.view === 'closeup') this.drawCloseups(scene);
@@ -108,6 +109,14 @@ export class SceneRenderer {
     let animating = false;
     for (const id in this.cams) if (this.cams[id].moving) animating = true;
     return animating;
+  }
+
+  /** MuJoCo robots: mujoco-view.js, loaded on the first such scene (the car page never fetches
+   *  it). Returns true (draw again) until it is there. */
+  drawMujoco(scene) {
+    if (this.mujocoView) { this.mujocoView.drawMujocoScene(this, scene); return false; }
+    if (!this.mujocoLoading) this.mujocoLoading = import('./mujoco-view.js').then((m) => { this.mujocoView = m; });
+    return true;
   }
 
   // --- car racing -----------------------------------------------------------------------------

@@ -72,7 +72,7 @@ export function defaultForm(wasm, env = 'car-racing', cars = 1) {
     // The paper's single-car point: MPOPI reaches MPPI's peak with 375 samples × 3 iterations.
     a.samples = 1125; a.ais_iterations = 1; a.horizon = 50;
     b.samples = 375; b.ais_iterations = 3; b.horizon = 50;
-  } else {
+  } else if (env === 'mountain-car') {
     // MountainCar (Fig. 2): MPOPI K = 20 per iteration, MPPI K = 20·L.
     a.samples = 100; a.ais_iterations = 1;
     b.samples = 20; b.ais_iterations = 5;
@@ -92,6 +92,7 @@ export function scenarioForm(wasm, sc) {
     form[side] = s;
   }
   form.seed = String(sc.seed);
+  if (sc.replay) form.replay = true; // MuJoCo: play the committed native run of these settings
   return form;
 }
 
@@ -117,18 +118,25 @@ export function configOf(form, side, { race = false } = {}) {
   if (s.method === 'mppi') planner.ais_iterations = 1;
   planner.cov_estimator = s.cov_estimator;
   const std = car ? [numberish(s.std0), numberish(s.std1)] : [numberish(s.std0)];
-  const n = car && Number.isInteger(cars) && cars >= 1 && cars <= 6 ? cars : 1;
+  const n = car && Number.isInteger(cars) && cars >= 1 && cars <= 6 ? cars : (MUJOCO_MOTORS[form.env] || 1);
   planner.action_std = [];
   for (let i = 0; i < n; i++) planner.action_std.push(...std);
   const config = { env: form.env, seed: String(form.seed).trim(), planner };
   if (String(form.disturb ?? '').trim() !== '') config.disturb = String(form.disturb).trim();
   if (race && form.budget === 'time') config.time_budget_ms = numberish(form.budget_ms);
+  if (race && form.replay) config.replay = true;
   if (car) {
     config.cars = cars;
     if (String(form.max_steps).trim() !== '') config.max_steps = numberish(form.max_steps);
   }
   return config;
 }
+
+/** Motors of the MuJoCo robots: one action_std value of the form is given to each. */
+const MUJOCO_MOTORS = { 'half-cheetah': 6, ant: 8 };
+
+/** The env a link names (an unknown one: car racing). */
+function envOfQuery(v) { return v === 'mountain-car' || v in MUJOCO_MOTORS ? v : 'car-racing'; }
 
 /** Row key of the form for a core error's parameter. */
 export function rowOfParameter(err) {
@@ -212,7 +220,7 @@ export function formToQuery(form, extra = {}) {
 export function formFromQuery(wasm, query, base = null) {
   const p = new URLSearchParams(query);
   const baseEnv = base ? base.env : 'car-racing';
-  const env = p.has('env') ? (p.get('env') === 'mountain-car' ? 'mountain-car' : 'car-racing') : baseEnv;
+  const env = p.has('env') ? envOfQuery(p.get('env')) : baseEnv;
   const carsText = p.get('cars') ?? (base && base.env === env ? String(base.cars) : '1');
   const cars = Number(carsText);
   const useBase = base && base.env === env && (env !== 'car-racing' || String(base.cars) === carsText.trim());
@@ -262,7 +270,7 @@ export function ignoredQueryFields(query) {
   const mountain = p.get('env') === 'mountain-car';
   const out = [];
   for (const [k, v] of p) {
-    const env = k === 'env' && v !== 'car-racing' && v !== 'mountain-car';
+    const env = k === 'env' && v !== 'car-racing' && envOfQuery(v) === 'car-racing';
     if (!known.has(k) || env || (mountain && (k === 'cars' || k === 'max_steps'))) out.push(v === '' ? k : `${k}=${v}`);
   }
   return out;
@@ -283,7 +291,7 @@ export function cliCommand(form, side, steps, trials = 1) {
   if (s.method === 'ce') parts.push(`--cov-estimator ${s.cov_estimator}`);
   if (s.method === 'cma') parts.push(`--cma-sigma ${s.cma_sigma.trim()}`);
   parts.push(`--trials ${trials}`, `--seed ${String(form.seed).trim()}`);
-  if (car && steps != null) parts.push(`--max-steps ${steps}`);
+  if ((car || form.env in MUJOCO_MOTORS) && steps != null) parts.push(`--max-steps ${steps}`);
   if (String(form.disturb ?? '').trim() !== '') parts.push(`--disturb ${String(form.disturb).trim()}`);
   parts.push('--json');
   return parts.join(' ');
@@ -323,8 +331,9 @@ export function buildSettings(root, methods, onChange) {
     );
   };
   const envSel = el('select', { id: 'f-env', 'data-key': 'env' },
-    el('option', { value: 'car-racing', text: 'Car racing' }), el('option', { value: 'mountain-car', text: 'MountainCar' }));
-  envRow('env', 'Environment', envSel, 'The track with 1–6 cars per side, or the MountainCar hill.');
+    el('option', { value: 'car-racing', text: 'Car racing' }), el('option', { value: 'mountain-car', text: 'MountainCar' }),
+    el('option', { value: 'half-cheetah', text: 'HalfCheetah (MuJoCo)' }), el('option', { value: 'ant', text: 'Ant (MuJoCo)' }));
+  envRow('env', 'Environment', envSel, 'The track with 1–6 cars per side, the MountainCar hill, or a Table II MuJoCo robot (loads MuJoCo, 11 MB).');
   const carsSel = el('select', { id: 'f-cars', 'data-key': 'cars' });
   for (let i = 1; i <= 6; i++) carsSel.append(el('option', { value: String(i), text: `${i} per side` }));
   envRow('cars', 'Cars', carsSel, 'Each planner drives all its cars with one joint action (2 per car).');

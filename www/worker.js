@@ -20,6 +20,8 @@ let speed = 1;
 let limit = Infinity;
 let until = Infinity;
 let cap = DEFAULT_TRACE_CAP;
+let periodS = CONTROL_PERIOD_S; // real-time pace: seconds per control step (MuJoCo: 0.05)
+let mujoco = null;    // a MuJoCo scenario's extras (mujoco-worker.js, loaded only then), or null
 let nextAt = 0;
 let scheduled = false;
 
@@ -65,8 +67,9 @@ function frame(msPerStep) {
     iteration: n > 0 ? ctl.iteration(n - 1, cap) : null,
     msPerStep,
   };
+  if (mujoco) msg.bodies = mujoco.bodies(msg.state);
   msg.msFrame = performance.now() - t0;
-  post(msg, transferables(msg));
+  post(msg, mujoco ? [...transferables(msg), msg.bodies.buffer] : transferables(msg));
 }
 
 function stepOnce() {
@@ -95,7 +98,7 @@ function tick() {
     if (Number.isFinite(speed)) {
       // Keep to the ideal timeline (so timer slop and one slow step are caught up), but never
       // build up more than two periods of debt.
-      const period = (1000 * CONTROL_PERIOD_S) / speed;
+      const period = (1000 * periodS) / speed;
       nextAt = Math.max(nextAt + period, performance.now() - 2 * period);
     }
   } catch (e) {
@@ -107,8 +110,11 @@ function tick() {
   schedule(0);
 }
 
-self.onmessage = async (event) => {
-  const msg = event.data;
+// One message at a time, in order (INIT of a MuJoCo scenario awaits the simulator's loading).
+let queue = Promise.resolve();
+self.onmessage = (event) => { queue = queue.then(() => handle(event.data)); };
+
+async function handle(msg) {
   await ready;
   if (dead) return; // the page was told once (ERROR fatal) and replaces this worker at Reset
   try {
@@ -118,8 +124,17 @@ self.onmessage = async (event) => {
         epoch = msg.epoch ?? epoch;
         running = false;
         if (ctl) { ctl.free(); ctl = null; }
-        ctl = new Controller(msg.config);
-        post({ type: FromWorker.READY, info: ctl.info() });
+        mujoco = null;
+        const { env } = msg.config || {};
+        if (env === 'half-cheetah' || env === 'ant') {
+          mujoco = await (await import('./mujoco-worker.js')).makeMujocoController(msg.config);
+          ctl = mujoco.ctl;
+        } else {
+          ctl = new Controller(msg.config);
+        }
+        const info = mujoco ? mujoco.info(ctl.info()) : ctl.info();
+        periodS = mujoco ? info.control_period_s : CONTROL_PERIOD_S;
+        post({ type: FromWorker.READY, info });
         frame(0);
         break;
       }
@@ -179,4 +194,4 @@ self.onmessage = async (event) => {
   } catch (e) {
     fail(e);
   }
-};
+}

@@ -1,0 +1,44 @@
+// The MuJoCo scenarios (written by hand: scripts/scenario-texts.mjs makes the measured car and
+// MountainCar ones in scenarios.js). Table II's smallest budget for HalfCheetah-v4: MPPI 250
+// against MPOPI-CE 50×5 (T = 50, λ = 1, σ = 0.5, CE with the ss estimator and 0.2 elites), live
+// in the tab or as the replay of a committed native run (www/data/, examples/mujoco-replay.rs).
+// `claim` replaces the header's measured verdict: nothing here is a many-seed measurement.
+const PAPER = 'The paper (Table II, 10 runs of 250 steps) reports a total reward of 1554 ± 224 for MPPI 250 and 2154 ± 223 for CE 50×5.';
+const COMMANDS = [
+  'mpopi run --env half-cheetah --planner mppi --samples 250 --trials 1 --seed 1 --json   # needs --features mujoco',
+  'mpopi run --env half-cheetah --planner ce --samples 50 --iterations 5 --trials 1 --seed 1 --json',
+  'bash scripts/mujoco.sh cargo run --release --features mujoco --example mujoco-replay -- half-cheetah ce 1 250',
+];
+const base = {
+  env: 'half-cheetah',
+  cars: 1,
+  seed: 1,
+  verdict: 'mixed',
+  a: { method: 'mppi', samples: 250, ais_iterations: 1 },
+  b: { method: 'ce', samples: 50, ais_iterations: 5 },
+  numbers: { n: 1 },
+  commands: COMMANDS,
+  files: ['www/data/half-cheetah-mppi-seed1.json', 'www/data/half-cheetah-ce-seed1.json'],
+};
+
+export const MUJOCO_SCENARIOS = [
+  {
+    ...base,
+    id: 'half-cheetah-replay',
+    title: 'HalfCheetah, replay of native runs: MPPI 250 vs CE 50×5',
+    replay: true,
+    claim: 'HalfCheetah (Table II, 250 rollouts per step): a replay of one native run per planner, seed 1.',
+    watch: 'the torso’s x and the Speed curve: both sides replay, in real time (20 steps per second), the run the native CLI planned with seed 1 (MuJoCo 3.3.7). No planning happens in the tab, so there are no sample clouds; choose the live scenario to see them.',
+    sentence: `Seed 1 only, natively: MPPI 250 total reward 1455.7, CE 50×5 2394.6 over 250 steps. ${PAPER}`,
+    seedNote: 'Seed 1, the CLI’s trial 0: the same runs as the commands below.',
+  },
+  {
+    ...base,
+    id: 'half-cheetah-live',
+    title: 'HalfCheetah, live (slow): MPPI 250 vs CE 50×5',
+    claim: 'HalfCheetah (Table II, 250 rollouts per step), planned live in this tab: about one control step per second and side.',
+    watch: 'each side’s cloud of predicted torso paths (red → green by weight), the bold plan, and with Pause the AIS iteration slider: CE’s five batches of 50 move their cloud forward, MPPI draws one batch of 250. Each control step takes the tab about a second (12 500 simulated MuJoCo control steps per side), so a whole 250-step episode takes minutes: the replay scenario shows whole runs.',
+    sentence: `The live run is seed 1 in MuJoCo 3.3.8 (wasm); natively (3.3.7) seed 1 gave MPPI 1455.7 and CE 2394.6 over 250 steps, but the CLI does not replay this live run: 3.3.8 and 3.3.7 differ in the last bits, and the planner’s 50-step rollouts amplify that within two steps (docs/mujoco-drift.md). ${PAPER}`,
+    seedNote: 'Seed 1: the same settings as the CLI commands below (which run them on native MuJoCo 3.3.7).',
+  },
+];
