@@ -36,7 +36,7 @@ pub use config::{default_settings, methods, validate};
 pub use controller::{Controller, CAR_STATE_LEN, STAT_NAMES};
 pub use experiment::run_trial;
 pub use frames::track_geometry;
-pub use mujoco::{mujoco_model_xml, MujocoWeb};
+pub use mujoco::{mujoco_model_xml, mujoco_rollout_check};
 pub use seed::random_seed;
 
 use js_sys::{Object, Reflect};

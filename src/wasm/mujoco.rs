@@ -105,11 +105,6 @@ impl MujocoWeb {
         self
     }
 
-    /// Which robot this is.
-    pub fn robot(&self) -> Robot {
-        self.robot
-    }
-
     /// Generalised positions qpos (they follow the time in MuJoCo's integration state).
     pub fn qpos(&self) -> &[f64] {
         &self.state[1..1 + self.nq]
@@ -128,21 +123,6 @@ impl MujocoWeb {
     /// The reward's forward position x now (HalfCheetah qpos\[0\], Ant the torso's x).
     pub fn x(&self) -> f64 {
         self.last.reading.x
-    }
-
-    /// The torso's position (x, y, z) after the last step.
-    pub fn torso(&self) -> [f64; 3] {
-        self.last.torso
-    }
-
-    /// Whether the current state is healthy (HalfCheetah: finite; Ant: also 0.2 ≤ z ≤ 1).
-    pub fn healthy(&self) -> bool {
-        self.last.reading.healthy
-    }
-
-    /// Control steps during which the robot stayed healthy.
-    pub fn healthy_steps(&self) -> usize {
-        self.healthy_steps
     }
 }
 
