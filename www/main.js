@@ -331,9 +331,10 @@ function updatePending() {
 
 function updateCli() {
   const steps = Math.max(1, ...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0)));
-  const when = app.applied.env === 'car-racing' ? `after ${steps} steps` : 'once the episode is over';
+  const when = app.applied.env !== 'mountain-car' ? `after ${steps} steps` : 'once the episode is over';
   let text = ui.SIDES.map((id) => `# ${id.toUpperCase()}, ${when}:\n${ui.cliCommand(app.applied, id, steps)}`).join('\n');
   if (app.applied.budget === 'time') text = `# Same-time budget: not reproducible to the bit; these commands replay the same-samples run.\n${text}`;
+  if (app.applied.env === 'half-cheetah' || app.applied.env === 'ant') text = `# MuJoCo: the CLI (built with --features mujoco) runs MuJoCo 3.3.7 natively, the page 3.3.8 in wasm; the runs part within a few steps, so the digests differ (docs/mujoco-drift.md).\n${text}`;
   if ($('#cli').textContent !== text) $('#cli').textContent = text;
 }
 

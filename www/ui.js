@@ -136,7 +136,7 @@ export function configOf(form, side, { race = false } = {}) {
 const MUJOCO_MOTORS = { 'half-cheetah': 6, ant: 8 };
 
 /** The env a link names (an unknown one: car racing). */
-function envOfQuery(v) { return v === 'mountain-car' || v in MUJOCO_MOTORS ? v : 'car-racing'; }
+function envOfQuery(v) { return v === 'mountain-car' || Object.hasOwn(MUJOCO_MOTORS, v) ? v : 'car-racing'; }
 
 /** Row key of the form for a core error's parameter. */
 export function rowOfParameter(err) {
@@ -291,7 +291,7 @@ export function cliCommand(form, side, steps, trials = 1) {
   if (s.method === 'ce') parts.push(`--cov-estimator ${s.cov_estimator}`);
   if (s.method === 'cma') parts.push(`--cma-sigma ${s.cma_sigma.trim()}`);
   parts.push(`--trials ${trials}`, `--seed ${String(form.seed).trim()}`);
-  if ((car || form.env in MUJOCO_MOTORS) && steps != null) parts.push(`--max-steps ${steps}`);
+  if ((car || Object.hasOwn(MUJOCO_MOTORS, form.env)) && steps != null) parts.push(`--max-steps ${steps}`);
   if (String(form.disturb ?? '').trim() !== '') parts.push(`--disturb ${String(form.disturb).trim()}`);
   parts.push('--json');
   return parts.join(' ');
