@@ -13,9 +13,10 @@ const LEAD = 0.32;     // the torso sits this far across a lane (the futures run
 const GROUND = '#3b3226';
 const TICK = '#8b949e';
 
-/** A lane's world → screen map: camera at world x `cx`, `s` px per metre. */
-function laneView(x0, y0, w, h, cx, s) {
-  const ground = y0 + 40 + (h - 84) * 0.78;
+/** A lane's world → screen map: camera at world x `cx`, `s` px per metre, `top` and `bottom`
+ *  px taken by the lane's labels. */
+function laneView(x0, y0, w, h, cx, s, top = 40, bottom = 44) {
+  const ground = y0 + top + (h - top - bottom) * 0.78;
   const left = x0 + w * LEAD - cx * s;
   return { s, X: (x) => left + x * s, Y: (z) => ground - z * s, ground, x0, y0, w, h, cx };
 }
@@ -184,21 +185,25 @@ function drawMultiples(r, m, scene) {
   const cols = Math.ceil(Math.sqrt(n * r.w / Math.max(1, r.h) / 2)) || 1;
   const rows = Math.ceil(n / cols);
   const pw = (r.w - (cols + 1) * gap) / cols, ph = (r.h - head - (rows + 1) * gap) / rows;
-  const s = Math.min(pw / VIEW_METRES, (0.78 * (ph - 84)) / 1.05);
+  const s = Math.min(pw / VIEW_METRES, (0.78 * (ph - 24 - 14)) / 1.05);
   ctx.fillStyle = THEME.text;
   ctx.font = '700 13px system-ui, sans-serif';
   ctx.fillText(r.fitText(`${side.name}: every AIS batch of step ${m.step} (samples by weight rank, elites bold, proposal mean dashed)`, r.w - 20), 10, 24);
   its.forEach((it, i) => {
     const x0 = gap + (i % cols) * (pw + gap), y0 = head + gap + Math.floor(i / cols) * (ph + gap);
-    const v = laneView(x0, y0, pw, ph, torsoX(side), s);
-    const panel = { ...side, iteration: it, inspecting: true, iterLabel: `ℓ = ${i}${it.final ? ' · final batch → plan' : ''} · ESS ${it.ess.toFixed(1)}`, hudLine: '' };
+    const v = laneView(x0, y0, pw, ph, torsoX(side), s, 24, 14);
+    const panel = { ...side, iteration: it, inspecting: true };
     ctx.save();
     ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
     drawGround(ctx, v);
     drawCloud(ctx, panel, it, v, true);
     if (it.final) drawPlan(ctx, side, v);
     drawBodies(ctx, side, v);
-    r.drawPanelLabel(panel, x0, y0, pw, ph, scene);
+    ctx.fillStyle = 'rgba(13,17,23,0.82)';
+    ctx.fillRect(x0, y0, pw, 22);
+    ctx.fillStyle = side.color;
+    ctx.font = '700 12px system-ui, sans-serif';
+    ctx.fillText(r.fitText(`ℓ = ${i}${it.final ? ' · final batch → plan' : ''} · ESS ${it.ess.toFixed(1)} of ${it.samples}${it.selected ? ` · ${it.selected} elites` : ''}`, pw - 16), x0 + 8, y0 + 15);
     if (i === m.shown) { ctx.strokeStyle = side.color; ctx.lineWidth = 3; ctx.strokeRect(x0 + 1.5, y0 + 1.5, pw - 3, ph - 3); }
     ctx.restore();
   });
