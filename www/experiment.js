@@ -108,10 +108,14 @@ export class Experiment {
   start() {
     const p = this.params();
     if (p.error) { this.els.error.textContent = p.error; return false; }
+    const env = this.formOf(p.seed).env;
+    if (env === 'half-cheetah' || env === 'ant') {
+      this.els.error.textContent = 'MuJoCo trials take minutes each in a tab: run them with the commands below (native, built with --features mujoco).';
+      return false;
+    }
     this.stop(true);
     this.hooks.onStart();
     const form = this.formOf(p.seed);
-    const env = form.env;
     const configs = { a: this.hooks.configOf(form, 'a'), b: this.hooks.configOf(form, 'b') };
     const jobs = [];
     for (let i = 0; i < p.n; i++) for (const side of ['a', 'b']) jobs.push({ side, trial: i });

@@ -69,6 +69,10 @@ test('HalfCheetah scenarios', async (t) => {
     assert.ok(Math.abs(st.a.steps - st.b.steps) <= 2, `lockstep: ${st.a.steps} vs ${st.b.steps}`);
     await frames(page);
     await page.screenshot({ path: path.join(ARTIFACTS, 'mujoco-replay.png') });
+    // The Experiment tab says where MuJoCo trials run instead of starting workers that cannot.
+    await page.click('#tab-experiment');
+    await page.click('#exp-run');
+    assert.match(await page.textContent('#exp-error'), /MuJoCo trials take minutes/);
     assert.deepEqual(errors, []);
     await page.close();
   });
