@@ -1,8 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test: native (release, so the closed-loop car test runs in full), the smoke sweep
 # as a Slurm job array merged by mpopi report (scripts/test-slurm.sh), the same core
-# tests as wasm in headless node (wasm-bindgen-test), the page's MuJoCo path in node, then the
-# page in headless Chromium.
+# tests as wasm in headless node (wasm-bindgen-test), then the page in headless Chromium.
 # Installs what it needs: the wasm32 target, wasm-bindgen-cli pinned to Cargo.lock's
 # wasm-bindgen, npm packages, Debian's chromium (see scripts/build-web.sh, test-browser.sh).
 set -euo pipefail
