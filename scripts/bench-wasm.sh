@@ -2,7 +2,8 @@
 # The car workloads of `mpopi bench`, timed inside the page's wasm module (simd128) in node, one
 # thread, with the batched (SIMD lanes) and the reference (clone and step) rollouts; then the
 # page's MuJoCo planner steps (HalfCheetah, Table II's MPPI 250 and CE 50x5) beside a bare loop of
-# the same number of mj_step calls in the same MuJoCo wasm build (npm mujoco-js 0.0.7).
+# the same number of mj_step calls in the same MuJoCo wasm build (npm mujoco-js 0.0.7), and the
+# time spent inside the simulator's calls (the same controls: what the rest costs).
 #   scripts/bench-wasm.sh [--quick]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,7 +13,7 @@ STEPS=30
 node --input-type=module -e "
 import { readFileSync } from 'node:fs';
 import init, { bench_car, bench_mujoco, mujoco_model_xml } from './www/pkg/mpopi.js';
-import { installMujoco } from './www/mujoco-sim.js';
+import { installMujoco, simTimeMs } from './www/mujoco-sim.js';
 await init({ module_or_path: readFileSync('./www/pkg/mpopi_bg.wasm') });
 const steps = $STEPS;
 console.log('mpopi wasm bench (node ' + process.version + ', simd128, one thread): median ms per control step over ' + steps + ' steps');
@@ -43,13 +44,16 @@ function bare(n) {
 }
 const mjSteps = Math.max(2, Math.min(steps, 5));
 console.log('');
-console.log('MuJoCo HalfCheetah (mujoco-js 0.0.7 = 3.3.8 wasm, T = 50): median ms per control step over ' + mjSteps + ' steps, recording off');
-console.log('planner'.padEnd(10) + 'K x L'.padStart(9) + 'planner'.padStart(10) + 'mj_steps'.padStart(10) + 'bare loop'.padStart(11) + 'overhead'.padStart(10) + 'steps/s'.padStart(9));
+console.log('MuJoCo HalfCheetah (mujoco-js 0.0.7 = 3.3.8 wasm, T = 50): mean ms per control step (plan and step) over its first ' + mjSteps + ' steps, recording off');
+console.log('(in sim: ms per step inside the JS simulator calls; overhead: planner / in sim; bare loop: as many mj_step calls with controls sin(0.01 i + j))');
+console.log('planner'.padEnd(10) + 'K x L'.padStart(9) + 'planner'.padStart(10) + 'in sim'.padStart(9) + 'mj_steps'.padStart(10) + 'bare loop'.padStart(11) + 'overhead'.padStart(10) + 'steps/s'.padStart(9));
 for (const [method, k, l] of [['mppi', 250, 1], ['ce', 50, 5]]) {
+  const sim0 = simTimeMs();
   const ms = bench_mujoco('half-cheetah', method, k, l, mjSteps);
+  const inSim = (simTimeMs() - sim0) / mjSteps;
   const n = k * l * 50 * 5 + 5; // every rollout's substeps and the real step
   const loop = Math.min(bare(n), bare(n));
-  console.log(method.padEnd(10) + (k + 'x' + l).padStart(9) + ms.toFixed(1).padStart(10) + String(n).padStart(10) + loop.toFixed(1).padStart(11) +
-    ((ms / loop).toFixed(2) + 'x').padStart(10) + (1000 / ms).toFixed(2).padStart(9));
+  console.log(method.padEnd(10) + (k + 'x' + l).padStart(9) + ms.toFixed(1).padStart(10) + inSim.toFixed(1).padStart(9) + String(n).padStart(10) + loop.toFixed(1).padStart(11) +
+    ((ms / inSim).toFixed(2) + 'x').padStart(10) + (1000 / ms).toFixed(2).padStart(9));
 }
 "

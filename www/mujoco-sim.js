@@ -14,6 +14,7 @@ export const READING_LEN = 6; // qpos[0], finite (1/0), qpos[2], torso x, y, z
 
 let mujoco = null;
 const sims = [];
+let simMs = 0; // wall time spent inside step and rollout calls (simTimeMs), for the benchmark
 
 /** One robot: its model, a scratch MjData for stepping and one for drawing, reused buffers. */
 function makeSim(mj, name, xml, spec) {
@@ -86,13 +87,16 @@ const api = {
     read(sim, reading, 0);
   },
   step(robot, state, ctrl, reading) {
+    const t0 = performance.now();
     const sim = simOf(robot);
     mujoco.mj_setState(sim.model, sim.data, state, sim.spec);
     advance(sim, ctrl, 0);
     saveState(sim, state);
     read(sim, reading, 0);
+    simMs += performance.now() - t0;
   },
   rollout(robot, state, controls, horizon, out) {
+    const t0 = performance.now();
     const sim = simOf(robot);
     const samples = controls.length / (horizon * sim.nu);
     for (let k = 0; k < samples; k++) {
@@ -102,8 +106,13 @@ const api = {
         read(sim, out, (k * horizon + t) * READING_LEN);
       }
     }
+    simMs += performance.now() - t0;
   },
 };
+
+/** Milliseconds spent inside the simulator's step and rollout calls so far (the rest of a
+ *  planner step is the core's work and the crossings). */
+export function simTimeMs() { return simMs; }
 
 /** Loads MuJoCo (once) and the models of `robots`, and installs globalThis.mpopiMujoco. */
 export async function installMujoco(specifier, xmlOf, robots = ROBOTS) {

@@ -56,9 +56,10 @@ pub fn bench_car(
     Ok(times[times.len() / 2])
 }
 
-/// Median milliseconds per control step of `steps` closed-loop steps of a MuJoCo robot
+/// Mean milliseconds per control step of `steps` closed-loop steps of a MuJoCo robot
 /// ("half-cheetah" or "ant") planned by `method` with K = `samples`, L = `iterations` and the
-/// Table II settings otherwise (seed 1, recording off, as the page's batches but without drawing).
+/// Table II settings otherwise (seed 1, recording off), so that it compares with the mean time
+/// the JS simulator reports for the same steps (`simTimeMs` in `www/mujoco-sim.js`).
 #[wasm_bindgen]
 pub fn bench_mujoco(
     robot: &str,
@@ -75,13 +76,10 @@ pub fn bench_mujoco(
         PlannerSettings { samples, ais_iterations: iterations, ..PlannerSettings::mujoco(method, robot.action_dim()) };
     env.reset(1);
     let mut planner = Planner::new(&env, s, 1).map_err(|e| JsError::new(&e.to_string()))?;
-    let mut times = Vec::with_capacity(steps);
+    let t0 = now()?;
     for _ in 0..steps.max(1) {
-        let t0 = now()?;
         let a = planner.plan(&env).to_vec();
-        times.push(now()? - t0);
         env.step(&a);
     }
-    times.sort_by(f64::total_cmp);
-    Ok(times[times.len() / 2])
+    Ok((now()? - t0) / steps.max(1) as f64)
 }
