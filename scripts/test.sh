@@ -30,5 +30,8 @@ export PATH="$HOME/.cargo/bin:$PATH"
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test --release --target wasm32-unknown-unknown --tests
 
+echo "== the page's MuJoCo path in node (the core's planner over mujoco-js)"
+node --test tests/mujoco-node.test.mjs
+
 echo "== browser tests"
 bash scripts/test-browser.sh

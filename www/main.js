@@ -6,11 +6,13 @@ import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, CONTROL_PERIOD_S, statIndex } 
 import { SceneRenderer, THEME } from './render.js';
 import { lineChart, histogram, essBars, essScale, fmt } from './charts.js';
 import * as ui from './ui.js';
-import { SCENARIOS, DEFAULT_SCENARIO } from './scenarios.js';
+import { SCENARIOS as MEASURED, DEFAULT_SCENARIO } from './scenarios.js';
+import { MUJOCO_SCENARIOS } from './scenarios-mujoco.js';
 import { Experiment } from './experiment.js';
 import { Tour } from './tour.js';
 import { hitTest, nextPick, sampleFacts, spread, adaptation, essNote } from './inspect.js';
 
+const SCENARIOS = [...MEASURED, ...MUJOCO_SCENARIOS];
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
 const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
 const PUSH_VALUE = 3; // the Push button's kick: 3 m/s sideways and 0.9 rad/s of yaw per car
@@ -76,8 +78,10 @@ function activeSides() { return Object.values(app.sides).filter((s) => s.ready &
 
 function limit() {
   const act = activeSides();
-  if (act.length < 2) return Infinity;
-  return Math.min(...act.map((s) => (s.frame ? s.frame.step : 0))) + LEAD;
+  // A side still loading (a MuJoCo worker takes seconds) holds the other at its first steps.
+  const loading = Object.values(app.sides).filter((s) => s.worker && !s.ready && !s.fatal && !s.error);
+  if (act.length + loading.length < 2) return Infinity;
+  return Math.min(...act.map((s) => (s.frame ? s.frame.step : 0)), ...loading.map(() => 0)) + LEAD;
 }
 
 let lastLimit = null;
@@ -198,7 +202,8 @@ function reachedSpeed() {
     if (!s.running || s.done || s.times.length < 3) continue;
     const recent = s.times.filter((t) => now - t < 2000);
     if (recent.length < 3) return 0;
-    const rate = ((recent.length - 1) * 1000) / (recent[recent.length - 1] - recent[0]) / (1 / CONTROL_PERIOD_S);
+    const period = (s.info && s.info.control_period_s) || CONTROL_PERIOD_S;
+    const rate = ((recent.length - 1) * 1000) / (recent[recent.length - 1] - recent[0]) / (1 / period);
     worst = worst == null ? rate : Math.min(worst, rate);
   }
   return worst;
@@ -424,9 +429,10 @@ function updatePending() {
 
 function updateCli() {
   const steps = Math.max(1, ...Object.values(app.sides).map((s) => (s.frame ? s.frame.step : 0)));
-  const when = app.applied.env === 'car-racing' ? `after ${steps} steps` : 'once the episode is over';
+  const when = app.applied.env !== 'mountain-car' ? `after ${steps} steps` : 'once the episode is over';
   let text = ui.SIDES.map((id) => `# ${id.toUpperCase()}, ${when}:\n${ui.cliCommand(app.applied, id, steps)}`).join('\n');
   if (app.applied.budget === 'time') text = `# Same-time budget: not reproducible to the bit; these commands replay the same-samples run.\n${text}`;
+  if (app.applied.env === 'half-cheetah' || app.applied.env === 'ant') text = `# MuJoCo: the CLI (built with --features mujoco) runs MuJoCo 3.3.7 natively, the page 3.3.8 in wasm; the runs part within a few steps, so the digests differ (docs/mujoco-drift.md).\n${text}`;
   if ($('#cli').textContent !== text) $('#cli').textContent = text;
 }
 
@@ -458,7 +464,8 @@ function updateScenario() {
   const label = (id) => (sc[id].method === 'mppi' ? `MPPI ${sc[id].samples}` : `${{ ce: 'CE', cma: 'CMA-ES', pmc: 'PMC', mu: 'μ-AIS', 'mu-sigma': 'μΣ-AIS' }[sc[id].method]} ${sc[id].samples}×${sc[id].ais_iterations}`);
   const adaptive = (id) => sc[id].method !== 'mppi';
   let claim;
-  if (sc.strength === 'small') claim = `Same budget (n = ${n}): a near tie here; ${label(sc.verdict)} is ahead only slightly, on reward per step.`;
+  if (sc.claim) claim = sc.claim;
+  else if (sc.strength === 'small') claim = `Same budget (n = ${n}): a near tie here; ${label(sc.verdict)} is ahead only slightly, on reward per step.`;
   else if (sc.verdict === 'tie') claim = `Same budget, measured here (n = ${n}): a tie.`;
   else if (sc.verdict === 'mixed') claim = `Measured here (n = ${n}): mixed.`;
   else if (adaptive(sc.verdict) && !adaptive(sc.verdict === 'a' ? 'b' : 'a')) claim = `Same budget (n = ${n}): here adapting the proposal beats adding samples.`;
@@ -466,7 +473,7 @@ function updateScenario() {
   else claim = `Same method and budget: here ${label(sc.verdict)} wins (n = ${n}).`;
   $('#claim').textContent = claim;
   $('#claim').title = claim;
-  const tag = sc.strength === 'small' ? `<b>near tie</b>: <span class="c-${sc.verdict}">${label(sc.verdict)}</span> slightly ahead on reward/step only, n = ${n}`
+  const tag = sc.claim ? `<b>one seed</b>, not a measurement` : sc.strength === 'small' ? `<b>near tie</b>: <span class="c-${sc.verdict}">${label(sc.verdict)}</span> slightly ahead on reward/step only, n = ${n}`
     : sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : sc.verdict === 'mixed' ? `<b>mixed</b> at n = ${n}`
     : `<b class="c-${sc.verdict}">${label(sc.verdict)}</b> better, n = ${n}`;
   $('#scenario-verdict').innerHTML = `${tag} · <a href="#" id="scenario-more">what was measured</a>`;
@@ -558,7 +565,11 @@ function planningText(side) {
 function hudLineOf(side) {
   const st = side.frame.stats, S = side.S;
   const car = side.info.env === 'car-racing';
-  if (side.done) return endReason(st, S, car);
+  if (side.done) {
+    if (side.info.env !== 'mountain-car' && !car) return `over: ${st[S.steps]} steps, total reward ${fmt(st[S.total_reward], 1)}`;
+    return endReason(st, S, car);
+  }
+  if (side.info.replay) return `replay · step ${st[S.steps]} of ${side.info.replay.steps} · native digest ${side.info.replay.digest}`;
   const kick = S.kick != null && st[S.kick] ? `pushed ${fmt(st[S.kick], 1)} · ` : '';
   if (kick && !planningText(side)) return `${kick}${fmt(side.msEma, 1)} ms/step · ESS ${fmt(st[S.ess])}`;
   if (app.applied && app.applied.budget === 'time') {
@@ -578,7 +589,7 @@ function endReason(st, S, car) {
 }
 
 function iterationText(side, shown) {
-  if (!shown) return 'no step yet';
+  if (!shown) return side.info && side.info.replay ? 'replay of a native run: nothing is planned in this tab' : 'no step yet';
   const it = shown.it;
   const parts = [shown.count === 1 ? 'one batch (ℓ = 0)' : `ℓ = ${shown.index} of ${shown.count} batches`];
   if (it.final) parts.push('final batch → plan');
@@ -607,7 +618,7 @@ function sceneOf() {
       band: its && car && it.kept > 1 ? spread(it, side.info) : null,
       prevMean: its && car && shown.index > 0 ? its[shown.index - 1].mean : null,
       pick: app.pick && app.pick.side === id && its ? app.pick.j : null,
-      id, color: side.color, info: side.info, state: side.frame.state, planned: side.frame.planned,
+      id, color: side.color, info: side.info, state: side.frame.state, planned: side.frame.planned, bodies: side.frame.bodies,
       iteration: it, inspecting: insp && shown && shown.from === 'inspection', showSamples: app.show[id],
       name: `${id.toUpperCase()} · ${side.info.label}`,
       detail: `${budgetOf(side.info)} · T ${side.info.horizon}`,
@@ -629,7 +640,7 @@ function sceneOf() {
   const compared = compareSides(sides, insp);
   const scene = {
     env, view: compared ? 'closeup' : app.view === 'auto' ? (insp ? 'closeup' : 'track') : app.view, sides: compared || sides, fps: app.fps,
-    footLine: `${env === 'car-racing' ? `t = ${fmt(t, 1)} s` : `step ${t}`} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}${over}`,
+    footLine: `${env !== 'mountain-car' ? `t = ${fmt(t, env === 'car-racing' ? 1 : 2)} s` : `step ${t}`} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}${over}`,
     thinNote: thin.length ? `samples drawn ${thin.join(' · ')}, thinned by rank` : null,
     multiples: compared ? null : multiplesOf(sides, insp),
   };
@@ -851,6 +862,18 @@ const SUMMARY_ROWS = {
     ['Rollouts / s', (s) => fmt(rolloutsPerSecond(s), 0)],
     ['Digest', digestText, 'mono'],
   ],
+  'half-cheetah': [
+    ['Budget K×L', budgetRow],
+    ['Steps · time', (s, st, S) => `${st[S.steps]} · ${fmt(st[S.time_s], 2)} s`],
+    ['Total reward', (s, st, S) => fmt(st[S.total_reward], 1)],
+    ['Reward / step', (s, st, S) => fmt(st[S.steps] ? st[S.total_reward] / st[S.steps] : NaN, 2)],
+    ['Torso x', (s, st, S) => `${fmt(st[S.position], 2)} m`],
+    ['Forward speed', (s, st, S) => `${fmt(st[S.speed], 2)} m/s`],
+    ['Shown', (s) => (s.info.replay ? `native run, seed ${s.info.replay.seed}` : 'live')],
+    ['ESS (final)', (s, st, S) => `${fmt(st[S.ess], 1)} of ${s.info.samples}`],
+    ['ms / step', (s) => fmt(s.msEma, 1)],
+    ['Digest', digestText, 'mono'],
+  ],
   'mountain-car': [
  ['Budget K×L', budgetRow],
     ['Steps', (s, st, S) => `${st[S.steps]}`],
@@ -935,12 +958,21 @@ function drawSummary() {
   });
 }
 
+SUMMARY_ROWS.ant = SUMMARY_ROWS['half-cheetah'];
+
 const CHARTS = {
   'car-racing': [
     ['reward', 'Reward per step', ''],
     ['total_reward', 'Cumulative reward', ''],
     ['speed', 'Speed (m/s, mean over cars)', ''],
     ['beta_deg', '|β| drift angle (°, max over cars)', ''],
+    ['ess', 'ESS as % of K (final batch)', 'share'],
+  ],
+  'half-cheetah': [
+    ['reward', 'Reward per step', ''],
+    ['total_reward', 'Cumulative reward', ''],
+    ['speed', 'Forward speed (m/s)', ''],
+    ['position', 'Torso x (m)', ''],
     ['ess', 'ESS as % of K (final batch)', 'share'],
   ],
   'mountain-car': [
@@ -950,6 +982,8 @@ const CHARTS = {
     ['ess', 'ESS as % of K (final batch)', 'share'],
   ],
 };
+
+CHARTS.ant = CHARTS['half-cheetah'];
 
 function drawCharts() {
   const env = app.applied ? app.applied.env : 'car-racing';
