@@ -55,6 +55,10 @@ class ReplayController {
   inspect() { return []; }
   disturb() { throw new Error('a replay of a native run cannot be pushed: choose the live scenario'); }
   schedule() { return ''; }
+  settings_changed() { return false; }
+  plan_terms() { return new Float64Array(0); }
+  replan() { throw new Error('a replay has nothing to re-plan: choose the live scenario'); }
+  change() { throw new Error('a replay of a native run cannot change its settings: choose the live scenario'); }
   free() { this.ctl.free(); }
 }
 
