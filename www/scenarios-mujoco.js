@@ -1,5 +1,6 @@
 // The MuJoCo scenarios (written by hand: scripts/scenario-texts.mjs makes the measured car and
-// MountainCar ones in scenarios.js). Table II's smallest budget for HalfCheetah-v4: MPPI 250
+// MountainCar ones in scenarios.js). Table II's smallest budget for HalfCheetah-v4 (and, as a
+// replay only, Ant-v4): MPPI 250
 // against MPOPI-CE 50×5 (T = 50, λ = 1, σ = 0.5, CE with the ss estimator and 0.2 elites), live
 // in the tab or as the replay of a committed native run (www/data/, examples/mujoco-replay.rs).
 // `claim` replaces the header's measured verdict: nothing here is a many-seed measurement.
@@ -21,6 +22,8 @@ const base = {
   files: ['www/data/half-cheetah-mppi-seed1.json', 'www/data/half-cheetah-ce-seed1.json'],
 };
 
+const ANT_PAPER = 'The paper (Table II, 10 runs of 250 steps) reports 1444 ± 92 for MPPI 250 and 1711 ± 161 for CE 50×5.';
+
 export const MUJOCO_SCENARIOS = [
   {
     ...base,
@@ -40,5 +43,18 @@ export const MUJOCO_SCENARIOS = [
     watch: 'each side’s cloud of predicted torso paths (red → green by weight), the bold plan, and with Pause the AIS iteration slider: CE’s five batches of 50 move their cloud forward, MPPI draws one batch of 250. Each control step takes the tab about a second (12 500 simulated MuJoCo control steps per side), so a whole 250-step episode takes minutes: the replay scenario shows whole runs.',
     sentence: `The live run is seed 1 in MuJoCo 3.3.8 (wasm); natively (3.3.7) seed 1 gave MPPI 1455.7 and CE 2394.6 over 250 steps, but the CLI does not replay this live run: 3.3.8 and 3.3.7 differ in the last bits, and the planner’s 50-step rollouts amplify that within two steps (docs/mujoco-drift.md). ${PAPER}`,
     seedNote: 'Seed 1: the same settings as the CLI commands below (which run them on native MuJoCo 3.3.7).',
+  },
+  {
+    ...base,
+    env: 'ant',
+    id: 'ant-replay',
+    title: 'Ant, replay of native runs: MPPI 250 vs CE 50×5',
+    replay: true,
+    commands: COMMANDS.map((c) => c.replace('half-cheetah', 'ant')),
+    files: ['www/data/ant-mppi-seed1.json', 'www/data/ant-ce-seed1.json'],
+    claim: 'Ant (Table II, 250 rollouts per step): a replay of one native run per planner, seed 1 (too slow to plan live here).',
+    watch: 'the torso’s x and the Speed curve, replayed in real time from the native CLI’s seed-1 runs (MuJoCo 3.3.7). Planning Ant live would take the tab about 5 s per control step and side (its MuJoCo step costs about five HalfCheetah steps), so the page only replays it.',
+    sentence: `Seed 1 only, natively: MPPI 250 total reward 1342.2, CE 50×5 1609.6 over 250 steps. ${ANT_PAPER}`,
+    seedNote: 'Seed 1, the CLI’s trial 0: the same runs as the commands below.',
   },
 ];

@@ -75,5 +75,13 @@ test('HalfCheetah scenarios', async (t) => {
     assert.match(await page.textContent('#exp-error'), /MuJoCo trials take minutes/);
     assert.deepEqual(errors, []);
     await page.close();
+    // Ant: a replay only (too slow to plan live), drawn through the same view.
+    const ant = await openPage(context, 'scenario=ant-replay');
+    const sa = await waitStatus(ant.page, (s) => s.a.steps >= 10 && s.b.steps >= 10, null, 20000);
+    assert.equal(sa.env, 'ant');
+    await frames(ant.page);
+    await ant.page.screenshot({ path: path.join(ARTIFACTS, 'mujoco-ant-replay.png') });
+    assert.deepEqual(ant.errors, []);
+    await ant.page.close();
   });
 });
