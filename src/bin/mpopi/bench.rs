@@ -258,7 +258,8 @@ pub fn bench(quick: bool, all: usize, only_mujoco: bool) -> Result<(), String> {
 
 /// MuJoCo rows: the planner's control step on 1 and `all` threads beside a bare loop of as many
 /// `mj_step` calls (K·L rollouts of T control steps of 5 substeps, each from a copy of the same
-/// state, controls sin(0.01 i + j)) on as many threads: the physical limit of this build.
+/// state, controls drawn as the planner's first batch draws them: clamp(0.5·z), z ~ N(0, 1)) on
+/// as many threads: the physical limit of this build.
 #[cfg(feature = "mujoco")]
 fn mujoco_rows(steps: usize, all: usize) -> Result<(), String> {
     use mpopi::env::mujoco::{native::MujocoEnv, Robot, FRAME_SKIP};
@@ -301,8 +302,12 @@ fn mujoco_rows(steps: usize, all: usize) -> Result<(), String> {
                                 for r in (w..rollouts).step_by(threads) {
                                     env.data().copy_to(&mut data);
                                     for i in 0..s.horizon {
-                                        for (j, c) in data.ctrl_mut().iter_mut().enumerate() {
-                                            *c = (0.01 * (r * s.horizon + i) as f64 + j as f64).sin();
+                                        let mut rng =
+                                            mpopi::random::Streams::new(r as u64, mpopi::random::Domain::Noise)
+                                                .noise_at(0, 0, i);
+                                        for c in data.ctrl_mut() {
+                                            let z: f64 = rand::RngExt::sample(&mut rng, rand_distr::StandardNormal);
+                                            *c = (0.5 * z).clamp(-1.0, 1.0);
                                         }
                                         for _ in 0..FRAME_SKIP {
                                             data.step();
