@@ -11,7 +11,7 @@
 //! predicts the real run to the bit. Rewards come from [`Robot::reward`], the one definition the
 //! native build shares. A batch is one call into JS (no JS value is kept between calls).
 
-use crate::env::mujoco::{Reading, Robot, EPISODE_STEPS, FRAME_SKIP};
+use crate::env::mujoco::{episode_metrics, Reading, Robot, EPISODE_STEPS, FRAME_SKIP};
 use crate::env::{Environment, Metric};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
@@ -189,13 +189,7 @@ impl Environment for MujocoWeb {
     }
 
     fn metrics(&self) -> Vec<Metric> {
-        let distance = self.last.reading.x - self.start_x;
-        let time = self.steps as f64 * self.dt;
-        vec![
-            Metric { name: "forward_distance", value: Some(distance) },
-            Metric { name: "mean_forward_speed", value: (self.steps > 0).then(|| distance / time) },
-            Metric { name: "healthy_steps", value: Some(self.healthy_steps as f64) },
-        ]
+        episode_metrics(self.last.reading.x - self.start_x, self.steps, self.dt, self.healthy_steps)
     }
 
     fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], mut traces: Option<&mut Vec<f32>>) {

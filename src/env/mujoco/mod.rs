@@ -113,6 +113,17 @@ impl Robot {
     }
 }
 
+/// An episode's outcomes, shared by both simulators: forward distance (m), mean forward speed
+/// (m/s) over `steps` control steps of `dt`, and how many steps ended healthy.
+pub fn episode_metrics(distance: f64, steps: usize, dt: f64, healthy_steps: usize) -> Vec<crate::env::Metric> {
+    use crate::env::Metric;
+    vec![
+        Metric { name: "forward_distance", value: Some(distance) },
+        Metric { name: "mean_forward_speed", value: (steps > 0).then(|| distance / (steps as f64 * dt)) },
+        Metric { name: "healthy_steps", value: Some(healthy_steps as f64) },
+    ]
+}
+
 /// Σ a² summed as numpy's `np.sum(np.square(a))` does for these lengths (pairwise: eight
 /// partial sums for 8 or more values, a plain loop below), so rewards match gymnasium's bits.
 pub fn sum_of_squares(a: &[f64]) -> f64 {

@@ -207,13 +207,12 @@ impl Environment for MujocoEnv {
     }
 
     fn metrics(&self) -> Vec<Metric> {
-        let distance = reading(self.robot, self.torso, &self.data).x - self.start_x;
-        let time = self.steps as f64 * self.dt;
-        vec![
-            Metric { name: "forward_distance", value: Some(distance) },
-            Metric { name: "mean_forward_speed", value: (self.steps > 0).then(|| distance / time) },
-            Metric { name: "healthy_steps", value: Some(self.healthy_steps as f64) },
-        ]
+        super::episode_metrics(
+            reading(self.robot, self.torso, &self.data).x - self.start_x,
+            self.steps,
+            self.dt,
+            self.healthy_steps,
+        )
     }
 
     fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
