@@ -294,6 +294,7 @@ fn mujoco_rows(steps: usize, all: usize) -> Result<(), String> {
                 let mut best = f64::INFINITY;
                 for _ in 0..3 {
                     let t0 = Instant::now();
+                    let streams = &mpopi::random::Streams::new(1, mpopi::random::Domain::Noise);
                     std::thread::scope(|scope| {
                         for w in 0..threads {
                             let env = &env;
@@ -301,10 +302,9 @@ fn mujoco_rows(steps: usize, all: usize) -> Result<(), String> {
                                 let mut data = MjData::new(env.model().clone());
                                 for r in (w..rollouts).step_by(threads) {
                                     env.data().copy_to(&mut data);
-                                    for i in 0..s.horizon {
-                                        let mut rng =
-                                            mpopi::random::Streams::new(r as u64, mpopi::random::Domain::Noise)
-                                                .noise_at(0, 0, i);
+                                    // One stream per rollout, as the planner gives each sample one.
+                                    let mut rng = streams.noise_at(0, 0, r);
+                                    for _ in 0..s.horizon {
                                         for c in data.ctrl_mut() {
                                             let z: f64 = rand::RngExt::sample(&mut rng, rand_distr::StandardNormal);
                                             *c = (0.5 * z).clamp(-1.0, 1.0);
