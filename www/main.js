@@ -769,6 +769,7 @@ function movePick(dir) {
   if (!s) return;
   app.pick = nextPick(s, app.pick, dir);
   app.dirty = true;
+  drawSampleCard(); // the card follows the key at once, not at the next frame
 }
 
 /** Re-plans side `id`'s paused step with the other side's settings (on a copy in its worker), or
@@ -1333,7 +1334,7 @@ async function main() {
     if (e.key === ' ') { e.preventDefault(); app.playing ? pause() : play(); }
     else if (e.key === 'ArrowRight') { e.preventDefault(); step(); }
     else if (e.key === ']' || e.key === '[') { e.preventDefault(); movePick(e.key === ']' ? 1 : -1); }
-    else if (e.key === 'Escape' && app.pick) { app.pick = null; app.dirty = true; }
+    else if (e.key === 'Escape' && app.pick) { app.pick = null; app.dirty = true; drawSampleCard(); }
   });
   // Point at (or tap) a sample or a plan while paused: the sample card shows its cost terms.
   const pickAt = (e, sticky) => {

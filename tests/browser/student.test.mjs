@@ -22,6 +22,12 @@ async function stepTo(page, n) {
   }
 }
 
+/** The sample card once the page has drawn the pick (it follows the pick at the next frame). */
+async function pickedCard(page) {
+  await page.waitForFunction(() => window.mpopi.card() !== null, null, { timeout: 10000 });
+  return page.evaluate(() => window.mpopi.card());
+}
+
 const inspected = (page) => waitStatus(page, (s) => s.inspecting && s.a.steps === s.b.steps && !s.a.running && !s.b.running
   && s.a.inspectedIterations > 0 && s.b.inspectedIterations > 0, null, 60000);
 
@@ -66,8 +72,7 @@ test('the inspector shows one sample’s cost terms, as the core recorded them',
   await page.keyboard.press(']');
   await page.keyboard.press(']');
   await page.keyboard.press(']');
-  await frames(page);
-  const card = await page.evaluate(() => window.mpopi.card());
+  const card = await pickedCard(page);
   assert.ok(card && card.pick.side === 'a' && Number.isInteger(card.pick.j), JSON.stringify(card));
   assert.deepEqual(card.terms.map(([n]) => n), ['speed bonus', 'centre distance', 'drift β', 'off track']);
   const sum = card.terms.reduce((x, [, v]) => x + v, 0);
@@ -97,10 +102,11 @@ test('the inspector shows one sample’s cost terms, as the core recorded them',
   assert.ok(card.title.includes(`#${mine.sample}`));
 
   // Pointing at the plan picks it.
+  // The card follows the pick at the next drawn frame: wait for it rather than read it at once.
   await page.keyboard.press('Escape');
-  assert.equal(await page.evaluate(() => window.mpopi.card()), null);
+  await page.waitForFunction(() => window.mpopi.card() === null, null, { timeout: 10000 });
   await page.keyboard.press('[');
-  const plan = await page.evaluate(() => window.mpopi.card());
+  const plan = await pickedCard(page);
   assert.equal(plan.pick.j, 'plan');
   assert.ok(Math.abs(plan.terms.reduce((x, [, v]) => x + v, 0) - plan.total) < 1e-6 * Math.max(1, Math.abs(plan.total)));
   assert.deepEqual(errors, []);
@@ -113,8 +119,7 @@ test('MountainCar: pointing at a future in its strip shows that sample’s terms
   await stepTo(page, 5);
   await inspected(page);
   await page.keyboard.press(']');
-  await frames(page);
-  const card = await page.evaluate(() => window.mpopi.card());
+  const card = await pickedCard(page);
   assert.deepEqual(card.terms.map(([n]) => n), ['goal bonus', 'speed bonus', 'time']);
   assert.equal(card.terms[2][1], 15, 'T = 15 steps of time cost, none at the goal');
   assert.ok(Math.abs(card.terms.reduce((x, [, v]) => x + v, 0) - card.total) < 1e-9 * Math.max(1, Math.abs(card.total)));
