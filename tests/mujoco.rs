@@ -98,6 +98,34 @@ fn a_rollout_predicts_the_real_run_to_the_bit() {
     }
 }
 
+/// The sample card's split: each recorded sample's terms (forward speed, Ant's healthy bonus,
+/// control) add up to the cost the planner weighted, and a step with terms is the step's bits.
+#[test]
+fn every_sample_cost_is_the_sum_of_its_terms() {
+    for robot in Robot::ALL {
+        let env = MujocoEnv::new(robot).unwrap();
+        assert_eq!(env.cost_terms().len(), if robot == Robot::Ant { 3 } else { 2 });
+        let mut settings = PlannerSettings::mujoco(Method::Ce, robot.action_dim());
+        (settings.samples, settings.ais_iterations, settings.horizon) = (12, 2, 8);
+        let mut planner = Planner::new(&env, settings, 3).unwrap();
+        planner.set_recording(true);
+        let action = planner.plan(&env).to_vec();
+        let rec = planner.record().unwrap();
+        for (i, it) in rec.iterations.iter().enumerate() {
+            for (k, &cost) in it.costs.iter().enumerate() {
+                let t = rec.sample_terms(&env, i, k).unwrap();
+                assert_eq!(t.rollout_cost.to_bits(), cost.to_bits(), "{} ℓ {i} sample {k}", robot.name());
+                let sum: f64 = t.terms.iter().sum();
+                assert!((sum - cost).abs() <= 1e-9 * cost.abs().max(1.0), "{sum} vs {cost}");
+            }
+        }
+        let (mut a, mut b) = (env.clone(), env.clone());
+        let mut terms = vec![0.0; env.cost_terms().len()];
+        assert_eq!(a.step(&action).to_bits(), b.step_terms(&action, &mut terms).to_bits());
+        assert_eq!(a.qpos(), b.qpos());
+    }
+}
+
 /// The planner's steps and a whole short trial give the same bits on 1 and 2 threads.
 #[test]
 fn results_do_not_depend_on_the_thread_count() {

@@ -171,6 +171,16 @@ impl Environment for MujocoWeb {
         self.robot.reward(self.before, self.last.reading, self.dt, action)
     }
 
+    fn cost_terms(&self) -> &'static [&'static str] {
+        self.robot.cost_terms()
+    }
+
+    fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
+        let r = self.step(action);
+        self.robot.add_cost_terms(self.before, self.last.reading, self.dt, action, terms);
+        r
+    }
+
     fn done(&self) -> bool {
         self.steps >= self.max_steps
     }

@@ -34,6 +34,14 @@ test('HalfCheetah scenarios', async (t) => {
     assert.deepEqual([st.b.samples, st.b.iterations], [50, 5]);
     assert.match(st.a.digest, /^[0-9a-f]{16}$/);
     assert.ok(Number.isFinite(st.a.totalReward) && Number.isFinite(st.b.totalReward));
+    // The sample card splits a HalfCheetah sample's cost into its own terms, which sum to it.
+    await page.keyboard.press(']');
+    await page.waitForFunction(() => window.mpopi.card() !== null, null, { timeout: 20000 });
+    const card = await page.evaluate(() => window.mpopi.card());
+    assert.deepEqual(card.terms.map(([n]) => n), ['forward speed', 'control']);
+    const sum = card.terms.reduce((x, [, v]) => x + v, 0);
+    assert.ok(Math.abs(sum - card.total) <= 1e-9 * Math.max(1, Math.abs(card.total)), `${sum} vs ${card.total}`);
+    await page.keyboard.press('Escape');
     await frames(page);
     const live = await canvasStats(page, RANKS);
     assert.ok(live.counts.green > 30 && live.counts.red > 30, `sample clouds by rank: ${JSON.stringify(live.counts)}`);

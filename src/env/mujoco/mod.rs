@@ -111,6 +111,26 @@ impl Robot {
             Robot::Ant => (x_velocity + if after.healthy { 1.0 } else { 0.0 }) - ctrl_cost,
         }
     }
+
+    /// Names of the terms one step's cost (−reward) splits into, for the page's sample card.
+    pub fn cost_terms(self) -> &'static [&'static str] {
+        match self {
+            Robot::HalfCheetah => &["forward speed", "control"],
+            Robot::Ant => &["forward speed", "healthy", "control"],
+        }
+    }
+
+    /// Adds each term's share of the cost −[`Robot::reward`] (same inputs) to `terms`, in the
+    /// order of [`Robot::cost_terms`]: −forward speed, −1 while healthy (Ant), the control cost.
+    pub fn add_cost_terms(self, before: Reading, after: Reading, dt: f64, action: &[f64], terms: &mut [f64]) {
+        terms[0] -= (after.x - before.x) / dt;
+        if self == Robot::Ant && after.healthy {
+            terms[1] -= 1.0;
+        }
+        if let Some(control) = terms.last_mut() {
+            *control += self.ctrl_cost_weight() * sum_of_squares(action);
+        }
+    }
 }
 
 /// An episode's outcomes, shared by both simulators: forward distance (m), mean forward speed
@@ -142,4 +162,27 @@ pub fn sum_of_squares(a: &[f64]) -> f64 {
         s += v * v;
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The terms of a step add up to its cost, for healthy and unhealthy Ant steps too.
+    #[test]
+    fn cost_terms_sum_to_minus_the_reward() {
+        let before = Reading { x: 0.25, healthy: true };
+        for robot in Robot::ALL {
+            for (x, healthy) in [(0.31, true), (0.12, false), (0.25, true)] {
+                let after = Reading { x, healthy };
+                let action: Vec<f64> = (0..robot.action_dim()).map(|i| 0.3 * i as f64 - 0.9).collect();
+                let mut terms = vec![0.0; robot.cost_terms().len()];
+                robot.add_cost_terms(before, after, 0.05, &action, &mut terms);
+                let cost = -robot.reward(before, after, 0.05, &action);
+                let sum: f64 = terms.iter().sum();
+                assert!((sum - cost).abs() <= 1e-12 * cost.abs().max(1.0), "{robot:?}: {sum} vs {cost}");
+                assert!(terms[terms.len() - 1] > 0.0, "the control cost is a cost");
+            }
+        }
+    }
 }

@@ -189,6 +189,18 @@ impl Environment for MujocoEnv {
         r
     }
 
+    fn cost_terms(&self) -> &'static [&'static str] {
+        self.robot.cost_terms()
+    }
+
+    fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
+        let before = reading(self.robot, self.torso, &self.data);
+        let r = self.step(action);
+        let after = reading(self.robot, self.torso, &self.data);
+        self.robot.add_cost_terms(before, after, self.dt, action, terms);
+        r
+    }
+
     fn done(&self) -> bool {
         self.steps >= self.max_steps
     }
