@@ -318,9 +318,12 @@ export class Experiment {
   csvText() {
     const st = this.state;
     if (!st) return '';
-    const fixed = ['side', 'planner', 'trial', 'seed', 'digest', 'success', 'steps', 'total_reward', 'reward_per_step'];
+    // MountainCar's count is steps to goal (the reference's cnt − 1, as everywhere on the page),
+    // so its CSV has that column and not the action count beside it.
+    const omit = st.env === 'mountain-car' ? ['steps'] : [];
+    const fixed = ['side', 'planner', 'trial', 'seed', 'digest', 'success', 'steps', 'total_reward', 'reward_per_step'].filter((k) => !omit.includes(k));
     const extra = [];
-    for (const side of ['a', 'b']) for (const r of st.results[side]) if (r) for (const k of Object.keys(r)) if (!fixed.includes(k) && !extra.includes(k)) extra.push(k);
+    for (const side of ['a', 'b']) for (const r of st.results[side]) if (r) for (const k of Object.keys(r)) if (![...fixed, ...omit, ...extra].includes(k)) extra.push(k);
     const lines = [[...fixed, ...extra].join(',')];
     for (const side of ['a', 'b']) {
       st.results[side].forEach((r) => {

@@ -113,6 +113,10 @@ test('the end of an episode says so; Play runs it again; one seed prints no inte
   const table = await page.textContent('#exp-summary');
   assert.match(table, /one seed: no interval/);
   assert.doesNotMatch(table, /\[[\d.]+, [\d.]+\]/);
+  // One count everywhere: the CSV has steps to goal, not the action count beside it.
+  const [head, row] = (await page.evaluate(() => window.mpopi.experiment().csv)).trim().split('\n').map((l) => l.split(','));
+  assert.ok(head.includes('steps_to_goal') && !head.includes('steps'), head.join(','));
+  assert.match(row[head.indexOf('steps_to_goal')], /^\d+$/);
   assert.deepEqual(errors, []);
 });
 
