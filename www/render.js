@@ -317,7 +317,8 @@ export class SceneRenderer {
     }
     ctx.lineCap = 'butt';
     ctx.lineJoin = 'miter';
-    if (side.band) this.drawBand(side, s);
+    const band = side.band ? this.bandOutline(side) : null;
+    if (band) this.drawBand(band, side.color, s, false);
     // Points closer than 1.5 px to the last one drawn are skipped (the line moves by less than a
     // pixel): on the whole track that halves the path calls, in a close-up it drops none.
     const min2 = (1.5 / s) * (1.5 / s);
@@ -339,6 +340,8 @@ export class SceneRenderer {
       }
     }
     ctx.globalAlpha = 1;
+    // The band's edges go over the samples, so the spread reads even under a dense cloud.
+    if (band) this.drawBand(band, side.color, s, true);
     // The previous batch's proposal mean (dashed grey): how far the mean moved.
     if (side.prevMean && side.prevMean.length >= tl) {
       ctx.setLineDash([2 / s, 3 / s]);
@@ -380,15 +383,13 @@ export class SceneRenderer {
     ctx.stroke();
   }
 
-  /** The ±1σ band of a batch around its proposal mean: per car a strip of half-width
-   *  side.band[t·cars + c] (m) along the mean trace, filled faintly in the side's colour. */
-  drawBand(side, s) {
-    const it = side.iteration, ctx = this.ctx, tl = side.info.trace_len, cars = side.info.cars;
+  /** The ±1σ band of a batch around its proposal mean: per car the closed outline of a strip of
+   *  half-width side.band[t·cars + c] (m) along the mean trace (world coordinates). */
+  bandOutline(side) {
+    const it = side.iteration, tl = side.info.trace_len, cars = side.info.cars;
     const m = it.mean, T = m.length / tl;
-    if (T < 2) return;
-    ctx.save();
-    ctx.fillStyle = side.color; ctx.globalAlpha = 0.22;
-    ctx.strokeStyle = side.color; ctx.lineWidth = 0.8 / s;
+    if (T < 2) return null;
+    const outlines = [];
     for (let c = 0; c < cars; c++) {
       const left = [], right = [];
       for (let t = 0; t < T; t++) {
@@ -399,14 +400,30 @@ export class SceneRenderer {
         const r = side.band[t * cars + c], x = m[t * tl + 2 * c], y = m[t * tl + 2 * c + 1];
         left.push([x + r * nx, y + r * ny]); right.push([x - r * nx, y - r * ny]);
       }
+      outlines.push({ left, right });
+    }
+    return outlines;
+  }
+
+  /** Draws a band outline: `edges` false fills it in `color` under the samples; true strokes its
+   *  two edges dashed over them. */
+  drawBand(outlines, color, s, edges) {
+    const ctx = this.ctx;
+    ctx.save();
+    ctx.fillStyle = color; ctx.strokeStyle = color;
+    for (const { left, right } of outlines) {
       ctx.beginPath();
-      left.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y)));
-      for (let i = right.length - 1; i >= 0; i--) ctx.lineTo(right[i][0], right[i][1]);
-      ctx.closePath();
-      ctx.fill();
-      ctx.globalAlpha = 0.6;
-      ctx.stroke();
-      ctx.globalAlpha = 0.22;
+      if (edges) {
+        ctx.globalAlpha = 0.9; ctx.lineWidth = 1.3 / s; ctx.setLineDash([5 / s, 3 / s]);
+        for (const edge of [left, right]) edge.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y)));
+        ctx.stroke();
+      } else {
+        ctx.globalAlpha = 0.3;
+        left.forEach(([x, y], i) => (i ? ctx.lineTo(x, y) : ctx.moveTo(x, y)));
+        for (let i = right.length - 1; i >= 0; i--) ctx.lineTo(right[i][0], right[i][1]);
+        ctx.closePath();
+        ctx.fill();
+      }
     }
     ctx.restore();
   }
@@ -486,7 +503,13 @@ export class SceneRenderer {
     const ctx = this.ctx;
     const side = m.side, its = m.iterations, n = its.length;
     const car = side.info.env !== 'mountain-car';
-    const W = this.w, H = this.h, head = 40, foot = 26, gap = 6, LABEL = 32;
+    const W = this.w, H = this.h, head = 40, gap = 6;
+    // The key: the rank ramp and what each line style means, on one line or (narrow) two.
+    const selName = side.info.method === 'pmc' ? 'resampled' : 'elites';
+    const legend = car ? `bold: ${selName} · white dashed: mean U′ · grey: ℓ − 1’s · band: ±1σ` : `bold: ${selName} · dashed: proposal mean U′ · outlined: slider’s ℓ`;
+    ctx.font = `10px ${FONT}`;
+    const legendBelow = ctx.measureText(legend).width > W - 270;
+    const foot = legendBelow ? 40 : 26;
     // World box of everything drawn (car: x, y of every car; MountainCar: x over t).
     let minx = Infinity, maxx = -Infinity, miny = Infinity, maxy = -Infinity;
     const add = (x, y) => { if (Number.isFinite(x) && Number.isFinite(y)) { minx = Math.min(minx, x); maxx = Math.max(maxx, x); miny = Math.min(miny, y); maxy = Math.max(maxy, y); } };
@@ -503,15 +526,40 @@ export class SceneRenderer {
       minx = -1.2; maxx = 0.6; miny = 0; maxy = Math.max(1, side.info.horizon - 1);
     }
     const spanX = Math.max(1e-6, maxx - minx), spanY = Math.max(1e-6, maxy - miny);
-    // The grid (columns × rows) that gives the panels the largest common scale.
+    // Each panel's label: ℓ, then its facts (ESS, elites, the band's spread, the mean's move).
+    const labels = its.map((it, i) => {
+      const parts = [`ESS ${it.ess.toFixed(1)}`];
+      if (it.selected > 0 && !it.final) parts.push(`${it.selected} ${side.info.method === 'pmc' ? 'resampled' : 'elites'}`);
+      const ch = m.changes && m.changes[i];
+      if (ch) parts.push(`±1σ ${ch.band.toFixed(1)} m`);
+      if (ch && ch.move != null) parts.push(`moved ${ch.move.toFixed(2)} m`);
+      return parts;
+    });
+    // The grid (columns × rows) that gives the panels the largest common scale, for a label of
+    // `label` px.
     const gw = W - 2 * gap, gh = H - head - foot - gap;
-    let best = null;
-    for (let cols = 1; cols <= n; cols++) {
-      const rows = Math.ceil(n / cols);
-      const pw = (gw - (cols - 1) * gap) / cols, ph = (gh - (rows - 1) * gap) / rows;
-      const s = car ? Math.min(pw / spanX, (ph - LABEL) / spanY) : Math.min(pw, ph - LABEL);
-      if (!best || s > best.s) best = { cols, rows, pw, ph, s };
-    }
+    const grid = (label) => {
+      let best = null;
+      for (let cols = 1; cols <= n; cols++) {
+        const rows = Math.ceil(n / cols);
+        const pw = (gw - (cols - 1) * gap) / cols, ph = (gh - (rows - 1) * gap) / rows;
+        const s = car ? Math.min(pw / spanX, (ph - label) / spanY) : Math.min(pw, ph - label);
+        if (!best || s > best.s) best = { cols, rows, pw, ph, s };
+      }
+      return best;
+    };
+    // The facts packed into as many lines as the panel's width needs (never cut mid-fact).
+    ctx.font = `10.5px ${FONT}`;
+    const pack = (width) => labels.map((parts) => parts.reduce((lines, p) => {
+      const last = lines[lines.length - 1];
+      if (last && ctx.measureText(`${last} · ${p}`).width <= width) lines[lines.length - 1] = `${last} · ${p}`;
+      else lines.push(p);
+      return lines;
+    }, []));
+    const height = (packed) => 19 + 13 * Math.max(1, ...packed.map((l) => l.length));
+    let best = grid(32), packed = pack(best.pw - 12);
+    const LABEL = height(packed);
+    if (LABEL > 32) { best = grid(LABEL); packed = pack(best.pw - 12); }
     const { cols, pw, ph } = best;
     const tl = side.info.trace_len;
     its.forEach((it, i) => {
@@ -565,10 +613,8 @@ export class SceneRenderer {
       ctx.fillRect(x0, y0, pw, LABEL);
       ctx.font = `700 12px ${FONT}`; ctx.fillStyle = side.color;
       ctx.fillText(this.fitText(`ℓ = ${i}${it.final ? ' → plan' : ''}`, pw - 12), x0 + 6, y0 + 13);
-      const sel = it.selected > 0 && !it.final ? ` · ${it.selected} ${side.info.method === 'pmc' ? 'resampled' : 'elites'}` : '';
       ctx.font = `10.5px ${FONT}`; ctx.fillStyle = THEME.text;
-      const moved = m.changes && m.changes[i] ? ` · ±1σ ${m.changes[i].band.toFixed(1)} m${m.changes[i].move != null ? ` · moved ${m.changes[i].move.toFixed(2)} m` : ''}` : '';
-      ctx.fillText(this.fitText(`ESS ${it.ess.toFixed(1)}${sel}${moved}`, pw - 12), x0 + 6, y0 + 27);
+      packed[i].slice(0, Math.round((LABEL - 19) / 13)).forEach((line, k) => ctx.fillText(this.fitText(line, pw - 12), x0 + 6, y0 + 27 + 13 * k));
       ctx.restore();
       ctx.strokeStyle = i === m.shown ? THEME.text : THEME.line;
       ctx.lineWidth = i === m.shown ? 2 : 1;
@@ -583,11 +629,9 @@ export class SceneRenderer {
     ctx.fillText(this.fitText(sub, W - 20), 10, 33);
     const fy = H - foot + 8;
     this.drawRamp(10, fy, Math.min(240, W - 20));
-    ctx.fillStyle = THEME.muted; ctx.font = `10px ${FONT}`; ctx.textAlign = 'right';
-    const sel = side.info.method === 'pmc' ? 'resampled' : 'elites';
-    const legend = car ? `bold: ${sel} · white dashed: mean U′ · grey: ℓ − 1’s · band: ±1σ` : `bold: ${sel} · dashed: proposal mean U′ · outlined: slider’s ℓ`;
-    ctx.fillText(this.fitText(legend, W - 270), W - 10, fy + 8);
-    ctx.textAlign = 'left';
+    ctx.fillStyle = THEME.muted; ctx.font = `10px ${FONT}`;
+    if (legendBelow) ctx.fillText(this.fitText(legend, W - 20), 10, fy + 24);
+    else { ctx.textAlign = 'right'; ctx.fillText(legend, W - 10, fy + 8); ctx.textAlign = 'left'; }
   }
 
   // --- MountainCar ----------------------------------------------------------------------------
