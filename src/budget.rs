@@ -19,8 +19,11 @@ use crate::settings::{Method, PlannerSettings, SettingsError};
 pub struct Shape {
     /// m: action channels per control step.
     pub action_dim: usize,
-    /// Simulated bodies one rollout step advances (cars; MountainCar: 1).
+    /// Simulated bodies one rollout step advances (cars; MountainCar: 1), or for a world whose
+    /// step is dearer, how many car-steps of work one of its steps is.
     pub bodies: usize,
+    /// What `bodies` counts, in the plural, for messages: "cars", or for MuJoCo "car-steps' worth".
+    pub bodies_are: &'static str,
     /// Values per trace point when recording (0 when not recording).
     pub trace_len: usize,
 }
@@ -134,9 +137,9 @@ pub fn check(settings: &PlannerSettings, shape: &Shape, limits: &Limits) -> Resu
             parameter: p,
             value: format!("{} (one control step would take ≈ {:.1} s)", value(p), seconds),
             allowed: format!(
-                "settings that plan a step in about {} s or less (work grows with K × L × T × {} car(s){}): lower samples, ais_iterations or horizon",
+                "settings that plan a step in about {} s or less (work grows with K × L × T{}{}): lower samples, ais_iterations or horizon",
                 limits.max_step_seconds,
-                shape.bodies.max(1),
+                if shape.bodies > 1 { format!(" × {} {}", shape.bodies, shape.bodies_are) } else { String::new() },
                 match settings.method {
                     Method::Cma => " and (mT)² for CMA-ES",
                     Method::Ce | Method::MuSigma | Method::Pmc if settings.ais_iterations > 1 => " and K × mT × rank for the adapted proposal",

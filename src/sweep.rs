@@ -137,10 +137,14 @@ impl World {
     /// The shape the resource guard needs.
     pub fn shape(&self) -> Shape {
         match self {
-            World::MountainCar(_) => Shape { action_dim: 1, bodies: 1, trace_len: 0 },
-            World::CarRacing(c) => Shape { action_dim: 2 * c.num_cars(), bodies: c.num_cars(), trace_len: 0 },
+            World::MountainCar(_) => Shape { action_dim: 1, bodies: 1, bodies_are: "cars", trace_len: 0 },
+            World::CarRacing(c) => {
+                Shape { action_dim: 2 * c.num_cars(), bodies: c.num_cars(), bodies_are: "cars", trace_len: 0 }
+            }
             #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => Shape { action_dim: e.robot().action_dim(), bodies: 1, trace_len: 0 },
+            World::Mujoco(e) => {
+                Shape { action_dim: e.robot().action_dim(), bodies: 1, bodies_are: "cars", trace_len: 0 }
+            }
         }
     }
 

@@ -7,7 +7,7 @@ use mpopi::{Method, PlannerSettings};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 fn cars(n: usize, recording: bool) -> Shape {
-    Shape { action_dim: 2 * n, bodies: n, trace_len: if recording { 2 * n } else { 0 } }
+    Shape { action_dim: 2 * n, bodies: n, bodies_are: "cars", trace_len: if recording { 2 * n } else { 0 } }
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
@@ -82,6 +82,7 @@ fn a_step_of_minutes_is_refused_by_time_and_the_native_limit_is_higher() {
     let e = check(&s, &cars(6, true), &Limits::BROWSER).unwrap_err();
     assert_eq!(e.parameter, "samples");
     assert!(e.to_string().contains("one control step would take ≈"), "{e}");
+    assert!(e.to_string().contains("K × L × T × 6 cars"), "the work's words name the cars: {e}");
     // Memory alone fits in the tab: it is the time that refuses it.
     assert!(estimate(&s, &cars(6, true)).bytes < (1u64 << 30) as f64);
     // A long horizon with ordinary K blames the horizon.

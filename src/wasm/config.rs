@@ -77,13 +77,14 @@ impl Config {
     /// The world's shape for the resource guard (recording on, as the page's controllers run).
     fn shape_of(kind: EnvKind, cars: usize) -> Shape {
         match kind {
-            EnvKind::CarRacing => Shape { action_dim: 2 * cars, bodies: cars, trace_len: 2 * cars },
-            EnvKind::MountainCar => Shape { action_dim: 1, bodies: 1, trace_len: 1 },
+            EnvKind::CarRacing => Shape { action_dim: 2 * cars, bodies: cars, bodies_are: "cars", trace_len: 2 * cars },
+            EnvKind::MountainCar => Shape { action_dim: 1, bodies: 1, bodies_are: "cars", trace_len: 1 },
             // A MuJoCo control step (5 substeps of about 20 µs, Ant about 80 µs, in wasm) costs
             // as much as this many car-steps of the guard's model.
             EnvKind::Mujoco(r) => {
                 let bodies = if r == Robot::Ant { 1400 } else { 400 };
-                Shape { action_dim: r.action_dim(), bodies, trace_len: 3 }
+                let bodies_are = "car-steps' worth of work (one MuJoCo control step costs that many)";
+                Shape { action_dim: r.action_dim(), bodies, bodies_are, trace_len: 3 }
             }
         }
     }
