@@ -11,7 +11,7 @@
 //! predicts the real run to the bit. Rewards come from [`Robot::reward`], the one definition the
 //! native build shares. A batch is one call into JS (no JS value is kept between calls).
 
-use crate::env::mujoco::{episode_metrics, Reading, Robot, EPISODE_STEPS, FRAME_SKIP};
+use crate::env::mujoco::{Episode, Reading, Robot, FRAME_SKIP};
 use crate::env::{Environment, Metric};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
@@ -67,10 +67,7 @@ pub struct MujocoWeb {
     dt: f64,
     last: Sensed,
     before: Reading,
-    max_steps: usize,
-    steps: usize,
-    start_x: f64,
-    healthy_steps: usize,
+    episode: Episode,
 }
 
 impl MujocoWeb {
@@ -90,10 +87,7 @@ impl MujocoWeb {
             dt: dims[3] * FRAME_SKIP as f64,
             last: zero,
             before: zero.reading,
-            max_steps: EPISODE_STEPS,
-            steps: 0,
-            start_x: 0.0,
-            healthy_steps: 0,
+            episode: Episode::new(0.0),
         };
         env.reset(0);
         Ok(env)
@@ -101,7 +95,7 @@ impl MujocoWeb {
 
     /// The same world with another episode cap (control steps).
     pub fn with_max_steps(mut self, max_steps: usize) -> MujocoWeb {
-        self.max_steps = max_steps;
+        self.episode.max_steps = max_steps;
         self
     }
 
@@ -154,9 +148,7 @@ impl Environment for MujocoWeb {
         sim_reset(robot_id(self.robot), &mut self.state, &mut v);
         self.last = Sensed::from(self.robot, &v);
         self.before = self.last.reading;
-        self.steps = 0;
-        self.healthy_steps = 0;
-        self.start_x = self.last.reading.x;
+        self.episode.restart(self.last.reading.x);
     }
 
     fn step(&mut self, action: &[f64]) -> f64 {
@@ -164,10 +156,7 @@ impl Environment for MujocoWeb {
         sim_step(robot_id(self.robot), &mut self.state, action, &mut v);
         self.before = self.last.reading;
         self.last = Sensed::from(self.robot, &v);
-        self.steps += 1;
-        if self.last.reading.healthy {
-            self.healthy_steps += 1;
-        }
+        self.episode.count(self.last.reading.healthy);
         self.robot.reward(self.before, self.last.reading, self.dt, action)
     }
 
@@ -182,12 +171,11 @@ impl Environment for MujocoWeb {
     }
 
     fn done(&self) -> bool {
-        self.steps >= self.max_steps
+        self.episode.done()
     }
 
-    /// HalfCheetah cannot fail; Ant succeeds when it stayed healthy at every step.
     fn success(&self) -> bool {
-        self.healthy_steps == self.steps
+        self.episode.success()
     }
 
     fn trace_len(&self) -> usize {
@@ -199,7 +187,7 @@ impl Environment for MujocoWeb {
     }
 
     fn metrics(&self) -> Vec<Metric> {
-        episode_metrics(self.last.reading.x - self.start_x, self.steps, self.dt, self.healthy_steps)
+        self.episode.metrics(self.last.reading.x, self.dt)
     }
 
     fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], mut traces: Option<&mut Vec<f32>>) {

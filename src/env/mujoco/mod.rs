@@ -133,15 +133,58 @@ impl Robot {
     }
 }
 
-/// An episode's outcomes, shared by both simulators: forward distance (m), mean forward speed
-/// (m/s) over `steps` control steps of `dt`, and how many steps ended healthy.
-pub fn episode_metrics(distance: f64, steps: usize, dt: f64, healthy_steps: usize) -> Vec<crate::env::Metric> {
-    use crate::env::Metric;
-    vec![
-        Metric { name: "forward_distance", value: Some(distance) },
-        Metric { name: "mean_forward_speed", value: (steps > 0).then(|| distance / (steps as f64 * dt)) },
-        Metric { name: "healthy_steps", value: Some(healthy_steps as f64) },
-    ]
+/// An episode's bookkeeping, shared by both simulators: the step cap, the steps taken, where
+/// the forward position started and how many steps ended healthy.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Episode {
+    /// The episode cap in control steps.
+    pub max_steps: usize,
+    /// Control steps taken since the reset.
+    pub steps: usize,
+    /// The reward's forward position x at the reset.
+    pub start_x: f64,
+    /// Steps after which the state was healthy.
+    pub healthy_steps: usize,
+}
+
+impl Episode {
+    /// A fresh episode of [`EPISODE_STEPS`] starting at forward position `start_x`.
+    pub fn new(start_x: f64) -> Episode {
+        Episode { max_steps: EPISODE_STEPS, steps: 0, start_x, healthy_steps: 0 }
+    }
+
+    /// The same cap, restarted at `start_x`.
+    pub fn restart(&mut self, start_x: f64) {
+        *self = Episode { max_steps: self.max_steps, ..Episode::new(start_x) };
+    }
+
+    /// Counts one control step that ended `healthy`.
+    pub fn count(&mut self, healthy: bool) {
+        self.steps += 1;
+        self.healthy_steps += usize::from(healthy);
+    }
+
+    /// Whether the cap is reached.
+    pub fn done(&self) -> bool {
+        self.steps >= self.max_steps
+    }
+
+    /// HalfCheetah cannot fail; Ant succeeds when it stayed healthy at every step.
+    pub fn success(&self) -> bool {
+        self.healthy_steps == self.steps
+    }
+
+    /// The outcomes at forward position `x` with control steps of `dt`: forward distance (m),
+    /// mean forward speed (m/s) and how many steps ended healthy.
+    pub fn metrics(&self, x: f64, dt: f64) -> Vec<crate::env::Metric> {
+        use crate::env::Metric;
+        let distance = x - self.start_x;
+        vec![
+            Metric { name: "forward_distance", value: Some(distance) },
+            Metric { name: "mean_forward_speed", value: (self.steps > 0).then(|| distance / (self.steps as f64 * dt)) },
+            Metric { name: "healthy_steps", value: Some(self.healthy_steps as f64) },
+        ]
+    }
 }
 
 /// Σ a² summed as numpy's `np.sum(np.square(a))` does for these lengths (pairwise: eight

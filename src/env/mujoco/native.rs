@@ -7,7 +7,7 @@
 //! each sample depends only on the start state and its controls, so results do not depend on
 //! the thread count.
 
-use super::{Reading, Robot, EPISODE_STEPS, FRAME_SKIP};
+use super::{Episode, Reading, Robot, FRAME_SKIP};
 use crate::env::{Environment, Metric};
 use mujoco_rs::prelude::{MjData, MjModel, MjtObj};
 use rayon::prelude::*;
@@ -23,10 +23,7 @@ pub struct MujocoEnv {
     data: Data,
     torso: usize,
     dt: f64,
-    max_steps: usize,
-    steps: usize,
-    start_x: f64,
-    healthy_steps: usize,
+    episode: Episode,
     /// Scratch simulators for rollouts, shared by every clone (taken and given back per sample).
     scratch: Arc<Mutex<Vec<Data>>>,
 }
@@ -39,10 +36,7 @@ impl Clone for MujocoEnv {
             data: self.data.clone(),
             torso: self.torso,
             dt: self.dt,
-            max_steps: self.max_steps,
-            steps: self.steps,
-            start_x: self.start_x,
-            healthy_steps: self.healthy_steps,
+            episode: self.episode,
             scratch: self.scratch.clone(),
         }
     }
@@ -50,7 +44,7 @@ impl Clone for MujocoEnv {
 
 impl std::fmt::Debug for MujocoEnv {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "MujocoEnv({}, step {} of {})", self.robot.name(), self.steps, self.max_steps)
+        write!(f, "MujocoEnv({}, step {} of {})", self.robot.name(), self.episode.steps, self.episode.max_steps)
     }
 }
 
@@ -72,10 +66,7 @@ impl MujocoEnv {
             data,
             torso: torso as usize,
             dt,
-            max_steps: EPISODE_STEPS,
-            steps: 0,
-            start_x: 0.0,
-            healthy_steps: 0,
+            episode: Episode::new(0.0),
             scratch: Arc::new(Mutex::new(Vec::new())),
         };
         env.reset(0);
@@ -84,7 +75,7 @@ impl MujocoEnv {
 
     /// The same world with another episode cap (control steps).
     pub fn with_max_steps(mut self, max_steps: usize) -> MujocoEnv {
-        self.max_steps = max_steps;
+        self.episode.max_steps = max_steps;
         self
     }
 
@@ -95,7 +86,7 @@ impl MujocoEnv {
 
     /// The episode cap in control steps.
     pub fn max_steps(&self) -> usize {
-        self.max_steps
+        self.episode.max_steps
     }
 
     /// Generalised positions qpos of the real simulator.
@@ -175,17 +166,12 @@ impl Environment for MujocoEnv {
     fn reset(&mut self, _seed: u64) {
         self.data.reset();
         self.data.forward();
-        self.steps = 0;
-        self.healthy_steps = 0;
-        self.start_x = reading(self.robot, self.torso, &self.data).x;
+        self.episode.restart(reading(self.robot, self.torso, &self.data).x);
     }
 
     fn step(&mut self, action: &[f64]) -> f64 {
         let r = Self::advance(self.robot, self.torso, self.dt, &mut self.data, action);
-        self.steps += 1;
-        if self.healthy() {
-            self.healthy_steps += 1;
-        }
+        self.episode.count(self.healthy());
         r
     }
 
@@ -202,12 +188,11 @@ impl Environment for MujocoEnv {
     }
 
     fn done(&self) -> bool {
-        self.steps >= self.max_steps
+        self.episode.done()
     }
 
-    /// HalfCheetah cannot fail; Ant succeeds when it stayed healthy at every step.
     fn success(&self) -> bool {
-        self.healthy_steps == self.steps
+        self.episode.success()
     }
 
     fn trace_len(&self) -> usize {
@@ -219,12 +204,7 @@ impl Environment for MujocoEnv {
     }
 
     fn metrics(&self) -> Vec<Metric> {
-        super::episode_metrics(
-            reading(self.robot, self.torso, &self.data).x - self.start_x,
-            self.steps,
-            self.dt,
-            self.healthy_steps,
-        )
+        self.episode.metrics(reading(self.robot, self.torso, &self.data).x, self.dt)
     }
 
     fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
