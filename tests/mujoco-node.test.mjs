@@ -11,9 +11,9 @@ await init({ module_or_path: readFileSync(new URL('../www/pkg/mpopi_bg.wasm', im
 const { mujoco } = await installMujoco('../node_modules/mujoco-js/dist/mujoco_wasm.js', mujoco_model_xml);
 
 /** A small HalfCheetah race side (CE 16×3, T = 12) for `steps` control steps. */
-function run(seed, steps, method = 'ce') {
+function run(seed, steps, method = 'ce', disturb = null) {
   const ctl = new Controller({
-    env: 'half-cheetah', seed, max_steps: steps,
+    env: 'half-cheetah', seed, max_steps: steps, disturb,
     planner: { method, samples: 16, ais_iterations: method === 'mppi' ? 1 : 3, horizon: 12 },
   });
   const S = Object.fromEntries(ctl.info().stat_names.map((n, i) => [n, i]));
@@ -42,6 +42,15 @@ test('a seeded run in the JS simulator replays to the bit (same digest twice), a
   assert.equal(a.iterations, 3);
   assert.equal(a.info.env, 'half-cheetah');
   assert.equal(a.info.control_period_s, 0.05);
+});
+
+test('a push before step 2 changes the run from there on, and the pushed run replays', () => {
+  const calm = run(4, 4, 'mppi'), pushed = run(4, 4, 'mppi', '2:kick:3'), again = run(4, 4, 'mppi', '2:kick:3');
+  assert.deepEqual(pushed.digests, again.digests);
+  assert.deepEqual(pushed.digests.slice(0, 2), calm.digests.slice(0, 2));
+  assert.notEqual(pushed.digests[2], calm.digests[2]);
+  // Shoved back by 3 m/s: the step after the push moves the cheetah slower than the calm run's.
+  assert.ok(pushed.rewards[2] < calm.rewards[2] - 1, `${pushed.rewards[2]} vs ${calm.rewards[2]}`);
 });
 
 test('the rewards the core saw equal one MjData stepped straight through with the same actions', () => {

@@ -2,10 +2,11 @@
 //! gymnasium's, the exact state copy behind every rollout, and independence of the thread count.
 #![cfg(feature = "mujoco")]
 
+use mpopi::disturb::Schedule;
 use mpopi::env::mujoco::native::MujocoEnv;
 use mpopi::env::mujoco::Robot;
 use mpopi::env::Environment;
-use mpopi::experiment::{run_trial, with_threads};
+use mpopi::experiment::{run_trial, run_trial_disturbed, with_threads};
 use mpopi::{Method, Planner, PlannerSettings};
 use serde_json::Value;
 use sha2::{Digest, Sha256};
@@ -123,6 +124,35 @@ fn every_sample_cost_is_the_sum_of_its_terms() {
         let mut terms = vec![0.0; env.cost_terms().len()];
         assert_eq!(a.step(&action).to_bits(), b.step_terms(&action, &mut terms).to_bits());
         assert_eq!(a.qpos(), b.qpos());
+    }
+}
+
+/// A push (`STEP:kick:VALUE`) changes the robot's velocities as documented, and a pushed run
+/// replays to the bit and differs from the unpushed one.
+#[test]
+fn a_push_shoves_the_robot_and_a_pushed_run_replays() {
+    for robot in Robot::ALL {
+        let mut env = MujocoEnv::new(robot).unwrap();
+        let before = env.qvel().to_vec();
+        env.kick(3.0);
+        let moved: Vec<(usize, f64)> = env
+            .qvel()
+            .iter()
+            .zip(&before)
+            .enumerate()
+            .filter(|(_, (a, b))| a != b)
+            .map(|(i, (a, b))| (i, a - b))
+            .collect();
+        assert_eq!(moved, robot.kick(3.0).to_vec(), "{}", robot.name());
+        let env = MujocoEnv::new(robot).unwrap().with_max_steps(4);
+        let mut settings = PlannerSettings::mujoco(Method::Mppi, robot.action_dim());
+        (settings.samples, settings.horizon) = (16, 6);
+        let push = Schedule::parse("2:kick:3").unwrap();
+        let pushed = run_trial_disturbed(&env, &settings, 5, 0, &push).unwrap();
+        let again = run_trial_disturbed(&env, &settings, 5, 0, &push).unwrap();
+        let calm = run_trial(&env, &settings, 5, 0).unwrap();
+        assert_eq!(pushed.digest, again.digest);
+        assert_ne!(pushed.digest, calm.digest, "{}: the push changed the run", robot.name());
     }
 }
 

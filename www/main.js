@@ -15,7 +15,7 @@ import { hitTest, nextPick, sampleFacts, spread, adaptation, essNote } from './i
 const SCENARIOS = [...MEASURED, ...MUJOCO_SCENARIOS];
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
 const SLOW_STEP_S = 0.5; // a side planning one step for longer than this says so in its HUD
-const PUSH_VALUE = 3; // the Push button's kick: 3 m/s sideways and 0.9 rad/s of yaw per car
+const PUSH_VALUE = 3; // the Push button's kick: per car 3 m/s sideways and 0.9 rad/s of yaw; HalfCheetah 3 m/s back, Ant sideways (see src/disturb.rs)
 
 const $ = (sel) => document.querySelector(sel);
 

@@ -160,6 +160,13 @@ impl Environment for MujocoWeb {
         self.robot.reward(self.before, self.last.reading, self.dt, action)
     }
 
+    /// qvel follows time and qpos in MuJoCo's integration state.
+    fn kick(&mut self, value: f64) {
+        for (i, dv) in self.robot.kick(value) {
+            self.state[1 + self.nq + i] += dv;
+        }
+    }
+
     fn cost_terms(&self) -> &'static [&'static str] {
         self.robot.cost_terms()
     }

@@ -112,6 +112,16 @@ impl Robot {
         }
     }
 
+    /// A push of size `value` as changes of qvel (index, added velocity): HalfCheetah is shoved
+    /// back by `value` m/s with 0.3·`value` rad/s of pitch; Ant sideways by `value` m/s with
+    /// 0.3·`value` rad/s of yaw, as a car is.
+    pub fn kick(self, value: f64) -> [(usize, f64); 2] {
+        match self {
+            Robot::HalfCheetah => [(0, -value), (2, 0.3 * value)],
+            Robot::Ant => [(1, value), (5, 0.3 * value)],
+        }
+    }
+
     /// Names of the terms one step's cost (−reward) splits into, for the page's sample card.
     pub fn cost_terms(self) -> &'static [&'static str] {
         match self {

@@ -175,6 +175,12 @@ impl Environment for MujocoEnv {
         r
     }
 
+    fn kick(&mut self, value: f64) {
+        for (i, dv) in self.robot.kick(value) {
+            self.data.qvel_mut()[i] += dv;
+        }
+    }
+
     fn cost_terms(&self) -> &'static [&'static str] {
         self.robot.cost_terms()
     }
