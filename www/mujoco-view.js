@@ -13,12 +13,28 @@ const LEAD = 0.32;     // the torso sits this far across a lane (the futures run
 const GROUND = '#3b3226';
 const TICK = '#8b949e';
 
+const VIEW_HEIGHT = 1.05; // least world height a lane shows above the ground (m)
+
 /** A lane's world → screen map: camera at world x `cx`, `s` px per metre, `top` and `bottom`
- *  px taken by the lane's labels. */
-function laneView(x0, y0, w, h, cx, s, top = 40, bottom = 44) {
-  const ground = y0 + top + (h - top - bottom) * 0.78;
+ *  px taken by the lane's labels; `cz` m raises the camera (the ground moves down by as much). */
+function laneView(x0, y0, w, h, cx, s, top = 40, bottom = 44, cz = 0) {
+  const ground = y0 + top + (h - top - bottom) * 0.78 + cz * s;
   const left = x0 + w * LEAD - cx * s;
   return { s, X: (x) => left + x * s, Y: (z) => ground - z * s, ground, x0, y0, w, h, cx };
+}
+
+/** How far the camera rises so the robot's highest point (from its geom poses) stays in view
+ *  with 0.1 m to spare, in a lane showing `visible` m above the ground (a jump or a flip). */
+export function cameraRise(side, visible) {
+  const g = side.info.geoms, b = side.bodies;
+  if (!g || !b || b.length < 12 * g.ngeom) return 0;
+  let top = 0;
+  for (let i = 0; i < g.ngeom; i++) {
+    if (g.type[i] === GEOM.PLANE) continue;
+    const reach = g.type[i] === GEOM.CAPSULE || g.type[i] === GEOM.CYLINDER ? Math.abs(b[12 * i + 3 + 8] * g.size[3 * i + 1]) : 0;
+    top = Math.max(top, b[12 * i + 2] + reach + g.size[3 * i]);
+  }
+  return Math.max(0, top - (visible - 0.1));
 }
 
 /** The torso's x (qpos[0] of both robots: HalfCheetah's rootx slide, Ant's free joint). */
@@ -160,10 +176,10 @@ export function drawMujocoScene(r, scene) {
   if (scene.multiples) { drawMultiples(r, scene.multiples, scene); return; }
   const n = Math.max(1, scene.sides.length);
   const ph = r.h / n;
-  const s = Math.min(r.w / VIEW_METRES, (0.78 * (ph - 84)) / 1.05);
+  const s = Math.min(r.w / VIEW_METRES, (0.78 * (ph - 84)) / VIEW_HEIGHT);
   scene.sides.forEach((side, i) => {
     const x0 = 0, y0 = i * ph;
-    const v = laneView(x0, y0, r.w, ph, torsoX(side), s);
+    const v = laneView(x0, y0, r.w, ph, torsoX(side), s, 40, 44, cameraRise(side, (0.78 * (ph - 84)) / s));
     ctx.save();
     ctx.beginPath(); ctx.rect(x0, y0, r.w, ph); ctx.clip();
     drawGround(ctx, v);
@@ -185,13 +201,13 @@ function drawMultiples(r, m, scene) {
   const cols = Math.ceil(Math.sqrt(n * r.w / Math.max(1, r.h) / 2)) || 1;
   const rows = Math.ceil(n / cols);
   const pw = (r.w - (cols + 1) * gap) / cols, ph = (r.h - head - (rows + 1) * gap) / rows;
-  const s = Math.min(pw / VIEW_METRES, (0.78 * (ph - 24 - 14)) / 1.05);
+  const s = Math.min(pw / VIEW_METRES, (0.78 * (ph - 24 - 14)) / VIEW_HEIGHT);
   ctx.fillStyle = THEME.text;
   ctx.font = '700 13px system-ui, sans-serif';
   ctx.fillText(r.fitText(`${side.name}: every AIS batch of step ${m.step} (samples by weight rank, elites bold, proposal mean dashed)`, r.w - 20), 10, 24);
   its.forEach((it, i) => {
     const x0 = gap + (i % cols) * (pw + gap), y0 = head + gap + Math.floor(i / cols) * (ph + gap);
-    const v = laneView(x0, y0, pw, ph, torsoX(side), s, 24, 14);
+    const v = laneView(x0, y0, pw, ph, torsoX(side), s, 24, 14, cameraRise(side, (0.78 * (ph - 38)) / s));
     const panel = { ...side, iteration: it, inspecting: true };
     ctx.save();
     ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();

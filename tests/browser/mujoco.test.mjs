@@ -92,4 +92,18 @@ test('HalfCheetah scenarios', async (t) => {
     assert.deepEqual(ant.errors, []);
     await ant.page.close();
   });
+
+  await t.test('the camera rises with a robot that leaves the lane upward, and only then', async () => {
+    const { page } = await openPage(context, 'scenario=half-cheetah-replay&paused=1');
+    const rise = await page.evaluate(async () => {
+      const { cameraRise } = await import('./mujoco-view.js');
+      // One sphere of radius 0.1 m, its centre at height z (a pose: position, then rotation).
+      const side = (z) => ({ info: { geoms: { ngeom: 1, type: [2], size: [0.1, 0, 0] } }, bodies: [0, 0, z, 1, 0, 0, 0, 1, 0, 0, 0, 1] });
+      return [cameraRise(side(0.5), 1.05), cameraRise(side(1.5), 1.05), cameraRise(side(1.5), 2)];
+    });
+    assert.equal(rise[0], 0);
+    assert.ok(Math.abs(rise[1] - (1.6 - 0.95)) < 1e-12, String(rise[1]));
+    assert.equal(rise[2], 0);
+    await page.close();
+  });
 });
