@@ -7,9 +7,17 @@ const FONT = '"Inter", "Segoe UI", system-ui, -apple-system, "Helvetica Neue", A
 // CSS sizes of the chart canvases, kept by a ResizeObserver (reading layout on every draw
 // would force a reflow after each DOM update).
 const sizes = new WeakMap();
+let resized = () => {};
 const observer = new ResizeObserver((entries) => {
   for (const e of entries) sizes.set(e.target, { width: e.contentRect.width, height: e.contentRect.height });
+  resized();
 });
+
+/** Calls `fn` whenever a chart's canvas changes size (e.g. a hidden tab is shown), so the page
+ *  redraws the charts at their new size even while paused. */
+export function onChartResize(fn) {
+  resized = fn;
+}
 
 function fit(canvas) {
   let r = sizes.get(canvas);

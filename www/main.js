@@ -4,7 +4,7 @@
 import init, * as wasm from './pkg/mpopi.js';
 import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, CONTROL_PERIOD_S, statIndex } from './protocol.js';
 import { SceneRenderer, THEME } from './render.js';
-import { lineChart, histogram, essBars, essScale, fmt } from './charts.js';
+import { lineChart, histogram, essBars, essScale, fmt, onChartResize } from './charts.js';
 import * as ui from './ui.js';
 import { SCENARIOS as MEASURED, DEFAULT_SCENARIO } from './scenarios.js';
 import { MUJOCO_SCENARIOS } from './scenarios-mujoco.js';
@@ -32,6 +32,7 @@ const app = {
   fps: 0,
   dirty: true,
   chartsDirty: true,
+  tab: 'explain', // the side column's tab (on a laptop 'numbers' shows the metrics there)
   show: { a: true, b: true },
   bootError: null,
   scenario: null,  // the preset the applied settings match (any seed), or null
@@ -436,9 +437,15 @@ function updateCli() {
   if ($('#cli').textContent !== text) $('#cli').textContent = text;
 }
 
+/** The laptop layout (761–1199 px), where the metrics are a tab ("Numbers") of the side column. */
+const LAPTOP = window.matchMedia('(min-width: 761px) and (max-width: 1199px)');
+
 function selectTab(name) {
+  if (name === 'numbers' && !LAPTOP.matches) name = 'explain'; // elsewhere the metrics always show
   for (const t of document.querySelectorAll('.tabs button')) t.setAttribute('aria-selected', String(t.dataset.tab === name));
   for (const p of ['explain', 'settings', 'experiment']) $(`#pane-${p}`).hidden = name !== p;
+  $('.layout').dataset.tab = name;
+  app.tab = name;
   if (name === 'experiment' && app.experiment) { app.experiment.describe(); app.experiment.render(); }
 }
 
@@ -817,6 +824,8 @@ function newSeed() {
 /** What the tour needs to know of the race, and what it may do to it. */
 const tourHooks = {
   scenarios: SCENARIOS,
+  /** Shows the tab that holds `el` (a stop outlining a chart on a laptop shows the Numbers). */
+  reveal(el) { if (el.closest('.metrics')) selectTab('numbers'); },
   at(sc) {
     const sides = Object.values(app.sides);
     return {
@@ -1208,6 +1217,10 @@ async function main() {
   renderer.setTrack(wasm.track_geometry());
 
   const params = new URLSearchParams(location.search);
+  // On a laptop the side column opens on the race's numbers; leaving that layout while they are
+  // shown brings the explanation back (the metrics then have their own column).
+  selectTab(LAPTOP.matches ? 'numbers' : 'explain');
+  LAPTOP.addEventListener('change', () => { if (!LAPTOP.matches && app.tab === 'numbers') selectTab('explain'); });
   ui.buildSettings($('#settings'), wasm.methods(), onFormChange);
   buildScenarioMenu();
   // A link names a scenario (or none: the default one when it sets no field). Every field of
@@ -1249,7 +1262,7 @@ async function main() {
     if (option('#sel-view', params.get('view'))) { app.view = params.get('view'); $('#sel-view').value = app.view; } else skip('view');
   }
   if (params.has('tab')) {
-    if (['explain', 'settings', 'experiment'].includes(params.get('tab'))) selectTab(params.get('tab')); else skip('tab');
+    if (['numbers', 'explain', 'settings', 'experiment'].includes(params.get('tab'))) selectTab(params.get('tab')); else skip('tab');
   }
   if (params.has('steps') && !/^[1-9][0-9]*$/.test(params.get('steps'))) skip('steps');
   const expN = params.has('exp') && /^[1-9][0-9]*$/.test(params.get('exp')) ? params.get('exp') : null;
@@ -1353,6 +1366,7 @@ async function main() {
   for (const b of document.querySelectorAll('.btn-lambda')) b.onclick = () => changeLive({ [b.dataset.side]: { lambda: '1000' } });
   $('#btn-live').onclick = () => changeLive(null);
   window.addEventListener('resize', () => { app.dirty = true; app.chartsDirty = true; });
+  onChartResize(() => { app.chartsDirty = true; });
   updatePending();
   requestAnimationFrame(loop);
 }

@@ -172,7 +172,10 @@ export class Tour {
   /** Brings what the stop outlines into view (a phone stacks the panels below the race): all of
    *  it, with room above for the card when that fits, else its top. */
   scrollToTargets(stop) {
-    const rs = stop.targets.map((sel) => document.querySelector(sel)).filter(Boolean).map((el) => el.getBoundingClientRect());
+    const els = stop.targets.map((sel) => document.querySelector(sel)).filter(Boolean);
+    // A target in a tab not shown (the laptop's Numbers) is shown first.
+    for (const el of els) if (!el.getClientRects().length && this.hooks.reveal) this.hooks.reveal(el);
+    const rs = els.map((el) => el.getBoundingClientRect());
     if (!rs.length) return;
     const top = Math.min(...rs.map((r) => r.top)), bottom = Math.max(...rs.map((r) => r.bottom)), H = window.innerHeight;
     if (top >= 0 && bottom <= H) return;

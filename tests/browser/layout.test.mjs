@@ -66,6 +66,26 @@ test('layouts: the race fits the first screen', async (t) => {
         const bottom = b.canvas.y + b.canvas.h;
         assert.ok(bottom <= b.metrics.y && bottom <= b.sidebar.y, 'the race comes before the panels');
       }
+      if (width > 760 && width < 1200) {
+        // A laptop: the side column's tabs are on the first screen, Numbers shown; "How it works"
+        // opens the explanation there (its first lines in view), and Numbers brings the metrics back.
+        assertInside(b, b.sidebar, 'the tabbed side column');
+        assertInside(b, { ...b.metrics, h: Math.min(b.metrics.h, 200) }, 'the numbers');
+        for (const tab of ['#tab-numbers', '#tab-explain', '#tab-settings', '#tab-experiment']) {
+          const r = await page.evaluate((sel) => { const e = document.querySelector(sel).getBoundingClientRect(); return { x: e.x, y: e.y, w: e.width, h: e.height }; }, tab);
+          assertInside(b, r, `the ${tab} tab`);
+        }
+        await page.click('#tab-explain');
+        const shown = await page.evaluate(() => {
+          const watch = document.querySelector('#scenario-watch').getBoundingClientRect();
+          return { metrics: document.querySelector('.metrics').getClientRects().length, watch: { x: watch.x, y: watch.y, w: watch.width, h: Math.min(watch.height, 60) } };
+        });
+        assert.equal(shown.metrics, 0, 'the explanation takes the numbers’ place');
+        assertInside(b, shown.watch, 'the explanation’s first lines');
+        await page.screenshot({ path: path.join(ARTIFACTS, `layout-${width}x${height}-explain.png`) });
+        await page.click('#tab-numbers');
+        assert.ok(await page.evaluate(() => document.querySelector('.metrics').getClientRects().length > 0), 'Numbers shows the metrics again');
+      }
       assert.deepEqual(errors, []);
       await page.close();
     });

@@ -99,4 +99,22 @@ test('the guided tour', async (t) => {
     assert.deepEqual(errors, []);
     await page.close();
   });
+
+  await t.test('on a laptop (1024×640) every outlined target is shown, the Numbers tab’s chart included', async () => {
+    const { page, errors } = await openPage(context, 'paused=1', { viewport: { width: 1024, height: 640 } });
+    await page.click('#tab-explain');
+    await page.click('#btn-tour');
+    for (let i = 0; i < STOPS.length; i++) {
+      await page.waitForFunction((i) => { const t = window.mpopi.tour(); return t.index === i && t.arrived; }, i, { timeout: 120000, polling: 100 });
+      const rings = await page.$$eval('.tour-ring', (rs) => rs.map((r) => { const b = r.getBoundingClientRect(); const el = document.querySelector(r.dataset.target); const e = el.getBoundingClientRect(); return { target: r.dataset.target, shown: el.getClientRects().length > 0, w: b.width, h: b.height, inside: b.left <= e.left && b.right >= e.right && b.top <= e.top && b.bottom >= e.bottom }; }));
+      for (const r of rings) assert.ok(r.shown && r.w > 10 && r.h > 10 && r.inside, `stop ${i + 1}: ${JSON.stringify(r)}`);
+      if (STOPS[i].targets.some((sel) => sel.includes('data-chart'))) {
+        assert.equal(await page.getAttribute('#tab-numbers', 'aria-selected'), 'true', 'the chart’s stop shows the Numbers tab');
+        await page.screenshot({ path: path.join(ARTIFACTS, `tour-stop-${i + 1}-1024x640.png`) });
+      }
+      await page.click('#tour-next');
+    }
+    assert.deepEqual(errors, []);
+    await page.close();
+  });
 });
