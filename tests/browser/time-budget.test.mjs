@@ -34,6 +34,23 @@ test('same time per step', async (t) => {
     assert.equal(url.searchParams.get('budget_ms'), '40');
   });
 
+  await t.test('a planner setting changed mid-race takes effect from the next step in this mode too', async () => {
+    await page.click('#tab-settings');
+    if (await page.isChecked('[data-key="lock"]').catch(() => false)) await page.uncheck('[data-key="lock"]');
+    await page.fill('[data-side="b"][data-key="samples"]', '70');
+    await page.click('#btn-live');
+    await waitStatus(page, () => /8:set:b\.samples=70/.test(new URL(location.href).searchParams.get('disturb') || ''));
+    for (let i = 9; i <= 11; i++) {
+      await page.click('#btn-step');
+      await waitStatus(page, (s, i) => s.a.steps === i && s.b.steps === i && !s.a.running && !s.b.running, i, 30000);
+    }
+    const now = await status(page);
+    assert.equal(now.b.samples, 70);
+    assert.equal(now.b.rollouts % 70, 0, `CE draws batches of the new K: ${now.b.rollouts}`);
+    assert.equal(now.b.timeBudgetMs, 40, 'still the same time per step');
+    assert.equal(now.a.samples, st.a.samples, 'A is untouched');
+  });
+
   await t.test('a bad time is explained beside its field', async () => {
     await page.click('#tab-settings');
     await page.fill('#f-budget_ms', '0');
