@@ -143,3 +143,15 @@ export function essNote(it, lambda) {
   const gap = w2 > 0 ? `${fmt(lambda * Math.log(w1 / w2), 1)}` : `over ${fmt(87 * lambda, 0)}`;
   return `ESS ≈ 1 of ${it.samples}: the runner-up costs ${gap} more than the best; at λ = ${lambda} that leaves it ${share} of the best one's weight, so one sample makes the plan.`;
 }
+
+/** A larger λ to try where ESS ≈ 1: ten times the cost gap between the best two samples (so
+ *  the runner-up keeps e^(−0.1) of the best one's weight), rounded up to one significant digit; the
+ *  gap scales with the world (thousands for the cars, a few units for HalfCheetah). */
+export function largerLambda(it, lambda) {
+  let w1 = 0, w2 = 0;
+  for (const w of it.weights || []) { if (w > w1) { w2 = w1; w1 = w; } else if (w > w2) w2 = w; }
+  const gap = w1 > 0 && w2 > 0 ? lambda * Math.log(w1 / w2) : 87 * lambda;
+  const want = Math.max(10 * gap, 2 * lambda);
+  const p = 10 ** Math.floor(Math.log10(want));
+  return Number((Math.ceil(want / p - 1e-9) * p).toPrecision(1));
+}

@@ -10,7 +10,7 @@ import { SCENARIOS as MEASURED, DEFAULT_SCENARIO } from './scenarios.js';
 import { MUJOCO_SCENARIOS } from './scenarios-mujoco.js';
 import { Experiment } from './experiment.js';
 import { Tour } from './tour.js';
-import { hitTest, nextPick, sampleFacts, spread, adaptation, essNote } from './inspect.js';
+import { hitTest, nextPick, sampleFacts, spread, adaptation, essNote, largerLambda } from './inspect.js';
 
 const SCENARIOS = [...MEASURED, ...MUJOCO_SCENARIOS];
 const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
@@ -729,6 +729,10 @@ function drawInspector() {
     const noteEl = box.querySelector('.ess-note');
     noteEl.hidden = !note;
     if (note && noteEl.firstChild.textContent !== note) noteEl.firstChild.textContent = note;
+    if (note) {
+      const btn = noteEl.querySelector('.btn-lambda'), v = String(largerLambda(shown.it, side.info.settings.lambda));
+      if (btn.dataset.lambda !== v) { btn.dataset.lambda = v; btn.textContent = `Try λ = ${v} from the next step`; }
+    }
     const cmp = document.querySelector(`.btn-compare[data-side="${id}"]`);
     const other = id === 'a' ? 'b' : 'a';
     cmp.disabled = !inspecting() || !side.inspection || !app.sides[other].info;
@@ -1363,7 +1367,7 @@ async function main() {
   $('#sample-worse').onclick = () => movePick(1);
   $('#sample-close').onclick = () => { app.pick = null; app.dirty = true; };
   for (const b of document.querySelectorAll('.btn-compare')) b.onclick = () => toggleCompare(b.dataset.side);
-  for (const b of document.querySelectorAll('.btn-lambda')) b.onclick = () => changeLive({ [b.dataset.side]: { lambda: '1000' } });
+  for (const b of document.querySelectorAll('.btn-lambda')) b.onclick = () => changeLive({ [b.dataset.side]: { lambda: b.dataset.lambda } });
   $('#btn-live').onclick = () => changeLive(null);
   window.addEventListener('resize', () => { app.dirty = true; app.chartsDirty = true; });
   onChartResize(() => { app.chartsDirty = true; });

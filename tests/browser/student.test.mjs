@@ -160,14 +160,20 @@ test('the adaptation view and the ESS ≈ 1 note with its larger λ', async (t) 
   const note = page.locator('.insp[data-side="b"] .ess-note');
   assert.ok(await note.isVisible(), 'λ = 10 against costs of thousands: ESS ≈ 1 is explained');
   assert.match(await note.textContent(), /ESS ≈ 1 of 100: the runner-up costs .* λ = 10/);
+  // The λ offered is ten times the best two samples' cost gap, rounded up to one digit.
+  const offer = await note.locator('button').textContent();
+  const lambda = Number(offer.match(/λ = (\d+)/)[1]);
+  assert.match(String(lambda), /^[1-9]0*$/, offer);
+  const gap = Number((await note.textContent()).match(/the runner-up costs ([\d.]+) more/)[1]);
+  assert.ok(lambda >= 10 * gap * 0.99 && lambda <= 20 * gap * 1.01, `λ ${lambda} for a gap of ${gap}`);
   await note.locator('button').click();
-  await waitStatus(page, () => new URL(location.href).searchParams.get('disturb') === '5:set:b.lambda=1000');
+  await waitStatus(page, (_, v) => new URL(location.href).searchParams.get('disturb') === `5:set:b.lambda=${v}`, lambda);
   await stepTo(page, 7);
   const st = await status(page);
-  assert.equal(st.b.lambda, 1000);
+  assert.equal(st.b.lambda, lambda);
   assert.equal(st.a.lambda, 10);
-  assert.ok(st.b.ess > 1.5, `ESS ${st.b.ess} with λ = 1000`);
-  assert.match(await page.textContent('#cli'), /--planner ce .*--disturb 5:set:lambda=1000/);
+  assert.ok(st.b.ess > 1.5, `ESS ${st.b.ess} with λ = ${lambda}`);
+  assert.match(await page.textContent('#cli'), new RegExp(`--planner ce .*--disturb 5:set:lambda=${lambda}`));
   assert.doesNotMatch((await page.textContent('#cli')).split('\n').find((l) => l.includes('--planner mppi')), /--disturb/);
   assert.deepEqual(errors, []);
 });
