@@ -427,7 +427,8 @@ fn list_presets() -> Result<(), String> {
         let hours: f64 = cells.iter().map(|c| c.trial_cost() * c.trials as f64).sum::<f64>() / 3600.0;
         println!("{name:<19} {:>6} {trials:>7} {hours:>11.1}  {description}", cells.len());
     }
-    println!("(≤ 1-core h: the resource guard's estimate with every trial running to its cap; trials that finish or fail early take less; MuJoCo cells from measured µs per mj_step. (mujoco): this build lacks the feature. Measured times: docs/sweeps.md.)");
+    let missing = if cfg!(feature = "mujoco") { "" } else { " (mujoco): this build lacks the feature." };
+    println!("(≤ 1-core h: the resource guard's estimate with every trial running to its cap; trials that finish or fail early take less; MuJoCo cells from measured µs per mj_step.{missing} Measured times: docs/sweeps.md.)");
     Ok(())
 }
 
