@@ -76,6 +76,7 @@ export class Tour {
     this.arrived = false;
     this.rings = [];
     this.timer = null;
+    this.following = false; // a requestAnimationFrame loop keeps placing the rings
     els.button.onclick = () => (this.active ? null : this.started ? this.resume() : this.start());
     els.back.onclick = () => this.go(this.index - 1);
     els.next.onclick = () => (this.index + 1 < STOPS.length ? this.go(this.index + 1) : this.finish());
@@ -104,6 +105,12 @@ export class Tour {
     clearInterval(this.timer);
     this.timer = setInterval(() => this.tick(), 100);
     this.tick();
+    // The rings follow their targets every frame (the panels' text can move them after arrival).
+    if (!this.following) {
+      this.following = true;
+      const follow = () => { if (!this.active) { this.following = false; return; } this.place(); requestAnimationFrame(follow); };
+      requestAnimationFrame(follow);
+    }
   }
 
   tick() {

@@ -46,7 +46,9 @@ test('the guided tour', async (t) => {
       assert.equal(st.multiples, stop.view.multiples);
       const tr = await tour(page);
       assert.deepEqual(tr.targets, stop.targets);
-      // Each target is outlined by a visible ring around it.
+      // Each target is outlined by a visible ring around it (the rings follow their targets
+      // frame by frame, so give a panel's late text a few frames to settle).
+      await page.waitForFunction(() => [...document.querySelectorAll('.tour-ring')].every((r) => { const b = r.getBoundingClientRect(); const e = document.querySelector(r.dataset.target).getBoundingClientRect(); return b.left <= e.left && b.right >= e.right && b.top <= e.top && b.bottom >= e.bottom; }), null, { timeout: 3000, polling: 'raf' }).catch(() => {});
       const rings = await page.$$eval('.tour-ring', (rs) => rs.map((r) => { const b = r.getBoundingClientRect(); const el = document.querySelector(r.dataset.target).getBoundingClientRect(); return { w: b.width, h: b.height, inside: b.left <= el.left && b.right >= el.right && b.top <= el.top && b.bottom >= el.bottom, hidden: r.hidden }; }));
       assert.equal(rings.length, stop.targets.length);
       for (const r of rings) assert.ok(r.w > 10 && r.h > 10 && r.inside && !r.hidden, JSON.stringify(r));
@@ -106,6 +108,7 @@ test('the guided tour', async (t) => {
     await page.click('#btn-tour');
     for (let i = 0; i < STOPS.length; i++) {
       await page.waitForFunction((i) => { const t = window.mpopi.tour(); return t.index === i && t.arrived; }, i, { timeout: 120000, polling: 100 });
+      await frames(page, 3);
       const rings = await page.$$eval('.tour-ring', (rs) => rs.map((r) => { const b = r.getBoundingClientRect(); const el = document.querySelector(r.dataset.target); const e = el.getBoundingClientRect(); return { target: r.dataset.target, shown: el.getClientRects().length > 0, w: b.width, h: b.height, inside: b.left <= e.left && b.right >= e.right && b.top <= e.top && b.bottom >= e.bottom }; }));
       for (const r of rings) assert.ok(r.shown && r.w > 10 && r.h > 10 && r.inside, `stop ${i + 1}: ${JSON.stringify(r)}`);
       if (STOPS[i].targets.some((sel) => sel.includes('data-chart'))) {
