@@ -82,19 +82,22 @@ fn is_mujoco(line: &Value) -> bool {
 
 /// The cheapest MuJoCo trial line of each Table II sweep replays to its digest.
 #[cfg(feature = "mujoco")]
+/// The cheapest committed MuJoCo line of all (by recorded wall time: a HalfCheetah trial at 250
+/// samples, about a minute and a half here); an Ant trial costs 7× as much, so Ant's physics is
+/// checked by the gymnasium fixture in `tests/mujoco.rs`, not by replaying a whole committed trial.
 #[test]
 fn committed_mujoco_lines_replay_to_their_digests() {
-    let mut checked = 0;
-    for (sweep, lines) in sweeps().into_iter().filter(|(_, lines)| is_mujoco(&lines[0])) {
-        let line = lines
-            .iter()
-            .min_by(|a, b| a["wall_seconds"].as_f64().unwrap().total_cmp(&b["wall_seconds"].as_f64().unwrap()))
-            .unwrap();
-        let got = format!("{:016x}", replay(line).digest);
-        assert_eq!(got, line["digest"].as_str().unwrap(), "{sweep}: {} trial {}", line["cell"], line["trial"]);
-        checked += 1;
-    }
-    assert!(checked >= 1, "no MuJoCo sweep under results/");
+    let lines: Vec<(String, Value)> = sweeps()
+        .into_iter()
+        .filter(|(_, lines)| is_mujoco(&lines[0]))
+        .flat_map(|(sweep, lines)| lines.into_iter().map(move |l| (sweep.clone(), l)))
+        .collect();
+    let (sweep, line) = lines
+        .iter()
+        .min_by(|a, b| a.1["wall_seconds"].as_f64().unwrap().total_cmp(&b.1["wall_seconds"].as_f64().unwrap()))
+        .expect("no MuJoCo sweep under results/");
+    let got = format!("{:016x}", replay(line).digest);
+    assert_eq!(got, line["digest"].as_str().unwrap(), "{sweep}: {} trial {}", line["cell"], line["trial"]);
 }
 
 #[test]
