@@ -125,7 +125,6 @@ export class Tour {
         this.render();
       }
     }
-    this.place();
   }
 
   /** Leaves the tour; the race, its step and the inspector stay as they are. */
