@@ -98,3 +98,9 @@ export function canvasStats(page, colours = {}) {
 
 /** Waits for a couple of animation frames (so the canvas shows the latest state). */
 export const frames = (page, n = 3) => page.evaluate((n) => new Promise((r) => { let k = 0; const f = () => (++k >= n ? r() : requestAnimationFrame(f)); requestAnimationFrame(f); }), n);
+
+/** The sample card once the page has drawn the pick (`window.mpopi.card()` no longer null). */
+export async function pickedCard(page, timeout = 10000) {
+  await page.waitForFunction(() => window.mpopi.card() !== null, null, { timeout });
+  return page.evaluate(() => window.mpopi.card());
+}

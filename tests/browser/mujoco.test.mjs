@@ -5,7 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import path from 'node:path';
-import { ARTIFACTS, openBrowser, openPage, waitStatus, frames, canvasStats } from './helpers.mjs';
+import { ARTIFACTS, openBrowser, openPage, waitStatus, frames, canvasStats, pickedCard } from './helpers.mjs';
 
 const RANKS = { green: '#1a9850', red: '#d73027' };
 
@@ -36,8 +36,7 @@ test('HalfCheetah scenarios', async (t) => {
     assert.ok(Number.isFinite(st.a.totalReward) && Number.isFinite(st.b.totalReward));
     // The sample card splits a HalfCheetah sample's cost into its own terms, which sum to it.
     await page.keyboard.press(']');
-    await page.waitForFunction(() => window.mpopi.card() !== null, null, { timeout: 20000 });
-    const card = await page.evaluate(() => window.mpopi.card());
+    const card = await pickedCard(page, 20000);
     assert.deepEqual(card.terms.map(([n]) => n), ['forward speed', 'control']);
     const sum = card.terms.reduce((x, [, v]) => x + v, 0);
     assert.ok(Math.abs(sum - card.total) <= 1e-9 * Math.max(1, Math.abs(card.total)), `${sum} vs ${card.total}`);

@@ -9,7 +9,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { ARTIFACTS, ROOT, openBrowser, openPage, status, waitStatus, frames } from './helpers.mjs';
+import { ARTIFACTS, ROOT, openBrowser, openPage, status, waitStatus, frames, pickedCard } from './helpers.mjs';
 
 const ONE = 'env=car-racing&cars=1&seed=3&a.method=mppi&a.samples=300&b.method=ce&b.samples=100&b.ais_iterations=3';
 const SIZES = [[1280, 720], [1024, 640], [390, 844]];
@@ -20,12 +20,6 @@ async function stepTo(page, n) {
     await page.click('#btn-step');
     await waitStatus(page, (s, i) => s.a.steps === i && s.b.steps === i && !s.a.running && !s.b.running, i);
   }
-}
-
-/** The sample card once the page has drawn the pick (it follows the pick at the next frame). */
-async function pickedCard(page) {
-  await page.waitForFunction(() => window.mpopi.card() !== null, null, { timeout: 10000 });
-  return page.evaluate(() => window.mpopi.card());
 }
 
 const inspected = (page) => waitStatus(page, (s) => s.inspecting && s.a.steps === s.b.steps && !s.a.running && !s.b.running
