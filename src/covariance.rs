@@ -125,7 +125,12 @@ pub fn shrinkage(estimator: CovEstimator, samples: &DMatrix<f64>) -> f64 {
     let xc = centred(samples);
     let diag: Vec<f64> = (0..p).map(|i| xc.column(i).iter().map(|x| x * x).sum::<f64>() / mf).collect();
     // Σ_{i<j} (of squared pairwise means) and Σ_{i<j} mean_k y_ki² y_kj² for the rows y of `data`.
+    // Every sum over k runs in k order from zero, as nalgebra's row `dot` and `iter().sum()` add
+    // (only the sign of a zero sum could differ, and it is squared), so the bits are those of the
+    // plain row-by-row form; the dot products of row a with rows b..b+W are formed together, from
+    // the W consecutive elements of each column, so their independent chains of additions overlap.
     let pair_sums = |data: &DMatrix<f64>| {
+        let (xs, len) = (data.as_slice(), data.ncols());
         let (mut gram_sq, mut fourth) = (0.0, 0.0);
         for a in 0..m {
             let ra = data.row(a);
@@ -133,10 +138,10 @@ pub fn shrinkage(estimator: CovEstimator, samples: &DMatrix<f64>) -> f64 {
             let quad: f64 = ra.iter().map(|v| v * v * v * v).sum();
             fourth += (sq * sq - quad) / 2.0;
             gram_sq += sq * sq;
-            for b in a + 1..m {
-                let g = ra.dot(&data.row(b));
-                gram_sq += 2.0 * g * g;
-            }
+            let mut b = a + 1;
+            b = dots_with::<8>(xs, m, len, a, b, &mut gram_sq);
+            b = dots_with::<4>(xs, m, len, a, b, &mut gram_sq);
+            dots_with::<1>(xs, m, len, a, b, &mut gram_sq);
         }
         (gram_sq / (mf * mf), fourth / mf)
     };
@@ -348,6 +353,27 @@ fn scatter(xc: &DMatrix<f64>) -> DMatrix<f64> {
         }
     }
     s
+}
+
+/// For column-major `xs` (m rows, `len` columns), adds 2·g² to `gram_sq` for the dot products g
+/// of row `a` with rows b, b+1, … in groups of `W` while a whole group fits (in b order, each
+/// sum in column order); returns the first row not done.
+fn dots_with<const W: usize>(xs: &[f64], m: usize, len: usize, a: usize, mut b: usize, gram_sq: &mut f64) -> usize {
+    while b + W <= m {
+        let mut g = [0.0f64; W];
+        for k in 0..len {
+            let x = xs[k * m + a];
+            let rows: &[f64; W] = xs[k * m + b..k * m + b + W].try_into().expect("W elements");
+            for (g, r) in g.iter_mut().zip(rows) {
+                *g += x * r;
+            }
+        }
+        for g in g {
+            *gram_sq += 2.0 * g * g;
+        }
+        b += W;
+    }
+    b
 }
 
 /// Σ_k a_k b_k.

@@ -717,3 +717,52 @@ fn fast_shrinkage_equals_the_estimators_intensity() {
         }
     }
 }
+
+/// The fast intensity's pairwise sums are formed several dot products at a time; they must give
+/// the bits of the plain form (each row's dot with every later row, one by one, in order), which
+/// is what every committed CE digest was made with. Here that plain form is written out for the
+/// Ledoit–Wolf intensity, and m runs over sizes that use every group width (8, 4 and single).
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn fast_shrinkage_has_the_bits_of_the_plain_pairwise_sums() {
+    use mpopi::covariance::shrinkage;
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for (m, p) in [(3, 7), (5, 3), (9, 40), (13, 17), (30, 100), (31, 64)] {
+        let mut x = DMatrix::from_fn(m, p, |_, _| next());
+        for r in 0..m {
+            x[(r, 1)] = 0.7 * x[(r, 0)] + 0.3 * x[(r, 1)];
+        }
+        let mf = m as f64;
+        let mut xc = x.clone();
+        for mut col in xc.column_iter_mut() {
+            let mean = col.iter().sum::<f64>() / mf;
+            col.iter_mut().for_each(|v| *v -= mean);
+        }
+        let (mut gram_sq, mut fourth) = (0.0, 0.0);
+        for a in 0..m {
+            let ra = xc.row(a);
+            let sq: f64 = ra.iter().map(|v| v * v).sum();
+            let quad: f64 = ra.iter().map(|v| v * v * v * v).sum();
+            fourth += (sq * sq - quad) / 2.0;
+            gram_sq += sq * sq;
+            for b in a + 1..m {
+                let g = ra.dot(&xc.row(b));
+                gram_sq += 2.0 * g * g;
+            }
+        }
+        let (frob_sq, fourth) = (gram_sq / (mf * mf), fourth / mf);
+        let diag_sq: f64 = (0..p).map(|i| (xc.column(i).iter().map(|v| v * v).sum::<f64>() / mf).powi(2)).sum();
+        let off_sq = (frob_sq - diag_sq) / 2.0;
+        let r = (fourth - off_sq) / (mf * off_sq);
+        let plain = if off_sq > 0.0 && r > 0.0 { r.min(1.0) } else { 0.0 };
+        let fast = shrinkage(CovEstimator::Lw, &x);
+        assert!(plain > 0.0 && plain < 1.0, "m={m} p={p}: λ* = {plain} is clamped, so it would hide the sums");
+        assert_eq!(fast.to_bits(), plain.to_bits(), "m={m} p={p}: {fast:e} vs {plain:e}");
+    }
+}
