@@ -3,7 +3,7 @@
 use crate::{bench, output, rollout};
 use clap::{Args, CommandFactory, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use mpopi::experiment::{Summary, TrialResult};
+use mpopi::experiment::{with_threads, Summary, TrialResult};
 use mpopi::sweep::{self, CellSpec, Job, LineWriter, Selection, Shard, Spec};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -293,13 +293,15 @@ fn run(a: RunArgs) -> Result<(), String> {
     if a.trials == 0 {
         return Err("--trials must be at least 1".into());
     }
-    let cell = a.cell().build(a.trials)?;
+    let threads = a.threads.unwrap_or_else(cores);
+    // Built on the run's threads: the first car world builds the track's grid on the current pool.
+    let cell = with_threads(threads, || a.cell().build(a.trials))?;
     let jobs: Vec<Job> = (0..a.trials).map(|trial| Job { cell: 0, trial }).collect();
     let bar = progress_bar(jobs.len() as u64, a.json);
     bar.set_message(format!("{} in {}", cell.settings.method.label(), cell.world.name()));
     let results: Mutex<Vec<TrialResult>> = Mutex::new(Vec::new());
     let cells = [cell];
-    sweep::run_jobs(a.seed, &cells, &jobs, a.threads.unwrap_or_else(cores), &|_, r, _| {
+    sweep::run_jobs(a.seed, &cells, &jobs, threads, &|_, r, _| {
         results.lock().expect("no trial panics holding it").push(r);
         bar.inc(1);
         Ok(())
@@ -361,7 +363,8 @@ fn sweep(a: SweepArgs) -> Result<(), String> {
         mpopi::Method::parse(p).map_err(|e| format!("--planners: {e}"))?;
     }
     let selection = Selection { planners: a.planners.clone(), effective: a.effective.clone(), max_trials: a.trials };
-    let cells = spec.cells(&selection)?;
+    let threads = a.threads.unwrap_or_else(cores);
+    let cells = with_threads(threads, || spec.cells(&selection))?;
     let shard = a.shard.unwrap_or(Shard::ALL);
     let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&spec.name));
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
@@ -385,7 +388,6 @@ fn sweep(a: SweepArgs) -> Result<(), String> {
     let bar = progress_bar(1000, a.quiet || a.json);
     let done = Mutex::new((0usize, 0.0f64));
     let t0 = Instant::now();
-    let threads = a.threads.unwrap_or_else(cores);
     sweep::run_jobs(spec.seed, &cells, &todo, threads, &|cell, r, wall| {
         let line = cell.trial_record(&spec.name, &r, wall);
         writer.write(&line)?;

@@ -203,9 +203,9 @@ impl Track {
 
     /// Fills the candidate grid. For a cell with centre c and half-diagonal h, the nearest segment
     /// s* of any point q in the cell satisfies dist(c, s*) ≤ min_s dist(c, s) + 2h, so those
-    /// segments are the candidates (plus a tiny slack for rounding). Built in two levels: blocks
-    /// of `BLOCK`×`BLOCK` cells get candidates by brute force, and each cell filters its block's
-    /// list (a superset: for a cell inside a block the cell's bound implies the block's).
+    /// segments are the candidates (plus a tiny slack for rounding). Built in levels: blocks of
+    /// `BLOCK`×`BLOCK` cells get candidates ([`Track::block_lists`]), and each cell filters its
+    /// block's list (a superset: for a cell inside a block the cell's bound implies the block's).
     fn build_grid(&mut self) {
         let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
         for p in &self.centre {
@@ -221,48 +221,102 @@ impl Track {
         self.gy0 = y0 - GRID_MARGIN;
         self.nx = nbx * BLOCK;
         self.ny = nby * BLOCK;
-        let cand =
-            |dist: &mut Vec<(f64, u16)>, from: &mut dyn Iterator<Item = u16>, cx: f64, cy: f64, half_diag: f64| {
-                dist.clear();
-                let mut best = f64::MAX;
-                for k in from {
-                    let d = self.segments[k as usize].dist2(cx, cy).0.sqrt();
-                    best = best.min(d);
-                    dist.push((d, k));
-                }
-                let bound = best + 2.0 * half_diag + 1e-9 * (1.0 + best);
-                dist.retain(|&(d, _)| d <= bound);
-            };
-        let mut block_lists: Vec<Vec<u16>> = Vec::with_capacity(nbx * nby);
-        let mut scratch = Vec::with_capacity(self.segments.len());
-        let block_half_diag = 0.5 * bsize * core::f64::consts::SQRT_2;
-        for bj in 0..nby {
-            for bi in 0..nbx {
-                let cx = self.gx0 + (bi as f64 + 0.5) * bsize;
-                let cy = self.gy0 + (bj as f64 + 0.5) * bsize;
-                let mut all = 0..self.segments.len() as u16;
-                cand(&mut scratch, &mut all, cx, cy, block_half_diag);
-                block_lists.push(scratch.iter().map(|&(_, k)| k).collect());
-            }
-        }
+        let block_lists = self.block_lists(nbx, nby);
         let half_diag = 0.5 * CELL * core::f64::consts::SQRT_2;
-        let mut narrowed = Vec::new();
-        let mut starts = Vec::with_capacity(self.nx * self.ny + 1);
-        let mut segs: Vec<u16> = Vec::new();
-        for j in 0..self.ny {
+        // One row of cells: each cell's candidate count and the candidates, in cell order.
+        let row = |j: usize| {
+            let (mut scratch, mut narrowed) = (Vec::new(), Vec::new());
+            let (mut counts, mut segs) = (Vec::with_capacity(self.nx), Vec::<u16>::new());
             for i in 0..self.nx {
-                starts.push(segs.len() as u32);
                 let cx = self.gx0 + (i as f64 + 0.5) * CELL;
                 let cy = self.gy0 + (j as f64 + 0.5) * CELL;
                 let block = &block_lists[(j / BLOCK) * nbx + i / BLOCK];
-                cand(&mut scratch, &mut block.iter().copied(), cx, cy, half_diag);
+                self.candidates(&mut scratch, block.iter().copied(), cx, cy, half_diag);
                 self.refine(&mut scratch, &mut narrowed, cx, cy);
+                counts.push(scratch.len() as u32);
                 segs.extend(scratch.iter().map(|&(_, k)| k));
             }
+            (counts, segs)
+        };
+        // Natively the rows are built in parallel on the current pool (each cell's list depends on
+        // that cell only, so the grid is the same on any number of threads).
+        #[cfg(not(target_arch = "wasm32"))]
+        let rows: Vec<(Vec<u32>, Vec<u16>)> = {
+            use rayon::prelude::*;
+            (0..self.ny).into_par_iter().map(row).collect()
+        };
+        #[cfg(target_arch = "wasm32")]
+        let rows: Vec<(Vec<u32>, Vec<u16>)> = (0..self.ny).map(row).collect();
+        let mut starts = Vec::with_capacity(self.nx * self.ny + 1);
+        let mut segs: Vec<u16> = Vec::with_capacity(rows.iter().map(|r| r.1.len()).sum());
+        for (counts, row_segs) in rows {
+            let mut at = segs.len() as u32;
+            for c in counts {
+                starts.push(at);
+                at += c;
+            }
+            segs.extend_from_slice(&row_segs);
         }
         starts.push(segs.len() as u32);
         self.cell_start = starts;
         self.cell_segs = segs;
+    }
+
+    /// Keeps in `dist` the segments of `from` (in its order) that can be nearest to some point of
+    /// the square with centre (cx, cy) and half-diagonal `half_diag`, with their distance to the
+    /// centre: those within min distance + 2·half_diag (plus a tiny slack for rounding).
+    fn candidates(
+        &self,
+        dist: &mut Vec<(f64, u16)>,
+        from: impl Iterator<Item = u16>,
+        cx: f64,
+        cy: f64,
+        half_diag: f64,
+    ) {
+        dist.clear();
+        let mut best = f64::MAX;
+        for k in from {
+            let d = self.segments[k as usize].dist2(cx, cy).0.sqrt();
+            best = best.min(d);
+            dist.push((d, k));
+        }
+        let bound = best + 2.0 * half_diag + 1e-9 * (1.0 + best);
+        dist.retain(|&(d, _)| d <= bound);
+    }
+
+    /// The candidate lists of the `nbx`×`nby` blocks, row by row. Each block filters the list of
+    /// its superblock (`SUPER`×`SUPER` blocks, by brute force, with 1 mm more slack than the test
+    /// needs), which holds every segment of the block's own list; as the superblock's list also
+    /// holds the block centre's nearest segment, the filter keeps exactly the brute-force list
+    /// (`tests::block_lists_equal_brute_force`) at about a tenth of its cost.
+    fn block_lists(&self, nbx: usize, nby: usize) -> Vec<Vec<u16>> {
+        const SUPER: usize = 4;
+        let bsize = CELL * BLOCK as f64;
+        let ssize = bsize * SUPER as f64;
+        let super_half_diag = 0.5 * ssize * core::f64::consts::SQRT_2 + 1e-3;
+        let nsx = nbx.div_ceil(SUPER);
+        let mut scratch = Vec::with_capacity(self.segments.len());
+        let mut supers: Vec<Vec<u16>> = Vec::with_capacity(nsx * nby.div_ceil(SUPER));
+        for sj in 0..nby.div_ceil(SUPER) {
+            for si in 0..nsx {
+                let cx = self.gx0 + (si as f64 + 0.5) * ssize;
+                let cy = self.gy0 + (sj as f64 + 0.5) * ssize;
+                self.candidates(&mut scratch, 0..self.segments.len() as u16, cx, cy, super_half_diag);
+                supers.push(scratch.iter().map(|&(_, k)| k).collect());
+            }
+        }
+        let block_half_diag = 0.5 * bsize * core::f64::consts::SQRT_2;
+        let mut lists = Vec::with_capacity(nbx * nby);
+        for bj in 0..nby {
+            for bi in 0..nbx {
+                let cx = self.gx0 + (bi as f64 + 0.5) * bsize;
+                let cy = self.gy0 + (bj as f64 + 0.5) * bsize;
+                let from = supers[(bj / SUPER) * nsx + bi / SUPER].iter().copied();
+                self.candidates(&mut scratch, from, cx, cy, block_half_diag);
+                lists.push(scratch.iter().map(|&(_, k)| k).collect());
+            }
+        }
+        lists
     }
 
     /// Narrows a cell's candidates (`list`, in increasing segment order) by splitting the cell
@@ -567,5 +621,45 @@ impl Track {
 impl Default for Track {
     fn default() -> Self {
         Track::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The grid built on one thread is the grid built on two.
+    #[test]
+    fn grid_does_not_depend_on_threads() {
+        let on = |n| crate::experiment::with_threads(n, Track::new);
+        let (one, two) = (on(1), on(2));
+        assert_eq!(one.cell_start, two.cell_start);
+        assert_eq!(one.cell_segs, two.cell_segs);
+        assert_eq!(one.cell_start.len(), one.nx * one.ny + 1);
+        assert_eq!(*one.cell_start.last().unwrap() as usize, one.cell_segs.len());
+    }
+
+    /// Every block's list from its superblock is the list a scan of all segments gives.
+    #[test]
+    fn block_lists_equal_brute_force() {
+        let track = Track::new();
+        let (nbx, nby) = (track.nx / BLOCK, track.ny / BLOCK);
+        let bsize = CELL * BLOCK as f64;
+        let half_diag = 0.5 * bsize * core::f64::consts::SQRT_2;
+        let lists = track.block_lists(nbx, nby);
+        assert_eq!(lists.len(), nbx * nby);
+        let mut scratch = Vec::new();
+        let mut nonempty = 0;
+        for bj in 0..nby {
+            for bi in 0..nbx {
+                let cx = track.gx0 + (bi as f64 + 0.5) * bsize;
+                let cy = track.gy0 + (bj as f64 + 0.5) * bsize;
+                track.candidates(&mut scratch, 0..track.segments.len() as u16, cx, cy, half_diag);
+                let brute: Vec<u16> = scratch.iter().map(|&(_, k)| k).collect();
+                assert_eq!(lists[bj * nbx + bi], brute, "block ({bi}, {bj})");
+                nonempty += usize::from(!brute.is_empty());
+            }
+        }
+        assert_eq!(nonempty, nbx * nby, "every block has a nearest segment");
     }
 }
