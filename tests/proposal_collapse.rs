@@ -1,0 +1,72 @@
+//! Why μΣ-AIS and PMC fail Table I's K = 150 splits with four cars (docs/results.md): at the
+//! reference's λ_ais = 20 the four cars' costs spread over hundreds, so the first batch's AIS
+//! weights put nearly all their mass on one sample (ESS ≈ 1). μΣ-AIS's weighted covariance and
+//! PMC's resampled one are then about zero (plus the 1e-8 jitter): every later batch is copies of
+//! that one sequence. CE (elites with shrinkage) and μ-AIS (the mean only) keep exploring.
+//! `cargo test --release --test proposal_collapse -- --nocapture` prints the figures.
+
+use mpopi::env::car::CarRacing;
+use mpopi::env::Environment;
+use mpopi::{Method, Planner, PlannerSettings};
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test;
+
+/// Per batch of the first control step from the 4-car start (seed 1): the ESS of the AIS weights
+/// exp(−(S_k − min S)/λ_ais), and the drawn controls' spread (the mean over the m·T entries of
+/// the standard deviation across the K samples).
+fn first_step(method: Method, samples: usize, iterations: usize) -> Vec<(f64, f64)> {
+    let mut env = CarRacing::new(4).unwrap();
+    env.reset(1);
+    let settings = PlannerSettings { samples, ais_iterations: iterations, ..PlannerSettings::car_racing(method, 4) };
+    let lambda_ais = settings.lambda_ais;
+    let mut planner = Planner::new(&env, settings, 1).unwrap();
+    planner.set_recording(true);
+    planner.plan(&env);
+    let record = planner.record().unwrap();
+    let n = record.horizon * env.action_dim();
+    record
+        .iterations
+        .iter()
+        .map(|it| {
+            let min = it.costs.iter().copied().fold(f64::INFINITY, f64::min);
+            let w: Vec<f64> = it.costs.iter().map(|c| (-(c - min) / lambda_ais).exp()).collect();
+            let ess = w.iter().sum::<f64>().powi(2) / w.iter().map(|x| x * x).sum::<f64>();
+            let k = it.costs.len();
+            let spread = (0..n)
+                .map(|j| {
+                    let col = (0..k).map(|i| it.controls[i * n + j]);
+                    let mean = col.clone().sum::<f64>() / k as f64;
+                    (col.map(|x| (x - mean) * (x - mean)).sum::<f64>() / k as f64).sqrt()
+                })
+                .sum::<f64>()
+                / n as f64;
+            (ess, spread)
+        })
+        .collect()
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn mean_cov_ais_and_pmc_collapse_after_one_batch_with_four_cars() {
+    for method in [Method::MuSigma, Method::Pmc, Method::Mu, Method::Ce] {
+        let batches = first_step(method, 150, 5);
+        let shown: Vec<String> = batches.iter().map(|(e, s)| format!("ESS {e:.1}, spread {s:.4}")).collect();
+        eprintln!("{} 150×5: {}", method.label(), shown.join(" | "));
+        assert_eq!(batches.len(), 5, "{method:?}");
+        let (ess0, spread0) = batches[0];
+        assert!(ess0 < 2.0, "{method:?}: the first batch's AIS weights have ESS {ess0}, expected about 1");
+        assert!(spread0 > 0.2, "{method:?}: the first batch is drawn from Σ (spread {spread0})");
+        let later = batches[1..].iter().map(|b| b.1).fold(0.0, f64::max);
+        match method {
+            // Collapsed: later batches spread less than 1 % of the first's.
+            Method::MuSigma | Method::Pmc => {
+                assert!(later < 0.01 * spread0, "{method:?}: spread {later} after one update")
+            }
+            // Still exploring: every batch keeps more than half the first's spread.
+            _ => {
+                let least = batches[1..].iter().map(|b| b.1).fold(f64::INFINITY, f64::min);
+                assert!(least > 0.5 * spread0, "{method:?}: spread fell to {least} of {spread0}");
+            }
+        }
+    }
+}
