@@ -692,18 +692,22 @@ fn names_parse_and_serde_agree() {
     assert!(CovEstimator::parse("").is_err());
 }
 
+/// A seeded xorshift stream of values uniform in [−0.5, 0.5).
+fn uniform_stream(mut state: u64) -> impl FnMut() -> f64 {
+    move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+}
+
 /// The O(m²p) shrinkage intensity CE uses equals the one the full estimators report.
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn fast_shrinkage_equals_the_estimators_intensity() {
     use mpopi::covariance::{estimate, shrinkage};
-    let mut state = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut next = uniform_stream(0x2545_f491_4f6c_dd1d);
     for (m, p) in [(5, 3), (8, 40), (30, 120), (60, 20)] {
         let mut x = DMatrix::from_fn(m, p, |_, _| next());
         // Correlated columns and one constant column, as elite noise has.
@@ -726,13 +730,7 @@ fn fast_shrinkage_equals_the_estimators_intensity() {
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn fast_shrinkage_has_the_bits_of_the_plain_pairwise_sums() {
     use mpopi::covariance::shrinkage;
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut next = uniform_stream(0x9e37_79b9_7f4a_7c15);
     for (m, p) in [(3, 7), (5, 3), (9, 40), (13, 17), (30, 100), (31, 64)] {
         let mut x = DMatrix::from_fn(m, p, |_, _| next());
         for r in 0..m {
