@@ -1,8 +1,9 @@
-//! Why μΣ-AIS and PMC fail Table I's K = 150 splits with four cars (docs/results.md): at the
-//! reference's λ_ais = 20 the four cars' costs spread over hundreds, so the first batch's AIS
-//! weights put nearly all their mass on one sample (ESS ≈ 1). μΣ-AIS's weighted covariance and
-//! PMC's resampled one are then about zero (plus the 1e-8 jitter): every later batch is copies of
-//! that one sequence. CE (elites with shrinkage) and μ-AIS (the mean only) keep exploring.
+//! Why μΣ-AIS and PMC fail Table I's K = 150 splits with four cars and fall short at K = 375
+//! (docs/results.md): at the reference's λ_ais = 20 the four cars' costs spread over hundreds, so
+//! the first batch's AIS weights put nearly all their mass on one sample (ESS ≈ 1). μΣ-AIS's
+//! weighted covariance and PMC's resampled one are then about zero (plus the 1e-8 jitter): every
+//! later batch is copies of that one sequence, at K = 150 and K = 375 alike. CE (elites with
+//! shrinkage) and μ-AIS (the mean only) keep exploring.
 //! `cargo test --release --test proposal_collapse -- --nocapture` prints the figures.
 
 use mpopi::env::car::CarRacing;
@@ -48,25 +49,34 @@ fn first_step(method: Method, samples: usize, iterations: usize) -> Vec<(f64, f6
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
 fn mean_cov_ais_and_pmc_collapse_after_one_batch_with_four_cars() {
-    for method in [Method::MuSigma, Method::Pmc, Method::Mu, Method::Ce] {
-        let batches = first_step(method, 150, 5);
-        let shown: Vec<String> = batches.iter().map(|(e, s)| format!("ESS {e:.1}, spread {s:.4}")).collect();
-        eprintln!("{} 150×5: {}", method.label(), shown.join(" | "));
-        assert_eq!(batches.len(), 5, "{method:?}");
-        let (ess0, spread0) = batches[0];
-        assert!(ess0 < 2.0, "{method:?}: the first batch's AIS weights have ESS {ess0}, expected about 1");
-        assert!(spread0 > 0.2, "{method:?}: the first batch is drawn from Σ (spread {spread0})");
-        let later = batches[1..].iter().map(|b| b.1).fold(0.0, f64::max);
-        match method {
-            // Collapsed: later batches spread less than 1 % of the first's.
-            Method::MuSigma | Method::Pmc => {
-                assert!(later < 0.01 * spread0, "{method:?}: spread {later} after one update")
-            }
-            // Still exploring: every batch keeps more than half the first's spread.
-            _ => {
-                let least = batches[1..].iter().map(|b| b.1).fold(f64::INFINITY, f64::min);
-                assert!(least > 0.5 * spread0, "{method:?}: spread fell to {least} of {spread0}");
-            }
+    // Table I's K = 150 split at 750, and the K = 375 split at 1500 (which does better, but not
+    // because the proposal survives: it is then the best of 375 samples instead of 150).
+    for (samples, iterations) in [(150, 5), (375, 4)] {
+        for method in [Method::MuSigma, Method::Pmc, Method::Mu, Method::Ce] {
+            check(method, samples, iterations);
+        }
+    }
+}
+
+/// Asserts one method's first-step batches: collapsed after one update, or still exploring.
+fn check(method: Method, samples: usize, iterations: usize) {
+    let batches = first_step(method, samples, iterations);
+    let shown: Vec<String> = batches.iter().map(|(e, s)| format!("ESS {e:.1}, spread {s:.4}")).collect();
+    eprintln!("{} {samples}×{iterations}: {}", method.label(), shown.join(" | "));
+    assert_eq!(batches.len(), iterations, "{method:?}");
+    let (ess0, spread0) = batches[0];
+    assert!(ess0 < 2.0, "{method:?}: the first batch's AIS weights have ESS {ess0}, expected about 1");
+    assert!(spread0 > 0.2, "{method:?}: the first batch is drawn from Σ (spread {spread0})");
+    let later = batches[1..].iter().map(|b| b.1).fold(0.0, f64::max);
+    match method {
+        // Collapsed: later batches spread less than 1 % of the first's.
+        Method::MuSigma | Method::Pmc => {
+            assert!(later < 0.01 * spread0, "{method:?}: spread {later} after one update")
+        }
+        // Still exploring: every batch keeps more than half the first's spread.
+        _ => {
+            let least = batches[1..].iter().map(|b| b.1).fold(f64::INFINITY, f64::min);
+            assert!(least > 0.5 * spread0, "{method:?}: spread fell to {least} of {spread0}");
         }
     }
 }
