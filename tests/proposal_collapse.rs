@@ -6,6 +6,7 @@
 //! shrinkage) and μ-AIS (the mean only) keep exploring.
 //! `cargo test --release --test proposal_collapse -- --nocapture` prints the figures.
 
+use mpopi::ais::effective_sample_size;
 use mpopi::env::car::CarRacing;
 use mpopi::env::Environment;
 use mpopi::{Method, Planner, PlannerSettings};
@@ -31,7 +32,8 @@ fn first_step(method: Method, samples: usize, iterations: usize) -> Vec<(f64, f6
         .map(|it| {
             let min = it.costs.iter().copied().fold(f64::INFINITY, f64::min);
             let w: Vec<f64> = it.costs.iter().map(|c| (-(c - min) / lambda_ais).exp()).collect();
-            let ess = w.iter().sum::<f64>().powi(2) / w.iter().map(|x| x * x).sum::<f64>();
+            let total: f64 = w.iter().sum();
+            let ess = effective_sample_size(&w.iter().map(|x| x / total).collect::<Vec<_>>());
             let k = it.costs.len();
             let spread = (0..n)
                 .map(|j| {
