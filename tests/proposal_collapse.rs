@@ -6,7 +6,7 @@
 //! shrinkage) and μ-AIS (the mean only) keep exploring.
 //! `cargo test --release --test proposal_collapse -- --nocapture` prints the figures.
 
-use mpopi::ais::effective_sample_size;
+use mpopi::ais::{effective_sample_size, softmax_weights};
 use mpopi::env::car::CarRacing;
 use mpopi::env::Environment;
 use mpopi::{Method, Planner, PlannerSettings};
@@ -30,10 +30,9 @@ fn first_step(method: Method, samples: usize, iterations: usize) -> Vec<(f64, f6
         .iterations
         .iter()
         .map(|it| {
-            let min = it.costs.iter().copied().fold(f64::INFINITY, f64::min);
-            let w: Vec<f64> = it.costs.iter().map(|c| (-(c - min) / lambda_ais).exp()).collect();
-            let total: f64 = w.iter().sum();
-            let ess = effective_sample_size(&w.iter().map(|x| x / total).collect::<Vec<_>>());
+            let mut w = vec![0.0; it.costs.len()];
+            assert!(softmax_weights(&it.costs, lambda_ais, &mut w), "{method:?}: no finite cost");
+            let ess = effective_sample_size(&w);
             let k = it.costs.len();
             let spread = (0..n)
                 .map(|j| {
