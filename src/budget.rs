@@ -12,7 +12,7 @@
 //! Work: K·L·T·cars car-steps, K·L·mT normal draws, plus K·(L−1)·mT·r terms of a low-rank
 //! proposal and K·(L−1)·(mT)²/2 + (L−1)·(mT)³/3 for CMA-ES; each at a measured cost per target.
 
-use crate::settings::{Method, PlannerSettings, SettingsError};
+use crate::settings::{CovarianceForm, PlannerSettings, SettingsError};
 
 /// The shape of the world a planner would drive.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -77,12 +77,16 @@ pub fn estimate(settings: &PlannerSettings, shape: &Shape) -> Resources {
     let n = shape.action_dim as f64 * t;
     let adapts = settings.ais_iterations > 1;
     // Rank of a low-rank proposal, and whether a dense one is kept.
-    let rank = match settings.method {
-        Method::Ce if adapts => settings.elites() as f64,
-        Method::MuSigma | Method::Pmc if adapts => k,
-        _ => 0.0,
+    let form = settings.method.info().covariance;
+    let rank = match form {
+        CovarianceForm::LowRankElites if adapts => settings.elites() as f64,
+        CovarianceForm::LowRankSamples if adapts => k,
+        CovarianceForm::Fixed
+        | CovarianceForm::Dense
+        | CovarianceForm::LowRankElites
+        | CovarianceForm::LowRankSamples => 0.0,
     };
-    let dense = settings.method == Method::Cma;
+    let dense = form == CovarianceForm::Dense;
     let mut bytes = 2.0 * k * n * 8.0 + k * (8.0 + 8.0 + 4.0) + 4.0 * n * 8.0;
     bytes += 2.0 * rank * n * 8.0; // the vectors, and the strategy's copy while it builds them
     if dense {
@@ -126,7 +130,7 @@ pub fn check(settings: &PlannerSettings, shape: &Shape, limits: &Limits) -> Resu
                 "settings that fit in {} (memory grows with samples K × horizon T × {} action channels{}): lower samples or horizon",
                 bytes_text(limits.max_bytes as f64),
                 shape.action_dim,
-                if settings.method == Method::Cma { ", and with (mT)² for CMA-ES" } else { "" }
+                if dense_proposal(settings) { ", and with (mT)² for CMA-ES" } else { "" }
             ),
         });
     }
@@ -140,15 +144,21 @@ pub fn check(settings: &PlannerSettings, shape: &Shape, limits: &Limits) -> Resu
                 "settings that plan a step in about {} s or less (work grows with K × L × T{}{}): lower samples, ais_iterations or horizon",
                 limits.max_step_seconds,
                 if shape.bodies > 1 { format!(" × {} {}", shape.bodies, shape.bodies_are) } else { String::new() },
-                match settings.method {
-                    Method::Cma => " and (mT)² for CMA-ES",
-                    Method::Ce | Method::MuSigma | Method::Pmc if settings.ais_iterations > 1 => " and K × mT × rank for the adapted proposal",
-                    _ => "",
+                match settings.method.info().covariance {
+                    CovarianceForm::Dense => " and (mT)² for CMA-ES",
+                    CovarianceForm::LowRankElites | CovarianceForm::LowRankSamples if settings.ais_iterations > 1 => {
+                        " and K × mT × rank for the adapted proposal"
+                    }
+                    CovarianceForm::Fixed | CovarianceForm::LowRankElites | CovarianceForm::LowRankSamples => "",
                 }
             ),
         });
     }
     Ok(r)
+}
+
+fn dense_proposal(settings: &PlannerSettings) -> bool {
+    settings.method.info().covariance == CovarianceForm::Dense
 }
 
 /// Bytes as a short human text (KiB, MiB, GiB).

@@ -15,7 +15,7 @@
 
 use crate::covariance::CovEstimator;
 use crate::env::Environment;
-use crate::settings::{Method, PlannerSettings, SettingsError};
+use crate::settings::{Method, PlannerSettings, SettingsError, PARAMS};
 use std::fmt;
 
 /// Most disturbances one schedule may hold.
@@ -44,20 +44,10 @@ pub struct Change {
     pub value: String,
 }
 
-/// The planner fields a [`Change`] may set.
-pub const SETTABLE: [&str; 11] = [
-    "method",
-    "samples",
-    "ais_iterations",
-    "horizon",
-    "lambda",
-    "lambda_ais",
-    "alpha",
-    "action_std",
-    "elite_fraction",
-    "cov_estimator",
-    "cma_sigma",
-];
+/// The planner fields a [`Change`] may set: the core's parameters that may change mid-race.
+pub fn settable() -> impl Iterator<Item = &'static str> {
+    PARAMS.iter().filter(|p| p.live).map(|p| p.name)
+}
 
 impl Change {
     /// Writes this change into `s`; the error says what the field takes.
@@ -86,7 +76,7 @@ impl Change {
                 }
                 s.action_std = (0..m).map(|i| parts[i % parts.len()]).collect();
             }
-            _ => return Err(format!("FIELD one of: {}", SETTABLE.join(", "))),
+            _ => return Err(format!("FIELD one of: {}", settable().collect::<Vec<_>>().join(", "))),
         }
         Ok(())
     }

@@ -6,7 +6,9 @@
 //! - [`planner`]: the loop shared by MPPI and MPOPI (sampling, rollouts, weights, shift).
 //! - [`ais`]: one type per AIS strategy (μ, μΣ, PMC, CE, CMA-ES) behind one trait.
 //! - [`covariance`]: the covariance estimators CE can use.
-//! - [`env`]: the `Environment` trait, MountainCar and car racing; knows nothing of planners.
+//! - [`env`]: the `Environment` trait and the worlds (MountainCar, car racing, the Table II
+//!   robots, the 2-D lesson's valley); knows nothing of planners.
+//! - [`world`]: the registry of worlds and [`world::World`], the one type that runs any of them.
 //! - [`random`]: counter-based random streams keyed by seed, step, iteration and sample.
 //! - [`lanes`]: f64 lanes with lane-wise IEEE arithmetic and a portable sin/cos (SIMD batches).
 //! - [`budget`]: memory and time estimates of a planner, and the guard that refuses too much.
@@ -33,6 +35,7 @@ pub mod settings;
 pub mod sweep;
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;
+pub mod world;
 
 pub use env::Environment;
 pub use planner::Planner;

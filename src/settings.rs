@@ -25,32 +25,342 @@ pub enum Method {
     Cma,
 }
 
+/// What the samples an AIS step chose are, so the page and the reports name them rightly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Chosen {
+    /// Nothing is chosen: one batch (MPPI).
+    Nothing,
+    /// The best round(K · elite fraction) samples (CE, CMA-ES).
+    Elites,
+    /// Samples drawn again in proportion to their λ_ais weights (PMC; a sample may be drawn twice).
+    Resampled,
+    /// Every sample, weighted by exp(−S/λ_ais): those with weight > 0 moved the proposal (μ-AIS, μΣ-AIS).
+    Weighted,
+}
+
+/// The form of a method's proposal covariance after an AIS update.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CovarianceForm {
+    /// Σ stays the fixed diagonal Σ = diag(σ²) (MPPI, μ-AIS).
+    Fixed,
+    /// diag(σ²)·ε + a sum of K outer products (μΣ-AIS, PMC): rank K.
+    LowRankSamples,
+    /// Shrunk towards the diagonal plus round(K · elite fraction) outer products (CE).
+    LowRankElites,
+    /// A dense mT × mT matrix (CMA-ES).
+    Dense,
+}
+
+/// One method's row of the core's table ([`METHODS`]): its names, what it adapts and which
+/// settings apply to it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct MethodInfo {
+    /// The method.
+    pub method: Method,
+    /// Short name on the command line and in URLs (`mppi`, `mu`, `mu-sigma`, `pmc`, `ce`, `cma`).
+    pub name: &'static str,
+    /// Display name in the paper's notation (`MPOPI CE`).
+    pub label: &'static str,
+    /// The paper's column label (`CE`, `μ-AIS`).
+    pub short: &'static str,
+    /// What its AIS update does, in one sentence.
+    pub about: &'static str,
+    /// What the samples its AIS step chose are.
+    pub chosen: Chosen,
+    /// The form of its adapted covariance.
+    pub covariance: CovarianceForm,
+    /// The [`PARAMS`] that apply to it, by name.
+    pub params: &'static [&'static str],
+}
+
+const ALL_METHODS_PARAMS: [&str; 6] = ["samples", "horizon", "lambda", "alpha", "action_std", "max_rollouts"];
+
+/// Every method, in the order the CLI, the page and the paper list them.
+pub const METHODS: [MethodInfo; 6] = [
+    MethodInfo {
+        method: Method::Mppi,
+        name: "mppi",
+        label: "MPPI",
+        short: "MPPI",
+        about: "one batch of K samples around U, averaged with weights exp(−S/λ); nothing adapts",
+        chosen: Chosen::Nothing,
+        covariance: CovarianceForm::Fixed,
+        params: &ALL_METHODS_PARAMS,
+    },
+    MethodInfo {
+        method: Method::Mu,
+        name: "mu",
+        label: "MPOPI μ-AIS",
+        short: "μ-AIS",
+        about: "moves the proposal's mean to the λ_ais-weighted mean of each batch; Σ stays fixed",
+        chosen: Chosen::Weighted,
+        covariance: CovarianceForm::Fixed,
+        params: &["samples", "ais_iterations", "horizon", "lambda", "lambda_ais", "alpha", "action_std", "max_rollouts"],
+    },
+    MethodInfo {
+        method: Method::MuSigma,
+        name: "mu-sigma",
+        label: "MPOPI μΣ-AIS",
+        short: "μΣ-AIS",
+        about: "moves the mean and refits Σ to the λ_ais-weighted mean and covariance of each batch",
+        chosen: Chosen::Weighted,
+        covariance: CovarianceForm::LowRankSamples,
+        params: &["samples", "ais_iterations", "horizon", "lambda", "lambda_ais", "alpha", "action_std", "max_rollouts"],
+    },
+    MethodInfo {
+        method: Method::Pmc,
+        name: "pmc",
+        label: "MPOPI PMC",
+        short: "PMC",
+        about: "draws K samples again in proportion to their λ_ais weights and fits the mean and Σ to them",
+        chosen: Chosen::Resampled,
+        covariance: CovarianceForm::LowRankSamples,
+        params: &["samples", "ais_iterations", "horizon", "lambda", "lambda_ais", "alpha", "action_std", "max_rollouts"],
+    },
+    MethodInfo {
+        method: Method::Ce,
+        name: "ce",
+        label: "MPOPI CE",
+        short: "CE",
+        about: "refits the mean and Σ to the best elite fraction of each batch, Σ with a shrinkage estimator fit for few samples",
+        chosen: Chosen::Elites,
+        covariance: CovarianceForm::LowRankElites,
+        params: &[
+            "samples",
+            "ais_iterations",
+            "horizon",
+            "lambda",
+            "alpha",
+            "action_std",
+            "elite_fraction",
+            "cov_estimator",
+            "max_rollouts",
+        ],
+    },
+    MethodInfo {
+        method: Method::Cma,
+        name: "cma",
+        label: "MPOPI CMA-ES",
+        short: "CMA-ES",
+        about: "CMA-ES from the elites: a dense covariance and a step size that adapt, restarted every control step",
+        chosen: Chosen::Elites,
+        covariance: CovarianceForm::Dense,
+        params: &[
+            "samples",
+            "ais_iterations",
+            "horizon",
+            "lambda",
+            "alpha",
+            "action_std",
+            "elite_fraction",
+            "cma_sigma",
+            "max_rollouts",
+        ],
+    },
+];
+
+/// What a parameter's value is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ParamKind {
+    /// A whole number.
+    Whole,
+    /// A real number.
+    Number,
+    /// One number per action channel (or fewer that repeat; see the world's layout).
+    Numbers,
+    /// One of `choices`.
+    Choice,
+}
+
+/// One planner parameter's row of the core's table ([`PARAMS`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ParamInfo {
+    /// The [`PlannerSettings`] field (`lambda`).
+    pub name: &'static str,
+    /// Its symbol in the paper (`λ`; "" when it has none).
+    pub symbol: &'static str,
+    /// What it is, in a few words.
+    pub label: &'static str,
+    /// What it does, in one sentence (the CLI's help and the page's tooltip).
+    pub help: &'static str,
+    /// The `mpopi run` flag.
+    pub flag: &'static str,
+    /// What its value is.
+    pub kind: ParamKind,
+    /// The allowed values in words (what [`PlannerSettings::validate`] checks).
+    pub range: &'static str,
+    /// The choices of a [`ParamKind::Choice`].
+    pub choices: &'static [&'static str],
+    /// Whether a run may change it mid-race (`STEP:set:FIELD=VALUE`, see [`crate::disturb`]).
+    pub live: bool,
+}
+
+/// Every planner parameter, in the order the page's form and the CLI's help list them.
+pub const PARAMS: [ParamInfo; 12] = [
+    ParamInfo {
+        name: "method",
+        symbol: "",
+        label: "planner",
+        help: "MPPI draws one batch of K samples; MPOPI draws L batches and adapts the proposal in between",
+        flag: "--planner",
+        kind: ParamKind::Choice,
+        range: "one of: mppi, mu, mu-sigma, pmc, ce, cma",
+        choices: &["mppi", "mu", "mu-sigma", "pmc", "ce", "cma"],
+        live: true,
+    },
+    ParamInfo {
+        name: "samples",
+        symbol: "K",
+        label: "samples per batch",
+        help: "sampled control sequences rolled out per batch",
+        flag: "--samples",
+        kind: ParamKind::Whole,
+        range: "1 to 100000",
+        choices: &[],
+        live: true,
+    },
+    ParamInfo {
+        name: "ais_iterations",
+        symbol: "L",
+        label: "AIS iterations",
+        help: "batches per control step; L − 1 proposal updates run between them (MPPI is L = 1)",
+        flag: "--iterations",
+        kind: ParamKind::Whole,
+        range: "1 to 1000 (exactly 1 for MPPI)",
+        choices: &[],
+        live: true,
+    },
+    ParamInfo {
+        name: "horizon",
+        symbol: "T",
+        label: "horizon",
+        help: "control steps planned ahead",
+        flag: "--horizon",
+        kind: ParamKind::Whole,
+        range: "1 to 1000",
+        choices: &[],
+        live: true,
+    },
+    ParamInfo {
+        name: "lambda",
+        symbol: "λ",
+        label: "temperature",
+        help: "final weights w ∝ exp(−S/λ): a small λ trusts only the best few samples",
+        flag: "--lambda",
+        kind: ParamKind::Number,
+        range: "a finite number > 0",
+        choices: &[],
+        live: true,
+    },
+    ParamInfo {
+        name: "lambda_ais",
+        symbol: "λ_ais",
+        label: "AIS temperature",
+        help: "temperature of the weights inside the μ-AIS, μΣ-AIS and PMC updates",
+        flag: "--lambda-ais",
+        kind: ParamKind::Number,
+        range: "a finite number > 0",
+        choices: &[],
+        live: true,
+    },
+    ParamInfo {
+        name: "alpha",
+        symbol: "α",
+        label: "control-cost decoupling",
+        help: "in [0, 1]; the control cost is weighted by λ(1 − α); the paper uses 1 (none)",
+        flag: "--alpha",
+        kind: ParamKind::Number,
+        range: "a number in [0, 1]",
+        choices: &[],
+        live: true,
+    },
+    ParamInfo {
+        name: "action_std",
+        symbol: "σ",
+        label: "action noise",
+        help: "standard deviation of the sampling noise of each action channel per time step",
+        flag: "--sigma",
+        kind: ParamKind::Numbers,
+        range: "finite numbers > 0: 1 value, one per channel, or (car racing) one per car's pair",
+        choices: &[],
+        live: true,
+    },
+    ParamInfo {
+        name: "elite_fraction",
+        symbol: "",
+        label: "elite fraction",
+        help: "CE and CMA-ES refit the proposal to this best share of the K samples",
+        flag: "--elite-fraction",
+        kind: ParamKind::Number,
+        range: "a number in (0, 1] that keeps at least 2 elites",
+        choices: &[],
+        live: true,
+    },
+    ParamInfo {
+        name: "cov_estimator",
+        symbol: "",
+        label: "CE covariance",
+        help: "how CE fits Σ′ to its elites: mle (sample covariance) or a shrinkage estimator steadier with few elites (lw, ss, rblw, oas)",
+        flag: "--cov-estimator",
+        kind: ParamKind::Choice,
+        range: "one of: mle, lw, ss, rblw, oas",
+        choices: &["mle", "lw", "ss", "rblw", "oas"],
+        live: true,
+    },
+    ParamInfo {
+        name: "cma_sigma",
+        symbol: "σ₀",
+        label: "CMA step size",
+        help: "initial CMA-ES step size, reset at every control step",
+        flag: "--cma-sigma",
+        kind: ParamKind::Number,
+        range: "a finite number > 0",
+        choices: &[],
+        live: true,
+    },
+    ParamInfo {
+        name: "max_rollouts",
+        symbol: "",
+        label: "rollout budget",
+        help: "anytime budget: stop the AIS iterations once this many rollouts are used",
+        flag: "--max-rollouts",
+        kind: ParamKind::Whole,
+        range: "at least K",
+        choices: &[],
+        live: false,
+    },
+];
+
+/// The row of parameter `name`, if it is one.
+pub fn param(name: &str) -> Option<&'static ParamInfo> {
+    PARAMS.iter().find(|p| p.name == name)
+}
+
 impl Method {
     /// Every method, in the order the CLI and the page list them.
     pub const ALL: [Method; 6] = [Method::Mppi, Method::Mu, Method::MuSigma, Method::Pmc, Method::Ce, Method::Cma];
 
+    /// This method's row of [`METHODS`].
+    pub fn info(self) -> &'static MethodInfo {
+        &METHODS[self as usize]
+    }
+
     /// Short name used on the command line and in URLs (`mppi`, `mu`, `mu-sigma`, `pmc`, `ce`, `cma`).
     pub fn name(self) -> &'static str {
-        match self {
-            Method::Mppi => "mppi",
-            Method::Mu => "mu",
-            Method::MuSigma => "mu-sigma",
-            Method::Pmc => "pmc",
-            Method::Ce => "ce",
-            Method::Cma => "cma",
-        }
+        self.info().name
     }
 
     /// Display name in the paper's notation.
     pub fn label(self) -> &'static str {
-        match self {
-            Method::Mppi => "MPPI",
-            Method::Mu => "MPOPI μ-AIS",
-            Method::MuSigma => "MPOPI μΣ-AIS",
-            Method::Pmc => "MPOPI PMC",
-            Method::Ce => "MPOPI CE",
-            Method::Cma => "MPOPI CMA-ES",
-        }
+        self.info().label
+    }
+
+    /// Whether parameter `name` applies to this method.
+    pub fn uses(self, name: &str) -> bool {
+        self.info().params.contains(&name)
     }
 
     /// Parses a short name; the error lists the allowed names.
@@ -157,6 +467,25 @@ impl PlannerSettings {
             lambda_ais: 20.0,
             elite_fraction: 0.2,
             cov_estimator: CovEstimator::Ss,
+            cma_sigma: 0.5,
+            max_rollouts: None,
+        }
+    }
+
+    /// The 2-D lesson's settings ([`crate::env::valley`]): one hop (T = 1), σ = 1 m per axis,
+    /// λ = λ_ais = 0.5; MPPI K = 60, MPOPI K = 12, L = 5 (the same 60 rollouts per step).
+    pub fn valley(method: Method) -> PlannerSettings {
+        PlannerSettings {
+            method,
+            horizon: 1,
+            samples: if method == Method::Mppi { 60 } else { 12 },
+            ais_iterations: if method == Method::Mppi { 1 } else { 5 },
+            lambda: 0.5,
+            alpha: 1.0,
+            action_std: vec![1.0, 1.0],
+            lambda_ais: 0.5,
+            elite_fraction: 0.2,
+            cov_estimator: CovEstimator::Mle,
             cma_sigma: 0.5,
             max_rollouts: None,
         }

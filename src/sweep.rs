@@ -7,17 +7,14 @@
 //! so a sweep stopped early, or a shard, covers every cell evenly. A trial is identified by its
 //! cell's world and settings and its seed: a rerun skips every trial already in the folder.
 
-use crate::budget::{self, Limits, Shape};
+use crate::budget::{self, Limits};
 use crate::covariance::CovEstimator;
 use crate::disturb::Schedule;
-use crate::env::car::{CarRacing, DistanceMode};
-use crate::env::mountain_car::{self, MountainCar};
-#[cfg(feature = "mujoco")]
-use crate::env::mujoco::native::MujocoEnv;
 use crate::env::mujoco::Robot;
-use crate::env::{Environment, Metric};
+use crate::env::Metric;
 use crate::experiment::{run_trial_disturbed, trial_seed, TrialResult};
 use crate::settings::{Method, PlannerSettings};
+use crate::world::{Target, WorldOptions, WorldSpec};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Map, Value};
 use std::collections::HashSet;
@@ -91,157 +88,11 @@ pub struct CellSpec {
     pub trials: Option<usize>,
 }
 
-/// A world a cell runs in.
-#[derive(Clone, Debug)]
-pub enum World {
-    /// Continuous MountainCar (200-step cap).
-    MountainCar(MountainCar),
-    /// One to six cars on the track.
-    CarRacing(Box<CarRacing>),
-    /// HalfCheetah-v4 or Ant-v4 on native MuJoCo (250 steps; the `mujoco` feature).
-    #[cfg(feature = "mujoco")]
-    Mujoco(Box<MujocoEnv>),
-}
-
-impl World {
-    /// The world's name as the CLI spells it.
-    pub fn name(&self) -> &'static str {
-        match self {
-            World::MountainCar(_) => "mountain-car",
-            World::CarRacing(_) => "car-racing",
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => e.robot().name(),
-        }
-    }
-
-    /// Cars in the world (1 for MountainCar).
-    pub fn cars(&self) -> usize {
-        match self {
-            World::MountainCar(_) => 1,
-            World::CarRacing(c) => c.num_cars(),
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(_) => 1,
-        }
-    }
-
-    /// The episode cap in control steps.
-    pub fn max_steps(&self) -> usize {
-        match self {
-            World::MountainCar(_) => mountain_car::MAX_STEPS as usize,
-            World::CarRacing(c) => c.max_steps(),
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => e.max_steps(),
-        }
-    }
-
-    /// The shape the resource guard needs.
-    pub fn shape(&self) -> Shape {
-        match self {
-            World::MountainCar(_) => Shape { action_dim: 1, bodies: 1, bodies_are: "cars", trace_len: 0 },
-            World::CarRacing(c) => {
-                Shape { action_dim: 2 * c.num_cars(), bodies: c.num_cars(), bodies_are: "cars", trace_len: 0 }
-            }
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => {
-                Shape { action_dim: e.robot().action_dim(), bodies: 1, bodies_are: "cars", trace_len: 0 }
-            }
-        }
-    }
-
-    /// Whether this is a MuJoCo world (whose simulator clamps controls itself).
-    pub fn is_mujoco(&self) -> bool {
-        match self {
-            World::MountainCar(_) | World::CarRacing(_) => false,
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(_) => true,
-        }
-    }
-
-    /// Bounds of action channel `c`.
-    pub fn action_bounds(&self, c: usize) -> (f64, f64) {
-        match self {
-            World::MountainCar(e) => e.action_bounds(c),
-            World::CarRacing(e) => e.action_bounds(c),
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => e.action_bounds(c),
-        }
-    }
-
-    /// Restarts the episode from the reset state of `seed`.
-    pub fn reset(&mut self, seed: u64) {
-        match self {
-            World::MountainCar(e) => e.reset(seed),
-            World::CarRacing(e) => e.reset(seed),
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => e.reset(seed),
-        }
-    }
-
-    /// Applies one action and returns the reward (`mpopi rollout`).
-    pub fn step(&mut self, action: &[f64]) -> f64 {
-        match self {
-            World::MountainCar(e) => e.step(action),
-            World::CarRacing(e) => e.step(action),
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => e.step(action),
-        }
-    }
-
-    /// The full state as named JSON fields: MountainCar `position`, `velocity`; car racing
-    /// `cars` ([x, y, ψ, V_x, V_y, r, δ, pedal] per car); MuJoCo `qpos`, `qvel` (and Ant `healthy`).
-    pub fn state_fields(&self) -> Vec<(&'static str, Value)> {
-        match self {
-            World::MountainCar(e) => vec![("position", json!(e.position)), ("velocity", json!(e.velocity))],
-            World::CarRacing(e) => vec![("cars", json!(e.cars().iter().map(|c| c.to_array()).collect::<Vec<_>>()))],
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => {
-                let mut v = vec![("qpos", json!(e.qpos())), ("qvel", json!(e.qvel()))];
-                if e.robot() == Robot::Ant {
-                    v.push(("healthy", json!(e.healthy())));
-                }
-                v
-            }
-        }
-    }
-
-    /// Runs trial `trial` of a run seeded `seed` (see [`crate::experiment::run_trial`]).
-    pub fn run_trial(&self, settings: &PlannerSettings, seed: u64, trial: usize, schedule: &Schedule) -> TrialResult {
-        let r = match self {
-            World::MountainCar(e) => run_trial_disturbed(e, settings, seed, trial, schedule),
-            World::CarRacing(e) => run_trial_disturbed(e.as_ref(), settings, seed, trial, schedule),
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => run_trial_disturbed(e.as_ref(), settings, seed, trial, schedule),
-        };
-        r.expect("cell settings were validated when the cell was built")
-    }
-}
+pub use crate::world::{World, MUJOCO_MISSING};
 
 /// Every environment name the CLI and spec files accept.
-pub const ENVIRONMENTS: &str = "mountain-car, car-racing, half-cheetah or ant";
-
-/// What a binary built without the `mujoco` feature says for half-cheetah and ant.
-pub const MUJOCO_MISSING: &str = "this mpopi was built without MuJoCo; build it with \
-`bash scripts/mujoco.sh cargo build --release --features mujoco` (fetches MuJoCo 3.3.7 into .mujoco/)";
-
-/// The MuJoCo world of `robot` with an optional episode cap.
-#[cfg(feature = "mujoco")]
-fn mujoco_world(robot: Robot, max_steps: Option<usize>) -> Result<World, String> {
-    let mut env = MujocoEnv::new(robot)?;
-    if let Some(s) = max_steps {
-        if s == 0 {
-            return Err(
-                "invalid max-steps: got 0, expected a whole number ≥ 1 (the episode cap in control steps)".into()
-            );
-        }
-        env = env.with_max_steps(s);
-    }
-    Ok(World::Mujoco(Box::new(env)))
-}
-
-/// Without the `mujoco` feature there is no MuJoCo world: say how to build one.
-#[cfg(not(feature = "mujoco"))]
-fn mujoco_world(robot: Robot, _max_steps: Option<usize>) -> Result<World, String> {
-    Err(format!("{} needs MuJoCo: {MUJOCO_MISSING}", robot.name()))
+pub fn environments() -> String {
+    crate::world::names()
 }
 
 /// A cell ready to run: its name, world, validated settings and pushes.
@@ -261,69 +112,27 @@ pub struct Cell {
 
 impl CellSpec {
     /// Builds the world and settings: the reference's defaults with this spec's values on top,
-    /// validated and checked against the native resource limits. `trials` is the spec's count.
+    /// validated and checked against the native resource limits ([`World::check_run`], the path
+    /// the page's configurations take too). `trials` is the spec's count.
     pub fn build(&self, trials: usize) -> Result<Cell, String> {
         let method = Method::parse(&self.planner)?;
-        let world = match self.env.as_str() {
-            "mountain-car" => {
-                if self.cars.is_some() || self.max_steps.is_some() || self.distance.is_some() {
-                    return Err("--cars, --max-steps and --distance apply to car-racing only".into());
-                }
-                World::MountainCar(MountainCar::new())
-            }
-            "car-racing" => {
-                let mut env = CarRacing::new(self.cars.unwrap_or(1))?;
-                if let Some(s) = self.max_steps {
-                    if s == 0 {
-                        return Err(
-                            "invalid max-steps: got 0, expected a whole number ≥ 1 (the episode cap in control steps)"
-                                .into(),
-                        );
-                    }
-                    env = env.with_max_steps(s);
-                }
-                match self.distance.as_deref() {
-                    None | Some("exact") => {}
-                    Some("coarse") => env = env.with_distance_mode(DistanceMode::Coarse),
-                    Some(other) => return Err(format!("invalid distance: got \"{other}\", expected exact or coarse")),
-                }
-                World::CarRacing(Box::new(env))
-            }
-            name if Robot::parse(name).is_some() => {
-                if self.cars.is_some() || self.distance.is_some() {
-                    return Err("--cars and --distance apply to car-racing only".into());
-                }
-                mujoco_world(Robot::parse(name).expect("matched above"), self.max_steps)?
-            }
-            other => return Err(format!("unknown environment '{other}' (expected {ENVIRONMENTS})")),
+        let options = WorldOptions { cars: self.cars, max_steps: self.max_steps, distance: self.distance.clone() };
+        let spec = WorldSpec::new(&self.env, &options)?;
+        let settings = self.apply(&spec, spec.defaults(method))?;
+        let schedule = spec.check_run(&settings, self.disturb.as_deref().unwrap_or(""), Target::Native)?;
+        let world = spec.build()?;
+        let variant = match world.variant() {
+            "" => String::new(),
+            v => format!("-{v}"),
         };
-        let defaults = match &world {
-            World::MountainCar(_) => PlannerSettings::mountain_car(method),
-            World::CarRacing(c) => PlannerSettings::car_racing(method, c.num_cars()),
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => PlannerSettings::mujoco(method, e.robot().action_dim()),
-        };
-        let settings = self.apply(defaults)?;
-        let shape = world.shape();
-        settings.validate(shape.action_dim).map_err(|e| e.to_string())?;
-        budget::check(&settings, &shape, &Limits::NATIVE).map_err(|e| e.to_string())?;
-        let schedule = Schedule::parse(self.disturb.as_deref().unwrap_or(""))?;
-        schedule.check(&settings, shape.action_dim).map_err(|e| e.to_string())?;
-        let tag = match &world {
-            World::MountainCar(_) => "mc".to_string(),
-            World::CarRacing(c) => format!("cars{}", c.num_cars()),
-            #[cfg(feature = "mujoco")]
-            World::Mujoco(e) => e.robot().name().to_string(),
-        };
-        let coarse = if self.distance.as_deref() == Some("coarse") { "-coarse" } else { "" };
         let id = self.id.clone().unwrap_or_else(|| {
-            format!("{tag}-{}-{}x{}{coarse}", method.name(), settings.samples, settings.ais_iterations)
+            format!("{}-{}-{}x{}{variant}", spec.tag(), method.name(), settings.samples, settings.ais_iterations)
         });
         Ok(Cell { id, world, settings, schedule, trials: self.trials.unwrap_or(trials) })
     }
 
     /// The planner settings with this spec's values applied on top of `s`.
-    fn apply(&self, mut s: PlannerSettings) -> Result<PlannerSettings, String> {
+    fn apply(&self, world: &WorldSpec, mut s: PlannerSettings) -> Result<PlannerSettings, String> {
         s.samples = self.samples.unwrap_or(s.samples);
         s.ais_iterations = self.iterations.unwrap_or(s.ais_iterations);
         s.horizon = self.horizon.unwrap_or(s.horizon);
@@ -337,14 +146,7 @@ impl CellSpec {
             s.cov_estimator = CovEstimator::parse(v)?;
         }
         if let Some(stds) = &self.sigma {
-            let m = s.action_std.len();
-            s.action_std = match stds.len() {
-                1 => vec![stds[0]; m],
-                k if k == m => stds.clone(),
-                // A per-car pair repeats for every car.
-                k if k > 0 && m.is_multiple_of(k) => stds.iter().cycle().take(m).copied().collect(),
-                k => return Err(format!("--sigma: got {k} values, expected 1 or {m} (one per action channel)")),
-            };
+            s.action_std = world.action_std(stds).map_err(|e| format!("--sigma: {}", e.message))?;
         }
         Ok(s)
     }
@@ -353,14 +155,13 @@ impl CellSpec {
 impl Cell {
     /// What identifies this cell's trials across runs and shards (see [`CellKey`]).
     pub fn key(&self) -> CellKey {
-        let coarse = matches!(&self.world, World::CarRacing(c) if c.distance_mode() == DistanceMode::Coarse);
         CellKey {
             env: self.world.name().to_string(),
             cars: Some(self.world.cars() as u64),
             max_steps: self.world.max_steps() as u64,
             settings: canonical(&settings_value(&self.settings)),
             disturb: self.schedule.to_string(),
-            distance: if coarse { "coarse".into() } else { String::new() },
+            distance: self.world.variant().to_string(),
         }
     }
 
@@ -371,12 +172,11 @@ impl Cell {
 
     /// Estimated single-thread seconds of one trial that runs to the cap (for the progress bar's ETA).
     pub fn trial_cost(&self) -> f64 {
-        #[cfg(feature = "mujoco")]
-        if let World::Mujoco(e) = &self.world {
+        if let Some(robot) = Robot::parse(self.world.name()) {
             let rollout_steps = (self.settings.effective_samples() * self.settings.horizon) as f64;
-            return rollout_steps * e.robot().seconds_per_step() * self.world.max_steps() as f64;
+            return rollout_steps * robot.seconds_per_step() * self.world.max_steps() as f64;
         }
-        let r = budget::estimate(&self.settings, &self.world.shape());
+        let r = budget::estimate(&self.settings, &self.world.spec().shape(Target::Native, false));
         r.step_seconds(&Limits::NATIVE) * self.world.max_steps() as f64
     }
 
@@ -734,7 +534,8 @@ pub fn run_jobs(
             let Job { cell, trial } = jobs[i];
             let cell = &cells[cell];
             let t0 = Instant::now();
-            let r = cell.world.run_trial(&cell.settings, seed, trial, &cell.schedule);
+            let r = run_trial_disturbed(&cell.world, &cell.settings, seed, trial, &cell.schedule)
+                .expect("cell settings were validated when the cell was built");
             if let Err(e) = on_trial(cell, r, t0.elapsed().as_secs_f64()) {
                 *failure.lock().expect("no worker panics holding it") = Some(e);
                 return;

@@ -23,20 +23,23 @@ fn bad_input_gets_a_clear_error_and_a_non_zero_exit() {
             "invalid value 'ten' for '--samples <K>': 'ten' is not a valid number",
         ),
         (&["run", "--env", "mountain-car", "--planner", "nope"], "unknown planner 'nope'"),
-        (&["run", "--env", "moon", "--planner", "ce"], "unknown environment 'moon'"),
+        (
+            &["run", "--env", "moon", "--planner", "ce"],
+            "invalid env: got \"moon\", expected one of: car-racing, mountain-car, half-cheetah, ant, valley",
+        ),
         (&["run", "--env", "car-racing", "--cars", "7", "--planner", "ce"], "between 1 and 6"),
         (
             &["run", "--env", "mountain-car", "--planner", "ce", "--frobnicate", "1"],
             "unexpected argument '--frobnicate' found",
         ),
-        (&["run", "--env", "car-racing", "--planner", "ce", "--max-steps", "0"], "invalid max-steps: got 0"),
+        (&["run", "--env", "car-racing", "--planner", "ce", "--max-steps", "0"], "invalid max_steps: got 0"),
         (
             &["run", "--env", "car-racing", "--planner", "ce", "--distance", "fuzzy"],
             "invalid distance: got \"fuzzy\", expected exact or coarse",
         ),
         (
             &["run", "--env", "mountain-car", "--planner", "ce", "--distance", "coarse"],
-            "--cars, --max-steps and --distance apply to car-racing only",
+            "invalid distance: it applies to car-racing only, not mountain-car",
         ),
         (&["sweep", "--preset", "fig9"], "unknown preset 'fig9' (expected one of: smoke, fig2-mountain-car"),
     ];
@@ -261,7 +264,10 @@ fn sigma_takes_one_value_one_per_channel_or_a_pair_per_car() {
     let (code, _, err) =
         mpopi(&["run", "--env", "car-racing", "--cars", "2", "--planner", "mppi", "--sigma", "0.1,0.2,0.3"]);
     assert_eq!(code, 2);
-    assert!(err.contains("--sigma: got 3 values, expected 1 or 4"), "{err}");
+    assert!(
+        err.contains("--sigma: got 3 values, expected 1 value, 2 (one per car's steering, pedal, for every car) or 4"),
+        "{err}"
+    );
 }
 
 /// Writes `text` to a fresh file in the system's temporary folder and returns its path.
@@ -309,6 +315,7 @@ fn rollout_refuses_bad_action_files_with_a_clear_message() {
         ("[[1e999]]", "expected a JSON array of per-step action arrays"),
         ("[[0.1], [1.5]]", "step 2, channel 0: 1.5 is outside the action box [-1, 1]"),
         ("{\"a\": 1}", "expected a JSON array of per-step action arrays"),
+        ("[]", "the list is empty, nothing to replay"),
     ];
     for (i, (text, expected)) in cases.into_iter().enumerate() {
         let file = temp_file(&format!("bad{i}.json"), text);
@@ -333,5 +340,16 @@ fn mujoco_worlds_without_the_feature_say_how_to_build_them() {
         let (code, out, err) = mpopi(args);
         assert_eq!((code, out.as_str()), (2, ""), "{args:?}");
         assert!(err.contains("built without MuJoCo") && err.contains("--features mujoco"), "{args:?}: {err}");
+    }
+}
+
+/// HalfCheetah takes one σ or six; a pair or a triple is refused with its channels named.
+#[cfg(feature = "mujoco")]
+#[test]
+fn robot_sigma_names_the_layout() {
+    for sigma in ["0.5,0.5", "0.3,0.1,0.2"] {
+        let (code, _, err) = mpopi(&["run", "--env", "half-cheetah", "--planner", "mppi", "--sigma", sigma]);
+        assert_eq!(code, 2, "--sigma {sigma}");
+        assert!(err.contains("expected 1 value or 6 (one per channel: back thigh, back shin"), "{sigma}: {err}");
     }
 }

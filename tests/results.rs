@@ -4,9 +4,8 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use mpopi::disturb::Schedule;
-use mpopi::env::car::{CarRacing, DistanceMode};
-use mpopi::env::mountain_car::MountainCar;
 use mpopi::experiment::{run_trial_disturbed, TrialResult};
+use mpopi::world::{World, WorldOptions};
 use mpopi::PlannerSettings;
 use serde_json::Value;
 use std::path::Path;
@@ -46,38 +45,27 @@ fn sweeps() -> Vec<(String, Vec<Value>)> {
     out
 }
 
-/// Reruns one trial line: its world, cap, distance mode, pushes, settings and seed.
+/// Reruns one trial line: its world, cap, distance mode, pushes, settings and seed, built by the
+/// registry as `mpopi sweep` builds it.
 fn replay(line: &Value) -> TrialResult {
     let settings: PlannerSettings = serde_json::from_value(line["settings"].clone()).expect("settings parse");
     let seed = line["seed"].as_u64().unwrap();
     let schedule = Schedule::parse(line["disturb"].as_str().unwrap_or("")).unwrap();
-    match line["env"].as_str().unwrap() {
-        "mountain-car" => run_trial_disturbed(&MountainCar::new(), &settings, seed, 0, &schedule).unwrap(),
-        "car-racing" => {
-            let mut env = CarRacing::new(line["cars"].as_u64().unwrap() as usize)
-                .unwrap()
-                .with_max_steps(line["max_steps"].as_u64().unwrap() as usize);
-            if line["distance"] == "coarse" {
-                env = env.with_distance_mode(DistanceMode::Coarse);
-            }
-            run_trial_disturbed(&env, &settings, seed, 0, &schedule).unwrap()
-        }
-        #[cfg(feature = "mujoco")]
-        name @ ("half-cheetah" | "ant") => {
-            use mpopi::env::mujoco::{native::MujocoEnv, Robot};
-            let env = MujocoEnv::new(Robot::parse(name).unwrap())
-                .unwrap()
-                .with_max_steps(line["max_steps"].as_u64().unwrap() as usize);
-            mpopi::experiment::with_threads(2, || run_trial_disturbed(&env, &settings, seed, 0, &schedule).unwrap())
-        }
-        other => panic!("unknown env {other}"),
-    }
+    let env = line["env"].as_str().unwrap();
+    let info = mpopi::world::info(env).unwrap();
+    let options = WorldOptions {
+        cars: info.cars.and(line["cars"].as_u64().map(|c| c as usize)),
+        max_steps: info.max_steps_settable.then(|| line["max_steps"].as_u64().unwrap() as usize),
+        distance: line["distance"].as_str().map(String::from),
+    };
+    let world: World = World::build(env, &options).unwrap_or_else(|e| panic!("{env}: {e}"));
+    mpopi::experiment::with_threads(2, || run_trial_disturbed(&world, &settings, seed, 0, &schedule).unwrap())
 }
 
 /// Whether a line is of a MuJoCo world (replayed only with the `mujoco` feature, one line per
 /// sweep: a trial takes about a minute).
 fn is_mujoco(line: &Value) -> bool {
-    matches!(line["env"].as_str(), Some("half-cheetah" | "ant"))
+    mpopi::world::info(line["env"].as_str().unwrap()).unwrap().needs_mujoco
 }
 
 /// The cheapest MuJoCo trial line of each Table II sweep replays to its digest.

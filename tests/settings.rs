@@ -75,3 +75,33 @@ fn elite_count_follows_the_reference_rounding() {
         assert_eq!(s.elites(), e, "K = {k}");
     }
 }
+
+/// The method table is in the enum's order, and names round-trip.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn the_method_table_follows_the_enum() {
+    for (i, m) in mpopi::Method::ALL.iter().enumerate() {
+        assert_eq!(mpopi::settings::METHODS[i].method, *m);
+        assert_eq!(mpopi::Method::parse(m.name()), Ok(*m));
+        for p in m.info().params {
+            assert!(mpopi::settings::param(p).is_some(), "{}: {p} is not a parameter", m.name());
+        }
+    }
+}
+
+/// Every parameter a schedule may set mid-race is one `STEP:set:` takes, and no other is.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn live_parameters_are_the_settable_ones() {
+    let sample = |name: &str| match name {
+        "method" => "ce",
+        "cov_estimator" => "lw",
+        "action_std" => "0.3",
+        "samples" | "ais_iterations" | "horizon" | "max_rollouts" => "7",
+        _ => "0.5",
+    };
+    for p in mpopi::settings::PARAMS {
+        let entry = format!("3:set:{}={}", p.name, sample(p.name));
+        assert_eq!(mpopi::disturb::Schedule::parse(&entry).is_ok(), p.live, "{entry}");
+    }
+}

@@ -144,7 +144,7 @@ fn selection_and_bad_specs() {
     assert!(bad(vec![mc.clone(), mc.clone()]).contains("the name 'mc-ce-20x5' is used twice"));
     assert!(bad(vec![CellSpec { samples: Some(0), ..mc.clone() }]).contains("cell 1 (ce): invalid samples: got 0"));
     assert!(bad(vec![CellSpec { planner: "nope".into(), ..mc.clone() }]).contains("unknown planner 'nope'"));
-    assert!(bad(vec![CellSpec { cars: Some(2), ..mc }]).contains("apply to car-racing only"));
+    assert!(bad(vec![CellSpec { cars: Some(2), ..mc }]).contains("invalid cars: mountain-car has no cars option"));
     assert!(serde_json::from_str::<Spec>(
         r#"{"name":"x","trials":1,"cells":[{"env":"mountain-car","planner":"ce","samplez":3}]}"#
     )

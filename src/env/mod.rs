@@ -10,6 +10,7 @@ pub mod car;
 pub mod mountain_car;
 pub mod mujoco;
 pub mod point_mass;
+pub mod valley;
 
 /// A named scalar outcome of one episode (e.g. `steps`, `max_speed`), for tables and JSON.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]

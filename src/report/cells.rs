@@ -2,21 +2,18 @@
 
 use super::load::Trial;
 use super::stats::CellStats;
+use crate::settings::METHODS;
 use crate::sweep::CellKey;
 use std::collections::BTreeMap;
 
-/// The planners in the paper's order with their labels there.
-pub(crate) const PLANNERS: [(&str, &str); 6] =
-    [("mppi", "MPPI"), ("mu", "μ-AIS"), ("mu-sigma", "μΣ-AIS"), ("pmc", "PMC"), ("ce", "CE"), ("cma", "CMA-ES")];
-
-/// Position of a planner in [`PLANNERS`] (unknown names after the known ones).
+/// Position of a planner in the core's table, the paper's order (unknown names after the known ones).
 pub(crate) fn planner_rank(planner: &str) -> usize {
-    PLANNERS.iter().position(|(name, _)| *name == planner).unwrap_or(PLANNERS.len())
+    METHODS.iter().position(|m| m.name == planner).unwrap_or(METHODS.len())
 }
 
 /// The paper's label of a planner (an unknown name as it is).
 pub(crate) fn planner_label(planner: &str) -> &str {
-    PLANNERS.iter().find(|(name, _)| *name == planner).map_or(planner, |(_, label)| label)
+    METHODS.iter().find(|m| m.name == planner).map_or(planner, |m| m.short)
 }
 
 /// The trials of one cell and their statistics.

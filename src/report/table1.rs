@@ -1,13 +1,14 @@
 //! The 4-car results in the layout of the paper's Table I (rows: effective samples, columns: the six
 //! planners), once per reading, with the paper's value beside each entry.
 
-use super::cells::{Cell, Group, PLANNERS};
+use super::cells::{Cell, Group};
 use super::stats::Rate;
 use super::text::{fixed, rate};
+use crate::settings::METHODS;
 
 /// Table I of Asmar et al., "Model Predictive Optimized Path Integral Strategies" (ICRA 2023):
 /// 4-car completion rate with zero violations, 25 trials per entry, by effective samples, in the
-/// order of [`PLANNERS`] (MPPI, μ-AIS, μΣ-AIS, PMC, CE, CMA).
+/// order of [`METHODS`] (MPPI, μ-AIS, μΣ-AIS, PMC, CE, CMA).
 const PAPER: [(u64, [f64; 6]); 5] = [
     (750, [0.67, 0.96, 0.88, 0.80, 1.00, 0.96]),
     (1125, [0.84, 1.00, 0.88, 0.84, 1.00, 1.00]),
@@ -33,11 +34,11 @@ pub(crate) fn tables(group: &Group) -> String {
     ];
     for (title, reading) in readings {
         out += &format!("\n### Table I layout, reading {title}\n\n{NOTE}\n| effective |");
-        for (_, label) in PLANNERS {
+        for label in METHODS.map(|m| m.short) {
             out += &format!(" {label} |");
         }
         out += "\n|---:|";
-        out += &"---|".repeat(PLANNERS.len());
+        out += &"---|".repeat(METHODS.len());
         out += "\n";
         let mut rows: Vec<u64> = group.cells.iter().map(|c| c.effective_samples).collect();
         rows.extend(PAPER.iter().map(|(effective, _)| *effective));
@@ -45,7 +46,7 @@ pub(crate) fn tables(group: &Group) -> String {
         rows.dedup();
         for effective in rows {
             out += &format!("| {effective} |");
-            for (column, (planner, _)) in PLANNERS.iter().enumerate() {
+            for (column, planner) in METHODS.map(|m| m.name).iter().enumerate() {
                 let measured: Vec<String> = group
                     .cells
                     .iter()

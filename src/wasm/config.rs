@@ -1,65 +1,23 @@
 //! A controller's configuration from JS: parsing, validation with the core's messages, the
 //! reference defaults and the list of methods.
 
+use super::mujoco::MujocoWeb;
 use super::{get, set};
-use crate::budget::{self, Limits, Shape};
 use crate::covariance::CovEstimator;
 use crate::disturb::Schedule;
-use crate::env::car::CarRacing;
-use crate::env::mujoco::Robot;
 use crate::settings::{Method, PlannerSettings};
-use js_sys::{Array, Object};
+use crate::world::{names, ConfigError, Target, World, WorldOptions, WorldSpec};
+use js_sys::Object;
+use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-/// Which world a controller drives.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum EnvKind {
-    CarRacing,
-    MountainCar,
-    /// A Table II robot, simulated by MuJoCo's wasm build in JS (`super::mujoco`).
-    Mujoco(Robot),
-}
+/// The world a page's controller drives: the registry's, with the robots on MuJoCo's wasm build.
+pub(super) type PageWorld = World<MujocoWeb>;
 
-impl EnvKind {
-    fn parse(name: &str) -> Option<EnvKind> {
-        match name {
-            "car-racing" => Some(EnvKind::CarRacing),
-            "mountain-car" => Some(EnvKind::MountainCar),
-            _ => Robot::parse(name).map(EnvKind::Mujoco),
-        }
-    }
-
-    pub(super) fn name(self) -> &'static str {
-        match self {
-            EnvKind::CarRacing => "car-racing",
-            EnvKind::MountainCar => "mountain-car",
-            EnvKind::Mujoco(r) => r.name(),
-        }
-    }
-
-    fn defaults(self, method: Method, cars: usize) -> PlannerSettings {
-        match self {
-            EnvKind::CarRacing => PlannerSettings::car_racing(method, cars),
-            EnvKind::MountainCar => PlannerSettings::mountain_car(method),
-            EnvKind::Mujoco(r) => PlannerSettings::mujoco(method, r.action_dim()),
-        }
-    }
-
-    /// m: action channels of the world.
-    pub(super) fn action_dim(self, cars: usize) -> usize {
-        match self {
-            EnvKind::CarRacing => 2 * cars,
-            EnvKind::MountainCar => 1,
-            EnvKind::Mujoco(r) => r.action_dim(),
-        }
-    }
-}
-
-/// A validated configuration: `{ env, cars, seed, max_steps?, disturb?, time_budget_ms?,
-/// planner: {...PlannerSettings} }`.
+/// A validated configuration: `{ env, cars, seed, max_steps?, distance?, disturb?,
+/// time_budget_ms?, planner: {...PlannerSettings} }`.
 pub(super) struct Config {
-    pub(super) kind: EnvKind,
-    pub(super) cars: usize,
+    pub(super) spec: WorldSpec,
     pub(super) seed: u64,
     pub(super) max_steps: Option<usize>,
     pub(super) settings: PlannerSettings,
@@ -73,53 +31,18 @@ pub(super) const MAX_TIME_BUDGET_MS: f64 = 10_000.0;
 /// In a time budget, MPPI's one batch may grow to this many samples (or the K given, if more).
 pub(super) const TIME_MODE_SAMPLES: usize = 8192;
 
-impl Config {
-    /// The world's shape for the resource guard (recording on, as the page's controllers run).
-    fn shape_of(kind: EnvKind, cars: usize) -> Shape {
-        match kind {
-            EnvKind::CarRacing => Shape { action_dim: 2 * cars, bodies: cars, bodies_are: "cars", trace_len: 2 * cars },
-            EnvKind::MountainCar => Shape { action_dim: 1, bodies: 1, bodies_are: "cars", trace_len: 1 },
-            // A MuJoCo control step (5 substeps of about 20 µs, Ant about 80 µs, in wasm) costs
-            // as much as this many car-steps of the guard's model.
-            EnvKind::Mujoco(r) => {
-                let bodies = if r == Robot::Ant { 1400 } else { 400 };
-                let bodies_are = "car-steps' worth of work (one MuJoCo control step costs that many)";
-                Shape { action_dim: r.action_dim(), bodies, bodies_are, trace_len: 3 }
-            }
-        }
-    }
+/// A [`ConfigError`] as the page reads it: `{ scope: "env" | "planner", parameter, message }`.
+fn error_object(e: &ConfigError) -> JsValue {
+    let o = Object::new();
+    set(&o, "scope", &JsValue::from_str(if e.planner { "planner" } else { "env" }));
+    set(&o, "parameter", &JsValue::from_str(&e.parameter));
+    set(&o, "message", &JsValue::from_str(&e.message));
+    o.into()
 }
 
-/// A rejected configuration: the parameter (a `PlannerSettings` field name, or `env`, `cars`,
-/// `seed`, `max_steps`), whether it sits in `planner` or at the top level, and the message.
-pub(super) struct ConfigError {
-    scope: &'static str,
-    parameter: String,
-    message: String,
-}
-
-impl ConfigError {
-    fn top(parameter: &str, message: String) -> ConfigError {
-        ConfigError { scope: "env", parameter: parameter.to_string(), message }
-    }
-
-    fn planner(parameter: &str, message: String) -> ConfigError {
-        ConfigError { scope: "planner", parameter: parameter.to_string(), message }
-    }
-
-    fn to_js(&self) -> JsValue {
-        let o = Object::new();
-        set(&o, "scope", &JsValue::from_str(self.scope));
-        set(&o, "parameter", &JsValue::from_str(&self.parameter));
-        set(&o, "message", &JsValue::from_str(&self.message));
-        o.into()
-    }
-}
-
-impl From<ConfigError> for JsError {
-    fn from(e: ConfigError) -> JsError {
-        JsError::new(&e.message)
-    }
+/// The core's error as the exception a wasm call throws.
+pub(super) fn js_error(e: ConfigError) -> JsError {
+    JsError::new(&e.message)
 }
 
 /// How a JS value reads in a message: strings quoted, the rest as JS prints them.
@@ -159,84 +82,52 @@ fn expected(field: &str) -> &'static str {
     }
 }
 
+/// A whole number option of the configuration (absent or null: None), with the message naming
+/// `name` and what it takes.
+fn whole_option(config: &JsValue, name: &str, takes: &str) -> Result<Option<u64>, ConfigError> {
+    let v = get(config, name);
+    if v.is_undefined() || v.is_null() {
+        return Ok(None);
+    }
+    whole(&v)
+        .map(Some)
+        .ok_or_else(|| ConfigError::world(name, format!("invalid {name}: got {}, expected {takes}", describe(&v))))
+}
+
 pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
     if !config.is_object() {
-        return Err(ConfigError::top("env", format!("the configuration must be an object, got {}", describe(config))));
+        return Err(ConfigError::world(
+            "env",
+            format!("the configuration must be an object, got {}", describe(config)),
+        ));
     }
     let env_v = get(config, "env");
-    let kind = env_v.as_string().and_then(|s| EnvKind::parse(&s)).ok_or_else(|| {
-        ConfigError::top(
-            "env",
-            format!("invalid env: got {}, expected car-racing, mountain-car, half-cheetah or ant", describe(&env_v)),
-        )
+    let name = env_v.as_string().ok_or_else(|| {
+        ConfigError::world("env", format!("invalid env: got {}, expected one of: {}", describe(&env_v), names()))
     })?;
-
-    let cars_v = get(config, "cars");
-    let cars = match kind {
-        EnvKind::MountainCar | EnvKind::Mujoco(_) => 1,
-        EnvKind::CarRacing if cars_v.is_undefined() || cars_v.is_null() => 1,
-        EnvKind::CarRacing => {
-            let n = whole(&cars_v).ok_or_else(|| {
-                ConfigError::top(
-                    "cars",
-                    format!("invalid cars: got {}, expected a whole number from 1 to 6", describe(&cars_v)),
-                )
-            })?;
-            // CarRacing::new gives the core's range message.
-            CarRacing::new(n as usize).map_err(|m| ConfigError::top("cars", format!("invalid cars: {m}")))?;
-            n as usize
-        }
+    let info = crate::world::info(&name)?;
+    // The page sends `cars` for every world; it means something only where the world has cars.
+    let cars = match info.cars {
+        Some((lo, hi)) => whole_option(config, "cars", &format!("a whole number from {lo} to {hi}"))?,
+        None => None,
     };
-
-    let seed_v = get(config, "seed");
-    let seed = if seed_v.is_undefined() || seed_v.is_null() {
-        1
-    } else {
-        whole(&seed_v).ok_or_else(|| {
-            ConfigError::top(
-                "seed",
-                format!(
-                    "invalid seed: got {}, expected a whole number from 0 to 18446744073709551615",
-                    describe(&seed_v)
-                ),
-            )
-        })?
-    };
-
-    let max_v = get(config, "max_steps");
-    let max_steps = if max_v.is_undefined() || max_v.is_null() {
-        None
-    } else if kind == EnvKind::MountainCar {
-        return Err(ConfigError::top(
-            "max_steps",
-            "invalid max_steps: it applies to car racing only (MountainCar always stops after 200 steps)".into(),
-        ));
-    } else {
-        match whole(&max_v) {
-            Some(n) if n >= 1 => Some(n as usize),
-            _ => {
-                return Err(ConfigError::top(
-                    "max_steps",
-                    format!(
-                        "invalid max_steps: got {}, expected a whole number ≥ 1 (control steps per episode)",
-                        describe(&max_v)
-                    ),
-                ))
-            }
-        }
-    };
+    let seed = whole_option(config, "seed", "a whole number from 0 to 18446744073709551615")?.unwrap_or(1);
+    let max_steps = whole_option(config, "max_steps", "a whole number ≥ 1 (control steps per episode)")?;
+    let distance_v = get(config, "distance");
+    let distance = if distance_v.is_undefined() || distance_v.is_null() { None } else { distance_v.as_string() };
+    let options = WorldOptions { cars: cars.map(|c| c as usize), max_steps: max_steps.map(|s| s as usize), distance };
+    let spec = WorldSpec::new(&name, &options)?;
 
     let disturb_v = get(config, "disturb");
-    let schedule = if disturb_v.is_undefined() || disturb_v.is_null() {
-        Schedule::none()
+    let disturb = if disturb_v.is_undefined() || disturb_v.is_null() {
+        String::new()
     } else {
-        let text = disturb_v.as_string().ok_or_else(|| {
-            ConfigError::top(
+        disturb_v.as_string().ok_or_else(|| {
+            ConfigError::world(
                 "disturb",
                 format!("invalid disturb: got {}, expected text STEP:kick:VALUE[,...]", describe(&disturb_v)),
             )
-        })?;
-        Schedule::parse(&text).map_err(|m| ConfigError::top("disturb", m))?
+        })?
     };
 
     let budget_v = get(config, "time_budget_ms");
@@ -246,7 +137,7 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
         match budget_v.as_f64() {
             Some(x) if x.is_finite() && x > 0.0 && x <= MAX_TIME_BUDGET_MS => Some(x),
             _ => {
-                return Err(ConfigError::top(
+                return Err(ConfigError::world(
                     "time_budget_ms",
                     format!(
                     "invalid time_budget_ms: got {}, expected a number of milliseconds in (0, {MAX_TIME_BUDGET_MS}]",
@@ -257,35 +148,35 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
         }
     };
 
-    let settings = planner_settings(kind, cars, &get(config, "planner"), time_budget_ms.is_some())?;
-    schedule.check(&settings, kind.action_dim(cars)).map_err(|e| ConfigError::top("disturb", e.to_string()))?;
-    Ok(Config { kind, cars, seed, max_steps, settings, schedule, time_budget_ms })
+    let (settings, schedule) = planner_settings(&spec, &get(config, "planner"), time_budget_ms.is_some(), &disturb)?;
+    let max_steps = max_steps.map(|s| s as usize);
+    Ok(Config { spec, seed, max_steps, settings, schedule, time_budget_ms })
 }
 
-/// The planner object of a configuration (`{ method, ...PlannerSettings }`) read, validated and
-/// checked against the browser's resource guard; `time_budget`: MPPI's batch gets its capacity.
+/// The planner object of a configuration (`{ method, ...PlannerSettings }`) read over the world's
+/// reference settings and checked as every run is ([`World::check_run`], the browser's guard),
+/// with the pushes `disturb`; `time_budget`: MPPI's batch gets its capacity.
 pub(super) fn planner_settings(
-    kind: EnvKind,
-    cars: usize,
+    world: &WorldSpec,
     planner: &JsValue,
     time_budget: bool,
-) -> Result<PlannerSettings, ConfigError> {
+    disturb: &str,
+) -> Result<(PlannerSettings, Schedule), ConfigError> {
     if !planner.is_object() {
         return Err(ConfigError::planner("method", "the configuration needs a planner object with a method".into()));
     }
-    let mut settings = parse_settings(kind, cars, planner)?;
-    settings.validate(kind.action_dim(cars)).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
+    let mut settings = parse_settings(world, planner)?;
+    settings.validate(world.action_dim()).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
     // In a time budget MPPI's batch grows with the time it gets, up to this capacity.
     if time_budget && settings.method == Method::Mppi {
         settings.samples = settings.samples.max(TIME_MODE_SAMPLES);
     }
-    let shape = Config::shape_of(kind, cars);
-    budget::check(&settings, &shape, &Limits::BROWSER).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
-    Ok(settings)
+    let schedule = world.check_run(&settings, disturb, Target::Browser)?;
+    Ok((settings, schedule))
 }
 
 /// The environment's reference settings for the given method, overlaid with the fields given.
-fn parse_settings(kind: EnvKind, cars: usize, planner: &JsValue) -> Result<PlannerSettings, ConfigError> {
+fn parse_settings(world: &WorldSpec, planner: &JsValue) -> Result<PlannerSettings, ConfigError> {
     let method_v = get(planner, "method");
     let method = match method_v.as_string() {
         Some(s) => Method::parse(&s).map_err(|m| ConfigError::planner("method", format!("invalid method: {m}")))?,
@@ -299,7 +190,7 @@ fn parse_settings(kind: EnvKind, cars: usize, planner: &JsValue) -> Result<Plann
             ))
         }
     };
-    let base = kind.defaults(method, cars);
+    let base = world.defaults(method);
     let overlay = |fields: &JsValue| -> Result<PlannerSettings, serde_wasm_bindgen::Error> {
         let merged = serde_wasm_bindgen::to_value(&base)?;
         let merged: Object = merged.unchecked_into();
@@ -344,34 +235,46 @@ fn parse_settings(kind: EnvKind, cars: usize, planner: &JsValue) -> Result<Plann
 pub fn validate(config: JsValue) -> JsValue {
     match parse_config(&config) {
         Ok(_) => JsValue::NULL,
-        Err(e) => e.to_js(),
+        Err(e) => error_object(&e),
     }
 }
 
-/// The reference settings of `method` on `env` ("car-racing" with `cars` cars, "mountain-car",
-/// or the Table II settings of "half-cheetah" and "ant"), as a plain `PlannerSettings` object.
+/// The reference settings of `method` on `env` (any registered world; `cars` for car racing),
+/// as a plain `PlannerSettings` object.
 #[wasm_bindgen]
 pub fn default_settings(env: &str, method: &str, cars: usize) -> Result<JsValue, JsError> {
-    let kind = EnvKind::parse(env).ok_or_else(|| {
-        JsError::new(&format!("unknown env '{env}' (expected car-racing, mountain-car, half-cheetah or ant)"))
-    })?;
+    let info = crate::world::info(env).map_err(js_error)?;
     let method = Method::parse(method).map_err(|m| JsError::new(&m))?;
-    if kind == EnvKind::CarRacing {
-        CarRacing::new(cars).map_err(|m| JsError::new(&m))?;
-    }
-    serde_wasm_bindgen::to_value(&kind.defaults(method, cars)).map_err(|e| JsError::new(&e.to_string()))
+    let options = WorldOptions { cars: info.cars.map(|_| cars), ..WorldOptions::default() };
+    let settings = WorldSpec::new(env, &options).map_err(js_error)?.defaults(method);
+    serde_wasm_bindgen::to_value(&settings).map_err(|e| JsError::new(&e.to_string()))
 }
 
-/// Every planner method as `[{ name, label }]` in the core's order (MPPI first).
+/// Every registered world as the core's table ([`crate::world::WORLDS`]): `[{ name, label,
+/// about, tag, view ("track" | "hill" | "robot" | "plane"), cars ([min, max] or null),
+/// max_steps, max_steps_settable, control_period_s, clamps_itself, channels, stats ([{ name,
+/// label, unit }]), work, needs_mujoco }]`.
 #[wasm_bindgen]
-pub fn methods() -> Array {
-    Method::ALL
-        .iter()
-        .map(|m| {
-            let o = Object::new();
-            set(&o, "name", &JsValue::from_str(m.name()));
-            set(&o, "label", &JsValue::from_str(m.label()));
-            JsValue::from(o)
-        })
-        .collect()
+pub fn worlds() -> Result<JsValue, JsError> {
+    table(&crate::world::WORLDS)
+}
+
+/// Every planner method as the core's table ([`crate::settings::METHODS`]), MPPI first:
+/// `[{ method, name, label, short, about, chosen ("nothing" | "elites" | "resampled" |
+/// "weighted"), covariance ("fixed" | "low-rank-samples" | "low-rank-elites" | "dense"), params }]`.
+#[wasm_bindgen]
+pub fn methods() -> Result<JsValue, JsError> {
+    table(&crate::settings::METHODS)
+}
+
+/// Every planner parameter as the core's table ([`crate::settings::PARAMS`]): `[{ name, symbol,
+/// label, help, flag, kind ("whole" | "number" | "numbers" | "choice"), range, choices, live }]`.
+#[wasm_bindgen]
+pub fn params() -> Result<JsValue, JsError> {
+    table(&crate::settings::PARAMS)
+}
+
+/// A core table as plain JS objects and arrays.
+fn table<T: Serialize + ?Sized>(rows: &T) -> Result<JsValue, JsError> {
+    rows.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| JsError::new(&e.to_string()))
 }

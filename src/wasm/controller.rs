@@ -1,33 +1,23 @@
 //! The [`Controller`]: one side of the race (an environment and its planner) that a worker steps.
 
-use super::config::{parse_config, planner_settings, EnvKind};
+use super::config::{js_error, parse_config, planner_settings, PageWorld};
 use super::frames::iteration_object;
-use super::mujoco::MujocoWeb;
 use super::set;
 use crate::disturb::Schedule;
-use crate::env::car::CarRacing;
-use crate::env::mountain_car::MountainCar;
 use crate::env::Environment;
 use crate::experiment::Digest;
 use crate::planner::{IterationRecord, Planner, Progress, StepRecord};
 use crate::settings::PlannerSettings;
+use crate::world::{WorldSpec, CAR_SNAPSHOT_LEN};
 use js_sys::{Array, Float32Array, Float64Array, Object};
 use wasm_bindgen::prelude::*;
 use web_sys::{Performance, WorkerGlobalScope};
 
-/// The environment a controller drives.
-#[derive(Clone)]
-enum World {
-    Car(Box<CarRacing>),
-    Mountain(MountainCar),
-    Mujoco(Box<MujocoWeb>),
-}
-
-/// Names of the values in [`Controller::stats`], in order. Values that do not apply to the
-/// environment are NaN (e.g. `speed` for MountainCar, `position` for car racing).
-pub const STAT_NAMES: [&str; 28] = [
+/// Names of the run's values at the head of [`Controller::stats`], in order; the world's own
+/// stats follow (its registry entry's `stats`; `info().stat_names` lists them all).
+pub const RUN_STATS: [&str; 14] = [
     "steps",          // control steps taken
-    "time_s",         // simulated seconds (car: steps × 0.1 s; MuJoCo: × 0.05 s; MountainCar: steps)
+    "time_s",         // simulated seconds (steps × the world's control period)
     "reward",         // reward of the last step
     "total_reward",   // cumulative reward
     "done",           // 1 once the episode is over
@@ -39,33 +29,18 @@ pub const STAT_NAMES: [&str; 28] = [
     "degenerate",     // 1 if every final cost was non-finite
     "samples",        // K
     "ais_iterations", // L
-    "laps",           // laps counted (car)
-    "lap1_time",      // seconds from the start when lap 1 was completed (car)
-    "lap2_time",      // seconds from the start when lap 2 was completed (car)
-    "speed",          // mean |v| over the cars, m/s (car); forward speed of the last step (MuJoCo)
-    "speed_max",      // largest |v| over the cars, m/s (car)
-    "beta_deg",       // largest |β| over the cars, degrees (car)
-    "distance",       // largest distance from the centre line, m (car)
-    "viol_beta",      // steps with some |β| > 45° (car)
-    "viol_track",     // steps with some car off the track (car)
-    "viol_collision", // steps with two cars within 4 m (car)
-    "progress_laps",  // laps driven by the slowest car, by arc length (car)
-    "position",       // x (MountainCar; MuJoCo: the reward's forward position)
-    "velocity",       // v (MountainCar)
-    "cars",           // number of cars (MountainCar: 1)
     "kick",           // size of the push applied before the last control step (0: none)
 ];
 
 /// Values per car in [`Controller::state`] for car racing: x, y, ψ, |v|, β, δ.
-pub const CAR_STATE_LEN: usize = 6;
+pub const CAR_STATE_LEN: usize = CAR_SNAPSHOT_LEN;
 
 /// One side of the race: an environment and its planner, stepped by the page's worker.
 #[wasm_bindgen]
 pub struct Controller {
-    world: World,
+    world: PageWorld,
+    spec: WorldSpec,
     planner: Planner,
-    kind: EnvKind,
-    cars: usize,
     seed: u64,
     max_steps: Option<usize>,
     digest: Digest,
@@ -78,7 +53,7 @@ pub struct Controller {
     kick: f64,
     /// The world and the nominal U the last control step was planned from (for its inspection
     /// and the one-state re-plan).
-    before: Option<(World, Vec<f64>)>,
+    before: Option<(PageWorld, Vec<f64>)>,
     /// A scheduled parameter change took effect at the last step (`info()` has changed).
     changed: bool,
 }
@@ -101,40 +76,16 @@ impl Controller {
     /// Missing planner fields take the environment's reference defaults for that method.
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<Controller, JsError> {
-        let c = parse_config(&config)?;
-        let (world, planner) = match c.kind {
-            EnvKind::CarRacing => {
-                let mut env = CarRacing::new(c.cars).map_err(|m| JsError::new(&m))?;
-                if let Some(s) = c.max_steps {
-                    env = env.with_max_steps(s);
-                }
-                env.reset(c.seed);
-                let planner = Planner::new(&env, c.settings, c.seed).map_err(|e| JsError::new(&e.to_string()))?;
-                (World::Car(Box::new(env)), planner)
-            }
-            EnvKind::MountainCar => {
-                let mut env = MountainCar::new();
-                env.reset(c.seed);
-                let planner = Planner::new(&env, c.settings, c.seed).map_err(|e| JsError::new(&e.to_string()))?;
-                (World::Mountain(env), planner)
-            }
-            EnvKind::Mujoco(robot) => {
-                let mut env = MujocoWeb::new(robot).map_err(|m| JsError::new(&m))?;
-                if let Some(s) = c.max_steps {
-                    env = env.with_max_steps(s);
-                }
-                env.reset(c.seed);
-                let planner = Planner::new(&env, c.settings, c.seed).map_err(|e| JsError::new(&e.to_string()))?;
-                (World::Mujoco(Box::new(env)), planner)
-            }
-        };
+        let c = parse_config(&config).map_err(js_error)?;
+        let mut world: PageWorld = c.spec.build().map_err(js_error)?;
+        world.reset(c.seed);
+        let planner = Planner::new(&world, c.settings, c.seed).map_err(|e| JsError::new(&e.to_string()))?;
         let mut planner = planner;
         planner.set_recording(true);
         Ok(Controller {
             world,
+            spec: c.spec,
             planner,
-            kind: c.kind,
-            cars: c.cars,
             seed: c.seed,
             max_steps: c.max_steps,
             digest: Digest::new(),
@@ -187,7 +138,7 @@ impl Controller {
         }
         let all = Schedule::parse(&all.to_string()).map_err(|m| JsError::new(&m))?;
         // Checked from the settings in force now: earlier changes are already applied.
-        all.check_from(self.steps, self.planner.settings(), self.kind.action_dim(self.cars))
+        all.check_from(self.steps, self.planner.settings(), self.world.action_dim())
             .map_err(|e| JsError::new(&e.to_string()))?;
         self.schedule = all;
         Ok(())
@@ -211,49 +162,28 @@ impl Controller {
             return Err(JsError::new("the episode is over: press Reset to start again"));
         }
         self.kick = self.schedule.kick_at(self.steps);
-        match &mut self.world {
-            World::Car(e) => self.schedule.apply(e.as_mut(), self.steps),
-            World::Mountain(e) => self.schedule.apply(e, self.steps),
-            World::Mujoco(e) => self.schedule.apply(e.as_mut(), self.steps),
-        };
-        let m = self.kind.action_dim(self.cars);
+        self.schedule.apply(&mut self.world, self.steps);
+        let m = self.world.action_dim();
         let changed = self.schedule.settings_at(self.steps, self.planner.settings(), m);
         if let Some(next) = changed.map_err(|e| JsError::new(&e.to_string()))? {
-            let next = match &self.world {
-                World::Car(e) => self.planner.continued(e.as_ref(), next),
-                World::Mountain(e) => self.planner.continued(e, next),
-                World::Mujoco(e) => self.planner.continued(e.as_ref(), next),
-            };
-            self.planner = next.map_err(|e| JsError::new(&e.to_string()))?;
+            self.planner = self.planner.continued(&self.world, next).map_err(|e| JsError::new(&e.to_string()))?;
         }
         self.changed = self.schedule.changes().iter().any(|c| c.step == self.steps);
         self.before = Some((self.world.clone(), self.planner.nominal().to_vec()));
         self.action.clear();
         match self.time_budget_ms {
-            None => match &self.world {
-                World::Car(e) => self.action.extend_from_slice(self.planner.plan(e.as_ref())),
-                World::Mountain(e) => self.action.extend_from_slice(self.planner.plan(e)),
-                World::Mujoco(e) => self.action.extend_from_slice(self.planner.plan(e.as_ref())),
-            },
+            None => self.action.extend_from_slice(self.planner.plan(&self.world)),
             Some(budget) => {
                 let t0 =
                     now_ms().ok_or_else(|| JsError::new("no performance.now() clock here: a time budget needs one"))?;
                 let mut stop = |_: &Progress| now_ms().is_none_or(|t| t - t0 >= budget);
-                match &self.world {
-                    World::Car(e) => self.action.extend_from_slice(self.planner.plan_anytime(e.as_ref(), &mut stop)),
-                    World::Mountain(e) => self.action.extend_from_slice(self.planner.plan_anytime(e, &mut stop)),
-                    World::Mujoco(e) => self.action.extend_from_slice(self.planner.plan_anytime(e.as_ref(), &mut stop)),
-                }
+                self.action.extend_from_slice(self.planner.plan_anytime(&self.world, &mut stop));
             }
         }
         for &a in &self.action {
             self.digest.push(a);
         }
-        let r = match &mut self.world {
-            World::Car(e) => e.step(&self.action),
-            World::Mountain(e) => e.step(&self.action),
-            World::Mujoco(e) => e.step(&self.action),
-        };
+        let r = self.world.step(&self.action);
         self.digest.push(r);
         self.steps += 1;
         self.reward = r;
@@ -264,11 +194,7 @@ impl Controller {
     /// Whether the episode is over (car: 2 laps, a violation limit or the step cap;
     /// MountainCar: goal or 200 steps).
     pub fn done(&self) -> bool {
-        match &self.world {
-            World::Car(e) => e.done(),
-            World::Mountain(e) => e.done(),
-            World::Mujoco(e) => e.done(),
-        }
+        self.world.done()
     }
 
     /// Control steps taken.
@@ -294,8 +220,8 @@ impl Controller {
     pub fn info(&self) -> Result<JsValue, JsError> {
         let s = self.planner.settings();
         let o = Object::new();
-        set(&o, "env", &JsValue::from_str(self.kind.name()));
-        set(&o, "cars", &JsValue::from_f64(self.cars as f64));
+        set(&o, "env", &JsValue::from_str(self.world.name()));
+        set(&o, "cars", &JsValue::from_f64(self.world.cars() as f64));
         set(&o, "seed", &JsValue::from_str(&self.seed.to_string()));
         set(&o, "max_steps", &self.max_steps.map_or(JsValue::NULL, |m| JsValue::from_f64(m as f64)));
         set(&o, "method", &JsValue::from_str(s.method.name()));
@@ -307,7 +233,8 @@ impl Controller {
         set(&o, "trace_len", &JsValue::from_f64(self.trace_len() as f64));
         set(&o, "action_dim", &JsValue::from_f64(self.action_dim() as f64));
         set(&o, "car_state_len", &JsValue::from_f64(CAR_STATE_LEN as f64));
-        let names: Array = STAT_NAMES.iter().map(|n| JsValue::from_str(n)).collect();
+        let world_stats = self.world.info().stats.iter().map(|s| s.name);
+        let names: Array = RUN_STATS.iter().copied().chain(world_stats).map(JsValue::from_str).collect();
         set(&o, "stat_names", &names);
         set(&o, "disturb", &JsValue::from_str(&self.schedule.to_string()));
         let terms: Array = self.cost_terms().iter().map(|n| JsValue::from_str(n)).collect();
@@ -318,7 +245,7 @@ impl Controller {
         Ok(o.into())
     }
 
-    /// Per-step metrics in the order of [`STAT_NAMES`] (`info().stat_names`).
+    /// Per-step metrics: [`RUN_STATS`], then the world's stats (`info().stat_names` lists them).
     pub fn stats(&self) -> Float64Array {
         Float64Array::from(&self.stats_vec()[..])
     }
@@ -328,17 +255,7 @@ impl Controller {
     /// worker draws the bodies from it with `mj_kinematics`).
     pub fn state(&self) -> Float32Array {
         let mut out = Vec::new();
-        match &self.world {
-            World::Car(e) => {
-                for c in e.cars() {
-                    out.extend([c.x, c.y, c.psi, c.speed(), c.beta(), c.delta].map(|v| v as f32));
-                }
-            }
-            World::Mountain(e) => {
-                out.extend([e.position, e.velocity, MountainCar::height(e.position)].map(|v| v as f32));
-            }
-            World::Mujoco(e) => out.extend(e.qpos().iter().map(|&v| v as f32)),
-        }
+        self.world.snapshot(&mut out);
         Float32Array::from(&out[..])
     }
 
@@ -387,13 +304,8 @@ impl Controller {
     pub fn replan(&self, planner: JsValue, cap: usize) -> Result<Object, JsError> {
         let (world, nominal) =
             self.before.as_ref().ok_or_else(|| JsError::new("nothing to re-plan yet: take a step first"))?;
-        let settings = planner_settings(self.kind, self.cars, &planner, false)?;
-        let other = match world {
-            World::Car(e) => self.planner.replan_last(e.as_ref(), nominal, settings),
-            World::Mountain(e) => self.planner.replan_last(e, nominal, settings),
-            World::Mujoco(e) => self.planner.replan_last(e.as_ref(), nominal, settings),
-        };
-        let other = other.map_err(|e| JsError::new(&e.to_string()))?;
+        let (settings, _) = planner_settings(&self.spec, &planner, false, "").map_err(js_error)?;
+        let other = self.planner.replan_last(world, nominal, settings).map_err(|e| JsError::new(&e.to_string()))?;
         let rec = other.record().ok_or_else(|| JsError::new("the re-plan recorded nothing"))?;
         let s = other.settings();
         let o = Object::new();
@@ -433,12 +345,7 @@ impl Controller {
         let mut terms = Vec::with_capacity(samples.len() * width);
         let mut cost = Vec::with_capacity(samples.len());
         for &k in samples {
-            let split = match world {
-                World::Car(e) => rec.sample_terms(e.as_ref(), index, k),
-                World::Mountain(e) => rec.sample_terms(e, index, k),
-                World::Mujoco(e) => rec.sample_terms(e.as_ref(), index, k),
-            };
-            match split {
+            match rec.sample_terms(world, index, k) {
                 Some(t) => {
                     terms.extend_from_slice(&t.terms);
                     terms.push(t.control_cost);
@@ -453,22 +360,14 @@ impl Controller {
 
     fn plan_terms_of(&self, rec: &StepRecord) -> Float64Array {
         let Some((world, _)) = &self.before else { return Float64Array::new_with_length(0) };
-        let t = match world {
-            World::Car(e) => rec.plan_terms(e.as_ref()),
-            World::Mountain(e) => rec.plan_terms(e),
-            World::Mujoco(e) => rec.plan_terms(e.as_ref()),
-        };
+        let t = rec.plan_terms(world);
         let mut out = t.terms;
         out.push(t.cost);
         Float64Array::from(&out[..])
     }
 
     fn cost_terms(&self) -> &'static [&'static str] {
-        match &self.world {
-            World::Car(e) => e.cost_terms(),
-            World::Mountain(e) => e.cost_terms(),
-            World::Mujoco(e) => e.cost_terms(),
-        }
+        self.world.cost_terms()
     }
 
     fn record(&self) -> Option<&StepRecord> {
@@ -476,50 +375,28 @@ impl Controller {
     }
 
     fn trace_len(&self) -> usize {
-        match &self.world {
-            World::Car(e) => e.trace_len(),
-            World::Mountain(e) => e.trace_len(),
-            World::Mujoco(e) => e.trace_len(),
-        }
+        self.world.trace_len()
     }
 
     fn control_period_s(&self) -> f64 {
-        match &self.world {
-            World::Car(e) => e.params().dt,
-            World::Mountain(_) => 1.0,
-            World::Mujoco(e) => e.dt(),
-        }
+        self.world.control_period_s()
     }
 
     fn action_dim(&self) -> usize {
-        match &self.world {
-            World::Car(e) => e.action_dim(),
-            World::Mountain(e) => e.action_dim(),
-            World::Mujoco(e) => e.action_dim(),
-        }
+        self.world.action_dim()
     }
 
     fn stats_vec(&self) -> Vec<f64> {
         let st = self.planner.status();
         let s = self.planner.settings();
-        let nan = f64::NAN;
         let b = |x: bool| if x { 1.0 } else { 0.0 };
-        let (done, success) = match &self.world {
-            World::Car(e) => (e.done(), e.success()),
-            World::Mountain(e) => (e.done(), e.success()),
-            World::Mujoco(e) => (e.done(), e.success()),
-        };
         let mut v = vec![
             self.steps as f64,
-            match &self.world {
-                World::Car(e) => self.steps as f64 * e.params().dt,
-                World::Mountain(_) => self.steps as f64,
-                World::Mujoco(e) => self.steps as f64 * e.dt(),
-            },
+            self.steps as f64 * self.world.control_period_s(),
             self.reward,
             self.total_reward,
-            b(done),
-            b(success),
+            b(self.world.done()),
+            b(self.world.success()),
             st.iterations as f64,
             st.rollouts as f64,
             st.ess,
@@ -527,43 +404,10 @@ impl Controller {
             b(st.degenerate),
             s.samples as f64,
             s.ais_iterations as f64,
+            self.kick,
         ];
-        match &self.world {
-            World::Car(e) => {
-                let n = e.num_cars();
-                let dt = e.params().dt;
-                let lap = |k: usize| e.lap_steps().get(k).map_or(nan, |&st| st as f64 * dt);
-                let speeds = (0..n).map(|i| e.speed(i));
-                let viol = e.violations();
-                v.extend([
-                    e.laps() as f64,
-                    lap(0),
-                    lap(1),
-                    speeds.clone().sum::<f64>() / n as f64,
-                    speeds.fold(0.0, f64::max),
-                    (0..n).map(|i| e.beta(i).abs()).fold(0.0, f64::max).to_degrees(),
-                    (0..n).map(|i| e.distance(i)).fold(0.0, f64::max),
-                    viol.beta as f64,
-                    viol.track as f64,
-                    viol.collision as f64,
-                    (0..n).map(|i| e.progress_laps(i)).fold(f64::MAX, f64::min),
-                    nan,
-                    nan,
-                    n as f64,
-                ]);
-            }
-            World::Mountain(e) => {
-                v.extend([nan; 11]);
-                v.extend([e.position, e.velocity, 1.0]);
-            }
-            World::Mujoco(e) => {
-                v.extend([nan; 3]);
-                v.extend([e.forward_speed(), nan, nan, nan, nan, nan, nan, nan]);
-                v.extend([e.x(), nan, 1.0]);
-            }
-        }
-        v.push(self.kick);
-        debug_assert_eq!(v.len(), STAT_NAMES.len());
+        self.world.stats(&mut v);
+        debug_assert_eq!(v.len(), RUN_STATS.len() + self.world.info().stats.len());
         v
     }
 }

@@ -7,11 +7,8 @@
 //! `mpopi run ... --trials N --seed S --json` prints for trial `i`. The page's Experiment tab runs
 //! these on a pool of module workers, one trial per call (no drawing, no recording).
 
-use super::config::{parse_config, EnvKind};
-use super::mujoco::MujocoWeb;
+use super::config::{js_error, parse_config, PageWorld};
 use super::set;
-use crate::env::car::CarRacing;
-use crate::env::mountain_car::MountainCar;
 use crate::experiment::{self, TrialResult};
 use js_sys::Object;
 use wasm_bindgen::prelude::*;
@@ -29,7 +26,7 @@ const MAX_TRIAL: f64 = 1_000_000.0;
 /// Fails with the core's message on an invalid configuration or trial index; never panics.
 #[wasm_bindgen]
 pub fn run_trial(config: JsValue, trial: JsValue) -> Result<Object, JsError> {
-    let c = parse_config(&config)?;
+    let c = parse_config(&config).map_err(js_error)?;
     if c.time_budget_ms.is_some() {
         return Err(JsError::new(
             "invalid time_budget_ms: experiments give both sides the same samples (a time budget is not reproducible)",
@@ -47,26 +44,9 @@ pub fn run_trial(config: JsValue, trial: JsValue) -> Result<Object, JsError> {
     if c.seed.checked_add(index as u64).is_none() {
         return Err(JsError::new(&format!("invalid trial: seed {} + trial {index} does not fit in 64 bits", c.seed)));
     }
-    let result = match c.kind {
-        EnvKind::CarRacing => {
-            let mut env = CarRacing::new(c.cars).map_err(|m| JsError::new(&m))?;
-            if let Some(s) = c.max_steps {
-                env = env.with_max_steps(s);
-            }
-            experiment::run_trial_disturbed(&env, &c.settings, c.seed, index, &c.schedule)
-        }
-        EnvKind::MountainCar => {
-            experiment::run_trial_disturbed(&MountainCar::new(), &c.settings, c.seed, index, &c.schedule)
-        }
-        EnvKind::Mujoco(robot) => {
-            let mut env = MujocoWeb::new(robot).map_err(|m| JsError::new(&m))?;
-            if let Some(s) = c.max_steps {
-                env = env.with_max_steps(s);
-            }
-            experiment::run_trial_disturbed(&env, &c.settings, c.seed, index, &c.schedule)
-        }
-    }
-    .map_err(|e| JsError::new(&e.to_string()))?;
+    let world: PageWorld = c.spec.build().map_err(js_error)?;
+    let result = experiment::run_trial_disturbed(&world, &c.settings, c.seed, index, &c.schedule)
+        .map_err(|e| JsError::new(&e.to_string()))?;
     Ok(trial_object(&result))
 }
 

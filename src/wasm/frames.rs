@@ -3,7 +3,7 @@
 
 use super::set;
 use crate::planner::{IterationRecord, StepRecord};
-use crate::settings::{Method, PlannerSettings};
+use crate::settings::{Chosen, PlannerSettings};
 use js_sys::{Float32Array, Object, Uint32Array};
 use wasm_bindgen::prelude::*;
 
@@ -82,10 +82,7 @@ pub(super) fn iteration_object(
     let weights: Vec<f32> = it.weights.iter().map(|&w| w as f32).collect();
     let selected = it.selected.iter().filter(|&&c| c > 0).count();
     let selected_total: u64 = it.selected.iter().map(|&c| u64::from(c)).sum();
-    let elites = match s.method {
-        Method::Ce | Method::Cma => s.elites(),
-        _ => 0,
-    };
+    let elites = if s.method.info().chosen == Chosen::Elites { s.elites() } else { 0 };
     let min_cost = it.costs.iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min);
     let o = Object::new();
     let num = |x: f64| JsValue::from_f64(x);

@@ -32,8 +32,8 @@ mod mujoco;
 mod seed;
 
 pub use bench::{bench_car, bench_mujoco};
-pub use config::{default_settings, methods, validate};
-pub use controller::{Controller, CAR_STATE_LEN, STAT_NAMES};
+pub use config::{default_settings, methods, params, validate, worlds};
+pub use controller::{Controller, CAR_STATE_LEN, RUN_STATS};
 pub use experiment::run_trial;
 pub use frames::track_geometry;
 pub use mujoco::{mujoco_model_xml, mujoco_rollout_check};

@@ -13,6 +13,7 @@
 
 use crate::env::mujoco::{Episode, Reading, Robot, FRAME_SKIP};
 use crate::env::{Environment, Metric};
+use crate::world::{robot_info, Registered, RobotSim, WorldInfo};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
 
@@ -104,11 +105,6 @@ impl MujocoWeb {
         &self.state[1..1 + self.nq]
     }
 
-    /// Seconds per control step (the model's timestep × frame_skip = 0.05).
-    pub fn dt(&self) -> f64 {
-        self.dt
-    }
-
     /// Forward speed of the last control step, m/s ((x after − x before) / dt; 0 before a step).
     pub fn forward_speed(&self) -> f64 {
         (self.last.reading.x - self.before.x) / self.dt
@@ -117,6 +113,38 @@ impl MujocoWeb {
     /// The reward's forward position x now (HalfCheetah qpos\[0\], Ant the torso's x).
     pub fn x(&self) -> f64 {
         self.last.reading.x
+    }
+}
+
+impl Registered for MujocoWeb {
+    fn info(&self) -> &'static WorldInfo {
+        robot_info(self.robot)
+    }
+    fn max_steps(&self) -> usize {
+        self.episode.max_steps
+    }
+    fn stats(&self, out: &mut Vec<f64>) {
+        out.extend([self.forward_speed(), self.x()]);
+    }
+    fn state_fields(&self) -> Vec<(&'static str, serde_json::Value)> {
+        vec![("qpos", self.qpos().into())]
+    }
+    /// qpos (the worker draws the bodies from it with `mj_kinematics`).
+    fn snapshot(&self, out: &mut Vec<f32>) {
+        out.extend(self.qpos().iter().map(|&v| v as f32));
+    }
+    fn control_period_s(&self) -> f64 {
+        self.dt
+    }
+}
+
+impl RobotSim for MujocoWeb {
+    fn new_robot(robot: Robot, max_steps: Option<usize>) -> Result<MujocoWeb, String> {
+        let env = MujocoWeb::new(robot)?;
+        Ok(match max_steps {
+            Some(s) => env.with_max_steps(s),
+            None => env,
+        })
     }
 }
 

@@ -47,8 +47,7 @@ enum Command {
 #[derive(Args)]
 #[command(allow_negative_numbers = true)]
 struct RunArgs {
-    /// The world: mountain-car, car-racing, or (built with the mujoco feature) half-cheetah or ant.
-    #[arg(long, value_parser = parse_env)]
+    #[arg(long, value_parser = parse_env, help = env_help())]
     env: String,
     /// Cars raced together, 1 to 6 (car-racing only) [default: 1].
     #[arg(long, value_name = "N", value_parser = number::<usize>)]
@@ -178,8 +177,7 @@ worlds, position and velocity for MountainCar, [x, y, psi, vx, vy, r, delta, ped
 MuJoCo worlds take actions as given (MuJoCo clamps the controls, the control cost uses the given values, as \
 gymnasium); the others refuse values outside their action box.")]
 struct RolloutArgs {
-    /// The world: mountain-car, car-racing, half-cheetah or ant.
-    #[arg(long, value_parser = parse_env)]
+    #[arg(long, value_parser = parse_env, help = env_help())]
     env: String,
     /// Cars (car-racing only) [default: 1].
     #[arg(long, value_name = "N", value_parser = number::<usize>)]
@@ -251,11 +249,17 @@ fn numbers(text: &str) -> Result<Numbers, String> {
     text.split(',').map(number::<f64>).collect::<Result<_, _>>().map(Numbers)
 }
 
+/// The `--env` help line, from the registry of worlds.
+fn env_help() -> String {
+    let names: Vec<String> = mpopi::world::WORLDS
+        .iter()
+        .map(|w| if w.needs_mujoco { format!("{} (mujoco feature)", w.name) } else { w.name.to_string() })
+        .collect();
+    format!("The world: {}", names.join(", "))
+}
+
 fn parse_env(text: &str) -> Result<String, String> {
-    match text {
-        "mountain-car" | "car-racing" | "half-cheetah" | "ant" => Ok(text.to_string()),
-        other => Err(format!("unknown environment '{other}' (expected {})", sweep::ENVIRONMENTS)),
-    }
+    mpopi::world::info(text).map(|w| w.name.to_string()).map_err(|e| e.message)
 }
 
 fn parse_planner(text: &str) -> Result<String, String> {

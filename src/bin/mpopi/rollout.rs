@@ -2,6 +2,7 @@
 //! after every step, so the simulators can be compared with other implementations.
 
 use mpopi::sweep::{CellSpec, World};
+use mpopi::Environment;
 use serde_json::{json, Value};
 use std::path::Path;
 
@@ -16,8 +17,11 @@ fn read_actions(path: &Path, world: &World) -> Result<Vec<Vec<f64>>, String> {
     let what = "expected a JSON array of per-step action arrays, e.g. [[0.1, -0.2], [0.0, 0.3]]";
     let steps: Vec<Vec<Value>> =
         serde_json::from_str(&text).map_err(|e| format!("actions file {}: {e}; {what}", path.display()))?;
-    let m = world.shape().action_dim;
-    let boxed = !world.is_mujoco();
+    if steps.is_empty() {
+        return Err(format!("actions file {}: the list is empty, nothing to replay; {what}", path.display()));
+    }
+    let m = world.action_dim();
+    let boxed = !world.info().clamps_itself;
     steps
         .iter()
         .enumerate()

@@ -9,6 +9,7 @@
 
 use super::{Episode, Reading, Robot, FRAME_SKIP};
 use crate::env::{Environment, Metric};
+use crate::world::{robot_info, Registered, RobotSim, WorldInfo};
 use mujoco_rs::prelude::{MjData, MjModel, MjtObj};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
@@ -24,6 +25,8 @@ pub struct MujocoEnv {
     torso: usize,
     dt: f64,
     episode: Episode,
+    /// Forward speed of the last control step (m/s; 0 before the first).
+    last_speed: f64,
     /// Scratch simulators for rollouts, shared by every clone (taken and given back per sample).
     scratch: Arc<Mutex<Vec<Data>>>,
 }
@@ -37,6 +40,7 @@ impl Clone for MujocoEnv {
             torso: self.torso,
             dt: self.dt,
             episode: self.episode,
+            last_speed: self.last_speed,
             scratch: self.scratch.clone(),
         }
     }
@@ -67,6 +71,7 @@ impl MujocoEnv {
             torso: torso as usize,
             dt,
             episode: Episode::new(0.0),
+            last_speed: 0.0,
             scratch: Arc::new(Mutex::new(Vec::new())),
         };
         env.reset(0);
@@ -119,15 +124,16 @@ impl MujocoEnv {
         self.dt
     }
 
-    /// Applies `action` for one control step on `data` and returns the reward.
-    fn advance(robot: Robot, torso: usize, dt: f64, data: &mut Data, action: &[f64]) -> f64 {
+    /// Applies `action` for one control step on `data` and returns the reward with the
+    /// readings before and after it.
+    fn advance(robot: Robot, torso: usize, dt: f64, data: &mut Data, action: &[f64]) -> (f64, Reading, Reading) {
         let before = reading(robot, torso, data);
         data.ctrl_mut().copy_from_slice(action);
         for _ in 0..FRAME_SKIP {
             data.step();
         }
         let after = reading(robot, torso, data);
-        robot.reward(before, after, dt, action)
+        (robot.reward(before, after, dt, action), before, after)
     }
 
     /// A scratch simulator holding an exact copy of the real one.
@@ -167,11 +173,13 @@ impl Environment for MujocoEnv {
         self.data.reset();
         self.data.forward();
         self.episode.restart(reading(self.robot, self.torso, &self.data).x);
+        self.last_speed = 0.0;
     }
 
     fn step(&mut self, action: &[f64]) -> f64 {
-        let r = Self::advance(self.robot, self.torso, self.dt, &mut self.data, action);
+        let (r, before, after) = Self::advance(self.robot, self.torso, self.dt, &mut self.data, action);
         self.episode.count(self.healthy());
+        self.last_speed = (after.x - before.x) / self.dt;
         r
     }
 
@@ -224,7 +232,7 @@ impl Environment for MujocoEnv {
             let mut total = 0.0;
             let mut trace = Vec::with_capacity(out.len());
             for t in 0..horizon {
-                total -= Self::advance(robot, torso, dt, &mut sim, &u[t * m..(t + 1) * m]);
+                total -= Self::advance(robot, torso, dt, &mut sim, &u[t * m..(t + 1) * m]).0;
                 if !out.is_empty() {
                     torso_trace(torso, &sim, &mut trace);
                 }
@@ -242,5 +250,41 @@ impl Environment for MujocoEnv {
         if let Some(out) = traces {
             out.extend_from_slice(&sample_traces);
         }
+    }
+}
+
+impl Registered for MujocoEnv {
+    fn info(&self) -> &'static WorldInfo {
+        robot_info(self.robot)
+    }
+    fn max_steps(&self) -> usize {
+        self.episode.max_steps
+    }
+    fn stats(&self, out: &mut Vec<f64>) {
+        out.extend([self.last_speed, reading(self.robot, self.torso, &self.data).x]);
+    }
+    fn state_fields(&self) -> Vec<(&'static str, serde_json::Value)> {
+        let mut v = vec![("qpos", self.qpos().into()), ("qvel", self.qvel().into())];
+        if self.robot == Robot::Ant {
+            v.push(("healthy", self.healthy().into()));
+        }
+        v
+    }
+    /// qpos.
+    fn snapshot(&self, out: &mut Vec<f32>) {
+        out.extend(self.qpos().iter().map(|&v| v as f32));
+    }
+    fn control_period_s(&self) -> f64 {
+        self.dt
+    }
+}
+
+impl RobotSim for MujocoEnv {
+    fn new_robot(robot: Robot, max_steps: Option<usize>) -> Result<MujocoEnv, String> {
+        let env = MujocoEnv::new(robot)?;
+        Ok(match max_steps {
+            Some(s) => env.with_max_steps(s),
+            None => env,
+        })
     }
 }

@@ -1,0 +1,867 @@
+//! The registry of worlds: one entry per environment ([`WORLDS`]) and [`World`], the one type that
+//! runs any of them (it implements [`Environment`] by delegation).
+//!
+//! The CLI, sweeps, the committed-results replay and the page's controllers all build their
+//! worlds here ([`World::build`]) and read what they show of them from the entries, so a new
+//! world is one file (its [`Environment`] and [`Registered`] impls) and one entry: a [`WORLDS`]
+//! line, a [`World`] variant with its arm in `each_world!`, and its arm in [`World::build`].
+//!
+//! The Table II robots run on two MuJoCo builds: natively the C library (the `mujoco` feature),
+//! in the page MuJoCo's wasm build driven from JS. [`World`] takes that simulator as its type
+//! parameter `R` ([`RobotSim`]); without one, [`NoRobot`] says how to get one.
+
+use crate::budget::{self, Limits, Shape};
+use crate::disturb::Schedule;
+use crate::env::car::{CarRacing, DistanceMode};
+use crate::env::mountain_car::{self, MountainCar};
+use crate::env::mujoco::{Robot, EPISODE_STEPS};
+use crate::env::valley::{self, Valley};
+use crate::env::{Environment, Metric};
+use crate::settings::{Method, PlannerSettings};
+use serde::Serialize;
+use serde_json::Value;
+use std::fmt;
+
+/// How the page draws a world.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum View {
+    /// A car on a hill, seen from the side (MountainCar).
+    Hill,
+    /// Cars on the track, from above.
+    Track,
+    /// A MuJoCo robot drawn from its geoms.
+    Robot,
+    /// The plane of a two-number plan: its cost landscape, the samples as dots (the 2-D lesson).
+    Plane,
+}
+
+/// A named per-step statistic of a world, as the page's tables, charts and CSV show it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Stat {
+    /// snake_case name (the CSV column and the page's key).
+    pub name: &'static str,
+    /// What it is, in a few words.
+    pub label: &'static str,
+    /// Its unit ("" when it has none).
+    pub unit: &'static str,
+}
+
+/// Car-steps of work one control step of a world costs, for the resource guard on each target.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct GuardWork {
+    /// Natively (the CLI and sweeps).
+    pub native: usize,
+    /// In a browser worker.
+    pub browser: usize,
+    /// What the count is, in the plural, for the guard's message.
+    pub unit: &'static str,
+}
+
+/// One world of the registry: what the CLI, sweeps, reports and the page know of it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct WorldInfo {
+    /// The name on the command line, in URLs and in result lines (`car-racing`, …).
+    pub name: &'static str,
+    /// Its name for people.
+    pub label: &'static str,
+    /// What it is, in one sentence.
+    pub about: &'static str,
+    /// The short tag of sweep cell names (`mc`, `cars` + the count, `half-cheetah`, …).
+    pub tag: &'static str,
+    /// How the page draws it.
+    pub view: View,
+    /// Cars raced together (min, max) when the world has several; None otherwise.
+    pub cars: Option<(usize, usize)>,
+    /// The episode cap in control steps.
+    pub max_steps: usize,
+    /// Whether a run may set its own cap.
+    pub max_steps_settable: bool,
+    /// Simulated seconds per control step (MountainCar counts steps: 1).
+    pub control_period_s: f64,
+    /// Whether the simulator takes actions outside the box (MuJoCo clamps them itself); elsewhere
+    /// the planner's clamp is the action box and a replayed action must lie inside it.
+    pub clamps_itself: bool,
+    /// The action channels' names (per car for car racing, repeated for every car).
+    pub channels: &'static [&'static str],
+    /// The world's own per-step statistics (beyond the planner's, which every world has).
+    pub stats: &'static [Stat],
+    /// What one point of a rollout's trace holds (what the page draws of a sampled future).
+    pub trace: &'static str,
+    /// Values per trace point, per car where there are several.
+    pub trace_len: usize,
+    /// What one control step costs the resource guard.
+    pub work: GuardWork,
+    /// Whether it needs MuJoCo (natively: a build with the `mujoco` feature).
+    pub needs_mujoco: bool,
+}
+
+const CAR_WORK: GuardWork = GuardWork { native: 1, browser: 1, unit: "cars" };
+
+/// Every world, in the order the CLI and the page list them.
+pub const WORLDS: [WorldInfo; 5] = [
+    WorldInfo {
+        name: "car-racing",
+        label: "Car racing",
+        about: "1 to 6 single-track cars with a brush tyre model on a 1.18 km track: 2 laps, no drifting past 45°, off the track or within 4 m of another car",
+        tag: "cars",
+        view: View::Track,
+        cars: Some((1, crate::env::car::MAX_CARS)),
+        max_steps: 2500,
+        max_steps_settable: true,
+        control_period_s: 0.1,
+        clamps_itself: false,
+        channels: &["steering", "pedal"],
+        stats: &[
+            Stat { name: "laps", label: "laps counted", unit: "" },
+            Stat { name: "lap1_time", label: "time of lap 1", unit: "s" },
+            Stat { name: "lap2_time", label: "time of laps 1 and 2", unit: "s" },
+            Stat { name: "speed", label: "mean speed over the cars", unit: "m/s" },
+            Stat { name: "speed_max", label: "largest speed over the cars", unit: "m/s" },
+            Stat { name: "beta_deg", label: "largest drift angle |β|", unit: "°" },
+            Stat { name: "distance", label: "largest distance from the centre line", unit: "m" },
+            Stat { name: "viol_beta", label: "steps with some |β| > 45°", unit: "" },
+            Stat { name: "viol_track", label: "steps with some car off the track", unit: "" },
+            Stat { name: "viol_collision", label: "steps with two cars within 4 m", unit: "" },
+            Stat { name: "progress_laps", label: "laps driven by the slowest car", unit: "" },
+            Stat { name: "cars", label: "cars", unit: "" },
+        ],
+        trace: "x, y of every car (m)",
+        trace_len: 2,
+        work: CAR_WORK,
+        needs_mujoco: false,
+    },
+    WorldInfo {
+        name: "mountain-car",
+        label: "MountainCar",
+        about: "gymnasium's continuous MountainCar: an underpowered car must swing up to the flag at x = 0.45 within 200 steps",
+        tag: "mc",
+        view: View::Hill,
+        cars: None,
+        max_steps: mountain_car::MAX_STEPS as usize,
+        max_steps_settable: false,
+        control_period_s: 1.0,
+        clamps_itself: false,
+        channels: &["force"],
+        stats: &[
+            Stat { name: "position", label: "position x", unit: "" },
+            Stat { name: "velocity", label: "velocity v", unit: "" },
+        ],
+        trace: "position x",
+        trace_len: 1,
+        work: CAR_WORK,
+        needs_mujoco: false,
+    },
+    WorldInfo {
+        name: "half-cheetah",
+        label: "HalfCheetah",
+        about: "gymnasium's HalfCheetah-v4 on MuJoCo: a planar runner with 6 motors, rewarded for forward speed",
+        tag: "half-cheetah",
+        view: View::Robot,
+        cars: None,
+        max_steps: EPISODE_STEPS,
+        max_steps_settable: true,
+        control_period_s: 0.05,
+        clamps_itself: true,
+        channels: &["back thigh", "back shin", "back foot", "front thigh", "front shin", "front foot"],
+        stats: ROBOT_STATS,
+        trace: ROBOT_TRACE,
+        trace_len: 3,
+        // A MuJoCo control step (5 substeps of about 20 µs in wasm) costs about 400 car-steps of
+        // the guard's model; natively the guard does not model it (Table II's largest cells plan
+        // a step in tens of seconds, which sweeps run).
+        work: GuardWork { native: 1, browser: 400, unit: "car-steps' worth of work (one MuJoCo control step costs that many)" },
+        needs_mujoco: true,
+    },
+    WorldInfo {
+        name: "ant",
+        label: "Ant",
+        about: "gymnasium's Ant-v4 on MuJoCo: a quadruped with 8 motors, rewarded for forward speed and for staying healthy",
+        tag: "ant",
+        view: View::Robot,
+        cars: None,
+        max_steps: EPISODE_STEPS,
+        max_steps_settable: true,
+        control_period_s: 0.05,
+        clamps_itself: true,
+        channels: &["hip 1", "ankle 1", "hip 2", "ankle 2", "hip 3", "ankle 3", "hip 4", "ankle 4"],
+        stats: ROBOT_STATS,
+        trace: ROBOT_TRACE,
+        trace_len: 3,
+        work: GuardWork { native: 1, browser: 1400, unit: "car-steps' worth of work (one MuJoCo control step costs that many)" },
+        needs_mujoco: true,
+    },
+    WorldInfo {
+        name: "valley",
+        label: "2-D lesson: the valley",
+        about: "a point that hops through a narrow curved valley around a rock to a flag; its whole plan is one hop, two numbers, so every sample is a dot on the cost landscape",
+        tag: "valley",
+        view: View::Plane,
+        cars: None,
+        max_steps: valley::MAX_STEPS,
+        max_steps_settable: true,
+        control_period_s: 1.0,
+        clamps_itself: false,
+        channels: &["hop x", "hop y"],
+        stats: &[
+            Stat { name: "x", label: "position x", unit: "m" },
+            Stat { name: "y", label: "position y", unit: "m" },
+            Stat { name: "to_go", label: "distance left along the valley", unit: "m" },
+            Stat { name: "off_floor", label: "distance from the valley floor", unit: "m" },
+        ],
+        trace: "the point's position x, y after the hop (m)",
+        trace_len: 2,
+        work: CAR_WORK,
+        needs_mujoco: false,
+    },
+];
+
+const ROBOT_TRACE: &str = "the torso's position x, y, z (m)";
+
+const ROBOT_STATS: &[Stat] = &[
+    Stat { name: "speed", label: "forward speed of the last step", unit: "m/s" },
+    Stat { name: "position", label: "forward position x", unit: "m" },
+];
+
+/// Where a run plans: natively (the CLI, sweeps) or in a browser worker (the page).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Target {
+    /// The CLI and sweeps: [`Limits::NATIVE`].
+    Native,
+    /// A page's worker: [`Limits::BROWSER`], traces recorded.
+    Browser,
+}
+
+impl Target {
+    /// The resource guard's limits here.
+    pub fn limits(self) -> Limits {
+        match self {
+            Target::Native => Limits::NATIVE,
+            Target::Browser => Limits::BROWSER,
+        }
+    }
+}
+
+/// Every world's name, for messages ("car-racing, mountain-car, …").
+pub fn names() -> String {
+    WORLDS.iter().map(|w| w.name).collect::<Vec<_>>().join(", ")
+}
+
+/// The entry named `name`; the error lists the names.
+pub fn info(name: &str) -> Result<&'static WorldInfo, ConfigError> {
+    WORLDS.iter().find(|w| w.name == name).ok_or_else(|| {
+        ConfigError::world("env", format!("invalid env: got \"{}\", expected one of: {}", shown(name), names()))
+    })
+}
+
+/// At most 60 characters of a value, for a message (a longer one ends in "…").
+pub fn shown(text: &str) -> String {
+    let cut: String = text.chars().take(60).collect();
+    if cut.len() < text.len() {
+        format!("{cut}…")
+    } else {
+        cut
+    }
+}
+
+/// A rejected part of a run's configuration: which parameter, whether it belongs to the world
+/// or to the planner, and the message a learner reads (the CLI prints it, the page shows it
+/// beside the field).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConfigError {
+    /// True for a planner setting, false for the world's options (env, cars, max_steps, …).
+    pub planner: bool,
+    /// The parameter: a [`PlannerSettings`] field name or `env`, `cars`, `max_steps`, `distance`,
+    /// `seed`, `disturb`, `time_budget_ms`.
+    pub parameter: String,
+    /// The message.
+    pub message: String,
+}
+
+impl ConfigError {
+    /// An error in the world's options.
+    pub fn world(parameter: &str, message: String) -> ConfigError {
+        ConfigError { planner: false, parameter: parameter.into(), message }
+    }
+
+    /// An error in the planner's settings.
+    pub fn planner(parameter: &str, message: String) -> ConfigError {
+        ConfigError { planner: true, parameter: parameter.into(), message }
+    }
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl From<ConfigError> for String {
+    fn from(e: ConfigError) -> String {
+        e.message
+    }
+}
+
+/// A world's options as a run gives them (unset: the world's default).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct WorldOptions {
+    /// Cars raced together (car racing only).
+    pub cars: Option<usize>,
+    /// The episode cap in control steps (worlds whose cap is settable).
+    pub max_steps: Option<usize>,
+    /// The track distance mode, `exact` or `coarse` (car racing only).
+    pub distance: Option<String>,
+}
+
+/// A world's entry with a run's options, checked: all a run's settings are validated against,
+/// without building the world (the page checks a MuJoCo configuration before it loads MuJoCo).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldSpec {
+    /// The entry.
+    pub info: &'static WorldInfo,
+    /// The options, checked against the entry.
+    pub options: WorldOptions,
+}
+
+impl WorldSpec {
+    /// The world `name` with `options`; refuses every option the world does not take, naming it.
+    pub fn new(name: &str, options: &WorldOptions) -> Result<WorldSpec, ConfigError> {
+        let info = info(name)?;
+        if let Some(n) = options.cars {
+            let (lo, hi) = info.cars.ok_or_else(|| {
+                ConfigError::world("cars", format!("invalid cars: {} has no cars option (car-racing has)", info.name))
+            })?;
+            if !(lo..=hi).contains(&n) {
+                return Err(ConfigError::world(
+                    "cars",
+                    format!("invalid cars: cars must be between {lo} and {hi}, got {n}"),
+                ));
+            }
+        }
+        match options.distance.as_deref() {
+            None => {}
+            Some(_) if info.name != "car-racing" => {
+                return Err(ConfigError::world(
+                    "distance",
+                    format!("invalid distance: it applies to car-racing only, not {}", info.name),
+                ))
+            }
+            Some("exact" | "coarse") => {}
+            Some(other) => {
+                return Err(ConfigError::world(
+                    "distance",
+                    format!("invalid distance: got \"{}\", expected exact or coarse", shown(other)),
+                ))
+            }
+        }
+        match options.max_steps {
+            Some(_) if !info.max_steps_settable => {
+                return Err(ConfigError::world(
+                    "max_steps",
+                    format!("invalid max_steps: {} always stops after {} steps", info.label, info.max_steps),
+                ))
+            }
+            Some(0) => {
+                return Err(ConfigError::world(
+                    "max_steps",
+                    "invalid max_steps: got 0, expected a whole number ≥ 1 (the episode cap in control steps)".into(),
+                ))
+            }
+            _ => {}
+        }
+        Ok(WorldSpec { info, options: options.clone() })
+    }
+
+    /// Cars in the world (1 in a world of one body).
+    pub fn cars(&self) -> usize {
+        self.options.cars.unwrap_or(1)
+    }
+
+    /// m: action channels per control step.
+    pub fn action_dim(&self) -> usize {
+        self.info.channels.len() * self.cars()
+    }
+
+    /// The episode cap in control steps.
+    pub fn max_steps(&self) -> usize {
+        self.options.max_steps.unwrap_or(self.info.max_steps)
+    }
+
+    /// The reference settings of `method` in this world.
+    pub fn defaults(&self, method: Method) -> PlannerSettings {
+        match self.info.name {
+            "car-racing" => PlannerSettings::car_racing(method, self.cars()),
+            "mountain-car" => PlannerSettings::mountain_car(method),
+            "valley" => PlannerSettings::valley(method),
+            _ => PlannerSettings::mujoco(method, self.action_dim()),
+        }
+    }
+
+    /// The shape the resource guard needs on `target`, with traces recorded or not.
+    pub fn shape(&self, target: Target, recording: bool) -> Shape {
+        let work = self.info.work;
+        let per_step = match target {
+            Target::Native => work.native,
+            Target::Browser => work.browser,
+        };
+        Shape {
+            action_dim: self.action_dim(),
+            bodies: per_step * self.cars(),
+            bodies_are: work.unit,
+            trace_len: if recording { self.info.trace_len * self.cars() } else { 0 },
+        }
+    }
+
+    /// The sweep cell name's tag: the entry's, with the count of cars where there are several.
+    pub fn tag(&self) -> String {
+        match self.info.cars {
+            Some(_) => format!("{}{}", self.info.tag, self.cars()),
+            None => self.info.tag.to_string(),
+        }
+    }
+
+    /// The one check of a run's planner settings and pushes, for the CLI, sweeps and the page:
+    /// the settings' ranges for this world, the resource guard of `target` (the page records
+    /// traces) and the schedule `disturb` parsed and checked against them.
+    pub fn check_run(
+        &self,
+        settings: &PlannerSettings,
+        disturb: &str,
+        target: Target,
+    ) -> Result<Schedule, ConfigError> {
+        let m = self.action_dim();
+        settings.validate(m).map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
+        let shape = self.shape(target, target == Target::Browser);
+        budget::check(settings, &shape, &target.limits())
+            .map_err(|e| ConfigError::planner(e.parameter, e.to_string()))?;
+        let schedule = Schedule::parse(disturb).map_err(|m| ConfigError::world("disturb", m))?;
+        schedule.check(settings, m).map_err(|e| ConfigError::world("disturb", e.to_string()))?;
+        Ok(schedule)
+    }
+
+    /// Action standard deviations from `values`: one for every channel, one per channel, or in
+    /// car racing one per car's (steering, pedal) pair, repeated for every car.
+    pub fn action_std(&self, values: &[f64]) -> Result<Vec<f64>, ConfigError> {
+        let m = self.action_dim();
+        let per_body = self.info.channels.len();
+        let channels = self.info.channels.join(", ");
+        match values.len() {
+            1 => Ok(vec![values[0]; m]),
+            k if k == m => Ok(values.to_vec()),
+            k if k == per_body && self.info.cars.is_some() => Ok(values.iter().cycle().take(m).copied().collect()),
+            k => {
+                let layout = if self.info.cars.is_some() && m > per_body {
+                    format!("1 value, {per_body} (one per car's {channels}, for every car) or {m} (one per channel)")
+                } else if m == 1 {
+                    format!("1 value (the one channel: {channels})")
+                } else {
+                    format!("1 value or {m} (one per channel: {channels})")
+                };
+                Err(ConfigError::planner("action_std", format!("got {k} values, expected {layout}")))
+            }
+        }
+    }
+
+    /// Builds the world at its reset state of seed 0, with the robots on simulator `R`.
+    pub fn build<R: RobotSim>(&self) -> Result<World<R>, ConfigError> {
+        let world = match self.info.name {
+            "car-racing" => {
+                let mut env = CarRacing::new(self.cars())
+                    .map_err(|m| ConfigError::world("cars", format!("invalid cars: {m}")))?;
+                env = env.with_max_steps(self.max_steps());
+                if self.options.distance.as_deref() == Some("coarse") {
+                    env = env.with_distance_mode(DistanceMode::Coarse);
+                }
+                World::CarRacing(Box::new(env))
+            }
+            "mountain-car" => World::MountainCar(MountainCar::new()),
+            "valley" => World::Valley(Valley::new(self.max_steps())),
+            robot => {
+                let robot = Robot::parse(robot).expect("every other entry is a robot");
+                World::Robot(Box::new(
+                    R::new_robot(robot, self.options.max_steps).map_err(|m| ConfigError::world("env", m))?,
+                ))
+            }
+        };
+        Ok(world)
+    }
+}
+
+/// What the registry needs of a world beyond [`Environment`]: how to build it and what to show.
+pub trait Registered: Environment + Sized {
+    /// This world's entry in [`WORLDS`].
+    fn info(&self) -> &'static WorldInfo;
+    /// Cars raced together (1 in a world of one body).
+    fn car_count(&self) -> usize {
+        1
+    }
+    /// The episode cap in control steps.
+    fn max_steps(&self) -> usize;
+    /// Appends the values of `info().stats`, in that order.
+    fn stats(&self, out: &mut Vec<f64>);
+    /// The full state as named JSON values (`mpopi rollout` prints them after every step).
+    fn state_fields(&self) -> Vec<(&'static str, Value)>;
+    /// Appends the state the page draws (each world documents its layout).
+    fn snapshot(&self, out: &mut Vec<f32>);
+    /// Simulated seconds per control step.
+    fn control_period_s(&self) -> f64 {
+        self.info().control_period_s
+    }
+    /// What sets this instance apart beyond its name and cap, for a sweep's cell key ("" for none;
+    /// car racing: `coarse` for the reference's track distance).
+    fn variant(&self) -> &'static str {
+        ""
+    }
+}
+
+/// A simulator of the Table II robots: natively MuJoCo's C library, in the page its wasm build.
+pub trait RobotSim: Registered {
+    /// The robot's world at its reset state with a cap of `max_steps`, or why there is none.
+    fn new_robot(robot: Robot, max_steps: Option<usize>) -> Result<Self, String>;
+}
+
+/// No robot simulator in this build: every robot world says how to get one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoRobot {}
+
+/// What a binary built without the `mujoco` feature says for half-cheetah and ant.
+pub const MUJOCO_MISSING: &str = "this mpopi was built without MuJoCo; build it with \
+`bash scripts/mujoco.sh cargo build --release --features mujoco` (fetches MuJoCo 3.3.7 into .mujoco/)";
+
+impl Environment for NoRobot {
+    fn action_dim(&self) -> usize {
+        match *self {}
+    }
+    fn action_bounds(&self, _: usize) -> (f64, f64) {
+        match *self {}
+    }
+    fn reset(&mut self, _: u64) {
+        match *self {}
+    }
+    fn step(&mut self, _: &[f64]) -> f64 {
+        match *self {}
+    }
+    fn done(&self) -> bool {
+        match *self {}
+    }
+    fn success(&self) -> bool {
+        match *self {}
+    }
+    fn trace_len(&self) -> usize {
+        match *self {}
+    }
+    fn trace(&self, _: &mut Vec<f32>) {
+        match *self {}
+    }
+    fn metrics(&self) -> Vec<Metric> {
+        match *self {}
+    }
+}
+
+impl Registered for NoRobot {
+    fn info(&self) -> &'static WorldInfo {
+        match *self {}
+    }
+    fn max_steps(&self) -> usize {
+        match *self {}
+    }
+    fn stats(&self, _: &mut Vec<f64>) {
+        match *self {}
+    }
+    fn state_fields(&self) -> Vec<(&'static str, Value)> {
+        match *self {}
+    }
+    fn snapshot(&self, _: &mut Vec<f32>) {
+        match *self {}
+    }
+}
+
+impl RobotSim for NoRobot {
+    fn new_robot(robot: Robot, _: Option<usize>) -> Result<NoRobot, String> {
+        Err(format!("{} needs MuJoCo: {MUJOCO_MISSING}", robot.name()))
+    }
+}
+
+/// The robot simulator of native builds: MuJoCo's C library with the `mujoco` feature, else none.
+#[cfg(all(feature = "mujoco", not(target_arch = "wasm32")))]
+pub type NativeRobot = crate::env::mujoco::native::MujocoEnv;
+/// The robot simulator of native builds: MuJoCo's C library with the `mujoco` feature, else none.
+#[cfg(not(all(feature = "mujoco", not(target_arch = "wasm32"))))]
+pub type NativeRobot = NoRobot;
+
+/// Any registered world, with the robots on simulator `R`.
+#[derive(Clone, Debug)]
+pub enum World<R = NativeRobot> {
+    /// Continuous MountainCar.
+    MountainCar(MountainCar),
+    /// One to six cars on the track.
+    CarRacing(Box<CarRacing>),
+    /// HalfCheetah-v4 or Ant-v4.
+    Robot(Box<R>),
+    /// The 2-D lesson.
+    Valley(Valley),
+}
+
+/// `$body` for whichever world `$world` holds, bound to `$w` (the one place that lists them).
+macro_rules! each_world {
+    ($world:expr, $w:ident => $body:expr) => {
+        match $world {
+            World::MountainCar($w) => $body,
+            World::CarRacing($w) => $body,
+            World::Robot($w) => $body,
+            World::Valley($w) => $body,
+        }
+    };
+}
+
+impl<R: RobotSim> World<R> {
+    /// Builds the world named `name` with `options` (see [`WorldSpec::new`]).
+    pub fn build(name: &str, options: &WorldOptions) -> Result<World<R>, ConfigError> {
+        WorldSpec::new(name, options)?.build()
+    }
+
+    /// The entry with this world's options: what its settings are checked against.
+    pub fn spec(&self) -> WorldSpec {
+        let info = self.info();
+        let options = WorldOptions {
+            cars: info.cars.map(|_| self.cars()),
+            max_steps: info.max_steps_settable.then(|| self.max_steps()),
+            distance: match self.variant() {
+                "" => None,
+                v => Some(v.to_string()),
+            },
+        };
+        WorldSpec { info, options }
+    }
+
+    /// This world's entry.
+    pub fn info(&self) -> &'static WorldInfo {
+        each_world!(self, w => w.info())
+    }
+
+    /// The world's name as the CLI spells it.
+    pub fn name(&self) -> &'static str {
+        self.info().name
+    }
+
+    /// Cars in the world (1 in a world of one body).
+    pub fn cars(&self) -> usize {
+        each_world!(self, w => w.car_count())
+    }
+
+    /// The episode cap in control steps.
+    pub fn max_steps(&self) -> usize {
+        each_world!(self, w => w.max_steps())
+    }
+
+    /// What sets this instance apart beyond name and cap ("" or e.g. `coarse`).
+    pub fn variant(&self) -> &'static str {
+        each_world!(self, w => w.variant())
+    }
+
+    /// Appends the values of the entry's stats, in order.
+    pub fn stats(&self, out: &mut Vec<f64>) {
+        each_world!(self, w => w.stats(out))
+    }
+
+    /// The full state as named JSON fields (`mpopi rollout`).
+    pub fn state_fields(&self) -> Vec<(&'static str, Value)> {
+        each_world!(self, w => w.state_fields())
+    }
+
+    /// Appends the state the page draws.
+    pub fn snapshot(&self, out: &mut Vec<f32>) {
+        each_world!(self, w => w.snapshot(out))
+    }
+
+    /// Simulated seconds per control step.
+    pub fn control_period_s(&self) -> f64 {
+        each_world!(self, w => w.control_period_s())
+    }
+
+    /// The robot simulator, if this is a robot world.
+    pub fn robot(&self) -> Option<&R> {
+        match self {
+            World::Robot(r) => Some(r),
+            _ => None,
+        }
+    }
+}
+
+impl<R: RobotSim> Environment for World<R> {
+    fn action_dim(&self) -> usize {
+        each_world!(self, w => w.action_dim())
+    }
+    fn action_bounds(&self, channel: usize) -> (f64, f64) {
+        each_world!(self, w => w.action_bounds(channel))
+    }
+    fn reset(&mut self, seed: u64) {
+        each_world!(self, w => w.reset(seed))
+    }
+    fn step(&mut self, action: &[f64]) -> f64 {
+        each_world!(self, w => w.step(action))
+    }
+    fn done(&self) -> bool {
+        each_world!(self, w => w.done())
+    }
+    fn success(&self) -> bool {
+        each_world!(self, w => w.success())
+    }
+    fn trace_len(&self) -> usize {
+        each_world!(self, w => w.trace_len())
+    }
+    fn trace(&self, out: &mut Vec<f32>) {
+        each_world!(self, w => w.trace(out))
+    }
+    fn metrics(&self) -> Vec<Metric> {
+        each_world!(self, w => w.metrics())
+    }
+    fn kick(&mut self, value: f64) {
+        each_world!(self, w => w.kick(value))
+    }
+    fn cost_terms(&self) -> &'static [&'static str] {
+        each_world!(self, w => w.cost_terms())
+    }
+    fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
+        each_world!(self, w => w.step_terms(action, terms))
+    }
+    fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
+        each_world!(self, w => w.rollout(controls, horizon, costs, traces))
+    }
+}
+
+impl Registered for MountainCar {
+    fn info(&self) -> &'static WorldInfo {
+        &WORLDS[1]
+    }
+    fn max_steps(&self) -> usize {
+        mountain_car::MAX_STEPS as usize
+    }
+    fn stats(&self, out: &mut Vec<f64>) {
+        out.extend([self.position, self.velocity]);
+    }
+    fn state_fields(&self) -> Vec<(&'static str, Value)> {
+        vec![("position", Value::from(self.position)), ("velocity", Value::from(self.velocity))]
+    }
+    /// [x, v, sin(3x)]: position, velocity and the hill's height there.
+    fn snapshot(&self, out: &mut Vec<f32>) {
+        out.extend([self.position, self.velocity, MountainCar::height(self.position)].map(|v| v as f32));
+    }
+}
+
+/// Values per car in a car-racing [`Registered::snapshot`]: x, y, ψ, |v|, β, δ.
+pub const CAR_SNAPSHOT_LEN: usize = 6;
+
+impl Registered for CarRacing {
+    fn info(&self) -> &'static WorldInfo {
+        &WORLDS[0]
+    }
+    fn car_count(&self) -> usize {
+        self.num_cars()
+    }
+    fn max_steps(&self) -> usize {
+        CarRacing::max_steps(self)
+    }
+    fn stats(&self, out: &mut Vec<f64>) {
+        let n = self.num_cars();
+        let dt = self.params().dt;
+        let lap = |k: usize| self.lap_steps().get(k).map_or(f64::NAN, |&st| st as f64 * dt);
+        let speeds = (0..n).map(|i| self.speed(i));
+        let viol = self.violations();
+        out.extend([
+            self.laps() as f64,
+            lap(0),
+            lap(1),
+            speeds.clone().sum::<f64>() / n as f64,
+            speeds.fold(0.0, f64::max),
+            (0..n).map(|i| self.beta(i).abs()).fold(0.0, f64::max).to_degrees(),
+            (0..n).map(|i| self.distance(i)).fold(0.0, f64::max),
+            viol.beta as f64,
+            viol.track as f64,
+            viol.collision as f64,
+            (0..n).map(|i| self.progress_laps(i)).fold(f64::MAX, f64::min),
+            n as f64,
+        ]);
+    }
+    fn state_fields(&self) -> Vec<(&'static str, Value)> {
+        let cars: Vec<Value> = self.cars().iter().map(|c| Value::from(c.to_array().to_vec())).collect();
+        vec![("cars", Value::from(cars))]
+    }
+    /// [`CAR_SNAPSHOT_LEN`] values per car: x, y in m, ψ in rad, |v| in m/s, β in rad, δ in rad.
+    fn snapshot(&self, out: &mut Vec<f32>) {
+        for c in self.cars() {
+            out.extend([c.x, c.y, c.psi, c.speed(), c.beta(), c.delta].map(|v| v as f32));
+        }
+    }
+    fn control_period_s(&self) -> f64 {
+        self.params().dt
+    }
+    fn variant(&self) -> &'static str {
+        match self.distance_mode() {
+            DistanceMode::Coarse => "coarse",
+            _ => "",
+        }
+    }
+}
+
+/// The entry of a robot.
+pub fn robot_info(robot: Robot) -> &'static WorldInfo {
+    match robot {
+        Robot::HalfCheetah => &WORLDS[2],
+        Robot::Ant => &WORLDS[3],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each entry's name is unique and builds a world that reports that same entry.
+    #[test]
+    fn every_entry_builds_itself() {
+        for (i, w) in WORLDS.iter().enumerate() {
+            assert!(WORLDS[..i].iter().all(|o| o.name != w.name), "{} twice", w.name);
+            match World::<NoRobot>::build(w.name, &WorldOptions::default()) {
+                Ok(world) => {
+                    assert_eq!(world.info(), w);
+                    assert_eq!(world.max_steps(), w.max_steps);
+                    let mut stats = Vec::new();
+                    world.stats(&mut stats);
+                    assert_eq!(stats.len(), w.stats.len(), "{}", w.name);
+                    assert_eq!(world.action_dim(), world.spec().action_dim(), "{}", w.name);
+                    assert_eq!(world.trace_len(), world.spec().shape(Target::Browser, true).trace_len, "{}", w.name);
+                }
+                Err(e) => assert!(w.needs_mujoco && e.message.contains(MUJOCO_MISSING), "{}: {e}", w.name),
+            }
+        }
+    }
+
+    /// --sigma takes 1 value, one per channel, or (car racing only) one per car's pair.
+    #[test]
+    fn action_std_layouts() {
+        let cars = WorldOptions { cars: Some(3), ..WorldOptions::default() };
+        let race = WorldSpec::new("car-racing", &cars).unwrap();
+        assert_eq!(race.action_std(&[0.2, 0.3]).unwrap(), [0.2, 0.3, 0.2, 0.3, 0.2, 0.3]);
+        assert_eq!(race.action_std(&[0.5]).unwrap(), [0.5; 6]);
+        let e = race.action_std(&[0.1, 0.2, 0.3]).unwrap_err();
+        assert!(e.message.contains("expected 1 value, 2 (one per car's steering, pedal, for every car) or 6"), "{e}");
+        let mc = WorldSpec::new("mountain-car", &WorldOptions::default()).unwrap();
+        let e = mc.action_std(&[0.1, 0.2]).unwrap_err();
+        assert_eq!(e.message, "got 2 values, expected 1 value (the one channel: force)");
+        let valley = WorldSpec::new("valley", &WorldOptions::default()).unwrap();
+        assert_eq!(valley.action_std(&[0.3, 0.4]).unwrap(), [0.3, 0.4]);
+        let e = valley.action_std(&[0.1, 0.2, 0.3, 0.4]).unwrap_err();
+        assert!(e.message.ends_with("expected 1 value or 2 (one per channel: hop x, hop y)"), "{e}");
+    }
+
+    /// Options a world does not take are refused with its name.
+    #[test]
+    fn foreign_options_are_named() {
+        let cars = WorldOptions { cars: Some(2), ..WorldOptions::default() };
+        let e = World::<NoRobot>::build("mountain-car", &cars).unwrap_err();
+        assert_eq!(e.parameter, "cars");
+        assert!(e.message.contains("mountain-car"), "{e}");
+        let e = World::<NoRobot>::build("pong", &WorldOptions::default()).unwrap_err();
+        assert!(e.message.contains("\"pong\"") && e.message.contains("valley"), "{e}");
+    }
+}
