@@ -60,3 +60,44 @@ fn constants_follow_the_formulas_and_weights_are_textbook() {
         assert!(w.windows(2).all(|p| p[0] >= p[1]), "weights fall with rank");
     }
 }
+
+/// In two dimensions the book's negative weights, −(1 + c_1/c_μ) in all, can outweigh what C
+/// keeps, (1 − c_1 − c_μ), and make it indefinite when the worst samples lie on one line; an
+/// update that does is redone with them scaled to Hansen's bound −(1 − c_1 − c_μ)/(n c_μ), which
+/// cannot. The scale is below 1 exactly where the bound is below the book's sum.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn the_positive_definite_bound_of_the_negative_weights() {
+    for (n, k, mu) in [(2, 30, 6), (2, 50, 10), (15, 20, 4), (100, 375, 75), (400, 150, 30)] {
+        let c = CmaConstants::new(n, k, mu);
+        let nf = n as f64;
+        let (book, bound) = (1.0 + c.c_1 / c.c_mu, (1.0 - c.c_1 - c.c_mu) / (nf * c.c_mu));
+        let expected = if bound < book { bound / book } else { 0.0 };
+        assert!((c.posdef_scale - expected).abs() < 1e-15, "K={k} n={n}");
+        if bound < book {
+            // Worst case: every scaled negative δ along one direction, ‖C^{-1/2}δ‖² = n each.
+            let kept = 1.0 - c.c_1 - c.c_mu;
+            assert!(kept - c.c_mu * nf * book * c.posdef_scale >= -1e-12, "K={k} n={n}: C would lose definiteness");
+        }
+    }
+}
+
+/// The lesson's CMA-ES 30×4 adapts in every control step of its first ten (each draws all four
+/// batches unless its elites agree), where the unbounded weights made C indefinite.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn cma_adapts_in_the_two_dimensional_lesson() {
+    use mpopi::env::valley::Valley;
+    use mpopi::{Environment, Method, Planner, PlannerSettings};
+    let mut s = PlannerSettings::valley(Method::Cma);
+    s.samples = 30;
+    s.ais_iterations = 4;
+    let mut env = Valley::new(30);
+    env.reset(1);
+    let mut p = Planner::new(&env, s, 1).unwrap();
+    for step in 0..10 {
+        let a = p.plan(&env).to_vec();
+        assert_eq!(p.status().iterations, 4, "step {step} stopped adapting early");
+        env.step(&a);
+    }
+}

@@ -34,6 +34,10 @@ pub struct CmaConstants {
     pub c_mu: f64,
     /// E‖N(0, I)‖ ≈ √n (1 − 1/(4n) + 1/(21n²)).
     pub expected_norm: f64,
+    /// What the negative weights are scaled by when the book's update would make C indefinite:
+    /// Hansen's bound α_posdef = (1 − c_1 − c_μ)/(n c_μ) over their sum 1 + c_1/c_μ where it is
+    /// lower, else 0 (the negative part is dropped).
+    pub posdef_scale: f64,
 }
 
 impl CmaConstants {
@@ -55,7 +59,9 @@ impl CmaConstants {
             *w = if r < 0.0 && neg_sum < 0.0 && c_mu > 0.0 { -(1.0 + c_1 / c_mu) * r / neg_sum } else { 0.0 };
         }
         let expected_norm = libm::sqrt(nf) * (1.0 - 1.0 / (4.0 * nf) + 1.0 / (21.0 * nf * nf));
-        CmaConstants { weights, mu, mu_eff, c_sigma, d_sigma, c_c, c_1, c_mu, expected_norm }
+        let (book, posdef) = (1.0 + c_1 / c_mu, (1.0 - c_1 - c_mu) / (nf * c_mu));
+        let posdef_scale = if posdef < book { posdef / book } else { 0.0 };
+        CmaConstants { weights, mu, mu_eff, c_sigma, d_sigma, c_c, c_1, c_mu, expected_norm, posdef_scale }
     }
 }
 
@@ -173,14 +179,7 @@ impl Ais for Cma {
         // C ← (1 − c1 − cμ) C + c1 (p_c p_cᵀ + (1 − h) c_c (2 − c_c) C) + cμ Σ w⁰_i δ_i δ_iᵀ,
         // computed on the upper triangle only (the Cholesky reads no other part).
         let keep = 1.0 - k.c_1 - k.c_mu + k.c_1 * (1.0 - h) * k.c_c * (2.0 - k.c_c);
-        let upper = &mut self.upper;
-        for i in 0..n {
-            let (row, c) = (&mut upper[i * n + i..(i + 1) * n], &self.c[i * n + i..(i + 1) * n]);
-            let pi = k.c_1 * self.p_c[i];
-            for ((u, &c), &pj) in row.iter_mut().zip(c).zip(&self.p_c[i..]) {
-                *u = keep * c + pi * pj;
-            }
-        }
+        kept_part(&mut self.upper, &self.c, &self.p_c, keep, k.c_1);
         // δ = ε/σ of every sample with a non-zero weight, in rank order; those with negative
         // weights are whitened together: ‖C^{-1/2} δ‖² via A_C⁻¹ δ = σ A⁻¹ δ.
         self.deltas.clear();
@@ -216,11 +215,36 @@ impl Ais for Cma {
         rank_mu_update(&mut self.upper, &self.deltas, &self.scales, n);
         std::mem::swap(&mut self.c, &mut self.upper);
         let s2 = self.sigma * self.sigma;
-        if !s2.is_finite() || proposal.set_dense_upper(&self.c, s2).is_err() {
+        if !s2.is_finite() {
             return Flow::Stop;
+        }
+        if proposal.set_dense_upper(&self.c, s2).is_err() {
+            // The negative weights made C indefinite (in a few dimensions, with the worst samples
+            // on one line): redo this update with their sum held at Hansen's bound, which keeps
+            // C positive definite. Where the book's update stays positive definite (every run of
+            // the paper's worlds) nothing changes.
+            self.scales.iter_mut().filter(|w| **w < 0.0).for_each(|w| *w *= k.posdef_scale);
+            kept_part(&mut self.c, &self.upper, &self.p_c, keep, k.c_1);
+            rank_mu_update(&mut self.c, &self.deltas, &self.scales, n);
+            if proposal.set_dense_upper(&self.c, s2).is_err() {
+                return Flow::Stop;
+            }
         }
         proposal.mean.iter_mut().zip(&self.delta_w).for_each(|(u, d)| *u += sigma * d);
         Flow::Continue
+    }
+}
+
+/// The part of the new C kept from the old one: `out` = keep·C + c_1 p_c p_cᵀ on the upper
+/// triangle (row-major n × n, as `c`).
+fn kept_part(out: &mut [f64], c: &[f64], p_c: &[f64], keep: f64, c_1: f64) {
+    let n = p_c.len();
+    for i in 0..n {
+        let (row, c) = (&mut out[i * n + i..(i + 1) * n], &c[i * n + i..(i + 1) * n]);
+        let pi = c_1 * p_c[i];
+        for ((u, &c), &pj) in row.iter_mut().zip(c).zip(&p_c[i..]) {
+            *u = keep * c + pi * pj;
+        }
     }
 }
 
