@@ -473,17 +473,18 @@ impl PlannerSettings {
     }
 
     /// The 2-D lesson's settings ([`crate::env::valley`]): one hop (T = 1), σ = 1 m per axis,
-    /// λ = λ_ais = 0.5; MPPI K = 60, MPOPI K = 12, L = 5 (the same 60 rollouts per step).
+    /// λ = λ_ais = 5 (half a metre of the valley); MPPI K = 100, MPOPI K = 20, L = 5 (the same
+    /// 100 rollouts per step).
     pub fn valley(method: Method) -> PlannerSettings {
         PlannerSettings {
             method,
             horizon: 1,
-            samples: if method == Method::Mppi { 60 } else { 12 },
+            samples: if method == Method::Mppi { 100 } else { 20 },
             ais_iterations: if method == Method::Mppi { 1 } else { 5 },
-            lambda: 0.5,
+            lambda: 5.0,
             alpha: 1.0,
             action_std: vec![1.0, 1.0],
-            lambda_ais: 0.5,
+            lambda_ais: 5.0,
             elite_fraction: 0.2,
             cov_estimator: CovEstimator::Mle,
             cma_sigma: 0.5,

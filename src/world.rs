@@ -194,7 +194,7 @@ pub const WORLDS: [WorldInfo; 5] = [
     WorldInfo {
         name: "valley",
         label: "2-D lesson: the valley",
-        about: "a point that hops through a narrow curved valley around a rock to a flag; its whole plan is one hop, two numbers, so every sample is a dot on the cost landscape",
+        about: "a point hops along a narrow winding valley, around rocks, to a flag; its whole plan is one hop, two numbers, so every sample is a dot on the cost landscape",
         tag: "valley",
         view: View::Plane,
         cars: None,

@@ -1,45 +1,92 @@
-//! The 2-D lesson: a point hops through a narrow curved valley around a rock to a flag.
+//! The 2-D lesson: a point hops along a narrow winding valley, around rocks, to a flag.
 //!
 //! The whole plan of one control step is one hop (T = 1, two action channels), so every sampled
 //! sequence is a point of the plane and its exact cost is the landscape there: the page draws the
 //! landscape as a heatmap and each batch as dots, and the proposal as an ellipse (the paper's
 //! idea seen as the explainers of evolution strategies show it).
 //!
-//! The valley's floor is the upper half of a circle of radius [`RADIUS`] about [`CENTRE`], from
-//! [`START`] round to [`GOAL`]; the [`ROCK`] sits inside the bend, on the straight line between
-//! them. Landing at p costs [`Valley::landscape`]: the distance still to go along the floor plus
-//! a steep wall term, ((distance from the floor) / [`HALF_WIDTH`])². A greedy hop therefore wants
-//! to land far along the floor and exactly on it: a narrow curved band of the hop plane.
+//! The valley's floor is a meander of [`BENDS`] half-circles of radius [`RADIUS`], alternately
+//! above and below the line y = [`BASE_Y`], from [`START`] to [`GOAL`]; a rock sits inside each
+//! bend, on the straight way. Landing at p costs [`Valley::landscape`], in units of
+//! [`COST_PER_METRE`]: the distance still to go along the floor plus a steep wall term,
+//! ((distance from the floor) / [`HALF_WIDTH`])², plus [`ROCK_COST`] on a rock; the hop itself
+//! costs [`HOP_COST`]·(its length)². The cheap hops form a narrow curved band of the hop plane
+//! about 1.5 m away, which a cloud of samples around "stay put" (the shifted plan of T = 1 is
+//! always 0) mostly misses: the proposal has to move and bend to it.
 
 use super::{Environment, Metric};
 use crate::world::{Registered, WorldInfo, WORLDS};
 use serde_json::Value;
 use std::f64::consts::PI;
 
-/// Centre of the valley's circular floor (m).
-pub const CENTRE: [f64; 2] = [5.0, 1.0];
-/// Radius of the floor's circle (m).
-pub const RADIUS: f64 = 3.5;
+/// Radius of every bend of the floor (m).
+pub const RADIUS: f64 = 1.25;
+/// The line the bends start and end on (m).
+pub const BASE_Y: f64 = 3.0;
+/// Number of bends: the first goes up (above [`BASE_Y`]), the next down, and so on.
+pub const BENDS: usize = 3;
 /// Half-width of the valley floor (m): landing this far off the floor costs 1.
 pub const HALF_WIDTH: f64 = 0.25;
-/// Where the point starts: the floor's left end.
-pub const START: [f64; 2] = [CENTRE[0] - RADIUS, CENTRE[1]];
-/// The flag: the floor's right end.
-pub const GOAL: [f64; 2] = [CENTRE[0] + RADIUS, CENTRE[1]];
+/// Where the point starts: the first bend's left end.
+pub const START: [f64; 2] = [1.25, BASE_Y];
+/// The flag: the last bend's right end.
+pub const GOAL: [f64; 2] = [START[0] + 2.0 * RADIUS * BENDS as f64, BASE_Y];
 /// The episode ends once the point lands within this distance of the flag (m).
 pub const GOAL_RADIUS: f64 = 0.4;
-/// The rock inside the bend: centre (m) and radius (m). Landing on it costs [`ROCK_COST`] more.
-pub const ROCK: ([f64; 2], f64) = ([5.0, 1.6], 1.3);
-/// Extra cost of landing on the rock.
-pub const ROCK_COST: f64 = 50.0;
+/// Radius of the rock inside each bend (m), centred on the bend's centre. Landing on a rock
+/// costs [`ROCK_COST`] more.
+pub const ROCK_RADIUS: f64 = 0.7;
+/// Extra cost of landing on a rock.
+pub const ROCK_COST: f64 = 500.0;
+/// The cost of one metre still to go: every term is in these units, so that the reference's
+/// early stop of CE and CMA-ES (elite costs within 0.01) means a hundredth of a centimetre.
+pub const COST_PER_METRE: f64 = 10.0;
 /// Largest hop per axis (m): the action box is [−REACH, REACH]².
 pub const REACH: f64 = 2.0;
+/// Cost of a hop of length h: HOP_COST·h², so on a straight floor the best hop is
+/// 1/(2·HOP_COST) = 1.5 m long.
+pub const HOP_COST: f64 = 1.0 / 3.0;
 /// The map the page draws: x from 0 to MAP[0], y from 0 to MAP[1] (m).
 pub const MAP: [f64; 2] = [10.0, 6.0];
 /// The episode cap in hops.
 pub const MAX_STEPS: usize = 30;
 /// Length of the valley floor from start to flag (m).
-pub const FLOOR_LENGTH: f64 = PI * RADIUS;
+pub const FLOOR_LENGTH: f64 = PI * RADIUS * BENDS as f64;
+
+/// Centre of bend `i` and whether it goes up.
+pub fn bend(i: usize) -> ([f64; 2], bool) {
+    ([START[0] + RADIUS * (2 * i + 1) as f64, BASE_Y], i % 2 == 0)
+}
+
+/// Where along the floor a point is, and how far from it: (distance still to go along the
+/// floor, distance from the floor), both in m: the nearest point of the nearest bend.
+pub fn floor_coordinates(p: [f64; 2]) -> (f64, f64) {
+    let mut best = (FLOOR_LENGTH, f64::INFINITY);
+    for i in 0..BENDS {
+        let (c, up) = bend(i);
+        let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
+        let theta = libm::atan2(dy, dx);
+        let on_arc = if up { theta >= 0.0 } else { theta <= 0.0 };
+        let (along, off) = if on_arc {
+            let r = libm::sqrt(dx * dx + dy * dy);
+            // Along the bend from its left end: θ runs from ±π to 0.
+            ((PI - libm::fabs(theta)) * RADIUS, libm::fabs(r - RADIUS))
+        } else {
+            // Beyond the half-circle the nearest floor point is an end of the bend.
+            let left = libm::sqrt((dx + RADIUS) * (dx + RADIUS) + dy * dy);
+            let right = libm::sqrt((dx - RADIUS) * (dx - RADIUS) + dy * dy);
+            if left <= right {
+                (0.0, left)
+            } else {
+                (PI * RADIUS, right)
+            }
+        };
+        if off < best.1 {
+            best = (FLOOR_LENGTH - (PI * RADIUS * i as f64 + along), off);
+        }
+    }
+    best
+}
 
 /// The point, its hops and what they cost.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,23 +101,6 @@ pub struct Valley {
     off_floor_sum: f64,
 }
 
-/// Where along the floor a point is, and how far from it: (distance still to go along the
-/// floor, distance from the floor), both in m.
-pub fn floor_coordinates(p: [f64; 2]) -> (f64, f64) {
-    let (dx, dy) = (p[0] - CENTRE[0], p[1] - CENTRE[1]);
-    let theta = libm::atan2(dy, dx);
-    if theta >= 0.0 {
-        // Above the centre line: the nearest floor point is at the same angle.
-        let r = libm::sqrt(dx * dx + dy * dy);
-        (theta * RADIUS, libm::fabs(r - RADIUS))
-    } else {
-        // Below it the nearest floor point is an end: the flag (right) or the start (left).
-        let end = if dx >= 0.0 { GOAL } else { START };
-        let (ex, ey) = (p[0] - end[0], p[1] - end[1]);
-        (if dx >= 0.0 { 0.0 } else { FLOOR_LENGTH }, libm::sqrt(ex * ex + ey * ey))
-    }
-}
-
 impl Valley {
     /// At the start, with a cap of `max_steps` hops.
     pub fn new(max_steps: usize) -> Valley {
@@ -81,9 +111,14 @@ impl Valley {
     /// ((distance from the floor)/half-width)², the rock). Their sum is [`Valley::landscape`].
     pub fn terms(p: [f64; 2]) -> [f64; 3] {
         let (to_go, off) = floor_coordinates(p);
-        let wall = (off / HALF_WIDTH) * (off / HALF_WIDTH);
-        let (rx, ry) = (p[0] - ROCK.0[0], p[1] - ROCK.0[1]);
-        let rock = if rx * rx + ry * ry <= ROCK.1 * ROCK.1 { ROCK_COST } else { 0.0 };
+        let to_go = COST_PER_METRE * to_go;
+        let wall = COST_PER_METRE * (off / HALF_WIDTH) * (off / HALF_WIDTH);
+        let on_rock = (0..BENDS).any(|i| {
+            let (c, _) = bend(i);
+            let (rx, ry) = (p[0] - c[0], p[1] - c[1]);
+            rx * rx + ry * ry <= ROCK_RADIUS * ROCK_RADIUS
+        });
+        let rock = if on_rock { ROCK_COST } else { 0.0 };
         [to_go, wall, rock]
     }
 
@@ -99,12 +134,14 @@ impl Valley {
         dx * dx + dy * dy <= GOAL_RADIUS * GOAL_RADIUS
     }
 
-    fn hop(&mut self, action: &[f64]) -> [f64; 3] {
+    fn hop(&mut self, action: &[f64]) -> [f64; 4] {
         let clamp = |v: f64| v.clamp(-REACH, REACH);
-        self.position = [self.position[0] + clamp(action[0]), self.position[1] + clamp(action[1])];
+        let (dx, dy) = (clamp(action[0]), clamp(action[1]));
+        self.position = [self.position[0] + dx, self.position[1] + dy];
         self.steps += 1;
         self.off_floor_sum += floor_coordinates(self.position).1;
-        Valley::terms(self.position)
+        let [to_go, wall, rock] = Valley::terms(self.position);
+        [to_go, wall, rock, COST_PER_METRE * HOP_COST * (dx * dx + dy * dy)]
     }
 }
 
@@ -122,14 +159,15 @@ impl Environment for Valley {
         *self = Valley::new(self.max_steps);
     }
 
-    /// Hops by `action` (clamped to the box) and returns −(the landscape where it lands).
+    /// Hops by `action` (clamped to the box) and returns −(the landscape where it lands + the
+    /// hop's effort).
     fn step(&mut self, action: &[f64]) -> f64 {
-        let [to_go, wall, rock] = self.hop(action);
-        -(to_go + wall + rock)
+        let [to_go, wall, rock, effort] = self.hop(action);
+        -(((to_go + wall) + rock) + effort)
     }
 
     fn cost_terms(&self) -> &'static [&'static str] {
-        &["to go", "off the floor", "rock"]
+        &["to go", "off the floor", "rock", "hop effort"]
     }
 
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
@@ -137,7 +175,7 @@ impl Environment for Valley {
         for (sum, v) in terms.iter_mut().zip(t) {
             *sum += v;
         }
-        -(t[0] + t[1] + t[2])
+        -(((t[0] + t[1]) + t[2]) + t[3])
     }
 
     fn done(&self) -> bool {
@@ -196,21 +234,26 @@ mod tests {
     #[test]
     fn the_floor_is_cheap_and_its_end_is_cheapest() {
         assert_eq!(floor_coordinates(START), (FLOOR_LENGTH, 0.0));
-        let top = [CENTRE[0], CENTRE[1] + RADIUS];
+        let (c0, _) = bend(0);
+        let top = [c0[0], c0[1] + RADIUS];
         let (to_go, off) = floor_coordinates(top);
-        assert!((to_go - FLOOR_LENGTH / 2.0).abs() < 1e-12 && off < 1e-12);
+        assert!((to_go - (FLOOR_LENGTH - PI * RADIUS / 2.0)).abs() < 1e-12 && off < 1e-12);
+        let (c1, up) = bend(1);
+        assert!(!up);
+        let bottom = [c1[0], c1[1] - RADIUS];
+        assert!((floor_coordinates(bottom).0 - (FLOOR_LENGTH - 1.5 * PI * RADIUS)).abs() < 1e-12);
         assert!(Valley::landscape(GOAL) < 1e-12);
-        // Half a width off the floor costs a quarter; on the rock 50 more.
-        let near = [CENTRE[0], CENTRE[1] + RADIUS + HALF_WIDTH / 2.0];
-        assert!((Valley::terms(near)[1] - 0.25).abs() < 1e-12);
-        assert_eq!(Valley::terms(ROCK.0)[2], ROCK_COST);
+        // Half a width off the floor costs a quarter of a metre's cost; on a rock 500 more.
+        let near = [c0[0], c0[1] + RADIUS + HALF_WIDTH / 2.0];
+        assert!((Valley::terms(near)[1] - 0.25 * COST_PER_METRE).abs() < 1e-12);
+        assert_eq!(Valley::terms(c1)[2], ROCK_COST);
     }
 
     #[test]
     fn terms_sum_to_the_step_cost() {
         let mut a = Valley::new(MAX_STEPS);
         let mut b = a;
-        let mut terms = [0.0; 3];
+        let mut terms = [0.0; 4];
         for hop in [[0.5, 1.5], [1.0, 1.0], [-3.0, 0.2]] {
             let r = a.step(&hop);
             assert_eq!(r.to_bits(), b.step_terms(&hop, &mut terms).to_bits());
