@@ -12,6 +12,10 @@
 //! `120:set:lambda=50`) gives the planner that setting from control step STEP on, continuing
 //! from its state ([`crate::Planner::continued`]), so such a run replays to the bit too. FIELD
 //! is a [`PlannerSettings`] field (`action_std` takes its values separated by `/`).
+//!
+//! And it may set the nominal plan U a control step starts from: `STEP:nominal:V/V/…` (m·T values,
+//! interleaved by time step as the planner holds U): the page's 2-D lesson places U by a click,
+//! and the link, the CSV and the CLI replay that run to the bit.
 
 use crate::covariance::CovEstimator;
 use crate::env::Environment;
@@ -82,12 +86,28 @@ impl Change {
     }
 }
 
-/// Every push and parameter change of a run, sorted by step (pushes at one step add up;
-/// changes at one step apply in order).
+/// A nominal plan U that a control step starts from (`STEP:nominal:V/V/…`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Nominal {
+    /// The control step planned from it.
+    pub step: usize,
+    /// U: m·T values, interleaved by time step.
+    pub values: Vec<f64>,
+}
+
+/// Most values a `nominal` entry may hold.
+pub const MAX_NOMINAL_VALUES: usize = 10_000;
+
+/// Largest |value| of a `nominal` entry.
+pub const MAX_NOMINAL: f64 = 1e6;
+
+/// Every push, parameter change and nominal plan of a run, sorted by step (pushes at one step
+/// add up; changes at one step apply in order; a later nominal at the same step replaces one).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Schedule {
     kicks: Vec<Disturbance>,
     changes: Vec<Change>,
+    nominals: Vec<Nominal>,
 }
 
 impl Schedule {
@@ -96,46 +116,87 @@ impl Schedule {
         Schedule::default()
     }
 
-    /// Parses `STEP:kick:VALUE` and `STEP:set:FIELD=VALUE` entries separated by commas (e.g.
-    /// `120:kick:3.0,200:set:lambda=50`); empty text is the empty schedule. The error names the
-    /// `disturb` parameter, the bad entry and what is allowed.
+    /// Parses `STEP:kick:VALUE`, `STEP:set:FIELD=VALUE` and `STEP:nominal:V/V/…` entries
+    /// separated by commas (e.g. `120:kick:3.0,200:set:lambda=50`); empty text is the empty
+    /// schedule. The error names the `disturb` parameter and every bad entry (the first five, each
+    /// cut at 60 characters) with what is allowed.
     pub fn parse(text: &str) -> Result<Schedule, String> {
-        let mut out = Vec::new();
-        let mut changes = Vec::new();
+        let mut out = Schedule::default();
+        let mut bad_entries = Vec::new();
+        let mut count = 0;
         for entry in text.split(',').map(str::trim).filter(|e| !e.is_empty()) {
-            let shown: String = entry.chars().take(60).collect();
-            let shown = if shown.len() < entry.len() { format!("{shown}…") } else { shown };
-            let bad = |why: &str| {
-                format!("invalid disturb: got \"{shown}\", expected STEP:kick:VALUE or STEP:set:FIELD=VALUE ({why})")
-            };
-            let parts: Vec<&str> = entry.split(':').map(str::trim).collect();
-            let [step, kind, value] = parts[..] else { return Err(bad("three parts separated by ':'")) };
-            let step: usize = step.parse().map_err(|_| bad("STEP a whole number ≥ 0"))?;
-            if kind == "set" {
-                let Some((field, v)) = value.split_once('=') else { return Err(bad("set takes FIELD=VALUE")) };
+            count += 1;
+            if let Err(why) = out.parse_entry(entry) {
+                bad_entries.push(format!("\"{}\" ({why})", crate::world::shown(entry)));
+            }
+        }
+        const EXPECTED: &str = "expected STEP:kick:VALUE, STEP:set:FIELD=VALUE or STEP:nominal:V/V/…";
+        match bad_entries.len() {
+            0 => {}
+            1 => return Err(format!("invalid disturb: got {}, {EXPECTED}", bad_entries[0])),
+            n => {
+                let more = if n > 5 { format!("; and {} more", n - 5) } else { String::new() };
+                let shown: Vec<&str> = bad_entries.iter().take(5).map(String::as_str).collect();
+                return Err(format!("invalid disturb: {n} bad entries: {}{more}; {EXPECTED}", shown.join("; ")));
+            }
+        }
+        if count > MAX_DISTURBANCES {
+            return Err(format!("invalid disturb: got {count} entries, expected at most {MAX_DISTURBANCES}"));
+        }
+        out.kicks.sort_by_key(|d| d.step);
+        out.changes.sort_by_key(|c| c.step);
+        Ok(out)
+    }
+
+    /// Parses one entry into this schedule; Err says what is wrong with it.
+    fn parse_entry(&mut self, entry: &str) -> Result<(), String> {
+        let parts: Vec<&str> = entry.split(':').map(str::trim).collect();
+        let [step, kind, value] = parts[..] else { return Err("three parts separated by ':'".into()) };
+        let step: usize = step.parse().map_err(|_| "STEP a whole number ≥ 0".to_string())?;
+        match kind {
+            "set" => {
+                let Some((field, v)) = value.split_once('=') else { return Err("set takes FIELD=VALUE".into()) };
                 let change = Change { step, field: field.trim().to_string(), value: v.trim().to_string() };
-                change.apply(&mut PlannerSettings::default()).map_err(|why| bad(&why))?;
-                changes.push(change);
-                continue;
+                change.apply(&mut PlannerSettings::default())?;
+                self.changes.push(change);
             }
-            if kind != "kick" {
-                return Err(bad("the only KINDs are kick and set"));
+            "kick" => {
+                let value: f64 = value.parse().map_err(|_| "VALUE a number".to_string())?;
+                if !value.is_finite() || value.abs() > MAX_KICK {
+                    return Err(format!("VALUE a finite number in [−{MAX_KICK}, {MAX_KICK}]"));
+                }
+                self.kicks.push(Disturbance { step, value });
             }
-            let value: f64 = value.parse().map_err(|_| bad("VALUE a number"))?;
-            if !value.is_finite() || value.abs() > MAX_KICK {
-                return Err(bad(&format!("VALUE a finite number in [−{MAX_KICK}, {MAX_KICK}]")));
+            "nominal" => {
+                let values: Result<Vec<f64>, _> = value.split('/').map(|x| x.trim().parse::<f64>()).collect();
+                let values = values.map_err(|_| "nominal takes numbers separated by '/'".to_string())?;
+                if values.len() > MAX_NOMINAL_VALUES || values.iter().any(|v| !v.is_finite() || v.abs() > MAX_NOMINAL) {
+                    return Err(format!(
+                        "nominal takes at most {MAX_NOMINAL_VALUES} finite numbers in [−{MAX_NOMINAL}, {MAX_NOMINAL}]"
+                    ));
+                }
+                self.set_nominal(Nominal { step, values });
             }
-            out.push(Disturbance { step, value });
+            _ => return Err("the KINDs are kick, set and nominal".into()),
         }
-        if out.len() + changes.len() > MAX_DISTURBANCES {
-            return Err(format!(
-                "invalid disturb: got {} entries, expected at most {MAX_DISTURBANCES}",
-                out.len() + changes.len()
-            ));
-        }
-        out.sort_by_key(|d| d.step);
-        changes.sort_by_key(|c| c.step);
-        Ok(Schedule { kicks: out, changes })
+        Ok(())
+    }
+
+    /// Sets the nominal plan of its step (replacing one already there).
+    pub fn set_nominal(&mut self, n: Nominal) {
+        self.nominals.retain(|x| x.step != n.step);
+        let at = self.nominals.partition_point(|x| x.step < n.step);
+        self.nominals.insert(at, n);
+    }
+
+    /// The nominal plan control step `step` starts from, if the schedule sets one.
+    pub fn nominal_at(&self, step: usize) -> Option<&[f64]> {
+        self.nominals.iter().find(|n| n.step == step).map(|n| &n.values[..])
+    }
+
+    /// The nominal plans, sorted by step.
+    pub fn nominals(&self) -> &[Nominal] {
+        &self.nominals
     }
 
     /// Adds a push (kept sorted by step; a push at an existing step goes after it).
@@ -150,9 +211,9 @@ impl Schedule {
         self.changes.insert(at, c);
     }
 
-    /// Whether there is no push and no change at all.
+    /// Whether there is no push, no change and no nominal plan at all.
     pub fn is_empty(&self) -> bool {
-        self.kicks.is_empty() && self.changes.is_empty()
+        self.kicks.is_empty() && self.changes.is_empty() && self.nominals.is_empty()
     }
 
     /// The pushes, sorted by step.
@@ -218,10 +279,25 @@ impl Schedule {
     pub fn check_from(&self, from: usize, settings: &PlannerSettings, action_dim: usize) -> Result<(), SettingsError> {
         let mut s = settings.clone();
         let mut steps: Vec<usize> = self.changes.iter().map(|c| c.step).filter(|&st| st >= from).collect();
+        steps.extend(self.nominals.iter().map(|n| n.step).filter(|&st| st >= from));
+        steps.sort();
         steps.dedup();
         for step in steps {
             if let Some(next) = self.settings_at(step, &s, action_dim)? {
                 s = next;
+            }
+            if let Some(values) = self.nominal_at(step) {
+                let n = action_dim * s.horizon;
+                if values.len() != n {
+                    return Err(SettingsError {
+                        parameter: "disturb",
+                        value: format!("{step}:nominal with {} values", values.len()),
+                        allowed: format!(
+                            "m·T = {action_dim} × {} = {n} values, one per channel and time step",
+                            s.horizon
+                        ),
+                    });
+                }
             }
         }
         Ok(())
@@ -229,10 +305,15 @@ impl Schedule {
 }
 
 impl fmt::Display for Schedule {
-    /// The `STEP:kick:VALUE,...,STEP:set:FIELD=VALUE,...` text that [`Schedule::parse`] reads back.
+    /// The `STEP:kick:VALUE,…,STEP:set:FIELD=VALUE,…,STEP:nominal:V/…` text that
+    /// [`Schedule::parse`] reads back (every value exactly: Rust prints the shortest round trip).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let kicks = self.kicks.iter().map(|d| format!("{}:kick:{}", d.step, d.value));
         let changes = self.changes.iter().map(|c| format!("{}:set:{}={}", c.step, c.field, c.value));
-        f.write_str(&kicks.chain(changes).collect::<Vec<_>>().join(","))
+        let nominals = self.nominals.iter().map(|n| {
+            let values: Vec<String> = n.values.iter().map(|v| v.to_string()).collect();
+            format!("{}:nominal:{}", n.step, values.join("/"))
+        });
+        f.write_str(&kicks.chain(changes).chain(nominals).collect::<Vec<_>>().join(","))
     }
 }

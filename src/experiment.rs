@@ -49,8 +49,9 @@ pub fn run_trial<E: Environment>(
     run_trial_disturbed(env, settings, seed, trial, &Schedule::none())
 }
 
-/// [`run_trial`] with the pushes and parameter changes of `schedule` applied before planning
-/// their control steps (a change continues the planner from its state: [`Planner::continued`]).
+/// [`run_trial`] with the pushes, parameter changes and nominal plans of `schedule` applied
+/// before planning their control steps (a change continues the planner from its state:
+/// [`Planner::continued`]).
 pub fn run_trial_disturbed<E: Environment>(
     env: &E,
     settings: &PlannerSettings,
@@ -69,6 +70,9 @@ pub fn run_trial_disturbed<E: Environment>(
         schedule.apply(&mut env, steps);
         if let Some(next) = schedule.settings_at(steps, planner.settings(), env.action_dim())? {
             planner = planner.continued(&env, next)?;
+        }
+        if let Some(u) = schedule.nominal_at(steps) {
+            planner.set_nominal(u)?;
         }
         let action = planner.plan(&env);
         action.iter().for_each(|a| digest.push(*a));

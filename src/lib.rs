@@ -11,6 +11,8 @@
 //! - [`world`]: the registry of worlds and [`world::World`], the one type that runs any of them.
 //! - [`random`]: counter-based random streams keyed by seed, step, iteration and sample.
 //! - [`lanes`]: f64 lanes with lane-wise IEEE arithmetic and a portable sin/cos (SIMD batches).
+//! - [`lens`]: a recorded control step projected onto a plane of sequence space, the grid of
+//!   costs under it, and the proposal's correlations across time (the page's inspector views).
 //! - [`budget`]: memory and time estimates of a planner, and the guard that refuses too much.
 //! - [`disturb`]: scheduled pushes (kicks) applied to a run at given control steps.
 //! - [`experiment`]: seeded trials and summaries with confidence intervals (CLI and page).
@@ -26,6 +28,7 @@ pub mod disturb;
 pub mod env;
 pub mod experiment;
 pub mod lanes;
+pub mod lens;
 pub mod planner;
 pub mod random;
 #[cfg(not(target_arch = "wasm32"))]

@@ -13,7 +13,7 @@
 //! same run whatever the thread count or target.
 
 use crate::ais::{self, effective_sample_size, softmax_weights, Ais, Batch, Flow, Proposal};
-use crate::env::{rollout_by_steps, rollout_terms, Environment};
+use crate::env::{rollout_by_steps, rollout_penalised_by_steps, rollout_terms, Environment};
 use crate::random::{Domain, Streams};
 use crate::settings::{PlannerSettings, SettingsError};
 use rand::RngExt;
@@ -78,8 +78,12 @@ pub struct IterationRecord {
     pub mean_trace: Vec<f32>,
     /// The clamped controls every sample was rolled out with: K × T × m values, sample-major.
     pub controls: Vec<f64>,
+    /// Whether each sample's rollout met a penalty (see [`Environment::penalty_terms`]).
+    pub penalised: Vec<bool>,
     /// 1/Σw² of `weights`.
     pub ess: f64,
+    /// The proposal N(U′, Σ′) this batch was drawn from (U′ is also `mean`).
+    pub proposal: Option<Proposal>,
 }
 
 /// One sample's cost split into the environment's terms (see [`StepRecord::sample_terms`]).
@@ -152,6 +156,7 @@ pub struct Planner {
     noise: Vec<f64>,
     controls: Vec<f64>,
     costs: Vec<f64>,
+    penalised: Vec<bool>,
     weights: Vec<f64>,
     selected: Vec<u32>,
     chunk_traces: Vec<Vec<f32>>,
@@ -186,6 +191,7 @@ impl Planner {
             noise: vec![0.0; k * n],
             controls: vec![0.0; k * n],
             costs: vec![0.0; k],
+            penalised: vec![false; k],
             weights: vec![0.0; k],
             selected: vec![0; k],
             chunk_traces: vec![Vec::new(); k.div_ceil(CHUNK)],
@@ -236,6 +242,20 @@ impl Planner {
         next.recording = self.recording;
         next.reference_rollouts = self.reference_rollouts;
         Ok(next)
+    }
+
+    /// Sets U, the nominal sequence the next step starts from (m·T values interleaved by time
+    /// step); Err when the length is not m·T or a value is not finite.
+    pub fn set_nominal(&mut self, values: &[f64]) -> Result<(), SettingsError> {
+        if values.len() != self.nominal.len() || values.iter().any(|v| !v.is_finite()) {
+            return Err(SettingsError {
+                parameter: "disturb",
+                value: format!("a nominal plan of {} values", values.len()),
+                allowed: format!("{} finite values (m·T)", self.nominal.len()),
+            });
+        }
+        self.nominal.copy_from_slice(values);
+        Ok(())
     }
 
     /// The validated settings.
@@ -360,7 +380,8 @@ impl Planner {
         if self.recording {
             let traces = self.chunk_traces[..done].concat();
             let controls = self.controls[..drawn * n].to_vec();
-            self.record.iterations.push(IterationRecord { traces, controls, ..IterationRecord::default() });
+            let penalised = self.penalised[..drawn].to_vec();
+            self.record.iterations.push(IterationRecord { traces, controls, penalised, ..IterationRecord::default() });
             self.push_record(env, drawn);
         }
         self.status = StepStatus {
@@ -417,7 +438,8 @@ impl Planner {
         if self.recording {
             let traces = self.chunk_traces.concat();
             let controls = self.controls.clone();
-            self.record.iterations.push(IterationRecord { traces, controls, ..IterationRecord::default() });
+            let penalised = self.penalised.clone();
+            self.record.iterations.push(IterationRecord { traces, controls, penalised, ..IterationRecord::default() });
         }
     }
 
@@ -442,7 +464,7 @@ impl Planner {
             record_traces: self.recording,
         };
         let (noise, controls) = (&mut self.noise[lo * n..hi * n], &mut self.controls[lo * n..hi * n]);
-        let costs = &mut self.costs[lo..hi];
+        let (costs, penalised) = (&mut self.costs[lo..hi], &mut self.penalised[lo..hi]);
         // wasm32 has no threads; natively one chunk is not worth a task.
         let parallel = cfg!(not(target_arch = "wasm32")) && hi - lo > CHUNK;
         // A recorded batch keeps each chunk's traces; otherwise natively the samples are split
@@ -458,7 +480,9 @@ impl Planner {
             unrecorded.resize_with((hi - lo).div_ceil(size), Vec::new);
             &mut unrecorded[..]
         };
-        let run = |(p, (((noise, controls), costs), traces))| job.run(lo + p * size, noise, controls, costs, traces);
+        let run = |(p, ((((noise, controls), costs), penalised), traces))| {
+            job.run(lo + p * size, noise, controls, costs, penalised, traces)
+        };
         if parallel {
             #[cfg(not(target_arch = "wasm32"))]
             {
@@ -467,6 +491,7 @@ impl Planner {
                     .par_chunks_mut(size * n)
                     .zip(controls.par_chunks_mut(size * n))
                     .zip(costs.par_chunks_mut(size))
+                    .zip(penalised.par_chunks_mut(size))
                     .zip(traces.par_iter_mut())
                     .enumerate()
                     .for_each(run);
@@ -476,6 +501,7 @@ impl Planner {
                 .chunks_mut(size * n)
                 .zip(controls.chunks_mut(size * n))
                 .zip(costs.chunks_mut(size))
+                .zip(penalised.chunks_mut(size))
                 .zip(traces.iter_mut())
                 .enumerate()
                 .for_each(run);
@@ -498,6 +524,7 @@ impl Planner {
         rec.selected = vec![0; drawn];
         rec.mean = mean;
         rec.mean_trace = mean_trace;
+        rec.proposal = Some(self.proposal.clone());
     }
 
     /// Rolls `sequence` (clamped) out from `env` and appends its trace to `out`, or to
@@ -546,7 +573,16 @@ impl<E: Environment> ChunkJob<'_, E> {
     /// The samples from sample `first` on (as many as `costs` holds): draws their ε from their own
     /// streams, clamps U′ + ε into the action box, rolls them out and adds the control cost
     /// γ U′ᵀΣ⁻¹(ε + U′ − U). Each sample's bits depend on neither `first` nor the group it is in.
-    fn run(&self, first: usize, noise: &mut [f64], controls: &mut [f64], costs: &mut [f64], traces: &mut Vec<f32>) {
+    /// When recording, also marks the samples whose rollout met a penalty.
+    fn run(
+        &self,
+        first: usize,
+        noise: &mut [f64],
+        controls: &mut [f64],
+        costs: &mut [f64],
+        penalised: &mut [bool],
+        traces: &mut Vec<f32>,
+    ) {
         let n = self.nominal.len();
         let m = self.bounds.len();
         let r = self.proposal.extra_normals();
@@ -564,11 +600,13 @@ impl<E: Environment> ChunkJob<'_, E> {
             }
         }
         traces.clear();
-        let traces = self.record_traces.then_some(traces);
-        if self.reference {
-            rollout_by_steps(self.env, controls, self.horizon, costs, traces);
-        } else {
-            self.env.rollout(controls, self.horizon, costs, traces);
+        match (self.record_traces, self.reference) {
+            (true, true) => {
+                rollout_penalised_by_steps(self.env, controls, self.horizon, costs, Some(traces), penalised)
+            }
+            (true, false) => self.env.rollout_penalised(controls, self.horizon, costs, Some(traces), penalised),
+            (false, true) => rollout_by_steps(self.env, controls, self.horizon, costs, None),
+            (false, false) => self.env.rollout(controls, self.horizon, costs, None),
         }
         if self.gamma != 0.0 {
             for (cost, eps) in costs.iter_mut().zip(noise.chunks_exact(n)) {

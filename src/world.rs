@@ -728,6 +728,19 @@ impl<R: RobotSim> Environment for World<R> {
     fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
         each_world!(self, w => w.rollout(controls, horizon, costs, traces))
     }
+    fn penalty_terms(&self) -> &'static [&'static str] {
+        each_world!(self, w => w.penalty_terms())
+    }
+    fn rollout_penalised(
+        &self,
+        controls: &[f64],
+        horizon: usize,
+        costs: &mut [f64],
+        traces: Option<&mut Vec<f32>>,
+        penalised: &mut [bool],
+    ) {
+        each_world!(self, w => w.rollout_penalised(controls, horizon, costs, traces, penalised))
+    }
 }
 
 impl Registered for MountainCar {

@@ -59,10 +59,12 @@ fn assert_same_rollouts(name: &str, env: &CarRacing, rollout: Rollout) {
 fn car_rollouts_in_lanes_equal_clone_and_step_at_every_width() {
     for env in [CarRacing::new(1).unwrap(), CarRacing::new(4).unwrap(), awkward_race()] {
         assert_same_rollouts("dispatched", &env, |e, u, h, c, t| e.rollout(u, h, c, t));
-        assert_same_rollouts("f64", &env, |e, u, h, c, t| e.rollout_lanes::<f64>(u, h, c, t));
-        assert_same_rollouts("2 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<2>>(u, h, c, t));
-        assert_same_rollouts("8 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<8>>(u, h, c, t));
-        assert_same_rollouts("a pair of 3 lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Pair<Lanes<3>>>(u, h, c, t));
+        assert_same_rollouts("f64", &env, |e, u, h, c, t| e.rollout_lanes::<f64>(u, h, c, t, None));
+        assert_same_rollouts("2 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<2>>(u, h, c, t, None));
+        assert_same_rollouts("8 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<8>>(u, h, c, t, None));
+        assert_same_rollouts("a pair of 3 lanes", &env, |e, u, h, c, t| {
+            e.rollout_lanes::<Pair<Lanes<3>>>(u, h, c, t, None)
+        });
         #[cfg(target_arch = "x86_64")]
         x86_widths(&env);
     }
@@ -73,13 +75,13 @@ fn x86_widths(env: &CarRacing) {
     use mpopi::lanes::x86::{F64x2, F64x4, F64x8};
     #[target_feature(enable = "avx2")]
     unsafe fn avx2(e: &CarRacing, u: &[f64], h: usize, c: &mut [f64], t: Option<&mut Vec<f32>>) {
-        e.rollout_lanes::<F64x4>(u, h, c, t)
+        e.rollout_lanes::<F64x4>(u, h, c, t, None)
     }
     #[target_feature(enable = "avx512f")]
     unsafe fn avx512(e: &CarRacing, u: &[f64], h: usize, c: &mut [f64], t: Option<&mut Vec<f32>>) {
-        e.rollout_lanes::<F64x8>(u, h, c, t)
+        e.rollout_lanes::<F64x8>(u, h, c, t, None)
     }
-    assert_same_rollouts("SSE2", env, |e, u, h, c, t| e.rollout_lanes::<F64x2>(u, h, c, t));
+    assert_same_rollouts("SSE2", env, |e, u, h, c, t| e.rollout_lanes::<F64x2>(u, h, c, t, None));
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: AVX2 checked just above.
         assert_same_rollouts("AVX2", env, |e, u, h, c, t| unsafe { avx2(e, u, h, c, t) });

@@ -21,7 +21,7 @@ fn schedules_parse_print_and_name_the_bad_entry() {
     assert_eq!(s.kick_at(121), 0.0);
     assert!(Schedule::parse("").unwrap().is_empty());
     for (bad, why) in [
-        ("12:shove:1", "only KIND"),
+        ("12:shove:1", "the KINDs are kick, set and nominal"),
         ("x:kick:1", "STEP"),
         ("1:kick", "three parts"),
         ("1:kick:nan", "finite"),
@@ -30,6 +30,35 @@ fn schedules_parse_print_and_name_the_bad_entry() {
         let e = Schedule::parse(bad).unwrap_err();
         assert!(e.starts_with("invalid disturb") && e.contains(bad) && e.contains(why), "{e}");
     }
+    // Every bad entry is named, the first five of them, and long ones are cut.
+    let e = Schedule::parse("1:kick:1,x:kick:1,2:shove:1,3:kick:99").unwrap_err();
+    assert!(e.starts_with("invalid disturb: 3 bad entries: \"x:kick:1\""), "{e}");
+    assert!(e.contains("\"2:shove:1\"") && e.contains("\"3:kick:99\""), "{e}");
+    let many: Vec<String> = (0..8).map(|i| format!("{i}:boom:1")).collect();
+    let e = Schedule::parse(&many.join(",")).unwrap_err();
+    assert!(e.contains("8 bad entries") && e.contains("and 3 more") && !e.contains("5:boom"), "{e}");
+    let long = format!("1:kick:{}", "9".repeat(5000));
+    let e = Schedule::parse(&long).unwrap_err();
+    assert!(e.len() < 300, "a 5000-character entry is echoed {} characters long", e.len());
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn a_nominal_plan_is_where_its_step_starts_and_replays() {
+    let s = Schedule::parse("2:nominal:0.5/-1.25,0:nominal:1/1").unwrap();
+    assert_eq!(s.nominal_at(2), Some(&[0.5, -1.25][..]));
+    assert_eq!(s.to_string(), "0:nominal:1/1,2:nominal:0.5/-1.25");
+    assert_eq!(Schedule::parse(&s.to_string()).unwrap(), s);
+    let valley = mpopi::env::valley::Valley::new(30);
+    let settings = PlannerSettings::valley(Method::Ce);
+    let placed = run_trial_disturbed(&valley, &settings, 9, 0, &s).unwrap();
+    assert_eq!(placed.digest, run_trial_disturbed(&valley, &settings, 9, 0, &s).unwrap().digest);
+    assert_ne!(placed.digest, run_trial(&valley, &settings, 9, 0).unwrap().digest);
+    // m·T values, checked against the settings in force at that step.
+    let three = Schedule::parse("1:nominal:1/2/3").unwrap();
+    let e = three.check(&settings, 2).unwrap_err();
+    assert!(e.to_string().contains("m·T = 2 × 1 = 2 values"), "{e}");
+    assert!(Schedule::parse("1:nominal:1/x").unwrap_err().contains("numbers separated by '/'"));
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]

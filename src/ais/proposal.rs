@@ -213,6 +213,33 @@ impl Proposal {
         }
     }
 
+    /// Σ′ v, from the factor (no mT × mT matrix): what the page's views project Σ′ with.
+    pub fn covariance_times(&self, v: &[f64]) -> Vec<f64> {
+        let n = self.dim();
+        match &self.factor {
+            Factor::Diagonal(s) => s.iter().zip(v).map(|(s, v)| s * s * v).collect(),
+            Factor::LowRank { std, vectors } => {
+                let mut out: Vec<f64> = std.iter().zip(v).map(|(s, v)| s * s * v).collect();
+                for u in vectors.chunks_exact(n) {
+                    let dot: f64 = u.iter().zip(v).map(|(a, b)| a * b).sum();
+                    out.iter_mut().zip(u).for_each(|(o, u)| *o += dot * u);
+                }
+                out
+            }
+            Factor::Dense(a) => {
+                // w = Aᵀ v, then A w; row i of A is packed at i(i+1)/2.
+                let mut w = vec![0.0; n];
+                for i in 0..n {
+                    let row = &a[i * (i + 1) / 2..i * (i + 1) / 2 + i + 1];
+                    w[..=i].iter_mut().zip(row).for_each(|(w, a)| *w += a * v[i]);
+                }
+                (0..n)
+                    .map(|i| a[i * (i + 1) / 2..i * (i + 1) / 2 + i + 1].iter().zip(&w).map(|(a, w)| a * w).sum())
+                    .collect()
+            }
+        }
+    }
+
     /// Σ′ as a dense matrix (A Aᵀ), for inspection and tests.
     pub fn covariance(&self) -> DMatrix<f64> {
         let n = self.dim();

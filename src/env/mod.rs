@@ -63,6 +63,32 @@ pub trait Environment: Clone + Send + Sync {
         self.step(action)
     }
 
+    /// Names of the [`Environment::cost_terms`] that are penalties (a rule broken, not a price
+    /// of moving well: a collision, a drift past the limit); none by default.
+    fn penalty_terms(&self) -> &'static [&'static str] {
+        &[]
+    }
+
+    /// [`Environment::rollout`] that also marks in `penalised` each sample whose rollout met a
+    /// penalty at some step; the same costs and traces to the bit. By default a world without
+    /// penalty terms rolls out as `rollout` and marks none; one with them steps each sample
+    /// with [`Environment::step_terms`] ([`rollout_penalised_by_steps`]).
+    fn rollout_penalised(
+        &self,
+        controls: &[f64],
+        horizon: usize,
+        costs: &mut [f64],
+        traces: Option<&mut Vec<f32>>,
+        penalised: &mut [bool],
+    ) {
+        if self.penalty_terms().is_empty() {
+            self.rollout(controls, horizon, costs, traces);
+            penalised.iter_mut().for_each(|p| *p = false);
+        } else {
+            rollout_penalised_by_steps(self, controls, horizon, costs, traces, penalised);
+        }
+    }
+
     /// Rolls out `costs.len()` control sequences from the current state: `controls` holds them
     /// one after another (each `horizon` × `action_dim` values, already inside the action box);
     /// `costs[k]` gets −Σ_t r_t of sequence k, and `traces`, when given, gets each rollout's
@@ -83,6 +109,37 @@ pub fn rollout_terms<E: Environment>(env: &E, controls: &[f64], horizon: usize, 
         total -= sim.step_terms(&controls[t * m..(t + 1) * m], terms);
     }
     total
+}
+
+/// [`rollout_by_steps`] that also marks each sample whose rollout met a penalty (a step at which
+/// one of [`Environment::penalty_terms`] took a share of the cost), by stepping with
+/// [`Environment::step_terms`]: the same costs and traces to the bit.
+pub fn rollout_penalised_by_steps<E: Environment>(
+    env: &E,
+    controls: &[f64],
+    horizon: usize,
+    costs: &mut [f64],
+    mut traces: Option<&mut Vec<f32>>,
+    penalised: &mut [bool],
+) {
+    let m = env.action_dim();
+    let names = env.cost_terms();
+    let penalty: Vec<usize> = (0..names.len()).filter(|&i| env.penalty_terms().contains(&names[i])).collect();
+    let mut terms = vec![0.0; names.len()];
+    for (k, (cost, flag)) in costs.iter_mut().zip(penalised.iter_mut()).enumerate() {
+        let mut sim = env.clone();
+        let mut total = 0.0;
+        terms.iter_mut().for_each(|t| *t = 0.0);
+        for t in 0..horizon {
+            let at = (k * horizon + t) * m;
+            total -= sim.step_terms(&controls[at..at + m], &mut terms);
+            if let Some(out) = traces.as_mut() {
+                sim.trace(out);
+            }
+        }
+        *cost = total;
+        *flag = penalty.iter().any(|&i| terms[i] != 0.0);
+    }
 }
 
 /// The reference rollout: each sequence on its own clone of `env`, one `step` per control.

@@ -55,7 +55,7 @@ pub const FLOOR_LENGTH: f64 = PI * RADIUS * BENDS as f64;
 
 /// Centre of bend `i` and whether it goes up.
 pub fn bend(i: usize) -> ([f64; 2], bool) {
-    ([START[0] + RADIUS * (2 * i + 1) as f64, BASE_Y], i % 2 == 0)
+    ([START[0] + RADIUS * (2 * i + 1) as f64, BASE_Y], i.is_multiple_of(2))
 }
 
 /// Where along the floor a point is, and how far from it: (distance still to go along the
@@ -168,6 +168,10 @@ impl Environment for Valley {
 
     fn cost_terms(&self) -> &'static [&'static str] {
         &["to go", "off the floor", "rock", "hop effort"]
+    }
+
+    fn penalty_terms(&self) -> &'static [&'static str] {
+        &["rock"]
     }
 
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {

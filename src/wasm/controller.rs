@@ -2,10 +2,11 @@
 
 use super::config::{js_error, parse_config, planner_settings, PageWorld};
 use super::frames::iteration_object;
-use super::set;
+use super::{get, set};
 use crate::disturb::Schedule;
 use crate::env::Environment;
 use crate::experiment::Digest;
+use crate::lens::{batch_figures, correlation_image, grid_costs, BatchFigures, Grid, Plane};
 use crate::planner::{IterationRecord, Planner, Progress, StepRecord};
 use crate::settings::PlannerSettings;
 use crate::world::{WorldSpec, CAR_SNAPSHOT_LEN};
@@ -168,6 +169,9 @@ impl Controller {
         if let Some(next) = changed.map_err(|e| JsError::new(&e.to_string()))? {
             self.planner = self.planner.continued(&self.world, next).map_err(|e| JsError::new(&e.to_string()))?;
         }
+        if let Some(u) = self.schedule.nominal_at(self.steps) {
+            self.planner.set_nominal(u).map_err(|e| JsError::new(&e.to_string()))?;
+        }
         self.changed = self.schedule.changes().iter().any(|c| c.step == self.steps);
         self.before = Some((self.world.clone(), self.planner.nominal().to_vec()));
         self.action.clear();
@@ -320,9 +324,193 @@ impl Controller {
         set(&o, "planTerms", &self.plan_terms_of(rec));
         Ok(o)
     }
+
+    /// The last step's batches at a glance, for the page's cost-per-batch chart: `{ samples,
+    /// best, median, clean (Float64Array of one value per batch: K, the lowest and the median
+    /// cost, the samples whose rollout met no penalty), costs (Float64Array: every batch's
+    /// costs one after another, sample order) }`.
+    pub fn batches(&self) -> Result<Object, JsError> {
+        let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
+        let figures = batch_figures(rec);
+        let o = Object::new();
+        let column =
+            |f: &dyn Fn(&BatchFigures) -> f64| Float64Array::from(&figures.iter().map(f).collect::<Vec<_>>()[..]);
+        set(&o, "samples", &column(&|b| b.samples as f64));
+        set(&o, "best", &column(&|b| b.best));
+        set(&o, "median", &column(&|b| b.median));
+        set(&o, "clean", &column(&|b| b.clean as f64));
+        let costs: Vec<f64> = rec.iterations.iter().flat_map(|it| it.costs.iter().copied()).collect();
+        set(&o, "costs", &Float64Array::from(&costs[..]));
+        Ok(o)
+    }
+
+    /// The lens: every batch of the last step on a plane of the mT-dimensional sequence space,
+    /// with the costs of a `cells` × `cells` grid of the plane rolled out from the state the
+    /// step was planned from. `plane` is `null` (the plane in which this step's proposal moved
+    /// and changed most, through its U), `{ first: [t, channel], second: [t, channel],
+    /// zero?: true }` (two named entries, through U or through 0) or `{ axes: Float64Array }`
+    /// (2·mT values: another side's axes, through this side's U); `range`, when given, is
+    /// `[a0, a1, b0, b1]`, else the grid covers every point drawn with a margin. Returns `{ axes,
+    /// origin (Float64Array), names ([2] or null), iterations: [{ points (Float32Array, 2 per
+    /// sample), mean (Float64Array 2), cov (Float64Array 3: aa, ab, bb), costs (Float64Array),
+    /// chosen (Uint32Array) }], plan (Float64Array 2), grid: { a0, a1, b0, b1, cells, costs
+    /// (Float64Array, row-major by b then a) } }`. The race is not touched.
+    pub fn lens(&self, plane: JsValue, cells: usize, range: JsValue) -> Result<Object, JsError> {
+        let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
+        let (world, _) = self.before.as_ref().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
+        if !(2..=200).contains(&cells) {
+            return Err(JsError::new(&format!("invalid cells: got {cells}, expected 2 to 200 points a side")));
+        }
+        let m = self.world.action_dim();
+        let u = &rec.iterations[0].mean;
+        let n = u.len();
+        let (plane, names) = self.lens_plane(rec, &plane, m, n)?;
+        let mut points_all: Vec<[f64; 2]> = Vec::new();
+        let iterations: Array = rec
+            .iterations
+            .iter()
+            .map(|it| {
+                let points: Vec<[f64; 2]> = it.controls.chunks_exact(n).map(|x| plane.project(x)).collect();
+                points_all.extend(&points);
+                let mean = plane.project(&it.mean);
+                points_all.push(mean);
+                let cov = it.proposal.as_ref().map_or([f64::NAN; 3], |p| plane.project_covariance(p));
+                let o = Object::new();
+                let flat: Vec<f32> = points.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect();
+                set(&o, "points", &Float32Array::from(&flat[..]));
+                set(&o, "mean", &Float64Array::from(&mean[..]));
+                set(&o, "cov", &Float64Array::from(&cov[..]));
+                set(&o, "costs", &Float64Array::from(&it.costs[..]));
+                set(&o, "chosen", &js_sys::Uint32Array::from(&it.selected[..]));
+                JsValue::from(o)
+            })
+            .collect();
+        let plan = plane.project(&rec.plan_controls);
+        points_all.push(plan);
+        let range: Option<Vec<f64>> = if range.is_undefined() || range.is_null() {
+            None
+        } else {
+            let r: Vec<f64> = Float64Array::new(&range).to_vec();
+            if r.len() != 4 || r.iter().any(|v| !v.is_finite()) || r[0] >= r[1] || r[2] >= r[3] {
+                return Err(JsError::new("invalid range: expected [a0, a1, b0, b1] with a0 < a1 and b0 < b1"));
+            }
+            Some(r)
+        };
+        let grid = match range {
+            Some(r) => Grid { a: (r[0], r[1]), b: (r[2], r[3]), cells },
+            None => {
+                let span = |k: usize| {
+                    let lo = points_all.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min);
+                    let hi =
+                        points_all.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+                    let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (-1.0, 1.0) };
+                    let pad = 0.1 * (hi - lo);
+                    (lo - pad, hi + pad)
+                };
+                Grid { a: span(0), b: span(1), cells }
+            }
+        };
+        let costs = grid_costs(world, &plane, &grid, self.planner.settings().horizon);
+        let g = Object::new();
+        for (k, v) in [("a0", grid.a.0), ("a1", grid.a.1), ("b0", grid.b.0), ("b1", grid.b.1), ("cells", cells as f64)]
+        {
+            set(&g, k, &JsValue::from_f64(v));
+        }
+        set(&g, "costs", &Float64Array::from(&costs[..]));
+        let o = Object::new();
+        let axes: Vec<f64> = plane.axes.iter().flatten().copied().collect();
+        set(&o, "axes", &Float64Array::from(&axes[..]));
+        set(&o, "origin", &Float64Array::from(&plane.origin[..]));
+        set(&o, "names", &names.map_or(JsValue::NULL, |[a, b]| Array::of2(&a.into(), &b.into()).into()));
+        set(&o, "iterations", &iterations);
+        set(&o, "plan", &Float64Array::from(&plan[..]));
+        set(&o, "grid", &g);
+        Ok(o)
+    }
+
+    /// The name of entry (t, channel) of a plan: "car 2 pedal at t = 10", "hop x at t = 0".
+    pub fn coordinate_name(&self, t: usize, channel: usize) -> String {
+        let info = self.world.info();
+        let per_body = info.channels.len();
+        let what = info.channels[channel % per_body];
+        match info.cars {
+            Some(_) => format!("car {} {what} at t = {t}", channel / per_body + 1),
+            None => format!("{what} at t = {t}"),
+        }
+    }
+
+    /// The proposal of batch `iteration` of the last step as a correlation image: `{ image
+    /// (Float32Array, size × size, row-major), size, channels (names, in the image's order:
+    /// channel-major, each channel's T time steps together), horizon }`; blocks averaged when
+    /// mT > `size`.
+    pub fn correlation(&self, iteration: usize, size: usize) -> Result<Object, JsError> {
+        let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
+        let it = rec.iterations.get(iteration).ok_or_else(|| {
+            JsError::new(&format!(
+                "iteration {iteration} does not exist (the last step drew {} batches)",
+                rec.iterations.len()
+            ))
+        })?;
+        let p = it.proposal.as_ref().ok_or_else(|| JsError::new("this batch recorded no proposal"))?;
+        let m = self.world.action_dim();
+        let (image, size) = correlation_image(p, m, size.clamp(1, 2000));
+        let o = Object::new();
+        set(&o, "image", &Float32Array::from(&image[..]));
+        set(&o, "size", &JsValue::from_f64(size as f64));
+        let names: Array = (0..m).map(|c| JsValue::from_str(&self.channel_name(c))).collect();
+        set(&o, "channels", &names);
+        set(&o, "horizon", &JsValue::from_f64(rec.horizon as f64));
+        Ok(o)
+    }
 }
 
 impl Controller {
+    /// The lens's plane from the page's request (see [`Controller::lens`]) and its axes' names.
+    fn lens_plane(
+        &self,
+        rec: &StepRecord,
+        spec: &JsValue,
+        m: usize,
+        n: usize,
+    ) -> Result<(Plane, Option<[String; 2]>), JsError> {
+        let u = &rec.iterations[0].mean;
+        if spec.is_undefined() || spec.is_null() {
+            return Plane::of_step(rec).map(|p| (p, None)).ok_or_else(|| JsError::new("the step recorded no batch"));
+        }
+        let axes = get(spec, "axes");
+        if !axes.is_undefined() {
+            let v = Float64Array::new(&axes).to_vec();
+            if v.len() != 2 * n {
+                return Err(JsError::new(&format!(
+                    "invalid axes: got {} values, expected 2 × mT = {}",
+                    v.len(),
+                    2 * n
+                )));
+            }
+            let plane = Plane { origin: u.clone(), axes: [v[..n].to_vec(), v[n..].to_vec()] };
+            return Ok((plane, None));
+        }
+        let entry = |key: &str| -> Result<(usize, usize), JsError> {
+            let v = Float64Array::new(&get(spec, key)).to_vec();
+            match v[..] {
+                [t, c] if t >= 0.0 && c >= 0.0 && t.fract() == 0.0 && c.fract() == 0.0 => Ok((t as usize, c as usize)),
+                _ => Err(JsError::new(&format!("invalid {key}: expected [t, channel], two whole numbers"))),
+            }
+        };
+        let (first, second) = (entry("first")?, entry("second")?);
+        let zero = get(spec, "zero").as_bool() == Some(true);
+        let origin = if zero { vec![0.0; n] } else { u.clone() };
+        let plane = Plane::coordinates(&origin, m, first, second).map_err(|e| JsError::new(&e))?;
+        let names = [self.coordinate_name(first.0, first.1), self.coordinate_name(second.0, second.1)];
+        Ok((plane, Some(names)))
+    }
+
+    /// The name of action channel `c` ("car 1 steering", "hop x").
+    fn channel_name(&self, c: usize) -> String {
+        let name = self.coordinate_name(0, c);
+        name.trim_end_matches(" at t = 0").to_string()
+    }
+
     /// Every iteration of `rec` as inspection objects, with their samples' cost terms.
     fn inspection(&self, rec: &StepRecord, s: &PlannerSettings, cap: usize) -> Array {
         rec.iterations

@@ -1,10 +1,11 @@
 //! The wasm-bindgen facade the page uses (compiled for `wasm32` only).
 //!
-//! One [`Controller`] lives in each of the page's module Web Workers. It owns an environment
-//! (MountainCar or car racing) and a [`Planner`](crate::Planner) with recording on, and it mirrors the CLI's
-//! trial 0 exactly: `env.reset(seed)`, `Planner::new(&env, settings, seed)`, then plan/step with
-//! a running [`Digest`](crate::experiment::Digest) over every action value and reward. A run seen in the page therefore
-//! replays bit-identically with
+//! One [`Controller`] lives in each of the page's module Web Workers. It owns a world of the
+//! registry ([`crate::world`]: car racing, MountainCar, the 2-D lesson, the Table II robots) and
+//! a [`Planner`](crate::Planner) with recording on, and it mirrors the CLI's trial 0 exactly:
+//! `env.reset(seed)`, `Planner::new(&env, settings, seed)`, then plan/step with a running
+//! [`Digest`](crate::experiment::Digest) over every action value and reward. A run seen in the
+//! page therefore replays bit-identically with
 //! `mpopi run --env car-racing --cars N --planner ... --trials 1 --seed S --max-steps STEPS --json`.
 //!
 //! Nothing here panics on bad input: every configuration is validated first and every fallible
@@ -19,7 +20,8 @@
 //! validating a configuration, reference defaults, the method list); `controller.rs` (the
 //! [`Controller`] type and its stats); `frames.rs` (the track geometry and the iteration objects
 //! of frames and inspections); `experiment.rs` (one whole seeded trial, as the CLI runs it, for the Experiment tab);
-//! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`); `mujoco.rs` (HalfCheetah and Ant
+//! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`); `lesson.rs` (the 2-D lesson's
+//! valley geometry and landscape); `mujoco.rs` (HalfCheetah and Ant
 //! over MuJoCo's wasm build, which the worker drives from JS); `seed.rs` (a fresh seed from the
 //! platform's randomness, the page's "New seed").
 
@@ -28,6 +30,7 @@ mod config;
 mod controller;
 mod experiment;
 mod frames;
+mod lesson;
 mod mujoco;
 mod seed;
 
@@ -36,6 +39,7 @@ pub use config::{default_settings, methods, params, validate, worlds};
 pub use controller::{Controller, CAR_STATE_LEN, RUN_STATS};
 pub use experiment::run_trial;
 pub use frames::track_geometry;
+pub use lesson::{valley_geometry, valley_landscape};
 pub use mujoco::{mujoco_model_xml, mujoco_rollout_check};
 pub use seed::random_seed;
 

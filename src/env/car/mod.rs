@@ -376,6 +376,7 @@ impl CarRacing {
         horizon: usize,
         costs: &mut [f64],
         traces: Option<&mut Vec<f32>>,
+        mut penalised: Option<&mut [bool]>,
     ) {
         let n = self.n;
         let m = 2 * n;
@@ -399,6 +400,7 @@ impl CarRacing {
                 *lanes = CarLanes::splat(car);
             }
             let mut cost = L::splat(0.0);
+            let mut penalty = L::splat(0.0);
             for t in 0..horizon {
                 let mut dist = [L::splat(0.0); MAX_CARS];
                 for i in 0..n {
@@ -410,7 +412,9 @@ impl CarRacing {
                     self.params.step_lanes(&mut cars[i], steer, pedal);
                     dist[i] = self.track.distance_lanes(cars[i].x, cars[i].y, self.mode);
                 }
-                cost = cost - reward_lanes(beta_limit, &cars[..n], &dist[..n]);
+                let (reward, penalties) = reward_lanes(beta_limit, &cars[..n], &dist[..n]);
+                cost = cost - reward;
+                penalty = penalty + penalties;
                 if let Some((out, base)) = traces.as_mut() {
                     for (i, car) in cars[..n].iter().enumerate() {
                         car.x.write_to(&mut xs);
@@ -425,6 +429,10 @@ impl CarRacing {
             }
             cost.write_to(&mut buf);
             costs[group..group + used].copy_from_slice(&buf[..used]);
+            if let Some(flags) = penalised.as_mut() {
+                penalty.write_to(&mut buf);
+                flags[group..group + used].iter_mut().zip(&buf[..used]).for_each(|(f, &p)| *f = p < 0.0);
+            }
         }
     }
 
@@ -436,21 +444,62 @@ impl CarRacing {
         horizon: usize,
         costs: &mut [f64],
         traces: Option<&mut Vec<f32>>,
+        penalised: Option<&mut [bool]>,
     ) {
-        self.rollout_lanes::<crate::lanes::x86::F64x8>(controls, horizon, costs, traces)
+        self.rollout_lanes::<crate::lanes::x86::F64x8>(controls, horizon, costs, traces, penalised)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2")]
-    unsafe fn rollout_avx2(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
-        self.rollout_lanes::<crate::lanes::x86::F64x4>(controls, horizon, costs, traces)
+    unsafe fn rollout_avx2(
+        &self,
+        controls: &[f64],
+        horizon: usize,
+        costs: &mut [f64],
+        traces: Option<&mut Vec<f32>>,
+        penalised: Option<&mut [bool]>,
+    ) {
+        self.rollout_lanes::<crate::lanes::x86::F64x4>(controls, horizon, costs, traces, penalised)
+    }
+
+    /// [`CarRacing::rollout_lanes`] in the widest registers this CPU has, chosen at run time
+    /// (AVX-512: 8 lanes, AVX2: 4, SSE2: 2; wasm: two simd128 registers, 4); every width gives
+    /// the same bits.
+    fn rollout_widest(
+        &self,
+        controls: &[f64],
+        horizon: usize,
+        costs: &mut [f64],
+        traces: Option<&mut Vec<f32>>,
+        penalised: Option<&mut [bool]>,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                // SAFETY: the CPU has AVX-512F, checked just above.
+                return unsafe { self.rollout_avx512(controls, horizon, costs, traces, penalised) };
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU has AVX2, checked just above.
+                return unsafe { self.rollout_avx2(controls, horizon, costs, traces, penalised) };
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        return self.rollout_lanes::<crate::lanes::x86::F64x2>(controls, horizon, costs, traces, penalised);
+        #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
+        return self.rollout_lanes::<crate::lanes::Pair<crate::lanes::wasm::F64x2>>(
+            controls, horizon, costs, traces, penalised,
+        );
+        #[allow(unreachable_code)]
+        self.rollout_lanes::<Lanes<4>>(controls, horizon, costs, traces, penalised)
     }
 }
 
 /// The step reward of W lanes of car sets (cars[i] holds car i of every lane): the same sum,
-/// in the same order, as [`RewardTerms::total`] of the scalar terms.
+/// in the same order, as [`RewardTerms::total`] of the scalar terms; and its penalties (β, track
+/// and collision, ≤ 0: below 0 exactly when one was met).
 #[inline(always)]
-fn reward_lanes<L: Lane>(beta_limit: (f64, f64), cars: &[CarLanes<L>], dist: &[L]) -> L {
+fn reward_lanes<L: Lane>(beta_limit: (f64, f64), cars: &[CarLanes<L>], dist: &[L]) -> (L, L) {
     let zero = L::splat(0.0);
     let (mut speed, mut distance, mut beta, mut track) = (zero, zero, zero, zero);
     let half_width = L::splat(HALF_WIDTH);
@@ -472,7 +521,7 @@ fn reward_lanes<L: Lane>(beta_limit: (f64, f64), cars: &[CarLanes<L>], dist: &[L
             collision = collision - L::select(close, L::splat(COLLISION_PENALTY), zero);
         }
     }
-    speed + distance + beta + track + pair + collision
+    (speed + distance + beta + track + pair + collision, beta + track + collision)
 }
 
 impl Environment for CarRacing {
@@ -527,26 +576,24 @@ impl Environment for CarRacing {
         t.total()
     }
 
-    /// Batched: [`CarRacing::rollout_lanes`] in the widest registers this CPU has, chosen at run
-    /// time (AVX-512: 8 lanes, AVX2: 4, SSE2: 2; wasm: two simd128 registers, 4); every width gives the same bits.
+    /// Batched: [`CarRacing::rollout_lanes`] in the widest registers this CPU has.
     fn rollout(&self, controls: &[f64], horizon: usize, costs: &mut [f64], traces: Option<&mut Vec<f32>>) {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::arch::is_x86_feature_detected!("avx512f") {
-                // SAFETY: the CPU has AVX-512F, checked just above.
-                return unsafe { self.rollout_avx512(controls, horizon, costs, traces) };
-            }
-            if std::arch::is_x86_feature_detected!("avx2") {
-                // SAFETY: the CPU has AVX2, checked just above.
-                return unsafe { self.rollout_avx2(controls, horizon, costs, traces) };
-            }
-        }
-        #[cfg(target_arch = "x86_64")]
-        return self.rollout_lanes::<crate::lanes::x86::F64x2>(controls, horizon, costs, traces);
-        #[cfg(all(target_arch = "wasm32", target_feature = "simd128"))]
-        return self.rollout_lanes::<crate::lanes::Pair<crate::lanes::wasm::F64x2>>(controls, horizon, costs, traces);
-        #[allow(unreachable_code)]
-        self.rollout_lanes::<Lanes<4>>(controls, horizon, costs, traces)
+        self.rollout_widest(controls, horizon, costs, traces, None)
+    }
+
+    fn penalty_terms(&self) -> &'static [&'static str] {
+        &["drift β", "off track", "collision"]
+    }
+
+    fn rollout_penalised(
+        &self,
+        controls: &[f64],
+        horizon: usize,
+        costs: &mut [f64],
+        traces: Option<&mut Vec<f32>>,
+        penalised: &mut [bool],
+    ) {
+        self.rollout_widest(controls, horizon, costs, traces, Some(penalised))
     }
 
     fn done(&self) -> bool {

@@ -1,0 +1,270 @@
+//! The lens: a recorded control step seen on a plane of the mT-dimensional space of control
+//! sequences, and the proposal's correlations across time.
+//!
+//! A [`Plane`] passes through a sequence (the step's nominal U) along two orthonormal axes; each
+//! batch's samples, its proposal N(U′, Σ′) and the plan project onto it, and [`grid_costs`]
+//! rolls out a grid of sequences of the plane from the state the step was planned from, with the
+//! world's own rollout (the planner's), so the page can draw the cost landscape under the dots.
+//! By default the plane is the one in which the proposal moved and changed most
+//! ([`Plane::of_step`]); [`Plane::coordinates`] gives the plane of two named entries instead.
+
+use crate::ais::Proposal;
+use crate::env::Environment;
+use crate::planner::StepRecord;
+
+/// A plane of sequence space: `origin` + a·`axes[0]` + b·`axes[1]`, with orthonormal axes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plane {
+    /// The sequence at (0, 0), mT values interleaved by time step.
+    pub origin: Vec<f64>,
+    /// The two unit axes, orthogonal, mT values each.
+    pub axes: [Vec<f64>; 2],
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// `v` minus its components along `basis` (unit vectors), then scaled to unit length; None when
+/// nothing is left of it.
+fn orthonormal(mut v: Vec<f64>, basis: &[&[f64]]) -> Option<Vec<f64>> {
+    for b in basis {
+        let d = dot(&v, b);
+        v.iter_mut().zip(*b).for_each(|(x, b)| *x -= d * b);
+    }
+    let n = norm(&v);
+    (n > 1e-12 && n.is_finite()).then(|| v.into_iter().map(|x| x / n).collect())
+}
+
+/// The leading direction of the spread of `rows` (deviations from their mean, orthogonal to
+/// `basis`), by power iteration from the row farthest from the mean: deterministic.
+fn leading_direction(rows: &[&[f64]], basis: &[&[f64]]) -> Option<Vec<f64>> {
+    let n = rows.first()?.len();
+    let mut mean = vec![0.0; n];
+    for r in rows {
+        mean.iter_mut().zip(*r).for_each(|(m, x)| *m += x / rows.len() as f64);
+    }
+    let devs: Vec<Vec<f64>> = rows
+        .iter()
+        .filter_map(|r| {
+            let d: Vec<f64> = r.iter().zip(&mean).map(|(x, m)| x - m).collect();
+            let mut d = d;
+            for b in basis {
+                let k = dot(&d, b);
+                d.iter_mut().zip(*b).for_each(|(x, b)| *x -= k * b);
+            }
+            (norm(&d) > 0.0).then_some(d)
+        })
+        .collect();
+    let start = devs.iter().max_by(|a, b| norm(a).total_cmp(&norm(b)))?.clone();
+    let mut v = orthonormal(start, basis)?;
+    for _ in 0..50 {
+        let mut next = vec![0.0; n];
+        for d in &devs {
+            let k = dot(d, &v);
+            next.iter_mut().zip(d).for_each(|(x, d)| *x += k * d);
+        }
+        v = orthonormal(next, basis)?;
+    }
+    Some(v)
+}
+
+impl Plane {
+    /// The plane through `origin` of two entries of the sequence, each a (time step, channel)
+    /// of a world with `m` channels per step: their unit vectors.
+    pub fn coordinates(
+        origin: &[f64],
+        m: usize,
+        first: (usize, usize),
+        second: (usize, usize),
+    ) -> Result<Plane, String> {
+        let n = origin.len();
+        let index = |(t, c): (usize, usize)| {
+            let i = t * m + c;
+            if c >= m || i >= n {
+                Err(format!("no entry at t = {t}, channel {c}: the plan has {} steps of {m} channels", n / m.max(1)))
+            } else {
+                Ok(i)
+            }
+        };
+        let (i, j) = (index(first)?, index(second)?);
+        if i == j {
+            return Err("the lens needs two different coordinates".into());
+        }
+        let unit = |k: usize| (0..n).map(|x| if x == k { 1.0 } else { 0.0 }).collect::<Vec<f64>>();
+        Ok(Plane { origin: origin.to_vec(), axes: [unit(i), unit(j)] })
+    }
+
+    /// The plane in which the step's proposal moved and changed most, through its nominal U (the
+    /// first batch's mean): the first axis along the mean's move from the first batch to the
+    /// last, the second along the leading direction of the spread of the samples the last AIS
+    /// update chose (or the best fifth of the last batch by cost), orthogonal to it. When the
+    /// mean did not move (MPPI, L = 1), both axes come from that spread. None for an empty record.
+    pub fn of_step(rec: &StepRecord) -> Option<Plane> {
+        let first = rec.iterations.first()?;
+        let last = rec.iterations.last()?;
+        let origin = first.mean.clone();
+        let n = origin.len();
+        // The rows whose spread shapes the plane: the last update's chosen samples, if any.
+        let chosen = rec.iterations.iter().rev().find(|it| it.selected.iter().any(|&c| c > 0));
+        let rows: Vec<&[f64]> = match chosen {
+            Some(it) => {
+                (0..it.costs.len()).filter(|&k| it.selected[k] > 0).map(|k| &it.controls[k * n..(k + 1) * n]).collect()
+            }
+            None => {
+                let mut order: Vec<usize> = (0..last.costs.len()).collect();
+                let key = |k: usize| if last.costs[k].is_finite() { last.costs[k] } else { f64::INFINITY };
+                order.sort_by(|&a, &b| key(a).total_cmp(&key(b)).then(a.cmp(&b)));
+                order.truncate((order.len() / 5).max(2));
+                order.into_iter().map(|k| &last.controls[k * n..(k + 1) * n]).collect()
+            }
+        };
+        let moved: Vec<f64> = last.mean.iter().zip(&origin).map(|(a, b)| a - b).collect();
+        let e1 = orthonormal(moved, &[]).or_else(|| leading_direction(&rows, &[]))?;
+        let e2 = leading_direction(&rows, &[&e1]).or_else(|| {
+            // No spread left beside e1: any axis orthogonal to it.
+            (0..n).find_map(|k| orthonormal((0..n).map(|x| if x == k { 1.0 } else { 0.0 }).collect(), &[&e1]))
+        })?;
+        Some(Plane { origin, axes: [e1, e2] })
+    }
+
+    /// The same axes through another origin (the other side's nominal U).
+    pub fn through(&self, origin: &[f64]) -> Plane {
+        Plane { origin: origin.to_vec(), axes: self.axes.clone() }
+    }
+
+    /// Coordinates (a, b) of sequence `x` on the plane: its offset from the origin along each axis.
+    pub fn project(&self, x: &[f64]) -> [f64; 2] {
+        let d: Vec<f64> = x.iter().zip(&self.origin).map(|(x, o)| x - o).collect();
+        [dot(&d, &self.axes[0]), dot(&d, &self.axes[1])]
+    }
+
+    /// The proposal's covariance seen on the plane: (e₁ᵀΣ′e₁, e₁ᵀΣ′e₂, e₂ᵀΣ′e₂), computed from
+    /// its factor (the 2 × 2 block Eᵀ Σ′ E of the projection).
+    pub fn project_covariance(&self, proposal: &Proposal) -> [f64; 3] {
+        let s1 = proposal.covariance_times(&self.axes[0]);
+        let s2 = proposal.covariance_times(&self.axes[1]);
+        [dot(&self.axes[0], &s1), dot(&self.axes[0], &s2), dot(&self.axes[1], &s2)]
+    }
+
+    /// The sequence at (a, b): origin + a·e₁ + b·e₂.
+    pub fn point(&self, a: f64, b: f64) -> Vec<f64> {
+        self.origin.iter().zip(&self.axes[0]).zip(&self.axes[1]).map(|((o, x), y)| o + a * x + b * y).collect()
+    }
+}
+
+/// A grid over the plane: `cells` × `cells` points, a from `a.0` to `a.1` and b from `b.0` to
+/// `b.1` (both ends included), row-major by b then a.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    /// Range of the first coordinate.
+    pub a: (f64, f64),
+    /// Range of the second coordinate.
+    pub b: (f64, f64),
+    /// Points per side (≥ 2).
+    pub cells: usize,
+}
+
+impl Grid {
+    /// Coordinates of point (i, j): i along a, j along b.
+    pub fn at(&self, i: usize, j: usize) -> (f64, f64) {
+        let f = |(lo, hi): (f64, f64), k: usize| lo + (hi - lo) * k as f64 / (self.cells - 1) as f64;
+        (f(self.a, i), f(self.b, j))
+    }
+}
+
+/// The cost of every grid point's sequence, rolled out from `env` (the state the step was
+/// planned from) with the world's own rollout after clamping to its action box, as the planner
+/// rolls out a sample: row-major by b then a. It is the planner's S of that sequence where the
+/// control cost is off (α = 1, every experiment's setting).
+pub fn grid_costs<E: Environment>(env: &E, plane: &Plane, grid: &Grid, horizon: usize) -> Vec<f64> {
+    let m = env.action_dim();
+    let bounds: Vec<(f64, f64)> = (0..m).map(|c| env.action_bounds(c)).collect();
+    let cells = grid.cells;
+    let mut controls = Vec::with_capacity(cells * cells * m * horizon);
+    for j in 0..cells {
+        for i in 0..cells {
+            let (a, b) = grid.at(i, j);
+            let u = plane.point(a, b);
+            controls.extend(u.iter().enumerate().map(|(k, x)| x.clamp(bounds[k % m].0, bounds[k % m].1)));
+        }
+    }
+    let mut costs = vec![0.0; cells * cells];
+    env.rollout(&controls, horizon, &mut costs, None);
+    costs
+}
+
+/// The proposal's correlation matrix as a `size` × `size` image (row-major): entries reordered so
+/// that each channel's time steps are together (channel-major: car 1's steering at t = 0 … T−1,
+/// car 1's pedal, …), then averaged over square blocks when mT > `size`. Also returns the size
+/// used (mT when that is smaller).
+pub fn correlation_image(proposal: &Proposal, m: usize, size: usize) -> (Vec<f32>, usize) {
+    let n = proposal.dim();
+    let horizon = n / m.max(1);
+    let cov = proposal.covariance();
+    // Position p of the image holds entry index(p): channel p / T at time p % T.
+    let index = |p: usize| (p % horizon) * m + p / horizon;
+    let size = size.clamp(1, n.max(1));
+    let mut image = vec![0.0f32; size * size];
+    let edge = |k: usize| k * n / size;
+    for bi in 0..size {
+        for bj in 0..size {
+            let (mut sum, mut count) = (0.0, 0usize);
+            for p in edge(bi)..edge(bi + 1) {
+                for q in edge(bj)..edge(bj + 1) {
+                    let (i, j) = (index(p), index(q));
+                    let r = cov[(i, j)] / (cov[(i, i)] * cov[(j, j)]).sqrt();
+                    if r.is_finite() {
+                        sum += r;
+                        count += 1;
+                    }
+                }
+            }
+            image[bi * size + bj] = if count > 0 { (sum / count as f64) as f32 } else { 0.0 };
+        }
+    }
+    (image, size)
+}
+
+/// What one batch of a recorded step shows at a glance: its best and median cost and how many
+/// of its samples met no penalty (no collision, no drift past the limit, no off-track step).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BatchFigures {
+    /// K.
+    pub samples: usize,
+    /// The lowest finite cost (∞ when none is finite).
+    pub best: f64,
+    /// The median of the costs, non-finite ones counted as +∞ (the mean of the middle two for
+    /// an even K).
+    pub median: f64,
+    /// Samples whose rollout met no penalty of the world.
+    pub clean: usize,
+}
+
+/// [`BatchFigures`] of every batch of `rec`, in order.
+pub fn batch_figures(rec: &StepRecord) -> Vec<BatchFigures> {
+    rec.iterations
+        .iter()
+        .map(|it| {
+            let mut sorted: Vec<f64> =
+                it.costs.iter().map(|&c| if c.is_finite() { c } else { f64::INFINITY }).collect();
+            sorted.sort_by(f64::total_cmp);
+            let k = sorted.len();
+            let median = match k {
+                0 => f64::NAN,
+                _ if !k.is_multiple_of(2) => sorted[k / 2],
+                _ => 0.5 * (sorted[k / 2 - 1] + sorted[k / 2]),
+            };
+            BatchFigures {
+                samples: k,
+                best: sorted.first().copied().unwrap_or(f64::INFINITY),
+                median,
+                clean: it.penalised.iter().filter(|&&p| !p).count(),
+            }
+        })
+        .collect()
+}

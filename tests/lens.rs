@@ -1,0 +1,199 @@
+//! The lens and the covariance view rest on these, checked against the dense matrices: the
+//! projected ellipse is the projection of the proposal's covariance, a grid cell's cost has the
+//! bits of the planner's rollout of that sequence, the correlation image is the correlation
+//! matrix, and the penalties each sample met are those its cost terms show (on both targets).
+
+use mpopi::env::car::CarRacing;
+use mpopi::env::valley::Valley;
+use mpopi::env::{rollout_penalised_by_steps, Environment};
+use mpopi::lens::{correlation_image, grid_costs, Grid, Plane};
+use mpopi::{Method, Planner, PlannerSettings};
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test;
+
+/// A recorded step of `method` on one car with a short horizon (mT = 10), after a few steps.
+fn recorded_car_step(method: Method) -> (CarRacing, Planner) {
+    let mut env = CarRacing::new(1).unwrap();
+    env.reset(1);
+    let mut s = PlannerSettings::car_racing(method, 1);
+    (s.samples, s.ais_iterations, s.horizon) = (40, if method == Method::Mppi { 1 } else { 4 }, 5);
+    let mut planner = Planner::new(&env, s, 7).unwrap();
+    planner.set_recording(true);
+    for _ in 0..3 {
+        let a = planner.plan(&env).to_vec();
+        env.step(&a);
+    }
+    planner.plan(&env);
+    (env, planner)
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn the_projected_ellipse_is_the_projection_of_the_covariance() {
+    for method in [Method::Mppi, Method::Mu, Method::MuSigma, Method::Pmc, Method::Ce, Method::Cma] {
+        let (_, planner) = recorded_car_step(method);
+        let rec = planner.record().unwrap();
+        let plane = Plane::of_step(rec).unwrap();
+        let [e1, e2] = &plane.axes;
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        assert!((dot(e1, e1) - 1.0).abs() < 1e-12 && (dot(e2, e2) - 1.0).abs() < 1e-12 && dot(e1, e2).abs() < 1e-12);
+        for (i, it) in rec.iterations.iter().enumerate() {
+            let p = it.proposal.as_ref().expect("the batch's proposal is recorded");
+            let dense = p.covariance();
+            let n = e1.len();
+            let quad = |a: &[f64], b: &[f64]| {
+                (0..n).map(|r| (0..n).map(|c| a[r] * dense[(r, c)] * b[c]).sum::<f64>()).sum::<f64>()
+            };
+            let expected = [quad(e1, e1), quad(e1, e2), quad(e2, e2)];
+            let got = plane.project_covariance(p);
+            for (g, e) in got.iter().zip(expected) {
+                assert!((g - e).abs() <= 1e-10 * e.abs().max(1e-6), "{method:?} ℓ = {i}: {got:?} vs {expected:?}");
+            }
+            // The recorded mean is the proposal's, and projects as a point.
+            assert_eq!(p.mean, it.mean);
+        }
+        // The first axis follows the mean's move when it moved.
+        let (first, last) = (&rec.iterations[0].mean, &rec.iterations[rec.iterations.len() - 1].mean);
+        let moved: Vec<f64> = last.iter().zip(first).map(|(a, b)| a - b).collect();
+        let length = dot(&moved, &moved).sqrt();
+        if length > 1e-9 {
+            assert!((dot(&moved, e1) - length).abs() < 1e-9 * length, "{method:?}: e1 is not the mean's move");
+        }
+    }
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn a_grid_cell_costs_what_the_planner_rolled_out() {
+    // The 2-D lesson: the plane of its two channels through U = 0, a grid point on a sample.
+    let mut env = Valley::new(30);
+    env.reset(0);
+    let mut planner = Planner::new(&env, PlannerSettings::valley(Method::Ce), 4).unwrap();
+    planner.set_recording(true);
+    planner.plan(&env);
+    let rec = planner.record().unwrap();
+    let plane = Plane::coordinates(&rec.iterations[0].mean, 2, (0, 0), (0, 1)).unwrap();
+    for it in &rec.iterations {
+        for k in [0, 7, 19] {
+            let (a, b) = (it.controls[2 * k], it.controls[2 * k + 1]);
+            let grid = Grid { a: (a, a + 1.0), b: (b, b + 1.0), cells: 2 };
+            let costs = grid_costs(&env, &plane.through(&[0.0, 0.0]), &grid, 1);
+            assert_eq!(costs[0].to_bits(), it.costs[k].to_bits(), "sample {k}");
+        }
+    }
+    // Four cars: the grid point at (0, 0) of a plane through a sample is that sample.
+    let mut cars = CarRacing::new(4).unwrap();
+    cars.reset(1);
+    let mut s = PlannerSettings::car_racing(Method::Ce, 4);
+    (s.samples, s.ais_iterations, s.horizon) = (20, 3, 10);
+    let mut planner = Planner::new(&cars, s, 2).unwrap();
+    planner.set_recording(true);
+    planner.plan(&cars);
+    let rec = planner.record().unwrap();
+    let lens = Plane::of_step(rec).unwrap();
+    let n = rec.iterations[0].mean.len();
+    for it in &rec.iterations {
+        for k in [0, 11] {
+            let through = lens.through(&it.controls[k * n..(k + 1) * n]);
+            let costs = grid_costs(&cars, &through, &Grid { a: (0.0, 1.0), b: (0.0, 1.0), cells: 2 }, 10);
+            assert_eq!(costs[0].to_bits(), it.costs[k].to_bits(), "car sample {k}");
+        }
+    }
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn the_correlation_image_is_the_correlation_matrix_by_channel() {
+    let (_, planner) = recorded_car_step(Method::Cma);
+    let rec = planner.record().unwrap();
+    let p = rec.iterations.last().unwrap().proposal.as_ref().unwrap();
+    let dense = p.covariance();
+    let (m, t) = (2, 5);
+    let (full, size) = correlation_image(p, m, 100);
+    assert_eq!(size, 10, "at most mT pixels a side");
+    // Pixel (p, q) is channel p / T at time p % T against channel q / T at time q % T.
+    for px in 0..10 {
+        for qx in 0..10 {
+            let (i, j) = ((px % t) * m + px / t, (qx % t) * m + qx / t);
+            let r = dense[(i, j)] / (dense[(i, i)] * dense[(j, j)]).sqrt();
+            assert!((full[px * 10 + qx] as f64 - r).abs() < 1e-6, "({px}, {qx})");
+        }
+    }
+    assert!(full.iter().step_by(11).all(|&d| (d - 1.0).abs() < 1e-6), "ones on the diagonal");
+    // Downsampled: each pixel is the mean of its block.
+    let (half, size) = correlation_image(p, m, 5);
+    assert_eq!(size, 5);
+    for bi in 0..5 {
+        for bj in 0..5 {
+            let mean = (0..2)
+                .flat_map(|a| (0..2).map(move |b| (a, b)))
+                .map(|(a, b)| full[(2 * bi + a) * 10 + 2 * bj + b] as f64)
+                .sum::<f64>()
+                / 4.0;
+            assert!((half[bi * 5 + bj] as f64 - mean).abs() < 1e-6);
+        }
+    }
+    // MPPI's Σ is the constant diagonal: no correlation off it.
+    let (_, mppi) = recorded_car_step(Method::Mppi);
+    let (img, _) = correlation_image(mppi.record().unwrap().iterations[0].proposal.as_ref().unwrap(), m, 10);
+    for (k, v) in img.iter().enumerate() {
+        assert_eq!(*v, if k % 11 == 0 { 1.0 } else { 0.0 });
+    }
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn penalised_samples_are_those_whose_terms_show_a_penalty() {
+    // Four cars at the start, noisy controls: some samples collide or drift, some do not.
+    let mut cars = CarRacing::new(4).unwrap();
+    cars.reset(1);
+    let (k, h) = (24, 30);
+    let controls: Vec<f64> =
+        (0..k * h * 8).map(|i| ((i * 7919 % 1000) as f64 / 500.0 - 1.0).clamp(-1.0, 1.0)).collect();
+    let (mut fast, mut slow) = (vec![0.0; k], vec![0.0; k]);
+    let (mut fast_flags, mut slow_flags) = (vec![false; k], vec![true; k]);
+    let (mut fast_traces, mut slow_traces) = (Vec::new(), Vec::new());
+    cars.rollout_penalised(&controls, h, &mut fast, Some(&mut fast_traces), &mut fast_flags);
+    rollout_penalised_by_steps(&cars, &controls, h, &mut slow, Some(&mut slow_traces), &mut slow_flags);
+    let mut plain = vec![0.0; k];
+    cars.rollout(&controls, h, &mut plain, None);
+    for i in 0..k {
+        assert_eq!(fast[i].to_bits(), plain[i].to_bits());
+        assert_eq!(fast[i].to_bits(), slow[i].to_bits());
+    }
+    assert_eq!(fast_traces, slow_traces);
+    assert_eq!(fast_flags, slow_flags);
+    assert!(fast_flags.iter().any(|&f| f) && fast_flags.iter().any(|&f| !f), "{fast_flags:?}");
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn batch_figures_are_those_of_the_recorded_costs() {
+    let mut cars = CarRacing::new(4).unwrap();
+    cars.reset(1);
+    let mut s = PlannerSettings::car_racing(Method::Ce, 4);
+    (s.samples, s.ais_iterations, s.horizon) = (21, 3, 25);
+    let mut planner = Planner::new(&cars, s, 5).unwrap();
+    planner.set_recording(true);
+    planner.plan(&cars);
+    let rec = planner.record().unwrap();
+    let figures = mpopi::lens::batch_figures(rec);
+    assert_eq!(figures.len(), 3);
+    let before = cars.clone();
+    for (f, it) in figures.iter().zip(&rec.iterations) {
+        let mut c = it.costs.clone();
+        c.sort_by(f64::total_cmp);
+        assert_eq!((f.samples, f.best, f.median), (21, c[0], c[10]));
+        // Clean samples: those whose cost terms hold no penalty, sample by sample.
+        let names = before.cost_terms();
+        let clean = (0..21)
+            .filter(|&k| {
+                let t = rec
+                    .sample_terms(&before, rec.iterations.iter().position(|x| std::ptr::eq(x, it)).unwrap(), k)
+                    .unwrap();
+                names.iter().zip(&t.terms).all(|(n, v)| !before.penalty_terms().contains(n) || *v == 0.0)
+            })
+            .count();
+        assert_eq!(f.clean, clean);
+    }
+}
