@@ -8,7 +8,8 @@
 //! Memory: noise and controls, K·m·T f64 each; costs, weights and selection counts per sample;
 //! the proposal (CMA-ES: a dense packed factor, its covariance and the Cholesky work space, about
 //! 3.5 (mT)² f64; CE: r = round(K·elite fraction) vectors of mT; μΣ-AIS and PMC: up to K vectors);
-//! with recording, K·T·trace_len f32 and the K·m·T controls per iteration plus the chunk buffers.
+//! with recording, K·T·trace_len f32, the K·m·T controls and the batch's proposal per iteration
+//! plus the chunk buffers.
 //! Work: K·L·T·cars car-steps, K·L·mT normal draws, plus K·(L−1)·mT·r terms of a low-rank
 //! proposal and K·(L−1)·(mT)²/2 + (L−1)·(mT)³/3 for CMA-ES; each at a measured cost per target.
 
@@ -93,7 +94,10 @@ pub fn estimate(settings: &PlannerSettings, shape: &Shape) -> Resources {
         bytes += 3.5 * n * n * 8.0;
     }
     if shape.trace_len > 0 {
-        let per_iteration = k * t * shape.trace_len as f64 * 4.0 + k * 40.0 + k * n * 8.0;
+        // Traces, per-sample values, the controls, and the batch's proposal (mean, diagonal, the
+        // low-rank vectors or the packed dense factor).
+        let proposal = (2.0 * n + rank * n + if dense { n * (n + 1.0) / 2.0 } else { 0.0 }) * 8.0;
+        let per_iteration = k * t * shape.trace_len as f64 * 4.0 + k * 41.0 + k * n * 8.0 + proposal;
         bytes += (l + 1.0) * per_iteration;
     }
     let body_steps = k * l * t * shape.bodies.max(1) as f64;
