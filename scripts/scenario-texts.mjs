@@ -1,4 +1,5 @@
 #!/usr/bin/env node
+// @ts-check
 // Writes www/scenarios.js, the page's scenario presets, from the measurements in
 // results/scenarios/*.jsonl (made by `mpopi run ... --json`, see the `cli` of each side below;
 // the same runs as scripts/measure-scenarios.sh on main). For every preset it reads both sides'
@@ -8,15 +9,28 @@
 // the preset's main outcome is closest to the median difference (the typical race).
 //   node scripts/scenario-texts.mjs           # writes www/scenarios.js and prints the numbers
 //   node scripts/scenario-texts.mjs --check   # fails if www/scenarios.js is out of date
+// The methods' short names, whether they adapt (--iterations) and which worlds have cars come
+// from the core's tables (www/pkg, as scripts/build-web.sh builds it; www/core.js).
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
+import init, * as wasm from '../www/pkg/mpopi.js';
+import { installCore, method, adapts, world } from '../www/core.js';
+
+/** A preset side: its planner and the measurement file. @typedef {{ method: string, samples: number, ais_iterations: number, file: string }} PresetSide */
+/** @typedef {{ id: string, watch: string, title: string, env: string, cars: number, a: PresetSide, b: PresetSide }} Preset */
+/** One side's trial lines and summary line of `mpopi run --json`. @typedef {{ trials: any[], summary: any }} Measured */
+/** A mean with its interval. @typedef {{ n: number, mean: number, lo: number, hi: number }} Stat */
+/** @typedef {{ key: string, a: Stat, b: Stat, winner: 'a'|'b'|null, what: string, unit: string, digits: number }} Comparison */
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+await init({ module_or_path: fs.readFileSync(path.join(ROOT, 'www', 'pkg', 'mpopi_bg.wasm')) });
+installCore(wasm);
 const DIR = path.join(ROOT, 'results', 'scenarios');
 const OUT = path.join(ROOT, 'www', 'scenarios.js');
 
 // The presets: env, cars and each side's planner; `file` is the measurement, `cli` its flags.
+/** @type {Preset[]} */
 const PRESETS = [
   { id: 'cars4-750', watch: 'the Speed curve and the Laps row: CE’s five adapted batches keep all four of its cars on a clean, fast line (mean speed {mean:b:mean_speed} against {mean:a:mean_speed} m/s over the measured seeds); MPPI’s single cloud of 750 samples over 8 action channels crawls, and on some seeds one of its cars slides past |β| = 45°. On this seed CE finishes 2 laps at {seed:b:lap_2_time} s; MPPI has {seed:a:laps} lap at the {seed:a:steps}-step cap.', title: '4 cars at 750: MPPI 750 vs CE 150×5', env: 'car-racing', cars: 4,
     a: { method: 'mppi', samples: 750, ais_iterations: 1, file: 'cars4-750-mppi-750' },
@@ -41,9 +55,10 @@ const DEFAULT = 'cars4-750';
 const DEFAULT_WHY = ': the clearest measured difference (0/10 against 10/10 clean 2-lap finishes) that runs in real time on 2 cores '
   + '(headless Chromium: 10 steps/s per side at ×1, about 17 as fast as it goes)';
 
-const LABEL = { mppi: 'MPPI', ce: 'CE', cma: 'CMA-ES', pmc: 'PMC', mu: 'μ-AIS', 'mu-sigma': 'μΣ-AIS' };
-const short = (s) => `${LABEL[s.method]} ${s.method === 'mppi' ? s.samples : `${s.samples}×${s.ais_iterations}`}`;
+/** A side in a few characters: the method's short name and K (× L). @param {PresetSide} s */
+const short = (s) => `${method(s.method).short} ${adapts(s.method) ? `${s.samples}×${s.ais_iterations}` : s.samples}`;
 
+/** @param {string} name @returns {Measured|null} */
 function read(name) {
   const file = path.join(DIR, `${name}.jsonl`);
   if (!fs.existsSync(file)) return null;
@@ -53,16 +68,17 @@ function read(name) {
   return { trials: lines.filter((l) => l.type === 'trial'), summary };
 }
 
+/** @param {Preset} p @param {PresetSide} s @param {number} n */
 function cli(p, s, n) {
   const parts = ['mpopi run', `--env ${p.env}`];
-  if (p.env === 'car-racing') parts.push(`--cars ${p.cars}`);
+  if (world(p.env).cars) parts.push(`--cars ${p.cars}`);
   parts.push(`--planner ${s.method}`, `--samples ${s.samples}`);
-  if (s.method !== 'mppi') parts.push(`--iterations ${s.ais_iterations}`);
+  if (adapts(s.method)) parts.push(`--iterations ${s.ais_iterations}`);
   parts.push(`--trials ${n}`, '--seed 1', '--json');
   return parts.join(' ');
 }
 
-/** Wilson 95 % interval of k successes in n. */
+/** Wilson 95 % interval of k successes in n. @param {number} k @param {number} n @returns {[number, number]} */
 export function wilson(k, n, z = 1.96) {
   if (n === 0) return [0, 1];
   const p = k / n, d = 1 + (z * z) / n;
@@ -70,13 +86,19 @@ export function wilson(k, n, z = 1.96) {
   return [Math.max(0, c - h), Math.min(1, c + h)];
 }
 
+/** @param {number[]} x @param {number[]} y */
 const overlap = (x, y) => x[0] <= y[1] && y[0] <= x[1];
+/** @param {number} v @param {number} d */
 const num = (v, d) => Number(v.toFixed(d));
+/** @param {any} sum @param {string} key @returns {Stat|null} */
 const stat = (sum, key) => (sum[key] && sum[key].n ? { n: sum[key].n, mean: sum[key].mean, lo: sum[key].ci95_low, hi: sum[key].ci95_high } : null);
+/** @param {Stat} s @param {number} d */
 const iv = (s, d) => `${s.mean.toFixed(d)} [${s.lo.toFixed(d)}, ${s.hi.toFixed(d)}]`;
 
-/** Compares one mean outcome: { text, winner: 'a'|'b'|null }. `better`: 'low' or 'high'. */
-function compare(p, A, B, key, { what, unit, digits, better }) {
+/** Compares one mean outcome. `better`: 'low' or 'high'.
+ *  @param {Measured} A @param {Measured} B @param {string} key
+ *  @param {{ what: string, unit: string, digits: number, better: 'low'|'high' }} how @returns {Comparison|null} */
+function compare(A, B, key, { what, unit, digits, better }) {
   const a = stat(A.summary, key), b = stat(B.summary, key);
   if (!a || !b) return null;
   const tie = overlap([a.lo, a.hi], [b.lo, b.hi]);
@@ -84,14 +106,16 @@ function compare(p, A, B, key, { what, unit, digits, better }) {
   return { key, a, b, winner, what, unit, digits };
 }
 
-/** The 2-lap time when both sides finished 2 laps at least twice, else the first lap's time. */
-function lapsCompare(p, A, B) {
+/** The 2-lap time when both sides finished 2 laps at least twice, else the first lap's time.
+ *  @param {Measured} A @param {Measured} B */
+function lapsCompare(A, B) {
   const two = [A, B].every((X) => X.summary.lap_2_time && X.summary.lap_2_time.n >= 2);
-  return two ? compare(p, A, B, 'lap_2_time', { what: '2 laps', unit: ' s', digits: 1, better: 'low' })
-    : compare(p, A, B, 'lap_1_time', { what: 'lap 1', unit: ' s', digits: 1, better: 'low' });
+  return two ? compare(A, B, 'lap_2_time', { what: '2 laps', unit: ' s', digits: 1, better: 'low' })
+    : compare(A, B, 'lap_1_time', { what: 'lap 1', unit: ' s', digits: 1, better: 'low' });
 }
 
-/** How the trials of a side that did not succeed ended (car racing), e.g. "4 stopped by |β| > 45°". */
+/** How the trials of a side that did not succeed ended (car racing), e.g. "4 stopped by |β| > 45°".
+ *  @param {Measured} X @param {boolean} car */
 function failures(X, car) {
   const bad = X.trials.filter((t) => !t.success);
   if (!bad.length) return null;
@@ -108,7 +132,8 @@ function failures(X, car) {
   return parts.join(', ');
 }
 
-/** Fills {mean:SIDE:FIELD} (the measured mean) and {seed:SIDE:FIELD} (the start seed's value). */
+/** Fills {mean:SIDE:FIELD} (the measured mean) and {seed:SIDE:FIELD} (the start seed's value).
+ *  @param {string} text @param {Measured} A @param {Measured} B @param {any} pick */
 function fill(text, A, B, pick) {
   return text.replace(/\{(mean|seed):(a|b):(\w+)\}/g, (_, kind, side, field) => {
     const v = kind === 'mean' ? (side === 'a' ? A : B).summary[field].mean : pick[side][field];
@@ -116,26 +141,29 @@ function fill(text, A, B, pick) {
   });
 }
 
+/** @param {Preset} p @returns {any} */
 function build(p) {
   const A = read(p.a.file), B = read(p.b.file);
   if (!A || !B) return { ...p, missing: [!A && p.a.file, !B && p.b.file].filter(Boolean) };
   const n = Math.min(A.trials.length, B.trials.length);
-  const car = p.env === 'car-racing';
+  // The races of cars are judged by their laps, the MountainCar hill by its goal.
+  const car = !!world(p.env).cars;
   const ka = A.trials.filter((t) => t.success).length, kb = B.trials.filter((t) => t.success).length;
   const wa = wilson(ka, A.trials.length), wb = wilson(kb, B.trials.length);
   const successTie = overlap(wa, wb);
   const parts = [];
+  /** @type {('a'|'b')[]} */
   const claims = [];
   const what = car ? 'clean 2-lap finishes' : 'goal reached';
   const countText = `${what} ${ka}/${A.trials.length} vs ${kb}/${B.trials.length}`;
   if (ka === A.trials.length && kb === B.trials.length) parts.push(`${countText} (both every time)`);
   else if (successTie) parts.push(`${countText} (Wilson 95 % intervals overlap: not distinguishable)`);
-  else { const w = ka > kb ? 'a' : 'b'; claims.push(w); parts.push(`${countText} (${short(p[w])} better; Wilson 95 % intervals apart)`); }
+  else { /** @type {'a'|'b'} */ const w = ka > kb ? 'a' : 'b'; claims.push(w); parts.push(`${countText} (${short(p[w])} better; Wilson 95 % intervals apart)`); }
   const cmps = car
-    ? [lapsCompare(p, A, B),
-       compare(p, A, B, 'reward_per_step', { what: 'reward/step', unit: '', digits: 2, better: 'high' })]
-    : [compare(p, A, B, 'steps_to_goal', { what: 'steps to the goal', unit: '', digits: 1, better: 'low' })];
-  for (const c of cmps.filter(Boolean)) {
+    ? [lapsCompare(A, B),
+       compare(A, B, 'reward_per_step', { what: 'reward/step', unit: '', digits: 2, better: 'high' })]
+    : [compare(A, B, 'steps_to_goal', { what: 'steps to the goal', unit: '', digits: 1, better: 'low' })];
+  for (const c of /** @type {Comparison[]} */ (cmps.filter(Boolean))) {
     const nn = c.a.n === n && c.b.n === n ? '' : ` over ${c.a.n} and ${c.b.n} finished races`;
     parts.push(`${c.what} ${iv(c.a, c.digits)}${c.unit} vs ${iv(c.b, c.digits)}${c.unit}${nn} (${c.winner ? `${short(p[c.winner])} better` : 'tie'})`);
     if (c.winner) claims.push(c.winner);
@@ -150,13 +178,13 @@ function build(p) {
     : verdict === 'mixed' ? `Mixed: each side is better on some outcome`
     : small ? `A near tie: equal finishes and lap times; ${short(p[verdict])} is ahead only on reward per step, and only slightly`
     : `${short(p[verdict])} does better than ${short(p[verdict === 'a' ? 'b' : 'a'])}`;
-  const fails = ['a', 'b'].map((id) => [id, failures(id === 'a' ? A : B, car)]).filter(([, f]) => f);
+  const fails = /** @type {['a'|'b', string|null][]} */ ([['a', failures(A, car)], ['b', failures(B, car)]]).filter(([, f]) => f);
   if (fails.length) parts.push(`not successful: ${fails.map(([id, f]) => `${short(p[id])} ${f}`).join('; ')}`);
   const sentence = `${head}. ${short(p.a)} vs ${short(p.b)}, ${n} seeds each, mean [95 % interval]: ${parts.join('; ')}.`;
 
   // The typical seed: paired difference in the main outcome closest to its median.
   const main = car ? (ka !== kb && !successTie ? 'success' : 'lap_2_time') : 'steps_to_goal';
-  const value = (t) => (main === 'success' ? (t.success ? 1 : 0) : t[main] ?? (car ? 1e9 : 1e9));
+  const value = (/** @type {any} */ t) => (main === 'success' ? (t.success ? 1 : 0) : t[main] ?? (car ? 1e9 : 1e9));
   const bySeed = new Map(B.trials.map((t) => [t.seed, t]));
   const diffs = A.trials.filter((t) => bySeed.has(t.seed)).map((t) => ({ seed: t.seed, d: value(t) - value(bySeed.get(t.seed)), a: t, b: bySeed.get(t.seed) }));
   const sorted = diffs.map((x) => x.d).sort((x, y) => x - y);
@@ -165,18 +193,19 @@ function build(p) {
   // difference is closest to its median.
   const rd = diffs.map((x) => x.a.reward_per_step - x.b.reward_per_step).sort((x, y) => x - y);
   const rmed = rd.length % 2 ? rd[(rd.length - 1) / 2] : 0.5 * (rd[rd.length / 2 - 1] + rd[rd.length / 2]);
-  const score = (x) => [Math.abs(x.d - med), Math.abs(x.a.reward_per_step - x.b.reward_per_step - rmed)];
-  const pick = diffs.reduce((best, x) => { const [s1, s2] = score(x), [b1, b2] = score(best); return s1 < b1 - 1e-12 || (Math.abs(s1 - b1) <= 1e-12 && s2 < b2) ? x : best; }, diffs[0]);
-  const outcome = (t) => (car ? (t.lap_2_time != null ? `${t.lap_2_time.toFixed(1)} s for 2 laps${t.success ? '' : ', with violations'}` : `${t.laps} lap${t.laps === 1 ? '' : 's'}${t.beta_violations || t.track_violations || t.collision_violations ? ', with violations' : ''} in ${t.steps} steps`)
+  const score = (/** @type {any} */ x) => [Math.abs(x.d - med), Math.abs(x.a.reward_per_step - x.b.reward_per_step - rmed)];
+  const pick = diffs.reduce((/** @type {any} */ best, x) => { const [s1, s2] = score(x), [b1, b2] = score(best); return s1 < b1 - 1e-12 || (Math.abs(s1 - b1) <= 1e-12 && s2 < b2) ? x : best; }, diffs[0]);
+  const outcome = (/** @type {any} */ t) => (car ? (t.lap_2_time != null ? `${t.lap_2_time.toFixed(1)} s for 2 laps${t.success ? '' : ', with violations'}` : `${t.laps} lap${t.laps === 1 ? '' : 's'}${t.beta_violations || t.track_violations || t.collision_violations ? ', with violations' : ''} in ${t.steps} steps`)
     : (t.reached_goal || t.success ? `goal in ${t.steps_to_goal} steps` : 'no goal'));
   const tied = diffs.filter((x) => Math.abs(x.d - med) <= 1e-12).length > 1;
   const seedNote = `Start seed ${pick.seed} shows the typical outcome (the median paired difference in ${main === 'success' ? 'completion' : main.replaceAll('_', ' ').replace('lap 2 time', '2-lap time')}${tied ? ', then in reward per step' : ''}): ${short(p.a)} ${outcome(pick.a)}, ${short(p.b)} ${outcome(pick.b)}.`;
 
+  /** @type {Record<string, any>} */
   const numbers = {
     n, completed: { a: [ka, A.trials.length], b: [kb, B.trials.length] },
     wilson: { a: wa.map((x) => num(x, 3)), b: wb.map((x) => num(x, 3)) },
   };
-  for (const c of cmps.filter(Boolean)) numbers[c.key] = { a: [num(c.a.mean, 3), num(c.a.lo, 3), num(c.a.hi, 3)], b: [num(c.b.mean, 3), num(c.b.lo, 3), num(c.b.hi, 3)], winner: c.winner };
+  for (const c of /** @type {Comparison[]} */ (cmps.filter(Boolean))) numbers[c.key] = { a: [num(c.a.mean, 3), num(c.a.lo, 3), num(c.a.hi, 3)], b: [num(c.b.mean, 3), num(c.b.lo, 3), num(c.b.hi, 3)], winner: c.winner };
   return {
     id: p.id, title: p.title, watch: fill(p.watch, A, B, pick), env: p.env, cars: p.cars, seed: pick.seed, verdict, strength,
     a: { method: p.a.method, samples: p.a.samples, ais_iterations: p.a.ais_iterations },
@@ -188,7 +217,8 @@ function build(p) {
 }
 
 const built = PRESETS.map(build);
-const text = `// GENERATED by scripts/scenario-texts.mjs from results/scenarios/*.jsonl — do not edit by hand.
+const text = `// @ts-check
+// GENERATED by scripts/scenario-texts.mjs from results/scenarios/*.jsonl — do not edit by hand.
 // The page's scenario presets: each sets env, cars, both planners (other fields: the reference
 // defaults) and a start seed, and says what the measured statistics show (n seeds, mean with its
 // 95 % interval mean ± 1.96·SE, completion counts with Wilson 95 % intervals) and which

@@ -1,12 +1,16 @@
+// @ts-check
 // Small canvas charts: live line charts of per-step metrics, the weight histogram and the ESS
 // per AIS iteration of the inspector.
-import { THEME, RDYLGN } from './render.js';
+import { THEME, RDYLGN, FONT } from './draw-common.js';
+import { fmt } from './format.js';
 
-const FONT = '"Inter", "Segoe UI", system-ui, -apple-system, "Helvetica Neue", Arial, sans-serif';
+/** @typedef {import('./protocol.js').Iteration} Iteration */
 
 // CSS sizes of the chart canvases, kept by a ResizeObserver (reading layout on every draw
 // would force a reflow after each DOM update).
+/** @type {WeakMap<Element, { width: number, height: number }>} */
 const sizes = new WeakMap();
+/** @type {() => void} */
 let resized = () => {};
 const observer = new ResizeObserver((entries) => {
   for (const e of entries) sizes.set(e.target, { width: e.contentRect.width, height: e.contentRect.height });
@@ -14,11 +18,12 @@ const observer = new ResizeObserver((entries) => {
 });
 
 /** Calls `fn` whenever a chart's canvas changes size (e.g. a hidden tab is shown), so the page
- *  redraws the charts at their new size even while paused. */
+ *  redraws the charts at their new size even while paused. @param {() => void} fn */
 export function onChartResize(fn) {
   resized = fn;
 }
 
+/** @param {HTMLCanvasElement} canvas */
 function fit(canvas) {
   let r = sizes.get(canvas);
   if (!r) {
@@ -34,25 +39,17 @@ function fit(canvas) {
     canvas.height = Math.round(h * dpr);
   }
   const ctx = canvas.getContext('2d');
+  if (!ctx) throw new Error('this browser gives the canvas no 2-D context');
   ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
   return { ctx, w, h };
 }
 
-export function fmt(v, digits = 1) {
-  if (v == null || !Number.isFinite(v)) return '—';
-  const a = Math.abs(v);
-  if (a >= 1e6) return (v / 1e6).toFixed(2) + 'M';
-  if (a >= 1e4) return (v / 1e3).toFixed(1) + 'k';
-  if (a >= 100) return v.toFixed(0);
-  return v.toFixed(digits);
-}
-
 /** A y range that ignores rare huge outliers (e.g. a −1e6 off-track step): values beyond the
- *  range are drawn clipped at the edge with a marker. */
+ *  range are drawn clipped at the edge with a marker. @param {number[]} all @returns {[number, number, boolean]} */
 function robustRange(all) {
   const v = all.filter(Number.isFinite).sort((a, b) => a - b);
   if (!v.length) return [0, 1, false];
-  const q = (p) => v[Math.min(v.length - 1, Math.max(0, Math.floor(p * (v.length - 1))))];
+  const q = (/** @type {number} */ p) => v[Math.min(v.length - 1, Math.max(0, Math.floor(p * (v.length - 1))))];
   let lo = v[0], hi = v[v.length - 1];
   const q1 = q(0.05), q3 = q(0.95), span = Math.max(1e-9, q3 - q1);
   let clipped = false;
@@ -63,8 +60,11 @@ function robustRange(all) {
   return [lo - pad, hi + pad, clipped];
 }
 
-/** Line chart of several series { xs, ys, color } against the step index. */
-export function lineChart(canvas, { series, xMax, unit = '', zero = false, marks = [] }) {
+/** A line of a chart. @typedef {{ xs: number[], ys: number[], color: string }} Series */
+/** Line chart of several series against the step index, with dashed marks at some steps.
+ *  @param {HTMLCanvasElement} canvas
+ *  @param {{ series: Series[], xMax: number, zero?: boolean, marks?: { step: number, color: string }[] }} chart */
+export function lineChart(canvas, { series, xMax, zero = false, marks = [] }) {
   const { ctx, w, h } = fit(canvas);
   ctx.clearRect(0, 0, w, h);
   const left = 44, right = 8, top = 6, bottom = 16;
@@ -74,8 +74,8 @@ export function lineChart(canvas, { series, xMax, unit = '', zero = false, marks
   let [lo, hi, clipped] = robustRange(ys);
   if (zero && ys.every((y) => !(y < 0))) lo = 0;
   const xm = Math.max(10, xMax || 0);
-  const X = (i) => left + (i / xm) * pw;
-  const Y = (y) => top + (1 - (y - lo) / (hi - lo)) * ph;
+  const X = (/** @type {number} */ i) => left + (i / xm) * pw;
+  const Y = (/** @type {number} */ y) => top + (1 - (y - lo) / (hi - lo)) * ph;
   // Axes and grid.
   ctx.strokeStyle = THEME.line; ctx.lineWidth = 1;
   ctx.font = `10px ${FONT}`; ctx.fillStyle = THEME.muted;
@@ -127,6 +127,7 @@ export function lineChart(canvas, { series, xMax, unit = '', zero = false, marks
 
 /** Histogram of log10(weight): bins [<1e-6], [1e-6,1e-5), …, [0.1, 1]; bar height = share of K. */
 export const HIST_EDGES = [-6, -5, -4, -3, -2, -1];
+/** @param {HTMLCanvasElement} canvas @param {Float32Array|null} weights @param {string} color */
 export function histogram(canvas, weights, color) {
   const { ctx, w, h } = fit(canvas);
   ctx.clearRect(0, 0, w, h);
@@ -160,7 +161,7 @@ export function histogram(canvas, weights, color) {
   }
   // Edge labels under the bin boundaries (bin 0 holds everything below 1e-6).
   ctx.fillStyle = THEME.muted; ctx.textAlign = 'center';
-  [['1e-6', 1], ['1e-4', 3], ['0.01', 5], ['1', 7]].forEach(([t, b]) => {
+  /** @type {[string, number][]} */ ([['1e-6', 1], ['1e-4', 3], ['0.01', 5], ['1', 7]]).forEach(([t, b]) => {
     ctx.textAlign = b === 7 ? 'right' : 'center';
     ctx.fillText(t, left + b * bw, h - 3);
   });
@@ -186,7 +187,7 @@ export function histogram(canvas, weights, color) {
 }
 
 /** The largest ESS/K over every iteration of the given inspections: the one scale both sides'
- *  ESS bars share (at least 2 %, so ESS ≈ 1 still shows as a sliver). */
+ *  ESS bars share (at least 2 %, so ESS ≈ 1 still shows as a sliver). @param {...(Iteration[]|null)} lists */
 export function essScale(...lists) {
   let max = 0.02;
   for (const its of lists) for (const it of its || []) if (it.samples > 0) max = Math.max(max, it.ess / it.samples);
@@ -194,7 +195,8 @@ export function essScale(...lists) {
 }
 
 /** ESS of every AIS iteration of a step as a fraction of its K, on the shared scale `scale` (the
- *  bar height of ESS/K = scale); the shown iteration is highlighted. */
+ *  bar height of ESS/K = scale); the shown iteration is highlighted.
+ *  @param {HTMLCanvasElement} canvas @param {Iteration[]|null} iterations @param {number} shown @param {string} color */
 export function essBars(canvas, iterations, shown, color, scale = 1) {
   const { ctx, w, h } = fit(canvas);
   ctx.clearRect(0, 0, w, h);
@@ -224,6 +226,7 @@ export function essBars(canvas, iterations, shown, color, scale = 1) {
   ctx.textAlign = 'left';
 }
 
+/** @param {number} x */
 function fmtShare(x) {
   return x >= 0.1 ? `${Math.round(100 * x)} %` : `${(100 * x).toFixed(1)} %`;
 }

@@ -1,26 +1,48 @@
+// @ts-check
 // What a learner asks of one paused control step, computed from the snapshots the workers sent
 // (the page holds no simulation state): which drawn sample is under the pointer, one sample's
 // cost terms, weight and rank, how the proposal moved between AIS iterations (the mean's move and
 // a ±1σ band of the batch around the mean), and why ESS may stay near 1.
 import { INFO_STRIDE } from './protocol.js';
-import { fmt } from './charts.js';
+import { method, world } from './core.js';
+import { fmt } from './format.js';
+
+/** @typedef {import('./protocol.js').Iteration} Iteration */
+/** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
+/** @typedef {import('./draw-common.js').SceneSide} SceneSide */
+/**
+ * Where a side was last drawn, world → CSS px: the track's x, y (X, Y), or the hill's futures
+ * strip, x at future step t (X, TY).
+ * @typedef {{ X: (x: number) => number, Y: ((y: number) => number)|null, TY?: (t: number) => number }} DrawnView
+ */
+/** A picked sample: { side (a scene side's id), j (index among the kept, or 'plan') }. @typedef {{ side: string, j: number|'plan' }} Pick */
+/**
+ * What the sample card shows: values in cost units (cost = −reward).
+ * @typedef {{ title: string, lines: string[], terms: [string, number][], total: number, j: number|'plan' }} SampleFacts
+ */
+/** How a batch differs from the one before: { move, band, band0 } (m). @typedef {{ move: number|null, band: number, band0: number }} Adaptation */
 
 /** The kept sample (index j among `it.traces`, or 'plan') of the scene sides nearest to the
- *  canvas point (x, y) in CSS px, within `radius` px: { side, j } or null. `views[id]` maps world
- *  to CSS px (X, Y) for each side drawn; MountainCar's strips map x at future step t (X, TY). */
+ *  canvas point (x, y) in CSS px, within `radius` px, or null. `views[id]` maps world to CSS px
+ *  for each side drawn on the track or the hill.
+ *  @param {SceneSide[]} sides @param {Record<string, DrawnView>} views @param {number} x @param {number} y @returns {Pick|null} */
 export function hitTest(sides, views, x, y, radius = 8) {
+  /** @type {Pick|null} */
   let best = null, bestD = radius * radius;
   for (const s of sides) {
     const v = views[s.id];
     if (!v) continue;
-    const mc = s.info.env === 'mountain-car';
-    const tl = s.info.trace_len, cars = mc ? 0 : s.info.cars;
+    const hill = s.world.view === 'hill', track = s.world.view === 'track';
+    if (!hill && !track) continue;
+    const tl = s.info.trace_len, cars = track ? s.info.cars : 0;
+    const TY = v.TY, Y = v.Y;
+    /** @param {ArrayLike<number>} arr @param {number} at @param {number} T */
     const near = (arr, at, T) => {
       let d = Infinity;
       for (let t = 0; t < T; t++) {
-        if (mc) { const dx = v.X(arr[at + t]) - x, dy = v.TY(t) - y; d = Math.min(d, dx * dx + dy * dy); }
-        for (let c = 0; c < cars; c++) {
-          const dx = v.X(arr[at + t * tl + 2 * c]) - x, dy = v.Y(arr[at + t * tl + 2 * c + 1]) - y;
+        if (hill && TY) { const dx = v.X(arr[at + t]) - x, dy = TY(t) - y; d = Math.min(d, dx * dx + dy * dy); }
+        for (let c = 0; c < cars && Y; c++) {
+          const dx = v.X(arr[at + t * tl + 2 * c]) - x, dy = Y(arr[at + t * tl + 2 * c + 1]) - y;
           d = Math.min(d, dx * dx + dy * dy);
         }
       }
@@ -42,23 +64,26 @@ export function hitTest(sides, views, x, y, radius = 8) {
 }
 
 /** The next pick by rank from `pick` in a side's shown iteration: dir = +1 toward worse samples,
- *  −1 toward better ones; the plan comes before the best sample. */
+ *  −1 toward better ones; the plan comes before the best sample.
+ *  @param {SceneSide} side @param {Pick|null} pick @param {number} dir @returns {Pick} */
 export function nextPick(side, pick, dir) {
   const it = side.iteration;
   if (!it || !it.terms || !it.kept) return { side: side.id, j: 'plan' };
   // Kept samples are ordered worst → best: the best is j = kept − 1.
+  /** @type {(number|'plan')[]} */
   const order = ['plan', ...Array.from({ length: it.kept }, (_, i) => it.kept - 1 - i)];
   const at = pick && pick.side === side.id ? order.indexOf(pick.j) : -1;
   const next = at < 0 ? (dir > 0 ? 1 : 0) : Math.max(0, Math.min(order.length - 1, at + dir));
   return { side: side.id, j: order[Math.min(next, order.length - 1)] };
 }
 
-/** Everything the sample card shows for `pick` in scene side `s`: { title, lines[], terms:
- *  [[name, value]], total }, values in cost units (cost = −reward). */
+/** Everything the sample card shows for `pick` in scene side `s`.
+ *  @param {SceneSide} s @param {Pick} pick @param {string[]} termNames @param {Float64Array|null|undefined} planTerms @returns {SampleFacts} */
 export function sampleFacts(s, pick, termNames, planTerms) {
   const it = s.iteration;
   const names = termNames || [];
-  if (pick.j === 'plan') {
+  if (pick.j === 'plan' || !it || !it.terms) {
+    /** @type {[string, number][]} */
     const terms = planTerms && planTerms.length === names.length + 1 ? names.map((n, i) => [n, planTerms[i]]) : [];
     return {
       title: `${s.name}: the plan`,
@@ -66,18 +91,20 @@ export function sampleFacts(s, pick, termNames, planTerms) {
       terms, total: planTerms && planTerms.length ? planTerms[planTerms.length - 1] : NaN, j: 'plan',
     };
   }
-  const j = pick.j, K = it.samples;
+  const j = pick.j, K = it.samples, allTerms = it.terms;
   const rankFrac = it.info[j * INFO_STRIDE], w = it.info[j * INFO_STRIDE + 1], sel = it.info[j * INFO_STRIDE + 2];
   const rank = Math.round(rankFrac * (K - 1)) + 1;
   const width = names.length + 1;
-  const terms = names.map((n, i) => [n, it.terms[j * width + i]]);
-  const control = it.terms[j * width + names.length];
+  /** @type {[string, number][]} */
+  const terms = names.map((n, i) => [n, allTerms[j * width + i]]);
+  const control = allTerms[j * width + names.length];
   if (control !== 0 && Number.isFinite(control)) terms.push(['control cost', control]);
-  const method = s.info.method;
+  const m = method(s.info.method);
   let role;
+  // Its part in the AIS step, as the method names what it chose (core.js MethodInfo.chosen).
   if (it.final) role = `final batch: it moves the plan with weight w = ${fmtW(w)}${it.count > 1 ? ' (the AIS step does not run after the last batch)' : ''}`;
-  else if (method === 'pmc') role = sel > 0 ? `resampled ${sel}× by PMC: the next proposal is built from it` : 'not resampled by PMC: the next proposal ignores it';
-  else if (method === 'ce' || method === 'cma') role = sel > 0 ? `elite (best ${it.elites} of ${K}): ${method === 'ce' ? 'CE' : 'CMA-ES'} refits the next proposal to it` : `not an elite (the best ${it.elites} of ${K} are)`;
+  else if (m.chosen === 'resampled') role = sel > 0 ? `resampled ${sel}× by ${m.short}: the next proposal is built from it` : `not resampled by ${m.short}: the next proposal ignores it`;
+  else if (m.chosen === 'elites') role = sel > 0 ? `elite (best ${it.elites} of ${K}): ${m.short} refits the next proposal to it` : `not an elite (the best ${it.elites} of ${K} are)`;
   else role = sel > 0 ? 'used by the AIS update (weight > 0)' : 'no weight in the AIS update';
   return {
     title: `${s.name} · ℓ = ${it.index} · sample #${it.sample ? it.sample[j] : '?'}`,
@@ -86,14 +113,16 @@ export function sampleFacts(s, pick, termNames, planTerms) {
   };
 }
 
+/** @param {number} w */
 function fmtW(w) {
   if (!Number.isFinite(w)) return '—';
   if (w === 0) return '0 (underflow)';
   return w >= 0.001 ? w.toFixed(3) : w.toExponential(1);
 }
 
-/** Per car and time step of one batch: the spread of its kept samples around the proposal mean
- *  trace (RMS distance, metres), for the ±1σ band: Float32Array T × cars. */
+/** Per car and time step of one batch on the track: the spread of its kept samples around the
+ *  proposal mean trace (RMS distance, metres), for the ±1σ band: T × cars.
+ *  @param {Iteration} it @param {ControllerInfo} info */
 export function spread(it, info) {
   const tl = info.trace_len, cars = info.cars;
   const T = it.mean.length / tl, per = it.traces.length / Math.max(1, it.kept);
@@ -114,10 +143,12 @@ export function spread(it, info) {
 }
 
 /** How iteration `i` of `its` changed from i − 1: { move (RMS distance between the two mean
- *  traces, m), band (mean ±1σ half-width over the horizon, m), band0 (the same at ℓ = 0) } (car
- *  only; null for MountainCar or a lone batch's move). */
+ *  traces, m; null for the first), band (mean ±1σ half-width over the horizon, m), band0 (the
+ *  same at ℓ = 0) }, for a world drawn on the track (else null).
+ *  @param {Iteration[]|null} its @param {number} i @param {ControllerInfo} info @returns {Adaptation|null} */
 export function adaptation(its, i, info) {
-  if (!its || !its[i] || info.env === 'mountain-car') return null;
+  if (!its || !its[i] || world(info.env).view !== 'track') return null;
+  /** @param {Float32Array} a */
   const avg = (a) => a.reduce((x, y) => x + y, 0) / Math.max(1, a.length);
   const band = avg(spread(its[i], info));
   const band0 = avg(spread(its[0], info));
@@ -133,7 +164,7 @@ export function adaptation(its, i, info) {
 
 /** One line on why ESS is near 1, from the shown batch's weights: how much weight the runner-up
  *  gets against the best sample, and the cost gap that means at this λ; null when ESS is not
- *  near 1. */
+ *  near 1. @param {Iteration|null} it @param {number} lambda */
 export function essNote(it, lambda) {
   if (!it || it.ess >= 1.5 || !it.weights || it.weights.length < 2) return null;
   let w1 = 0, w2 = 0;
@@ -146,7 +177,8 @@ export function essNote(it, lambda) {
 
 /** A larger λ to try where ESS ≈ 1: ten times the cost gap between the best two samples (so
  *  the runner-up keeps e^(−0.1) of the best one's weight), rounded up to one significant digit; the
- *  gap scales with the world (thousands for the cars, a few units for HalfCheetah). */
+ *  gap scales with the world (thousands for the cars, a few units for HalfCheetah).
+ *  @param {Iteration} it @param {number} lambda */
 export function largerLambda(it, lambda) {
   let w1 = 0, w2 = 0;
   for (const w of it.weights || []) { if (w > w1) { w2 = w1; w1 = w; } else if (w > w2) w2 = w; }

@@ -1,3 +1,4 @@
+// @ts-check
 // The MuJoCo simulator the Rust core drives (src/wasm/mujoco.rs), over the official WebAssembly
 // build (npm mujoco-js 0.0.7 = MuJoCo 3.3.8). It keeps no state of the world: the core passes
 // MuJoCo's full integration state (mj_getState, mjSTATE_INTEGRATION) into every call, and each
@@ -8,15 +9,34 @@
 //   // specifier: where mujoco_wasm.js is (import() resolves it from this file);
 //   // xmlOf(name): the model XML (the core's mujoco_model_xml).
 
+/** @typedef {import('./types/mujoco-js.js').MujocoModule} MujocoModule */
+/** @typedef {import('./types/mujoco-js.js').MjModel} MjModel */
+/** @typedef {import('./types/mujoco-js.js').MjData} MjData */
+/** @typedef {import('./types/mujoco-js.js').DoubleBuffer} DoubleBuffer */
+/**
+ * One robot: its model, a scratch MjData for stepping and one for drawing, reused buffers.
+ * @typedef {{ name: string, model: MjModel, data: MjData, view: MjData, nstate: number, torso: number,
+ *   buffer: DoubleBuffer, spec: number, nq: number, nv: number, nu: number,
+ *   v?: { qpos: Float64Array, qvel: Float64Array, ctrl: Float64Array, xpos: Float64Array } }} Sim
+ */
+
 export const ROBOTS = ['half-cheetah', 'ant']; // index = the core's robot id (Robot::ALL)
 export const FRAME_SKIP = 5;
 export const READING_LEN = 6; // qpos[0], finite (1/0), qpos[2], torso x, y, z
 
+/** @type {MujocoModule|null} */
 let mujoco = null;
+/** @type {Sim[]} */
 const sims = [];
 let simMs = 0; // wall time spent inside step and rollout calls (simTimeMs), for the benchmark
 
-/** One robot: its model, a scratch MjData for stepping and one for drawing, reused buffers. */
+/** The loaded module (installMujoco first). */
+function mj() {
+  if (!mujoco) throw new Error('MuJoCo is not loaded (installMujoco)');
+  return mujoco;
+}
+
+/** @param {MujocoModule} mj @param {string} name @param {string} xml @param {number} spec @returns {Sim} */
 function makeSim(mj, name, xml, spec) {
   const path = `/mpopi/${name}.xml`;
   mj.FS.writeFile(path, xml);
@@ -29,7 +49,7 @@ function makeSim(mj, name, xml, spec) {
   return { name, model, data, view, nstate, torso, buffer, spec, nq: model.nq, nv: model.nv, nu: model.nu };
 }
 
-/** Typed-array views of `data` (made again if the MuJoCo heap grew and detached them). */
+/** Typed-array views of `data` (made again if the MuJoCo heap grew and detached them). @param {Sim} sim */
 function views(sim) {
   if (!sim.v || sim.v.qpos.buffer.byteLength === 0) {
     const d = sim.data;
@@ -38,7 +58,8 @@ function views(sim) {
   return sim.v;
 }
 
-/** Writes the reading of the scratch data's state into out[at .. at + READING_LEN]. */
+/** Writes the reading of the scratch data's state into out[at .. at + READING_LEN].
+ *  @param {Sim} sim @param {Float64Array} out @param {number} at */
 function read(sim, out, at) {
   const { qpos, qvel, xpos } = views(sim);
   let finite = true;
@@ -53,25 +74,29 @@ function read(sim, out, at) {
   out[at + 5] = xpos[t + 2];
 }
 
+/** @param {number} robot */
 function simOf(robot) {
   const sim = sims[robot];
   if (!sim) throw new Error(`the ${ROBOTS[robot] ?? `robot ${robot}`} model is not loaded (installMujoco)`);
   return sim;
 }
 
+/** @param {Sim} sim @param {Float64Array} state */
 function saveState(sim, state) {
-  mujoco.mj_getState(sim.model, sim.data, sim.buffer, sim.spec);
+  mj().mj_getState(sim.model, sim.data, sim.buffer, sim.spec);
   state.set(sim.buffer.GetView());
 }
 
+/** @param {Sim} sim @param {Float64Array} ctrlSource @param {number} at */
 function advance(sim, ctrlSource, at) {
   const { ctrl } = views(sim);
   for (let j = 0; j < sim.nu; j++) ctrl[j] = ctrlSource[at + j];
-  for (let s = 0; s < FRAME_SKIP; s++) mujoco.mj_step(sim.model, sim.data);
+  for (let s = 0; s < FRAME_SKIP; s++) mj().mj_step(sim.model, sim.data);
 }
 
 /** The functions src/wasm/mujoco.rs imports (js_namespace = mpopiMujoco). */
 const api = {
+  /** @param {number} robot @param {Float64Array} out */
   dims(robot, out) {
     const sim = simOf(robot);
     out[0] = sim.nstate;
@@ -79,28 +104,31 @@ const api = {
     out[2] = sim.nv;
     out[3] = sim.model.opt.timestep;
   },
+  /** @param {number} robot @param {Float64Array} state @param {Float64Array} reading */
   reset(robot, state, reading) {
     const sim = simOf(robot);
-    mujoco.mj_resetData(sim.model, sim.data);
-    mujoco.mj_forward(sim.model, sim.data);
+    mj().mj_resetData(sim.model, sim.data);
+    mj().mj_forward(sim.model, sim.data);
     saveState(sim, state);
     read(sim, reading, 0);
   },
+  /** @param {number} robot @param {Float64Array} state @param {Float64Array} ctrl @param {Float64Array} reading */
   step(robot, state, ctrl, reading) {
     const t0 = performance.now();
     const sim = simOf(robot);
-    mujoco.mj_setState(sim.model, sim.data, state, sim.spec);
+    mj().mj_setState(sim.model, sim.data, state, sim.spec);
     advance(sim, ctrl, 0);
     saveState(sim, state);
     read(sim, reading, 0);
     simMs += performance.now() - t0;
   },
+  /** @param {number} robot @param {Float64Array} state @param {Float64Array} controls @param {number} horizon @param {Float64Array} out */
   rollout(robot, state, controls, horizon, out) {
     const t0 = performance.now();
     const sim = simOf(robot);
     const samples = controls.length / (horizon * sim.nu);
     for (let k = 0; k < samples; k++) {
-      mujoco.mj_setState(sim.model, sim.data, state, sim.spec);
+      mj().mj_setState(sim.model, sim.data, state, sim.spec);
       for (let t = 0; t < horizon; t++) {
         advance(sim, controls, (k * horizon + t) * sim.nu);
         read(sim, out, (k * horizon + t) * READING_LEN);
@@ -114,25 +142,28 @@ const api = {
  *  planner step is the core's work and the crossings). */
 export function simTimeMs() { return simMs; }
 
-/** Loads MuJoCo (once) and the models of `robots`, and installs globalThis.mpopiMujoco. */
+/** Loads MuJoCo (once) and the models of `robots`, and installs globalThis.mpopiMujoco.
+ *  @param {string} specifier @param {(name: string) => string} xmlOf */
 export async function installMujoco(specifier, xmlOf, robots = ROBOTS) {
   if (!mujoco) {
-    const { default: load } = await import(specifier);
+    const { default: load } = /** @type {{ default: import('./types/mujoco-js.js').LoadMujoco }} */ (await import(specifier));
     mujoco = await load();
     mujoco.FS.mkdir('/mpopi');
     mujoco.FS.mount(mujoco.MEMFS, { root: '.' }, '/mpopi');
   }
-  const spec = mujoco.mjtState.mjSTATE_INTEGRATION.value;
+  const m = mujoco;
+  const spec = m.mjtState.mjSTATE_INTEGRATION.value;
   for (const name of robots) {
     const id = ROBOTS.indexOf(name);
     if (id < 0) throw new Error(`unknown robot '${name}' (expected ${ROBOTS.join(' or ')})`);
-    if (!sims[id]) sims[id] = makeSim(mujoco, name, xmlOf(name), spec);
+    if (!sims[id]) sims[id] = makeSim(m, name, xmlOf(name), spec);
   }
-  globalThis.mpopiMujoco = api;
-  return { mujoco, sims, api };
+  /** @type {any} */ (globalThis).mpopiMujoco = api;
+  return { mujoco: m, sims, api };
 }
 
-/** The static drawing facts of `name`: per geom its type (MuJoCo's mjtGeom), size (3) and rgba (4). */
+/** The static drawing facts of `name`: per geom its type (MuJoCo's mjtGeom), size (3) and rgba (4).
+ *  @param {string} name @returns {import('./protocol.js').Geoms} */
 export function geomInfo(name) {
   const sim = simOf(ROBOTS.indexOf(name));
   const m = sim.model;
@@ -145,13 +176,14 @@ export function geomInfo(name) {
 }
 
 /** Geom poses of robot `name` at generalised positions `qpos` (mj_kinematics on a drawing
- *  MjData): Float32Array ngeom × 12 = position (3) then the rotation matrix (9, row-major). */
+ *  MjData): Float32Array ngeom × 12 = position (3) then the rotation matrix (9, row-major).
+ *  @param {string} name @param {ArrayLike<number>} qpos */
 export function geomPoses(name, qpos) {
   const sim = simOf(ROBOTS.indexOf(name));
   const d = sim.view;
   const q = d.qpos;
   for (let i = 0; i < sim.nq; i++) q[i] = qpos[i];
-  mujoco.mj_kinematics(sim.model, d);
+  mj().mj_kinematics(sim.model, d);
   const pos = d.geom_xpos;
   const mat = d.geom_xmat;
   const n = sim.model.ngeom;

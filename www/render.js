@@ -1,25 +1,24 @@
+// @ts-check
 // Drawing of the scene canvas: the track (or the MountainCar hill), every controller's sampled
 // trajectories coloured by weight rank (RdYlGn, red = low weight, green = high, as the paper's
-// Fig. 1), the proposal mean, the bold planned trajectory, the cars and a HUD.
+// Fig. 1), the proposal mean, the bold planned trajectory, the cars and a HUD. Which drawing a
+// scene gets follows its world's view (core.js worlds()): 'track', 'hill', or 'robot'
+// (mujoco-view.js, loaded on the first such scene); a view the page cannot draw yet shows its HUD
+// and says so.
 import { INFO_STRIDE } from './protocol.js';
+import { THEME, RDYLGN, rankBucket, FONT, MONO, fitText, drawRamp, drawPanelLabel } from './draw-common.js';
+import { chosenNoun } from './texts.js';
 
-export const THEME = {
-  bg: '#0d1117', panel: '#161b22', line: '#30363d', text: '#e6edf3', muted: '#8b949e',
-  grass: '#0f1a14', asphalt: '#262c36', edge: '#9aa4b2', centre: '#3d4654',
-  a: '#ff9f43', b: '#4ea8ff', bad: '#ff6b6b', good: '#56d364', busy: '#f2cc60',
-};
+/** @typedef {import('./draw-common.js').Scene} Scene */
+/** @typedef {import('./draw-common.js').SceneSide} SceneSide */
+/** @typedef {import('./draw-common.js').Multiples} Multiples */
+/** @typedef {import('./draw-common.js').HudRect} HudRect */
+/** @typedef {import('./inspect.js').DrawnView} DrawnView */
+/** A world → CSS px map of the track (`s` px per metre). @typedef {{ s: number, X: (x: number) => number, Y: (y: number) => number, ox: number, oy: number, minx: number, maxy: number }} TrackView */
+/** One HUD line. @typedef {{ side?: string, color: string, bold?: boolean, mono?: boolean, text: string }} HudLine */
+/** @typedef {[number, number]} Point */
 
-// ColorBrewer RdYlGn (9 classes): index 0 = red (low weight) … 8 = green (high weight).
-export const RDYLGN = ['#d73027', '#f46d43', '#fdae61', '#fee08b', '#ffffbf', '#d9ef8b', '#a6d96a', '#66bd63', '#1a9850'];
-
-/** Palette index of a rank fraction (0 = best/highest weight … 1 = worst). */
-export function rankBucket(rank) {
-  return Math.max(0, Math.min(RDYLGN.length - 1, Math.round((1 - rank) * (RDYLGN.length - 1))));
-}
-
-const FONT = '"Inter", "Segoe UI", system-ui, -apple-system, "Helvetica Neue", Arial, sans-serif';
-const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaVu Sans Mono", monospace';
-
+/** @param {Point[]} pts */
 function polygonArea(pts) {
   let a = 0;
   for (let i = 0, j = pts.length - 1; i < pts.length; j = i++) a += (pts[j][0] + pts[i][0]) * (pts[j][1] - pts[i][1]);
@@ -27,32 +26,48 @@ function polygonArea(pts) {
 }
 
 export class SceneRenderer {
+  /** @param {HTMLCanvasElement} canvas */
   constructor(canvas) {
     this.canvas = canvas;
-    this.ctx = canvas.getContext('2d');
+    this.ctx = context2d(canvas);
     this.dpr = 1;
     this.w = 0;
     this.h = 0;
+    /** @type {{ centre: Point[], outer: Point[], inner: Point[], half: number, bbox: { minx: number, maxx: number, miny: number, maxy: number }, start: [Point, Point], paths?: { outer: Path2D, inner: Path2D, centre: Path2D } } | null} */
     this.track = null;
+    /** @type {(HTMLCanvasElement & { key?: string }) | null} */
     this.trackLayer = null;
+    /** @type {Record<string, { x: number, y: number, s: number, moving: boolean }>} */
     this.cams = {};
-    this.css = null; // CSS size, kept by a ResizeObserver
-    // Where each side's HUD was last drawn (CSS px in the canvas): { a: { x, y, w, h, full }, … };
-    // `full`: its lines were drawn without shortening. Read by the page's layout test.
+    /** @type {{ width: number, height: number } | null} CSS size, kept by a ResizeObserver */
+    this.css = null;
+    /** @type {Record<string, HudRect>} Where each side's HUD was last drawn (CSS px in the canvas);
+     *  `full`: its lines were drawn without shortening. Read by the page's layout test. */
     this.hud = {};
-    // World → CSS px of each side as last drawn ({ [id]: { X, Y, s } }), for picking a sample.
+    /** @type {Record<string, DrawnView>} World → CSS px of each side as last drawn, for picking a sample. */
     this.views = {};
-    // Where the cars were last drawn (CSS px boxes), for the layout test: nothing may cover them.
+    /** @type {{ side: string, x: number, y: number, w: number, h: number }[]} Where the cars were last
+     *  drawn (CSS px boxes), for the layout test: nothing may cover them. */
     this.carBoxes = [];
+    /** @type {typeof import('./mujoco-view.js') | null} */
+    this.mujocoView = null;
+    /** @type {Promise<void> | null} */
+    this.mujocoLoading = null;
     new ResizeObserver((entries) => {
       for (const e of entries) this.css = { width: e.contentRect.width, height: e.contentRect.height };
     }).observe(canvas);
   }
 
-  /** Track geometry from track_geometry(): [n, centre…, left…, right…, half-width]. */
+  /** Track geometry from track_geometry(): [n, centre…, left…, right…, half-width]. @param {Float32Array} geom */
   setTrack(geom) {
     const n = geom[0];
-    const line = (k) => { const out = []; for (let i = 0; i < n; i++) out.push([geom[1 + 2 * (k * n + i)], geom[2 + 2 * (k * n + i)]]); return out; };
+    /** @param {number} k */
+    const line = (k) => {
+      /** @type {Point[]} */
+      const out = [];
+      for (let i = 0; i < n; i++) out.push([geom[1 + 2 * (k * n + i)], geom[2 + 2 * (k * n + i)]]);
+      return out;
+    };
     const centre = line(0), left = line(1), right = line(2);
     const [outer, inner] = polygonArea(left) > polygonArea(right) ? [left, right] : [right, left];
     let minx = Infinity, maxx = -Infinity, miny = Infinity, maxy = -Infinity;
@@ -80,15 +95,22 @@ export class SceneRenderer {
 
   // --- transforms ---------------------------------------------------------------------------
 
-  /** World → CSS px for the whole-track view. */
+  /** The track, which setTrack gave before any drawing. */
+  get trackOf() {
+    if (!this.track) throw new Error('setTrack first');
+    return this.track;
+  }
+
+  /** World → CSS px for the whole-track view. @param {number} x0 @param {number} y0 @param {number} w @param {number} h @returns {TrackView} */
   trackView(x0, y0, w, h) {
-    const { minx, maxx, miny, maxy } = this.track.bbox;
+    const { minx, maxx, miny, maxy } = this.trackOf.bbox;
     const m = 6;
     const s = Math.min(w / (maxx - minx + 2 * m), h / (maxy - miny + 2 * m));
     const ox = x0 + (w - (maxx - minx) * s) / 2, oy = y0 + (h - (maxy - miny) * s) / 2;
     return { s, X: (x) => ox + (x - minx) * s, Y: (y) => oy + (maxy - y) * s, ox, oy, minx, maxy };
   }
 
+  /** @param {TrackView} v */
   setWorld(v) {
     const d = this.dpr;
     this.ctx.setTransform(v.s * d, 0, 0, -v.s * d, (v.ox - v.minx * v.s) * d, (v.oy + v.maxy * v.s) * d);
@@ -98,6 +120,7 @@ export class SceneRenderer {
 
   // --- top level ------------------------------------------------------------------------------
 
+  /** Draws `scene`; true while a camera still moves (draw again). @param {Scene} scene */
   draw(scene) {
     this.resize();
     this.hud = {};
@@ -107,26 +130,43 @@ export class SceneRenderer {
     this.setScreen();
     ctx.fillStyle = THEME.bg;
     ctx.fillRect(0, 0, this.w, this.h);
-    if (scene.env === 'half-cheetah' || scene.env === 'ant') return this.drawMujoco(scene);
-    if (scene.multiples) this.drawMultiples(scene.multiples, scene);
-    else if (scene.env === 'mountain-car') this.drawMountain(scene);
-    else if (scene.view === 'closeup') this.drawCloseups(scene);
-    else this.drawTrackView(scene);
+    switch (scene.world.view) {
+      case 'robot': return this.drawMujoco(scene);
+      case 'hill':
+        if (scene.multiples) this.drawMultiples(scene.multiples, scene);
+        else this.drawMountain(scene);
+        break;
+      case 'track':
+        if (scene.multiples) this.drawMultiples(scene.multiples, scene);
+        else if (scene.camera === 'closeup') this.drawCloseups(scene);
+        else this.drawTrackView(scene);
+        break;
+      default: this.drawNoView(scene);
+    }
     let animating = false;
     for (const id in this.cams) if (this.cams[id].moving) animating = true;
     return animating;
   }
 
   /** MuJoCo robots: mujoco-view.js, loaded on the first such scene (the car page never fetches
-   *  it). Returns true (draw again) until it is there. */
+   *  it). Returns true (draw again) until it is there. @param {Scene} scene */
   drawMujoco(scene) {
     if (this.mujocoView) { this.mujocoView.drawMujocoScene(this, scene); return false; }
     if (!this.mujocoLoading) this.mujocoLoading = import('./mujoco-view.js').then((m) => { this.mujocoView = m; });
     return true;
   }
 
+  /** A world whose view the page has no drawing for: its HUD, and a line that says so. @param {Scene} scene */
+  drawNoView(scene) {
+    const ctx = this.ctx;
+    ctx.fillStyle = THEME.muted; ctx.font = `12px ${FONT}`;
+    ctx.fillText(fitText(ctx, `${scene.world.label}: the page has no drawing of its '${scene.world.view}' view yet`, this.w - 28), 14, this.h - 16);
+    this.drawHud(scene, 14, 14, Math.min(420, this.w - 28), 0, true);
+  }
+
   // --- car racing -----------------------------------------------------------------------------
 
+  /** @param {Point[]} pts */
   pathOf(pts) {
     const p = new Path2D();
     pts.forEach(([x, y], i) => (i ? p.lineTo(x, y) : p.moveTo(x, y)));
@@ -134,8 +174,9 @@ export class SceneRenderer {
     return p;
   }
 
+  /** @param {TrackView} v */
   drawTrackSurface(v) {
-    const ctx = this.ctx, t = this.track;
+    const ctx = this.ctx, t = this.trackOf;
     if (!t.paths) t.paths = { outer: this.pathOf(t.outer), inner: this.pathOf(t.inner), centre: this.pathOf(t.centre) };
     this.setWorld(v);
     ctx.fillStyle = THEME.grass;
@@ -171,14 +212,15 @@ export class SceneRenderer {
   /** Where the track and the HUD go: the HUD in the infield when it fits there, else beside or
    *  below the track when that costs the track little scale (small laptop, phone), else the
    *  infield with a smaller font. Depends only on the canvas size and the static HUD lines, so
-   *  the track does not move while the numbers change. */
+   *  the track does not move while the numbers change.
+   *  @param {Scene} scene @returns {{ v: TrackView, hud: { x: number, y: number, w: number, h: number, centre?: boolean } }} */
   trackLayout(scene) {
     const lines = this.hudLines(scene);
-    const need = this.hudNeed(scene, lines);
+    const need = this.hudNeed(lines);
     const hudH = this.hudHeight(lines, 1);
     const W = this.w, H = this.h, gap = 14;
     const full = this.trackView(0, 0, W, H);
-    const { minx, maxx, miny, maxy } = this.track.bbox;
+    const { minx, maxx, miny, maxy } = this.trackOf.bbox;
     const inW = (228 - 30) * full.s, inH = (134 - 40) * full.s;
     const infield = () => {
       const x0 = full.X(30), y0 = full.Y(-40);
@@ -198,16 +240,18 @@ export class SceneRenderer {
     return { v: this.trackView(0, oy, W, th), hud: { x: (W - bw) / 2, y: oy + th + gap, w: bw, h: hudH } };
   }
 
+  /** @param {Scene} scene */
   drawTrackView(scene) {
     const { v, hud } = this.trackLayout(scene);
     // The static track is cached in an offscreen layer (redrawn when the layout moves it).
     const key = `${v.s.toFixed(4)},${v.ox.toFixed(1)},${v.oy.toFixed(1)}`;
     if (this.trackLayer && this.trackLayer.key !== key) this.trackLayer = null;
     if (!this.trackLayer) {
+      /** @type {HTMLCanvasElement & { key?: string }} */
       const layer = document.createElement('canvas');
       layer.width = this.canvas.width; layer.height = this.canvas.height;
       const saved = this.ctx;
-      this.ctx = layer.getContext('2d');
+      this.ctx = context2d(layer);
       this.setScreen();
       this.ctx.fillStyle = THEME.bg;
       this.ctx.fillRect(0, 0, this.w, this.h);
@@ -220,7 +264,7 @@ export class SceneRenderer {
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     ctx.drawImage(this.trackLayer, 0, 0);
     this.setWorld(v);
-    for (const side of scene.sides) if (side.showSamples) this.drawSamplesCar(side, v.s, scene);
+    for (const side of scene.sides) if (side.showSamples) this.drawSamplesCar(side, v.s);
     for (const side of scene.sides) this.drawPlanCar(side, v.s);
     for (const side of scene.sides) this.drawPick(side, v.s);
     this.setScreen();
@@ -229,14 +273,16 @@ export class SceneRenderer {
     this.drawHud(scene, hud.x, hud.y, hud.w, hud.h, !hud.centre);
   }
 
-  /** Camera of a close-up panel: frames the team's cars and their plan (smoothed). */
+  /** Camera of a close-up panel: frames the team's cars and their plan (smoothed).
+   *  @param {SceneSide} side @param {number} pw @param {number} ph */
   camera(side, pw, ph) {
     const st = side.state, L = side.info.car_state_len, cars = side.info.cars;
     if (!st || st.length < L) return null;
     let minx = Infinity, maxx = -Infinity, miny = Infinity, maxy = -Infinity;
+    /** @param {number} x @param {number} y */
     const add = (x, y) => { minx = Math.min(minx, x); maxx = Math.max(maxx, x); miny = Math.min(miny, y); maxy = Math.max(maxy, y); };
     for (let c = 0; c < cars; c++) add(st[c * L], st[c * L + 1]);
-    const p = side.planned, tl = side.info.trace_len;
+    const p = side.planned;
     if (p) for (let i = 0; i + 1 < p.length; i += 2) add(p[i], p[i + 1]);
     // The sampled cloud spreads beyond the plan: leave room around it.
     const spanX = Math.max(70, (maxx - minx) * 1.45 + 24), spanY = Math.max(70, (maxy - miny) * 1.45 + 24);
@@ -250,6 +296,7 @@ export class SceneRenderer {
     return cam;
   }
 
+  /** @param {Scene} scene */
   drawCloseups(scene) {
     const ctx = this.ctx;
     const n = scene.sides.length;
@@ -258,21 +305,20 @@ export class SceneRenderer {
     const pw = stacked ? this.w : this.w / n, ph = stacked ? this.h / n : this.h;
     // One scale for every panel, so the clouds compare at the same zoom.
     const cams = scene.sides.map((side) => this.camera(side, pw, ph));
-    const common = Math.min(...cams.filter(Boolean).map((c) => c.s));
+    const common = Math.min(...cams.map((c) => (c ? c.s : Infinity)));
     scene.sides.forEach((side, i) => {
       const x0 = stacked ? 0 : i * pw, y0 = stacked ? i * ph : 0;
       const cam = cams[i];
       if (!cam) return;
       const s = common;
-      const { minx, maxy } = this.track.bbox;
+      const { minx, maxy } = this.trackOf.bbox;
       // Centre of the panel (below the 40 px label, above the 44 px strip) on the camera.
-      const v = { s, minx, maxy, ox: x0 + pw / 2 - (cam.x - minx) * s, oy: y0 + 40 + (ph - 84) / 2 - (maxy - cam.y) * s };
-      v.X = (x) => v.ox + (x - v.minx) * s; v.Y = (y) => v.oy + (v.maxy - y) * s;
+      const v = worldView(s, minx, maxy, x0 + pw / 2 - (cam.x - minx) * s, y0 + 40 + (ph - 84) / 2 - (maxy - cam.y) * s);
       ctx.save();
       ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
       this.drawTrackSurface(v);
       this.setWorld(v);
-      if (side.showSamples) this.drawSamplesCar(side, s, scene);
+      if (side.showSamples) this.drawSamplesCar(side, s);
       this.drawPlanCar(side, s);
       this.drawPick(side, s);
       this.setScreen();
@@ -281,7 +327,7 @@ export class SceneRenderer {
       ctx.restore();
       ctx.save();
       ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
-      this.drawPanelLabel(side, x0, y0, pw, ph, scene);
+      this.hud[side.id] = drawPanelLabel(ctx, side, x0, y0, pw, ph, scene);
       ctx.restore();
       // Scale bar.
       const meters = s * 50 > pw * 0.4 ? 20 : s * 100 > pw * 0.4 ? 50 : 100;
@@ -300,8 +346,8 @@ export class SceneRenderer {
     }
   }
 
-  /** Sampled trajectories of one side (world transform set), bucketed by colour. */
-  drawSamplesCar(side, s, scene) {
+  /** Sampled trajectories of one side (world transform set), bucketed by colour. @param {SceneSide} side @param {number} s */
+  drawSamplesCar(side, s) {
     const it = side.iteration;
     if (!it || !it.traces || it.kept === 0) return;
     const ctx = this.ctx;
@@ -309,6 +355,7 @@ export class SceneRenderer {
     const per = it.traces.length / it.kept, T = per / tl;
     // `faint` (small multiples): every panel draws its unselected samples alike, final batch too.
     const highlight = side.inspecting && ((!it.final && it.selected > 0) || side.faint);
+    /** @type {number[][]} */
     const groups = [];
     for (let j = 0; j < it.kept; j++) {
       const rank = it.info[j * INFO_STRIDE], sel = it.info[j * INFO_STRIDE + 2];
@@ -351,7 +398,7 @@ export class SceneRenderer {
       ctx.setLineDash([]);
     }
     // Proposal mean U′ of this batch (dashed).
-    if (it.mean && it.mean.length >= tl && (side.inspecting || scene.showMean)) {
+    if (it.mean && it.mean.length >= tl && side.inspecting) {
       ctx.setLineDash([4 / s, 3 / s]);
       ctx.lineWidth = 1.6 / s;
       ctx.strokeStyle = '#ffffff';
@@ -361,7 +408,8 @@ export class SceneRenderer {
   }
 
   /** One polyline of T points (x at arr[at + t·tl], y next to it), skipping every point within
-   *  √min2 (world units) of the last point drawn; the last point is always drawn. */
+   *  √min2 (world units) of the last point drawn; the last point is always drawn.
+   *  @param {Float32Array} arr @param {number} at @param {number} tl @param {number} T @param {number} min2 */
   thinLine(arr, at, tl, T, min2) {
     const ctx = this.ctx;
     let px = arr[at], py = arr[at + 1];
@@ -373,6 +421,7 @@ export class SceneRenderer {
     }
   }
 
+  /** @param {Float32Array} arr @param {number} tl @param {number} cars */
   polylines(arr, tl, cars) {
     const ctx = this.ctx, T = arr.length / tl;
     ctx.beginPath();
@@ -384,20 +433,25 @@ export class SceneRenderer {
   }
 
   /** The ±1σ band of a batch around its proposal mean: per car the closed outline of a strip of
-   *  half-width side.band[t·cars + c] (m) along the mean trace (world coordinates). */
+   *  half-width side.band[t·cars + c] (m) along the mean trace (world coordinates).
+   *  @param {SceneSide} side @returns {{ left: Point[], right: Point[] }[] | null} */
   bandOutline(side) {
-    const it = side.iteration, tl = side.info.trace_len, cars = side.info.cars;
+    const it = side.iteration, tl = side.info.trace_len, cars = side.info.cars, band = side.band;
+    if (!it || !band) return null;
     const m = it.mean, T = m.length / tl;
     if (T < 2) return null;
     const outlines = [];
     for (let c = 0; c < cars; c++) {
-      const left = [], right = [];
+      /** @type {Point[]} */
+      const left = [];
+      /** @type {Point[]} */
+      const right = [];
       for (let t = 0; t < T; t++) {
         const a = Math.max(0, t - 1), b = Math.min(T - 1, t + 1);
         let nx = -(m[b * tl + 2 * c + 1] - m[a * tl + 2 * c + 1]), ny = m[b * tl + 2 * c] - m[a * tl + 2 * c];
         const len = Math.hypot(nx, ny) || 1;
         nx /= len; ny /= len;
-        const r = side.band[t * cars + c], x = m[t * tl + 2 * c], y = m[t * tl + 2 * c + 1];
+        const r = band[t * cars + c], x = m[t * tl + 2 * c], y = m[t * tl + 2 * c + 1];
         left.push([x + r * nx, y + r * ny]); right.push([x - r * nx, y - r * ny]);
       }
       outlines.push({ left, right });
@@ -406,7 +460,8 @@ export class SceneRenderer {
   }
 
   /** Draws a band outline: `edges` false fills it in `color` under the samples; true strokes its
-   *  two edges dashed over them. */
+   *  two edges dashed over them.
+   *  @param {{ left: Point[], right: Point[] }[]} outlines @param {string} color @param {number} s @param {boolean} edges */
   drawBand(outlines, color, s, edges) {
     const ctx = this.ctx;
     ctx.save();
@@ -428,17 +483,18 @@ export class SceneRenderer {
     ctx.restore();
   }
 
-  /** The picked sample (or the plan) drawn on top: white halo, then the side's colour. */
+  /** The picked sample (or the plan) drawn on top: white halo, then the side's colour. @param {SceneSide} side @param {number} s */
   drawPick(side, s) {
-    if (side.pick == null || side.pick === undefined) return;
+    if (side.pick == null) return;
     const tl = side.info.trace_len, cars = side.info.cars, ctx = this.ctx;
-    let arr = null, at = 0;
-    if (side.pick === 'plan') arr = side.planned;
-    else if (side.iteration && side.iteration.kept > side.pick) { arr = side.iteration.traces; at = side.pick * (arr.length / side.iteration.kept); }
+    let arr = null, at = 0, T = 0;
+    if (side.pick === 'plan') { arr = side.planned; T = arr.length / tl; }
+    else if (side.iteration && side.iteration.kept > side.pick) {
+      arr = side.iteration.traces; at = side.pick * (arr.length / side.iteration.kept); T = arr.length / side.iteration.kept / tl;
+    }
     if (!arr || !arr.length) return;
-    const T = side.pick === 'plan' ? arr.length / tl : arr.length / side.iteration.kept / tl;
     ctx.lineCap = 'round'; ctx.lineJoin = 'round';
-    for (const [color, width] of [['#000000', 9], ['#ffffff', 6], [side.pick === 'plan' ? side.color : '#ff4fd8', 3]]) {
+    for (const [color, width] of /** @type {[string, number][]} */ ([['#000000', 9], ['#ffffff', 6], [side.pick === 'plan' ? side.color : '#ff4fd8', 3]])) {
       ctx.strokeStyle = color; ctx.lineWidth = width / s;
       ctx.beginPath();
       for (let c = 0; c < cars; c++) {
@@ -449,6 +505,7 @@ export class SceneRenderer {
     }
   }
 
+  /** @param {SceneSide} side @param {number} s */
   drawPlanCar(side, s) {
     const p = side.planned;
     if (!p || !p.length) return;
@@ -462,6 +519,7 @@ export class SceneRenderer {
     this.polylines(p, tl, cars);
   }
 
+  /** @param {SceneSide} side @param {TrackView} v */
   drawCars(side, v) {
     const st = side.state, L = side.info.car_state_len;
     if (!st) return;
@@ -498,22 +556,26 @@ export class SceneRenderer {
   /** Every batch of one side's inspected step in a grid of panels, as the paper's Fig. 1: one
    *  viewport for all panels (the union of every batch's samples), samples coloured by weight
    *  rank, the elites / resampled samples bold, the proposal mean dashed white, the plan bold in
-   *  the final panel. `m`: { side (a scene side), iterations, shown (index or null), step }. */
+   *  the final panel; the track's panels (x, y of every car) or the hill's (x over the horizon).
+   *  @param {Multiples} m @param {Scene} scene */
   drawMultiples(m, scene) {
     const ctx = this.ctx;
     const side = m.side, its = m.iterations, n = its.length;
-    const car = side.info.env !== 'mountain-car';
+    const onTrack = scene.world.view === 'track';
     const W = this.w, H = this.h, head = 40, gap = 6;
-    // The key: the rank ramp and what each line style means, on one line or (narrow) two.
-    const selName = side.info.method === 'pmc' ? 'resampled' : 'elites';
-    const legend = car ? `bold: ${selName} · white dashed: mean U′ · grey: ℓ − 1’s · band: ±1σ` : `bold: ${selName} · dashed: proposal mean U′ · outlined: slider’s ℓ`;
+    // The key: the rank ramp and what each line style means, on one line or (narrow) two; bold
+    // is what the method's AIS step chose.
+    const chosen = chosenNoun(side.info.method);
+    const bold = chosen ? `bold: ${chosen} · ` : '';
+    const legend = onTrack ? `${bold}white dashed: mean U′ · grey: ℓ − 1’s · band: ±1σ` : `${bold}dashed: proposal mean U′ · outlined: slider’s ℓ`;
     ctx.font = `10px ${FONT}`;
     const legendBelow = ctx.measureText(legend).width > W - 270;
     const foot = legendBelow ? 40 : 26;
-    // World box of everything drawn (car: x, y of every car; MountainCar: x over t).
+    // World box of everything drawn (track: x, y of every car; hill: x over t).
     let minx = Infinity, maxx = -Infinity, miny = Infinity, maxy = -Infinity;
+    /** @param {number} x @param {number} y */
     const add = (x, y) => { if (Number.isFinite(x) && Number.isFinite(y)) { minx = Math.min(minx, x); maxx = Math.max(maxx, x); miny = Math.min(miny, y); maxy = Math.max(maxy, y); } };
-    if (car) {
+    if (onTrack) {
       for (const it of its) {
         for (let i = 0; i + 1 < it.traces.length; i += 2) add(it.traces[i], it.traces[i + 1]);
         for (let i = 0; i + 1 < it.mean.length; i += 2) add(it.mean[i], it.mean[i + 1]);
@@ -529,7 +591,7 @@ export class SceneRenderer {
     // Each panel's label: ℓ, then its facts (ESS, elites, the band's spread, the mean's move).
     const labels = its.map((it, i) => {
       const parts = [`ESS ${it.ess.toFixed(1)}`];
-      if (it.selected > 0 && !it.final) parts.push(`${it.selected} ${side.info.method === 'pmc' ? 'resampled' : 'elites'}`);
+      if (it.selected > 0 && !it.final && chosen) parts.push(`${it.selected} ${chosen}`);
       const ch = m.changes && m.changes[i];
       if (ch) parts.push(`±1σ ${ch.band.toFixed(1)} m`);
       if (ch && ch.move != null) parts.push(`moved ${ch.move.toFixed(2)} m`);
@@ -538,50 +600,51 @@ export class SceneRenderer {
     // The grid (columns × rows) that gives the panels the largest common scale, for a label of
     // `label` px.
     const gw = W - 2 * gap, gh = H - head - foot - gap;
+    /** @param {number} label */
     const grid = (label) => {
-      let best = null;
+      let best = { cols: 1, rows: n, pw: gw, ph: gh, s: -Infinity };
       for (let cols = 1; cols <= n; cols++) {
         const rows = Math.ceil(n / cols);
         const pw = (gw - (cols - 1) * gap) / cols, ph = (gh - (rows - 1) * gap) / rows;
-        const s = car ? Math.min(pw / spanX, (ph - label) / spanY) : Math.min(pw, ph - label);
-        if (!best || s > best.s) best = { cols, rows, pw, ph, s };
+        const s = onTrack ? Math.min(pw / spanX, (ph - label) / spanY) : Math.min(pw, ph - label);
+        if (s > best.s) best = { cols, rows, pw, ph, s };
       }
       return best;
     };
     // The facts packed into as many lines as the panel's width needs (never cut mid-fact).
     ctx.font = `10.5px ${FONT}`;
-    const pack = (width) => labels.map((parts) => parts.reduce((lines, p) => {
+    /** @param {number} width */
+    const pack = (width) => labels.map((parts) => parts.reduce((/** @type {string[]} */ lines, p) => {
       const last = lines[lines.length - 1];
       if (last && ctx.measureText(`${last} · ${p}`).width <= width) lines[lines.length - 1] = `${last} · ${p}`;
       else lines.push(p);
       return lines;
     }, []));
-    const height = (packed) => 19 + 13 * Math.max(1, ...packed.map((l) => l.length));
+    const height = (/** @type {string[][]} */ packed) => 19 + 13 * Math.max(1, ...packed.map((l) => l.length));
     let best = grid(32), packed = pack(best.pw - 12);
     const LABEL = height(packed);
     if (LABEL > 32) { best = grid(LABEL); packed = pack(best.pw - 12); }
     const { cols, pw, ph } = best;
-    const tl = side.info.trace_len;
     its.forEach((it, i) => {
       const x0 = gap + (i % cols) * (pw + gap), y0 = head + Math.floor(i / cols) * (ph + gap);
+      /** @type {SceneSide} */
       const panelSide = { ...side, iteration: it, inspecting: true, faint: true, pick: null,
-        band: m.bands ? m.bands[i] : null, prevMean: car && i > 0 ? its[i - 1].mean : null };
+        band: m.bands ? m.bands[i] : null, prevMean: onTrack && i > 0 ? its[i - 1].mean : null };
       ctx.save();
       ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
       ctx.fillStyle = THEME.panel; ctx.fillRect(x0, y0, pw, ph);
-      if (car) {
+      if (onTrack) {
         const s = best.s;
-        const v = { s, minx, maxy, ox: x0 + (pw - spanX * s) / 2, oy: y0 + LABEL + (ph - LABEL - spanY * s) / 2 };
-        v.X = (x) => v.ox + (x - v.minx) * s; v.Y = (y) => v.oy + (v.maxy - y) * s;
+        const v = worldView(s, minx, maxy, x0 + (pw - spanX * s) / 2, y0 + LABEL + (ph - LABEL - spanY * s) / 2);
         this.drawTrackSurface(v);
         this.setWorld(v);
-        this.drawSamplesCar(panelSide, s, scene);
+        this.drawSamplesCar(panelSide, s);
         if (it.final) this.drawPlanCar(side, s);
         this.setScreen();
         this.drawCars(side, v);
       } else {
-        const X = (x) => x0 + 8 + ((x + 1.2) / 1.8) * (pw - 16);
-        const TY = (t) => y0 + LABEL + 6 + (t / maxy) * (ph - LABEL - 14);
+        const X = (/** @type {number} */ x) => x0 + 8 + ((x + 1.2) / 1.8) * (pw - 16);
+        const TY = (/** @type {number} */ t) => y0 + LABEL + 6 + (t / maxy) * (ph - LABEL - 14);
         const per = it.kept ? it.traces.length / it.kept : 0;
         const highlight = true; // unselected samples faint in every panel, as for the cars
         ctx.setLineDash([4, 4]); ctx.strokeStyle = THEME.good; ctx.lineWidth = 1;
@@ -599,6 +662,7 @@ export class SceneRenderer {
           }
         }
         ctx.globalAlpha = 1;
+        /** @param {Float32Array} arr @param {number} w @param {string} c @param {number[]} dash */
         const line = (arr, w, c, dash) => {
           ctx.setLineDash(dash); ctx.strokeStyle = c; ctx.lineWidth = w; ctx.beginPath();
           for (let t = 0; t < arr.length; t++) (t ? ctx.lineTo(X(arr[t]), TY(t)) : ctx.moveTo(X(arr[0]), TY(0)));
@@ -612,9 +676,9 @@ export class SceneRenderer {
       ctx.fillStyle = 'rgba(13,17,23,0.82)';
       ctx.fillRect(x0, y0, pw, LABEL);
       ctx.font = `700 12px ${FONT}`; ctx.fillStyle = side.color;
-      ctx.fillText(this.fitText(`ℓ = ${i}${it.final ? ' → plan' : ''}`, pw - 12), x0 + 6, y0 + 13);
+      ctx.fillText(fitText(ctx, `ℓ = ${i}${it.final ? ' → plan' : ''}`, pw - 12), x0 + 6, y0 + 13);
       ctx.font = `10.5px ${FONT}`; ctx.fillStyle = THEME.text;
-      packed[i].slice(0, Math.round((LABEL - 19) / 13)).forEach((line, k) => ctx.fillText(this.fitText(line, pw - 12), x0 + 6, y0 + 27 + 13 * k));
+      packed[i].slice(0, Math.round((LABEL - 19) / 13)).forEach((line, k) => ctx.fillText(fitText(ctx, line, pw - 12), x0 + 6, y0 + 27 + 13 * k));
       ctx.restore();
       ctx.strokeStyle = i === m.shown ? THEME.text : THEME.line;
       ctx.lineWidth = i === m.shown ? 2 : 1;
@@ -623,19 +687,20 @@ export class SceneRenderer {
     // Title and key.
     ctx.fillStyle = side.color; ctx.font = `700 13px ${FONT}`;
     const title = `${side.name}  ·  K ${side.info.samples} × L ${side.info.ais_iterations}`;
-    ctx.fillText(this.fitText(title, W - 20), 10, 17);
+    ctx.fillText(fitText(ctx, title, W - 20), 10, 17);
     ctx.fillStyle = THEME.text; ctx.font = `11px ${FONT}`;
-    const sub = `every AIS batch of control step ${m.step}, ${n === 1 ? 'one batch' : `all ${n} in one viewport`}${car ? '' : ' (x over the horizon t ↓)'}`;
-    ctx.fillText(this.fitText(sub, W - 20), 10, 33);
+    const sub = `every AIS batch of control step ${m.step}, ${n === 1 ? 'one batch' : `all ${n} in one viewport`}${onTrack ? '' : ' (x over the horizon t ↓)'}`;
+    ctx.fillText(fitText(ctx, sub, W - 20), 10, 33);
     const fy = H - foot + 8;
-    this.drawRamp(10, fy, Math.min(240, W - 20));
+    drawRamp(ctx, 10, fy, Math.min(240, W - 20));
     ctx.fillStyle = THEME.muted; ctx.font = `10px ${FONT}`;
-    if (legendBelow) ctx.fillText(this.fitText(legend, W - 20), 10, fy + 24);
+    if (legendBelow) ctx.fillText(fitText(ctx, legend, W - 20), 10, fy + 24);
     else { ctx.textAlign = 'right'; ctx.fillText(legend, W - 10, fy + 8); ctx.textAlign = 'left'; }
   }
 
   // --- MountainCar ----------------------------------------------------------------------------
 
+  /** @param {Scene} scene */
   drawMountain(scene) {
     const ctx = this.ctx;
     const W = this.w, H = this.h;
@@ -643,12 +708,12 @@ export class SceneRenderer {
     // The HUD sits over the sky at the top left; on a narrow canvas it takes the full width, so
     // the hill moves down below it.
     const hudLines = this.hudLines(scene);
-    const hudW = Math.min(360, W - 2 * pad - 12), narrow = W * 0.5 < Math.min(hudW, this.hudNeed(scene, hudLines));
+    const hudW = Math.min(360, W - 2 * pad - 12), narrow = W * 0.5 < Math.min(hudW, this.hudNeed(hudLines));
     const off = narrow ? this.hudHeight(hudLines, 1) + 4 : 0;
     const hillH = off + Math.round((H - off) * 0.42);
-    const X = (x) => pad + ((x + 1.2) / 1.8) * (W - 2 * pad);
+    const X = (/** @type {number} */ x) => pad + ((x + 1.2) / 1.8) * (W - 2 * pad);
     const hy0 = off + 30, hy1 = hillH - 10;
-    const Y = (h) => hy1 - ((h + 1.05) / 2.1) * (hy1 - hy0);
+    const Y = (/** @type {number} */ h) => hy1 - ((h + 1.05) / 2.1) * (hy1 - hy0);
     // Hill.
     ctx.beginPath();
     ctx.moveTo(X(-1.2), hy1 + 8);
@@ -701,7 +766,7 @@ export class SceneRenderer {
       ctx.setLineDash([4, 4]); ctx.strokeStyle = THEME.good;
       ctx.beginPath(); ctx.moveTo(gx, y0 + 18); ctx.lineTo(gx, y1); ctx.stroke(); ctx.setLineDash([]);
       const T = side.info.horizon;
-      const TY = (t) => y0 + 22 + (t / Math.max(1, T - 1)) * (y1 - y0 - 28);
+      const TY = (/** @type {number} */ t) => y0 + 22 + (t / Math.max(1, T - 1)) * (y1 - y0 - 28);
       const it = side.iteration;
       if (it && side.showSamples && it.kept > 0) {
         const per = it.traces.length / it.kept;
@@ -716,12 +781,13 @@ export class SceneRenderer {
           ctx.stroke();
         }
         ctx.globalAlpha = 1;
-        if (typeof side.pick === 'number' && side.pick < it.kept) {
+        const pick = side.pick;
+        if (typeof pick === 'number' && pick < it.kept) {
           // The picked sample on top: dark halo, then magenta.
-          for (const [w, c] of [[6, '#000'], [3, '#ff4fd8']]) {
+          for (const [w, c] of /** @type {[number, string][]} */ ([[6, '#000'], [3, '#ff4fd8']])) {
             ctx.strokeStyle = c; ctx.lineWidth = w;
             ctx.beginPath();
-            for (let t = 0; t < per; t++) (t ? ctx.lineTo(X(it.traces[side.pick * per + t]), TY(t)) : ctx.moveTo(X(it.traces[side.pick * per]), TY(0)));
+            for (let t = 0; t < per; t++) (t ? ctx.lineTo(X(it.traces[pick * per + t]), TY(t)) : ctx.moveTo(X(it.traces[pick * per]), TY(0)));
             ctx.stroke();
           }
         }
@@ -736,7 +802,7 @@ export class SceneRenderer {
       this.views[side.id] = { X, Y: null, TY };
       const p = side.planned;
       if (p && p.length) {
-        for (const [w, c] of (side.pick === 'plan' ? [[8, '#fff'], [5, 'rgba(0,0,0,0.7)'], [3, side.color]] : [[5, 'rgba(0,0,0,0.7)'], [3, side.color]])) {
+        for (const [w, c] of /** @type {[number, string][]} */ (side.pick === 'plan' ? [[8, '#fff'], [5, 'rgba(0,0,0,0.7)'], [3, side.color]] : [[5, 'rgba(0,0,0,0.7)'], [3, side.color]])) {
           ctx.strokeStyle = c; ctx.lineWidth = w;
           ctx.beginPath();
           for (let t = 0; t < p.length; t++) (t ? ctx.lineTo(X(p[t]), TY(t)) : ctx.moveTo(X(p[0]), TY(0)));
@@ -749,7 +815,7 @@ export class SceneRenderer {
       const used = ctx.measureText(title).width;
       ctx.fillStyle = THEME.muted; ctx.font = `11px ${FONT}`;
       ctx.textAlign = 'right';
-      ctx.fillText(this.fitText(side.iterLabel || '', W - 2 * pad - used - 30), W - pad - 8, y0 + 14);
+      ctx.fillText(fitText(ctx, side.iterLabel || '', W - 2 * pad - used - 30), W - pad - 8, y0 + 14);
       ctx.textAlign = 'left';
     });
     this.drawHud(scene, pad + 6, 6, narrow ? hudW : Math.min(360, W * 0.5), 0, true);
@@ -757,55 +823,10 @@ export class SceneRenderer {
 
   // --- text -----------------------------------------------------------------------------------
 
-  fitText(text, maxWidth) {
-    const ctx = this.ctx;
-    if (ctx.measureText(text).width <= maxWidth) return text;
-    let t = text;
-    while (t.length > 3 && ctx.measureText(t + '…').width > maxWidth) t = t.slice(0, -1);
-    return t + '…';
-  }
-
-  drawPanelLabel(side, x0, y0, w, h, scene) {
-    const ctx = this.ctx;
-    ctx.fillStyle = 'rgba(13,17,23,0.82)';
-    ctx.fillRect(x0, y0, w, 40);
-    ctx.fillStyle = side.color;
-    ctx.font = `700 13px ${FONT}`;
-    ctx.fillText(this.fitText(`${side.name}  ${side.detail || ''}`, w - 20), x0 + 10, y0 + 17);
-    ctx.fillStyle = THEME.text;
-    ctx.font = `11px ${FONT}`;
-    ctx.fillText(this.fitText(side.iterLabel || '', w - 20), x0 + 10, y0 + 33);
-    // Bottom strip: timing and the colour key.
-    ctx.fillStyle = 'rgba(13,17,23,0.82)';
-    ctx.fillRect(x0, y0 + h - 44, w, 44);
-    ctx.fillStyle = side.busy ? THEME.busy : THEME.text;
-    ctx.font = `11px ${MONO}`;
-    const hudText = side.hudLine || '';
-    const shown = this.fitText(hudText, w - 20);
-    ctx.fillText(shown, x0 + 10, y0 + h - 28);
-    this.hud[side.id] = { x: x0, y: y0, w, h, full: shown === hudText };
-    this.drawRamp(x0 + 10, y0 + h - 16, Math.min(150, w - 20));
-    if (scene.fps != null && side.id === scene.sides[scene.sides.length - 1].id) {
-      ctx.fillStyle = THEME.muted; ctx.textAlign = 'right';
-      ctx.fillText(`${scene.fps.toFixed(0)} fps`, x0 + w - 10, y0 + h - 8);
-      ctx.textAlign = 'left';
-    }
-  }
-
-  drawRamp(x, y, w) {
-    const ctx = this.ctx;
-    const bw = Math.max(40, w - 118);
-    ctx.font = `10px ${FONT}`;
-    ctx.fillStyle = THEME.muted;
-    ctx.fillText('weight rank: low', x, y + 8);
-    const rx = x + ctx.measureText('weight rank: low').width + 6;
-    RDYLGN.forEach((c, i) => { ctx.fillStyle = c; ctx.fillRect(rx + (i * bw) / RDYLGN.length, y, bw / RDYLGN.length + 0.5, 9); });
-    ctx.fillStyle = THEME.muted;
-    ctx.fillText('high', rx + bw + 5, y + 8);
-  }
-
-  /** The HUD's lines: per side its name and its live line, then the time and the thinning note. */
+  /** The HUD's lines: per side its name and its live line, then the time and the thinning note.
+   *  @param {Scene} scene */
   hudLines(scene) {
+    /** @type {HudLine[]} */
     const lines = [];
     for (const side of scene.sides) {
       lines.push({ side: side.id, color: side.color, bold: true, text: side.name + (side.detail ? `  ·  ${side.detail}` : '') });
@@ -816,16 +837,19 @@ export class SceneRenderer {
     return lines;
   }
 
+  /** @param {HudLine} line */
   hudFont(line, k = 1) {
-    const px = (n) => `${(n * k).toFixed(2)}px`;
+    const px = (/** @type {number} */ n) => `${(n * k).toFixed(2)}px`;
     return line.bold ? `700 ${px(12)} ${FONT}` : line.mono ? `${px(11)} ${MONO}` : `${px(11)} ${FONT}`;
   }
 
+  /** @param {HudLine[]} lines @param {number} k */
   hudHeight(lines, k) { return lines.length * 16 * k + 30; }
 
   /** Width the HUD needs to show every side's lines unshortened: the name lines and a template of
-   *  the live line (so it does not change with the numbers), between 240 and 420 px. */
-  hudNeed(scene, lines) {
+   *  the live line (so it does not change with the numbers), between 240 and 420 px.
+   *  @param {HudLine[]} lines */
+  hudNeed(lines) {
     const ctx = this.ctx;
     let widest = 0;
     for (const l of lines) {
@@ -838,7 +862,8 @@ export class SceneRenderer {
   }
 
   /** The HUD box at (x, y), at most w wide; centred in the w × h box unless `compact`. Fonts shrink
-   *  (to 80 %) before text is shortened. Records each side's rectangle in `this.hud`. */
+   *  (to 80 %) before text is shortened. Records each side's rectangle in `this.hud`.
+   *  @param {Scene} scene @param {number} x @param {number} y @param {number} w @param {number} h */
   drawHud(scene, x, y, w, h, compact = false) {
     const ctx = this.ctx;
     const lines = this.hudLines(scene);
@@ -874,6 +899,19 @@ export class SceneRenderer {
         if (text !== (l.text || '')) r.full = false;
       }
     });
-    this.drawRamp(bx + padX, by + boxH - 19, bw - 2 * padX);
+    drawRamp(ctx, bx + padX, by + boxH - 19, bw - 2 * padX);
   }
+}
+
+/** A canvas's 2-D context (every canvas of the page has one). @param {HTMLCanvasElement} canvas */
+function context2d(canvas) {
+  const ctx = canvas.getContext('2d');
+  if (!ctx) throw new Error('this browser gives the canvas no 2-D context');
+  return ctx;
+}
+
+/** The world → CSS px map of a panel at scale `s` whose world corner (minx, maxy) sits at (ox, oy)
+ *  offset as trackView's. @param {number} s @param {number} minx @param {number} maxy @param {number} ox @param {number} oy @returns {TrackView} */
+function worldView(s, minx, maxy, ox, oy) {
+  return { s, minx, maxy, ox, oy, X: (x) => ox + (x - minx) * s, Y: (y) => oy + (maxy - y) * s };
 }

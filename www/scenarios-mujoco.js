@@ -1,3 +1,4 @@
+// @ts-check
 // The MuJoCo scenarios (written by hand: scripts/scenario-texts.mjs makes the measured car and
 // MountainCar ones in scenarios.js). Table II's smallest budget for HalfCheetah-v4 (and, as a
 // replay only, Ant-v4): MPPI 250

@@ -1,3 +1,4 @@
+// @ts-check
 // The guided tour ("Show me"): a few stops, each a scenario preset run to a chosen control step
 // and paused, with what to look at outlined and said in an overlay card (Next / Back /
 // "Explore from here", which leaves the tour and keeps the state; "Resume tour" returns).
@@ -7,8 +8,32 @@
 // in `claims`, and the tour test checks each one is a verbatim part of those texts. The rest of
 // a stop's text says how to read the page, not what it shows.
 
-/** The stops. `targets`: CSS selectors to outline; `view`: the inspector's state on arrival
- *  (`multiples`: the side drawn side by side, or ''). */
+/** @typedef {import('./form.js').Scenario} Scenario */
+/**
+ * A stop. `targets`: CSS selectors to outline; `view`: the inspector's state on arrival
+ * (`multiples`: the side drawn side by side, or '').
+ * @typedef {{ scenario: string, step: number, targets: string[], view: { multiples: string }, title: string, text: string, claims: string[] }} Stop
+ */
+/**
+ * What the tour needs of the race:
+ *  - scenarios: the scenario presets
+ *  - reveal(el): shows the tab that holds `el`
+ *  - at(sc): { same: the race runs `sc` with its start seed, steps: [a, b] control steps taken,
+ *      stopped: both workers paused, inspected: both have the INSPECTION of their current step }
+ *  - open(sc, step): rebuild the race as the scenario at its seed and run it to `step`
+ *  - runTo(step): run the current race on to `step`
+ *  - view({ multiples }): set the inspector (side by side or not; the slider on the final batch)
+ * @typedef {{ scenarios: Scenario[], reveal?: (el: Element) => void,
+ *   at: (sc: Scenario) => { same: boolean, steps: number[], stopped: boolean, inspected: boolean },
+ *   open: (sc: Scenario, step: number) => void, runTo: (step: number) => void, view: (v?: { multiples?: string }) => void }} TourHooks
+ */
+/**
+ * The tour's elements.
+ * @typedef {{ button: HTMLButtonElement, card: HTMLElement, count: HTMLElement, title: HTMLElement, text: HTMLElement,
+ *   status: HTMLElement, back: HTMLButtonElement, next: HTMLButtonElement, explore: HTMLButtonElement, rings: HTMLElement }} TourEls
+ */
+
+/** The stops. @type {Stop[]} */
 export const STOPS = [
   {
     scenario: 'cars4-750', step: 30, targets: ['.canvas-wrap'], view: { multiples: '' },
@@ -57,16 +82,8 @@ export const STOPS = [
   },
 ];
 
-/**
- * hooks:
- *  - scenarios: the SCENARIOS list
- *  - at(sc): { same: the race runs `sc` with its start seed, steps: [a, b] control steps taken,
- *      stopped: both workers paused, inspected: both have the INSPECTION of their current step }
- *  - open(sc, step): rebuild the race as the scenario at its seed and run it to `step`
- *  - runTo(step): run the current race on to `step`
- *  - view({ multiples }): set the inspector (side by side or not; the slider on the final batch)
- */
 export class Tour {
+  /** @param {TourEls} els @param {TourHooks} hooks */
   constructor(els, hooks) {
     this.els = els;
     this.hooks = hooks;
@@ -74,8 +91,10 @@ export class Tour {
     this.active = false;   // the card is shown
     this.started = false;  // a tour was started and not finished (Resume offered)
     this.arrived = false;
+    /** @type {HTMLElement[]} */
     this.rings = [];
-    this.timer = null;
+    /** @type {ReturnType<typeof setInterval>|undefined} */
+    this.timer = undefined;
     this.following = false; // a requestAnimationFrame loop keeps placing the rings
     els.button.onclick = () => (this.active ? null : this.started ? this.resume() : this.start());
     els.back.onclick = () => this.go(this.index - 1);
@@ -89,6 +108,7 @@ export class Tour {
 
   resume() { this.go(this.index); }
 
+  /** @param {number} i */
   go(i) {
     if (i < 0 || i >= STOPS.length) return;
     this.index = i;
@@ -96,7 +116,7 @@ export class Tour {
     this.started = true;
     this.arrived = false;
     const stop = STOPS[i];
-    const sc = this.hooks.scenarios.find((x) => x.id === stop.scenario);
+    const sc = this.scenarioOf(stop);
     const now = this.hooks.at(sc);
     this.hooks.view({ multiples: '' });
     if (!now.same || Math.max(...now.steps) > stop.step) this.hooks.open(sc, stop.step);
@@ -117,14 +137,20 @@ export class Tour {
     if (!this.active) return;
     const stop = STOPS[this.index];
     if (!this.arrived) {
-      const sc = this.hooks.scenarios.find((x) => x.id === stop.scenario);
-      const now = this.hooks.at(sc);
+      const now = this.hooks.at(this.scenarioOf(stop));
       if (now.same && now.steps.every((s) => s === stop.step) && now.stopped && now.inspected) {
         this.arrived = true;
         this.hooks.view(stop.view);
         this.render();
       }
     }
+  }
+
+  /** The scenario a stop runs. @param {Stop} stop */
+  scenarioOf(stop) {
+    const sc = this.hooks.scenarios.find((x) => x.id === stop.scenario);
+    if (!sc) throw new Error(`the tour's stop '${stop.title}' names no scenario of the page (${stop.scenario})`);
+    return sc;
   }
 
   /** Leaves the tour; the race, its step and the inspector stay as they are. */
@@ -176,9 +202,9 @@ export class Tour {
   }
 
   /** Brings what the stop outlines into view (a phone stacks the panels below the race): all of
-   *  it, with room above for the card when that fits, else its top. */
+   *  it, with room above for the card when that fits, else its top. @param {Stop} stop */
   scrollToTargets(stop) {
-    const els = stop.targets.map((sel) => document.querySelector(sel)).filter(Boolean);
+    const els = /** @type {Element[]} */ (stop.targets.map((sel) => document.querySelector(sel)).filter(Boolean));
     // A target in a tab not shown (the laptop's Numbers) is shown first.
     for (const el of els) if (!el.getClientRects().length && this.hooks.reveal) this.hooks.reveal(el);
     const rs = els.map((el) => el.getBoundingClientRect());
@@ -194,9 +220,10 @@ export class Tour {
   /** Outlines the targets and puts the card in the first corner of the window that covers none. */
   place() {
     if (!this.active) return;
+    /** @type {DOMRect[]} */
     const rects = [];
     for (const ring of this.rings) {
-      const el = document.querySelector(ring.dataset.target);
+      const el = ring.dataset.target ? document.querySelector(ring.dataset.target) : null;
       const r = el ? el.getBoundingClientRect() : null;
       ring.hidden = !r || r.width === 0;
       if (!r) continue;
@@ -204,15 +231,16 @@ export class Tour {
       rects.push(r);
     }
     const card = this.els.card, W = window.innerWidth, H = window.innerHeight, m = 12, gap = 10;
-    const hits = (x, y, w, h) => rects.some((r) => x < r.right && x + w > r.left && y < r.bottom && y + h > r.top);
+    const hits = (/** @type {number} */ x, /** @type {number} */ y, /** @type {number} */ w, /** @type {number} */ h) => rects.some((r) => x < r.right && x + w > r.left && y < r.bottom && y + h > r.top);
     const u = rects.length ? {
       left: Math.min(...rects.map((r) => r.left)), right: Math.max(...rects.map((r) => r.right)),
       top: Math.min(...rects.map((r) => r.top)), bottom: Math.max(...rects.map((r) => r.bottom)),
     } : null;
-    const clampY = (y, h) => Math.max(m, Math.min(H - h - m, y));
-    const clampX = (x, w) => Math.max(m, Math.min(W - w - m, x));
+    const clampY = (/** @type {number} */ y, /** @type {number} */ h) => Math.max(m, Math.min(H - h - m, y));
+    const clampX = (/** @type {number} */ x, /** @type {number} */ w) => Math.max(m, Math.min(W - w - m, x));
     // Candidates: beside the outlined area (left, right), below it, above it, then the corners.
     const full = Math.min(360, W - 2 * m);
+    /** @type {[number, number|null, number][]} */
     const cands = [];
     if (u) {
       const wl = Math.min(360, u.left - gap - m - 4), wr = Math.min(360, W - u.right - gap - m - 4);
@@ -221,11 +249,12 @@ export class Tour {
       cands.push([u.left, u.bottom + gap + 4, full], [u.left, null, full]);
     }
     cands.push([m, H, full], [W, H, full], [W, m + 60, full], [m, m + 60, full]);
+    /** @type {number[]|null} */
     let pick = null;
     for (const [x0, y0, w] of cands) {
       card.style.width = `${w}px`;
       const h = card.offsetHeight || 180;
-      const y = y0 == null ? u.top - gap - 4 - h : y0;
+      const y = y0 == null ? (u ? u.top : 0) - gap - 4 - h : y0;
       const x = clampX(x0, w), yy = clampY(y, h);
       if (!hits(x, yy, w, h)) { pick = [x, yy, w]; break; }
     }

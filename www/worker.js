@@ -1,27 +1,42 @@
+// @ts-check
 // One controller's module worker: owns the wasm Controller (environment + planner), steps it
 // at the requested pace and posts frames as transferred typed arrays. Protocol: protocol.js.
-import init, { Controller, take_panic, trigger_panic_for_test } from './pkg/mpopi.js';
-import { ToWorker, FromWorker, CONTROL_PERIOD_S, DEFAULT_TRACE_CAP, transferables } from './protocol.js';
+import init, * as wasm from './pkg/mpopi.js';
+import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, transferables } from './protocol.js';
+import { installCore, world } from './core.js';
+import { errorText } from './format.js';
+
+/** @typedef {import('./protocol.js').SideId} SideId */
+/** @typedef {import('./protocol.js').ToWorkerMessage} ToWorkerMessage */
+/** @typedef {import('./protocol.js').FromWorkerBody} FromWorkerBody */
+/** @typedef {import('./protocol.js').FrameBody} FrameBody */
+/** @typedef {import('./protocol.js').ControllerApi} ControllerApi */
+/** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
+/** @typedef {import('./protocol.js').Iteration} Iteration */
+/** @typedef {import('./mujoco-worker.js').MujocoExtras} MujocoExtras */
 
 // The module uses 128-bit wasm SIMD (every current browser has it); an engine without it cannot
 // compile the module, and the page then shows this message instead of a race.
-const ready = init().catch((e) => {
+const ready = init().then(() => installCore(wasm)).catch((e) => {
   throw new Error(`this browser cannot run the planner: its WebAssembly needs 128-bit SIMD `
-    + `(Chrome/Edge 91+, Firefox 89+, Safari 16.4+, node 16.4+). ${e && e.message ? e.message : e}`);
+    + `(Chrome/Edge 91+, Firefox 89+, Safari 16.4+, node 16.4+). ${errorText(e)}`);
 });
 
-let id = '?';
+/** @type {SideId} */
+let id = 'a';
 let epoch = 0;        // of the last INIT, echoed in every message (frames of a replaced controller are dropped)
 let seq = 0;          // of the last RUN/PAUSE/STEP, echoed in STATE (stale STATEs are dropped)
-let ctl = null;       // the wasm Controller
+/** @type {ControllerApi|null} the wasm Controller, or a MuJoCo replay */
+let ctl = null;
 let dead = false;     // the module panicked: refuse everything
 let running = false;
 let speed = 1;
 let limit = Infinity;
 let until = Infinity;
 let cap = DEFAULT_TRACE_CAP;
-let periodS = CONTROL_PERIOD_S; // real-time pace: seconds per control step (MuJoCo: 0.05)
-let mujoco = null;    // a MuJoCo scenario's extras (mujoco-worker.js, loaded only then), or null
+let paceS = 0.1;      // real-time pace: wall seconds per control step at speed 1 (INIT's pace_s)
+/** @type {MujocoExtras|null} a MuJoCo scenario's extras (mujoco-worker.js, loaded only then) */
+let mujoco = null;
 let nextAt = 0;
 let scheduled = false;
 
@@ -29,6 +44,7 @@ let scheduled = false;
 // thread are handled between two steps.
 const channel = new MessageChannel();
 channel.port1.onmessage = () => { scheduled = false; tick(); };
+/** @param {number} delayMs */
 function schedule(delayMs) {
   if (scheduled) return;
   scheduled = true;
@@ -36,17 +52,19 @@ function schedule(delayMs) {
   else channel.port2.postMessage(0);
 }
 
-function post(msg, transfer = []) { self.postMessage({ id, epoch, ...msg }, transfer); }
+/** @param {FromWorkerBody} msg @param {Transferable[]} transfer */
+function post(msg, transfer = []) { self.postMessage({ id, epoch, ...msg }, { transfer }); }
 
+/** @param {unknown} e */
 function fail(e, extra = {}) {
   if (e instanceof WebAssembly.RuntimeError) {
     let message = null;
-    try { message = take_panic(); } catch { /* the instance is gone */ }
+    try { message = wasm.take_panic(); } catch { /* the instance is gone */ }
     dead = true;
     running = false;
     post({ type: FromWorker.ERROR, fatal: true, message: `the planner crashed (wasm panic): ${message || e.message}` });
   } else {
-    post({ type: FromWorker.ERROR, fatal: false, message: e && e.message ? e.message : String(e), ...extra });
+    post({ type: FromWorker.ERROR, fatal: false, message: errorText(e), ...extra });
   }
 }
 
@@ -54,30 +72,34 @@ function sendState() {
   post({ type: FromWorker.STATE, seq, running, done: ctl ? ctl.done() : false, steps: ctl ? ctl.steps() : 0 });
 }
 
-function frame(msPerStep) {
+/** @param {ControllerApi} c @param {number} msPerStep */
+function frame(c, msPerStep) {
   const t0 = performance.now();
-  const n = ctl.iterations();
+  const n = c.iterations();
+  /** @type {FrameBody} */
   const msg = {
     type: FromWorker.FRAME,
-    step: ctl.steps(),
-    digest: ctl.digest(),
-    stats: ctl.stats(),
-    state: ctl.state(),
-    planned: ctl.planned(),
-    iteration: n > 0 ? ctl.iteration(n - 1, cap) : null,
+    step: c.steps(),
+    digest: c.digest(),
+    stats: c.stats(),
+    state: c.state(),
+    planned: c.planned(),
+    iteration: n > 0 ? /** @type {Iteration} */ (c.iteration(n - 1, cap)) : null,
     msPerStep,
+    msFrame: 0,
   };
   if (mujoco) msg.bodies = mujoco.bodies(msg.state);
   msg.msFrame = performance.now() - t0;
-  post(msg, mujoco ? [...transferables(msg), msg.bodies.buffer] : transferables(msg));
+  post(msg, transferables(msg));
 }
 
-function stepOnce() {
-  post({ type: FromWorker.PLANNING, step: ctl.steps() + 1 });
+/** @param {ControllerApi} c */
+function stepOnce(c) {
+  post({ type: FromWorker.PLANNING, step: c.steps() + 1 });
   const t0 = performance.now();
-  ctl.step();
-  if (ctl.settings_changed()) post({ type: FromWorker.INFO, info: ctl.info() });
-  frame(performance.now() - t0);
+  c.step();
+  if (c.settings_changed()) post({ type: FromWorker.INFO, info: c.info() });
+  frame(c, performance.now() - t0);
 }
 
 function tick() {
@@ -95,11 +117,11 @@ function tick() {
     return;
   }
   try {
-    stepOnce();
+    stepOnce(ctl);
     if (Number.isFinite(speed)) {
       // Keep to the ideal timeline (so timer slop and one slow step are caught up), but never
       // build up more than two periods of debt.
-      const period = (1000 * periodS) / speed;
+      const period = (1000 * paceS) / speed;
       nextAt = Math.max(nextAt + period, performance.now() - 2 * period);
     }
   } catch (e) {
@@ -113,38 +135,38 @@ function tick() {
 
 // One message at a time, in order (INIT of a MuJoCo scenario awaits the simulator's loading).
 let queue = Promise.resolve();
-self.onmessage = (event) => { queue = queue.then(() => handle(event.data)); };
+self.onmessage = (/** @type {MessageEvent<ToWorkerMessage>} */ event) => { queue = queue.then(() => handle(event.data)); };
 
+/** @param {ToWorkerMessage} msg */
 async function handle(msg) {
   await ready;
   if (dead) return; // the page was told once (ERROR fatal) and replaces this worker at Reset
   try {
     switch (msg.type) {
       case ToWorker.INIT: {
-        id = msg.id || id;
-        epoch = msg.epoch ?? epoch;
+        id = msg.id;
+        epoch = msg.epoch;
+        paceS = msg.pace_s;
         running = false;
         if (ctl) { ctl.free(); ctl = null; }
         mujoco = null;
-        const { env } = msg.config || {};
-        if (env === 'half-cheetah' || env === 'ant') {
+        if (world(msg.config.env).needs_mujoco) {
           mujoco = await (await import('./mujoco-worker.js')).makeMujocoController(msg.config);
           ctl = mujoco.ctl;
         } else {
-          ctl = new Controller(msg.config);
+          ctl = new wasm.Controller(msg.config);
         }
-        const info = mujoco ? mujoco.info(ctl.info()) : ctl.info();
-        periodS = mujoco ? info.control_period_s : CONTROL_PERIOD_S;
-        post({ type: FromWorker.READY, info });
-        frame(0);
+        const info = /** @type {ControllerInfo} */ (ctl.info());
+        post({ type: FromWorker.READY, info: mujoco ? mujoco.info(info) : info });
+        frame(ctl, 0);
         break;
       }
       case ToWorker.RUN:
-        seq = msg.seq ?? seq;
+        seq = msg.seq;
         if (!ctl) break;
-        speed = msg.speed ?? 1;
-        limit = msg.limit ?? Infinity;
-        until = msg.until ?? Infinity;
+        speed = msg.speed;
+        limit = msg.limit;
+        until = msg.until;
         if (!running) {
           running = true;
           nextAt = 0;
@@ -153,39 +175,41 @@ async function handle(msg) {
         schedule(0);
         break;
       case ToWorker.PAUSE:
-        seq = msg.seq ?? seq;
+        seq = msg.seq;
         running = false;
         sendState();
         break;
       case ToWorker.STEP:
-        seq = msg.seq ?? seq;
+        seq = msg.seq;
         running = false;
-        if (ctl && !ctl.done()) stepOnce();
+        if (ctl && !ctl.done()) stepOnce(ctl);
         sendState();
         break;
       case ToWorker.LIMIT:
-        limit = msg.limit ?? Infinity;
+        limit = msg.limit;
         if (running) schedule(0);
         break;
       case ToWorker.SPEED:
-        speed = msg.speed ?? 1;
+        speed = msg.speed;
         nextAt = 0;
         break;
       case ToWorker.SET:
-        if (msg.cap != null) cap = Math.max(1, msg.cap | 0);
+        cap = Math.max(1, msg.cap | 0);
         break;
       case ToWorker.INSPECT: {
         if (!ctl || ctl.iterations() === 0) {
           post({ type: FromWorker.INSPECTION, step: ctl ? ctl.steps() : 0, iterations: [] });
           break;
         }
-        const out = { type: FromWorker.INSPECTION, step: ctl.steps(), iterations: ctl.inspect(msg.cap ?? cap), planTerms: ctl.plan_terms() };
+        /** @type {FromWorkerBody} */
+        const out = { type: FromWorker.INSPECTION, step: ctl.steps(), iterations: ctl.inspect(msg.cap), planTerms: ctl.plan_terms() };
         post(out, transferables(out));
         break;
       }
       case ToWorker.REPLAN: {
         if (!ctl) break;
-        const out = { type: FromWorker.REPLANNED, step: ctl.steps(), result: ctl.replan(msg.planner, msg.cap ?? cap) };
+        /** @type {FromWorkerBody} */
+        const out = { type: FromWorker.REPLANNED, step: ctl.steps(), result: /** @type {import('./protocol.js').Replan} */ (ctl.replan(msg.planner, msg.cap)) };
         post(out, transferables(out));
         break;
       }
@@ -197,10 +221,10 @@ async function handle(msg) {
         if (ctl) ctl.disturb(msg.step, msg.value);
         break;
       case ToWorker.PANIC:
-        trigger_panic_for_test(msg.message || 'test panic');
+        wasm.trigger_panic_for_test(msg.message);
         break;
       default:
-        post({ type: FromWorker.ERROR, fatal: false, message: `unknown message type '${msg.type}'` });
+        post({ type: FromWorker.ERROR, fatal: false, message: `unknown message type '${/** @type {{ type: string }} */ (msg).type}'` });
     }
   } catch (e) {
     fail(e);

@@ -78,11 +78,13 @@ test('the inspector shows one sample’s cost terms, as the core recorded them',
   // An independent controller in the page, built from the same configuration and stepped as
   // far: its inspection holds the same sample with the same terms.
   const mine = await page.evaluate(async ({ j }) => {
+    // The page's own modules (the core is installed by its start): the link's race, side A's config.
     const wasm = await import('./pkg/mpopi.js');
     await wasm.default();
-    const ui = await import('./ui.js');
-    const form = ui.formFromQuery(wasm, location.search);
-    const ctl = new wasm.Controller(ui.configOf(form, 'a', { race: true }));
+    const { readLink } = await import('./state.js');
+    const { configOf } = await import('./form.js');
+    const form = readLink(location.search).form;
+    const ctl = new wasm.Controller(configOf(form, 'a', { race: true }));
     for (let i = 0; i < 6; i++) ctl.step();
     const it = ctl.inspect(500)[0];
     const names = ctl.info().cost_terms;

@@ -1,0 +1,137 @@
+// @ts-check
+// What every canvas of the page shares (the scene of render.js and mujoco-view.js, the charts,
+// the experiment plot): the colours, the weight-rank palette, the fonts, fitted text, the rank
+// ramp, a panel's label, and the types of the scene the page hands the renderers.
+
+/** @typedef {import('./protocol.js').SideId} SideId */
+/** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
+/** @typedef {import('./protocol.js').Iteration} Iteration */
+/** @typedef {import('./core.js').WorldInfo} WorldInfo */
+/** @typedef {import('./inspect.js').Adaptation} Adaptation */
+
+export const THEME = {
+  bg: '#0d1117', panel: '#161b22', line: '#30363d', text: '#e6edf3', muted: '#8b949e',
+  grass: '#0f1a14', asphalt: '#262c36', edge: '#9aa4b2', centre: '#3d4654',
+  a: '#ff9f43', b: '#4ea8ff', bad: '#ff6b6b', good: '#56d364', busy: '#f2cc60',
+};
+
+// ColorBrewer RdYlGn (9 classes): index 0 = red (low weight) … 8 = green (high weight).
+export const RDYLGN = ['#d73027', '#f46d43', '#fdae61', '#fee08b', '#ffffbf', '#d9ef8b', '#a6d96a', '#66bd63', '#1a9850'];
+
+/** Palette index of a rank fraction (0 = best/highest weight … 1 = worst). @param {number} rank */
+export function rankBucket(rank) {
+  return Math.max(0, Math.min(RDYLGN.length - 1, Math.round((1 - rank) * (RDYLGN.length - 1))));
+}
+
+export const FONT = '"Inter", "Segoe UI", system-ui, -apple-system, "Helvetica Neue", Arial, sans-serif';
+export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaVu Sans Mono", monospace';
+
+/**
+ * One side as the scene draws it: a race side, or the one-state comparison's twin.
+ * @typedef {object} SceneSide
+ * @property {string} id              the draw key: 'a', 'b', or the twin's `${twinOf}2`
+ * @property {SideId|null} twinOf     the twin: the side whose paused state the other side's
+ *   method re-planned from (drawn in the other side's colour); null for a race side
+ * @property {string} color
+ * @property {ControllerInfo} info
+ * @property {WorldInfo} world
+ * @property {Float32Array} state
+ * @property {Float32Array} planned
+ * @property {Float32Array} [bodies]
+ * @property {Iteration|null} iteration
+ * @property {boolean} inspecting     the iteration comes from a paused step's INSPECTION
+ * @property {boolean} showSamples
+ * @property {Float32Array|null} band       the ±1σ band (inspect.js spread), track only
+ * @property {Float32Array|null} prevMean   the previous batch's proposal mean, track only
+ * @property {number|'plan'|null} pick      the picked sample (index among the kept) or the plan
+ * @property {string} name
+ * @property {string} detail
+ * @property {string} hudLine
+ * @property {boolean} busy
+ * @property {string} iterLabel
+ * @property {string|null} error
+ * @property {boolean} snapCamera
+ * @property {boolean} [faint]        small multiples: every panel draws its unselected samples alike
+ */
+
+/**
+ * Every AIS iteration of one side, drawn side by side (the paper's Fig. 1).
+ * @typedef {{ side: SceneSide, iterations: Iteration[], shown: number, step: number,
+ *   bands: (Float32Array|null)[]|null, changes: (Adaptation|null)[]|null }} Multiples
+ */
+
+/**
+ * What the page hands the renderer each frame.
+ * @typedef {object} Scene
+ * @property {WorldInfo} world
+ * @property {'track'|'closeup'} camera   the whole track, or one close-up per side
+ * @property {SceneSide[]} sides
+ * @property {number} fps
+ * @property {string} footLine
+ * @property {string|null} thinNote
+ * @property {Multiples|null} multiples
+ */
+
+/** Where a side's HUD lines were drawn (CSS px); `full`: not shortened. @typedef {{ x: number, y: number, w: number, h: number, full: boolean }} HudRect */
+
+/**
+ * A canvas the scene is drawn on (render.js's SceneRenderer).
+ * @typedef {object} Surface
+ * @property {CanvasRenderingContext2D} ctx
+ * @property {number} w   CSS px
+ * @property {number} h
+ * @property {Record<string, HudRect>} hud
+ * @property {() => void} setScreen
+ */
+
+/** `text`, shortened with an ellipsis to fit `maxWidth` px in the current font. @param {CanvasRenderingContext2D} ctx @param {string} text @param {number} maxWidth */
+export function fitText(ctx, text, maxWidth) {
+  if (ctx.measureText(text).width <= maxWidth) return text;
+  let t = text;
+  while (t.length > 3 && ctx.measureText(t + '…').width > maxWidth) t = t.slice(0, -1);
+  return t + '…';
+}
+
+/** The weight-rank key: "weight rank: low ▮▮▮ high", `w` px wide at (x, y). @param {CanvasRenderingContext2D} ctx @param {number} x @param {number} y @param {number} w */
+export function drawRamp(ctx, x, y, w) {
+  const bw = Math.max(40, w - 118);
+  ctx.font = `10px ${FONT}`;
+  ctx.fillStyle = THEME.muted;
+  ctx.fillText('weight rank: low', x, y + 8);
+  const rx = x + ctx.measureText('weight rank: low').width + 6;
+  RDYLGN.forEach((c, i) => { ctx.fillStyle = c; ctx.fillRect(rx + (i * bw) / RDYLGN.length, y, bw / RDYLGN.length + 0.5, 9); });
+  ctx.fillStyle = THEME.muted;
+  ctx.fillText('high', rx + bw + 5, y + 8);
+}
+
+/**
+ * A panel's label (name, detail, iteration line) on top and its strip (HUD line, rank key, fps)
+ * at the bottom; returns where the HUD line went.
+ * @param {CanvasRenderingContext2D} ctx @param {SceneSide} side @param {number} x0 @param {number} y0
+ * @param {number} w @param {number} h @param {Scene} scene @returns {HudRect}
+ */
+export function drawPanelLabel(ctx, side, x0, y0, w, h, scene) {
+  ctx.fillStyle = 'rgba(13,17,23,0.82)';
+  ctx.fillRect(x0, y0, w, 40);
+  ctx.fillStyle = side.color;
+  ctx.font = `700 13px ${FONT}`;
+  ctx.fillText(fitText(ctx, `${side.name}  ${side.detail || ''}`, w - 20), x0 + 10, y0 + 17);
+  ctx.fillStyle = THEME.text;
+  ctx.font = `11px ${FONT}`;
+  ctx.fillText(fitText(ctx, side.iterLabel || '', w - 20), x0 + 10, y0 + 33);
+  // Bottom strip: timing and the colour key.
+  ctx.fillStyle = 'rgba(13,17,23,0.82)';
+  ctx.fillRect(x0, y0 + h - 44, w, 44);
+  ctx.fillStyle = side.busy ? THEME.busy : THEME.text;
+  ctx.font = `11px ${MONO}`;
+  const hudText = side.hudLine || '';
+  const shown = fitText(ctx, hudText, w - 20);
+  ctx.fillText(shown, x0 + 10, y0 + h - 28);
+  drawRamp(ctx, x0 + 10, y0 + h - 16, Math.min(150, w - 20));
+  if (scene.fps != null && side.id === scene.sides[scene.sides.length - 1].id) {
+    ctx.fillStyle = THEME.muted; ctx.textAlign = 'right';
+    ctx.fillText(`${scene.fps.toFixed(0)} fps`, x0 + w - 10, y0 + h - 8);
+    ctx.textAlign = 'left';
+  }
+  return { x: x0, y: y0, w, h, full: shown === hudText };
+}

@@ -1,0 +1,158 @@
+// @ts-check
+// "Inside one step": the AIS iteration slider, each side's box (weight histogram, ESS bars, the
+// line about the shown batch, why ESS ≈ 1 and a larger λ to try), the sample card of the picked
+// sample, "Side by side" and the one-state comparison ("What would B do from A's state?").
+import { app, $, $as, invalidate, post, sides } from './app.js';
+import { ToWorker } from './protocol.js';
+import { histogram, essBars, essScale } from './charts.js';
+import { nextPick, sampleFacts, adaptation, essNote, largerLambda } from './inspect.js';
+import { inspecting, shownIteration, ownerOf } from './scene.js';
+import { iterationText, budgetOf } from './texts.js';
+import { SIDES, otherSide, configOf } from './form.js';
+import { fmt } from './format.js';
+
+/** @typedef {import('./protocol.js').SideId} SideId */
+/** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
+/** @typedef {import('./protocol.js').Iteration} Iteration */
+/** @typedef {import('./app.js').Side} Side */
+/**
+ * What one inspector box shows: the side itself, or in the one-state comparison, for the other
+ * side's box, its method re-planned from the compared side's state.
+ * @typedef {{ color: string, info: ControllerInfo|null, frame: Side['frame'], inspection: { step: number, iterations: Iteration[] }|null, title?: string }} BoxSource
+ */
+
+/** @param {SideId} id @returns {BoxSource} */
+function inspectorSource(id) {
+  const from = app.compare ? app.sides[app.compare] : null;
+  const twin = app.lastScene && app.lastScene.sides.find((x) => x.twinOf != null);
+  if (!from || id === app.compare || !twin || !from.replan || !inspecting()) return app.sides[id];
+  return { ...app.sides[id], info: twin.info, inspection: { step: from.replan.step, iterations: from.replan.iterations }, frame: from.frame, title: twin.name };
+}
+
+/** Both sides' inspector boxes, then the sample card. */
+export function drawInspector() {
+  const sources = { a: inspectorSource('a'), b: inspectorSource('b') };
+  const insp = inspecting();
+  const scale = essScale(...SIDES.map((x) => (insp && sources[x].inspection ? sources[x].inspection.iterations : null)));
+  for (const id of SIDES) {
+    const side = sources[id];
+    const info = side.info;
+    const box = $(`.insp[data-side="${id}"]`);
+    /** @param {string} sel */
+    const inBox = (sel) => { const e = box.querySelector(sel); if (!(e instanceof HTMLElement)) throw new Error(`no ${sel} in the inspector`); return e; };
+    /** @param {string} sel */
+    const canvas = (sel) => { const e = inBox(sel); if (!(e instanceof HTMLCanvasElement)) throw new Error(`${sel} is no canvas`); return e; };
+    const shown = info ? shownIteration(side) : null;
+    inBox('h4').textContent = side.title || (info ? `${id.toUpperCase()} · ${info.label} · ${budgetOf(info)}` : id.toUpperCase());
+    histogram(canvas('.hist'), shown ? shown.it.weights : null, side.color);
+    const its = insp && side.inspection ? side.inspection.iterations : null;
+    essBars(canvas('.essbars'), its, shown ? shown.index : 0, side.color, scale);
+    let text = info ? iterationText(info, shown) : '';
+    if (shown && shown.it.thinned) text += ` · ${shown.it.kept} of ${shown.it.samples} trajectories drawn`;
+    const change = its && shown && info ? adaptation(its, shown.index, info) : null;
+    if (change && shown) {
+      text += ` · ±1σ band ${fmt(change.band, 1)} m${shown.index > 0 ? ` (ℓ = 0: ${fmt(change.band0, 1)} m)` : ''}`;
+      if (change.move != null) text += ` · mean moved ${fmt(change.move, 2)} m since ℓ = ${shown.index - 1}`;
+    }
+    inBox('.insp-text').textContent = text;
+    const lambda = info ? Number(info.settings.lambda) : NaN;
+    const note = its && shown ? essNote(shown.it, lambda) : null;
+    const noteEl = inBox('.ess-note');
+    noteEl.hidden = !note;
+    const noteText = noteEl.firstChild;
+    if (note && noteText && noteText.textContent !== note) noteText.textContent = note;
+    if (note && shown) {
+      const btn = inBox('.btn-lambda'), v = String(largerLambda(shown.it, lambda));
+      if (btn.dataset.lambda !== v) { btn.dataset.lambda = v; btn.textContent = `Try λ = ${v} from the next step`; }
+    }
+    const cmp = $as(`.btn-compare[data-side="${id}"]`, HTMLButtonElement);
+    const other = otherSide(id);
+    cmp.disabled = !insp || !side.inspection || !app.sides[other].info;
+    cmp.textContent = app.compare === id ? 'Back to the race' : `What would ${other.toUpperCase()} do from ${id.toUpperCase()}’s state?`;
+    cmp.classList.toggle('attention', app.compare === id);
+  }
+  drawSampleCard();
+}
+
+/** The sample card: the picked sample's (or the plan's) cost terms, weight, rank and role. */
+function drawSampleCard() {
+  const card = $('#sample-card');
+  const scene = app.lastScene;
+  const pick = app.pick;
+  const s = pick && scene && inspecting() ? scene.sides.find((x) => x.id === pick.side) : null;
+  card.hidden = !inspecting();
+  for (const id of ['#sample-better', '#sample-worse', '#sample-close']) $(id).hidden = !s;
+  const body = $('#sample-card .sample-body');
+  if (!s || !pick || (pick.j !== 'plan' && (!s.iteration || !s.iteration.terms || pick.j >= s.iteration.kept))) {
+    app.card = null;
+    const hint = '<p class="help">Point at (or tap) a sampled line or a plan to see its cost terms, weight and rank; <kbd>]</kbd> <kbd>[</kbd> step through the samples by rank, <kbd>Esc</kbd> closes.</p>';
+    if (body.innerHTML !== hint) body.innerHTML = hint;
+    return;
+  }
+  const owner = ownerOf(s);
+  const planTerms = s.twinOf ? owner.replan && owner.replan.planTerms : owner.inspection && owner.inspection.planTerms;
+  const f = sampleFacts(s, pick, owner.info ? owner.info.cost_terms : [], planTerms);
+  app.card = f;
+  // The twin is drawn in the colour of the side whose method it re-planned with.
+  const colour = s.twinOf ? otherSide(s.twinOf) : s.id;
+  const sign = (/** @type {number} */ v) => (v > 0 ? `+${fmt(v, 1)}` : fmt(v, 1));
+  const chips = f.terms.filter(([, v]) => v !== 0).map(([n, v]) => `<span class="term" data-term="${n}">${n} <b>${sign(v)}</b></span>`);
+  const zero = f.terms.filter(([, v]) => v === 0).map(([n]) => n);
+  const html = `<p><i class="swatch s-pick"></i><b class="c-${colour}">${f.title}</b> · ${f.lines.join(' · ')}</p>`
+    + `<p class="terms">cost S = <b data-term="total">${fmt(f.total, 1)}</b> = ${chips.join(' ')}${zero.length ? ` <span class="help">(0: ${zero.join(', ')})</span>` : ''} <span class="help">cost = −reward</span></p>`;
+  if (body.innerHTML !== html) body.innerHTML = html;
+  card.hidden = false;
+}
+
+/** Moves the pick one sample by rank (dir +1: worse, −1: better) on the picked side, or starts
+ *  on the first side's plan. @param {number} dir */
+export function movePick(dir) {
+  const scene = app.lastScene;
+  if (!scene || !inspecting()) return;
+  const pick = app.pick;
+  const s = (pick && scene.sides.find((x) => x.id === pick.side)) || scene.sides.find((x) => x.iteration && x.iteration.terms);
+  if (!s) return;
+  app.pick = nextPick(s, app.pick, dir);
+  invalidate();
+  drawSampleCard(); // the card follows the key at once, not at the next frame
+}
+
+/** Drops the pick (Esc, Close). */
+export function clearPick() { app.pick = null; invalidate(); drawSampleCard(); }
+
+/** Re-plans side `id`'s paused step with the other side's settings (on a copy in its worker), or
+ *  leaves the comparison. @param {SideId} id */
+export function toggleCompare(id) {
+  if (app.compare === id) { app.compare = null; app.pick = null; invalidate(); return; }
+  const side = app.sides[id];
+  app.compare = id;
+  app.pick = null;
+  side.replan = null;
+  post(side, { type: ToWorker.REPLAN, planner: configOf(app.applied, otherSide(id)).planner, cap: app.cap });
+  invalidate();
+}
+
+/** The AIS iteration slider: its range, value, label and hint. */
+export function updateScrubber() {
+  const insp = inspecting();
+  const counts = sides().map((s) => (s.inspection ? s.inspection.iterations.length : 0));
+  const max = Math.max(1, ...counts);
+  const scrub = $as('#scrub', HTMLInputElement);
+  scrub.disabled = !insp;
+  scrub.max = String(max - 1);
+  const value = app.scrub == null ? max - 1 : Math.min(app.scrub, max - 1);
+  scrub.value = String(value);
+  $('#scrub-label').textContent = insp ? `ℓ = ${value} (0–${max - 1})` : 'ℓ = —';
+  $('#scrub-hint').textContent = !insp ? 'Pause or Step first'
+    : max === 1 ? 'one batch: nothing adapts (MPPI, or L = 1)'
+    : value === 0 ? 'ℓ = 0: the unadapted proposal N(U, Σ)'
+    : value === max - 1 ? `ℓ = ${value}: the last batch, refitted ${value}×; it forms the plan`
+    : `ℓ = ${value}: drawn from the proposal refitted ${value}×`;
+}
+
+/** "Side by side": every AIS iteration of side `value` ('' = off) while inspecting. @param {string} value */
+export function setMultiples(value) {
+  app.multiples = value === 'a' || value === 'b' ? value : '';
+  $as('#sel-multiples', HTMLSelectElement).value = app.multiples;
+  invalidate();
+}

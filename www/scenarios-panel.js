@@ -1,0 +1,69 @@
+// @ts-check
+// The Scenario menu, the header's claim, the one-line verdict beside the menu and the "This
+// race" block of How it works: what the applied race's preset measured (or that it is not a
+// measured race).
+import { app, $, $as } from './app.js';
+import { method, adapts } from './core.js';
+import { SCENARIOS } from './form.js';
+import { selectTab } from './tabs.js';
+
+/** @typedef {import('./form.js').Scenario} Scenario */
+
+/** A scenario side in a few characters: the method's short name and K (× L). @param {Scenario} sc @param {'a'|'b'} id */
+function label(sc, id) {
+  const s = sc[id];
+  return adapts(s.method) ? `${method(s.method).short} ${s.samples}×${s.ais_iterations}` : `${method(s.method).short} ${s.samples}`;
+}
+
+/** The header's claim, the scenario menu, its one-line verdict and the "This race" block. */
+export function updateScenario() {
+  const sc = app.scenario;
+  const sel = $as('#sel-scenario', HTMLSelectElement);
+  sel.value = sc ? sc.id : '';
+  const custom = sel.querySelector('option[value=""]');
+  if (custom instanceof HTMLElement) custom.hidden = !!sc;
+  $('#scenario-about').hidden = !sc;
+  if (!sc) {
+    $('#claim').textContent = 'Same budget: adapting the proposal often beats adding samples, not always (see Scenario).';
+    $('#claim').title = $('#claim').textContent ?? '';
+    $('#scenario-verdict').textContent = 'not measured: try the Experiment tab';
+    return;
+  }
+  const n = sc.numbers.n;
+  const winner = sc.verdict === 'a' || sc.verdict === 'b' ? sc.verdict : null;
+  /** @param {'a'|'b'} id */
+  const adaptive = (id) => adapts(sc[id].method);
+  let claim;
+  if (sc.claim) claim = sc.claim;
+  else if (sc.strength === 'small' && winner) claim = `Same budget (n = ${n}): a near tie here; ${label(sc, winner)} is ahead only slightly, on reward per step.`;
+  else if (sc.verdict === 'tie') claim = `Same budget, measured here (n = ${n}): a tie.`;
+  else if (!winner) claim = `Measured here (n = ${n}): mixed.`;
+  else if (adaptive(winner) && !adaptive(winner === 'a' ? 'b' : 'a')) claim = `Same budget (n = ${n}): here adapting the proposal beats adding samples.`;
+  else if (!adaptive(winner)) claim = `Same budget: here adding samples beats adapting (n = ${n}).`;
+  else claim = `Same method and budget: here ${label(sc, winner)} wins (n = ${n}).`;
+  $('#claim').textContent = claim;
+  $('#claim').title = claim;
+  const tag = sc.claim ? `<b>one seed</b>, not a measurement`
+    : sc.strength === 'small' && winner ? `<b>near tie</b>: <span class="c-${winner}">${label(sc, winner)}</span> slightly ahead on reward/step only, n = ${n}`
+    : sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : !winner ? `<b>mixed</b> at n = ${n}`
+    : `<b class="c-${winner}">${label(sc, winner)}</b> better, n = ${n}`;
+  $('#scenario-verdict').innerHTML = `${tag} · <a href="#" id="scenario-more">what was measured</a>`;
+  $('#scenario-more').onclick = (e) => { e.preventDefault(); selectTab('explain'); $('#scenario-about').scrollIntoView({ block: 'start' }); };
+  $('#scenario-watch').innerHTML = `<b>Watch:</b> ${sc.watch}`;
+  $('#scenario-sentence').innerHTML = `<b>Measured:</b> ${sc.sentence}`;
+  $('#scenario-seed').textContent = sc.seedNote + (app.applied.seed !== String(sc.seed) ? ` (This race uses seed ${app.applied.seed}.)` : '');
+  $('#scenario-cli').textContent = `${sc.commands.join('\n')}\n# raw results: ${sc.files.join(', ')}`;
+}
+
+/** Fills the Scenario menu; `open(sc)` runs a chosen preset. @param {(sc: Scenario) => void} open */
+export function buildScenarioMenu(open) {
+  const sel = $as('#sel-scenario', HTMLSelectElement);
+  sel.innerHTML = '';
+  for (const sc of SCENARIOS) sel.append(new Option(sc.title, sc.id));
+  sel.append(new Option('Custom settings', ''));
+  sel.onchange = () => {
+    const sc = SCENARIOS.find((x) => x.id === sel.value);
+    if (!sc) { updateScenario(); return; }
+    open(sc);
+  };
+}

@@ -1,0 +1,84 @@
+// @ts-check
+// The race's numbers: the summary table and the live charts of the applied world (worlds.js
+// says which rows and charts), the table's head and the legend of which colour is which planner.
+import { app, $, sides } from './app.js';
+import { presentation } from './worlds.js';
+import { lineChart } from './charts.js';
+import { fmt } from './format.js';
+import { budgetOf, shortLabel, statReader, rolloutsPerSecond } from './texts.js';
+import { SIDES, changeSteps } from './form.js';
+
+/** @typedef {import('./app.js').Side} Side */
+/** @typedef {import('./worlds.js').RowContext} RowContext */
+
+/** The table's head and the legend above the race: which colour is which planner. */
+export function updateSummaryHead() {
+  for (const id of SIDES) {
+    const info = app.sides[id].info;
+    $(`#sum-${id}`).textContent = info ? `${id.toUpperCase()} · ${shortLabel(info)}` : id.toUpperCase();
+  }
+  /** @param {'a'|'b'} id */
+  const who = (id) => { const info = app.sides[id].info; return info ? `${shortLabel(info)} ${budgetOf(info).replace('K ', '').replace(' × L ', '×')}` : '…'; };
+  /** @param {'a'|'b'} id */
+  const short = (id) => { const info = app.sides[id].info; return info ? shortLabel(info) : '…'; };
+  $('#legend').innerHTML = SIDES.map((id) => `<span class="c-${id}" title="${id.toUpperCase()} (this colour): ${who(id)}"><i class="swatch s-${id}"></i>${id.toUpperCase()} ${short(id)}</span>`).join(' ');
+}
+
+/** What a summary row reads of a side with a frame. @param {Side} s @returns {RowContext|null} */
+function rowContext(s) {
+  if (!s.info || !s.frame) return null;
+  const digest = app.applied.budget === 'time' ? `${s.frame.digest} (time budget: not reproducible)` : s.frame.digest;
+  return { v: statReader(s), info: s.info, msEma: s.msEma, rolloutsPerSecond: rolloutsPerSecond(s), digest };
+}
+
+/** The summary table of the applied world (rebuilt when the world changes). */
+export function drawSummary() {
+  const env = app.applied.env;
+  const rows = presentation(env).summary;
+  const body = $('#summary tbody');
+  if (!(body instanceof HTMLTableSectionElement)) return;
+  if (body.dataset.env !== env) {
+    body.innerHTML = rows.map((r) => `<tr title="${r.tip}"><td>${r.label}</td><td class="${r.mono ? 'mono' : ''}"></td><td class="${r.mono ? 'mono' : ''}"></td></tr>`).join('');
+    body.dataset.env = env;
+  }
+  const contexts = sides().map(rowContext);
+  rows.forEach((row, r) => {
+    contexts.forEach((c, k) => {
+      const cell = body.rows[r].cells[k + 1];
+      const text = c ? row.text(c) : '—';
+      if (cell.textContent !== text) cell.textContent = text;
+    });
+  });
+}
+
+/** The live charts of the applied world (rebuilt when the world changes). */
+export function drawCharts() {
+  const env = app.applied.env;
+  const defs = presentation(env).charts;
+  const root = $('#charts');
+  if (root.dataset.env !== env) {
+    root.innerHTML = defs.map((d) => `<div class="chart" data-chart="${d.stat}"><h5><span>${d.title}</span><span class="vals"></span></h5><canvas></canvas></div>`).join('');
+    root.dataset.env = env;
+  }
+  const xMax = Math.max(10, ...sides().map((s) => s.history.steps.length));
+  const marks = SIDES.flatMap((id) => changeSteps(app.applied.disturb, id).map((step) => ({ step, color: app.sides[id].color })));
+  for (const d of defs) {
+    const box = root.querySelector(`[data-chart="${d.stat}"]`);
+    const canvas = box && box.querySelector('canvas'), el = box && box.querySelector('.vals');
+    if (!canvas || !el) continue;
+    const series = [];
+    const vals = [];
+    for (const s of sides()) {
+      const cols = s.history.cols;
+      const raw = cols[d.stat] || [];
+      // ESS as a share of the batch's K: one scale for both sides, whatever their K.
+      const ys = d.share && cols.rollouts && cols.iterations ? raw.map((v, i) => (100 * v * cols.iterations[i]) / cols.rollouts[i])
+        : d.value ? raw.map(d.value) : raw;
+      series.push({ xs: s.history.steps, ys, color: s.color });
+      vals.push(`<span class="c-${s.id}">${ys.length ? fmt(ys[ys.length - 1], d.digits) : '—'}</span>`);
+    }
+    lineChart(canvas, { series, xMax, zero: d.stat === 'ess', marks });
+    const v = vals.join(' · ');
+    if (el.innerHTML !== v) el.innerHTML = v;
+  }
+}

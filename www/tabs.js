@@ -1,0 +1,21 @@
+// @ts-check
+// The side column's tabs. On a laptop (761–1199 px) the race's metrics are a tab of their own
+// ("Numbers"); elsewhere they always show, and asking for that tab shows "How it works".
+import { app, $ } from './app.js';
+
+/** @typedef {import('./state.js').TabName} TabName */
+
+/** The laptop layout, where the metrics are the "Numbers" tab. */
+export const LAPTOP = window.matchMedia('(min-width: 761px) and (max-width: 1199px)');
+
+/** @param {TabName} name */
+export function selectTab(name) {
+  if (name === 'numbers' && !LAPTOP.matches) name = 'explain'; // elsewhere the metrics always show
+  for (const t of document.querySelectorAll('.tabs button')) {
+    if (t instanceof HTMLElement) t.setAttribute('aria-selected', String(t.dataset.tab === name));
+  }
+  for (const p of ['explain', 'settings', 'experiment']) $(`#pane-${p}`).hidden = name !== p;
+  $('.layout').dataset.tab = name;
+  app.tab = name;
+  if (name === 'experiment' && app.experiment) { app.experiment.describe(); app.experiment.render(); }
+}

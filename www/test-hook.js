@@ -1,0 +1,89 @@
+// @ts-check
+// window.mpopi: the page's read-only status and a few actions, for the browser tests (and for
+// anyone poking at the page from the console).
+import { app, sides, reachedSpeed } from './app.js';
+import { renderer } from './animation.js';
+import { inspecting } from './scene.js';
+import { csvText } from './export.js';
+import { hudLineOf, planningText, rolloutsPerSecond, statReader } from './texts.js';
+import { play, pause, step, reset, push, runSteps, panic } from './transport.js';
+
+/** @typedef {import('./app.js').Side} Side */
+
+/** One controller as the tests read it. @param {Side} s */
+function sideStatus(s) {
+  const v = s.frame && s.layout ? statReader(s) : null;
+  return {
+    id: s.id,
+    method: s.info ? s.info.method : null,
+    label: s.info ? s.info.label : null,
+    samples: s.info ? s.info.samples : null,
+    iterations: s.info ? s.info.ais_iterations : null,
+    lambda: s.info ? s.info.settings.lambda : null,
+    steps: s.frame ? s.frame.step : 0,
+    totalReward: v ? v('total_reward') : 0,
+    laps: v && s.layout && s.layout.has('laps') && Number.isFinite(v('laps')) ? v('laps') : 0,
+    lastError: s.error,
+    digest: s.frame ? s.frame.digest : null,
+    ess: v ? v('ess') : null,
+    msPerStep: s.msEma,
+    rolloutsPerSecond: rolloutsPerSecond(s),
+    running: s.running,
+    done: s.done,
+    fatal: s.fatal,
+    historyLength: s.history.steps.length,
+    inspectedIterations: s.inspection ? s.inspection.iterations.length : 0,
+    planning: planningText(s),
+    hud: s.info && s.frame ? hudLineOf(s, app.applied.budget === 'time') : null,
+    rollouts: v ? v('rollouts') : null,
+    kick: v ? v('kick') : null,
+    disturb: s.info ? s.info.disturb : null,
+    timeBudgetMs: s.info ? s.info.time_budget_ms : null,
+  };
+}
+
+export const hook = Object.freeze({
+  /** Read-only status: per controller { steps, totalReward, laps, lastError, digest, ess, msPerStep, … } plus fps. */
+  status() {
+    const [a, b] = sides().map(sideStatus);
+    return { fps: app.fps, drawMs: app.drawMs ?? null, reachedSpeed: app.playing ? reachedSpeed() : null, playing: app.playing, inspecting: inspecting(), multiples: app.multiples, env: app.applied ? app.applied.env : null, a, b, controllers: [a, b], bootError: app.bootError };
+  },
+  push,
+  /** Runs both controllers to `n` steps from now (at the current speed), then pauses. */
+  runSteps,
+  play: () => play(),
+  pause,
+  step,
+  reset,
+  /** Test hook: make one controller's wasm module panic. */
+  panic,
+  csv: csvText,
+  /** The Experiment tab: { running, n, seed, done, total, results: { a: [...], b: [...] }, summary, csv }. */
+  experiment: () => (app.experiment ? JSON.parse(JSON.stringify(app.experiment.snapshot())) : null),
+  /** The scenario the race matches. */
+  scenario: () => (app.scenario ? app.scenario.id : null),
+  /** Where each side's HUD is drawn: { a: { x, y, w, h, full }, b: … } in CSS px of the canvas
+   *  (full: its lines are not shortened). */
+  hud: () => JSON.parse(JSON.stringify(renderer.hud)),
+  /** The guided tour: { active, started, index, count, arrived, step, scenario, targets }. */
+  tour: () => (app.tour ? app.tour.snapshot() : null),
+  /** The sample card while paused: { title, lines, terms: [[name, value]], total, j } or null, and
+   *  the pick ({ side, j }). */
+  card: () => (app.card ? JSON.parse(JSON.stringify({ ...app.card, pick: app.pick })) : null),
+  /** The picked sample: { side, j } or null (set at once by the pointer, drawn at the next frame). */
+  pick: () => (app.pick ? { ...app.pick } : null),
+  /** The one-state comparison: { from, step, label, iterations, drawn } once its re-plan arrived, else null. */
+  compare: () => {
+    const s = app.compare ? app.sides[app.compare] : null;
+    return s && s.replan ? { from: app.compare, step: s.replan.step, label: s.replan.label, iterations: s.replan.iterations.length, drawn: (app.lastScene ? app.lastScene.sides.map((x) => x.id) : []) } : null;
+  },
+  /** Where the cars were last drawn, as boxes in page CSS px: [{ side, x, y, w, h }]. */
+  cars: () => {
+    const r = renderer.canvas.getBoundingClientRect();
+    return renderer.carBoxes.map((b) => ({ side: b.side, x: b.x + r.left, y: b.y + r.top, w: b.w, h: b.h }));
+  },
+  /** The applied seed (as the seed field and the link carry it). */
+  seed: () => (app.applied ? String(app.applied.seed) : null),
+});
+
+/** @typedef {typeof hook} Hook */

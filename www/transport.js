@@ -1,0 +1,398 @@
+// @ts-check
+// The race's workers and transport: one module worker per side (worker.js, protocol.js), the
+// lockstep that keeps them within LEAD steps of each other, Play / Pause / Step, building both
+// controllers from a form (Reset, a scenario, a seed), pushes and mid-race changes (schedule
+// entries of the run), and the URL the page keeps in the address bar (Copy link's).
+import { app, $, invalidate, post, sides, activeSides, allDone, freshSide } from './app.js';
+import { ToWorker, FromWorker, StatLayout } from './protocol.js';
+import { world } from './core.js';
+import { presentation } from './worlds.js';
+import { linkOf } from './state.js';
+import {
+  SIDES, cloneForm, configOf, validateForm, matchScenario, assignments, scenarioForm,
+} from './form.js';
+import { showBanner, hideBanner } from './banner.js';
+import { selectTab } from './tabs.js';
+import { updateScenario } from './scenarios-panel.js';
+import { writeSettings, settingsRoot, showErrors, showForm, showFormErrors, updatePending, updateCli } from './settings-panel.js';
+import { updateScrubber } from './inspector.js';
+import { updateSummaryHead } from './summary.js';
+import { errorText } from './format.js';
+
+/** @typedef {import('./protocol.js').SideId} SideId */
+/** @typedef {import('./protocol.js').FromWorkerMessage} FromWorkerMessage */
+/** @typedef {import('./protocol.js').RunMessage} RunMessage */
+/** @typedef {import('./app.js').Side} Side */
+/** @typedef {import('./form.js').Form} Form */
+/** @typedef {import('./form.js').Scenario} Scenario */
+
+export const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
+const PUSH_VALUE = 3; // the Push button's kick: per car 3 m/s sideways and 0.9 rad/s of yaw; HalfCheetah 3 m/s back, Ant sideways (see src/disturb.rs)
+
+// --- workers ---------------------------------------------------------------------------------
+
+/** @param {Side} side */
+function spawn(side) {
+  const w = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+  w.onmessage = (/** @type {MessageEvent<FromWorkerMessage>} */ e) => onWorkerMessage(side, e.data);
+  w.onerror = (e) => {
+    side.error = `worker failed to start: ${e.message || 'unknown error'}`;
+    side.fatal = true;
+    showBanner(`${side.id.toUpperCase()}: ${side.error}`);
+    invalidate();
+  };
+  return w;
+}
+
+/** RUN/PAUSE/STEP carry a sequence number; STATE replies to older commands are ignored.
+ *  @param {Side} side @param {Omit<RunMessage, 'seq'> | { type: 'pause' } | { type: 'step' }} msg */
+function command(side, msg) { side.seq += 1; post(side, { ...msg, seq: side.seq }); }
+
+function limit() {
+  const act = activeSides();
+  // A side still loading (a MuJoCo worker takes seconds) holds the other at its first steps.
+  const loading = sides().filter((s) => s.worker && !s.ready && !s.fatal && !s.error);
+  if (act.length + loading.length < 2) return Infinity;
+  return Math.min(...act.map((s) => (s.frame ? s.frame.step : 0)), ...loading.map(() => 0)) + LEAD;
+}
+
+/** @type {number|null} */
+let lastLimit = null;
+function updateLimit() {
+  if (!app.playing) return;
+  const l = limit();
+  if (l === lastLimit) return;
+  lastLimit = l;
+  for (const s of sides()) post(s, { type: ToWorker.LIMIT, limit: l });
+}
+
+/** @param {Side} side @param {FromWorkerMessage} msg */
+function onWorkerMessage(side, msg) {
+  if (msg.epoch !== side.epoch) return; // from a replaced controller
+  switch (msg.type) {
+    case FromWorker.READY:
+      side.info = msg.info;
+      side.world = world(msg.info.env);
+      side.layout = new StatLayout(msg.info.stat_names, msg.info.env);
+      side.ready = true;
+      side.error = null;
+      updateSummaryHead();
+      break;
+    case FromWorker.FRAME: {
+      side.frame = msg;
+      const layout = side.layout;
+      if (!layout || !side.info) break;
+      side.done = layout.get(msg.stats, 'done') === 1;
+      if (msg.step > 0) {
+        const h = side.history;
+        h.steps.push(msg.step);
+        side.info.stat_names.forEach((name, i) => (h.cols[name] ||= []).push(msg.stats[i]));
+        h.ms.push(msg.msPerStep);
+        h.digest.push(msg.digest);
+        side.msEma = side.msEma == null ? msg.msPerStep : 0.85 * side.msEma + 0.15 * msg.msPerStep;
+        side.times.push(performance.now());
+        if (side.times.length > 60) side.times.shift();
+      }
+      if (side.inspection && side.inspection.step !== msg.step) side.inspection = null;
+      if (side.replan && side.replan.step !== msg.step) side.replan = null;
+      if (side.planning && msg.step >= side.planning.step) side.planning = null;
+      invalidate({ charts: true });
+      updateLimit();
+      break;
+    }
+    case FromWorker.STATE:
+      if (msg.seq !== side.seq) break;
+      side.running = msg.running;
+      side.done = msg.done;
+      // Stopped without taking the step the page was timing (e.g. the episode was over).
+      if (!msg.running && side.planning && msg.steps < side.planning.step) side.planning = null;
+      if (!msg.running) onSideStopped();
+      break;
+    case FromWorker.PLANNING:
+      // STEP already started the clock when it was sent; RUN steps start it here.
+      if (!side.planning || side.planning.step !== msg.step) side.planning = { step: msg.step, since: performance.now() };
+      break;
+    case FromWorker.INSPECTION:
+      if (side.frame && msg.step === side.frame.step) side.inspection = msg;
+      invalidate();
+      updateScrubber();
+      break;
+    case FromWorker.REPLANNED:
+      if (side.frame && msg.step === side.frame.step) side.replan = msg.result;
+      invalidate();
+      break;
+    case FromWorker.INFO:
+      side.info = msg.info;
+      updateSummaryHead();
+      invalidate();
+      break;
+    case FromWorker.ERROR:
+      if (side.fatal) break; // keep the panic message
+      side.error = msg.message;
+      if (msg.scope === 'change') showBanner(`${side.id.toUpperCase()}: the change was refused: ${msg.message}`, true);
+      if (msg.fatal) {
+        side.fatal = true;
+        side.running = false;
+        side.planning = null;
+        showBanner(`${side.id.toUpperCase()} · ${side.info ? side.info.label : 'controller'}: ${msg.message}\nThe other controller keeps running. Press Reset to restart.`);
+      } else if (!side.ready) {
+        showBanner(`${side.id.toUpperCase()}: ${msg.message}`);
+      }
+      invalidate();
+      updateLimit();
+      break;
+    default:
+      break;
+  }
+}
+
+/** A worker stopped (pause, step, `until`, episode over): when both did, bring them to the same
+ *  control step (a paused side may be up to LEAD steps behind), then look inside that step. */
+function onSideStopped() {
+  if (app.playing && sides().every((s) => !s.running)) {
+    app.playing = false;
+    updateTransport();
+  }
+  if (!app.playing && !alignSteps()) requestInspection();
+}
+
+/** While paused: runs every live side that is behind up to the step of the one ahead (as fast as
+ *  it goes); true while one has to catch up. */
+function alignSteps() {
+  const live = sides().filter((s) => s.ready && !s.fatal && !s.done && s.frame);
+  if (live.some((s) => s.running)) return true;
+  const ahead = Math.max(...sides().filter((s) => s.ready && !s.fatal && s.frame).map((s) => (s.frame ? s.frame.step : 0)));
+  const behind = live.filter((s) => s.frame && s.frame.step < ahead);
+  for (const s of behind) command(s, { type: ToWorker.RUN, speed: Infinity, limit: Infinity, until: ahead });
+  return behind.length > 0;
+}
+
+/** Asks every paused side with a step for all the AIS batches of that step. */
+function requestInspection() {
+  for (const s of sides()) {
+    if (!s.ready || s.fatal || !s.frame || s.frame.step === 0) continue;
+    if (s.inspection && s.inspection.step === s.frame.step) continue;
+    post(s, { type: ToWorker.INSPECT, cap: app.cap });
+  }
+}
+
+// --- transport -------------------------------------------------------------------------------
+
+/** Plays both sides (to `until` steps, then pauses) at `speed` (default: the Speed menu's). Once
+ *  both episodes are over, Play runs the race again from the start. */
+export function play(until = Infinity, speed = app.speed) {
+  if (allDone() && until === Infinity) { applyForm(app.applied, { until: Infinity, speed }); return; }
+  hideBanner(true);
+  app.playing = true;
+  app.scrub = null;
+  lastLimit = null;
+  for (const s of sides()) {
+    s.inspection = null;
+    if (s.fatal) continue;
+    command(s, { type: ToWorker.RUN, speed, limit: limit(), until });
+  }
+  lastLimit = limit();
+  updateTransport();
+  invalidate();
+}
+
+export function pause() {
+  app.playing = false;
+  for (const s of sides()) command(s, { type: ToWorker.PAUSE });
+  updateTransport();
+}
+
+export function step() {
+  app.playing = false;
+  app.scrub = null;
+  const now = performance.now();
+  for (const s of sides()) {
+    if (s.fatal) continue;
+    if (s.ready && s.frame && !s.done) s.planning = { step: s.frame.step + 1, since: now };
+    command(s, { type: ToWorker.STEP });
+  }
+  updateTransport();
+}
+
+/** Runs both sides `n` steps on from the one behind, then pauses. @param {number} n */
+export function runSteps(n) { play(Math.min(...sides().map((s) => (s.frame ? s.frame.step : 0))) + n); }
+
+/** The Speed menu changed: live, in both workers. @param {number} speed */
+export function setSpeed(speed) {
+  app.speed = speed;
+  for (const s of sides()) post(s, { type: ToWorker.SPEED, speed });
+  invalidate();
+}
+
+/** Trajectories drawn per batch changed: live; a paused step is inspected again. @param {number} cap */
+export function setCap(cap) {
+  app.cap = cap;
+  for (const s of sides()) { post(s, { type: ToWorker.SET, cap }); s.inspection = null; }
+  if (!app.playing) requestInspection();
+  invalidate();
+}
+
+/** Builds both controllers from `form` (already valid). Keeps playing if it was playing.
+ *  @param {Form} form @param {{ until?: number|null, speed?: number }} [opts] */
+export function applyForm(form, { until = null, speed = app.speed } = {}) {
+  app.applied = cloneForm(form);
+  app.current = null;
+  app.scenario = matchScenario(app.applied, { anySeed: true });
+  updateScenario();
+  updateUrl();
+  if (app.experiment) app.experiment.describe();
+  const wasPlaying = app.playing || until != null;
+  app.playing = false;
+  app.scrub = null;
+  hideBanner();
+  const pace_s = presentation(app.applied.env).pace_s;
+  for (const id of SIDES) {
+    const side = app.sides[id];
+    side.epoch += 1;
+    Object.assign(side, freshSide());
+    if (side.fatal || !side.worker) {
+      if (side.worker) side.worker.terminate();
+      side.worker = spawn(side);
+      side.fatal = false;
+    }
+    post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: configOf(app.applied, id, { race: true }), pace_s });
+    post(side, { type: ToWorker.SET, cap: app.cap });
+  }
+  if (wasPlaying) play(until ?? Infinity, speed);
+  updateTransport();
+  updatePending();
+  updateCli();
+  invalidate({ charts: true });
+}
+
+/** Reset: applies the Settings form, or says why not (and shows the Settings tab). */
+export function reset() {
+  if (!showFormErrors()) {
+    selectTab('settings');
+    showBanner('A setting is invalid (see the message next to it); the race keeps running with the previous settings.', true);
+    return false;
+  }
+  applyForm(app.form);
+  return true;
+}
+
+/** Opens a scenario preset in the Settings form and the race (playing, unless `play` is false).
+ *  @param {Scenario} sc */
+export function openScenario(sc, { play: start = true } = {}) {
+  app.form = scenarioForm(sc);
+  showForm(app.form);
+  if (start) app.playing = true;
+  applyForm(app.form);
+}
+
+/** Opens one seed of the experiment in the race (and plays it). @param {string} seed */
+export function openSeed(seed) {
+  if (app.experiment && app.experiment.running()) return;
+  const form = cloneForm(app.experiment && app.experiment.state ? app.experiment.state.form : app.applied);
+  form.seed = String(seed);
+  app.form = cloneForm(form);
+  writeSettings(settingsRoot(), app.form);
+  app.playing = true;
+  applyForm(form);
+  $('.stage').scrollIntoView({ block: 'nearest' });
+}
+
+/** "New seed": a fresh seed from the platform's randomness (drawn in the wasm core), into the
+ *  seed field, then Reset, so the race, the link and the CLI command carry it.
+ *  @param {() => number} randomSeed the core's random_seed */
+export function newSeed(randomSeed) {
+  let seed;
+  try { seed = String(randomSeed()); } catch (e) {
+    showBanner(`No new seed: ${errorText(e)}`, true);
+    return;
+  }
+  app.form.seed = seed;
+  writeSettings(settingsRoot(), app.form);
+  reset();
+}
+
+/** The control step a change or a push made now applies from: the next step while paused, a
+ *  few steps on while playing (so that neither side has planned it yet). */
+function nextFreeStep() {
+  return Math.max(...activeSides().map((s) => (s.frame ? s.frame.step : 0))) + (app.playing ? LEAD + 2 : 0);
+}
+
+/** Planner settings changed mid-race, from the next control step on, without a reset: `edits`
+ *  ({ a?: { field: text }, b?: … }, form keys) or, when null, every planner field where the
+ *  Settings form differs from the race. Each becomes a schedule entry STEP:set:SIDE.FIELD=VALUE
+ *  of the run (link, CSV, CLI), so the run still replays to the bit.
+ *  @param {Partial<Record<SideId, Record<string, string>>>|null} edits */
+export function changeLive(edits) {
+  if (!activeSides().length) return;
+  const next = cloneForm(app.current || app.applied);
+  if (edits) {
+    for (const id of SIDES) if (edits[id]) Object.assign(next[id], edits[id]);
+  } else {
+    const raceKeys = /** @type {const} */ (['env', 'cars', 'seed', 'max_steps', 'budget', 'budget_ms']);
+    const moved = raceKeys.filter((k) => String(app.form[k]) !== String(app.applied[k]));
+    if (moved.length) { showBanner(`Only planner settings change mid-race; ${moved.join(', ')} need Apply & reset.`, true); return; }
+    for (const id of SIDES) next[id] = { ...app.form[id] };
+  }
+  const errors = validateForm(next);
+  const err = errors.a || errors.b;
+  if (err) { showErrors(settingsRoot(), errors, world(next.env)); showBanner(`Not changed: ${err.message}`, true); return; }
+  if (!edits && app.lockNote) { showBanner(`Not changed: ${app.lockNote.message}`, true); return; }
+  const at = nextFreeStep();
+  const entries = [];
+  for (const id of SIDES) {
+    const list = assignments(app.current || app.applied, next, id);
+    if (!list.length) continue;
+    post(app.sides[id], { type: ToWorker.CHANGE, step: at, assignment: list.join(',') });
+    entries.push(...list.map((x) => `${at}:set:${id}.${x}`));
+  }
+  if (!entries.length) return;
+  const disturb = [String(app.applied.disturb ?? '').trim(), ...entries].filter(Boolean).join(',');
+  // The run keeps its start settings (the link replays from them) and gains the changes; the
+  // form shows the settings now in force.
+  app.applied = { ...app.applied, disturb };
+  app.current = { ...next, disturb };
+  app.form = { ...cloneForm(app.form), ...cloneForm(next), disturb };
+  writeSettings(settingsRoot(), app.form);
+  app.scenario = matchScenario(app.applied, { anySeed: true });
+  updateScenario();
+  updateUrl();
+  updateCli();
+  updatePending();
+  showBanner(`From step ${at}: ${entries.join(', ')} (no reset; in the link, the CSV and the CLI command).`, true, { info: true });
+  invalidate({ charts: true });
+}
+
+/** The same push for both sides: a kick before the same control step (a few steps ahead while
+ *  playing, so that neither side has planned it yet), kept in the run's schedule (URL, CSV, CLI). */
+export function push() {
+  const act = activeSides();
+  if (act.length === 0) return;
+  const at = nextFreeStep();
+  const entry = `${at}:kick:${PUSH_VALUE}`;
+  for (const f of [app.applied, app.form, app.current]) {
+    if (!f) continue;
+    const prev = String(f.disturb ?? '').trim();
+    f.disturb = prev ? `${prev},${entry}` : entry;
+  }
+  for (const s of act) post(s, { type: ToWorker.DISTURB, step: at, value: PUSH_VALUE });
+  writeSettings(settingsRoot(), app.form);
+  updateUrl();
+  updateCli();
+  updatePending();
+  showBanner(`Push: both sides get the same kick before step ${at} (${entry}; in the link, the CSV and the CLI command).`, true, { info: true });
+}
+
+/** The Play button: Pause while playing, "Run again" once both episodes are over. */
+export function updateTransport() {
+  const over = !app.playing && allDone();
+  $('#btn-play').textContent = app.playing ? 'Pause' : over ? 'Run again' : 'Play';
+  $('#btn-play').title = over ? 'Both episodes are over: run the race again from the start (as Reset)' : 'Play / pause (space)';
+}
+
+/** The address bar's URL: the applied race and its scenario (what Copy link copies). */
+function updateUrl() {
+  history.replaceState(null, '', `${location.pathname}?${linkOf(app.applied, { scenario: app.scenario ? app.scenario.id : null })}`);
+}
+
+/** Test hook: make one controller's wasm module panic. @param {SideId} id */
+export function panic(id, message = 'test panic from the page') { post(app.sides[id], { type: ToWorker.PANIC, message }); }
