@@ -27,8 +27,9 @@ if [ "$(wasm-bindgen --version 2>/dev/null || true)" != "wasm-bindgen $V" ]; the
 fi
 
 cargo build --release --lib --target wasm32-unknown-unknown
-# Do not run wasm-opt: Debian's binaryen corrupts wasm-bindgen 0.2.130 output.
-wasm-bindgen --target web --out-dir www/pkg --no-typescript target/wasm32-unknown-unknown/release/mpopi.wasm
+# Do not run wasm-opt: Debian's binaryen corrupts wasm-bindgen 0.2.130 output. The declarations
+# (mpopi.d.ts) are what scripts/check.sh type-checks the page's JS against.
+wasm-bindgen --target web --out-dir www/pkg target/wasm32-unknown-unknown/release/mpopi.wasm
 # MuJoCo's official wasm build (npm mujoco-js, pinned in package.json / package-lock.json) for the
 # MuJoCo scenarios; the worker imports it only when one is chosen.
 if [ ! -f node_modules/mujoco-js/dist/mujoco_wasm.js ]; then npm ci --no-audit --no-fund; fi

@@ -2,7 +2,9 @@
 # The style checks scripts/test.sh runs before any test (so CI's .ci/run fails on them first):
 # rustfmt (rustfmt.toml) and clippy with every warning an error, on all targets (lib, bin,
 # tests) of the default build, the `mujoco` feature build (scripts/mujoco.sh fetches MuJoCo
-# into .mujoco/ first) and the wasm32 build the page uses.
+# into .mujoco/ first) and the wasm32 build the page uses; then the page's JS type check: tsc
+# (npm typescript, pinned in package.json) over every www/*.js (// @ts-check, JSDoc types),
+# against the declarations wasm-bindgen writes for the wasm module (scripts/build-web.sh).
 #   scripts/check.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -22,3 +24,8 @@ if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknow
   rustup target add wasm32-unknown-unknown
 fi
 cargo clippy --target wasm32-unknown-unknown --all-targets -- -D warnings
+
+echo "== tsc --noEmit -p tsconfig.json (the page's JS against the wasm module's declarations)"
+bash scripts/build-web.sh
+if [ ! -x node_modules/.bin/tsc ]; then npm ci --no-audit --no-fund; fi
+npx tsc --noEmit -p tsconfig.json
