@@ -3,8 +3,9 @@
 # the `mujoco` feature and for wasm32), then every test: native (release, so the closed-loop car
 # test runs in full), the MuJoCo worlds (scripts/mujoco.sh fetches MuJoCo 3.3.7 into .mujoco/ and
 # builds with the feature), the smoke sweep as a Slurm job array merged by mpopi report
-# (scripts/test-slurm.sh), the same core tests as wasm in headless node (wasm-bindgen-test), then
-# the page and the static site of scripts/build-site.sh in headless Chromium.
+# (scripts/test-slurm.sh), the same core tests as wasm in headless node (wasm-bindgen-test), the
+# page's pure JS in node (tests/js: its URL table, per-world tables and texts against the wasm
+# module's), then the page and the static site of scripts/build-site.sh in headless Chromium.
 # Installs what it needs: the wasm32 target, wasm-bindgen-cli pinned to Cargo.lock's
 # wasm-bindgen, npm packages, Debian's chromium, MuJoCo into .mujoco/ (see scripts/build-web.sh,
 # test-browser.sh, mujoco.sh).
@@ -32,6 +33,9 @@ CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
 
 echo "== the page's MuJoCo path in node (the core's planner over mujoco-js)"
 node --test tests/mujoco-node.test.mjs
+
+echo "== the page's pure JS in node (tests/js, seconds)"
+node --test tests/js/
 
 echo "== browser tests"
 bash scripts/test-browser.sh

@@ -1,0 +1,113 @@
+// @ts-check
+// The page's URL parameters (www/state.js): every parameter of the table round-trips through a
+// link, and a link's unknown or refused parameters are named and fall back to their defaults,
+// so a link with nothing else opens the opening race.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import './load-core.mjs';
+import { readLink, linkOf, props, linkedProps, defaultPage, SPEEDS } from '../../www/state.js';
+import { openingScenario, scenarioForm, defaultForm, sideDefaults, formParams, SCENARIOS, sameForm } from '../../www/form.js';
+
+/** @typedef {import('../../www/form.js').Form} Form */
+
+const opening = () => scenarioForm(openingScenario());
+
+/** A car-racing form with every field away from its default. @returns {Form} */
+function everyField() {
+  const form = defaultForm('car-racing', 3);
+  Object.assign(form, { seed: '77', max_steps: '900', lock: false, budget: 'time', budget_ms: '35', disturb: '40:kick:3,60:set:b.lambda=50' });
+  form.a = { ...sideDefaults('car-racing', 'pmc', 3), samples: '90', ais_iterations: '4' };
+  form.b = { ...sideDefaults('car-racing', 'cma', 3), samples: '70', ais_iterations: '6' };
+  form.a.horizon = '33'; form.a.lambda = '12.5'; form.a.lambda_ais = '3'; form.a.alpha = '0.5'; form.a.std0 = '0.4'; form.a.std1 = '0.2';
+  form.b.elite_fraction = '0.3'; form.b.cma_sigma = '0.8'; form.b.std0 = '0.25'; form.b.std1 = '0.15';
+  return form;
+}
+
+test('a form round-trips through its link: every race and planner field', () => {
+  const form = everyField();
+  const link = readLink(linkOf(form));
+  assert.deepEqual(link.ignored, []);
+  assert.equal(link.refused, null, link.rejected.join('; '));
+  assert.ok(sameForm(link.form, form), `${JSON.stringify(link.form)}\n${JSON.stringify(form)}`);
+  assert.equal(linkOf(link.form), linkOf(form));
+  // Every parameter Copy link carries is in this link (budget_ms and max_steps only when set).
+  const q = new URLSearchParams(linkOf(form, { scenario: SCENARIOS[1].id }));
+  for (const p of linkedProps()) assert.ok(q.has(p.name), `the link carries ${p.name}`);
+});
+
+test('every planner field of the core\'s params() is a URL parameter of both sides', () => {
+  const names = new Set(props().map((p) => p.name));
+  for (const side of ['a', 'b']) for (const p of formParams()) assert.ok(names.has(`${side}.${p.name}`), `${side}.${p.name}`);
+});
+
+test('the page\'s own parameters round-trip, and are not in Copy link unless declared so', () => {
+  /** @type {Partial<import('../../www/state.js').PageState>} */
+  const page = { scenario: 'car1-starved', tab: 'settings', exp: 7, exp_seed: '40', paused: true, steps: 12, speed: 0.5, view: 'closeup' };
+  const link = readLink(linkOf(opening(), page));
+  assert.deepEqual(link.ignored, []);
+  assert.deepEqual(link.page, { ...defaultPage(), ...page });
+  for (const s of SPEEDS) assert.equal(readLink(linkOf(opening(), { speed: s.value })).page.speed, s.value);
+  const carried = linkedProps().filter((p) => p.scope === 'page').map((p) => p.name);
+  assert.deepEqual(carried, ['scenario']);
+});
+
+test('?speed=11 is named and the opening race runs at the default speed', () => {
+  const link = readLink('speed=11');
+  assert.equal(link.ignored.length, 1);
+  assert.match(link.ignored[0], /^speed=11 \(not one of 0\.25, 0\.5, 1, 2, 4, max\)$/);
+  assert.equal(link.page.speed, 1);
+  assert.ok(sameForm(link.form, opening()));
+});
+
+test('?env=pong is named and the opening race runs, not another one', () => {
+  const link = readLink('env=pong');
+  assert.match(link.ignored.join(), /^env=pong \(not one of car-racing, mountain-car, half-cheetah, ant\)$/);
+  assert.ok(sameForm(link.form, opening()), 'the opening race');
+  assert.equal(link.refused, null);
+  // Nothing else in the link: any unknown or refused parameter alone gives the opening race.
+  for (const q of ['bogus=1', 'view=zoom', 'paused=2', 'tab=nope', 'scenario=nope', 'env=valley', 'lock=yes']) {
+    const l = readLink(q);
+    assert.equal(l.ignored.length, 1, q);
+    assert.ok(l.ignored[0].startsWith(q), `${q}: ${l.ignored[0]}`);
+    assert.ok(sameForm(l.form, opening()), q);
+  }
+  assert.match(readLink('env=valley').ignored[0], /no view/);
+});
+
+test('fields a world has not are named; the rest applies', () => {
+  const link = readLink('env=mountain-car&cars=3&max_steps=50&b.samples=30');
+  assert.equal(link.form.env, 'mountain-car');
+  assert.equal(link.form.b.samples, '30');
+  assert.match(link.ignored.join(' | '), /cars=3 \(MountainCar has no cars\)/);
+  assert.match(link.ignored.join(' | '), /max_steps=50 \(MountainCar's episodes have a fixed length/);
+});
+
+test('race fields without env or scenario apply to car racing\'s default race', () => {
+  const link = readLink('cars=4&b.samples=300');
+  assert.equal(link.form.env, 'car-racing');
+  assert.equal(link.form.cars, '4');
+  assert.equal(link.form.b.samples, '300');
+  assert.equal(link.form.a.samples, '1125');
+  const on = readLink('scenario=car1-starved&b.samples=60');
+  assert.equal(on.form.a.samples, '150');
+  assert.equal(on.form.b.method, 'cma');
+  assert.equal(on.form.b.samples, '60');
+});
+
+test('a race the core refuses is named field by field, and the opening race runs', () => {
+  const link = readLink('cars=2&b.samples=0&a.lambda=-1');
+  assert.ok(link.refused, 'refused');
+  assert.equal(link.refused.b.samples, '0', 'the Settings form keeps the link\'s values');
+  assert.equal(link.rejected.length, 2);
+  assert.match(link.rejected[0], /^b\.samples=0: invalid samples/);
+  assert.match(link.rejected[1], /^a\.lambda=-1: invalid lambda/);
+  assert.ok(sameForm(link.form, opening()));
+  assert.equal(link.fallback && link.fallback.id, openingScenario().id);
+});
+
+test('a new method takes its own reference defaults before the link\'s other fields', () => {
+  const link = readLink('env=car-racing&b.method=cma&b.samples=40');
+  assert.equal(link.form.b.method, 'cma');
+  assert.equal(link.form.b.cma_sigma, sideDefaults('car-racing', 'cma', 1).cma_sigma);
+  assert.equal(link.form.b.samples, '40');
+});

@@ -1,0 +1,62 @@
+// @ts-check
+// What the page says in words (www/texts.js, www/format.js): numbers, and how each method names
+// the samples its AIS step chose — CE's and CMA-ES's elites, PMC's resampled set, μ-AIS's and
+// μΣ-AIS's weighted samples (the core's methods()[i].chosen), never "elites" for the others.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import './load-core.mjs';
+import { methods } from '../../www/core.js';
+import { iterationText, chosenNoun, budgetOf } from '../../www/texts.js';
+import { sampleFacts } from '../../www/inspect.js';
+import { fmt, cut, sentence } from '../../www/format.js';
+
+/** @typedef {import('../../www/protocol.js').Iteration} Iteration */
+/** @typedef {import('../../www/protocol.js').ControllerInfo} ControllerInfo */
+
+/** @param {string} method @returns {ControllerInfo} */
+const infoOf = (method) => /** @type {ControllerInfo} */ ({ method, label: method, samples: 100, ais_iterations: 5, time_budget_ms: null, env: 'car-racing', cars: 1, trace_len: 2 });
+/** @param {Partial<Iteration>} over @returns {Iteration} */
+const batch = (over) => ({
+  index: 1, count: 5, final: false, samples: 100, kept: 1, thinned: false, ess: 7.25, minCost: 0, selected: 12, selectedTotal: 20, elites: 20,
+  sample: new Uint32Array([4]), traces: new Float32Array(2), info: new Float32Array([0, 0.1, 2, 5]), weights: new Float32Array(100),
+  mean: new Float32Array(2), terms: new Float64Array([1, 0]), cost: new Float64Array([5]), ...over,
+});
+
+test('fmt and the text helpers', () => {
+  assert.equal(fmt(null), '—');
+  assert.equal(fmt(NaN), '—');
+  assert.equal(fmt(3.14159, 2), '3.14');
+  assert.equal(fmt(123.4), '123');
+  assert.equal(fmt(12345), '12.3k');
+  assert.equal(fmt(2.5e6), '2.50M');
+  assert.equal(cut('abcdef', 3), 'abc… (6 characters)');
+  assert.equal(sentence('control steps planned ahead'), 'Control steps planned ahead.');
+  assert.equal(budgetOf(infoOf('ce')), 'K 100 × L 5');
+});
+
+test('each method names what its AIS step chose as the core says', () => {
+  const want = { mppi: null, mu: 'weighted', 'mu-sigma': 'weighted', pmc: 'resampled', ce: 'elites', cma: 'elites' };
+  for (const m of methods()) assert.equal(chosenNoun(m.name), /** @type {Record<string, string|null>} */ (want)[m.name], m.name);
+  const shown = { it: batch({}), index: 1, count: 5 };
+  assert.match(iterationText(infoOf('mu'), shown), /· 12 weighted \(w > 0\)$/);
+  assert.match(iterationText(infoOf('mu-sigma'), shown), /· 12 weighted \(w > 0\)$/);
+  assert.match(iterationText(infoOf('pmc'), shown), /· 12 distinct resampled$/);
+  assert.match(iterationText(infoOf('ce'), shown), /· 12 elites$/);
+  for (const m of ['mu', 'mu-sigma', 'pmc']) assert.doesNotMatch(iterationText(infoOf(m), shown), /elite/, m);
+  // Only the elites' costs agreeing stops CE and CMA-ES early.
+  const early = { it: batch({ final: true, index: 2, count: 3 }), index: 2, count: 3 };
+  assert.match(iterationText(infoOf('cma'), early), /stopped early: the 12 elite costs agreed/);
+  assert.doesNotMatch(iterationText(infoOf('pmc'), early), /elite/);
+});
+
+test('the sample card names a sample\'s part in the AIS step by the method\'s choice', () => {
+  /** @param {string} method */
+  const role = (method) => {
+    const s = /** @type {import('../../www/draw-common.js').SceneSide} */ (/** @type {unknown} */ ({ name: 'B', info: infoOf(method), iteration: batch({}) }));
+    return sampleFacts(s, { side: 'b', j: 0 }, ['speed bonus'], null).lines[1];
+  };
+  assert.equal(role('ce'), 'elite (best 20 of 100): CE refits the next proposal to it');
+  assert.equal(role('cma'), 'elite (best 20 of 100): CMA-ES refits the next proposal to it');
+  assert.equal(role('pmc'), 'resampled 2× by PMC: the next proposal is built from it');
+  assert.equal(role('mu'), 'used by the AIS update (weight > 0)');
+});
