@@ -473,13 +473,13 @@ impl PlannerSettings {
     }
 
     /// The 2-D lesson's settings ([`crate::env::valley`]): one hop (T = 1), σ = 1 m per axis,
-    /// λ = λ_ais = 5 (half a metre of the valley); MPPI K = 100, MPOPI K = 20, L = 5 (the same
-    /// 100 rollouts per step).
+    /// λ = λ_ais = 5 (half a metre of the valley); MPPI K = 200, MPOPI K = 40, L = 5 (the same
+    /// 200 rollouts per step).
     pub fn valley(method: Method) -> PlannerSettings {
         PlannerSettings {
             method,
             horizon: 1,
-            samples: if method == Method::Mppi { 100 } else { 20 },
+            samples: if method == Method::Mppi { 200 } else { 40 },
             ais_iterations: if method == Method::Mppi { 1 } else { 5 },
             lambda: 5.0,
             alpha: 1.0,

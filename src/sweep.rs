@@ -162,6 +162,7 @@ impl Cell {
             settings: canonical(&settings_value(&self.settings)),
             disturb: self.schedule.to_string(),
             distance: self.world.variant().to_string(),
+            world_version: u64::from(self.world.info().version),
         }
     }
 
@@ -357,16 +358,19 @@ pub struct CellKey {
     pub disturb: String,
     /// "" (exact track distance, the default) or e.g. "coarse".
     pub distance: String,
+    /// The world's version when the line was written (see [`crate::world::WorldInfo::version`];
+    /// 1 for a line without one).
+    pub world_version: u64,
 }
 
 impl CellKey {
-    /// The key as JSON fields: `env`, `cars`, `max_steps`, `settings`, `disturb`, and `distance`
-    /// only when it is not the default.
+    /// The key as JSON fields: `env`, `cars`, `max_steps`, `settings`, `disturb`,
+    /// `world_version`, and `distance` only when it is not the default.
     pub fn fields(&self) -> Value {
         let settings: Value = serde_json::from_str(&self.settings).expect("canonical JSON");
         let mut o = json!({
             "env": self.env, "cars": self.cars, "max_steps": self.max_steps,
-            "settings": settings, "disturb": self.disturb,
+            "settings": settings, "disturb": self.disturb, "world_version": self.world_version,
         });
         if !self.distance.is_empty() {
             o["distance"] = json!(self.distance);
@@ -375,7 +379,7 @@ impl CellKey {
     }
 
     /// The key of a trial line's fields: absent `cars` is None, absent `disturb` and `distance`
-    /// are ""; Err names the first field missing or of the wrong type.
+    /// are "", absent `world_version` is 1; Err names the first field missing or of the wrong type.
     pub fn read(fields: &Map<String, Value>) -> Result<CellKey, String> {
         let cars = match fields.get("cars") {
             None | Some(Value::Null) => None,
@@ -388,7 +392,21 @@ impl CellKey {
             settings: canonical(fields.get("settings").ok_or("field settings: missing")?),
             disturb: text(fields, "disturb", Some(""))?,
             distance: text(fields, "distance", Some(""))?,
+            world_version: match fields.get("world_version") {
+                None | Some(Value::Null) => 1,
+                Some(_) => whole(fields, "world_version")?,
+            },
         })
+    }
+
+    /// The version the registry's world of this key is at now (None for a world it does not know).
+    pub fn current_world_version(&self) -> Option<u64> {
+        crate::world::info(&self.env).ok().map(|w| u64::from(w.version))
+    }
+
+    /// Whether the line was written by an older version of its world than this code's.
+    pub fn is_stale(&self) -> bool {
+        self.current_world_version().is_some_and(|v| v != self.world_version)
     }
 }
 
@@ -469,16 +487,31 @@ pub fn jsonl_files(dir: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(files)
 }
 
-/// The jobs of this shard not yet in `dir`, with the count skipped and of unreadable lines.
-pub fn pending(seed: u64, cells: &[Cell], shard: Shard, dir: &Path) -> Result<(Vec<Job>, usize, usize), String> {
+/// What a sweep folder holds of a shard's jobs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pending {
+    /// The jobs not yet run.
+    pub todo: Vec<Job>,
+    /// Jobs skipped: their line is in the folder.
+    pub skipped: usize,
+    /// Lines that could not be read (a killed run's last line).
+    pub unreadable: usize,
+    /// Lines written by an older version of their world: not counted as done (their jobs run
+    /// again, with the current world).
+    pub stale: usize,
+}
+
+/// The jobs of this shard not yet in `dir`, and what was skipped, unreadable or stale.
+pub fn pending(seed: u64, cells: &[Cell], shard: Shard, dir: &Path) -> Result<Pending, String> {
     let (done, unreadable) = finished(dir)?;
+    let stale = done.iter().filter(|(k, _)| k.is_stale()).count();
     let all = jobs(cells, shard);
     let total = all.len();
     let keys: Vec<CellKey> = cells.iter().map(Cell::key).collect();
     let todo: Vec<Job> =
         all.into_iter().filter(|j| !done.contains(&(keys[j.cell].clone(), trial_seed(seed, j.trial)))).collect();
     let skipped = total - todo.len();
-    Ok((todo, skipped, unreadable))
+    Ok(Pending { todo, skipped, unreadable, stale })
 }
 
 /// A shard's output file, open for appending whole lines.
@@ -552,7 +585,7 @@ pub fn run_jobs(
 }
 
 /// The built-in sweeps: (name, what it reproduces).
-pub const PRESETS: [(&str, &str); 10] = [
+pub const PRESETS: [(&str, &str); 11] = [
     ("smoke", "a few seconds of MountainCar and a short car cell: checks the pipeline end to end"),
     (
         "fig2-mountain-car",
@@ -575,7 +608,14 @@ pub const PRESETS: [(&str, &str); 10] = [
         "paper Table II: HalfCheetah-v4 (MuJoCo), MPPI K = 250…3000 against CE at the same K·L, 10 trials of 250 steps",
     ),
     ("table2-ant", "paper Table II: Ant-v4 (MuJoCo), the same cells as HalfCheetah, 10 trials of 250 steps"),
+    (
+        "lesson-2d",
+        "the page's 2-D lesson (valley): MPPI with K·L samples against every MPOPI method with K × 5 at 60, 100, 200 and 400 rollouts a step, 1000 trials",
+    ),
 ];
+
+/// The rollouts per step of the 2-D lesson's preset; MPOPI runs K = budget / 5 with L = 5.
+pub const LESSON_BUDGETS: [usize; 4] = [60, 100, 200, 400];
 
 /// Table II's cells: MPPI with K = K·L, and MPOPI-CE with the paper's (K, L) at each budget.
 pub const TABLE2_CELLS: [(usize, usize, usize); 5] =
@@ -668,6 +708,13 @@ pub fn preset(name: &str) -> Result<Spec, String> {
                 TABLE2_CELLS.iter().map(|&(e, _, _)| cell(env, None, "mppi", e, 1)).collect();
             cells.extend(TABLE2_CELLS.iter().map(|&(_, k, l)| cell(env, None, "ce", k, l)));
             (10, cells)
+        }
+        "lesson-2d" => {
+            let mut cells: Vec<CellSpec> = LESSON_BUDGETS.iter().map(|&e| cell("valley", None, "mppi", e, 1)).collect();
+            for m in MPOPI {
+                cells.extend(LESSON_BUDGETS.iter().map(|&e| cell("valley", None, m, e / 5, 5)));
+            }
+            (1000, cells)
         }
         _ => unreachable!("every name in PRESETS has a case"),
     };

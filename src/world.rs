@@ -63,6 +63,10 @@ pub struct GuardWork {
 pub struct WorldInfo {
     /// The name on the command line, in URLs and in result lines (`car-racing`, …).
     pub name: &'static str,
+    /// The world's version: raised whenever its dynamics, reward or episode rules change, so
+    /// result lines written by an older one are known to be stale (every trial line carries it
+    /// as `world_version`; a line without one was written by version 1).
+    pub version: u32,
     /// Its name for people.
     pub label: &'static str,
     /// What it is, in one sentence.
@@ -102,6 +106,7 @@ const CAR_WORK: GuardWork = GuardWork { native: 1, browser: 1, unit: "cars" };
 pub const WORLDS: [WorldInfo; 5] = [
     WorldInfo {
         name: "car-racing",
+        version: 1,
         label: "Car racing",
         about: "1 to 6 single-track cars with a brush tyre model on a 1.18 km track: 2 laps, no drifting past 45°, off the track or within 4 m of another car",
         tag: "cars",
@@ -133,6 +138,7 @@ pub const WORLDS: [WorldInfo; 5] = [
     },
     WorldInfo {
         name: "mountain-car",
+        version: 1,
         label: "MountainCar",
         about: "gymnasium's continuous MountainCar: an underpowered car must swing up to the flag at x = 0.45 within 200 steps",
         tag: "mc",
@@ -154,6 +160,7 @@ pub const WORLDS: [WorldInfo; 5] = [
     },
     WorldInfo {
         name: "half-cheetah",
+        version: 1,
         label: "HalfCheetah",
         about: "gymnasium's HalfCheetah-v4 on MuJoCo: a planar runner with 6 motors, rewarded for forward speed",
         tag: "half-cheetah",
@@ -175,6 +182,7 @@ pub const WORLDS: [WorldInfo; 5] = [
     },
     WorldInfo {
         name: "ant",
+        version: 1,
         label: "Ant",
         about: "gymnasium's Ant-v4 on MuJoCo: a quadruped with 8 motors, rewarded for forward speed and for staying healthy",
         tag: "ant",
@@ -193,6 +201,7 @@ pub const WORLDS: [WorldInfo; 5] = [
     },
     WorldInfo {
         name: "valley",
+        version: 1,
         label: "2-D lesson: the valley",
         about: "a point hops along a narrow winding valley, around rocks, to a flag; its whole plan is one hop, two numbers, so every sample is a dot on the cost landscape",
         tag: "valley",

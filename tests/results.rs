@@ -10,9 +10,9 @@ use mpopi::PlannerSettings;
 use serde_json::Value;
 use std::path::Path;
 
-/// MountainCar lines replayed per sweep (spread evenly over the file), and car lines per sweep
+/// Lines of a cheap world replayed per sweep (spread evenly over the file), and car lines per sweep
 /// (the cheapest by recorded wall time, if under `CAR_SECONDS` each).
-const MOUNTAIN_CAR_LINES: usize = 150;
+const CHEAP_LINES: usize = 150;
 const CAR_LINES: usize = 2;
 const CAR_SECONDS: f64 = 15.0;
 
@@ -46,8 +46,20 @@ fn sweeps() -> Vec<(String, Vec<Value>)> {
 }
 
 /// Reruns one trial line: its world, cap, distance mode, pushes, settings and seed, built by the
-/// registry as `mpopi sweep` builds it.
+/// registry as `mpopi sweep` builds it. A line of an older version of its world fails with that
+/// cause named, before any digest is compared.
 fn replay(line: &Value) -> TrialResult {
+    let env = line["env"].as_str().unwrap();
+    let written = line["world_version"].as_u64().unwrap_or(1);
+    let now = mpopi::world::info(env).unwrap().version;
+    assert_eq!(
+        written,
+        u64::from(now),
+        "{} trial {}: written by {env} version {written}, and the code is at version {now}: the world's \
+         dynamics, reward or episode rules changed since, so this line and its sweep are stale (rerun the sweep)",
+        line["cell"],
+        line["trial"]
+    );
     let settings: PlannerSettings = serde_json::from_value(line["settings"].clone()).expect("settings parse");
     let seed = line["seed"].as_u64().unwrap();
     let schedule = Schedule::parse(line["disturb"].as_str().unwrap_or("")).unwrap();
@@ -93,8 +105,9 @@ fn committed_trial_lines_replay_to_their_digests() {
     let mut checked = 0;
     let mut wrong = Vec::new();
     for (sweep, lines) in sweeps().into_iter().filter(|(_, lines)| !is_mujoco(&lines[0])) {
-        let sample: Vec<&Value> = if lines[0]["env"] == "mountain-car" {
-            let every = lines.len().div_ceil(MOUNTAIN_CAR_LINES);
+        let on_track = mpopi::world::info(lines[0]["env"].as_str().unwrap()).unwrap().view == mpopi::world::View::Track;
+        let sample: Vec<&Value> = if !on_track {
+            let every = lines.len().div_ceil(CHEAP_LINES);
             lines.iter().step_by(every).collect()
         } else {
             let mut cheap: Vec<&Value> =
@@ -115,6 +128,6 @@ fn committed_trial_lines_replay_to_their_digests() {
             }
         }
     }
-    assert!(checked >= MOUNTAIN_CAR_LINES, "only {checked} lines found under results/");
+    assert!(checked >= CHEAP_LINES, "only {checked} lines found under results/");
     assert!(wrong.is_empty(), "{} of {checked} committed lines do not replay:\n{}", wrong.len(), wrong.join("\n"));
 }

@@ -335,3 +335,34 @@ fn the_coarse_distance_is_the_references_and_changes_the_run() {
     ]);
     assert!(plain.contains(&exact), "exact is the default");
 }
+
+/// Every line carries its world's version; a line of an older version is reported and its trial
+/// runs again (it is not skipped as done), and `mpopi report` warns that it describes the old world.
+#[test]
+fn a_line_of_an_older_world_is_stale_not_done() {
+    let dir = temp_dir("stale");
+    let d = dir.to_str().unwrap();
+    let (code, _, err) =
+        mpopi(&["sweep", "--preset", "smoke", "--out", d, "--planners", "ce", "--trials", "2", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let written = lines(&dir);
+    assert!(written.iter().all(|l| l["world_version"] == 1), "every line carries world_version");
+    // Make one line an older world's, as a line written before a change of the world would be.
+    let file = dir.join("trials.jsonl");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let mut out: Vec<String> = text.lines().map(String::from).collect();
+    out[0] = out[0].replace("\"world_version\":1", "\"world_version\":0");
+    std::fs::write(&file, out.join("\n") + "\n").unwrap();
+    let (code, _, err) =
+        mpopi(&["sweep", "--preset", "smoke", "--out", d, "--planners", "ce", "--trials", "2", "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("1 lines in") && err.contains("older version of their world"), "{err}");
+    assert!(err.contains("1 trials to run"), "the stale trial runs again: {err}");
+    assert_eq!(lines(&dir).len(), written.len() + 1);
+    let (code, out, err) = mpopi(&["report", d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        format!("{out}{err}").contains("were written by its version 0, and the code is at version 1"),
+        "{out}{err}"
+    );
+}

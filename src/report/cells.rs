@@ -4,6 +4,7 @@ use super::load::Trial;
 use super::stats::CellStats;
 use crate::settings::METHODS;
 use crate::sweep::CellKey;
+use crate::world::View;
 use std::collections::BTreeMap;
 
 /// Position of a planner in the core's table, the paper's order (unknown names after the known ones).
@@ -59,20 +60,16 @@ pub(crate) struct Group {
 }
 
 impl Group {
-    /// Car racing (laps, violations, speeds) rather than steps to a goal.
-    pub fn is_car_racing(&self) -> bool {
-        self.env == "car-racing"
-    }
-
-    /// Whether the group is a MuJoCo world (HalfCheetah or Ant: Table II).
-    pub fn is_mujoco(&self) -> bool {
-        self.env == "half-cheetah" || self.env == "ant"
+    /// How the registry draws the group's world, which decides its table and plot (a world the
+    /// registry does not know is read as one of steps to a goal).
+    pub fn view(&self) -> View {
+        crate::world::info(&self.env).map_or(View::Hill, |w| w.view)
     }
 
     /// "car-racing · 4 cars · cap 2500 steps · sweep table1-cars-4".
     pub fn title(&self) -> String {
         let mut title = self.env.clone();
-        if let Some(cars) = self.cars.filter(|_| self.is_car_racing()) {
+        if let Some(cars) = self.cars.filter(|_| self.view() == View::Track) {
             title += &format!(" · {cars} car{}", if cars == 1 { "" } else { "s" });
         }
         title += &format!(" · cap {} steps", self.max_steps);

@@ -138,6 +138,18 @@ pub(crate) fn load(dir: &Path) -> Result<Loaded, String> {
             loaded.warn(format!("{name}: {} more unusable lines skipped", skipped_here - WARNINGS_PER_FILE));
         }
     }
+    let stale: BTreeMap<(String, u64), usize> =
+        loaded.trials.keys().filter(|(k, _)| k.is_stale()).fold(BTreeMap::new(), |mut m, (k, _)| {
+            *m.entry((k.env.clone(), k.world_version)).or_default() += 1;
+            m
+        });
+    for ((env, version), n) in stale {
+        let now = crate::world::info(&env).map_or(0, |w| w.version);
+        loaded.warn(format!(
+            "{n} trials of {env} were written by its version {version}, and the code is at version {now} (its \
+             dynamics, reward or episode rules changed): they describe the old world; rerun the sweep"
+        ));
+    }
     loaded.files = files;
     Ok(loaded)
 }

@@ -4,6 +4,7 @@ use super::cells::{planner_label, Cell, Group};
 use super::text::{count, escape, fixed, rate};
 use super::{table1, table2};
 use crate::experiment::Stats;
+use crate::world::View;
 
 fn mean_ci(stats: &Option<Stats>, decimals: usize) -> String {
     match stats {
@@ -51,17 +52,16 @@ pub(crate) fn report(groups: &[Group], plots: &[Vec<String>]) -> String {
     );
     for (group, plots) in groups.iter().zip(plots) {
         out += &format!("\n## {}\n\n", group.title());
-        out += &if group.is_car_racing() {
-            car_table(group)
-        } else if group.is_mujoco() {
-            table2::table(group)
-        } else {
-            steps_table(group)
+        out += &match group.view() {
+            View::Track => car_table(group),
+            View::Robot => table2::table(group),
+            View::Plane => lesson_table(group),
+            View::Hill => steps_table(group),
         };
         for plot in plots {
             out += &format!("\n![{plot}]({plot})\n");
         }
-        if group.is_car_racing() && group.cars == Some(4) {
+        if group.view() == View::Track && group.cars == Some(4) {
             out += &table1::tables(group);
         }
     }
@@ -103,6 +103,43 @@ fn steps_table(group: &Group) -> String {
             row_start(cell),
             mean_ci(&s.steps, 1),
             median_ci(&s.steps, 1),
+            rate(s.success),
+            cell_name(cell)
+        );
+    }
+    out
+}
+
+/// The 2-D lesson: the cost of the whole episode (−total reward: every hop's landing and
+/// effort), the hops it took and how often the flag was reached.
+fn lesson_table(group: &Group) -> String {
+    let mut out = String::from(
+        "| planner | K×L | effective | n | episode cost (−total reward), mean ± 1.96·SE | \
+         episode cost, median [95 %] | hops, mean ± 1.96·SE | flag reached, k/n (rate [Wilson 95 %]) | cell |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---|\n",
+    );
+    let negated = |s: &Option<Stats>| {
+        s.as_ref().map(|s| Stats {
+            mean: -s.mean,
+            ci95_low: -s.ci95_high,
+            ci95_high: -s.ci95_low,
+            median: -s.median,
+            median_ci95_low: -s.median_ci95_high,
+            median_ci95_high: -s.median_ci95_low,
+            min: -s.max,
+            max: -s.min,
+            ..*s
+        })
+    };
+    for cell in &group.cells {
+        let s = &cell.stats;
+        let cost = negated(&s.total_reward);
+        out += &format!(
+            "{} {} | {} | {} | {} | {} |\n",
+            row_start(cell),
+            mean_ci(&cost, 1),
+            median_ci(&cost, 1),
+            mean_ci(&s.steps, 2),
             rate(s.success),
             cell_name(cell)
         );

@@ -372,7 +372,7 @@ fn sweep(a: SweepArgs) -> Result<(), String> {
     let shard = a.shard.unwrap_or(Shard::ALL);
     let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&spec.name));
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-    let (todo, skipped, unreadable) = sweep::pending(spec.seed, &cells, shard, &dir)?;
+    let sweep::Pending { todo, skipped, unreadable, stale } = sweep::pending(spec.seed, &cells, shard, &dir)?;
     let file = dir.join(shard.file_name());
     let cost: f64 = todo.iter().map(|j| cells[j.cell].trial_cost()).sum();
     eprintln!(
@@ -386,6 +386,14 @@ fn sweep(a: SweepArgs) -> Result<(), String> {
         dir.display(),
         if unreadable > 0 { format!(" ({unreadable} unreadable lines ignored)") } else { String::new() }
     );
+    if stale > 0 {
+        eprintln!(
+            "mpopi sweep {}: {stale} lines in {} were written by an older version of their world (its dynamics, \
+             reward or episode rules changed since): they are not counted as done, and their trials run again",
+            spec.name,
+            dir.display()
+        );
+    }
     let writer = LineWriter::open(&file)?;
     // The bar advances by each trial's estimated cost, so its ETA weighs long cells properly.
     let scale = 1000.0 / cost.max(1e-9);
