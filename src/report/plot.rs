@@ -134,8 +134,27 @@ fn sanitize(text: &str) -> String {
     text.chars().map(|c| if c.is_ascii_alphanumeric() || ".-_".contains(c) { c } else { '-' }).collect()
 }
 
-/// (planner rank, planner, K or 0 for MPPI, settings variant): one line each.
-type LineKey<'a> = (usize, &'a str, u64, String);
+/// (planner rank, planner, what the line holds fixed ('K', 'L', or ' ' for MPPI), its value,
+/// settings variant): one line each.
+type LineKey<'a> = (usize, &'a str, char, u64, String);
+
+/// What one planner's line holds fixed in a group: its K where the cells share one K or where
+/// their L varies too (one line per K, as Fig. 3), else its L (K varies with the budget at one
+/// L: the 2-D lesson's K = budget / 5).
+fn fixed_of<'a>(group: &'a Group, planner: &str) -> char {
+    let cells = || group.cells.iter().filter(move |c| c.planner == planner);
+    let distinct = |f: fn(&super::cells::Cell) -> u64| {
+        let mut v: Vec<u64> = cells().map(f).collect();
+        v.sort();
+        v.dedup();
+        v.len()
+    };
+    if distinct(|c| c.samples) > 1 && distinct(|c| c.ais_iterations) == 1 {
+        'L'
+    } else {
+        'K'
+    }
+}
 
 /// The group's lines for one measure, in planner order, then K, then settings variant.
 fn series(group: &Group, measure: Measure) -> Vec<Series> {
@@ -152,8 +171,12 @@ fn series(group: &Group, measure: Measure) -> Vec<Series> {
             }
         };
         if let Some((y, low, high)) = value {
-            let k = if cell.planner == "mppi" { 0 } else { cell.samples };
-            let key = (planner_rank(&cell.planner), cell.planner.as_str(), k, cell.variant());
+            let (by, value) = match (cell.planner.as_str(), fixed_of(group, &cell.planner)) {
+                ("mppi", _) => (' ', 0),
+                (_, 'L') => ('L', cell.ais_iterations),
+                _ => ('K', cell.samples),
+            };
+            let key = (planner_rank(&cell.planner), cell.planner.as_str(), by, value, cell.variant());
             let point = Point { x: cell.effective_samples as f64, y, low, high };
             lines.entry(key).or_default().push((point, cell.trials.len()));
         }
@@ -161,7 +184,7 @@ fn series(group: &Group, measure: Measure) -> Vec<Series> {
     let mut out: Vec<Series> = Vec::new();
     let mut previous: Option<(&str, u64)> = None;
     let (mut style, mut variant) = (0, 0);
-    for ((rank, planner, k, _), mut points) in lines {
+    for ((rank, planner, by, k, _), mut points) in lines {
         match previous {
             Some((p, pk)) if p == planner && pk == k => variant += 1,
             Some((p, _)) if p == planner => (style, variant) = (style + 1, 0),
@@ -170,8 +193,8 @@ fn series(group: &Group, measure: Measure) -> Vec<Series> {
         previous = Some((planner, k));
         points.sort_by(|a, b| a.0.x.total_cmp(&b.0.x));
         let mut label = planner_label(planner).to_string();
-        if k > 0 {
-            label += &format!(" K={k}");
+        if by != ' ' {
+            label += &format!(" {by}={k}");
         }
         if variant > 0 {
             label += &format!(" ({})", variant + 1);
