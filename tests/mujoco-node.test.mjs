@@ -74,5 +74,5 @@ test('the rewards the core saw equal one MjData stepped straight through with th
 
 test('a MuJoCo config with bad settings or an unknown robot fails with a readable message', () => {
   assert.throws(() => new Controller({ env: 'half-cheetah', seed: 1, planner: { method: 'ce', samples: 0 } }), /samples/);
-  assert.throws(() => new Controller({ env: 'hopper', seed: 1, planner: { method: 'ce' } }), /half-cheetah or ant/);
+  assert.throws(() => new Controller({ env: 'hopper', seed: 1, planner: { method: 'ce' } }), /invalid env: got "hopper", expected one of: .*half-cheetah, ant/);
 });
