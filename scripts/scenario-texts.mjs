@@ -32,6 +32,9 @@ const OUT = path.join(ROOT, 'www', 'scenarios.js');
 // The presets: env, cars and each side's planner; `file` is the measurement, `cli` its flags.
 /** @type {Preset[]} */
 const PRESETS = [
+  { id: 'lesson-2d', watch: 'the dots of each batch on the cost landscape: MPPI’s 200 samples sit around “stay put” (the plan of one hop starts at 0 every step) and only a few reach the cheap band of the valley; CE’s first batch of 40 is as blind, but each refit moves the ellipse onto the band and bends it along the valley, so its last batch lands where MPPI’s best few did. Over the measured seeds the whole trip costs {mean:b:cost} against {mean:a:cost}, in {mean:b:steps} hops against {mean:a:steps}. Click the landscape to start both proposals somewhere else.', title: 'The 2-D lesson: MPPI 200 vs CE 40×5', env: 'valley', cars: 1,
+    a: { method: 'mppi', samples: 200, ais_iterations: 1, file: 'lesson-2d-mppi-200' },
+    b: { method: 'ce', samples: 40, ais_iterations: 5, file: 'lesson-2d-ce-40x5' } },
   { id: 'cars4-750', watch: 'the Speed curve and the Laps row: CE’s five adapted batches keep all four of its cars on a clean, fast line (mean speed {mean:b:mean_speed} against {mean:a:mean_speed} m/s over the measured seeds); MPPI’s single cloud of 750 samples over 8 action channels crawls, and on some seeds one of its cars slides past |β| = 45°. On this seed CE finishes 2 laps at {seed:b:lap_2_time} s; MPPI has {seed:a:laps} lap at the {seed:a:steps}-step cap.', title: '4 cars at 750: MPPI 750 vs CE 150×5', env: 'car-racing', cars: 4,
     a: { method: 'mppi', samples: 750, ais_iterations: 1, file: 'cars4-750-mppi-750' },
     b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' } },
@@ -119,7 +122,7 @@ function lapsCompare(A, B) {
 function failures(X, car) {
   const bad = X.trials.filter((t) => !t.success);
   if (!bad.length) return null;
-  if (!car) return `${bad.length} without the goal in 200 steps`;
+  if (!car) return `${bad.length} without the goal by the episode cap`;
   const beta = bad.filter((t) => t.beta_violations > 0).length;
   const track = bad.filter((t) => t.beta_violations === 0 && t.track_violations > 0).length;
   const coll = bad.filter((t) => t.beta_violations === 0 && t.track_violations === 0 && t.collision_violations > 0).length;
@@ -132,13 +135,66 @@ function failures(X, car) {
   return parts.join(', ');
 }
 
-/** Fills {mean:SIDE:FIELD} (the measured mean) and {seed:SIDE:FIELD} (the start seed's value).
+/** Fills {mean:SIDE:FIELD} (the measured mean) and {seed:SIDE:FIELD} (the start seed's value);
+ *  the field `cost` is −total_reward (the 2-D lesson's episode cost).
  *  @param {string} text @param {Measured} A @param {Measured} B @param {any} pick */
 function fill(text, A, B, pick) {
   return text.replace(/\{(mean|seed):(a|b):(\w+)\}/g, (_, kind, side, field) => {
-    const v = kind === 'mean' ? (side === 'a' ? A : B).summary[field].mean : pick[side][field];
+    const key = field === 'cost' ? 'total_reward' : field;
+    const raw = kind === 'mean' ? (side === 'a' ? A : B).summary[key].mean : pick[side][key];
+    const v = field === 'cost' ? -raw : raw;
     return Number.isInteger(v) ? String(v) : v.toFixed(1);
   });
+}
+
+/** The 2-D lesson's episode cost (−total reward; lower is better). @param {Measured} A @param {Measured} B @returns {Comparison|null} */
+function costCompare(A, B) {
+  const c = compare(A, B, 'total_reward', { what: 'episode cost', unit: '', digits: 1, better: 'high' });
+  if (!c) return null;
+  /** @param {Stat} s @returns {Stat} */
+  const neg = (s) => ({ n: s.n, mean: -s.mean, lo: -s.hi, hi: -s.lo });
+  return { ...c, key: 'cost', a: neg(c.a), b: neg(c.b) };
+}
+
+/** The 2-D lesson's sweep (results/lesson-2d: every method at 60…400 rollouts a step, 1000
+ *  seeds a cell) in a sentence: MPPI's cost as its samples grow, against every MPOPI method at
+ *  each budget; a comparison is claimed only where the 95 % intervals are apart. */
+function lessonSweep() {
+  const file = path.join(ROOT, 'results', 'lesson-2d', 'trials.jsonl');
+  if (!fs.existsSync(file)) return '';
+  /** @type {Map<string, number[]>} */
+  const cells = new Map();
+  for (const line of fs.readFileSync(file, 'utf8').split('\n')) {
+    if (!line) continue;
+    const t = JSON.parse(line);
+    const key = `${t.planner} ${t.effective_samples}`;
+    if (!cells.has(key)) cells.set(key, []);
+    /** @type {number[]} */ (cells.get(key)).push(-t.total_reward);
+  }
+  /** @param {string} planner @param {number} e @returns {Stat|null} */
+  const cost = (planner, e) => {
+    const xs = cells.get(`${planner} ${e}`);
+    if (!xs || xs.length < 2) return null;
+    const mean = xs.reduce((a, b) => a + b, 0) / xs.length;
+    const sd = Math.sqrt(xs.reduce((a, x) => a + (x - mean) ** 2, 0) / (xs.length - 1));
+    const h = (1.96 * sd) / Math.sqrt(xs.length);
+    return { n: xs.length, mean, lo: mean - h, hi: mean + h };
+  };
+  const budgets = [...new Set([...cells.keys()].map((k) => Number(k.split(' ')[1])))].sort((x, y) => x - y);
+  const mppi = budgets.map((e) => cost('mppi', e));
+  if (mppi.some((x) => !x)) return '';
+  const n = /** @type {Stat} */ (mppi[0]).n;
+  const top = /** @type {Stat} */ (mppi[mppi.length - 1]);
+  const others = ['mu', 'mu-sigma', 'pmc', 'ce', 'cma'];
+  const at = (/** @type {number} */ e) => others.map((m) => `${method(m).short} ${/** @type {Stat} */ (cost(m, e)).mean.toFixed(0)}`).join(', ');
+  const mid = budgets.includes(200) ? 200 : budgets[Math.floor(budgets.length / 2)];
+  const beatTop = others.filter((m) => { const c = cost(m, mid); return c && c.hi < top.lo; }).map((m) => method(m).short);
+  const low = budgets[0];
+  const worse = others.filter((m) => { const c = cost(m, low), a = /** @type {Stat} */ (mppi[0]); return c && c.lo > a.hi; }).map((m) => method(m).short);
+  return ` Over the lesson's sweep (results/lesson-2d, ${n} seeds a cell, K = budget/5 and L = 5 for MPOPI) adding samples barely helps MPPI: its episode cost falls only from ${mppi.map((x, i) => `${/** @type {Stat} */ (x).mean.toFixed(0)} at ${budgets[i]}`).join(' to ')} rollouts a step, while at ${mid} ${at(mid)}`
+    + (beatTop.length ? `: ${beatTop.join(', ')} with ${mid} rollouts cost less than MPPI with ${budgets[budgets.length - 1]} (intervals apart)` : '')
+    + (worse.length ? `. With only ${low / 5} samples a batch (${low} rollouts) ${worse.join(', ')} cost more than MPPI ${low}: too few samples to refit from` : '')
+    + '.';
 }
 
 /** @param {Preset} p @returns {any} */
@@ -146,15 +202,17 @@ function build(p) {
   const A = read(p.a.file), B = read(p.b.file);
   if (!A || !B) return { ...p, missing: [!A && p.a.file, !B && p.b.file].filter(Boolean) };
   const n = Math.min(A.trials.length, B.trials.length);
-  // The races of cars are judged by their laps, the MountainCar hill by its goal.
+  // The races of cars are judged by their laps, the MountainCar hill by its goal, the 2-D
+  // lesson by the cost of the whole trip and its hops.
   const car = !!world(p.env).cars;
+  const lesson = world(p.env).view === 'plane';
   const ka = A.trials.filter((t) => t.success).length, kb = B.trials.filter((t) => t.success).length;
   const wa = wilson(ka, A.trials.length), wb = wilson(kb, B.trials.length);
   const successTie = overlap(wa, wb);
   const parts = [];
   /** @type {('a'|'b')[]} */
   const claims = [];
-  const what = car ? 'clean 2-lap finishes' : 'goal reached';
+  const what = car ? 'clean 2-lap finishes' : lesson ? 'flag reached' : 'goal reached';
   const countText = `${what} ${ka}/${A.trials.length} vs ${kb}/${B.trials.length}`;
   if (ka === A.trials.length && kb === B.trials.length) parts.push(`${countText} (both every time)`);
   else if (successTie) parts.push(`${countText} (Wilson 95 % intervals overlap: not distinguishable)`);
@@ -162,6 +220,7 @@ function build(p) {
   const cmps = car
     ? [lapsCompare(A, B),
        compare(A, B, 'reward_per_step', { what: 'reward/step', unit: '', digits: 2, better: 'high' })]
+    : lesson ? [costCompare(A, B), compare(A, B, 'steps', { what: 'hops', unit: '', digits: 2, better: 'low' })]
     : [compare(A, B, 'steps_to_goal', { what: 'steps to the goal', unit: '', digits: 1, better: 'low' })];
   for (const c of /** @type {Comparison[]} */ (cmps.filter(Boolean))) {
     const nn = c.a.n === n && c.b.n === n ? '' : ` over ${c.a.n} and ${c.b.n} finished races`;
@@ -180,11 +239,11 @@ function build(p) {
     : `${short(p[verdict])} does better than ${short(p[verdict === 'a' ? 'b' : 'a'])}`;
   const fails = /** @type {['a'|'b', string|null][]} */ ([['a', failures(A, car)], ['b', failures(B, car)]]).filter(([, f]) => f);
   if (fails.length) parts.push(`not successful: ${fails.map(([id, f]) => `${short(p[id])} ${f}`).join('; ')}`);
-  const sentence = `${head}. ${short(p.a)} vs ${short(p.b)}, ${n} seeds each, mean [95 % interval]: ${parts.join('; ')}.`;
+  const sentence = `${head}. ${short(p.a)} vs ${short(p.b)}, ${n} seeds each, mean [95 % interval]: ${parts.join('; ')}.${lesson ? lessonSweep() : ''}`;
 
   // The typical seed: paired difference in the main outcome closest to its median.
-  const main = car ? (ka !== kb && !successTie ? 'success' : 'lap_2_time') : 'steps_to_goal';
-  const value = (/** @type {any} */ t) => (main === 'success' ? (t.success ? 1 : 0) : t[main] ?? (car ? 1e9 : 1e9));
+  const main = car ? (ka !== kb && !successTie ? 'success' : 'lap_2_time') : lesson ? 'cost' : 'steps_to_goal';
+  const value = (/** @type {any} */ t) => (main === 'success' ? (t.success ? 1 : 0) : main === 'cost' ? -t.total_reward : t[main] ?? 1e9);
   const bySeed = new Map(B.trials.map((t) => [t.seed, t]));
   const diffs = A.trials.filter((t) => bySeed.has(t.seed)).map((t) => ({ seed: t.seed, d: value(t) - value(bySeed.get(t.seed)), a: t, b: bySeed.get(t.seed) }));
   const sorted = diffs.map((x) => x.d).sort((x, y) => x - y);
@@ -195,10 +254,10 @@ function build(p) {
   const rmed = rd.length % 2 ? rd[(rd.length - 1) / 2] : 0.5 * (rd[rd.length / 2 - 1] + rd[rd.length / 2]);
   const score = (/** @type {any} */ x) => [Math.abs(x.d - med), Math.abs(x.a.reward_per_step - x.b.reward_per_step - rmed)];
   const pick = diffs.reduce((/** @type {any} */ best, x) => { const [s1, s2] = score(x), [b1, b2] = score(best); return s1 < b1 - 1e-12 || (Math.abs(s1 - b1) <= 1e-12 && s2 < b2) ? x : best; }, diffs[0]);
-  const outcome = (/** @type {any} */ t) => (car ? (t.lap_2_time != null ? `${t.lap_2_time.toFixed(1)} s for 2 laps${t.success ? '' : ', with violations'}` : `${t.laps} lap${t.laps === 1 ? '' : 's'}${t.beta_violations || t.track_violations || t.collision_violations ? ', with violations' : ''} in ${t.steps} steps`)
+  const outcome = (/** @type {any} */ t) => (lesson ? `${t.steps} hops costing ${(-t.total_reward).toFixed(1)}` : car ? (t.lap_2_time != null ? `${t.lap_2_time.toFixed(1)} s for 2 laps${t.success ? '' : ', with violations'}` : `${t.laps} lap${t.laps === 1 ? '' : 's'}${t.beta_violations || t.track_violations || t.collision_violations ? ', with violations' : ''} in ${t.steps} steps`)
     : (t.reached_goal || t.success ? `goal in ${t.steps_to_goal} steps` : 'no goal'));
   const tied = diffs.filter((x) => Math.abs(x.d - med) <= 1e-12).length > 1;
-  const seedNote = `Start seed ${pick.seed} shows the typical outcome (the median paired difference in ${main === 'success' ? 'completion' : main.replaceAll('_', ' ').replace('lap 2 time', '2-lap time')}${tied ? ', then in reward per step' : ''}): ${short(p.a)} ${outcome(pick.a)}, ${short(p.b)} ${outcome(pick.b)}.`;
+  const seedNote = `Start seed ${pick.seed} shows the typical outcome (the median paired difference in ${main === 'success' ? 'completion' : main === 'cost' ? 'episode cost' : main.replaceAll('_', ' ').replace('lap 2 time', '2-lap time')}${tied ? ', then in reward per step' : ''}): ${short(p.a)} ${outcome(pick.a)}, ${short(p.b)} ${outcome(pick.b)}.`;
 
   /** @type {Record<string, any>} */
   const numbers = {

@@ -8,6 +8,85 @@
 // `strength`: 'small' when a win is only in reward per step by under 2 %, else 'clear' (or the verdict).
 export const SCENARIOS = [
   {
+    "id": "lesson-2d",
+    "title": "The 2-D lesson: MPPI 200 vs CE 40×5",
+    "watch": "the dots of each batch on the cost landscape: MPPI’s 200 samples sit around “stay put” (the plan of one hop starts at 0 every step) and only a few reach the cheap band of the valley; CE’s first batch of 40 is as blind, but each refit moves the ellipse onto the band and bends it along the valley, so its last batch lands where MPPI’s best few did. Over the measured seeds the whole trip costs 419.5 against 577.7, in 7.6 hops against 9.6. Click the landscape to start both proposals somewhere else.",
+    "env": "valley",
+    "cars": 1,
+    "seed": 340,
+    "verdict": "b",
+    "strength": "clear",
+    "a": {
+      "method": "mppi",
+      "samples": 200,
+      "ais_iterations": 1
+    },
+    "b": {
+      "method": "ce",
+      "samples": 40,
+      "ais_iterations": 5
+    },
+    "sentence": "CE 40×5 does better than MPPI 200. MPPI 200 vs CE 40×5, 1000 seeds each, mean [95 % interval]: flag reached 1000/1000 vs 1000/1000 (both every time); episode cost 577.7 [572.3, 583.1] vs 419.5 [415.6, 423.4] (CE 40×5 better); hops 9.59 [9.53, 9.64] vs 7.57 [7.51, 7.63] (CE 40×5 better). Over the lesson's sweep (results/lesson-2d, 1000 seeds a cell, K = budget/5 and L = 5 for MPOPI) adding samples barely helps MPPI: its episode cost falls only from 669 at 60 to 627 at 100 to 578 at 200 to 568 at 400 rollouts a step, while at 200 μ-AIS 286, μΣ-AIS 445, PMC 452, CE 419, CMA-ES 522: μ-AIS, μΣ-AIS, PMC, CE, CMA-ES with 200 rollouts cost less than MPPI with 400 (intervals apart). With only 12 samples a batch (60 rollouts) μΣ-AIS, PMC, CE cost more than MPPI 60: too few samples to refit from.",
+    "seedNote": "Start seed 340 shows the typical outcome (the median paired difference in episode cost): MPPI 200 10 hops costing 575.9, CE 40×5 8 hops costing 424.2.",
+    "numbers": {
+      "n": 1000,
+      "completed": {
+        "a": [
+          1000,
+          1000
+        ],
+        "b": [
+          1000,
+          1000
+        ]
+      },
+      "wilson": {
+        "a": [
+          0.996,
+          1
+        ],
+        "b": [
+          0.996,
+          1
+        ]
+      },
+      "cost": {
+        "a": [
+          577.704,
+          572.337,
+          583.07
+        ],
+        "b": [
+          419.455,
+          415.56,
+          423.35
+        ],
+        "winner": "b"
+      },
+      "steps": {
+        "a": [
+          9.586,
+          9.533,
+          9.639
+        ],
+        "b": [
+          7.573,
+          7.511,
+          7.635
+        ],
+        "winner": "b"
+      }
+    },
+    "commands": [
+      "mpopi run --env valley --planner mppi --samples 200 --trials 1000 --seed 1 --json",
+      "mpopi run --env valley --planner ce --samples 40 --iterations 5 --trials 1000 --seed 1 --json"
+    ],
+    "files": [
+      "results/scenarios/lesson-2d-mppi-200.jsonl",
+      "results/scenarios/lesson-2d-ce-40x5.jsonl"
+    ]
+  },
+  {
     "id": "cars4-750",
     "title": "4 cars at 750: MPPI 750 vs CE 150×5",
     "watch": "the Speed curve and the Laps row: CE’s five adapted batches keep all four of its cars on a clean, fast line (mean speed 12.5 against 8.0 m/s over the measured seeds); MPPI’s single cloud of 750 samples over 8 action channels crawls, and on some seeds one of its cars slides past |β| = 45°. On this seed CE finishes 2 laps at 186.6 s; MPPI has 1 lap at the 2500-step cap.",

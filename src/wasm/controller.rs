@@ -354,7 +354,8 @@ impl Controller {
     /// origin (Float64Array), names ([2] or null), iterations: [{ points (Float32Array, 2 per
     /// sample), mean (Float64Array 2), cov (Float64Array 3: aa, ab, bb), costs (Float64Array),
     /// chosen (Uint32Array) }], plan (Float64Array 2), grid: { a0, a1, b0, b1, cells, costs
-    /// (Float64Array, row-major by b then a) } }`. The race is not touched.
+    /// (Float64Array, row-major by b then a) }, from (Float32Array: the state the step was
+    /// planned from, as `state()` lays it out), step }`. The race is not touched.
     pub fn lens(&self, plane: JsValue, cells: usize, range: JsValue) -> Result<Object, JsError> {
         let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         let (world, _) = self.before.as_ref().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
@@ -425,6 +426,10 @@ impl Controller {
         set(&o, "iterations", &iterations);
         set(&o, "plan", &Float64Array::from(&plan[..]));
         set(&o, "grid", &g);
+        let mut from = Vec::new();
+        world.snapshot(&mut from);
+        set(&o, "from", &Float32Array::from(&from[..]));
+        set(&o, "step", &JsValue::from_f64(self.steps as f64));
         Ok(o)
     }
 
