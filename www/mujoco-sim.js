@@ -162,16 +162,47 @@ export async function installMujoco(specifier, xmlOf, robots = ROBOTS) {
   return { mujoco: m, sims, api };
 }
 
-/** The static drawing facts of `name`: per geom its type (MuJoCo's mjtGeom), size (3) and rgba (4).
+/** The static drawing facts of `name`: per geom its type (MuJoCo's mjtGeom), size (3) and rgba
+ *  (4), as the model sizes them, and which limb it belongs to: `limb`, the index of the body
+ *  hanging from the root body (the torso) whose chain holds it (-1: the torso's own geoms, e.g.
+ *  HalfCheetah's head), and `back`, 1 for a geom of a limb attached behind the torso's centre
+ *  (its mean rest position lies at negative x in the torso's frame; the robots face +x).
  *  @param {string} name @returns {import('./protocol.js').Geoms} */
 export function geomInfo(name) {
   const sim = simOf(ROBOTS.indexOf(name));
   const m = sim.model;
+  const parent = Array.from(m.body_parentid), bodyOf = Array.from(m.geom_bodyid);
+  const root = sim.torso;
+  /** The child of the root body that `b` descends from, or -1 (the root itself, or the world). @param {number} b */
+  const limbBody = (b) => {
+    while (b > 0 && parent[b] !== root) b = parent[b];
+    return b > 0 ? b : -1;
+  };
+  const bodies = [...new Set(bodyOf.map(limbBody).filter((b) => b >= 0))].sort((x, y) => x - y);
+  const limb = Int32Array.from(bodyOf, (b) => bodies.indexOf(limbBody(b)));
+  // Rest pose (qpos0): where each limb's geoms sit relative to the torso, along the torso's x.
+  const d = sim.view;
+  const q = d.qpos, q0 = m.qpos0;
+  for (let i = 0; i < sim.nq; i++) q[i] = q0[i];
+  mj().mj_kinematics(m, d);
+  const pos = d.geom_xpos, xpos = d.xpos, xmat = d.xmat;
+  const ax = [xmat[9 * root], xmat[9 * root + 3], xmat[9 * root + 6]]; // the torso's x axis in the world
+  const offset = bodies.map(() => ({ sum: 0, n: 0 }));
+  for (let g = 0; g < m.ngeom; g++) {
+    if (limb[g] < 0) continue;
+    let dx = 0;
+    for (let i = 0; i < 3; i++) dx += (pos[3 * g + i] - xpos[3 * root + i]) * ax[i];
+    offset[limb[g]].sum += dx;
+    offset[limb[g]].n += 1;
+  }
+  const back = Uint8Array.from(limb, (l) => (l >= 0 && offset[l].sum / offset[l].n < 0 ? 1 : 0));
   return {
     ngeom: m.ngeom,
     type: Int32Array.from(m.geom_type),
     size: Float32Array.from(m.geom_size),
     rgba: Float32Array.from(m.geom_rgba),
+    limb,
+    back,
   };
 }
 

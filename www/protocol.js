@@ -210,8 +210,11 @@ export const FromExperiment = Object.freeze({ RESULT: 'result', ERROR: 'error' }
  * @property {{ seed: number, mujoco: string, digest: string, steps: number }} [replay]
  */
 /**
- * The static drawing facts of a MuJoCo model: per geom its type (mjtGeom), size (3) and rgba (4).
- * @typedef {{ ngeom: number, type: Int32Array, size: Float32Array, rgba: Float32Array }} Geoms
+ * The static drawing facts of a MuJoCo model: per geom its type (mjtGeom), size (3) and rgba (4),
+ * its limb (the torso's child body whose chain holds it; -1: the torso's own) and whether that
+ * limb is attached behind the torso (back = 1), for shading (mujoco-sim.js geomInfo).
+ * @typedef {{ ngeom: number, type: Int32Array, size: Float32Array, rgba: Float32Array, limb: Int32Array,
+ *   back: Uint8Array }} Geoms
  */
 
 /**

@@ -49,6 +49,9 @@ export class SceneRenderer {
     /** @type {{ side: string, x: number, y: number, w: number, h: number }[]} Where the cars were last
      *  drawn (CSS px boxes), for the layout test: nothing may cover them. */
     this.carBoxes = [];
+    /** @type {import('./mujoco-view.js').RobotBox[]} Where the robots and their clouds were last
+     *  drawn (CSS px in the canvas), for the MuJoCo tests: inside their lanes, clear of the strips. */
+    this.robotBoxes = [];
     /** @type {typeof import('./mujoco-view.js') | null} */
     this.mujocoView = null;
     /** @type {Promise<void> | null} */
@@ -151,7 +154,8 @@ export class SceneRenderer {
   /** MuJoCo robots: mujoco-view.js, loaded on the first such scene (the car page never fetches
    *  it). Returns true (draw again) until it is there. @param {Scene} scene */
   drawMujoco(scene) {
-    if (this.mujocoView) { this.mujocoView.drawMujocoScene(this, scene); return false; }
+    this.robotBoxes = this.mujocoView ? this.mujocoView.drawMujocoScene(this, scene) : [];
+    if (this.mujocoView) return false;
     if (!this.mujocoLoading) this.mujocoLoading = import('./mujoco-view.js').then((m) => { this.mujocoView = m; });
     return true;
   }

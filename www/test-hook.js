@@ -82,6 +82,14 @@ export const hook = Object.freeze({
     const r = renderer.canvas.getBoundingClientRect();
     return renderer.carBoxes.map((b) => ({ side: b.side, x: b.x + r.left, y: b.y + r.top, w: b.w, h: b.h }));
   },
+  /** Where the MuJoCo lanes (or the side-by-side panels) were last drawn, in page CSS px:
+   *  [{ side, panel, lane, content (between the label strips), robot (the bodies' box), cloud }]. */
+  robots: () => {
+    const r = renderer.canvas.getBoundingClientRect();
+    /** @param {{ x: number, y: number, w: number, h: number }|null} b */
+    const page = (b) => (b ? { x: b.x + r.left, y: b.y + r.top, w: b.w, h: b.h } : null);
+    return renderer.robotBoxes.map((b) => ({ side: b.side, panel: b.panel, lane: page(b.lane), content: page(b.content), robot: page(b.robot), cloud: page(b.cloud) }));
+  },
   /** The applied seed (as the seed field and the link carry it). */
   seed: () => (app.applied ? String(app.applied.seed) : null),
 });

@@ -293,8 +293,11 @@ function robot(w) {
       BUDGET, stepsTime(w, 2), TOTAL, perStep('Total reward divided by steps'),
       { label: 'Torso x', tip: 'The torso’s forward position', text: ({ v }) => `${fmt(v('position'), 2)} m` },
       { label: 'Forward speed', tip: 'The torso’s forward speed over the last step', text: ({ v }) => `${fmt(v('speed'), 2)} m/s` },
-      { label: 'Shown', tip: 'Planned live in this tab, or a replay of a native run', text: ({ info }) => (info.replay ? `native run, seed ${info.replay.seed}` : 'live') },
-      ESS, msPerStep(1), DIGEST,
+      { label: 'Shown', tip: 'Planned live in this tab, or a replay of a native run', text: ({ info }) => (info.replay ? `native, seed ${info.replay.seed}` : 'live') },
+      // A replay plays a native run's states: nothing is sampled or planned in the tab.
+      { ...ESS, text: (c) => (c.info.replay ? 'none (replay)' : ESS.text(c)) },
+      { ...msPerStep(1), text: (c) => (c.info.replay ? 'none (replay)' : fmt(c.msEma, 1)) },
+      DIGEST,
     ],
     charts: [
       REWARD, TOTAL_CHART,

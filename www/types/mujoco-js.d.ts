@@ -12,7 +12,11 @@ export interface MjModel {
   nv: number;
   nu: number;
   ngeom: number;
+  nbody: number;
   opt: MjOption;
+  qpos0: ArrayLike<number>;
+  body_parentid: ArrayLike<number>;
+  geom_bodyid: ArrayLike<number>;
   geom_type: ArrayLike<number>;
   geom_size: ArrayLike<number>;
   geom_rgba: ArrayLike<number>;
@@ -23,6 +27,7 @@ export interface MjData {
   qvel: Float64Array;
   ctrl: Float64Array;
   xpos: Float64Array;
+  xmat: Float64Array;
   geom_xpos: Float64Array;
   geom_xmat: Float64Array;
 }
