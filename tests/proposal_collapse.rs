@@ -17,9 +17,15 @@ use wasm_bindgen_test::wasm_bindgen_test;
 /// exp(−(S_k − min S)/λ_ais), and the drawn controls' spread (the mean over the m·T entries of
 /// the standard deviation across the K samples).
 fn first_step(method: Method, samples: usize, iterations: usize) -> Vec<(f64, f64)> {
+    first_step_at(method, samples, iterations, PlannerSettings::car_racing(method, 4).lambda_ais)
+}
+
+/// [`first_step`] with the AIS temperature `lambda_ais`.
+fn first_step_at(method: Method, samples: usize, iterations: usize, lambda_ais: f64) -> Vec<(f64, f64)> {
     let mut env = CarRacing::new(4).unwrap();
     env.reset(1);
-    let settings = PlannerSettings { samples, ais_iterations: iterations, ..PlannerSettings::car_racing(method, 4) };
+    let settings =
+        PlannerSettings { samples, ais_iterations: iterations, lambda_ais, ..PlannerSettings::car_racing(method, 4) };
     let lambda_ais = settings.lambda_ais;
     let mut planner = Planner::new(&env, settings, 1).unwrap();
     planner.set_recording(true);
@@ -79,5 +85,22 @@ fn check(method: Method, samples: usize, iterations: usize) {
             let least = batches[1..].iter().map(|b| b.1).fold(f64::INFINITY, f64::min);
             assert!(least > 0.5 * spread0, "{method:?}: spread fell to {least} of {spread0}");
         }
+    }
+}
+
+/// The converse (issue 24's departure from the reference): at λ_ais = 1000 the first batch's AIS
+/// weights spread over tens of samples, and μΣ-AIS's and PMC's proposals keep a spread after the
+/// update instead of collapsing onto one sequence.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn a_larger_lambda_ais_keeps_the_spread() {
+    for method in [Method::MuSigma, Method::Pmc] {
+        let batches = first_step_at(method, 150, 5, 1000.0);
+        let shown: Vec<String> = batches.iter().map(|(e, s)| format!("ESS {e:.1}, spread {s:.4}")).collect();
+        eprintln!("{} 150×5 at λ_ais = 1000: {}", method.label(), shown.join(" | "));
+        let (ess0, spread0) = batches[0];
+        assert!(ess0 > 10.0, "{method:?}: the first batch's AIS weights have ESS {ess0} at λ_ais = 1000");
+        let after = batches[1].1;
+        assert!(after > 0.1 * spread0, "{method:?}: spread {after} after one update, of {spread0}");
     }
 }

@@ -2,9 +2,12 @@
 
 use super::load::Trial;
 use super::stats::CellStats;
+use crate::settings::Method;
 use crate::settings::METHODS;
 use crate::sweep::CellKey;
 use crate::world::View;
+use crate::world::{WorldOptions, WorldSpec};
+use serde_json::Value;
 use std::collections::BTreeMap;
 
 /// Position of a planner in the core's table, the paper's order (unknown names after the known ones).
@@ -76,7 +79,37 @@ impl Group {
         if !self.sweep.is_empty() {
             title += &format!(" · sweep {}", self.sweep);
         }
+        for d in self.departures() {
+            title += &format!(" · DEPARTS from the reference: {d}");
+        }
         title
+    }
+
+    /// The settings of the group's cells that differ from the reference's defaults of their world
+    /// and method (beyond K and L, which a sweep varies by design; only settings the method
+    /// uses), as "lambda_ais = 1000 (reference 20)", one each, sorted.
+    pub fn departures(&self) -> Vec<String> {
+        let mut out = std::collections::BTreeSet::new();
+        for cell in &self.cells {
+            let Ok(method) = Method::parse(&cell.planner) else { continue };
+            let options = WorldOptions {
+                cars: crate::world::info(&self.env).ok().and_then(|w| w.cars).and(self.cars.map(|c| c as usize)),
+                ..WorldOptions::default()
+            };
+            let Ok(spec) = WorldSpec::new(&self.env, &options) else { continue };
+            let reference = serde_json::to_value(spec.defaults(method)).expect("settings serialise");
+            let Ok(Value::Object(given)) = serde_json::from_str::<Value>(&cell.key.settings) else { continue };
+            for (name, value) in &given {
+                if ["samples", "ais_iterations", "method"].contains(&name.as_str()) || !method.uses(name) {
+                    continue;
+                }
+                if reference.get(name) != Some(value) {
+                    let was = reference.get(name).map_or("none".to_string(), Value::to_string);
+                    out.insert(format!("{name} = {value} (reference {was})"));
+                }
+            }
+        }
+        out.into_iter().collect()
     }
 }
 

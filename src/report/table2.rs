@@ -51,9 +51,12 @@ fn shown(s: &Stats) -> String {
     format!("{} ± {} (n = {})", fixed(s.mean, 0), fixed(s.mean - s.ci95_low, 0), s.n)
 }
 
-/// Whether our interval and the paper's (mean, half-width) share a value.
+/// Whether our interval and the paper's (mean, half-width) share a value (no verdict from one
+/// trial: its interval has no width).
 fn overlaps(s: &Stats, (mean, half): (f64, f64)) -> &'static str {
-    if s.ci95_low <= mean + half && mean - half <= s.ci95_high {
+    if s.n < 2 {
+        "one trial: no interval yet"
+    } else if s.ci95_low <= mean + half && mean - half <= s.ci95_high {
         "overlaps"
     } else if s.mean > mean {
         "above"
@@ -62,10 +65,12 @@ fn overlaps(s: &Stats, (mean, half): (f64, f64)) -> &'static str {
     }
 }
 
-/// How CE compares with MPPI at one budget.
+/// How CE compares with MPPI at one budget (no verdict until both have two trials).
 fn verdict(mppi: &Stats, ce: &Stats) -> String {
     let diff = ce.mean - mppi.mean;
-    let apart = if ce.ci95_low > mppi.ci95_high {
+    let apart = if mppi.n < 2 || ce.n < 2 {
+        "too few trials for intervals"
+    } else if ce.ci95_low > mppi.ci95_high {
         "CE better, intervals apart"
     } else if mppi.ci95_low > ce.ci95_high {
         "MPPI better, intervals apart"
