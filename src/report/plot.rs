@@ -141,7 +141,7 @@ type LineKey<'a> = (usize, &'a str, char, u64, String);
 /// What one planner's line holds fixed in a group: its K where the cells share one K or where
 /// their L varies too (one line per K, as Fig. 3), else its L (K varies with the budget at one
 /// L: the 2-D lesson's K = budget / 5).
-fn fixed_of<'a>(group: &'a Group, planner: &str) -> char {
+fn fixed_of(group: &Group, planner: &str) -> char {
     let cells = || group.cells.iter().filter(move |c| c.planner == planner);
     let distinct = |f: fn(&super::cells::Cell) -> u64| {
         let mut v: Vec<u64> = cells().map(f).collect();
