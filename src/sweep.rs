@@ -33,7 +33,7 @@ pub struct CellSpec {
     /// A name for the cell; default `<world>-<planner>-<K>x<L>` (e.g. `cars4-ce-150x5`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub id: Option<String>,
-    /// `mountain-car` or `car-racing`.
+    /// The world: a name of the registry ([`crate::world::WORLDS`]).
     pub env: String,
     /// Cars raced together (car racing only; default 1).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -73,7 +73,7 @@ pub struct CellSpec {
     /// Anytime budget of rollouts per control step.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_rollouts: Option<usize>,
-    /// Episode cap in control steps (car racing only; default 2500).
+    /// Episode cap in control steps (worlds whose cap is settable; the world's default).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_steps: Option<usize>,
     /// Distance from the centre line: `exact` (the dense line; default) or `coarse` (the

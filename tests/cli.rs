@@ -212,12 +212,18 @@ fn every_command_has_help_with_its_flags_and_defaults() {
     assert_eq!(code, 0);
     for needle in [
         "--samples <K>",
-        "[default: car 150, MountainCar 20]",
+        "[default: car-racing 150, mountain-car 20, half-cheetah 50 (MPPI 250), ant 50 (MPPI 250), valley 40 (MPPI 200)]",
         "--trials <N>",
         "[default: 10]",
         "--cov-estimator <NAME>",
+        "valley",
     ] {
         assert!(out.contains(needle), "run --help lacks {needle:?}:\n{out}");
+    }
+    // Every planner parameter of the core's table is a flag, with the table's words.
+    for p in mpopi::settings::PARAMS {
+        assert!(out.contains(p.flag), "run --help lacks {}", p.flag);
+        assert!(out.contains(p.help), "run --help lacks the help of {}: {}", p.flag, p.help);
     }
     let (code, out, _) = mpopi(&["sweep", "--help"]);
     assert_eq!(code, 0);

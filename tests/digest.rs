@@ -1,58 +1,81 @@
-//! Cross-target determinism: seeded MountainCar and car-racing runs must produce the same
-//! digest natively (at every thread count) and in wasm. The golden values were printed by the
-//! native build; a run that differs in any bit of any action or reward fails here. The car
-//! runs use K = 80 > `planner::CHUNK`, so natively their samples are drawn and rolled out by
-//! several threads, in SIMD lanes.
+//! Cross-target determinism: seeded runs of every method in MountainCar, car racing and the 2-D
+//! lesson must give the same digest natively (at every thread count) and in wasm. The golden
+//! values, one per method and world (so a new method adds its own and re-blesses none of the
+//! others), were printed by the native build; a run that differs in any bit of any action or
+//! reward fails here, naming its method and world. The car runs use K = 80 > `planner::CHUNK`,
+//! so natively their samples are drawn and rolled out by several threads, in SIMD lanes.
 
 use mpopi::env::car::CarRacing;
 use mpopi::env::mountain_car::MountainCar;
+use mpopi::env::valley::Valley;
 use mpopi::experiment::run_trial;
 use mpopi::{Method, PlannerSettings};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
 
-const MOUNTAIN_CAR_GOLDEN: u64 = 0xfb78_00c8_461c_4f28;
-const CAR_RACING_GOLDEN: u64 = 0x622f_0c1c_0655_307f;
+/// (method, MountainCar seed 42, two cars for 6 steps seed 9, the valley seed 5) digests.
+const GOLDEN: [(Method, u64, u64, u64); 6] = [
+    (Method::Mppi, 0x00da_cfcd_c3a2_4646, 0xf279_75fe_933f_d594, 0x6cb3_ade4_efb0_a9f9),
+    (Method::Mu, 0x7847_2272_afe8_d34f, 0x28ca_2044_1a72_a4d0, 0xdad5_88b8_39fb_4812),
+    (Method::MuSigma, 0xda45_2ebf_b4fa_2f0f, 0xefbb_c786_3898_a603, 0x18d3_89b3_dad3_6946),
+    (Method::Pmc, 0x0b00_ae6a_596e_aae0, 0x5812_5c9d_9d9f_a41d, 0x0c4d_e6ce_b52b_6cc6),
+    (Method::Ce, 0x1e66_b3bd_1452_cf26, 0x17ba_3d18_3020_3dc0, 0x01db_14fd_a156_3783),
+    (Method::Cma, 0x03a1_6858_d56a_9a0b, 0x0088_729d_ae76_7cf8, 0x7f29_8d0a_107e_a8c1),
+];
 
-fn mountain_car_digest() -> u64 {
-    let mut total = 0u64;
-    for method in Method::ALL {
-        let s = PlannerSettings {
-            ais_iterations: if method == Method::Mppi { 1 } else { 3 },
-            ..PlannerSettings::mountain_car(method)
-        };
-        let r = run_trial(&MountainCar::new(), &s, 42, 0).unwrap();
-        total = total.rotate_left(7) ^ r.digest;
+/// L = 3 for every MPOPI method (MPPI: 1).
+fn iterations(method: Method) -> usize {
+    if method == Method::Mppi {
+        1
+    } else {
+        3
     }
-    total
 }
 
-/// Every method on two cars for 6 steps (CMA-ES dense, μΣ/PMC/CE low-rank proposals).
-fn car_racing_digest() -> u64 {
+fn mountain_car(method: Method) -> u64 {
+    let s = PlannerSettings { ais_iterations: iterations(method), ..PlannerSettings::mountain_car(method) };
+    run_trial(&MountainCar::new(), &s, 42, 0).unwrap().digest
+}
+
+/// Two cars for 6 steps (CMA-ES dense, μΣ/PMC/CE low-rank proposals).
+fn car_racing(method: Method) -> u64 {
     let env = CarRacing::new(2).unwrap().with_max_steps(6);
-    let mut total = 0u64;
-    for method in Method::ALL {
-        let l = if method == Method::Mppi { 1 } else { 3 };
-        let s = PlannerSettings { samples: 80, ais_iterations: l, ..PlannerSettings::car_racing(method, 2) };
-        let r = run_trial(&env, &s, 9, 0).unwrap();
-        assert_eq!(r.steps, 6);
-        total = total.rotate_left(7) ^ r.digest;
+    let s =
+        PlannerSettings { samples: 80, ais_iterations: iterations(method), ..PlannerSettings::car_racing(method, 2) };
+    let r = run_trial(&env, &s, 9, 0).unwrap();
+    assert_eq!(r.steps, 6);
+    r.digest
+}
+
+/// The 2-D lesson to the flag (or its 30-hop cap), 24 samples a batch.
+fn valley(method: Method) -> u64 {
+    let s = PlannerSettings { samples: 24, ais_iterations: iterations(method), ..PlannerSettings::valley(method) };
+    run_trial(&Valley::new(30), &s, 5, 0).unwrap().digest
+}
+
+/// Every method's runs against their goldens; the failures, each named.
+fn wrong() -> Vec<String> {
+    let mut out = Vec::new();
+    for (method, mc, car, lesson) in GOLDEN {
+        for (world, got, want) in [
+            ("mountain-car", mountain_car(method), mc),
+            ("car-racing", car_racing(method), car),
+            ("valley", valley(method), lesson),
+        ] {
+            if got != want {
+                out.push(format!("{} in {world}: digest {got:#018x}, golden {want:#018x}", method.name()));
+            }
+        }
     }
-    total
+    out
 }
 
 #[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
 #[cfg_attr(not(target_arch = "wasm32"), test)]
-fn seeded_mountain_car_run_matches_the_golden_digest() {
-    let total = mountain_car_digest();
-    assert_eq!(total, MOUNTAIN_CAR_GOLDEN, "mountain car digest {total:#x}");
-}
-
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-fn seeded_car_racing_steps_match_the_golden_digest() {
-    let total = car_racing_digest();
-    assert_eq!(total, CAR_RACING_GOLDEN, "car racing digest {total:#x}");
+fn every_method_matches_its_golden_digest_in_every_world() {
+    assert_eq!(GOLDEN.map(|g| g.0), Method::ALL, "one golden row per method, in the core's order");
+    let wrong = wrong();
+    assert!(wrong.is_empty(), "{}", wrong.join("\n"));
 }
 
 /// The same digests on one thread and on three (more threads than this machine's cores).
@@ -61,7 +84,7 @@ fn seeded_car_racing_steps_match_the_golden_digest() {
 fn digests_do_not_depend_on_the_thread_count() {
     use mpopi::experiment::with_threads;
     for threads in [1, 3] {
-        assert_eq!(with_threads(threads, car_racing_digest), CAR_RACING_GOLDEN, "{threads} thread(s)");
-        assert_eq!(with_threads(threads, mountain_car_digest), MOUNTAIN_CAR_GOLDEN, "{threads} thread(s)");
+        let wrong = with_threads(threads, wrong);
+        assert!(wrong.is_empty(), "{threads} thread(s):\n{}", wrong.join("\n"));
     }
 }

@@ -52,14 +52,11 @@ struct RunArgs {
     /// Cars raced together, 1 to 6 (car-racing only) [default: 1].
     #[arg(long, value_name = "N", value_parser = number::<usize>)]
     cars: Option<usize>,
-    /// The planner: mppi, mu, mu-sigma, pmc, ce or cma.
-    #[arg(long, value_parser = parse_planner)]
+    #[arg(long, value_parser = parse_planner, help = param_help("method"))]
     planner: String,
-    /// K, samples per batch [default: car 150, MountainCar 20].
-    #[arg(long, value_name = "K", value_parser = number::<usize>)]
+    #[arg(long, value_name = "K", value_parser = number::<usize>, help = param_help("samples"))]
     samples: Option<usize>,
-    /// L, batches per control step; L − 1 AIS updates run between them [default: MPPI 1, car 10, MountainCar 5].
-    #[arg(long, value_name = "L", value_parser = number::<usize>)]
+    #[arg(long, value_name = "L", value_parser = number::<usize>, help = param_help("ais_iterations"))]
     iterations: Option<usize>,
     /// Trials to run; trial i uses seed S + i.
     #[arg(long, value_name = "N", default_value_t = 10, value_parser = number::<usize>)]
@@ -67,43 +64,36 @@ struct RunArgs {
     /// The run's seed S.
     #[arg(long, value_name = "S", default_value_t = 1, value_parser = number::<u64>)]
     seed: u64,
-    /// T, control steps planned ahead [default: car 50, MountainCar 15].
-    #[arg(long, value_name = "T", value_parser = number::<usize>)]
+    #[arg(long, value_name = "T", value_parser = number::<usize>, help = param_help("horizon"))]
     horizon: Option<usize>,
-    /// λ, temperature of the final weights [default: car 10, MountainCar 0.1].
-    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    #[arg(long, value_name = "X", value_parser = number::<f64>, help = param_help("lambda"))]
     lambda: Option<f64>,
-    /// λ_ais, temperature of the μ-AIS, μΣ-AIS and PMC weights [default: car 20, MountainCar 0.1].
-    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    #[arg(long, value_name = "X", value_parser = number::<f64>, help = param_help("lambda_ais"))]
     lambda_ais: Option<f64>,
-    /// α in [0, 1], the control-cost decoupling (1 removes the control cost) [default: 1].
-    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    #[arg(long, value_name = "X", value_parser = number::<f64>, help = param_help("alpha"))]
     alpha: Option<f64>,
-    /// Action standard deviations: one value, one per channel, or one pair repeated per car [default: car 0.25,0.316, MountainCar 1.22].
-    #[arg(long, value_name = "S[,S...]", value_parser = numbers)]
+    #[arg(long, value_name = "S[,S...]", value_parser = numbers, help = param_help("action_std"))]
     sigma: Option<Numbers>,
-    /// Fraction of samples CE and CMA-ES keep as elites [default: 0.2].
-    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    #[arg(long, value_name = "X", value_parser = number::<f64>, help = param_help("elite_fraction"))]
     elite_fraction: Option<f64>,
-    /// CE's covariance estimator: mle, lw, ss, rblw or oas [default: car ss, MountainCar mle].
-    #[arg(long, value_name = "NAME")]
+    #[arg(long, value_name = "NAME", help = param_help("cov_estimator"))]
     cov_estimator: Option<String>,
-    /// σ₀, CMA-ES's initial step size [default: 0.5].
-    #[arg(long, value_name = "X", value_parser = number::<f64>)]
+    #[arg(long, value_name = "X", value_parser = number::<f64>, help = param_help("cma_sigma"))]
     cma_sigma: Option<f64>,
-    /// Anytime budget: stop the AIS iterations once this many rollouts are used [default: all L].
-    #[arg(long, value_name = "N", value_parser = number::<usize>)]
+    #[arg(long, value_name = "N", value_parser = number::<usize>, help = param_help("max_rollouts"))]
     max_rollouts: Option<usize>,
-    /// Episode cap in control steps (car-racing only) [default: 2500 = 250 s].
+    /// Episode cap in control steps (every world but mountain-car) [default: car-racing 2500 = 250 s,
+    /// half-cheetah and ant 250, valley 30].
     #[arg(long, value_name = "N", value_parser = number::<usize>)]
     max_steps: Option<usize>,
     /// Distance from the centre line (car-racing only): exact, or coarse, the reference's
     /// 48-point chord approximation that the paper's runs used [default: exact].
     #[arg(long, value_name = "exact|coarse")]
     distance: Option<String>,
-    /// Pushes and parameter changes applied before planning the given control steps, e.g.
-    /// 120:kick:3.0 or 200:set:lambda=50 (FIELD: a planner setting; action_std values split by /).
-    #[arg(long, value_name = "STEP:kick:VALUE|STEP:set:FIELD=VALUE[,...]")]
+    /// Pushes, parameter changes and nominal plans applied before planning the given control
+    /// steps, e.g. 120:kick:3.0, 200:set:lambda=50 (FIELD: a planner setting; action_std values
+    /// split by /) or 0:nominal:1.2/0.8 (U, m·T values split by /: the page's 2-D lesson).
+    #[arg(long, value_name = "STEP:kick:VALUE|STEP:set:FIELD=VALUE|STEP:nominal:V/...[,...]")]
     disturb: Option<String>,
     /// Threads to use [default: every core].
     #[arg(long, value_name = "N", value_parser = number::<usize>)]
@@ -247,6 +237,48 @@ struct Numbers(Vec<f64>);
 /// A comma-separated list of numbers.
 fn numbers(text: &str) -> Result<Numbers, String> {
     text.split(',').map(number::<f64>).collect::<Result<_, _>>().map(Numbers)
+}
+
+/// A planner flag's help line from the core's parameter table: its symbol, what it is and does,
+/// what it takes, and each world's reference default (MPPI's where it differs).
+fn param_help(name: &str) -> String {
+    use mpopi::world::{WorldOptions, WorldSpec, WORLDS};
+    let p = mpopi::settings::param(name).expect("a parameter of the core's table");
+    let symbol = if p.symbol.is_empty() { String::new() } else { format!("{}, ", p.symbol) };
+    let value = |w: &str, m: mpopi::Method| -> String {
+        let spec = WorldSpec::new(w, &WorldOptions::default()).expect("a registered world");
+        let v = serde_json::to_value(spec.defaults(m)).expect("settings serialise");
+        match &v[name] {
+            serde_json::Value::Array(a) => {
+                let mut seen: Vec<String> =
+                    a.iter().map(|x| format!("{:.3}", x.as_f64().unwrap_or(f64::NAN))).collect();
+                seen.dedup();
+                seen.join("/")
+            }
+            serde_json::Value::Null => "none".into(),
+            serde_json::Value::String(s) => s.clone(),
+            x => x.to_string(),
+        }
+    };
+    let defaults: Vec<String> = if name == "method" {
+        Vec::new()
+    } else {
+        WORLDS
+            .iter()
+            .map(|w| {
+                let (ce, mppi) = (value(w.name, mpopi::Method::Ce), value(w.name, mpopi::Method::Mppi));
+                if ce == mppi {
+                    format!("{} {ce}", w.name)
+                } else {
+                    format!("{} {ce} (MPPI {mppi})", w.name)
+                }
+            })
+            .collect()
+    };
+    let tail = if defaults.is_empty() { String::new() } else { format!(" [default: {}]", defaults.join(", ")) };
+    let text = format!("{symbol}{}: {}; {}{tail}", p.label, p.help, p.range);
+    let mut chars = text.chars();
+    chars.next().map_or(String::new(), |c| c.to_uppercase().chain(chars).collect())
 }
 
 /// The `--env` help line, from the registry of worlds.
