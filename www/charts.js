@@ -61,9 +61,11 @@ function robustRange(all) {
 }
 
 /** A line of a chart. @typedef {{ xs: number[], ys: number[], color: string }} Series */
-/** Line chart of several series against the step index, with dashed marks at some steps.
+/** A step marked on the charts: dashed (a side's planner setting changed) or solid (a push).
+ *  @typedef {{ step: number, color: string, solid?: boolean }} ChartMark */
+/** Line chart of several series against the step index, with marks at some steps.
  *  @param {HTMLCanvasElement} canvas
- *  @param {{ series: Series[], xMax: number, zero?: boolean, marks?: { step: number, color: string }[] }} chart */
+ *  @param {{ series: Series[], xMax: number, zero?: boolean, marks?: ChartMark[] }} chart */
 export function lineChart(canvas, { series, xMax, zero = false, marks = [] }) {
   const { ctx, w, h } = fit(canvas);
   ctx.clearRect(0, 0, w, h);
@@ -91,10 +93,11 @@ export function lineChart(canvas, { series, xMax, zero = false, marks = [] }) {
   ctx.textAlign = 'right';
   ctx.fillText(`${xm} steps`, w - right, h - 4);
   ctx.textAlign = 'left';
-  // Steps where a side's planner settings changed mid-race (dashed, in that side's colour).
+  // Steps where a side's planner settings changed mid-race (dashed, in that side's colour) and
+  // pushes (solid: both sides at once).
   for (const m of marks) {
     const px = Math.round(X(m.step)) + 0.5;
-    ctx.strokeStyle = m.color; ctx.setLineDash([3, 3]); ctx.lineWidth = 1;
+    ctx.strokeStyle = m.color; ctx.setLineDash(m.solid ? [] : [3, 3]); ctx.lineWidth = m.solid ? 1.5 : 1;
     ctx.beginPath(); ctx.moveTo(px, top); ctx.lineTo(px, top + ph); ctx.stroke(); ctx.setLineDash([]);
   }
   // Series (decimated to about one point per pixel).

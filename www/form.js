@@ -6,6 +6,7 @@
 // and their CLI flags come from the core's params() and methods() (core.js).
 import { world, param, params, adapts, usesParam, defaultSettings, validate } from './core.js';
 import { presentation } from './worlds.js';
+import { fmt } from './format.js';
 import { SCENARIOS as MEASURED, DEFAULT_SCENARIO } from './scenarios.js';
 import { MUJOCO_SCENARIOS } from './scenarios-mujoco.js';
 
@@ -206,6 +207,12 @@ export function sideSchedule(text, side) {
   return out.join(',');
 }
 
+/** The steps before which the page's schedule pushes both sides (its kick entries), sorted. @param {unknown} text */
+export function pushSteps(text) {
+  const steps = String(text ?? '').split(',').map((e) => e.trim()).filter((e) => /^[^:]*:\s*kick\s*:/.test(e)).map((e) => Number(e.split(':')[0]));
+  return [...new Set(steps.filter(Number.isInteger))].sort((x, y) => x - y);
+}
+
 /** The steps of a side's parameter changes in the page's schedule, sorted. @param {unknown} text @param {SideId} side */
 export function changeSteps(text, side) {
   const steps = sideSchedule(text, side).split(',').filter((e) => /:\s*set\s*:/.test(e)).map((e) => Number(e.split(':')[0]));
@@ -222,6 +229,47 @@ export function rowOfParameter(err, w) {
     return keys[m ? Number(m[1]) % keys.length : 0];
   }
   return err.parameter;
+}
+
+/** The labels of the race's own fields in the Settings form (settings-panel.js). */
+const RACE_FIELDS = /** @type {Record<string, string>} */ ({
+  env: 'Environment', cars: 'Cars', seed: 'Seed', max_steps: 'Episode cap', budget: 'Budget per step',
+  budget_ms: 'Time per step (ms)', disturb: 'Pushes and changes',
+});
+
+/** The Settings field a core error is about, in the form's words: a race field's label, or the
+ *  side and the planner row ("B’s samples per batch K", "A’s steering noise σ₁").
+ *  @param {ConfigError} err @param {SideId} side @param {WorldInfo} w */
+export function fieldName(err, side, w) {
+  const row = rowOfParameter(err, w) ?? err.parameter;
+  if (err.scope === 'env') return `the ${RACE_FIELDS[row] ?? row} field`;
+  const noise = formNoise(w), i = noise.indexOf(row);
+  let label;
+  if (i >= 0) label = noise.length === w.channels.length ? `${w.channels[i]} noise σ${'₁₂₃₄₅₆₇₈₉'[i] ?? ''}` : 'action noise σ';
+  else {
+    const p = params().find((x) => x.name === row);
+    label = p ? `${p.label}${p.symbol ? ` ${p.symbol}` : ''}` : row;
+  }
+  return `${side.toUpperCase()}’s ${label}`;
+}
+
+/** Why `form` cannot be applied, one entry per refused field, naming the side and the field
+ *  before the core's message (a race field refused for both sides once), then the equal-budget
+ *  lock's refusal. @param {Form} form @param {Record<SideId, ConfigError|null>} errors @param {FieldNote|null} lockNote */
+export function invalidParts(form, errors = validateForm(form), lockNote = null) {
+  const w = world(form.env);
+  const out = [];
+  const seen = new Set();
+  for (const side of SIDES) {
+    const err = errors[side];
+    if (!err) continue;
+    const key = err.scope === 'env' ? `env.${err.parameter}` : `${side}.${err.parameter}`;
+    if (seen.has(key)) continue;
+    seen.add(key);
+    out.push(`${fieldName(err, side, w)}: ${err.message}`);
+  }
+  if (lockNote) out.push(lockNote.message);
+  return out;
 }
 
 /** Validates both sides with the core's messages. @param {Form} form @returns {Record<SideId, ConfigError|null>} */
@@ -269,15 +317,30 @@ export function lockOrRefuse(form, edited, row = 'samples') {
   return null;
 }
 
-/** Legal values that make the planner degenerate, as warnings beside their fields. @param {Form} form @returns {FieldNote[]} */
-export function warnings(form) {
+/** A λ this many times a batch's cost spread (max S − min S) leaves its worst sample e^(−0.01)
+ *  of the best one's weight: the weights are uniform in all but name. */
+const FLAT_LAMBDA = 100;
+/** Without a batch to measure (before the first step), a λ from this on is flagged. */
+const FLAT_LAMBDA_UNMEASURED = 1e5;
+
+/** Legal values that make the planner degenerate, as warnings beside their fields (and in the
+ *  banner when a race starts with them). `spread`: per side, the cost spread max S − min S of the
+ *  race's latest batch, when there is one; a λ far above it makes the weights nearly uniform.
+ *  @param {Form} form @param {Partial<Record<SideId, number|null>>} [spread] @returns {FieldNote[]} */
+export function warnings(form, spread = {}) {
   /** @type {FieldNote[]} */
   const out = [];
   for (const side of SIDES) {
     const lambda = numberish(form[side].lambda);
-    if (typeof lambda === 'number' && lambda >= 1e5) {
-      out.push({ side, row: 'lambda', message: `${side.toUpperCase()}: λ = ${form[side].lambda} is legal but degenerate: every weight exp(−(S − min S)/λ) is then about 1/K, so the plan is the plain average of all samples, good and bad alike (ESS ≈ K).` });
-    }
+    if (typeof lambda !== 'number' || !(lambda > 0)) continue;
+    const s = spread[side];
+    const measured = s != null && Number.isFinite(s) && s > 0;
+    if (measured ? lambda < FLAT_LAMBDA * s : lambda < FLAT_LAMBDA_UNMEASURED) continue;
+    const scale = measured ? `${fmt(lambda / s, 0)} times the cost spread of ${side.toUpperCase()}’s latest batch (max S − min S ≈ ${fmt(s, 1)})` : 'far above the cost spread (max S − min S) of a batch';
+    out.push({
+      side, row: 'lambda',
+      message: `${side.toUpperCase()}: λ = ${String(form[side].lambda).trim()} is legal but degenerate: it is ${scale}, so every weight exp(−(S − min S)/λ) is nearly 1 and the weights are nearly uniform: every sample counts the same, and the plan is the plain mean of the batch, good and bad samples alike (ESS ≈ K).`,
+    });
   }
   return out;
 }

@@ -18,6 +18,13 @@ export function cut(text, max) {
   return s.length <= max ? s : `${s.slice(0, max)}… (${s.length} characters)`;
 }
 
+/** The core's `message` whole, except that a quoted value in it longer than `max` characters is
+ *  cut as the core cuts a bad disturb entry (the core echoes other values whole, so a
+ *  5000-character value would otherwise fill the banner). @param {string} message */
+export function echoCut(message, max = 60) {
+  return String(message).replace(new RegExp(`"([^"]{${max + 1},})"`, 'g'), (_, v) => `"${v.slice(0, max)}…"`);
+}
+
 /** `text` with its first letter capitalised. @param {string} text */
 export function capitalise(text) { return text ? text[0].toUpperCase() + text.slice(1) : text; }
 

@@ -187,3 +187,15 @@ export function largerLambda(it, lambda) {
   const p = 10 ** Math.floor(Math.log10(want));
   return Number((Math.ceil(want / p - 1e-9) * p).toPrecision(1));
 }
+/** The cost spread max S − min S of a batch's kept samples (thinning keeps the best and the
+ *  worst), or null without one. @param {Iteration|null} it */
+export function costSpread(it) {
+  if (!it || !it.kept || !it.info) return null;
+  let lo = Infinity, hi = -Infinity;
+  for (let j = 0; j < it.kept; j++) {
+    const c = it.info[j * INFO_STRIDE + 3];
+    if (Number.isFinite(c)) { lo = Math.min(lo, c); hi = Math.max(hi, c); }
+  }
+  return hi >= lo ? hi - lo : null;
+}
+

@@ -8,11 +8,11 @@ import { app, $, $as, invalidate, sides } from './app.js';
 import { installCore } from './core.js';
 import { checkPresentations } from './worlds.js';
 import { readLink, linkOf, SPEEDS, VIEWS, speedText } from './state.js';
-import { SIDES, SCENARIOS, cloneForm, configOf, experimentCommand, scenarioForm } from './form.js';
+import { SIDES, SCENARIOS, cloneForm, configOf, experimentCommand, scenarioForm, warnings } from './form.js';
 import { cut, errorText } from './format.js';
 import { showBanner, hideBanner } from './banner.js';
 import { LAPTOP, selectTab } from './tabs.js';
-import { buildSettings, onFormChange, showForm, writeSettings, settingsRoot, updatePending } from './settings-panel.js';
+import { buildSettings, onFormChange, showForm, showFormErrors, writeSettings, settingsRoot, updatePending } from './settings-panel.js';
 import { buildScenarioMenu } from './scenarios-panel.js';
 import { movePick, clearPick, toggleCompare, setMultiples } from './inspector.js';
 import { inspecting } from './scene.js';
@@ -105,6 +105,7 @@ async function main() {
     plot: $as('#exp-plot', HTMLCanvasElement), rows: $('#exp-rows'), rowsHead: $('#exp-rows-head'), rowsNote: $('#exp-rows-note'),
     csv: $as('#exp-csv', HTMLButtonElement), link: $as('#exp-link', HTMLButtonElement), linkNote: $('#exp-link-note'),
     linkOut: $as('#exp-link-out', HTMLAnchorElement), cli: $('#exp-cli'),
+    showFormErrors(); // a legal but degenerate value is warned about beside its field at once
   }, {
     form: () => app.applied,
     configOf: (form, side) => configOf(form, side),
@@ -115,6 +116,8 @@ async function main() {
   });
   if (link.page.exp != null) {
     $as('#exp-n', HTMLInputElement).value = String(link.page.exp);
+  // A legal but degenerate setting (λ = 1e9) runs, and says what it does.
+  if (!link.refused) notes.push(...warnings(link.form).map((w) => w.message));
     if (link.page.exp_seed != null) $as('#exp-seed', HTMLInputElement).value = link.page.exp_seed;
     selectTab('experiment');
     app.experiment.start();

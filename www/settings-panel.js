@@ -4,9 +4,10 @@
 // degenerate values), the "changes pending" note, and the `mpopi run` commands that replay the
 // race. Applying the form is the transport's (transport.js).
 import { app, $, stepsShown } from './app.js';
+import { costSpread } from './inspect.js';
 import { world, methods, usesParam, adapts } from './core.js';
 import { offeredWorlds, presentation } from './worlds.js';
-import { sentence, capitalise } from './format.js';
+import { sentence, capitalise, echoCut } from './format.js';
 import {
   SIDES, formParams, formNoise, defaultForm, cloneForm, sameForm, validateForm, effective, lockOrRefuse, warnings,
   switchMethod, rowOfParameter, cliCommand,
@@ -245,7 +246,7 @@ export function showErrors(root, errors, w) {
     const key = err.scope === 'env' ? `env.${row}` : `planner.${row}`;
     const slot = root.querySelector(`[data-err="${key}"]`) || root.querySelector('[data-err="planner.method"]');
     if (!slot) continue;
-    const text = err.scope === 'env' ? err.message : `${side.toUpperCase()}: ${err.message}`;
+    const text = err.scope === 'env' ? echoCut(err.message) : `${side.toUpperCase()}: ${echoCut(err.message)}`;
     const prev = byRow.get(slot) || [];
     if (!prev.includes(text)) prev.push(text);
     byRow.set(slot, prev);
@@ -308,8 +309,13 @@ export function showFormErrors() {
   const ok = showErrors(root, validateForm(app.form), world(app.form.env));
   if (app.lockNote && app.form.lock && effective(app.form.a) !== effective(app.form.b)) showNote(root, app.lockNote, 'err');
   else app.lockNote = null;
-  for (const w of warnings(app.form)) showNote(root, w, 'warn');
+  for (const w of warnings(app.form, costSpreads())) showNote(root, w, 'warn');
   return ok && !app.lockNote;
+}
+
+/** Each side's cost spread (max S − min S) in the race's latest batch, for the λ warning. */
+export function costSpreads() {
+  return { a: costSpread(app.sides.a.frame?.iteration ?? null), b: costSpread(app.sides.b.frame?.iteration ?? null) };
 }
 
 /** Writes `form` into the Settings tab with the core's messages (a form not yet applied). @param {Form} form */

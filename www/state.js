@@ -15,7 +15,7 @@ import { offeredWorlds } from './worlds.js';
 import {
   SIDES, SCENARIOS, openingScenario, defaultForm, scenarioForm, sideDefaults, cloneForm, formParams, formNoise, validateForm,
 } from './form.js';
-import { cut } from './format.js';
+import { cut, echoCut } from './format.js';
 
 /** @typedef {import('./form.js').Form} Form */
 /** @typedef {import('./form.js').Scenario} Scenario */
@@ -278,9 +278,11 @@ export function readLink(query) {
     const alone = formOf(w, applies.filter(([x]) => x.name === 'cars' || x === prop), base);
     const errs = validateForm(alone);
     const err = errs.a || errs.b;
-    if (err) rejected.push(`${prop.name}=${cut(v, 40)}: ${cut(err.message, 300)}`);
+    // The core's message whole (it names every bad entry of a disturb list, each cut); only the
+    // page's own echo of the value, and a long value the core repeats, are cut.
+    if (err) rejected.push(`${prop.name}=${cut(v, 40)}: ${echoCut(err.message)}`);
   }
-  if (!rejected.length) rejected.push(cut((errors.a || errors.b)?.message, 200));
+  if (!rejected.length) rejected.push(String((errors.a || errors.b)?.message));
   const fallback = openingScenario();
   return { form: scenarioForm(fallback), page, ignored, refused: form, rejected, fallback };
 }

@@ -6,7 +6,11 @@ import { presentation } from './worlds.js';
 import { lineChart } from './charts.js';
 import { fmt } from './format.js';
 import { budgetOf, shortLabel, statReader, rolloutsPerSecond } from './texts.js';
-import { SIDES, changeSteps } from './form.js';
+import { SIDES, changeSteps, pushSteps } from './form.js';
+import { THEME } from './draw-common.js';
+
+/** The steps the charts mark, as last drawn (for the tests): { step, kind: 'push'|'change', color }. */
+export const chartMarks = /** @type {{ step: number, kind: 'push'|'change', color: string }[]} */ ([]);
 
 /** @typedef {import('./app.js').Side} Side */
 /** @typedef {import('./worlds.js').RowContext} RowContext */
@@ -57,11 +61,25 @@ export function drawCharts() {
   const defs = presentation(env).charts;
   const root = $('#charts');
   if (root.dataset.env !== env) {
-    root.innerHTML = defs.map((d) => `<div class="chart" data-chart="${d.stat}"><h5><span>${d.title}</span><span class="vals"></span></h5><canvas></canvas></div>`).join('');
+    root.innerHTML = defs.map((d) => `<div class="chart" data-chart="${d.stat}"><h5><span>${d.title}</span><span class="vals"></span></h5><canvas></canvas></div>`).join('')
+      + '<p class="help chart-key" hidden></p>';
     root.dataset.env = env;
   }
   const xMax = Math.max(10, ...sides().map((s) => s.history.steps.length));
-  const marks = SIDES.flatMap((id) => changeSteps(app.applied.disturb, id).map((step) => ({ step, color: app.sides[id].color })));
+  // The run's schedule on every chart: each side's planner changes, and the pushes both sides get.
+  /** @type {import('./charts.js').ChartMark[]} */
+  const marks = [
+    ...SIDES.flatMap((id) => changeSteps(app.applied.disturb, id).map((step) => ({ step, color: app.sides[id].color }))),
+    ...pushSteps(app.applied.disturb).map((step) => ({ step, color: THEME.busy, solid: true })),
+  ];
+  chartMarks.splice(0, chartMarks.length, ...marks.map((m) => ({ step: m.step, kind: /** @type {'push'|'change'} */ (m.solid ? 'push' : 'change'), color: m.color })));
+  const key = root.querySelector('.chart-key');
+  if (key instanceof HTMLElement) {
+    const pushes = marks.some((m) => m.solid), changes = marks.some((m) => !m.solid);
+    const text = [pushes ? 'solid yellow line: a push (both sides)' : '', changes ? 'dashed line: a planner setting changed (in that side’s colour)' : ''].filter(Boolean).join(' · ');
+    key.hidden = !text;
+    if (text && key.textContent !== `On the charts: ${text}.`) key.textContent = `On the charts: ${text}.`;
+  }
   for (const d of defs) {
     const box = root.querySelector(`[data-chart="${d.stat}"]`);
     const canvas = box && box.querySelector('canvas'), el = box && box.querySelector('.vals');

@@ -5,6 +5,7 @@ import { app, sides, reachedSpeed } from './app.js';
 import { renderer } from './animation.js';
 import { inspecting } from './scene.js';
 import { csvText } from './export.js';
+import { chartMarks } from './summary.js';
 import { hudLineOf, planningText, rolloutsPerSecond, statReader } from './texts.js';
 import { play, pause, step, reset, push, runSteps, panic } from './transport.js';
 
@@ -90,6 +91,8 @@ export const hook = Object.freeze({
     const page = (b) => (b ? { x: b.x + r.left, y: b.y + r.top, w: b.w, h: b.h } : null);
     return renderer.robotBoxes.map((b) => ({ side: b.side, panel: b.panel, lane: page(b.lane), content: page(b.content), robot: page(b.robot), cloud: page(b.cloud) }));
   },
+  /** The steps the live charts mark: [{ step, kind: 'push'|'change', color }]. */
+  marks: () => chartMarks.map((m) => ({ ...m })),
   /** The applied seed (as the seed field and the link carry it). */
   seed: () => (app.applied ? String(app.applied.seed) : null),
 });

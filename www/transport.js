@@ -9,15 +9,15 @@ import { world } from './core.js';
 import { presentation } from './worlds.js';
 import { linkOf } from './state.js';
 import {
-  SIDES, cloneForm, configOf, validateForm, matchScenario, assignments, scenarioForm,
+  SIDES, cloneForm, configOf, validateForm, matchScenario, assignments, scenarioForm, invalidParts, warnings,
 } from './form.js';
 import { showBanner, hideBanner } from './banner.js';
 import { selectTab } from './tabs.js';
 import { updateScenario } from './scenarios-panel.js';
-import { writeSettings, settingsRoot, showErrors, showForm, showFormErrors, updatePending, updateCli } from './settings-panel.js';
+import { writeSettings, settingsRoot, showErrors, showForm, showFormErrors, updatePending, updateCli, costSpreads } from './settings-panel.js';
 import { updateScrubber } from './inspector.js';
 import { updateSummaryHead } from './summary.js';
-import { errorText } from './format.js';
+import { errorText, cut } from './format.js';
 
 /** @typedef {import('./protocol.js').SideId} SideId */
 /** @typedef {import('./protocol.js').FromWorkerMessage} FromWorkerMessage */
@@ -265,14 +265,23 @@ export function applyForm(form, { until = null, speed = app.speed } = {}) {
   invalidate({ charts: true });
 }
 
-/** Reset: applies the Settings form, or says why not (and shows the Settings tab). */
+/** Reset: applies the Settings form, or says why not, naming each refused side and field (and
+ *  shows the Settings tab). A race restarted with a schedule (pushes, mid-race changes) or a
+ *  degenerate setting says so: both stay in force after the reset. */
 export function reset() {
   if (!showFormErrors()) {
     selectTab('settings');
-    showBanner('A setting is invalid (see the message next to it); the race keeps running with the previous settings.', true);
+    const why = invalidParts(app.form, validateForm(app.form), app.lockNote);
+    showBanner(`Not applied: ${why.join('; ')}.\nThe race keeps running with the previous settings; each message is also beside its field in Settings.`, true);
     return false;
   }
+  const notes = warnings(app.form, costSpreads()).map((w) => w.message);
   applyForm(app.form);
+  const schedule = String(app.applied.disturb ?? '').trim();
+  if (schedule) {
+    notes.unshift(`Restarted with the run’s schedule ${cut(schedule, 160)}: pushes and mid-race changes are part of its settings (in the link, the CSV and the CLI command) and apply again; clear “Pushes and changes” in Settings, then Apply & reset, to race without them.`);
+  }
+  if (notes.length) showBanner(notes.join('\n'), true, { info: true });
   return true;
 }
 
@@ -334,8 +343,7 @@ export function changeLive(edits) {
     for (const id of SIDES) next[id] = { ...app.form[id] };
   }
   const errors = validateForm(next);
-  const err = errors.a || errors.b;
-  if (err) { showErrors(settingsRoot(), errors, world(next.env)); showBanner(`Not changed: ${err.message}`, true); return; }
+  if (errors.a || errors.b) { showErrors(settingsRoot(), errors, world(next.env)); showBanner(`Not changed: ${invalidParts(next, errors).join('; ')}.`, true); return; }
   if (!edits && app.lockNote) { showBanner(`Not changed: ${app.lockNote.message}`, true); return; }
   const at = nextFreeStep();
   const entries = [];

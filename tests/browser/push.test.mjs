@@ -72,5 +72,16 @@ test('a push hits both sides at the same step and replays', async (t) => {
     }
   });
 
+  await t.test('the charts mark the push; Reset says the schedule stays in force', async () => {
+    await page.waitForFunction((at) => window.mpopi.marks().some((m) => m.kind === 'push' && m.step === at), PUSH_AT, { timeout: 5000 });
+    const key = page.locator('#charts .chart-key');
+    assert.ok(await key.isVisible());
+    assert.match(await key.textContent(), /solid yellow line: a push \(both sides\)/);
+    await page.click('#btn-reset');
+    assert.match(await page.textContent('#banner'), new RegExp(`Restarted with the run’s schedule ${PUSH_AT}:kick:3: pushes and mid-race changes are part of its settings .* apply again`));
+    const again = await waitStatus(page, (s) => s.a.steps === 0 && s.a.disturb !== null);
+    assert.equal(again.a.disturb, `${PUSH_AT}:kick:3`, 'the reset race keeps the push');
+  });
+
   await t.test('no console errors', () => assert.deepEqual(errors, []));
 });

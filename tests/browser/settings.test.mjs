@@ -38,7 +38,10 @@ test('settings', async (t) => {
     assert.match(await err.textContent(), /B: invalid samples: got 0, expected a whole number ≥ 1/);
     assert.equal(await page.getAttribute('[data-side="b"][data-key="samples"]', 'class'), 'invalid');
     await page.click('#btn-reset'); // refused
-    assert.match(await page.textContent('#banner'), /invalid/);
+    // The banner names the side and the field (issue 23 §6.1), then the core's message.
+    const banner = await page.textContent('#banner');
+    assert.match(banner, /^Not applied: B’s samples per batch K: invalid samples: got 0, expected a whole number ≥ 1/);
+    assert.match(banner, /keeps running with the previous settings/);
     const after = await waitStatus(page, (s, n) => s.b.steps >= n + 3 && s.a.steps >= n + 3, before.b.steps);
     assert.equal(after.b.method, 'pmc');
     assert.equal(after.b.samples, 120, 'the running race was not replaced');
@@ -62,4 +65,16 @@ test('settings', async (t) => {
   });
 
   await t.test('no console errors', () => assert.deepEqual(errors, []));
+});
+
+test('a legal but degenerate λ in a link runs, and the banner says what it does (issue 23 §6.7)', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, `${QUERY}&b.lambda=1e9&paused=1`);
+  const st = await status(page);
+  assert.equal(st.b.lambda, 1e9, 'the link is applied');
+  assert.match(await page.textContent('#banner'), /B: λ = 1e9 is legal but degenerate: .*the weights are nearly uniform: every sample counts the same, and the plan is the plain mean of the batch/);
+  await page.click('#tab-settings');
+  assert.match(await page.textContent('[data-err="planner.lambda"]'), /plain mean of the batch/);
+  assert.deepEqual(errors, []);
 });
