@@ -162,6 +162,18 @@ export function adaptation(its, i, info) {
   return { move, band, band0 };
 }
 
+/** The cost spread max S − min S of a batch's kept samples (thinning keeps the best and the
+ *  worst), or null without one. @param {Iteration|null} it */
+export function costSpread(it) {
+  if (!it || !it.kept || !it.info) return null;
+  let lo = Infinity, hi = -Infinity;
+  for (let j = 0; j < it.kept; j++) {
+    const c = it.info[j * INFO_STRIDE + 3];
+    if (Number.isFinite(c)) { lo = Math.min(lo, c); hi = Math.max(hi, c); }
+  }
+  return hi >= lo ? hi - lo : null;
+}
+
 /** One line on why ESS is near 1, from the shown batch's weights: how much weight the runner-up
  *  gets against the best sample, and the cost gap that means at this λ; null when ESS is not
  *  near 1. @param {Iteration|null} it @param {number} lambda */
@@ -187,15 +199,3 @@ export function largerLambda(it, lambda) {
   const p = 10 ** Math.floor(Math.log10(want));
   return Number((Math.ceil(want / p - 1e-9) * p).toPrecision(1));
 }
-/** The cost spread max S − min S of a batch's kept samples (thinning keeps the best and the
- *  worst), or null without one. @param {Iteration|null} it */
-export function costSpread(it) {
-  if (!it || !it.kept || !it.info) return null;
-  let lo = Infinity, hi = -Infinity;
-  for (let j = 0; j < it.kept; j++) {
-    const c = it.info[j * INFO_STRIDE + 3];
-    if (Number.isFinite(c)) { lo = Math.min(lo, c); hi = Math.max(hi, c); }
-  }
-  return hi >= lo ? hi - lo : null;
-}
-

@@ -87,6 +87,7 @@ async function main() {
   } else {
     app.form = cloneForm(link.form);
     writeSettings(settingsRoot(), app.form);
+    showFormErrors(); // a legal but degenerate value is warned about beside its field at once
   }
   const steps = link.page.steps;
   app.playing = !link.page.paused;
@@ -97,6 +98,8 @@ async function main() {
     notes.push(`This link’s settings are invalid: ${link.rejected.join('\n')}\nRunning the page’s default race instead (${link.fallback ? link.fallback.title : ''}); fix the fields in Settings and press Apply & reset.`);
   }
   if (link.ignored.length) notes.push(`Ignored in this link: ${link.ignored.map((x) => cut(x, 120)).join(', ')}.`);
+  // A legal but degenerate setting (λ = 1e9) runs, and says what it does.
+  if (!link.refused) notes.push(...warnings(link.form).map((w) => w.message));
   if (notes.length) showBanner(notes.join('\n'), false, { info: !link.refused });
 
   app.experiment = new Experiment({
@@ -105,7 +108,6 @@ async function main() {
     plot: $as('#exp-plot', HTMLCanvasElement), rows: $('#exp-rows'), rowsHead: $('#exp-rows-head'), rowsNote: $('#exp-rows-note'),
     csv: $as('#exp-csv', HTMLButtonElement), link: $as('#exp-link', HTMLButtonElement), linkNote: $('#exp-link-note'),
     linkOut: $as('#exp-link-out', HTMLAnchorElement), cli: $('#exp-cli'),
-    showFormErrors(); // a legal but degenerate value is warned about beside its field at once
   }, {
     form: () => app.applied,
     configOf: (form, side) => configOf(form, side),
@@ -116,8 +118,6 @@ async function main() {
   });
   if (link.page.exp != null) {
     $as('#exp-n', HTMLInputElement).value = String(link.page.exp);
-  // A legal but degenerate setting (λ = 1e9) runs, and says what it does.
-  if (!link.refused) notes.push(...warnings(link.form).map((w) => w.message));
     if (link.page.exp_seed != null) $as('#exp-seed', HTMLInputElement).value = link.page.exp_seed;
     selectTab('experiment');
     app.experiment.start();
