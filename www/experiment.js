@@ -10,7 +10,7 @@ import { fmt } from './format.js';
 import { THEME, FONT } from './draw-common.js';
 import { ToExperiment, FromExperiment } from './protocol.js';
 import { method, adapts, world } from './core.js';
-import { presentation, trialNumber } from './worlds.js';
+import { presentation, trialNumber, rewardMeasure } from './worlds.js';
 
 /** @typedef {import('./protocol.js').SideId} SideId */
 /** @typedef {import('./protocol.js').Config} Config */
@@ -78,6 +78,12 @@ export function wilson(k, n, z = 1.96) {
 
 /** @param {[number, number]} x @param {[number, number]} y */
 const overlap = (x, y) => x[0] <= y[1] && y[0] <= x[1];
+
+/** A summary row's verdict: a side is better only where the two 95 % intervals are apart.
+ *  @param {[number, number]} a @param {[number, number]} b @param {boolean} aAhead */
+export function verdictText(a, b, aAhead) {
+  return overlap(a, b) ? 'no clear difference, intervals overlap' : `${aAhead ? 'A' : 'B'} better, 95 % intervals apart`;
+}
 
 /** A mean row's value of one trial. @param {ExperimentRow & { kind: 'mean' }} row @param {TrialResult} r */
 function value(row, r) { return row.value ? row.value(r) : trialNumber(r, row.field); }
@@ -271,14 +277,11 @@ export class Experiment {
       let a, b, verdict = '';
       if (row.kind === 'rate') {
         a = rateText(sum.a); b = rateText(sum.b);
-        if (sum.a.n > 1 && sum.b.n > 1) verdict = overlap(sum.a.wilson, sum.b.wilson) ? 'overlap: no difference' : `${sum.a.k / sum.a.n > sum.b.k / sum.b.n ? 'A' : 'B'} better`;
+        if (sum.a.n > 1 && sum.b.n > 1) verdict = verdictText(sum.a.wilson, sum.b.wilson, sum.a.k / sum.a.n > sum.b.k / sum.b.n);
       } else {
         const x = sum.a.means[row.field], y = sum.b.means[row.field];
         a = ciText(x, row.digits, sum.a.n); b = ciText(y, row.digits, sum.b.n);
-        if (x && y && x.n > 1 && y.n > 1) {
-          verdict = overlap([x.lo, x.hi], [y.lo, y.hi]) ? 'overlap: no difference'
-            : `${(row.better === 'low') === (x.mean < y.mean) ? 'A' : 'B'} better`;
-        }
+        if (x && y && x.n > 1 && y.n > 1) verdict = verdictText([x.lo, x.hi], [y.lo, y.hi], (row.better === 'low') === (x.mean < y.mean));
       }
       return `<tr><td>${row.label}${verdict ? `<span class="verdict">${verdict}</span>` : ''}</td><td>${a}</td><td>${b}</td></tr>`;
     }).join('');
@@ -289,12 +292,14 @@ export class Experiment {
   /** @param {Run} st */
   renderRows(st) {
     const page = presentation(st.env).experiment;
+    const reward = rewardMeasure(st.env);
     /** @param {TrialResult|null} r */
     const cell = (r) => {
       if (!r) return '<td class="pending">…</td>';
       const main = page.cell(r);
       const mark = r.success ? '<span class="ok">✓</span>' : '<span class="bad">✗</span>';
-      return `<td title="digest ${r.digest} · reward/step ${fmt(r.reward_per_step, 2)} · ${r.steps} steps">${mark} ${main} <span class="rps">${fmt(r.reward_per_step, 1)}</span></td>`;
+      const v = reward.value(r);
+      return `<td title="digest ${r.digest} · ${reward.label} ${fmt(v, reward.digits)} · ${r.steps} steps">${mark} ${main} <span class="rps">${fmt(v, reward.digits)}</span></td>`;
     };
     const html = st.results.a.map((_, i) => {
       const seed = seedOf(st, i);
@@ -368,15 +373,17 @@ export class Experiment {
     const st = this.state;
     if (!st) return '';
     const omit = presentation(st.env).experiment.omit;
+    // The world's reward measure (rewardMeasure): its columns replace the CLI's where it has any.
+    const measure = Object.entries(rewardMeasure(st.env).columns ?? {});
     const fixed = ['side', 'planner', 'trial', 'seed', 'digest', 'success', 'steps', 'total_reward', 'reward_per_step'].filter((k) => !omit.includes(k));
     /** @type {string[]} */
     const extra = [];
     for (const side of SIDES) for (const r of st.results[side]) if (r) for (const k of Object.keys(r)) if (![...fixed, ...omit, ...extra].includes(k)) extra.push(k);
-    const lines = [[...fixed, ...extra].join(',')];
+    const lines = [[...fixed, ...measure.map(([k]) => k), ...extra].join(',')];
     for (const side of SIDES) {
       st.results[side].forEach((r) => {
         if (!r) return;
-        lines.push([side, ...fixed.slice(1).map((k) => r[k]), ...extra.map((k) => r[k])].map((v) => (v == null ? '' : String(v))).join(','));
+        lines.push([side, ...fixed.slice(1).map((k) => r[k]), ...measure.map(([, f]) => f(r)), ...extra.map((k) => r[k])].map((v) => (v == null ? '' : String(v))).join(','));
       });
     }
     return lines.join('\n') + '\n';

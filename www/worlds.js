@@ -52,6 +52,14 @@ export function offeredWorlds() { return worlds().filter((w) => DRAWN_VIEWS.incl
  * @property {string} note                          under the per-seed table
  * @property {{ field: string, title: string }[]} plots   the per-seed plot shows the first field some trial has
  * @property {string[]} omit                        CSV columns left out
+ * @property {RewardMeasure} [reward]               the reward measure of the table, the rows and the CSV (default: the CLI's reward per step)
+ */
+/**
+ * The one reward measure the Experiment tab uses for a world, in its summary, its per-seed rows
+ * and its CSV alike: `label` names it in the UI, `value` is a trial's reward per step under it,
+ * `columns` the CSV columns it adds (the CLI's columns it replaces are in `omit`).
+ * @typedef {{ label: string, digits: number, value: (r: TrialResult) => number|null,
+ *   columns?: Record<string, (r: TrialResult) => number|null> }} RewardMeasure
  */
 /** K, L, T of one side of the default race, on top of the core's defaults. @typedef {{ samples: number, ais_iterations: number, horizon?: number }} RaceSide */
 /**
@@ -72,6 +80,12 @@ export function trialNumber(r, field) {
   const v = r[field];
   return typeof v === 'number' && Number.isFinite(v) ? v : null;
 }
+
+/** The CLI's reward per step: the Experiment tab's measure of a world that names no other. @type {RewardMeasure} */
+export const CLI_REWARD = { label: 'reward per step', digits: 2, value: (r) => trialNumber(r, 'reward_per_step') };
+
+/** The reward measure of world `name`'s Experiment tab. @param {string} name @returns {RewardMeasure} */
+export function rewardMeasure(name) { return presentation(name).experiment.reward ?? CLI_REWARD; }
 
 // --- rows every world shares -------------------------------------------------------------------
 
@@ -232,6 +246,10 @@ function carRacing(w) {
  *  reaching the goal and the steps to it, so rewards are shown without it. */
 const GOAL_BONUS = 100000;
 
+/** A MountainCar trial's reward per step without the goal bonus (the Experiment tab's measure).
+ *  @param {TrialResult} r */
+function mcRewardPerStep(r) { return r.steps ? (r.total_reward - (r.success ? GOAL_BONUS : 0)) / r.steps : null; }
+
 /** @param {WorldInfo} w @returns {WorldPage} */
 function mountainCar(w) {
   return {
@@ -268,17 +286,22 @@ function mountainCar(w) {
       rows: [
         { label: 'Goal reached', kind: 'rate' },
         { label: 'Steps to goal', kind: 'mean', field: 'steps_to_goal', digits: 1, better: 'low' },
-        {
-          label: 'Reward / step w/o bonus', kind: 'mean', field: 'reward_per_step_no_bonus', digits: 3, better: 'high',
-          value: (r) => (r.steps ? (r.total_reward - (r.success ? GOAL_BONUS : 0)) / r.steps : null),
-        },
+        { label: 'Reward / step, no goal bonus', kind: 'mean', field: 'reward_per_step_no_goal_bonus', digits: 3, better: 'high', value: mcRewardPerStep },
       ],
       cell: (r) => (r.success ? `${trialNumber(r, 'steps_to_goal')} steps` : 'no goal'),
-      note: '✓ goal reached · steps to the goal · small: reward per step. Click a row to race that seed.',
+      note: '✓ goal reached · steps to the goal · small: reward per step without the 100 000 goal bonus, the measure of the table above and of the CSV’s reward columns (the CLI’s total_reward includes the bonus). Click a row to race that seed.',
       plots: [{ field: 'steps_to_goal', title: 'steps to goal per seed · × no goal' }],
       // Its count is steps to goal (the reference's cnt − 1, as everywhere on the page), so the
-      // CSV has that column and not the action count beside it.
-      omit: ['steps'],
+      // CSV has that column and not the action count beside it; its rewards leave out the goal
+      // bonus, as the race's table and chart do.
+      omit: ['steps', 'total_reward', 'reward_per_step'],
+      reward: {
+        label: 'reward per step without the 100 000 goal bonus', digits: 3, value: mcRewardPerStep,
+        columns: {
+          total_reward_no_goal_bonus: (r) => (Number.isFinite(r.total_reward) ? r.total_reward - (r.success ? GOAL_BONUS : 0) : null),
+          reward_per_step_no_goal_bonus: mcRewardPerStep,
+        },
+      },
     },
   };
 }

@@ -98,3 +98,47 @@ test('experiment tab', async (t) => {
 
   await t.test('no console errors', () => assert.deepEqual(errors, []));
 });
+
+test('MountainCar’s experiment: one reward measure in the table, the rows and the CSV; "better" only with the intervals apart (issue 23 §6.2)', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'scenario=mountain-car-40&paused=1');
+  await page.click('#tab-experiment');
+  await page.fill('#exp-n', '6');
+  await page.fill('#exp-seed', '1');
+  await page.click('#exp-run');
+  await page.waitForFunction(() => { const e = window.mpopi.experiment(); return e && e.n === 6 && !e.running && e.done === 12; }, null, { timeout: 120000, polling: 200 });
+  const exp = await experiment(page);
+  const [head, ...lines] = exp.csv.trim().split('\n').map((l) => l.split(','));
+  // The CSV's reward columns leave out the goal bonus, as the table does; the CLI's with-bonus
+  // columns (and the action count) are not beside them.
+  for (const k of ['total_reward_no_goal_bonus', 'reward_per_step_no_goal_bonus', 'steps_to_goal']) assert.ok(head.includes(k), `${k} in ${head}`);
+  for (const k of ['total_reward', 'reward_per_step', 'steps']) assert.ok(!head.includes(k), `no ${k} in ${head}`);
+  const col = head.indexOf('reward_per_step_no_goal_bonus');
+  const csv = { a: lines.filter((l) => l[0] === 'a').map((l) => Number(l[col])), b: lines.filter((l) => l[0] === 'b').map((l) => Number(l[col])) };
+  for (const side of ['a', 'b']) {
+    exp.results[side].forEach((r, i) => assert.ok(Math.abs(csv[side][i] - (r.total_reward - (r.success ? 100000 : 0)) / r.steps) < 1e-12, `${side} ${i}`));
+    // The table's mean is the mean of the same per-seed values.
+    const mean = csv[side].reduce((x, y) => x + y, 0) / csv[side].length;
+    assert.ok(Math.abs(exp.summary[side].reward_per_step_no_goal_bonus.mean - mean) < 1e-12, `${side}: table and CSV agree`);
+  }
+  // The per-seed rows show the same measure (3 decimals), not the reward with the bonus.
+  const small = await page.$$eval('#exp-rows tr', (trs) => trs.map((tr) => [...tr.querySelectorAll('.rps')].map((e) => e.textContent)));
+  small.forEach((pair, i) => assert.deepEqual(pair, [csv.a[i].toFixed(3), csv.b[i].toFixed(3)], `seed row ${i}`));
+  assert.match(await page.textContent('#exp-rows-note'), /small: reward per step without the 100 000 goal bonus, the measure of the table above and of the CSV/);
+  // Verdicts: "better" only with the 95 % intervals apart, else "no clear difference".
+  const rows = await page.$$eval('#exp-summary tbody tr', (trs) => trs.map((tr) => {
+    const nums = [...tr.querySelectorAll('small')].map((s) => (s.textContent.match(/-?[\d.]+/g) || []).slice(0, 2).map(Number));
+    return { label: tr.cells[0].firstChild.textContent, verdict: tr.querySelector('.verdict') ? tr.querySelector('.verdict').textContent : '', nums };
+  }));
+  assert.deepEqual(rows.map((r) => r.label), ['Goal reached', 'Steps to goal', 'Reward / step, no goal bonus']);
+  for (const r of rows) {
+    assert.match(r.verdict, /^(no clear difference, intervals overlap|[AB] better, 95 % intervals apart)$/, r.label);
+    if (r.label !== 'Goal reached' && r.nums.length === 2 && r.nums.every((x) => x.length === 2)) {
+      const [[alo, ahi], [blo, bhi]] = r.nums;
+      assert.equal(/better/.test(r.verdict), ahi < blo || bhi < alo, `${r.label}: ${JSON.stringify(r)}`);
+    }
+  }
+  await page.screenshot({ path: path.join(ARTIFACTS, 'experiment-mountain-car.png'), fullPage: true });
+  assert.deepEqual(errors, []);
+});
