@@ -256,10 +256,11 @@ function mountainCar(w) {
     ...generic(w),
     summary: [
       BUDGET,
-      { label: 'Steps', tip: 'Control steps taken (actions applied)', text: ({ v }) => `${v('steps')}` },
+      // One count: the steps so far, and once the goal is reached the steps to it as the reference
+      // counts them (the actions before the one that reached it), as everywhere on the page.
       {
-        label: 'Goal', tip: 'Steps to the goal, counted as the reference does (actions before the one that reached it)',
-        text: ({ v }) => { const success = v('success'), done = v('done'), steps = v('steps'); return success ? `${steps - 1} steps to goal` : done ? 'not reached' : '—'; },
+        label: 'Steps', tip: 'Control steps taken so far; once the goal is reached, the steps to the goal as the reference counts them (the actions before the one that reached it: one fewer than the actions applied)',
+        text: ({ v }) => { const success = v('success'), done = v('done'), steps = v('steps'); return success ? `${steps - 1} to goal` : done ? `${steps}, no goal` : `${steps}`; },
       },
       {
         label: 'Reward − goal', tip: 'Total reward without the 100 000 for reaching the goal (which would swamp the −1 per step)',

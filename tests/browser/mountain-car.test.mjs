@@ -25,10 +25,13 @@ test('MountainCar mode runs', async (t) => {
   // Both reach the goal (x ≥ 0.45) well within the 200-step cap.
   const end = await waitStatus(page, (s) => s.a.done && s.b.done, null, 60000);
   // The summary table is refreshed a few times a second.
-  // One count everywhere: steps to the goal as the reference counts them (actions − 1).
-  await page.waitForFunction(() => (document.querySelector('#summary').textContent.match(/\d+ steps to goal/g) || []).length === 2, null, { timeout: 5000 });
-  const goal = await page.textContent('#summary');
-  assert.ok(goal.includes(`${end.a.steps - 1} steps to goal`) && goal.includes(`${end.b.steps - 1} steps to goal`), goal);
+  // One count everywhere: steps to the goal as the reference counts them (actions − 1), in one
+  // row: the table does not show the action count beside it (issue 23 §6.9).
+  await page.waitForFunction(() => (document.querySelector('#summary').textContent.match(/\d+ to goal/g) || []).length === 2, null, { timeout: 5000 });
+  const rows = await page.evaluate(() => [...document.querySelectorAll('#summary tbody tr')].map((tr) => [...tr.cells].map((c) => c.textContent)));
+  const steps = rows.filter((r) => /^Steps\b/.test(r[0]));
+  assert.deepEqual(steps, [['Steps', `${end.a.steps - 1} to goal`, `${end.b.steps - 1} to goal`]], JSON.stringify(rows));
+  assert.ok(!rows.some((r) => r.slice(1).includes(String(end.a.steps))), `no cell shows the action count ${end.a.steps}: ${JSON.stringify(rows)}`);
   assert.ok(end.a.steps < 200 && end.b.steps < 200, `goal reached: ${end.a.steps}, ${end.b.steps} steps`);
   assert.deepEqual(errors, []);
 });
