@@ -3,10 +3,10 @@
 //! A schedule is part of a run (URL, CSV, CLI `--disturb STEP:KIND:VALUE[,...]`): before the
 //! planner plans control step `STEP` (0-based: the number of steps already taken), the world gets
 //! the disturbance through [`Environment::kick`](crate::env::Environment::kick), so a disturbed
-//! run replays to the bit. The one kind is `kick`: car racing adds VALUE m/s of lateral velocity
+//! run replays to the bit. The first kind is `kick`: car racing adds VALUE m/s of lateral velocity
 //! and 0.3·VALUE rad/s of yaw rate to every car; MountainCar adds 0.01·VALUE to the velocity;
 //! HalfCheetah is shoved back by VALUE m/s with 0.3·VALUE rad/s of pitch, Ant sideways with yaw
-//! (see [`crate::env::mujoco::Robot::kick`]).
+//! (see [`crate::env::mujoco::Robot::kick`]); the 2-D lesson's point is shoved 0.1·VALUE m up.
 //!
 //! A schedule may also change a planner parameter mid-run: `STEP:set:FIELD=VALUE` (e.g.
 //! `120:set:lambda=50`) gives the planner that setting from control step STEP on, continuing

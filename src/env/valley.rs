@@ -182,6 +182,11 @@ impl Environment for Valley {
         -(((t[0] + t[1]) + t[2]) + t[3])
     }
 
+    /// Shoves the point 0.1·`value` m up (the page's Push: 0.3 m, more than the floor is wide).
+    fn kick(&mut self, value: f64) {
+        self.position[1] += 0.1 * value;
+    }
+
     fn done(&self) -> bool {
         self.at_goal() || self.steps >= self.max_steps
     }
@@ -264,5 +269,8 @@ mod tests {
         }
         assert_eq!(a, b);
         assert_eq!(a.position[0], START[0] + 0.5 + 1.0 - REACH, "hops are clamped to the box");
+        let y = a.position[1];
+        a.kick(3.0);
+        assert!((a.position[1] - (y + 0.3)).abs() < 1e-12, "a push shoves the point up");
     }
 }

@@ -1,8 +1,8 @@
-//! The 2-D lesson's drawing data: the valley's geometry and its landscape over the whole map
-//! (the cost of landing anywhere), so the page draws the world the planner sees.
+//! The 2-D lesson's drawing data: the valley's geometry, so the page draws the world the planner
+//! sees (the costs under the dots come from the lens: `Controller::lens`).
 
 use super::set;
-use crate::env::valley::{self, Valley};
+use crate::env::valley;
 use js_sys::{Float64Array, Object};
 use wasm_bindgen::prelude::*;
 
@@ -32,22 +32,4 @@ pub fn valley_geometry() -> Object {
         .collect();
     set(&o, "bends", &bends);
     o
-}
-
-/// The landscape (the cost of landing at a point, without the hop's effort) on a `nx` × `ny`
-/// grid over the map, row-major from the bottom-left corner: point (i, j) at x = i·w/(nx−1),
-/// y = j·h/(ny−1).
-#[wasm_bindgen]
-pub fn valley_landscape(nx: usize, ny: usize) -> Result<Float64Array, JsError> {
-    if !(2..=1000).contains(&nx) || !(2..=1000).contains(&ny) {
-        return Err(JsError::new("invalid grid: expected 2 to 1000 points a side"));
-    }
-    let [w, h] = valley::MAP;
-    let mut out = Vec::with_capacity(nx * ny);
-    for j in 0..ny {
-        for i in 0..nx {
-            out.push(Valley::landscape([w * i as f64 / (nx - 1) as f64, h * j as f64 / (ny - 1) as f64]));
-        }
-    }
-    Ok(Float64Array::from(&out[..]))
 }

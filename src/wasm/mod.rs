@@ -21,7 +21,7 @@
 //! [`Controller`] type and its stats); `frames.rs` (the track geometry and the iteration objects
 //! of frames and inspections); `experiment.rs` (one whole seeded trial, as the CLI runs it, for the Experiment tab);
 //! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`); `lesson.rs` (the 2-D lesson's
-//! valley geometry and landscape); `mujoco.rs` (HalfCheetah and Ant
+//! valley geometry); `mujoco.rs` (HalfCheetah and Ant
 //! over MuJoCo's wasm build, which the worker drives from JS); `seed.rs` (a fresh seed from the
 //! platform's randomness, the page's "New seed").
 
@@ -39,7 +39,7 @@ pub use config::{default_settings, methods, params, validate, worlds};
 pub use controller::{Controller, CAR_STATE_LEN, RUN_STATS};
 pub use experiment::run_trial;
 pub use frames::track_geometry;
-pub use lesson::{valley_geometry, valley_landscape};
+pub use lesson::valley_geometry;
 pub use mujoco::{mujoco_model_xml, mujoco_rollout_check};
 pub use seed::random_seed;
 
