@@ -17,8 +17,9 @@ import { fmt } from './format.js';
  */
 /** A picked sample: { side (a scene side's id), j (index among the kept, or 'plan') }. @typedef {{ side: string, j: number|'plan' }} Pick */
 /**
- * What the sample card shows: values in cost units (cost = −reward).
- * @typedef {{ title: string, lines: string[], terms: [string, number][], total: number, j: number|'plan' }} SampleFacts
+ * What the sample card shows: values in cost units (cost = −reward); `notes`: what its terms
+ * mean.
+ * @typedef {{ title: string, lines: string[], terms: [string, number][], total: number, j: number|'plan', notes: string[] }} SampleFacts
  */
 /** How a batch differs from the one before: { move, band, band0 } (m). @typedef {{ move: number|null, band: number, band0: number }} Adaptation */
 
@@ -77,6 +78,47 @@ export function nextPick(side, pick, dir) {
   return { side: side.id, j: order[Math.min(next, order.length - 1)] };
 }
 
+/** What each world's cost terms (the core's cost_terms names) mean, as the reward is written in
+ *  src/env (the car's src/env/car/mod.rs, MountainCar's, the MuJoCo robots'): in a few words for
+ *  the card's line, then in a sentence for its tooltip. Each is the term's share of a sample's
+ *  cost S (cost = −reward), summed over its T steps. */
+const TERM_HELP = /** @type {Record<string, Record<string, [string, string]>>} */ ({
+  'car-racing': {
+    'speed bonus': ['−2·|v| per car', 'the reward adds 2·|v| for each car every step (a negative cost: faster is cheaper)'],
+    'centre distance': ['each car’s distance from the centre line', 'the reward subtracts each car’s distance from the centre line (m) every step'],
+    'drift β': ['5000 per car past |β| = 45°', 'every step, each car drifting past |β| = 45° costs 5000'],
+    'off track': ['1 000 000 per car off the track', 'every step, each car 15 m or more from the centre line costs 1 000 000'],
+    'pair distance': ['the distances between every pair of cars, which pulls the pack together', 'the reward subtracts the sum of the distances between every pair of cars (m) every step, so it pulls the pack together (the reference’s term); pairs within 4 m also cost 11 000 each (the collision term)'],
+    collision: ['11 000 per pair of cars within 4 m', 'every step, each pair of cars within 4 m of each other costs 11 000'],
+  },
+  'mountain-car': {
+    'goal bonus': ['−100 000 for reaching the goal', 'reaching the goal earns 100 000 (a cost of −100 000)'],
+    'speed bonus': ['−|v|', 'the reward adds the speed |v| every step'],
+    time: ['1 per step', 'every step costs 1 until the episode is over'],
+  },
+  'half-cheetah': {
+    'forward speed': ['− the torso’s forward speed', 'the reward adds the torso’s forward speed every step'],
+    control: ['0.1·Σa²', 'the reward subtracts 0.1·Σa² of the motor commands every step'],
+  },
+  ant: {
+    'forward speed': ['− the torso’s forward speed', 'the reward adds the torso’s forward speed every step'],
+    healthy: ['−1 per step at a healthy height', 'the reward adds 1 every step the torso stays at a healthy height (0.2 to 1 m)'],
+    control: ['0.5·Σa²', 'the reward subtracts 0.5·Σa² of the motor commands every step'],
+  },
+});
+
+/** What cost term `name` of world `env` means, in a sentence (the card's tooltip), or null.
+ *  @param {string} env @param {string} name */
+export function termHelp(env, name) { return TERM_HELP[env]?.[name]?.[1] ?? null; }
+
+/** The card's line on what a sample's nonzero terms mean (those the page can say), or none.
+ *  @param {SceneSide} s @param {[string, number][]} terms */
+function termNotes(s, terms) {
+  const known = terms.filter(([n, v]) => v !== 0 && Number.isFinite(v) && TERM_HELP[s.info.env]?.[n]);
+  if (!known.length) return [];
+  return [`Each term is summed over the plan’s ${s.info.horizon} steps: ${known.map(([n]) => `${n} = ${TERM_HELP[s.info.env][n][0]}`).join(' · ')}.`];
+}
+
 /** Everything the sample card shows for `pick` in scene side `s`.
  *  @param {SceneSide} s @param {Pick} pick @param {string[]} termNames @param {Float64Array|null|undefined} planTerms @returns {SampleFacts} */
 export function sampleFacts(s, pick, termNames, planTerms) {
@@ -88,7 +130,7 @@ export function sampleFacts(s, pick, termNames, planTerms) {
     return {
       title: `${s.name}: the plan`,
       lines: ['The weighted mean of the final batch (bold line), rolled out from this state: the control the car applies first comes from it.'],
-      terms, total: planTerms && planTerms.length ? planTerms[planTerms.length - 1] : NaN, j: 'plan',
+      terms, total: planTerms && planTerms.length ? planTerms[planTerms.length - 1] : NaN, j: 'plan', notes: termNotes(s, terms),
     };
   }
   const j = pick.j, K = it.samples, allTerms = it.terms;
@@ -100,23 +142,30 @@ export function sampleFacts(s, pick, termNames, planTerms) {
   const control = allTerms[j * width + names.length];
   if (control !== 0 && Number.isFinite(control)) terms.push(['control cost', control]);
   const m = method(s.info.method);
+  const lambda = Number(s.info.settings?.lambda);
+  const above = it.cost ? it.cost[j] - it.minCost : NaN;
   let role;
   // Its part in the AIS step, as the method names what it chose (core.js MethodInfo.chosen).
-  if (it.final) role = `final batch: it moves the plan with weight w = ${fmtW(w)}${it.count > 1 ? ' (the AIS step does not run after the last batch)' : ''}`;
+  if (it.final && w > 0) role = `final batch: it moves the plan with weight w = ${fmtW(w)}${it.count > 1 ? ' (the AIS step does not run after the last batch)' : ''}`;
+  else if (it.final) {
+    role = `final batch, but it does not move the plan: its weight is exactly 0${Number.isFinite(above) && lambda > 0 ? `, because it costs ${fmt(above, 1)} more than the best sample and at λ = ${lambda} its weight e^(−${fmt(above / lambda, 0)}) is too small for the computer to hold` : ''}`;
+  }
   else if (m.chosen === 'resampled') role = sel > 0 ? `resampled ${sel}× by ${m.short}: the next proposal is built from it` : `not resampled by ${m.short}: the next proposal ignores it`;
   else if (m.chosen === 'elites') role = sel > 0 ? `elite (best ${it.elites} of ${K}): ${m.short} refits the next proposal to it` : `not an elite (the best ${it.elites} of ${K} are)`;
   else role = sel > 0 ? 'used by the AIS update (weight > 0)' : 'no weight in the AIS update';
-  return {
-    title: `${s.name} · ℓ = ${it.index} · sample #${it.sample ? it.sample[j] : '?'}`,
-    lines: [`rank ${rank} of ${K} by cost (1 = best) · weight w = ${fmtW(w)} (uniform 1/K = ${fmtW(1 / K)})`, role],
-    terms, total: it.cost ? it.cost[j] : NaN, j,
-  };
+  const lines = [`rank ${rank} of ${K} by cost (1 = best) · weight w = ${fmtW(w)} (uniform 1/K = ${fmtW(1 / K)})`, role];
+  // Only the drawn samples can be picked: when thinned, ] and [ skip the ranks between them.
+  if (it.thinned && it.kept > 1) {
+    const stride = (K - 1) / (it.kept - 1);
+    lines.push(`${it.kept} of ${K} samples are drawn, evenly by rank (best and worst kept), so ] and [ step about ${fmt(stride, stride < 10 ? 1 : 0)} ranks at a time`);
+  }
+  return { title: `${s.name} · ℓ = ${it.index} · sample #${it.sample ? it.sample[j] : '?'}`, lines, terms, total: it.cost ? it.cost[j] : NaN, j, notes: termNotes(s, terms) };
 }
 
 /** @param {number} w */
 function fmtW(w) {
   if (!Number.isFinite(w)) return '—';
-  if (w === 0) return '0 (underflow)';
+  if (w === 0) return '0';
   return w >= 0.001 ? w.toFixed(3) : w.toExponential(1);
 }
 

@@ -5,7 +5,7 @@
 import { app, $, $as, invalidate, post, sides } from './app.js';
 import { ToWorker } from './protocol.js';
 import { histogram, essBars, essScale } from './charts.js';
-import { nextPick, sampleFacts, adaptation, essNote, largerLambda } from './inspect.js';
+import { nextPick, sampleFacts, adaptation, essNote, largerLambda, termHelp } from './inspect.js';
 import { inspecting, shownIteration, ownerOf } from './scene.js';
 import { iterationText, budgetOf } from './texts.js';
 import { SIDES, otherSide, configOf } from './form.js';
@@ -61,9 +61,15 @@ export function drawInspector() {
     noteEl.hidden = !note;
     const noteText = noteEl.firstChild;
     if (note && noteText && noteText.textContent !== note) noteText.textContent = note;
-    if (note && shown) {
+    if (shown) {
+      // The button changes the race's side `id` (never the one-state comparison's copy, which
+      // this box shows when it is the other side's method re-planned): it says which. (Kept
+      // current while hidden, so it never shows a stale offer.)
       const btn = inBox('.btn-lambda'), v = String(largerLambda(shown.it, lambda));
-      if (btn.dataset.lambda !== v) { btn.dataset.lambda = v; btn.textContent = `Try λ = ${v} from the next step`; }
+      const copy = !!side.title;
+      const text = `Try λ = ${v} for ${id.toUpperCase()} in the race, from the next step${copy ? ' (not for the copy shown here)' : ''}`;
+      btn.dataset.lambda = v;
+      if (btn.textContent !== text) btn.textContent = text;
     }
     const cmp = $as(`.btn-compare[data-side="${id}"]`, HTMLButtonElement);
     const other = otherSide(id);
@@ -96,10 +102,12 @@ function drawSampleCard() {
   // The twin is drawn in the colour of the side whose method it re-planned with.
   const colour = s.twinOf ? otherSide(s.twinOf) : s.id;
   const sign = (/** @type {number} */ v) => (v > 0 ? `+${fmt(v, 1)}` : fmt(v, 1));
-  const chips = f.terms.filter(([, v]) => v !== 0).map(([n, v]) => `<span class="term" data-term="${n}">${n} <b>${sign(v)}</b></span>`);
+  const env = s.info.env;
+  const chips = f.terms.filter(([, v]) => v !== 0).map(([n, v]) => `<span class="term" data-term="${n}" title="${termHelp(env, n) ?? n}">${n} <b>${sign(v)}</b></span>`);
   const zero = f.terms.filter(([, v]) => v === 0).map(([n]) => n);
   const html = `<p><i class="swatch s-pick"></i><b class="c-${colour}">${f.title}</b> · ${f.lines.join(' · ')}</p>`
-    + `<p class="terms">cost S = <b data-term="total">${fmt(f.total, 1)}</b> = ${chips.join(' ')}${zero.length ? ` <span class="help">(0: ${zero.join(', ')})</span>` : ''} <span class="help">cost = −reward</span></p>`;
+    + `<p class="terms">cost S = <b data-term="total">${fmt(f.total, 1)}</b> = ${chips.join(' ')}${zero.length ? ` <span class="help">(0: ${zero.join(', ')})</span>` : ''} <span class="help">cost = −reward</span></p>`
+    + f.notes.map((n) => `<p class="help term-note">${n}</p>`).join('');
   if (body.innerHTML !== html) body.innerHTML = html;
   card.hidden = false;
 }

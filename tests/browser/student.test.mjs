@@ -108,6 +108,26 @@ test('the inspector shows one sample’s cost terms, as the core recorded them',
   assert.deepEqual(errors, []);
 });
 
+test('the 4-car sample card says what its terms mean and that ] steps through the drawn samples (issue 23 §6.4)', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'scenario=cars4-750&steps=5');
+  await waitStatus(page, (s) => s.a.steps === 5 && s.b.steps === 5 && !s.playing && s.a.inspectedIterations > 0 && s.b.inspectedIterations > 0, null, 60000);
+  await page.keyboard.press(']');
+  const first = await pickedCard(page);
+  assert.equal(first.pick.side, 'a');
+  assert.ok(first.terms.some(([n, v]) => n === 'pair distance' && v > 0), JSON.stringify(first.terms));
+  assert.match(first.notes[0], /pair distance = the distances between every pair of cars, which pulls the pack together/);
+  assert.match(await page.textContent('#sample-card'), /pair distance = the distances between every pair of cars/);
+  // MPPI's 750 samples drawn thinned to 200: the card says ] skips ranks, and it does.
+  assert.match(first.lines[0], /^rank 1 of 750/);
+  assert.ok(first.lines.some((l) => /^200 of 750 samples are drawn, evenly by rank \(best and worst kept\), so \] and \[ step about 3\.8 ranks at a time$/.test(l)), first.lines.join(' | '));
+  await page.keyboard.press(']');
+  await page.waitForFunction(() => /^rank 5 of 750/.test(window.mpopi.card().lines[0]), null, { timeout: 5000 });
+  assert.doesNotMatch(JSON.stringify(await pickedCard(page)), /underflow/);
+  assert.deepEqual(errors, []);
+});
+
 test('MountainCar: pointing at a future in its strip shows that sample’s terms', async (t) => {
   const { context, close } = await openBrowser();
   t.after(close);
@@ -188,6 +208,11 @@ test('the other method re-plans a paused step from the same state; the race is u
   assert.equal(cmp.iterations, 3, 'CE 100×3 from A’s state draws its 3 batches');
   await frames(page);
   assert.deepEqual((await page.evaluate(() => window.mpopi.compare())).drawn, ['a', 'a2']);
+  // A larger λ offered in either box changes the race's side, never the copy (issue 23 §6.8).
+  for (const id of ['a', 'b']) {
+    const text = await page.textContent(`.insp[data-side="${id}"] .btn-lambda`);
+    assert.match(text, new RegExp(`^Try λ = \\d+ for ${id.toUpperCase()} in the race, from the next step${id === 'b' ? ' \\(not for the copy shown here\\)' : '$'}`), text);
+  }
   const after = await status(page);
   assert.equal(after.a.digest, before.a.digest);
   assert.equal(after.b.digest, before.b.digest);
@@ -200,6 +225,25 @@ test('the other method re-plans a paused step from the same state; the race is u
   assert.equal(on.a.digest, p.a.digest);
   assert.equal(on.b.digest, p.b.digest);
   await plain.page.close();
+  assert.deepEqual(errors, []);
+});
+
+test('in the one-state comparison a larger λ is offered for the race’s side, never the copy shown (issue 23 §6.8)', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  // λ = 0.1 against costs of thousands: every batch has ESS ≈ 1, so both boxes offer a larger λ.
+  const { page, errors } = await openPage(context, `${ONE}&a.lambda=0.1&b.lambda=0.1&steps=4`);
+  await waitStatus(page, (s) => !s.playing && s.a.steps === 4 && s.b.steps === 4 && s.a.inspectedIterations > 0 && s.b.inspectedIterations > 0, null, 60000);
+  await page.click('.btn-compare[data-side="a"]');
+  await waitStatus(page, () => window.mpopi.compare() !== null);
+  await frames(page, 3);
+  assert.equal(await page.textContent('.insp[data-side="b"] h4'), 'B’s CE from A’s state');
+  for (const id of ['a', 'b']) assert.ok(await page.locator(`.insp[data-side="${id}"] .btn-lambda`).isVisible(), `${id} offers a larger λ`);
+  assert.match(await page.textContent('.insp[data-side="a"] .btn-lambda'), /^Try λ = \d+ for A in the race, from the next step$/);
+  assert.match(await page.textContent('.insp[data-side="b"] .btn-lambda'), /^Try λ = \d+ for B in the race, from the next step \(not for the copy shown here\)$/);
+  // Taking it changes B in the race (a schedule entry of B), and the copy is not re-planned.
+  await page.click('.insp[data-side="b"] .btn-lambda');
+  await waitStatus(page, () => /^4:set:b\.lambda=\d+$/.test(new URL(location.href).searchParams.get('disturb') || ''));
   assert.deepEqual(errors, []);
 });
 

@@ -60,3 +60,27 @@ test('the sample card names a sample\'s part in the AIS step by the method\'s ch
   assert.equal(role('pmc'), 'resampled 2× by PMC: the next proposal is built from it');
   assert.equal(role('mu'), 'used by the AIS update (weight > 0)');
 });
+
+test('the sample card: what every term means, the drawn samples ] steps through, a weight of 0 in words (issue 23 §6.4)', () => {
+  // A 4-car sample whose biggest positive term is the pair distance (as in the 4-car race).
+  const names = ['speed bonus', 'centre distance', 'drift β', 'off track', 'pair distance', 'collision'];
+  const info = /** @type {ControllerInfo} */ (/** @type {unknown} */ ({ ...infoOf('ce'), cars: 4, horizon: 50, settings: { lambda: 10 } }));
+  /** @param {Partial<Iteration>} over */
+  const side = (over) => /** @type {import('../../www/draw-common.js').SceneSide} */ (/** @type {unknown} */ ({ name: 'B', info, iteration: batch(over) }));
+  const four = sampleFacts(side({ terms: new Float64Array([-1200, 300, 0, 0, 2005, 0, 0]) }), { side: 'b', j: 0 }, names, null);
+  assert.equal(four.notes.length, 1);
+  assert.match(four.notes[0], /pair distance = the distances between every pair of cars, which pulls the pack together/);
+  assert.match(four.notes[0], /summed over the plan’s 50 steps/);
+  assert.doesNotMatch(four.notes[0], /drift β|collision/, 'only the terms the sample has');
+  // Thinned: 200 of 750 drawn, so ] moves about 3.8 ranks at a time, and the card says so.
+  const thin = sampleFacts(side({ samples: 750, kept: 200, thinned: true }), { side: 'b', j: 0 }, names, null);
+  assert.ok(thin.lines.some((l) => /200 of 750 samples are drawn, evenly by rank .* so \] and \[ step about 3\.8 ranks at a time/.test(l)), thin.lines.join(' | '));
+  assert.ok(!sampleFacts(side({}), { side: 'b', j: 0 }, names, null).lines.some((l) => /drawn/.test(l)), 'unthinned: no such line');
+  // A final-batch sample of weight 0: plain words, no "underflow".
+  const zero = sampleFacts(side({ final: true, index: 4, info: new Float32Array([1, 0, 0, 905]), cost: new Float64Array([905]), minCost: 5 }), { side: 'b', j: 0 }, names, null);
+  const text = zero.lines.join(' ');
+  assert.doesNotMatch(text, /underflow/);
+  assert.match(text, /weight w = 0 /);
+  assert.match(zero.lines[1], /^final batch, but it does not move the plan: its weight is exactly 0, because it costs 900 more than the best sample and at λ = 10 its weight e\^\(−90\) is too small for the computer to hold$/);
+  assert.match(sampleFacts(side({ final: true, index: 4 }), { side: 'b', j: 0 }, names, null).lines[1], /^final batch: it moves the plan with weight w = 0\.100/);
+});
