@@ -81,12 +81,13 @@ export function lineChart(canvas, { series, xMax, zero = false, marks = [] }) {
   // Axes and grid.
   ctx.strokeStyle = THEME.line; ctx.lineWidth = 1;
   ctx.font = `10px ${FONT}`; ctx.fillStyle = THEME.muted;
+  // Three grid lines with their values; a short plot keeps the lowest and highest labelled only.
   for (let k = 0; k <= 2; k++) {
     const y = lo + ((hi - lo) * k) / 2;
     const py = Math.round(Y(y)) + 0.5;
     ctx.beginPath(); ctx.moveTo(left, py); ctx.lineTo(w - right, py); ctx.stroke();
     ctx.textAlign = 'right';
-    ctx.fillText(fmt(y, Math.abs(hi - lo) < 5 ? 2 : 1), left - 4, py + 3);
+    if (k !== 1 || ph >= 36) ctx.fillText(fmt(y, Math.abs(hi - lo) < 5 ? 2 : 1), left - 4, py + 3);
   }
   ctx.textAlign = 'left';
   ctx.fillText('0', left, h - 4);
@@ -223,7 +224,11 @@ export function essBars(canvas, iterations, shown, color, scale = 1) {
     ctx.fillRect(left + i * bw + 1, top + ph - bh, Math.max(1, bw - 2), bh);
     ctx.globalAlpha = 1;
     ctx.fillStyle = i === shown ? THEME.text : THEME.muted;
-    if (bw > 34 || i === shown) ctx.fillText(`${fmt(it.ess, 1)}/${it.samples}`, left + (i + 0.5) * bw, Math.max(19, top + ph - bh - 2));
+    if (bw > 34 || i === shown) {
+      // Centred on its bar, but kept inside the canvas (the last bar's label would run off it).
+      const label = `${fmt(it.ess, 1)}/${it.samples}`, half = ctx.measureText(label).width / 2;
+      ctx.fillText(label, Math.max(half + 1, Math.min(w - half - 1, left + (i + 0.5) * bw)), Math.max(19, top + ph - bh - 2));
+    }
     if (bw > 10 || i === shown) ctx.fillText(`ℓ${i}`, left + (i + 0.5) * bw, h - 3);
   });
   ctx.textAlign = 'left';

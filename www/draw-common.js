@@ -72,7 +72,8 @@ export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaV
  * @property {Multiples|null} multiples
  */
 
-/** Where a side's HUD lines were drawn (CSS px); `full`: not shortened. @typedef {{ x: number, y: number, w: number, h: number, full: boolean }} HudRect */
+/** Where a side's HUD lines were drawn (CSS px); `full`: not shortened; `labels`: the panel's
+ *  label lines (name, batch line) not shortened either. @typedef {{ x: number, y: number, w: number, h: number, full: boolean, labels?: boolean }} HudRect */
 
 /**
  * A canvas the scene is drawn on (render.js's SceneRenderer).
@@ -90,6 +91,17 @@ export function fitText(ctx, text, maxWidth) {
   let t = text;
   while (t.length > 3 && ctx.measureText(t + '…').width > maxWidth) t = t.slice(0, -1);
   return t + '…';
+}
+
+/** Sets the first of `sizes` (px, largest first) at which `text` fits `maxWidth`, else the last,
+ *  and returns the text as it fits there (shortened only at the smallest size).
+ *  @param {CanvasRenderingContext2D} ctx @param {string} text @param {number} maxWidth @param {string} weight @param {number[]} sizes */
+export function fitSized(ctx, text, maxWidth, weight, sizes) {
+  for (const px of sizes) {
+    ctx.font = `${weight}${px}px ${FONT}`;
+    if (ctx.measureText(text).width <= maxWidth) return text;
+  }
+  return fitText(ctx, text, maxWidth);
 }
 
 /** The weight-rank key: "weight rank: low ▮▮▮ high", `w` px wide at (x, y). @param {CanvasRenderingContext2D} ctx @param {number} x @param {number} y @param {number} w */
@@ -114,11 +126,13 @@ export function drawPanelLabel(ctx, side, x0, y0, w, h, scene) {
   ctx.fillStyle = 'rgba(13,17,23,0.82)';
   ctx.fillRect(x0, y0, w, 40);
   ctx.fillStyle = side.color;
-  ctx.font = `700 13px ${FONT}`;
-  ctx.fillText(fitText(ctx, `${side.name}  ${side.detail || ''}`, w - 20), x0 + 10, y0 + 17);
+  // A label that does not fit takes a size smaller or two before it is shortened.
+  const name = `${side.name}  ${side.detail || ''}`, iter = side.iterLabel || '';
+  const nameShown = fitSized(ctx, name, w - 20, '700 ', [13, 12, 11]);
+  ctx.fillText(nameShown, x0 + 10, y0 + 17);
   ctx.fillStyle = THEME.text;
-  ctx.font = `11px ${FONT}`;
-  ctx.fillText(fitText(ctx, side.iterLabel || '', w - 20), x0 + 10, y0 + 33);
+  const iterShown = fitSized(ctx, iter, w - 20, '', [11, 10.5, 10]);
+  ctx.fillText(iterShown, x0 + 10, y0 + 33);
   // Bottom strip: timing and the colour key.
   ctx.fillStyle = 'rgba(13,17,23,0.82)';
   ctx.fillRect(x0, y0 + h - 44, w, 44);
@@ -133,5 +147,5 @@ export function drawPanelLabel(ctx, side, x0, y0, w, h, scene) {
     ctx.fillText(`${scene.fps.toFixed(0)} fps`, x0 + w - 10, y0 + h - 8);
     ctx.textAlign = 'left';
   }
-  return { x: x0, y: y0, w, h, full: shown === hudText };
+  return { x: x0, y: y0, w, h, full: shown === hudText, labels: nameShown === name && iterShown === iter };
 }

@@ -35,7 +35,8 @@ export function updateScenario() {
   const adaptive = (id) => adapts(sc[id].method);
   let claim;
   if (sc.claim) claim = sc.claim;
-  else if (sc.strength === 'small' && winner) claim = `Same budget (n = ${n}): a near tie here; ${label(sc, winner)} is ahead only slightly, on reward per step.`;
+  // Short enough for two lines of the laptop's header.
+  else if (sc.strength === 'small' && winner) claim = `Same budget (n = ${n}): a near tie; ${label(sc, winner)} is only slightly ahead, on reward/step.`;
   else if (sc.verdict === 'tie') claim = `Same budget, measured here (n = ${n}): a tie.`;
   else if (!winner) claim = `Measured here (n = ${n}): mixed.`;
   else if (adaptive(winner) && !adaptive(winner === 'a' ? 'b' : 'a')) claim = `Same budget (n = ${n}): here adapting the proposal beats adding samples.`;

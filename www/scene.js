@@ -110,12 +110,13 @@ function compareSides(list, insp) {
     band: onTrack && it.kept > 1 ? spread(it, info) : null,
     prevMean: onTrack && i > 0 ? its[i - 1].mean : null,
     pick: app.pick && app.pick.side === twinId ? app.pick.j : null,
+    // Short enough for a half-width panel at 1280 px: the rest is said in the inspector's box.
     name: `${other.toUpperCase()}’s ${r.label.replace('MPOPI ', '')} from ${id.toUpperCase()}’s state`,
-    detail: `K ${r.samples} × L ${r.ais_iterations} · T ${r.horizon} · a copy: the race is untouched`,
-    hudLine: `step ${r.step}: same state, same plan U, same noise`,
+    detail: `K ${r.samples} × L ${r.ais_iterations}${r.horizon !== own.info.horizon ? ` · T ${r.horizon}` : ''}`,
+    hudLine: `a copy of step ${r.step}: race untouched`,
     iterLabel: iterationText(info, shown), snapCamera: own.snapCamera,
   };
-  return [{ ...own, name: `${own.name} (as it ran)` }, twin];
+  return [{ ...own, name: `${own.name} (as it ran)`, detail: `${budgetOf(own.info)}` }, twin];
 }
 
 /** Every AIS iteration of the side chosen in "Side by side" (while inspecting), or null.

@@ -202,7 +202,8 @@ export class Tour {
   }
 
   /** Brings what the stop outlines into view (a phone stacks the panels below the race): all of
-   *  it, with room above for the card when that fits, else its top. @param {Stop} stop */
+   *  it at the bottom of the screen, the room above it for the card, when it fits; else its top.
+   *  @param {Stop} stop */
   scrollToTargets(stop) {
     const els = /** @type {Element[]} */ (stop.targets.map((sel) => document.querySelector(sel)).filter(Boolean));
     // A target in a tab not shown (the laptop's Numbers) is shown first.
@@ -211,13 +212,18 @@ export class Tour {
     if (!rs.length) return;
     const top = Math.min(...rs.map((r) => r.top)), bottom = Math.max(...rs.map((r) => r.bottom)), H = window.innerHeight;
     if (top >= 0 && bottom <= H) return;
-    const card = this.els.card.offsetHeight || 180;
-    window.scrollBy(0, bottom - top + card + 36 <= H ? bottom - (H - 12) : top - 12);
+    // Their bottom at the screen's bottom while they fit on it (the card then covers at most the
+    // top of a tall target, e.g. the title strip over a phone's small multiples, never a control
+    // below it); a union taller than the screen from its top.
+    window.scrollBy(0, bottom - top <= H - 24 ? bottom - (H - 12) : top - 12);
   }
 
   clearRings() { for (const r of this.rings) r.remove(); this.rings = []; }
 
-  /** Outlines the targets and puts the card in the first corner of the window that covers none. */
+  /** Outlines the targets and puts the card in the first place of the window that covers none;
+   *  where every place covers one (a phone, whose race fills the screen), in the one that covers
+   *  the least of them, each target counted by the share of it covered (so a small control, like
+   *  the Side by side menu, stays clear and the card sits on a corner of the large canvas instead). */
   place() {
     if (!this.active) return;
     /** @type {DOMRect[]} */
@@ -248,15 +254,25 @@ export class Tour {
       if (wr >= 260) cands.push([u.right + gap + 4, u.top, wr]);
       cands.push([u.left, u.bottom + gap + 4, full], [u.left, null, full]);
     }
-    cands.push([m, H, full], [W, H, full], [W, m + 60, full], [m, m + 60, full]);
+    cands.push([m, H, full], [W, H, full], [W, m + 60, full], [m, m + 60, full], [m, m, full]);
+    // Beside, below and above each target on its own too (a tall union leaves no room around it).
+    for (const r of rects) cands.push([r.left, r.bottom + gap + 4, full], [r.left, r.top - gap - 4, full]);
+    /** The share of each target the card at (x, y, w, h) covers, summed. @param {number} x @param {number} y @param {number} w @param {number} h */
+    const covered = (x, y, w, h) => rects.reduce((sum, r) => {
+      const ix = Math.max(0, Math.min(x + w, r.right) - Math.max(x, r.left)), iy = Math.max(0, Math.min(y + h, r.bottom) - Math.max(y, r.top));
+      return sum + (ix * iy) / Math.max(1, r.width * r.height);
+    }, 0);
     /** @type {number[]|null} */
     let pick = null;
+    let best = Infinity;
     for (const [x0, y0, w] of cands) {
       card.style.width = `${w}px`;
       const h = card.offsetHeight || 180;
       const y = y0 == null ? (u ? u.top : 0) - gap - 4 - h : y0;
       const x = clampX(x0, w), yy = clampY(y, h);
       if (!hits(x, yy, w, h)) { pick = [x, yy, w]; break; }
+      const c = covered(x, yy, w, h);
+      if (c < best) { best = c; pick = [x, yy, w]; }
     }
     if (!pick) pick = [m, clampY(H, card.offsetHeight || 180), full];
     Object.assign(card.style, { left: `${pick[0]}px`, top: `${pick[1]}px`, width: `${pick[2]}px` });

@@ -191,7 +191,7 @@ function carRacing(w) {
       },
       { label: 'Speed · |β|', tip: 'Mean speed over the cars and the largest drift angle β', text: ({ v }) => `${fmt(v('speed'), 1)} m/s · ${fmt(v('beta_deg'), 1)}°` },
       {
-        label: 'Violations β·trk·col', tip: 'Steps with some car drifting past |β| = 45° / some car off the track / two cars within 4 m',
+        label: 'Steps β·trk·col', tip: 'Violations: steps with some car drifting past |β| = 45° / some car off the track / two cars within 4 m',
         text: ({ v }) => `${v('viol_beta')} / ${v('viol_track')} / ${v('viol_collision')}`,
       },
       ESS, msPerStep(1), ROLLOUTS, DIGEST,
