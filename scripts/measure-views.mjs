@@ -32,7 +32,7 @@ for (let s = 0; s < STEPS; s++) {
     c.step();
     const t1 = performance.now();
     if (id === 'b') stepMs.push(t1 - t0);
-    const b = c.batches();
+    const b = /** @type {import('../www/protocol.js').Batches} */ (c.batches());
     const best = Math.min(...b.best);
     for (let l = 0; l < b.best.length; l++) {
       (clean[id][l] ||= []).push(b.clean[l] / b.samples[l]);
@@ -53,7 +53,7 @@ for (const id of /** @type {const} */ (['a', 'b'])) {
   const rows = clean[id].map((c, l) => `ℓ${l}: clean ${(100 * mean(c)).toFixed(1)} % (steps ${c.length}), median ${(10 ** mean(median[id][l]) - 1).toFixed(0)} above best (geometric)`);
   console.log(`${id.toUpperCase()}: ${rows.join(' | ')}`);
 }
-const later = clean.b.slice(1).map((c, l) => c.filter((x, s) => x > clean.b[0][s]).length);
+const later = clean.b.slice(1).map((c) => c.filter((x, s) => x > clean.b[0][s]).length);
 console.log(`B: steps where batch ℓ beats ℓ0 on the clean share: ${later.map((n, l) => `ℓ${l + 1} ${n}/${clean.b[0].length}`).join(', ')}`);
 console.log(`B's last batch cleaner than A's one batch in ${clean.b[clean.b.length - 1].filter((x, s) => x > clean.a[0][s]).length} of ${clean.a[0].length} steps`);
 console.log(`lens, 24 × 24 grid of B's 4-car step: median ${med(lensMs).toFixed(1)} ms against a control step's median ${med(stepMs).toFixed(1)} ms: ${(med(lensMs) / med(stepMs)).toFixed(2)} steps' time (${lensMs.length} lenses)`);
