@@ -23,6 +23,14 @@ const base = {
   files: ['www/data/half-cheetah-mppi-seed1.json', 'www/data/half-cheetah-ce-seed1.json'],
 };
 
+// The live race's speed as measured in the page: headless Chromium on a 2-core machine that two
+// background sweeps shared, MPPI 250 against CE 50×5, `node scripts/mujoco-page-speed.mjs 100`:
+// 0.56 and 0.50 control steps per second per side over two runs (1.3 for MPPI and 1.7 for CE
+// with a core to itself: the Controller stepped in node, as tests/mujoco-node.test.mjs runs it).
+// A step of Ant there: 4.3 s, against HalfCheetah's 0.7 s.
+const LIVE_RATE = '0.5';
+const EPISODE_MIN = Math.round(250 / Number(LIVE_RATE) / 60);
+
 const ANT_PAPER = 'The paper (Table II, 10 runs of 250 steps) reports 1444 ± 92 for MPPI 250 and 1711 ± 161 for CE 50×5.';
 
 export const MUJOCO_SCENARIOS = [
@@ -31,7 +39,7 @@ export const MUJOCO_SCENARIOS = [
     id: 'half-cheetah-replay',
     title: 'HalfCheetah, replay of native runs: MPPI 250 vs CE 50×5',
     replay: true,
-    claim: 'HalfCheetah (Table II, 250 rollouts per step): a replay of one native run per planner, seed 1.',
+    claim: 'HalfCheetah at 250 rollouts per step: one native run per planner, replayed.',
     watch: 'the torso’s x and the Speed curve: both sides replay, in real time (20 steps per second), the run the native CLI planned with seed 1 (MuJoCo 3.3.7). No planning happens in the tab, so there are no sample clouds; choose the live scenario to see them.',
     sentence: `Seed 1 only, natively: MPPI 250 total reward 1455.7, CE 50×5 2394.6 over 250 steps. ${PAPER}`,
     seedNote: 'Seed 1, the CLI’s trial 0: the same runs as the commands below.',
@@ -40,8 +48,8 @@ export const MUJOCO_SCENARIOS = [
     ...base,
     id: 'half-cheetah-live',
     title: 'HalfCheetah, live (slow): MPPI 250 vs CE 50×5',
-    claim: 'HalfCheetah (Table II, 250 rollouts per step), planned live in this tab: about one control step per second and side.',
-    watch: 'each side’s cloud of predicted torso paths (red → green by weight), the bold plan, and with Pause the AIS iteration slider: CE’s five batches of 50 move their cloud forward, MPPI draws one batch of 250. Each control step takes the tab about a second (12 500 simulated MuJoCo control steps per side), so a whole 250-step episode takes minutes: the replay scenario shows whole runs.',
+    claim: `HalfCheetah at 250 rollouts per step, planned live: about ${LIVE_RATE} steps/s per side.`,
+    watch: `each side’s cloud of predicted torso paths (red → green by weight), the bold plan, and with Pause the AIS iteration slider: CE’s five batches of 50 move their cloud forward, MPPI draws one batch of 250. Each control step rolls out 12 500 MuJoCo control steps per side; measured in headless Chromium on 2 cores shared with other work, the race reached about ${LIVE_RATE} control steps per second per side (node scripts/mujoco-page-speed.mjs 100), so a whole 250-step episode takes about ${EPISODE_MIN} minutes there. The HUD shows this tab’s own ms per step; the replay scenario shows whole runs.`,
     sentence: `The live run is seed 1 in MuJoCo 3.3.8 (wasm); natively (3.3.7) seed 1 gave MPPI 1455.7 and CE 2394.6 over 250 steps, but the CLI does not replay this live run: 3.3.8 and 3.3.7 differ in the last bits, and the planner’s 50-step rollouts amplify that within two steps (docs/mujoco-drift.md). ${PAPER}`,
     seedNote: 'Seed 1: the same settings as the CLI commands below (which run them on native MuJoCo 3.3.7).',
   },
@@ -53,8 +61,8 @@ export const MUJOCO_SCENARIOS = [
     replay: true,
     commands: COMMANDS.map((c) => c.replace('half-cheetah', 'ant')),
     files: ['www/data/ant-mppi-seed1.json', 'www/data/ant-ce-seed1.json'],
-    claim: 'Ant (Table II, 250 rollouts per step): a replay of one native run per planner, seed 1 (too slow to plan live here).',
-    watch: 'the torso’s x and the Speed curve, replayed in real time from the native CLI’s seed-1 runs (MuJoCo 3.3.7). Planning Ant live would take the tab about 5 s per control step and side (its MuJoCo step costs about five HalfCheetah steps), so the page only replays it.',
+    claim: 'Ant at 250 rollouts per step: one native run per planner, replayed (too slow live).',
+    watch: 'the torso’s x and the Speed curve, and, from above, its path on the floor and its four legs (the back ones darker), replayed in real time from the native CLI’s seed-1 runs (MuJoCo 3.3.7). A control step of Ant took 4.3 s in MuJoCo’s wasm build with a core to itself, against HalfCheetah’s 0.7 s (its MuJoCo step costs about six of HalfCheetah’s), so the page only replays it.',
     sentence: `Seed 1 only, natively: MPPI 250 total reward 1342.2, CE 50×5 1609.6 over 250 steps. ${ANT_PAPER}`,
     seedNote: 'Seed 1, the CLI’s trial 0: the same runs as the commands below.',
   },

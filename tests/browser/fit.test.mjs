@@ -4,7 +4,8 @@
 // and the 1-car race at 1125, the tour's "Not always" stop), the AIS slider's hint for every
 // batch, every cell of the race's table, the one-state comparison's captions, the header's claim
 // on the phone; beside the race (1280×720) the table and the five live charts fit the column.
-// On the phone the tour's card leaves the outlined Side by side menu clear (§6.6).
+// The MuJoCo scenarios' claims fit the laptop's header. On the phone the tour's card leaves the
+// outlined Side by side menu clear (§6.6).
 // Screenshots: test-artifacts/fit-*.png.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -92,6 +93,19 @@ test('no text is cut at three sizes', async (t) => {
       assert.deepEqual(await cutTexts(one.page, ['#scenario-verdict', '#claim']), []);
       await one.page.close();
     });
+  }
+});
+
+test('the MuJoCo scenarios’ claims fit the laptop’s two header lines', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  for (const sc of ['half-cheetah-live', 'half-cheetah-replay', 'ant-replay']) {
+    const { page, errors } = await openPage(context, `scenario=${sc}&paused=1`, { viewport: { width: 1024, height: 640 } });
+    assert.deepEqual(await cutTexts(page, ['#claim', '#scenario-verdict']), [], sc);
+    // The live one states the speed measured in the page (scenarios-mujoco.js), not "about one".
+    if (sc === 'half-cheetah-live') assert.match(await page.textContent('#claim'), /planned live: about 0\.\d steps\/s per side/);
+    assert.deepEqual(errors, []);
+    await page.close();
   }
 });
 
