@@ -48,7 +48,8 @@ export function updateScenario() {
     : sc.strength === 'small' && winner ? `<b>near tie</b>: <span class="c-${winner}">${label(sc, winner)}</span> slightly ahead on reward/step only, n = ${n}`
     : sc.verdict === 'tie' ? `<b>tie</b> at n = ${n}` : !winner ? `<b>mixed</b> at n = ${n}`
     : `<b class="c-${winner}">${label(sc, winner)}</b> better, n = ${n}`;
-  $('#scenario-verdict').innerHTML = `${tag} · <a href="#" id="scenario-more">what was measured</a>`;
+  // A short tag, so that beside the menu and the legend it keeps to their line where it can.
+  $('#scenario-verdict').innerHTML = `${tag} <a href="#" id="scenario-more" title="What was measured, and the commands that measured it (How it works)" aria-label="what was measured" class="info">i</a>`;
   $('#scenario-more').onclick = (e) => { e.preventDefault(); selectTab('explain'); $('#scenario-about').scrollIntoView({ block: 'start' }); };
   $('#scenario-watch').innerHTML = `<b>Watch:</b> ${sc.watch}`;
   $('#scenario-sentence').innerHTML = `<b>Measured:</b> ${sc.sentence}`;
