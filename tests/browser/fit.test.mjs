@@ -34,6 +34,18 @@ function cutTexts(page, selectors) {
   }, selectors);
 }
 
+/** Whether the Scenario menu shows its selected title whole (a select draws it clipped). */
+function menuFits(page) {
+  return page.evaluate(() => {
+    const sel = document.querySelector('#sel-scenario'), cs = getComputedStyle(sel);
+    const ctx = document.createElement('canvas').getContext('2d');
+    ctx.font = `${cs.fontWeight} ${cs.fontSize} ${cs.fontFamily}`;
+    const text = sel.options[sel.selectedIndex].text;
+    const room = sel.clientWidth - parseFloat(cs.paddingLeft) - parseFloat(cs.paddingRight) - 16; // the arrow
+    return { fits: ctx.measureText(text).width <= room, text, width: Math.round(ctx.measureText(text).width), room: Math.round(room) };
+  });
+}
+
 const paused = (n) => `(s) => s.a.steps === ${n} && s.b.steps === ${n} && !s.playing && s.a.inspectedIterations > 0 && s.b.inspectedIterations > 0`;
 
 test('no text is cut at three sizes', async (t) => {
@@ -47,6 +59,8 @@ test('no text is cut at three sizes', async (t) => {
       await frames(page, 5);
       await page.screenshot({ path: path.join(ARTIFACTS, `fit-${width}x${height}.png`) });
       assert.deepEqual(await cutTexts(page, ['#scenario-verdict', '#claim', '#legend', '.insp h4', '#scrub-label']), []);
+      const menu = await menuFits(page);
+      assert.ok(menu.fits, `the Scenario menu shows its title whole: ${JSON.stringify(menu)}`);
       if (width > 760 && width < 1200) await page.click('#tab-numbers');
       assert.deepEqual(await cutTexts(page, ['#summary td', '#summary th']), []);
       // The slider's hint for every batch (ℓ = 0, a middle one, the last).
@@ -102,6 +116,8 @@ test('the MuJoCo scenarios’ claims fit the laptop’s two header lines', async
   for (const sc of ['half-cheetah-live', 'half-cheetah-replay', 'ant-replay']) {
     const { page, errors } = await openPage(context, `scenario=${sc}&paused=1`, { viewport: { width: 1024, height: 640 } });
     assert.deepEqual(await cutTexts(page, ['#claim', '#scenario-verdict']), [], sc);
+    const menu = await menuFits(page);
+    assert.ok(menu.fits, `${sc}: the Scenario menu shows its title whole: ${JSON.stringify(menu)}`);
     // The live one states the speed measured in the page (scenarios-mujoco.js), not "about one".
     if (sc === 'half-cheetah-live') assert.match(await page.textContent('#claim'), /planned live: about 0\.\d steps\/s per side/);
     assert.deepEqual(errors, []);
