@@ -87,7 +87,11 @@ impl CovEstimator {
     pub fn parse(name: &str) -> Result<Self, String> {
         Self::ALL.iter().copied().find(|e| e.name() == name).ok_or_else(|| {
             let names: Vec<&str> = Self::ALL.iter().map(|e| e.name()).collect();
-            format!("unknown covariance estimator '{name}' (expected one of: {})", names.join(", "))
+            format!(
+                "unknown covariance estimator '{}' (expected one of: {})",
+                crate::world::shown(name),
+                names.join(", ")
+            )
         })
     }
 }

@@ -365,11 +365,14 @@ impl Method {
 
     /// Parses a short name; the error lists the allowed names.
     pub fn parse(name: &str) -> Result<Method, String> {
-        Method::ALL
-            .iter()
-            .copied()
-            .find(|m| m.name() == name)
-            .ok_or_else(|| format!("unknown planner '{name}' (expected one of: mppi, mu, mu-sigma, pmc, ce, cma)"))
+        Method::ALL.iter().copied().find(|m| m.name() == name).ok_or_else(|| {
+            format!("unknown planner '{}' (expected one of: {})", crate::world::shown(name), Method::names())
+        })
+    }
+
+    /// The short names of every method, comma separated, as error messages list them.
+    pub fn names() -> String {
+        Method::ALL.map(Method::name).join(", ")
     }
 }
 
@@ -534,7 +537,7 @@ impl PlannerSettings {
         }
         positive_finite("lambda", self.lambda)?;
         if !self.alpha.is_finite() || !(0.0..=1.0).contains(&self.alpha) {
-            return err("alpha", self.alpha.to_string(), "a number in [0, 1]");
+            return err("alpha", number_text(self.alpha), "a number in [0, 1]");
         }
         if self.action_std.len() != action_dim {
             return err(
@@ -547,7 +550,7 @@ impl PlannerSettings {
             if !s.is_finite() || s <= 0.0 {
                 return Err(SettingsError {
                     parameter: "action_std",
-                    value: format!("{s} (channel {i})"),
+                    value: format!("{} (channel {i})", number_text(s)),
                     allowed: "a finite number > 0 (the proposal covariance Σ must be positive definite)".into(),
                 });
             }
@@ -557,12 +560,17 @@ impl PlannerSettings {
             Method::Mu | Method::MuSigma | Method::Pmc => positive_finite("lambda_ais", self.lambda_ais)?,
             Method::Ce | Method::Cma => {
                 if !self.elite_fraction.is_finite() || self.elite_fraction <= 0.0 || self.elite_fraction > 1.0 {
-                    return err("elite_fraction", self.elite_fraction.to_string(), "a number in (0, 1]");
+                    return err("elite_fraction", number_text(self.elite_fraction), "a number in (0, 1]");
                 }
                 if adapts && self.elites() < 2 {
                     return err(
                         "elite_fraction",
-                        format!("{} ({} elites of {} samples)", self.elite_fraction, self.elites(), self.samples),
+                        format!(
+                            "{} ({} elites of {} samples)",
+                            number_text(self.elite_fraction),
+                            self.elites(),
+                            self.samples
+                        ),
                         "a fraction that keeps at least 2 elites, round(K · fraction) ≥ 2, to fit a covariance",
                     );
                 }
@@ -588,11 +596,21 @@ impl PlannerSettings {
     }
 }
 
+/// A number as an error message echoes it: in exponent form when very large or small, so that
+/// 1e300 reads "1e300", not its 301 digits.
+pub fn number_text(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-6..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 fn positive_finite(parameter: &'static str, v: f64) -> Result<(), SettingsError> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(SettingsError { parameter, value: v.to_string(), allowed: "a finite number > 0".into() })
+        Err(SettingsError { parameter, value: number_text(v), allowed: "a finite number > 0".into() })
     }
 }
 

@@ -39,6 +39,8 @@ fn invalid_settings_are_rejected_with_their_message() {
     rejects(PlannerSettings { lambda: f64::NAN, ..ce.clone() }, "lambda", "NaN");
     rejects(PlannerSettings { alpha: 1.5, ..ce.clone() }, "alpha", "[0, 1]");
     rejects(PlannerSettings { alpha: -0.1, ..ce.clone() }, "alpha", "[0, 1]");
+    // A huge value is echoed in exponent form, not as its 301 digits.
+    rejects(PlannerSettings { alpha: 1e300, ..ce.clone() }, "alpha", "got 1e300,");
     rejects(PlannerSettings { action_std: vec![0.0], ..ce.clone() }, "action_std", "positive definite");
     rejects(PlannerSettings { action_std: vec![f64::INFINITY], ..ce.clone() }, "action_std", "finite");
     rejects(PlannerSettings { action_std: vec![1.0, 1.0], ..ce.clone() }, "action_std", "1 values");
@@ -104,4 +106,22 @@ fn live_parameters_are_the_settable_ones() {
         let entry = format!("3:set:{}={}", p.name, sample(p.name));
         assert_eq!(mpopi::disturb::Schedule::parse(&entry).is_ok(), p.live, "{entry}");
     }
+}
+
+/// The table's two choice rows list exactly the core's names, in its order, and say so in their
+/// range; an unknown name's message lists the same names and cuts a long value.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn choice_rows_are_the_core_names() {
+    let methods: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+    let estimators: Vec<&str> = mpopi::covariance::CovEstimator::ALL.iter().map(|e| e.name()).collect();
+    for (row, names) in [("method", methods), ("cov_estimator", estimators)] {
+        let p = mpopi::settings::param(row).unwrap();
+        assert_eq!(p.choices, names.as_slice(), "{row}");
+        assert_eq!(p.range, format!("one of: {}", names.join(", ")), "{row}");
+    }
+    let long = "x".repeat(5000);
+    let message = Method::parse(&long).unwrap_err();
+    assert!(message.len() < 200, "{} characters", message.len());
+    assert!(message.ends_with(&format!("(expected one of: {})", Method::names())), "{message}");
 }

@@ -5,7 +5,7 @@ use super::mujoco::MujocoWeb;
 use super::{get, set};
 use crate::covariance::CovEstimator;
 use crate::disturb::Schedule;
-use crate::settings::{Method, PlannerSettings};
+use crate::settings::{Method, ParamKind, PlannerSettings};
 use crate::world::{names, ConfigError, Target, World, WorldOptions, WorldSpec};
 use js_sys::Object;
 use serde::Serialize;
@@ -45,20 +45,21 @@ pub(super) fn js_error(e: ConfigError) -> JsError {
     JsError::new(&e.message)
 }
 
-/// How a JS value reads in a message: strings quoted, the rest as JS prints them.
+/// How a JS value reads in a message: strings quoted, the rest as JS prints them, each cut at 60
+/// characters (a 5000-character value is not echoed whole).
 fn describe(v: &JsValue) -> String {
     if let Some(s) = v.as_string() {
         if s.trim().is_empty() {
             "an empty value".to_string()
         } else {
-            format!("\"{s}\"")
+            format!("\"{}\"", crate::world::shown(&s))
         }
     } else if let Some(x) = v.as_f64() {
-        format!("{x}")
+        crate::settings::number_text(x)
     } else if v.is_null() || v.is_undefined() {
         "nothing".to_string()
     } else {
-        String::from(js_sys::JSON::stringify(v).unwrap_or_else(|_| "?".into()))
+        crate::world::shown(&String::from(js_sys::JSON::stringify(v).unwrap_or_else(|_| "?".into())))
     }
 }
 
@@ -71,13 +72,13 @@ fn whole(v: &JsValue) -> Option<u64> {
     }
 }
 
-/// What a planner field holds, for the message when a value has the wrong type.
+/// What a planner field holds, for the message when a value has the wrong type, from the core's
+/// parameter table (a choice lists its names there).
 fn expected(field: &str) -> &'static str {
-    match field {
-        "horizon" | "samples" | "ais_iterations" | "max_rollouts" => "a whole number",
-        "action_std" => "a list of numbers, one per action channel",
-        "method" => "one of: mppi, mu, mu-sigma, pmc, ce, cma",
-        "cov_estimator" => "one of: mle, lw, ss, rblw, oas",
+    match crate::settings::param(field) {
+        Some(p) if p.kind == ParamKind::Choice => p.range,
+        Some(p) if p.kind == ParamKind::Whole => "a whole number",
+        Some(p) if p.kind == ParamKind::Numbers => "a list of numbers, one per action channel",
         _ => "a number",
     }
 }
@@ -183,10 +184,7 @@ fn parse_settings(world: &WorldSpec, planner: &JsValue) -> Result<PlannerSetting
         None => {
             return Err(ConfigError::planner(
                 "method",
-                format!(
-                    "invalid method: got {}, expected one of: mppi, mu, mu-sigma, pmc, ce, cma",
-                    describe(&method_v)
-                ),
+                format!("invalid method: got {}, expected one of: {}", describe(&method_v), Method::names()),
             ))
         }
     };
