@@ -224,6 +224,11 @@ fn every_command_has_help_with_its_flags_and_defaults() {
     for p in mpopi::settings::PARAMS {
         assert!(out.contains(p.flag), "run --help lacks {}", p.flag);
         assert!(out.contains(p.help), "run --help lacks the help of {}: {}", p.flag, p.help);
+        // The symbol leads its line as the paper writes it (λ, not Λ).
+        if !p.symbol.is_empty() {
+            let lead = format!("{}, {}", p.symbol, p.label);
+            assert!(out.contains(&lead), "run --help lacks {lead:?}");
+        }
     }
     let (code, out, _) = mpopi(&["sweep", "--help"]);
     assert_eq!(code, 0);

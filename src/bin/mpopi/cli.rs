@@ -277,8 +277,12 @@ fn param_help(name: &str) -> String {
     };
     let tail = if defaults.is_empty() { String::new() } else { format!(" [default: {}]", defaults.join(", ")) };
     let text = format!("{symbol}{}: {}; {}{tail}", p.label, p.help, p.range);
+    // A Greek symbol (λ, α, σ) keeps its case: Λ would be another name.
     let mut chars = text.chars();
-    chars.next().map_or(String::new(), |c| c.to_uppercase().chain(chars).collect())
+    match chars.next() {
+        Some(c) if c.is_ascii_lowercase() => c.to_ascii_uppercase().to_string() + chars.as_str(),
+        _ => text,
+    }
 }
 
 /// The `--env` help line, from the registry of worlds.
