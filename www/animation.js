@@ -5,7 +5,7 @@ import { app, redraw, invalidate, sides, $as, paceOf } from './app.js';
 import { SceneRenderer } from './render.js';
 import { sceneOf } from './scene.js';
 import { drawInspector, updateScrubber } from './inspector.js';
-import { drawSummary, drawCharts } from './summary.js';
+import { drawSummary, drawCharts, drawBatches } from './summary.js';
 import { updateCli } from './settings-panel.js';
 import { planningText } from './texts.js';
 
@@ -69,6 +69,7 @@ function loop(t) {
     redraw.charts = false;
     lastCharts = t;
     drawSummary();
+    drawBatches();
     drawCharts();
     updateCli();
   }

@@ -48,6 +48,8 @@ import { presentation } from './worlds.js';
  * @property {boolean} snapCamera
  * @property {number[]} times        performance.now() of the latest frames
  * @property {{ step: number, since: number }|null} planning   the step being planned and when it was asked for
+ * @property {import('./protocol.js').Lens|null} lens   the shown step through the lens (the lens view, the 2-D lesson)
+ * @property {{ step: number, images: import('./protocol.js').CovarianceImage[] }|null} covariance   the shown step's correlation images
  */
 
 /** @returns {History} */
@@ -57,7 +59,7 @@ function newHistory() { return { cols: {}, ms: [], digest: [], steps: [] }; }
 export function freshSide() {
   return {
     info: null, world: null, layout: null, frame: null, history: newHistory(), inspection: null, replan: null, error: null,
-    running: false, done: false, msEma: null, ready: false, snapCamera: true, planning: null, times: [],
+    running: false, done: false, msEma: null, ready: false, snapCamera: true, planning: null, times: [], lens: null, covariance: null,
   };
 }
 
@@ -84,6 +86,12 @@ export const app = {
   scrub: null,
   /** @type {SideId|''} the side whose AIS iterations are drawn side by side while inspecting */
   multiples: '',
+  /** @type {''|'lens'|'covariance'} while paused: the lens or the covariance view */
+  inspect: /** @type {''|'lens'|'covariance'} */ (''),
+  /** @type {[number, number][]|null} the lens's two named coordinates, [t, channel] each (null: where B's proposal moved) */
+  lensAxes: /** @type {[number, number][]|null} */ (null),
+  /** @type {import('./plane-view.js').Valley|null} the 2-D lesson's valley (geometry and landscape, from the core at start) */
+  valley: /** @type {import('./plane-view.js').Valley|null} */ (null),
   fps: 0,
   /** @type {number|null} */
   drawMs: null,

@@ -23,8 +23,9 @@ export function onChartResize(fn) {
   resized = fn;
 }
 
-/** @param {HTMLCanvasElement} canvas */
-function fit(canvas) {
+/** The canvas sized to its CSS box (at the device's pixel ratio) and its context in CSS px.
+ *  @param {HTMLCanvasElement} canvas */
+export function fit(canvas) {
   let r = sizes.get(canvas);
   if (!r) {
     observer.observe(canvas);

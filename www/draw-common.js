@@ -52,6 +52,7 @@ export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaV
  * @property {string|null} error
  * @property {boolean} snapCamera
  * @property {boolean} [faint]        small multiples: every panel draws its unselected samples alike
+ * @property {{ x: number[], y: number[] }} [path]   the 2-D lesson: the point after every hop so far
  */
 
 /**
@@ -70,6 +71,10 @@ export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaV
  * @property {string} footLine
  * @property {string|null} thinNote
  * @property {Multiples|null} multiples
+ * @property {''|'lens'|'covariance'} inspect   while paused: the lens or the covariance view instead of the world
+ * @property {number|null} scrub       the AIS slider's batch while inspecting (null: the last)
+ * @property {Record<SideId, import('./protocol.js').Lens|null>} lenses   each side's lens of the shown step (lens view, the lesson)
+ * @property {Record<SideId, import('./protocol.js').CovarianceImage[]|null>} covariance   each side's correlation images (covariance view)
  */
 
 /** Where a side's HUD lines were drawn (CSS px); `full`: not shortened; `labels`: the panel's

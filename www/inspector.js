@@ -164,3 +164,30 @@ export function setMultiples(value) {
   $as('#sel-multiples', HTMLSelectElement).value = app.multiples;
   invalidate();
 }
+
+/** The lens's Plane menu: automatic (where B's proposal moved and changed most) or two named
+ *  entries of the plan (each channel at t = 0 against itself a few steps on, and the first two
+ *  channels at t = 0), shown only with the lens. */
+export function updateLensAxes() {
+  const label = $('#lens-axes-label');
+  label.hidden = app.inspect !== 'lens';
+  const sel = $as('#sel-lens-axes', HTMLSelectElement);
+  const w = sides().map((s) => s.world).find(Boolean);
+  const info = sides().map((s) => s.info).find(Boolean);
+  if (!w || !info) return;
+  const key = `${w.name}/${info.action_dim}/${info.horizon}`;
+  if (sel.dataset.key !== key) {
+    sel.dataset.key = key;
+    const per = w.channels.length;
+    const name = (/** @type {number} */ c) => (w.cars ? `car ${Math.floor(c / per) + 1} ${w.channels[c % per]}` : w.channels[c % per]);
+    const later = Math.min(10, info.horizon - 1);
+    /** @type {{ value: string, text: string }[]} */
+    const options = [{ value: '', text: 'where B’s proposal moved most' }];
+    if (info.action_dim > 1) options.push({ value: '0:0,0:1', text: `${name(0)} vs ${name(1)} at t = 0` });
+    if (later > 0) for (let c = 0; c < Math.min(info.action_dim, 4); c++) options.push({ value: `0:${c},${later}:${c}`, text: `${name(c)} at t = 0 vs t = ${later}` });
+    sel.innerHTML = '';
+    for (const o of options) sel.append(new Option(o.text, o.value));
+  }
+  sel.value = app.lensAxes ? app.lensAxes.map((e) => `${e[0]}:${e[1]}`).join(',') : '';
+}
+

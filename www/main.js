@@ -4,17 +4,18 @@
 // (transport.js) runs each controller, and the animation loop (animation.js) draws their latest
 // frames.
 import init, * as wasm from './pkg/mpopi.js';
-import { app, $, $as, invalidate, sides } from './app.js';
+import { app, $, $as, invalidate, sides, stepsShown } from './app.js';
 import { installCore } from './core.js';
-import { checkPresentations } from './worlds.js';
-import { readLink, linkOf, SPEEDS, VIEWS, speedText } from './state.js';
+import { checkPresentations, presentation } from './worlds.js';
+import { readLink, linkOf, SPEEDS, VIEWS, INSPECT_VIEWS, speedText } from './state.js';
+import { hopAt } from './plane-view.js';
 import { SIDES, SCENARIOS, cloneForm, configOf, experimentCommand, scenarioForm, warnings } from './form.js';
 import { cut, errorText } from './format.js';
 import { showBanner, hideBanner } from './banner.js';
-import { LAPTOP, selectTab } from './tabs.js';
+import { LAPTOP, placeBatchChart, selectTab } from './tabs.js';
 import { buildSettings, onFormChange, showForm, showFormErrors, writeSettings, settingsRoot, updatePending } from './settings-panel.js';
 import { buildScenarioMenu } from './scenarios-panel.js';
-import { movePick, clearPick, toggleCompare, setMultiples } from './inspector.js';
+import { movePick, clearPick, toggleCompare, setMultiples, updateLensAxes } from './inspector.js';
 import { inspecting } from './scene.js';
 import { hitTest } from './inspect.js';
 import { renderer, animate } from './animation.js';
@@ -25,6 +26,7 @@ import { Experiment } from './experiment.js';
 import { Tour } from './tour.js';
 import {
   play, pause, step, reset, push, applyForm, changeLive, openScenario, openSeed, newSeed, setSpeed, setCap, updateTransport,
+  setInspect, placeNominal, updateUrl,
 } from './transport.js';
 
 /** @typedef {import('./state.js').TabName} TabName */
@@ -57,7 +59,11 @@ const tourHooks = {
     applyForm(app.form, { until: stepTo, speed: Infinity });
   },
   runTo(stepTo) { play(stepTo, Infinity); },
-  view({ multiples = '' } = {}) { app.scrub = null; setMultiples(multiples); },
+  view({ multiples = '', inspect = '' } = {}) {
+    app.scrub = null;
+    setMultiples(multiples);
+    if (app.inspect !== inspect) { setInspect(inspect); $as('#sel-inspect', HTMLSelectElement).value = inspect; updateLensAxes(); }
+  },
 };
 
 async function main() {
@@ -66,18 +72,31 @@ async function main() {
   checkPresentations();
   $('#version').textContent = `v${wasm.version()}`;
   renderer.setTrack(wasm.track_geometry());
+  // The 2-D lesson's valley, drawn from the core's geometry.
+  app.valley = { geometry: /** @type {import('./plane-view.js').ValleyGeometry} */ (wasm.valley_geometry()) };
+  renderer.setValley(app.valley);
 
   const link = readLink(location.search);
   // On a laptop the side column opens on the race's numbers; leaving that layout while they are
   // shown brings the explanation back (the metrics then have their own column).
   selectTab(link.page.tab ?? (LAPTOP.matches ? 'numbers' : 'explain'));
+  placeBatchChart();
   LAPTOP.addEventListener('change', () => { if (!LAPTOP.matches && app.tab === 'numbers') selectTab('explain'); });
-  buildSettings(settingsRoot(), onFormChange);
+  // In the 2-D lesson a valid change of the settings re-plans at once, at the step shown.
+  buildSettings(settingsRoot(), (kind, side, key, value) => {
+    onFormChange(kind, side, key, value);
+    if (app.form.env === app.applied.env && presentation(app.applied.env).immediate && showFormErrors()) {
+      applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
+    }
+  });
   buildScenarioMenu((sc) => openScenario(sc));
   app.speed = link.page.speed;
   fillSelect($as('#sel-speed', HTMLSelectElement), SPEEDS.map((x) => ({ value: speedText(x.value), text: x.text })), speedText(app.speed));
   app.view = link.page.view;
   fillSelect($as('#sel-view', HTMLSelectElement), [...VIEWS], app.view);
+  app.inspect = link.page.inspect;
+  app.lensAxes = link.page.lens_axes;
+  fillSelect($as('#sel-inspect', HTMLSelectElement), [...INSPECT_VIEWS], app.inspect);
 
   app.applied = cloneForm(link.form);
   if (link.refused) {
@@ -138,6 +157,12 @@ async function main() {
   for (const id of SIDES) $as(`#show-${id}`, HTMLInputElement).onchange = (e) => { app.show[id] = e.target instanceof HTMLInputElement && e.target.checked; invalidate(); };
   $as('#scrub', HTMLInputElement).oninput = (e) => { app.scrub = Number(selected(e)); invalidate(); };
   $as('#sel-multiples', HTMLSelectElement).onchange = (e) => setMultiples(selected(e));
+  $as('#sel-inspect', HTMLSelectElement).onchange = (e) => { setInspect(/** @type {''|'lens'|'covariance'} */ (selected(e))); updateLensAxes(); updateUrl(); };
+  $as('#sel-lens-axes', HTMLSelectElement).onchange = (e) => {
+    const v = selected(e);
+    setInspect('lens', v ? /** @type {[number, number][]} */ (v.split(',').map((x) => x.split(':').map(Number))) : null);
+    updateUrl();
+  };
   $('#btn-seed').onclick = () => newSeed(wasm.random_seed);
   app.tour = new Tour({
     button: $as('#btn-tour', HTMLButtonElement), card: $('#tour-card'), count: $('#tour-count'), title: $('#tour-title'), text: $('#tour-text'),
@@ -171,7 +196,13 @@ async function main() {
     else if (!hit && sticky && app.pick) { app.pick = null; invalidate(); }
   };
   renderer.canvas.addEventListener('pointermove', (e) => { if (e.pointerType === 'mouse') pickAt(e, false); });
-  renderer.canvas.addEventListener('click', (e) => pickAt(e, true));
+  // The 2-D lesson: a click (or tap) on the landscape places the nominal plan U both proposals
+  // of the shown step start from, and plans that step again.
+  renderer.canvas.addEventListener('click', (e) => {
+    const r = renderer.canvas.getBoundingClientRect();
+    const hit = app.lastScene && app.lastScene.world.view === 'plane' && !app.lastScene.inspect ? hopAt(renderer.planePanels, e.clientX - r.left, e.clientY - r.top) : null;
+    if (hit) placeNominal(hit.hop); else pickAt(e, true);
+  });
   $('#sample-better').onclick = () => movePick(-1);
   $('#sample-worse').onclick = () => movePick(1);
   $('#sample-close').onclick = clearPick;

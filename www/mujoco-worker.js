@@ -82,6 +82,12 @@ class ReplayController {
   plan_terms() { return new Float64Array(0); }
   /** @returns {object} */
   replan() { throw new Error('a replay has nothing to re-plan: choose the live scenario'); }
+  /** @returns {object} */
+  batches() { throw new Error('a replay has no batches: choose the live scenario'); }
+  /** @returns {object} */
+  lens() { throw new Error('a replay has no batches to see through the lens: choose the live scenario'); }
+  /** @returns {object} */
+  correlation() { throw new Error('a replay has no proposal to show: choose the live scenario'); }
   change() { throw new Error('a replay of a native run cannot change its settings: choose the live scenario'); }
   free() { this.ctl.free(); }
 }

@@ -26,6 +26,8 @@ export const ToWorker = Object.freeze({
   DISTURB: 'disturb',
   CHANGE: 'change',
   REPLAN: 'replan',
+  LENS: 'lens',
+  COVARIANCE: 'covariance',
   PANIC: 'panic',
 });
 
@@ -68,11 +70,24 @@ export const ToWorker = Object.freeze({
  * (e.g. the other side's settings); replies REPLANNED. The race is not touched.
  * @typedef {{ type: 'replan', planner: PlannerConfig, cap: number }} ReplanMessage
  */
+/**
+ * The last control step through the lens (Controller.lens): every batch on a plane of sequence
+ * space, with the costs of a `cells` × `cells` grid of it; `plane` null: the plane in which the
+ * proposal moved and changed most; `range` [a0, a1, b0, b1] or null (the points with a margin).
+ * Replies LENS. The race is not touched.
+ * @typedef {{ type: 'lens', plane: LensPlane|null, cells: number, range: number[]|null }} LensMessage
+ */
+/**
+ * Every batch's proposal of the last control step as a correlation image of at most `size`
+ * pixels a side (Controller.correlation); replies COVARIANCE.
+ * @typedef {{ type: 'covariance', size: number }} CovarianceMessage
+ */
 /** Test hook: make the wasm module panic with `message`. @typedef {{ type: 'panic', message: string }} PanicMessage */
 
 /**
  * @typedef {InitMessage | RunMessage | PauseMessage | StepMessage | LimitMessage | SpeedMessage
- *   | InspectMessage | SetMessage | DisturbMessage | ChangeMessage | ReplanMessage | PanicMessage} ToWorkerMessage
+ *   | InspectMessage | SetMessage | DisturbMessage | ChangeMessage | ReplanMessage | LensMessage
+ *   | CovarianceMessage | PanicMessage} ToWorkerMessage
  */
 
 /** Messages a race worker sends to the main thread (`type` field). */
@@ -84,6 +99,8 @@ export const FromWorker = Object.freeze({
   INFO: 'info',
   STATE: 'state',
   PLANNING: 'planning',
+  LENS: 'lens',
+  COVARIANCE: 'covariance',
   ERROR: 'error',
 });
 
@@ -100,9 +117,11 @@ export const FromWorker = Object.freeze({
  * - iteration: the final AIS batch of this step, or null at step 0
  * - bodies (MuJoCo only): ngeom × 12, each geom's position (3) and row-major rotation (9) at
  *   this qpos (mj_kinematics in the worker), for the side view
+ * - batches: every batch of this step at a glance, for the cost-per-batch chart (null at step 0
+ *   and in a replay)
  * @typedef {{ type: 'frame', step: number, digest: string, msPerStep: number, msFrame: number,
  *   stats: Float64Array, state: Float32Array, planned: Float32Array, iteration: Iteration|null,
- *   bodies?: Float32Array }} FrameBody
+ *   bodies?: Float32Array, batches: Batches|null }} FrameBody
  */
 /**
  * All batches of the last control step; `planTerms`: the plan's cost terms (info.cost_terms)
@@ -110,6 +129,8 @@ export const FromWorker = Object.freeze({
  * @typedef {{ type: 'inspection', step: number, iterations: Iteration[], planTerms?: Float64Array }} InspectionBody
  */
 /** A REPLAN's answer. @typedef {{ type: 'replanned', step: number, result: Replan }} ReplannedBody */
+/** A LENS's answer (null, with `error`, when the step could not be seen so). @typedef {{ type: 'lens', step: number, lens: Lens|null, error?: string }} LensBody */
+/** A COVARIANCE's answer: one image per batch of the step. @typedef {{ type: 'covariance', step: number, images: CovarianceImage[] }} CovarianceBody */
 /** A scheduled parameter change took effect: the new Controller.info(). @typedef {{ type: 'info', info: ControllerInfo }} InfoBody */
 /**
  * The worker started or stopped playing (seq: of the RUN/PAUSE/STEP it answers).
@@ -127,7 +148,7 @@ export const FromWorker = Object.freeze({
  */
 /**
  * @typedef {ReadyBody | FrameBody | InspectionBody | ReplannedBody | InfoBody | StateBody
- *   | PlanningBody | ErrorBody} FromWorkerBody
+ *   | PlanningBody | LensBody | CovarianceBody | ErrorBody} FromWorkerBody
  */
 /** @typedef {FromWorkerBody & { id: SideId, epoch: number }} FromWorkerMessage */
 
@@ -249,11 +270,39 @@ export const INFO_STRIDE = 4;
  */
 
 /**
+ * Controller.batches(): one value per batch of the last step (K, the lowest and the median cost,
+ * the samples whose rollout met no penalty), then every batch's costs one after another.
+ * @typedef {{ samples: Float64Array, best: Float64Array, median: Float64Array, clean: Float64Array, costs: Float64Array }} Batches
+ */
+/**
+ * The lens's plane: two named entries ([t, channel] each; `zero`: through 0 instead of the
+ * step's U), or another side's axes (2·mT values).
+ * @typedef {{ first: number[], second: number[], zero?: boolean } | { axes: Float64Array }} LensPlane
+ */
+/**
+ * One batch through the lens: each sample's coordinates (a, b), the proposal's mean and its
+ * covariance on the plane (aa, ab, bb), the costs and how often the AIS step chose each sample.
+ * @typedef {{ points: Float32Array, mean: Float64Array, cov: Float64Array, costs: Float64Array, chosen: Uint32Array }} LensBatch
+ */
+/**
+ * Controller.lens(): the last step on a plane (src/lens.rs); `grid.costs` row-major by b then a;
+ * `from`: the state the step was planned from (as FRAME.state).
+ * @typedef {{ axes: Float64Array, origin: Float64Array, names: string[]|null, iterations: LensBatch[],
+ *   plan: Float64Array, grid: { a0: number, a1: number, b0: number, b1: number, cells: number, costs: Float64Array },
+ *   from: Float32Array, step: number }} Lens
+ */
+/**
+ * Controller.correlation(): a batch's proposal as its correlation matrix, channel-major (each
+ * channel's T steps together), `size` × `size` pixels averaged over blocks.
+ * @typedef {{ image: Float32Array, size: number, channels: string[], horizon: number }} CovarianceImage
+ */
+
+/**
  * What a race worker calls on its controller: the wasm Controller's methods, which
  * www/mujoco-worker.js's ReplayController implements too (a missing one is a type error).
  * @typedef {Pick<import('./pkg/mpopi.js').Controller, 'info' | 'steps' | 'done' | 'digest' | 'step'
  *   | 'state' | 'stats' | 'planned' | 'iterations' | 'iteration' | 'inspect' | 'disturb'
- *   | 'settings_changed' | 'plan_terms' | 'replan' | 'change' | 'free'>} ControllerApi
+ *   | 'settings_changed' | 'plan_terms' | 'replan' | 'change' | 'batches' | 'lens' | 'correlation' | 'free'>} ControllerApi
  */
 
 /** Default number of sampled trajectories per iteration sent to the page. */
@@ -267,7 +316,17 @@ export function transferables(msg) {
   const add = (a) => { if (a && a.buffer instanceof ArrayBuffer) out.push(a.buffer); };
   /** @param {Iteration|null} it */
   const addIter = (it) => { if (it) for (const a of [it.traces, it.info, it.weights, it.mean, it.sample, it.terms, it.cost]) add(a); };
-  if (msg.type === 'frame') { for (const a of [msg.stats, msg.state, msg.planned, msg.bodies]) add(a); addIter(msg.iteration); }
+  if (msg.type === 'frame') {
+    for (const a of [msg.stats, msg.state, msg.planned, msg.bodies]) add(a);
+    addIter(msg.iteration);
+    if (msg.batches) for (const a of Object.values(msg.batches)) add(a);
+  }
+  if (msg.type === 'lens' && msg.lens) {
+    const l = msg.lens;
+    for (const a of [l.axes, l.origin, l.plan, l.grid.costs, l.from]) add(a);
+    for (const it of l.iterations) for (const a of [it.points, it.mean, it.cov, it.costs, it.chosen]) add(a);
+  }
+  if (msg.type === 'covariance') for (const im of msg.images) add(im.image);
   if (msg.type === 'inspection') { add(msg.planTerms); msg.iterations.forEach(addIter); }
   if (msg.type === 'replanned') { add(msg.result.planned); add(msg.result.planTerms); msg.result.iterations.forEach(addIter); }
   return out;

@@ -8,6 +8,9 @@
 import { INFO_STRIDE } from './protocol.js';
 import { THEME, RDYLGN, rankBucket, FONT, MONO, fitText, drawRamp, drawPanelLabel } from './draw-common.js';
 import { chosenNoun } from './texts.js';
+import { drawLensScene } from './lens-view.js';
+import { drawCovarianceScene } from './covariance-view.js';
+import { drawPlaneScene } from './plane-view.js';
 
 /** @typedef {import('./draw-common.js').Scene} Scene */
 /** @typedef {import('./draw-common.js').SceneSide} SceneSide */
@@ -54,12 +57,19 @@ export class SceneRenderer {
     this.robotBoxes = [];
     /** @type {typeof import('./mujoco-view.js') | null} */
     this.mujocoView = null;
+    /** @type {import('./plane-view.js').Valley | null} the 2-D lesson's valley (setValley) */
+    this.valley = null;
+    /** @type {import('./plane-view.js').PlanePanel[]} where the lesson's panels were last drawn, for clicks */
+    this.planePanels = [];
     /** @type {Promise<void> | null} */
     this.mujocoLoading = null;
     new ResizeObserver((entries) => {
       for (const e of entries) this.css = { width: e.contentRect.width, height: e.contentRect.height };
     }).observe(canvas);
   }
+
+  /** The 2-D lesson's valley: its geometry and landscape (valley_geometry, valley_landscape). @param {import('./plane-view.js').Valley} valley */
+  setValley(valley) { this.valley = valley; }
 
   /** Track geometry from track_geometry(): [n, centre…, left…, right…, half-width]. @param {Float32Array} geom */
   setTrack(geom) {
@@ -133,7 +143,12 @@ export class SceneRenderer {
     this.setScreen();
     ctx.fillStyle = THEME.bg;
     ctx.fillRect(0, 0, this.w, this.h);
+    this.planePanels = [];
+    // While paused the inspector may show the step through the lens or its covariance instead.
+    if (scene.inspect === 'lens') { drawLensScene(this, scene); return false; }
+    if (scene.inspect === 'covariance') { drawCovarianceScene(this, scene); return false; }
     switch (scene.world.view) {
+      case 'plane': drawPlaneScene(this, scene); break;
       case 'robot': return this.drawMujoco(scene);
       case 'hill':
         if (scene.multiples) this.drawMultiples(scene.multiples, scene);

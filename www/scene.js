@@ -64,6 +64,7 @@ export function sceneOf() {
       iterLabel: iterationText(info, shown),
       error: side.fatal ? `crashed: ${side.error}` : null,
       snapCamera: side.snapCamera,
+      path: w.view === 'plane' ? { x: side.history.cols.x || [], y: side.history.cols.y || [] } : undefined,
     });
     side.snapCamera = false;
   }
@@ -81,7 +82,11 @@ export function sceneOf() {
     world: env, camera: compared ? 'closeup' : app.view === 'auto' ? (insp ? 'closeup' : 'track') : app.view, sides: compared || list, fps: app.fps,
     footLine: `${presentation(env.name).clock(t)} · speed ${speed} · ${app.fps.toFixed(0)} fps${insp ? ' · paused: inspecting' : ''}${over}`,
     thinNote: thin.length ? `samples drawn ${thin.join(' · ')}, thinned by rank` : null,
-    multiples: compared ? null : multiplesOf(list, insp),
+    multiples: compared || app.inspect ? null : multiplesOf(list, insp),
+    inspect: insp && !compared ? app.inspect : '',
+    scrub: insp ? app.scrub : null,
+    lenses: { a: app.sides.a.lens, b: app.sides.b.lens },
+    covariance: { a: app.sides.a.covariance ? app.sides.a.covariance.images : null, b: app.sides.b.covariance ? app.sides.b.covariance.images : null },
   };
   app.lastScene = scene;
   return scene;

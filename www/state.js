@@ -30,6 +30,11 @@ export const SPEEDS = [
 export const VIEWS = /** @type {const} */ ([
   { value: 'auto', text: 'auto' }, { value: 'track', text: 'whole track' }, { value: 'closeup', text: 'close-ups' },
 ]);
+/** The inspector's views of a paused step ('': the world with its sampled futures). */
+export const INSPECT_VIEWS = /** @type {const} */ ([
+  { value: '', text: 'futures in the world' }, { value: 'lens', text: 'lens: a 2-D plane of the plans' },
+  { value: 'covariance', text: 'covariance across time' },
+]);
 /** The side column's tabs ('numbers' only on a laptop: elsewhere the metrics have their own column). */
 const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experiment']);
 
@@ -47,6 +52,8 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
  * @property {number|null} steps        run this many steps, then pause
  * @property {number} speed
  * @property {ViewName} view
+ * @property {''|'lens'|'covariance'} inspect   while paused: the lens or the covariance view
+ * @property {[number, number][]|null} lens_axes   the lens's two named coordinates, [t, channel] each (null: automatic)
  */
 
 /** @typedef {{ value: unknown } | { error: string }} Parsed */
@@ -102,11 +109,11 @@ const PAGE_PROPS = [
     write: (v) => v,
   },
   {
-    name: 'paused', scope: 'page', link: false, default: false,
+    name: 'paused', scope: 'page', link: true, default: false,
     parse: (t) => (t === '0' || t === '1' ? { value: t === '1' } : { error: 'not 0 or 1' }),
     write: (v) => (v ? '1' : null),
   },
-  { name: 'steps', scope: 'page', link: false, default: null, parse: whole, write: (v) => (v == null ? null : String(v)) },
+  { name: 'steps', scope: 'page', link: true, default: null, parse: whole, write: (v) => (v == null ? null : String(v)) },
   {
     name: 'speed', scope: 'page', link: false, default: 1,
     parse: (t) => {
@@ -119,6 +126,21 @@ const PAGE_PROPS = [
     name: 'view', scope: 'page', link: false, default: 'auto',
     parse: (t) => (VIEWS.some((x) => x.value === t) ? { value: t } : { error: oneOf(VIEWS.map((x) => x.value)) }),
     write: (v) => (v === 'auto' ? null : v),
+  },
+  {
+    name: 'inspect', scope: 'page', link: true, default: '',
+    parse: (t) => (INSPECT_VIEWS.some((x) => x.value === t && t) ? { value: t } : { error: oneOf(INSPECT_VIEWS.filter((x) => x.value).map((x) => x.value)) }),
+    write: (v) => v || null,
+  },
+  {
+    name: 'lens_axes', scope: 'page', link: true, default: null,
+    parse: (t) => {
+      const m = /^(\d+):(\d+),(\d+):(\d+)$/.exec(t);
+      if (!m) return { error: 'not T:CHANNEL,T:CHANNEL (two entries of the plan: time step and channel)' };
+      const v = [[Number(m[1]), Number(m[2])], [Number(m[3]), Number(m[4])]];
+      return v[0][0] === v[1][0] && v[0][1] === v[1][1] ? { error: 'the same entry twice' } : { value: v };
+    },
+    write: (v) => (v ? v.map((/** @type {number[]} */ e) => `${e[0]}:${e[1]}`).join(',') : null),
   },
 ];
 

@@ -4,6 +4,7 @@
 import { app, $, sides } from './app.js';
 import { presentation } from './worlds.js';
 import { lineChart } from './charts.js';
+import { drawBatchChart } from './batch-chart.js';
 import { fmt } from './format.js';
 import { budgetOf, shortLabel, statReader, rolloutsPerSecond } from './texts.js';
 import { SIDES, changeSteps, pushSteps } from './form.js';
@@ -53,6 +54,16 @@ export function drawSummary() {
       if (cell.textContent !== text) cell.textContent = text;
     });
   });
+}
+
+/** The cost-per-batch chart of the current step (batch-chart.js), both sides. */
+export function drawBatches() {
+  const canvas = document.querySelector('#batch-costs');
+  if (!(canvas instanceof HTMLCanvasElement)) return;
+  drawBatchChart(canvas, sides().map((s) => ({
+    id: s.id, color: s.color, label: s.info ? `${s.id.toUpperCase()} ${shortLabel(s.info)}` : s.id.toUpperCase(),
+    batches: s.frame ? s.frame.batches : null,
+  })), $('#batch-figures'));
 }
 
 /** The live charts of the applied world (rebuilt when the world changes). */

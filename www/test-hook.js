@@ -6,6 +6,7 @@ import { renderer } from './animation.js';
 import { inspecting } from './scene.js';
 import { csvText } from './export.js';
 import { chartMarks } from './summary.js';
+import { drawn as drawnBatches } from './batch-chart.js';
 import { hudLineOf, planningText, rolloutsPerSecond, statReader } from './texts.js';
 import { play, pause, step, reset, push, runSteps, panic } from './transport.js';
 
@@ -91,6 +92,36 @@ export const hook = Object.freeze({
     const page = (b) => (b ? { x: b.x + r.left, y: b.y + r.top, w: b.w, h: b.h } : null);
     return renderer.robotBoxes.map((b) => ({ side: b.side, panel: b.panel, lane: page(b.lane), content: page(b.content), robot: page(b.robot), cloud: page(b.cloud) }));
   },
+  /** The views of a paused step: each side's lens ({ step, batches, cells, names, axes (first 4
+   *  values), covariances (2 × 2 per batch), means, plan }) and covariance images ({ step, count,
+   *  size }), and the inspector's view. */
+  views: () => ({
+    inspect: app.inspect,
+    lensAxes: app.lensAxes,
+    sides: Object.fromEntries(sides().map((s) => [s.id, {
+      lens: s.lens ? {
+        step: s.lens.step, batches: s.lens.iterations.length, cells: s.lens.grid.cells, names: s.lens.names,
+        axes: Array.from(s.lens.axes), cov: s.lens.iterations.map((it) => Array.from(it.cov)),
+        means: s.lens.iterations.map((it) => Array.from(it.mean)), plan: Array.from(s.lens.plan),
+        gridCosts: s.lens.grid.costs.length, from: Array.from(s.lens.from),
+      } : null,
+      covariance: s.covariance ? { step: s.covariance.step, count: s.covariance.images.length, size: s.covariance.images[0] ? s.covariance.images[0].size : 0 } : null,
+    }])),
+  }),
+  /** Where the 2-D lesson's panels were last drawn (page CSS px) and the point each hops from:
+   *  [{ side, x, y, w, h, from, px (the from point in page px), s (px per metre) }]. */
+  planes: () => {
+    const r = renderer.canvas.getBoundingClientRect();
+    return renderer.planePanels.map((p) => ({
+      side: p.id, x: p.x + r.left, y: p.y + r.top, w: p.w, h: p.h, from: p.from,
+      px: [p.v.X(p.from[0]) + r.left, p.v.Y(p.from[1]) + r.top], s: p.v.s,
+    }));
+  },
+  /** The cost-per-batch chart as drawn: per side and batch { clean (share), median, best (above
+   *  the side's best) }. */
+  batches: () => JSON.parse(JSON.stringify(drawnBatches)),
+  /** The race's schedule as applied (pushes, changes, nominal plans). */
+  disturb: () => (app.applied ? String(app.applied.disturb ?? '') : null),
   /** The steps the live charts mark: [{ step, kind: 'push'|'change', color }]. */
   marks: () => chartMarks.map((m) => ({ ...m })),
   /** The applied seed (as the seed field and the link carry it). */

@@ -3,7 +3,7 @@
 // lockstep that keeps them within LEAD steps of each other, Play / Pause / Step, building both
 // controllers from a form (Reset, a scenario, a seed), pushes and mid-race changes (schedule
 // entries of the run), and the URL the page keeps in the address bar (Copy link's).
-import { app, $, invalidate, post, sides, activeSides, allDone, freshSide } from './app.js';
+import { app, $, invalidate, post, sides, activeSides, allDone, freshSide, stepsShown } from './app.js';
 import { ToWorker, FromWorker, StatLayout } from './protocol.js';
 import { world } from './core.js';
 import { presentation } from './worlds.js';
@@ -15,7 +15,7 @@ import { showBanner, hideBanner } from './banner.js';
 import { selectTab } from './tabs.js';
 import { updateScenario } from './scenarios-panel.js';
 import { writeSettings, settingsRoot, showErrors, showForm, showFormErrors, updatePending, updateCli, costSpreads } from './settings-panel.js';
-import { updateScrubber } from './inspector.js';
+import { updateScrubber, updateLensAxes } from './inspector.js';
 import { updateSummaryHead } from './summary.js';
 import { errorText, cut } from './format.js';
 
@@ -77,6 +77,7 @@ function onWorkerMessage(side, msg) {
       side.ready = true;
       side.error = null;
       updateSummaryHead();
+      updateLensAxes();
       break;
     case FromWorker.FRAME: {
       side.frame = msg;
@@ -95,6 +96,10 @@ function onWorkerMessage(side, msg) {
       }
       if (side.inspection && side.inspection.step !== msg.step) side.inspection = null;
       if (side.replan && side.replan.step !== msg.step) side.replan = null;
+      if (side.lens && side.lens.step !== msg.step) side.lens = null;
+      if (side.covariance && side.covariance.step !== msg.step) side.covariance = null;
+      // The 2-D lesson draws every step through the lens of its two channels (cheap: one hop).
+      if (side.world && side.world.view === 'plane' && msg.step > 0 && (!app.playing || app.speed !== Infinity)) requestLens(side);
       if (side.planning && msg.step >= side.planning.step) side.planning = null;
       invalidate({ charts: true });
       updateLimit();
@@ -116,6 +121,19 @@ function onWorkerMessage(side, msg) {
       if (side.frame && msg.step === side.frame.step) side.inspection = msg;
       invalidate();
       updateScrubber();
+      break;
+    case FromWorker.LENS:
+      if (!side.frame || msg.step !== side.frame.step) break;
+      side.lens = msg.lens;
+      if (msg.error && app.inspect === 'lens') showBanner(`${side.id.toUpperCase()}: the lens failed: ${msg.error}`, true);
+      // The default plane is B's (where its proposal moved and changed most): A's batch is drawn on it.
+      if (side.id === 'b' && msg.lens && app.inspect === 'lens' && !app.lensAxes) requestLens(app.sides.a, { axes: msg.lens.axes });
+      invalidate();
+      break;
+    case FromWorker.COVARIANCE:
+      if (!side.frame || msg.step !== side.frame.step) break;
+      side.covariance = { step: msg.step, images: msg.images };
+      invalidate();
       break;
     case FromWorker.REPLANNED:
       if (side.frame && msg.step === side.frame.step) side.replan = msg.result;
@@ -153,7 +171,7 @@ function onSideStopped() {
     app.playing = false;
     updateTransport();
   }
-  if (!app.playing && !alignSteps()) requestInspection();
+  if (!app.playing && !alignSteps()) { requestInspection(); updateUrl(); }
 }
 
 /** While paused: runs every live side that is behind up to the step of the one ahead (as fast as
@@ -167,13 +185,72 @@ function alignSteps() {
   return behind.length > 0;
 }
 
-/** Asks every paused side with a step for all the AIS batches of that step. */
+/** Asks every paused side with a step for all the AIS batches of that step, and for the view
+ *  the inspector shows (the lens, the covariance). */
 function requestInspection() {
   for (const s of sides()) {
     if (!s.ready || s.fatal || !s.frame || s.frame.step === 0) continue;
-    if (s.inspection && s.inspection.step === s.frame.step) continue;
-    post(s, { type: ToWorker.INSPECT, cap: app.cap });
+    if (!(s.inspection && s.inspection.step === s.frame.step)) post(s, { type: ToWorker.INSPECT, cap: app.cap });
   }
+  requestViews();
+}
+
+/** The lens's grid points a side. */
+export const LENS_CELLS = 24;
+
+/** Asks side `side` for its shown step through the lens: the lesson's plane of its two channels
+ *  through 0 over the whole hop box, the named coordinates of the lens, `plane` (B's axes, for
+ *  A), or where the side's own proposal moved (B first: A follows on B's axes).
+ *  @param {Side} side @param {import('./protocol.js').LensPlane|null} [plane] */
+export function requestLens(side, plane = null) {
+  if (!side.ready || side.fatal || !side.frame || side.frame.step === 0 || !side.world) return;
+  if (side.world.view === 'plane') {
+    const reach = app.valley ? app.valley.geometry.reach : 2;
+    post(side, { type: ToWorker.LENS, plane: { first: [0, 0], second: [0, 1], zero: true }, cells: 48, range: [-reach, reach, -reach, reach] });
+    return;
+  }
+  const named = app.lensAxes ? { first: app.lensAxes[0], second: app.lensAxes[1] } : null;
+  post(side, { type: ToWorker.LENS, plane: plane ?? named, cells: LENS_CELLS, range: null });
+}
+
+/** While paused, asks both sides for what the inspector's view needs (the lens: B's default plane
+ *  first; the covariance: every batch's correlation image). */
+export function requestViews() {
+  if (app.playing) return;
+  if (app.inspect === 'lens') {
+    const b = app.sides.b;
+    if (app.lensAxes || !b.ready || b.fatal) for (const s of sides()) requestLens(s);
+    else requestLens(b);
+  } else if (app.inspect === 'covariance') {
+    for (const s of sides()) if (s.ready && !s.fatal && s.frame && s.frame.step > 0) post(s, { type: ToWorker.COVARIANCE, size: 256 });
+  }
+}
+
+/** The inspector's view changed (Trajectories, Lens, Covariance) or the lens's axes: asks for it.
+ *  @param {''|'lens'|'covariance'} view @param {[number, number][]|null} [axes] */
+export function setInspect(view, axes = app.lensAxes) {
+  app.inspect = view;
+  app.lensAxes = axes;
+  for (const s of sides()) { s.lens = s.world && s.world.view === 'plane' ? s.lens : null; s.covariance = null; }
+  requestViews();
+  invalidate();
+}
+
+/** The 2-D lesson: starts both proposals of the shown step at `hop` (the nominal plan U, metres
+ *  of hop) and plans that step again, a schedule entry STEP:nominal:X/Y of the run (link, CSV,
+ *  CLI); both sides replay to it at once. @param {[number, number]} hop */
+export function placeNominal(hop) {
+  const at = Math.max(0, Math.min(...sides().map((s) => (s.frame ? s.frame.step : 0))) - 1);
+  const round = (/** @type {number} */ v) => String(Math.round(v * 100) / 100);
+  const entry = `${at}:nominal:${round(hop[0])}/${round(hop[1])}`;
+  const keep = String(app.applied.disturb ?? '').split(',').map((e) => e.trim())
+    .filter((e) => e && !new RegExp(`^${at}\\s*:\\s*nominal\\s*:`).test(e));
+  const disturb = [...keep, entry].join(',');
+  const form = { ...cloneForm(app.applied), disturb };
+  app.form = { ...cloneForm(app.form), disturb };
+  writeSettings(settingsRoot(), app.form);
+  applyForm(form, { until: at + 1, speed: Infinity });
+  showBanner(`Step ${at}: both proposals start at the hop (${round(hop[0])}, ${round(hop[1])}) m (${entry}; in the link, the CSV and the CLI command).`, true, { info: true });
 }
 
 // --- transport -------------------------------------------------------------------------------
@@ -193,6 +270,7 @@ export function play(until = Infinity, speed = app.speed) {
   }
   lastLimit = limit();
   updateTransport();
+  updateUrl();
   invalidate();
 }
 
@@ -317,7 +395,9 @@ export function newSeed(randomSeed) {
   }
   app.form.seed = seed;
   writeSettings(settingsRoot(), app.form);
-  reset();
+  // The 2-D lesson keeps its step: the same step planned with new samples.
+  if (presentation(app.applied.env).immediate && showFormErrors()) applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
+  else reset();
 }
 
 /** The control step a change or a push made now applies from: the next step while paused, a
@@ -397,9 +477,16 @@ export function updateTransport() {
   $('#btn-play').title = over ? 'Both episodes are over: run the race again from the start (as Reset)' : 'Play / pause (space)';
 }
 
-/** The address bar's URL: the applied race and its scenario (what Copy link copies). */
-function updateUrl() {
-  history.replaceState(null, '', `${location.pathname}?${linkOf(app.applied, { scenario: app.scenario ? app.scenario.id : null })}`);
+/** The address bar's URL: the applied race and its scenario, and while paused the step it shows
+ *  and the inspector's view (what Copy link copies). */
+export function updateUrl() {
+  const paused = !app.playing && stepsShown() > 0;
+  const page = {
+    scenario: app.scenario ? app.scenario.id : null,
+    paused, steps: paused ? stepsShown() : null,
+    inspect: app.inspect, lens_axes: app.lensAxes,
+  };
+  history.replaceState(null, '', `${location.pathname}?${linkOf(app.applied, page)}`);
 }
 
 /** Test hook: make one controller's wasm module panic. @param {SideId} id */

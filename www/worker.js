@@ -87,6 +87,7 @@ function frame(c, msPerStep) {
     iteration: n > 0 ? /** @type {Iteration} */ (c.iteration(n - 1, cap)) : null,
     msPerStep,
     msFrame: 0,
+    batches: n > 0 ? /** @type {import('./protocol.js').Batches|null} */ (c.batches()) : null,
   };
   if (mujoco) msg.bodies = mujoco.bodies(msg.state);
   msg.msFrame = performance.now() - t0;
@@ -210,6 +211,29 @@ async function handle(msg) {
         if (!ctl) break;
         /** @type {FromWorkerBody} */
         const out = { type: FromWorker.REPLANNED, step: ctl.steps(), result: /** @type {import('./protocol.js').Replan} */ (ctl.replan(msg.planner, msg.cap)) };
+        post(out, transferables(out));
+        break;
+      }
+      case ToWorker.LENS: {
+        if (!ctl) break;
+        const step = ctl.steps();
+        /** @type {FromWorkerBody} */
+        let out;
+        try {
+          const range = msg.range ? Float64Array.from(msg.range) : undefined;
+          out = { type: FromWorker.LENS, step, lens: /** @type {import('./protocol.js').Lens} */ (ctl.lens(msg.plane, msg.cells, range)) };
+        } catch (e) {
+          out = { type: FromWorker.LENS, step, lens: null, error: errorText(e) };
+        }
+        post(out, transferables(out));
+        break;
+      }
+      case ToWorker.COVARIANCE: {
+        if (!ctl) break;
+        const images = [];
+        for (let i = 0; i < ctl.iterations(); i++) images.push(/** @type {import('./protocol.js').CovarianceImage} */ (ctl.correlation(i, msg.size)));
+        /** @type {FromWorkerBody} */
+        const out = { type: FromWorker.COVARIANCE, step: ctl.steps(), images };
         post(out, transferables(out));
         break;
       }

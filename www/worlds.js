@@ -16,9 +16,9 @@ import { fmt, capitalise } from './format.js';
 /** @typedef {import('./protocol.js').StatName} StatName */
 /** @typedef {import('./protocol.js').TrialResult} TrialResult */
 
-/** The world views the page draws (render.js; 'robot': mujoco-view.js). A world whose view is
+/** The world views the page draws (render.js; 'robot': mujoco-view.js; 'plane': plane-view.js). A world whose view is
  *  not here is not offered: the Settings menu and links leave it out. */
-export const DRAWN_VIEWS = ['track', 'hill', 'robot'];
+export const DRAWN_VIEWS = ['track', 'hill', 'robot', 'plane'];
 
 /** The worlds the page offers, in the core's order. */
 export function offeredWorlds() { return worlds().filter((w) => DRAWN_VIEWS.includes(w.view)); }
@@ -72,6 +72,7 @@ export function offeredWorlds() { return worlds().filter((w) => DRAWN_VIEWS.incl
  * @property {string[]} noiseHelp                   help of each noise row of the settings form
  * @property {string} capHelp                       help of the episode cap
  * @property {number} pace_s                        wall seconds per control step at speed 1
+ * @property {boolean} [immediate]                  a change of the settings or a new seed re-plans the shown step at once (the 2-D lesson)
  * @property {ExperimentPage} experiment
  */
 
@@ -332,12 +333,57 @@ function robot(w) {
   };
 }
 
+// --- the 2-D lesson ----------------------------------------------------------------------------
+
+/** @param {WorldInfo} w @returns {WorldPage} */
+function valley(w) {
+  const cost = (/** @type {number} */ total) => -total;
+  return {
+    ...generic(w),
+    summary: [
+      BUDGET,
+      { label: 'Hops', tip: 'Control steps taken: one hop each', text: ({ v }) => `${v('steps')}` },
+      { label: 'Cost so far', tip: 'The trip’s cost so far (−total reward): every landing’s distance still to go and wall term, and every hop’s effort; lower is better', text: ({ v }) => fmt(cost(v('total_reward')), 1) },
+      { label: 'To go', tip: 'Distance still to go along the valley floor to the flag', text: ({ v }) => `${fmt(v('to_go'), 2)} m` },
+      { label: 'Off the floor', tip: 'Distance from the valley floor’s centre line after the last hop (the floor is 0.25 m wide each side)', text: ({ v }) => `${fmt(v('off_floor'), 2)} m` },
+      { label: 'x · y', tip: 'The point’s position', text: ({ v }) => `${fmt(v('x'), 2)} · ${fmt(v('y'), 2)} m` },
+      ESS, msPerStep(2), DIGEST,
+    ],
+    charts: [
+      { stat: 'to_go', title: 'Distance to go along the floor (m)', digits: 2 },
+      { stat: 'reward', title: 'Cost of the last hop (−reward)', digits: 1, value: (x) => -x },
+      { stat: 'off_floor', title: 'Distance from the floor (m)', digits: 2 },
+      ESS_CHART,
+    ],
+    over: (v) => { const success = v('success'), steps = v('steps'); return success ? `over: at the flag in ${steps} hops` : `over: out of hops (${steps})`; },
+    clock: (t) => `hop ${t}`,
+    race: null,
+    noiseHelp: ['Std of the hop’s x (m) per sample: how wide the first cloud of hops is.', 'Std of the hop’s y (m) per sample.'],
+    capHelp: `Hops before the episode stops (default ${w.max_steps}); the flag ends it sooner.`,
+    // One hop a second at ×1: slow enough to look at every cloud.
+    pace_s: 1,
+    immediate: true,
+    experiment: {
+      rows: [
+        { label: 'Flag reached', kind: 'rate' },
+        { label: 'Trip cost (−total reward)', kind: 'mean', field: 'cost', digits: 1, better: 'low', value: (r) => -r.total_reward },
+        { label: 'Hops', kind: 'mean', field: 'steps', digits: 2, better: 'low' },
+      ],
+      cell: (r) => `${(-r.total_reward).toFixed(1)}`,
+      note: '✓ flag reached · the trip’s cost (lower is better) · small: hops. Click a row to watch that seed.',
+      plots: [{ field: 'total_reward', title: 'total reward per seed (−cost)' }],
+      omit: [],
+    },
+  };
+}
+
 /** The entries, by the core's world name. */
 const PAGES = /** @type {Record<string, (w: WorldInfo) => WorldPage>} */ ({
   'car-racing': carRacing,
   'mountain-car': mountainCar,
   'half-cheetah': robot,
   ant: robot,
+  valley,
 });
 
 /** @type {Map<string, WorldPage>} */

@@ -35,8 +35,10 @@ test('a stat the layout lacks fails loudly, naming the world and its stats', () 
 test('transferables lists every typed array of a frame, an inspection and a re-plan', () => {
   const it = () => ({ index: 0, count: 1, final: true, samples: 1, kept: 1, thinned: false, ess: 1, minCost: 0, selected: 0, selectedTotal: 0, elites: 0,
     sample: new Uint32Array(1), traces: new Float32Array(2), info: new Float32Array(4), weights: new Float32Array(1), mean: new Float32Array(2), terms: new Float64Array(2), cost: new Float64Array(1) });
-  const frame = { type: /** @type {const} */ ('frame'), step: 1, digest: '', msPerStep: 0, msFrame: 0, stats: new Float64Array(1), state: new Float32Array(1), planned: new Float32Array(1), iteration: it(), bodies: new Float32Array(12) };
+  const frame = { type: /** @type {const} */ ('frame'), step: 1, digest: '', msPerStep: 0, msFrame: 0, stats: new Float64Array(1), state: new Float32Array(1), planned: new Float32Array(1), iteration: it(), bodies: new Float32Array(12), batches: null };
   assert.equal(transferables(frame).length, 4 + 7);
+  const batches = { samples: new Float64Array(2), best: new Float64Array(2), median: new Float64Array(2), clean: new Float64Array(2), costs: new Float64Array(8) };
+  assert.equal(transferables({ ...frame, batches }).length, 4 + 7 + 5);
   assert.equal(transferables({ type: 'inspection', step: 1, iterations: [it(), it()], planTerms: new Float64Array(1) }).length, 1 + 14);
   const result = { step: 1, label: '', method: 'ce', samples: 1, ais_iterations: 1, horizon: 1, iterations: [it()], planned: new Float32Array(1), planTerms: new Float64Array(1) };
   assert.equal(transferables({ type: 'replanned', step: 1, result }).length, 2 + 7);

@@ -30,9 +30,11 @@ test('a form round-trips through its link: every race and planner field', () => 
   assert.equal(link.refused, null, link.rejected.join('; '));
   assert.ok(sameForm(link.form, form), `${JSON.stringify(link.form)}\n${JSON.stringify(form)}`);
   assert.equal(linkOf(link.form), linkOf(form));
-  // Every parameter Copy link carries is in this link (budget_ms and max_steps only when set).
-  const q = new URLSearchParams(linkOf(form, { scenario: SCENARIOS[1].id }));
+  // Every parameter Copy link carries is in this link (budget_ms and max_steps only when set;
+  // the page's own only where they are not their default: a paused step and its view).
+  const q = new URLSearchParams(linkOf(form, { scenario: SCENARIOS[1].id, paused: true, steps: 40, inspect: 'lens', lens_axes: [[0, 0], [10, 0]] }));
   for (const p of linkedProps()) assert.ok(q.has(p.name), `the link carries ${p.name}`);
+  assert.equal(q.get('lens_axes'), '0:0,10:0');
 });
 
 test('every planner field of the core\'s params() is a URL parameter of both sides', () => {
@@ -48,7 +50,13 @@ test('the page\'s own parameters round-trip, and are not in Copy link unless dec
   assert.deepEqual(link.page, { ...defaultPage(), ...page });
   for (const s of SPEEDS) assert.equal(readLink(linkOf(opening(), { speed: s.value })).page.speed, s.value);
   const carried = linkedProps().filter((p) => p.scope === 'page').map((p) => p.name);
-  assert.deepEqual(carried, ['scenario']);
+  assert.deepEqual(carried, ['scenario', 'paused', 'steps', 'inspect', 'lens_axes']);
+  // A paused step's view opens by link: ?…&paused=1&steps=40&inspect=lens.
+  const lens = readLink('scenario=cars4-750&paused=1&steps=40&inspect=lens&lens_axes=0:0,10:0');
+  assert.deepEqual(lens.ignored, []);
+  assert.equal(lens.page.inspect, 'lens');
+  assert.deepEqual(lens.page.lens_axes, [[0, 0], [10, 0]]);
+  for (const bad of ['inspect=zoom', 'lens_axes=0:0,0:0', 'lens_axes=1']) assert.equal(readLink(bad).ignored.length, 1, bad);
 });
 
 test('?speed=11 is named and the opening race runs at the default speed', () => {
@@ -61,17 +69,18 @@ test('?speed=11 is named and the opening race runs at the default speed', () => 
 
 test('?env=pong is named and the opening race runs, not another one', () => {
   const link = readLink('env=pong');
-  assert.match(link.ignored.join(), /^env=pong \(not one of car-racing, mountain-car, half-cheetah, ant\)$/);
+  assert.match(link.ignored.join(), /^env=pong \(not one of car-racing, mountain-car, half-cheetah, ant, valley\)$/);
   assert.ok(sameForm(link.form, opening()), 'the opening race');
   assert.equal(link.refused, null);
   // Nothing else in the link: any unknown or refused parameter alone gives the opening race.
-  for (const q of ['bogus=1', 'view=zoom', 'paused=2', 'tab=nope', 'scenario=nope', 'env=valley', 'lock=yes']) {
+  for (const q of ['bogus=1', 'view=zoom', 'paused=2', 'tab=nope', 'scenario=nope', 'lock=yes']) {
     const l = readLink(q);
     assert.equal(l.ignored.length, 1, q);
     assert.ok(l.ignored[0].startsWith(q), `${q}: ${l.ignored[0]}`);
     assert.ok(sameForm(l.form, opening()), q);
   }
-  assert.match(readLink('env=valley').ignored[0], /no view/);
+  assert.deepEqual(readLink('env=valley').ignored, [], 'the 2-D lesson opens by link');
+  assert.equal(readLink('env=valley').form.env, 'valley');
 });
 
 test('fields a world has not are named; the rest applies', () => {

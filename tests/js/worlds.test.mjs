@@ -14,15 +14,15 @@ test('every presentation runs against the core\'s tables', () => {
   assert.doesNotThrow(checkPresentations);
 });
 
-test('the offered worlds are those the page draws; a world drawn in a new view gets a generic presentation', () => {
+test('the offered worlds are those the page draws, the 2-D lesson among them', () => {
   assert.deepEqual(offeredWorlds().map((w) => w.name), worlds().filter((w) => DRAWN_VIEWS.includes(w.view)).map((w) => w.name));
   assert.ok(offeredWorlds().some((w) => w.name === 'car-racing'));
   const valley = world('valley');
   assert.equal(valley.view, 'plane');
-  assert.ok(!offeredWorlds().includes(valley), 'the page has no view of the plane yet');
+  assert.ok(offeredWorlds().includes(valley), 'the page draws the plane (plane-view.js)');
   const p = presentation('valley');
-  for (const s of valley.stats) assert.ok(p.charts.some((c) => c.stat === s.name), `a chart of ${s.name}`);
-  assert.equal(p.pace_s, valley.control_period_s);
+  for (const s of ['to_go', 'off_floor']) assert.ok(p.charts.some((c) => c.stat === s), `a chart of ${s}`);
+  assert.equal(p.pace_s, 1, 'one hop a second at ×1');
 });
 
 test('every row, chart and HUD text reads a real frame of its world', () => {

@@ -1,0 +1,111 @@
+// The 2-D lesson (world valley): it opens by link and from the tour, draws both sides on the
+// cost landscape with every batch and its proposal, a click places the nominal plan U both
+// proposals start from and re-plans that step at once (in the link, the CLI replays it to the
+// same digest), a change of the settings and a new seed re-plan at the step shown.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+import { ROOT, ARTIFACTS, openBrowser, openPage, waitStatus } from './helpers.mjs';
+
+/** @param {import('playwright-core').Page} page */
+const views = (page) => page.evaluate(() => window.mpopi.views());
+/** @param {import('playwright-core').Page} page */
+const planes = (page) => page.evaluate(() => window.mpopi.planes());
+
+/** Both sides paused at `n` with their lens of that step. @param {import('playwright-core').Page} page @param {number} n */
+async function settled(page, n) {
+  await waitStatus(page, (s, n) => !s.playing && s.a.steps === n && s.b.steps === n && !s.a.running && !s.b.running, n, 60000);
+  await page.waitForFunction((n) => { const v = window.mpopi.views(); return v.sides.a.lens && v.sides.b.lens && v.sides.a.lens.step === n && v.sides.b.lens.step === n; }, n, { timeout: 20000, polling: 100 });
+  return views(page);
+}
+
+test('the 2-D lesson', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'scenario=lesson-2d&paused=1&steps=3', { viewport: { width: 1280, height: 800 } });
+
+  await t.test('opens by link and draws both sides through the lens of their two channels', async () => {
+    const v = await settled(page, 3);
+    for (const id of ['a', 'b']) {
+      const lens = v.sides[id].lens;
+      assert.deepEqual(lens.names, ['hop x at t = 0', 'hop y at t = 0']);
+      assert.equal(lens.cells, 48);
+      assert.equal(lens.gridCosts, 48 * 48);
+      // The hop plane through 0: its axes are the two channels.
+      assert.deepEqual(lens.axes, [1, 0, 0, 1]);
+    }
+    assert.equal(v.sides.a.lens.batches, 1, 'MPPI: one batch');
+    assert.equal(v.sides.b.lens.batches, 5, 'CE 40×5: five batches');
+    // CE's proposal moves and shrinks: the last batch's 1σ ellipse is smaller than the first's.
+    const cov = v.sides.b.lens.cov;
+    assert.ok(cov[4][0] + cov[4][2] < 0.5 * (cov[0][0] + cov[0][2]), JSON.stringify(cov));
+    const [m0, m4] = [v.sides.b.lens.means[0], v.sides.b.lens.means[4]];
+    assert.deepEqual(m0, [0, 0], 'ℓ = 0 starts at U = 0 (stay put)');
+    assert.ok(Math.hypot(m4[0], m4[1]) > 0.5, `the mean walked: ${m4}`);
+    const p = await planes(page);
+    assert.deepEqual(p.map((x) => x.side), ['a', 'b']);
+    for (const panel of p) assert.ok(panel.w > 200 && panel.h > 200 && panel.s > 20, JSON.stringify(panel));
+    await page.screenshot({ path: path.join(ARTIFACTS, 'lesson-2d.png') });
+    assert.deepEqual(errors, []);
+  });
+
+  let placed = null;
+  await t.test('a click places U for the shown step, both sides re-plan it, and it is in the link', async () => {
+    const before = await page.evaluate(() => window.mpopi.status());
+    const [pa] = await planes(page);
+    // 1.2 m right and 0.8 m up of where A's third hop started.
+    await page.mouse.click(pa.px[0] + 1.2 * pa.s, pa.px[1] - 0.8 * pa.s);
+    await page.waitForFunction(() => /2:nominal:/.test(window.mpopi.disturb()), null, { timeout: 10000 });
+    const v = await settled(page, 3);
+    const entry = (await page.evaluate(() => window.mpopi.disturb())).match(/2:nominal:(-?[\d.]+)\/(-?[\d.]+)/);
+    assert.ok(entry, 'the schedule holds the placed plan');
+    const hop = [Number(entry[1]), Number(entry[2])];
+    assert.ok(Math.abs(hop[0] - 1.2) < 0.05 && Math.abs(hop[1] - 0.8) < 0.05, `hop ${hop}`);
+    for (const id of ['a', 'b']) assert.deepEqual(v.sides[id].lens.means[0], hop, `${id}'s first batch is drawn around U`);
+    const after = await page.evaluate(() => window.mpopi.status());
+    assert.notEqual(after.b.digest, before.b.digest, 'the step was planned again');
+    const url = new URL(page.url());
+    assert.match(url.searchParams.get('disturb'), /2:nominal:/);
+    assert.equal(url.searchParams.get('steps'), '3');
+    assert.equal(url.searchParams.get('paused'), '1');
+    placed = { url: url.search.slice(1), a: after.a.digest, b: after.b.digest };
+  });
+
+  await t.test('the link reopens the same placed step', async () => {
+    const again = await openPage(context, placed.url);
+    await settled(again.page, 3);
+    const st = await again.page.evaluate(() => window.mpopi.status());
+    assert.equal(st.a.digest, placed.a);
+    assert.equal(st.b.digest, placed.b);
+    await again.page.close();
+  });
+
+  const cli = process.env.MPOPI_CLI || path.join(ROOT, 'target', 'release', 'mpopi');
+  await t.test('the CLI replays the placed run to the same digest', { skip: !fs.existsSync(cli) && `no CLI at ${cli}` }, async () => {
+    const text = await page.textContent('#cli');
+    const commands = text.split('\n').filter((l) => l.startsWith('mpopi run'));
+    assert.equal(commands.length, 2);
+    for (const [cmd, expected] of [[commands[0], placed.a], [commands[1], placed.b]]) {
+      assert.match(cmd, /--disturb \S*2:nominal:/);
+      const args = cmd.split(/\s+/).slice(2).concat(['--threads', '1']);
+      const out = execFileSync(cli, ['run', ...args], { encoding: 'utf8' });
+      const trial = JSON.parse(out.split('\n').find((l) => l.includes('"type":"trial"')));
+      assert.equal(trial.digest, expected, cmd);
+    }
+  });
+
+  await t.test('a change of the settings and a new seed re-plan the step shown, at once', async () => {
+    await page.click('#tab-settings');
+    await page.fill('[data-side="b"][data-key="samples"]', '20');
+    await page.waitForFunction(() => window.mpopi.status().b.samples === 20, null, { timeout: 20000 });
+    const v = await settled(page, 3);
+    assert.equal(v.sides.b.lens.batches, 5);
+    const seed = await page.evaluate(() => window.mpopi.seed());
+    await page.click('#btn-seed');
+    await page.waitForFunction((seed) => window.mpopi.seed() !== seed, seed, { timeout: 20000 });
+    await settled(page, 3);
+    assert.deepEqual(errors, []);
+  });
+});

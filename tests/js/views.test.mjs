@@ -1,0 +1,38 @@
+// @ts-check
+// The inspector views' pure parts: the lesson's click → hop, the heatmap's colour range, the
+// covariance view's colour scale (what the key prints).
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { hopAt } from '../../www/plane-view.js';
+import { costRange } from '../../www/lens-view.js';
+import { correlationRange, correlationColour } from '../../www/covariance-view.js';
+
+test('a click on a lesson panel is the hop from the point its step started at', () => {
+  const s = 50, from = /** @type {[number, number]} */ ([3, 2]);
+  const v = { s, X: (/** @type {number} */ x) => 300 + (x - from[0]) * s, Y: (/** @type {number} */ y) => 200 - (y - from[1]) * s };
+  const panels = [{ id: 'a', x: 0, y: 0, w: 600, h: 400, v, from }];
+  const hit = hopAt(panels, 300 + 1.2 * s, 200 - 0.8 * s);
+  assert.ok(hit);
+  assert.equal(hit.id, 'a');
+  assert.ok(Math.abs(hit.hop[0] - 1.2) < 1e-12 && Math.abs(hit.hop[1] - 0.8) < 1e-12, String(hit.hop));
+  assert.equal(hopAt(panels, 300, 10), null, 'the label strip is not the landscape');
+  assert.equal(hopAt(panels, 700, 200), null, 'outside every panel');
+});
+
+test('the heatmap spans the cheapest cell to a quantile, so a penalty does not flatten it', () => {
+  const costs = [...Array.from({ length: 99 }, (_, i) => 10 + i), 1e6];
+  assert.deepEqual(costRange(costs), { lo: 10, hi: 99 });
+  assert.deepEqual(costRange(costs, 0.5), { lo: 10, hi: 59 });
+  assert.deepEqual(costRange([NaN, Infinity]), { lo: 0, hi: 1 });
+});
+
+test('the covariance view scales its colours to the off-diagonal correlations it shows', () => {
+  /** @param {number} r @returns {import('../../www/protocol.js').CovarianceImage} */
+  const image = (r) => ({ image: Float32Array.from([1, r, r, 1]), size: 2, channels: ['x'], horizon: 2 });
+  assert.equal(correlationRange([image(0.03)]).range, 0.05, 'a nearly diagonal Σ′ gets ±0.05');
+  assert.equal(correlationRange([image(-0.3)]).range, 0.5);
+  assert.equal(correlationRange([image(0.99)]).range, 1, 'a collapsed proposal: ±1');
+  assert.ok(Math.abs(correlationRange([image(0.03)]).max - 0.03) < 1e-6);
+  assert.equal(correlationColour(0), 'rgb(22,27,34)', 'zero is the panel');
+  assert.equal(correlationColour(0.05, 0.05), correlationColour(1, 1), 'the scale’s end is the full colour');
+});

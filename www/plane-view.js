@@ -1,0 +1,179 @@
+// @ts-check
+// The 2-D lesson (world `valley`, view 'plane'): a point hops along a winding valley around rocks
+// to a flag, and its whole plan is one hop, two numbers, so every sampled plan is a dot on the
+// map. One panel per side, side by side: the valley's cost landscape (dark: cheap), the exact
+// cost of every hop the box reaches (rolled out by the core), the point's path, and the shown
+// step through the lens of its two channels (lens-view.js): each batch's samples as dots by
+// weight rank, each proposal as its 1σ and 2σ ellipses, the mean's path and the plan. A click on
+// a panel places the nominal plan U (the hop both proposals start from) for the shown step.
+import { THEME, FONT, fitText } from './draw-common.js';
+import { costRange, drawGrid, drawBatches, drawKey, fmtCost } from './lens-view.js';
+
+/** @typedef {import('./protocol.js').Lens} Lens */
+/** @typedef {import('./draw-common.js').Scene} Scene */
+/** @typedef {import('./draw-common.js').SceneSide} SceneSide */
+/** @typedef {import('./draw-common.js').Surface} Surface */
+/** @typedef {import('./lens-view.js').PlaneView} PlaneView */
+/**
+ * The valley as the core describes it (valley_geometry).
+ * @typedef {{ map: Float64Array, start: Float64Array, goal: Float64Array, goal_radius: number, radius: number,
+ *   half_width: number, rock_radius: number, reach: number, bends: Float64Array[] }} ValleyGeometry
+ * @typedef {{ geometry: ValleyGeometry }} Valley
+ */
+/** Where a lesson panel was drawn, for clicks: its box, its map → px, and the hop's start. @typedef {{ id: string, x: number, y: number, w: number, h: number, v: PlaneView, from: [number, number] }} PlanePanel */
+
+/**
+ * Both sides of the lesson, each on its own panel centred on the point its shown step hopped from.
+ * @param {Surface & { valley: Valley|null, planePanels: PlanePanel[] }} r @param {Scene} scene
+ */
+export function drawPlaneScene(r, scene) {
+  r.planePanels = [];
+  const valley = r.valley;
+  if (!valley) return;
+  const list = scene.sides;
+  const n = Math.max(1, list.length);
+  const gap = 8, W = (r.w - gap * (n + 1)) / n, H = r.h - 16;
+  list.forEach((side, i) => drawPanel(r, valley, scene, side, gap + i * (W + gap), 8, W, H));
+}
+
+/** @param {Surface & { planePanels: PlanePanel[] }} r @param {Valley} valley @param {Scene} scene @param {SceneSide} side
+ *  @param {number} x0 @param {number} y0 @param {number} W @param {number} H */
+function drawPanel(r, valley, scene, side, x0, y0, W, H) {
+  const ctx = r.ctx, g = valley.geometry;
+  const lens = scene.lenses ? scene.lenses[/** @type {'a'|'b'} */ (side.twinOf ?? side.id)] : null;
+  const now = /** @type {[number, number]} */ ([side.state[0], side.state[1]]);
+  const from = /** @type {[number, number]} */ (lens ? [lens.from[0], lens.from[1]] : now);
+  const top = y0 + 40, bottom = y0 + H - 48;
+  const span = 2 * g.reach + 0.6;
+  const s = Math.min((W - 12) / span, (bottom - top) / span);
+  const cx = x0 + W / 2, cy = (top + bottom) / 2;
+  /** @type {PlaneView} */
+  const v = { s, X: (x) => cx + (x - from[0]) * s, Y: (y) => cy - (y - from[1]) * s };
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(x0, y0, W, H);
+  ctx.clip();
+  ctx.fillStyle = THEME.bg;
+  ctx.fillRect(x0, y0, W, H);
+  drawFloor(ctx, g, v);
+  // The exact cost of every hop the box reaches (landing + the hop's effort), from the core,
+  // bright where it is cheap.
+  /** @type {PlaneView} */
+  const hop = { s, X: (a) => v.X(from[0] + a), Y: (b) => v.Y(from[1] + b) };
+  const range = lens ? costRange(lens.grid.costs, 0.75) : { lo: 0, hi: 1 };
+  if (lens) drawGrid(ctx, lens.grid, hop, range);
+  ctx.strokeStyle = 'rgba(230,237,243,0.55)';
+  ctx.lineWidth = 1;
+  ctx.strokeRect(hop.X(-g.reach), hop.Y(g.reach), 2 * g.reach * s, 2 * g.reach * s);
+  drawValley(ctx, g, v);
+  drawPath(ctx, side, g, v);
+  if (lens) drawBatches(ctx, lens, hop, scene.scrub ?? lens.iterations.length - 1, side.color);
+  // The point now (after the shown step's hop).
+  ctx.beginPath();
+  ctx.arc(v.X(now[0]), v.Y(now[1]), 5.5, 0, 2 * Math.PI);
+  ctx.fillStyle = side.color;
+  ctx.fill();
+  ctx.strokeStyle = THEME.text;
+  ctx.lineWidth = 1.5;
+  ctx.stroke();
+  ctx.restore();
+  // Labels: who, which batch; at the bottom what the colours and shapes mean.
+  ctx.fillStyle = 'rgba(13,17,23,0.85)';
+  ctx.fillRect(x0, y0, W, 38);
+  ctx.font = `700 13px ${FONT}`;
+  ctx.fillStyle = side.color;
+  ctx.fillText(fitText(ctx, `${side.name}  ${side.detail}`, W - 16), x0 + 8, y0 + 16);
+  ctx.font = `11px ${FONT}`;
+  ctx.fillStyle = THEME.text;
+  ctx.fillText(fitText(ctx, side.iterLabel, W - 16), x0 + 8, y0 + 31);
+  ctx.fillStyle = 'rgba(13,17,23,0.85)';
+  ctx.fillRect(x0, y0 + H - 46, W, 46);
+  ctx.fillStyle = THEME.muted;
+  ctx.font = `11px ${FONT}`;
+  const note = lens ? `box: every hop within ±${g.reach} m and its cost, bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+`
+    : side.hudLine;
+  ctx.fillText(fitText(ctx, note, W - 16), x0 + 8, y0 + H - 31);
+  drawKey(ctx, x0 + 8, y0 + H - 17, W - 16, side.color);
+  r.planePanels.push({ id: side.id, x: x0, y: y0, w: W, h: H, v, from });
+}
+
+/** The valley floor outside the hop's box: a faint band as wide as the floor.
+ *  @param {CanvasRenderingContext2D} ctx @param {ValleyGeometry} g @param {PlaneView} v */
+function drawFloor(ctx, g, v) {
+  ctx.strokeStyle = 'rgba(194,189,102,0.22)';
+  ctx.lineWidth = 2 * g.half_width * v.s;
+  for (const b of g.bends) {
+    ctx.beginPath();
+    if (b[2]) ctx.arc(v.X(b[0]), v.Y(b[1]), g.radius * v.s, Math.PI, 2 * Math.PI);
+    else ctx.arc(v.X(b[0]), v.Y(b[1]), g.radius * v.s, Math.PI, 0, true);
+    ctx.stroke();
+  }
+}
+
+/** The valley floor's centre line, its width, the rocks, the start and the flag.
+ *  @param {CanvasRenderingContext2D} ctx @param {ValleyGeometry} g @param {PlaneView} v */
+function drawValley(ctx, g, v) {
+  for (const b of g.bends) {
+    const [x, y, up] = [b[0], b[1], b[2]];
+    // The floor: from angle π to 0 above (up) or below the line.
+    ctx.beginPath();
+    if (up) ctx.arc(v.X(x), v.Y(y), g.radius * v.s, Math.PI, 2 * Math.PI);
+    else ctx.arc(v.X(x), v.Y(y), g.radius * v.s, Math.PI, 0, true);
+    ctx.setLineDash([4, 5]);
+    ctx.strokeStyle = 'rgba(230,237,243,0.7)';
+    ctx.lineWidth = 1;
+    ctx.stroke();
+    ctx.setLineDash([]);
+    // The rock inside the bend.
+    ctx.beginPath();
+    ctx.arc(v.X(x), v.Y(y), g.rock_radius * v.s, 0, 2 * Math.PI);
+    ctx.fillStyle = '#4a3f35';
+    ctx.fill();
+    ctx.strokeStyle = '#8b7b68';
+    ctx.lineWidth = 1.5;
+    ctx.stroke();
+  }
+  // The flag.
+  const [gx, gy] = [v.X(g.goal[0]), v.Y(g.goal[1])];
+  ctx.beginPath();
+  ctx.arc(gx, gy, g.goal_radius * v.s, 0, 2 * Math.PI);
+  ctx.strokeStyle = THEME.good;
+  ctx.lineWidth = 1.5;
+  ctx.stroke();
+  ctx.beginPath();
+  ctx.moveTo(gx, gy); ctx.lineTo(gx, gy - 22); ctx.lineTo(gx + 13, gy - 17); ctx.lineTo(gx, gy - 12);
+  ctx.fillStyle = THEME.good;
+  ctx.fill();
+  ctx.strokeStyle = THEME.text;
+  ctx.stroke();
+}
+
+/** The point's path so far: the start, then its position after every hop (the side's history).
+ *  @param {CanvasRenderingContext2D} ctx @param {SceneSide} side @param {ValleyGeometry} g @param {PlaneView} v */
+function drawPath(ctx, side, g, v) {
+  const xs = side.path ? side.path.x : [], ys = side.path ? side.path.y : [];
+  ctx.strokeStyle = side.color;
+  ctx.lineWidth = 2;
+  ctx.globalAlpha = 0.85;
+  ctx.beginPath();
+  ctx.moveTo(v.X(g.start[0]), v.Y(g.start[1]));
+  for (let i = 0; i < xs.length; i++) ctx.lineTo(v.X(xs[i]), v.Y(ys[i]));
+  ctx.stroke();
+  ctx.globalAlpha = 1;
+  for (let i = 0; i < xs.length; i++) {
+    ctx.beginPath();
+    ctx.arc(v.X(xs[i]), v.Y(ys[i]), 2.5, 0, 2 * Math.PI);
+    ctx.fillStyle = side.color;
+    ctx.fill();
+  }
+}
+
+/** The panel and hop (metres from the point the shown step hopped from) under a click, or null.
+ *  @param {PlanePanel[]} panels @param {number} x @param {number} y @returns {{ id: string, hop: [number, number] }|null} */
+export function hopAt(panels, x, y) {
+  const p = panels.find((q) => x >= q.x && x <= q.x + q.w && y >= q.y + 40 && y <= q.y + q.h - 48);
+  if (!p) return null;
+  const wx = p.from[0] + (x - p.v.X(p.from[0])) / p.v.s;
+  const wy = p.from[1] - (y - p.v.Y(p.from[1])) / p.v.s;
+  return { id: p.id, hop: [wx - p.from[0], wy - p.from[1]] };
+}
