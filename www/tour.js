@@ -11,8 +11,8 @@
 /** @typedef {import('./form.js').Scenario} Scenario */
 /**
  * A stop. `targets`: CSS selectors to outline; `view`: the inspector's state on arrival
- * (`multiples`: the side drawn side by side, or '').
- * @typedef {{ scenario: string, step: number, targets: string[], view: { multiples: string }, title: string, text: string, claims: string[] }} Stop
+ * (`multiples`: the side drawn side by side, or ''; `inspect`: the lens or the covariance view, or '').
+ * @typedef {{ scenario: string, step: number, targets: string[], view: { multiples: string, inspect?: ''|'lens'|'covariance' }, title: string, text: string, claims: string[] }} Stop
  */
 /**
  * What the tour needs of the race:
@@ -22,10 +22,11 @@
  *      stopped: both workers paused, inspected: both have the INSPECTION of their current step }
  *  - open(sc, step): rebuild the race as the scenario at its seed and run it to `step`
  *  - runTo(step): run the current race on to `step`
- *  - view({ multiples }): set the inspector (side by side or not; the slider on the final batch)
+ *  - view({ multiples, inspect }): set the inspector (side by side or not, the lens or the
+ *      covariance view or neither; the slider on the final batch)
  * @typedef {{ scenarios: Scenario[], reveal?: (el: Element) => void,
  *   at: (sc: Scenario) => { same: boolean, steps: number[], stopped: boolean, inspected: boolean },
- *   open: (sc: Scenario, step: number) => void, runTo: (step: number) => void, view: (v?: { multiples?: string }) => void }} TourHooks
+ *   open: (sc: Scenario, step: number) => void, runTo: (step: number) => void, view: (v?: { multiples?: string, inspect?: ''|'lens'|'covariance' }) => void }} TourHooks
  */
 /**
  * The tour's elements.
@@ -36,6 +37,14 @@
 /** The stops. @type {Stop[]} */
 export const STOPS = [
   {
+    scenario: 'lesson-2d', step: 3, targets: ['.canvas-wrap', '#scrub'], view: { multiples: '', inspect: '' },
+    title: 'A whole plan as one dot',
+    text: 'Here a plan is one hop, two numbers, so every sampled plan is a dot on the cost landscape of this step (bright: cheap; the bright band is the valley floor). '
+      + 'A, MPPI 200: one cloud of 200 dots around “stay put”. B, CE 40×5: five batches of 40, refitted in between; drag AIS iteration from ℓ = 0 to ℓ = 4 and watch its ellipse walk onto the band and bend along it. '
+      + 'Over the measured seeds the whole trip costs 419.5 against 577.7. Click the landscape to start both proposals somewhere else.',
+    claims: ['MPPI 200', 'CE 40×5', 'the whole trip costs 419.5 against 577.7', 'Click the landscape to start both proposals somewhere else'],
+  },
+  {
     scenario: 'cars4-750', step: 30, targets: ['.canvas-wrap'], view: { multiples: '' },
     title: 'Two clouds of sampled futures',
     text: 'Each thin line is one sampled future, coloured by weight rank (red low, green high); the bold line is the plan. '
@@ -43,9 +52,17 @@ export const STOPS = [
     claims: ['MPPI’s single cloud of 750 samples over 8 action channels', '150×5'],
   },
   {
-    scenario: 'cars4-750', step: 30, targets: ['.insp[data-side="a"] .essbars', '.insp[data-side="b"] .essbars'], view: { multiples: '' },
-    title: 'Effective sample size per batch',
-    text: 'ESS = 1/Σw² counts how many samples effectively carry the weight: A has one bar for its single batch of 750, B one bar per batch of 150 (the last one forms the plan). Compare each bar with its K.',
+    scenario: 'cars4-750', step: 40, targets: ['.batch-chart'], view: { multiples: '', inspect: '' },
+    title: 'The same, in 400 dimensions',
+    text: 'The race plans 50 steps of 4 cars × 2 channels: 400 numbers, no longer one dot. The chart top right draws this step’s sample costs batch by batch instead (above each side’s best, log scale), '
+      + 'and under each batch the share of its samples that met no penalty (no collision, no drift past 45°, no step off the track). Compare B’s ℓ = 0 with its ℓ = 4, and both with A’s one batch.',
+    claims: [],
+  },
+  {
+    scenario: 'cars4-750', step: 40, targets: ['.canvas-wrap', '#sel-inspect'], view: { multiples: '', inspect: 'lens' },
+    title: 'Through the lens',
+    text: 'Show → lens draws this paused step as in the 2-D lesson, on a plane of the 400-number plans: by default the plane in which B’s proposal moved and changed most. '
+      + 'Each batch is a cloud of dots, each proposal an ellipse, and the heatmap is the cost of the plane’s sequences, rolled out from this state with the planner’s own rollout. A’s batch is drawn on the same plane.',
     claims: [],
   },
   {
@@ -54,12 +71,6 @@ export const STOPS = [
     text: 'All 3 batches of CMA-ES 50×3 in this step in one viewport, elites bold, proposal mean dashed: the scenario’s note says this is where to see CMA’s cloud tighten, so compare the faint lines of ℓ = 0 and ℓ = 2. '
       + 'Over 10 seeds CMA-ES 50×3 drove 2 laps in 95.9 s on average, MPPI 150 in 101.0 s.',
     claims: ['CMA-ES 50×3', 'see CMA’s cloud tighten', '95.9', '101.0', 'MPPI 150'],
-  },
-  {
-    scenario: 'car1-starved', step: 40, targets: ['.insp[data-side="a"] .hist'], view: { multiples: '' },
-    title: 'Where the weights sit',
-    text: 'The histogram counts A’s 150 samples by weight w; the red bar on the left holds those with w below 10⁻⁶, which barely move the plan. The taller it is, the more of this step’s rollouts were wasted.',
-    claims: [],
   },
   {
     scenario: 'car1-starved', step: 40, targets: ['#sample-card'], view: { multiples: '' },

@@ -127,15 +127,17 @@ test('the tour’s words follow the layout on a phone', async (t) => {
   await page.click('#btn-tour');
   const text = await page.textContent('#tour-text');
   assert.doesNotMatch(text, /\b(Left|right):/);
-  await page.click('#tour-next');
-  await page.waitForFunction(() => window.mpopi.tour().arrived && window.mpopi.tour().index === 1, null, { timeout: 60000 });
+  // Stop 3 outlines the cost-per-batch chart: it is in view and the card does not cover it.
+  for (const index of [1, 2]) {
+    await page.click('#tour-next');
+    await page.waitForFunction((i) => window.mpopi.tour().arrived && window.mpopi.tour().index === i, index, { timeout: 60000 });
+  }
   await frames(page, 3);
-  // Stop 2 outlines the ESS bars: they are in view and the card covers neither of them.
-  const rects = await page.evaluate(() => ['.insp[data-side="a"] .essbars', '.insp[data-side="b"] .essbars', '#tour-card'].map((s) => { const r = document.querySelector(s).getBoundingClientRect(); return { x: r.left, y: r.top, w: r.width, h: r.height }; }));
-  const [a, b, card] = rects;
-  const overlaps = (p, q) => p.x < q.x + q.w && p.x + p.w > q.x && p.y < q.y + q.h && p.y + p.h > q.y;
-  for (const r of [a, b]) assert.ok(!overlaps(r, card), 'the card covers no outlined bar');
-  for (const r of [a, b]) assert.ok(r.y >= 0 && r.y + r.h <= 844, 'both sides’ ESS bars are in view');
-  await page.screenshot({ path: path.join(ARTIFACTS, 'tour-stop2-390x844.png') });
+  assert.deepEqual(await page.evaluate(() => window.mpopi.tour().targets), ['.batch-chart']);
+  const [chart, card] = await page.evaluate(() => ['.batch-chart', '#tour-card'].map((s) => { const r = /** @type {Element} */ (document.querySelector(s)).getBoundingClientRect(); return { x: r.left, y: r.top, w: r.width, h: r.height }; }));
+  const overlaps = (/** @type {typeof card} */ p, /** @type {typeof card} */ q) => p.x < q.x + q.w && p.x + p.w > q.x && p.y < q.y + q.h && p.y + p.h > q.y;
+  assert.ok(!overlaps(chart, card), 'the card does not cover the outlined chart');
+  assert.ok(chart.y >= 0 && chart.y + chart.h <= 844, 'the cost-per-batch chart is in view');
+  await page.screenshot({ path: path.join(ARTIFACTS, 'tour-stop3-390x844.png') });
   assert.deepEqual(errors, []);
 });
