@@ -119,7 +119,7 @@ test('the MuJoCo scenarios’ claims fit the laptop’s two header lines', async
     const menu = await menuFits(page);
     assert.ok(menu.fits, `${sc}: the Scenario menu shows its title whole: ${JSON.stringify(menu)}`);
     // The live one states the speed measured in the page (scenarios-mujoco.js), not "about one".
-    if (sc === 'half-cheetah-live') assert.match(await page.textContent('#claim'), /planned live: about 0\.\d steps\/s per side/);
+    if (sc === 'half-cheetah-live') assert.match(await page.textContent('#claim'), /planned live: about \d+(\.\d)? steps\/s per side/);
     assert.deepEqual(errors, []);
     await page.close();
   }

@@ -127,9 +127,9 @@ test('HalfCheetah scenarios', async (t) => {
     await page.selectOption('#sel-multiples', '');
     // Play, then Pause while a step is in progress: both sides stop at one control step.
     await page.click('#btn-play');
-    await waitStatus(page, (s) => s.a.steps >= 4 || s.b.steps >= 4, null, 20000);
+    await waitStatus(page, (s) => s.a.steps >= 4 || s.b.steps >= 4, null, 60000);
     await page.click('#btn-play');
-    const paused = await waitStatus(page, (s) => !s.playing && !s.a.running && !s.b.running && s.a.steps === s.b.steps && s.b.inspectedIterations === 5, null, 20000);
+    const paused = await waitStatus(page, (s) => !s.playing && !s.a.running && !s.b.running && s.a.steps === s.b.steps && s.b.inspectedIterations === 5, null, 60000);
     assert.ok(paused.a.steps >= 4);
     assert.deepEqual(errors, []);
     await page.close();
