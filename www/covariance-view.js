@@ -5,7 +5,7 @@
 // beside the same side's every batch as thumbnails. MPPI's Σ is the constant diagonal; an
 // off-diagonal block that lights up means the proposal moves a channel now together with later
 // steps (a manoeuvre, not independent noise per step).
-import { THEME, FONT, fitText } from './draw-common.js';
+import { THEME, FONT, fitText, fitPhrases } from './draw-common.js';
 
 /** @typedef {import('./protocol.js').CovarianceImage} CovarianceImage */
 /** @typedef {import('./draw-common.js').Scene} Scene */
@@ -112,8 +112,8 @@ export function drawCovarianceScene(r, scene) {
     drawImage(ctx, images[shown], ix, iy, px, true, range);
     ctx.font = `11px ${FONT}`;
     ctx.fillStyle = THEME.text;
-    const what = images.length === 1 ? 'its one batch: Σ never adapts' : `batch ℓ = ${shown} of ${images.length}`;
-    ctx.fillText(fitText(ctx, `corr(Σ′), ${what} · T = ${images[shown].horizon} per channel`, W - 16), x0 + 8, iy + px + 16);
+    const what = images.length === 1 ? 'fixed: Σ never adapts' : `batch ℓ = ${shown} of ${images.length}`;
+    ctx.fillText(fitPhrases(ctx, `corr(Σ′), ${what} · T = ${images[shown].horizon} per channel`, W - 16, false), x0 + 8, iy + px + 16);
     if (thumbs) {
       images.forEach((im, k) => {
         const tx = ix + k * (thumbs + 6), ty = iy + px + 24;
@@ -130,8 +130,8 @@ export function drawCovarianceScene(r, scene) {
     ctx.fillText(`−${range}`, x0 + 8, ky + 19);
     ctx.fillText('0', x0 + 66, ky + 19);
     ctx.fillText(`+${range}`, x0 + 114, ky + 19);
-    ctx.fillText(fitText(ctx, `largest |r| off the diagonal ${max.toFixed(3)}`, W - 152), x0 + 146, ky + 8);
-    ctx.fillText(fitText(ctx, 'A lit block off the diagonal: a channel now moving with later steps', W - 16), x0 + 8, ky + 31);
-    ctx.fillText(fitText(ctx, '(a manoeuvre), not independent noise per step.', W - 16), x0 + 8, ky + 42);
+    ctx.fillText(fitText(ctx, `max |r| off diagonal ${max.toFixed(3)}`, W - 152), x0 + 146, ky + 8);
+    ctx.fillText(fitText(ctx, 'Lit off the diagonal: a control now moving', W - 16), x0 + 8, ky + 31);
+    ctx.fillText(fitText(ctx, 'with later ones (a manoeuvre), not noise per step.', W - 16), x0 + 8, ky + 42);
   });
 }

@@ -98,6 +98,16 @@ export function fitText(ctx, text, maxWidth) {
   return t + '…';
 }
 
+/** `text` made of phrases joined by " · ", fitted to `maxWidth` px by dropping whole phrases
+ *  (the last but one first when `keepLast`, so a label keeps its figure; else the last), and only
+ *  then shortened with an ellipsis. @param {CanvasRenderingContext2D} ctx @param {string} text
+ *  @param {number} maxWidth @param {boolean} keepLast */
+export function fitPhrases(ctx, text, maxWidth, keepLast) {
+  const parts = text.split(' · ');
+  while (parts.length > 1 && ctx.measureText(parts.join(' · ')).width > maxWidth) parts.splice(keepLast ? -2 : -1, 1);
+  return fitText(ctx, parts.join(' · '), maxWidth);
+}
+
 /** Sets the first of `sizes` (px, largest first) at which `text` fits `maxWidth`, else the last,
  *  and returns the text as it fits there (shortened only at the smallest size).
  *  @param {CanvasRenderingContext2D} ctx @param {string} text @param {number} maxWidth @param {string} weight @param {number[]} sizes */

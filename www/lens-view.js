@@ -6,7 +6,7 @@
 // rank, the others faint), each batch's proposal N(U′, Σ′) projected onto the plane as its 1σ and
 // 2σ ellipses, the mean's path from ℓ = 0 to the last batch, and the plan. The 2-D lesson
 // (plane-view.js) draws the same layers on its map; this module holds them.
-import { THEME, RDYLGN, rankBucket, FONT, fitText, drawRamp } from './draw-common.js';
+import { THEME, RDYLGN, rankBucket, FONT, fitText, fitPhrases, drawRamp } from './draw-common.js';
 
 /** @typedef {import('./protocol.js').Lens} Lens */
 /** @typedef {import('./protocol.js').LensBatch} LensBatch */
@@ -183,8 +183,8 @@ function drawStar(ctx, x, y, colour) {
 export function drawKey(ctx, x, y, w, colour) {
   ctx.font = `10px ${FONT}`;
   ctx.fillStyle = THEME.muted;
-  const text = '○ batch means (ℓ = 0 hollow) · 1σ, 2σ dashed · ★ plan · ◌ chosen · grey: other batches';
-  ctx.fillText(fitText(ctx, text, w - 4), x, y);
+  const text = '○ means (ℓ = 0 hollow) · 1σ, 2σ dashed · ★ plan · ◌ chosen · grey: other batches';
+  ctx.fillText(fitPhrases(ctx, text, w - 4, false), x, y);
   ctx.strokeStyle = colour;
   drawRamp(ctx, x, y + 6, Math.min(170, w));
 }
@@ -213,7 +213,7 @@ export function drawLensScene(r, scene) {
       ctx.fillText(fitText(ctx, 'rolling out the plane’s grid of sequences…', W - 16), x0 + 8, y0 + 40);
       return;
     }
-    const top = y0 + 44, bottom = y0 + H - 46;
+    const top = y0 + 52, bottom = y0 + H - 46;
     const g = lens.grid;
     const s = Math.min((W - 16) / (g.a1 - g.a0), (bottom - top) / (g.b1 - g.b0));
     const cx = x0 + W / 2, cy = (top + bottom) / 2, ma = (g.a0 + g.a1) / 2, mb = (g.b0 + g.b1) / 2;
@@ -230,9 +230,10 @@ export function drawLensScene(r, scene) {
     ctx.font = `11px ${FONT}`;
     ctx.fillStyle = THEME.text;
     const names = lens.names || ['e₁: where the proposal’s mean moved', 'e₂: the chosen samples’ widest spread'];
-    ctx.fillText(fitText(ctx, `→ ${names[0]} · ↑ ${names[1]}`, W - 16), x0 + 8, y0 + 33);
+    ctx.fillText(fitText(ctx, `→ ${names[0]}`, W - 16), x0 + 8, y0 + 32);
+    ctx.fillText(fitText(ctx, `↑ ${names[1]}`, W - 16), x0 + 8, y0 + 45);
     ctx.fillStyle = THEME.muted;
-    ctx.fillText(fitText(ctx, `the plane’s ${g.cells} × ${g.cells} sequences rolled out from this state: bright ${fmtCost(range.lo)} (cheap) … dark ${fmtCost(range.hi)}+ (log)`, W - 16), x0 + 8, y0 + H - 30);
+    ctx.fillText(fitPhrases(ctx, `cost: bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ (log) · ${g.cells} × ${g.cells} plans rolled out from here`, W - 16, false), x0 + 8, y0 + H - 30);
     drawKey(ctx, x0 + 8, y0 + H - 16, W - 16, side.color);
   });
 }

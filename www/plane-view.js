@@ -6,7 +6,7 @@
 // step through the lens of its two channels (lens-view.js): each batch's samples as dots by
 // weight rank, each proposal as its 1σ and 2σ ellipses, the mean's path and the plan. A click on
 // a panel places the nominal plan U (the hop both proposals start from) for the shown step.
-import { THEME, FONT, fitText } from './draw-common.js';
+import { THEME, FONT, fitText, fitPhrases } from './draw-common.js';
 import { costRange, drawGrid, drawBatches, drawKey, fmtCost } from './lens-view.js';
 
 /** @typedef {import('./protocol.js').Lens} Lens */
@@ -85,14 +85,14 @@ function drawPanel(r, valley, scene, side, x0, y0, W, H) {
   ctx.fillText(fitText(ctx, `${side.name}  ${side.detail}`, W - 16), x0 + 8, y0 + 16);
   ctx.font = `11px ${FONT}`;
   ctx.fillStyle = THEME.text;
-  ctx.fillText(fitText(ctx, side.iterLabel, W - 16), x0 + 8, y0 + 31);
+  ctx.fillText(fitPhrases(ctx, side.iterLabel, W - 16, true), x0 + 8, y0 + 31);
   ctx.fillStyle = 'rgba(13,17,23,0.85)';
   ctx.fillRect(x0, y0 + H - 46, W, 46);
   ctx.fillStyle = THEME.muted;
   ctx.font = `11px ${FONT}`;
-  const note = lens ? `box: every hop within ±${g.reach} m and its cost, bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+`
+  const note = lens ? `cost: bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ · box: every hop within ±${g.reach} m`
     : side.hudLine;
-  ctx.fillText(fitText(ctx, note, W - 16), x0 + 8, y0 + H - 31);
+  ctx.fillText(fitPhrases(ctx, note, W - 16, false), x0 + 8, y0 + H - 31);
   drawKey(ctx, x0 + 8, y0 + H - 17, W - 16, side.color);
   r.planePanels.push({ id: side.id, x: x0, y: y0, w: W, h: H, v, from });
 }

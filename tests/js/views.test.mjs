@@ -36,3 +36,13 @@ test('the covariance view scales its colours to the off-diagonal correlations it
   assert.equal(correlationColour(0), 'rgb(22,27,34)', 'zero is the panel');
   assert.equal(correlationColour(0.05, 0.05), correlationColour(1, 1), 'the scale’s end is the full colour');
 });
+
+test('a label of phrases drops whole phrases before it cuts a word', async () => {
+  const { fitPhrases } = await import('../../www/draw-common.js');
+  const ctx = /** @type {CanvasRenderingContext2D} */ (/** @type {unknown} */ ({ measureText: (/** @type {string} */ t) => ({ width: t.length * 6 }) }));
+  const label = 'one batch (ℓ = 0) · final batch → plan · ESS 16.8 of 200';
+  assert.equal(fitPhrases(ctx, label, 1000, true), label, 'whole when it fits');
+  assert.equal(fitPhrases(ctx, label, 36 * 6, true), 'one batch (ℓ = 0) · ESS 16.8 of 200', 'the figure kept');
+  assert.equal(fitPhrases(ctx, label, 36 * 6, false), 'one batch (ℓ = 0)', 'a key keeps its first phrases');
+  assert.equal(fitPhrases(ctx, label, 10 * 6, true), 'ESS 16.8 …', 'the last phrase left, and only then cut');
+});
