@@ -5,7 +5,7 @@
 // beside the same side's every batch as thumbnails. MPPI's Σ is the constant diagonal; an
 // off-diagonal block that lights up means the proposal moves a channel now together with later
 // steps (a manoeuvre, not independent noise per step).
-import { THEME, FONT, fitText, fitPhrases } from './draw-common.js';
+import { THEME, FONT, fitText, fitPhrases, eachSidePanel } from './draw-common.js';
 
 /** @typedef {import('./protocol.js').CovarianceImage} CovarianceImage */
 /** @typedef {import('./draw-common.js').Scene} Scene */
@@ -87,16 +87,7 @@ function drawImage(ctx, im, x, y, px, named, range) {
  */
 export function drawCovarianceScene(r, scene) {
   const ctx = r.ctx;
-  const list = scene.sides.filter((s) => !s.twinOf);
-  const n = Math.max(1, list.length);
-  const gap = 8, W = (r.w - gap * (n + 1)) / n, H = r.h - 16;
-  list.forEach((side, i) => {
-    const x0 = gap + i * (W + gap), y0 = 8;
-    ctx.fillStyle = THEME.panel;
-    ctx.fillRect(x0, y0, W, H);
-    ctx.font = `700 13px ${FONT}`;
-    ctx.fillStyle = side.color;
-    ctx.fillText(fitText(ctx, `${side.name}  ${side.detail}`, W - 16), x0 + 8, y0 + 17);
+  eachSidePanel(r, scene, (side, x0, y0, W, H) => {
     const images = scene.covariance ? scene.covariance[/** @type {'a'|'b'} */ (side.id)] : null;
     if (!images || !images.length) {
       ctx.font = `12px ${FONT}`;

@@ -164,3 +164,25 @@ export function drawPanelLabel(ctx, side, x0, y0, w, h, scene) {
   }
   return { x: x0, y: y0, w, h, full: shown === hudText, labels: nameShown === name && iterShown === iter };
 }
+
+/**
+ * One panel per side of `scene` (its compare twin left out), side by side on `r`: each filled,
+ * titled with the side's name and detail, then handed to `draw` with its box.
+ * @param {Surface} r @param {Scene} scene
+ * @param {(side: SceneSide, x0: number, y0: number, W: number, H: number) => void} draw
+ */
+export function eachSidePanel(r, scene, draw) {
+  const ctx = r.ctx;
+  const list = scene.sides.filter((s) => !s.twinOf);
+  const n = Math.max(1, list.length);
+  const gap = 8, W = (r.w - gap * (n + 1)) / n, H = r.h - 16;
+  list.forEach((side, i) => {
+    const x0 = gap + i * (W + gap), y0 = 8;
+    ctx.fillStyle = THEME.panel;
+    ctx.fillRect(x0, y0, W, H);
+    ctx.font = `700 13px ${FONT}`;
+    ctx.fillStyle = side.color;
+    ctx.fillText(fitText(ctx, `${side.name}  ${side.detail}`, W - 16), x0 + 8, y0 + 17);
+    draw(side, x0, y0, W, H);
+  });
+}

@@ -6,7 +6,7 @@
 // rank, the others faint), each batch's proposal N(U′, Σ′) projected onto the plane as its 1σ and
 // 2σ ellipses, the mean's path from ℓ = 0 to the last batch, and the plan. The 2-D lesson
 // (plane-view.js) draws the same layers on its map; this module holds them.
-import { THEME, RDYLGN, rankBucket, FONT, fitText, fitPhrases, drawRamp } from './draw-common.js';
+import { THEME, RDYLGN, rankBucket, FONT, fitText, fitPhrases, drawRamp, eachSidePanel } from './draw-common.js';
 
 /** @typedef {import('./protocol.js').Lens} Lens */
 /** @typedef {import('./protocol.js').LensBatch} LensBatch */
@@ -196,17 +196,8 @@ export function drawKey(ctx, x, y, w, colour) {
  */
 export function drawLensScene(r, scene) {
   const ctx = r.ctx;
-  const list = scene.sides.filter((s) => !s.twinOf);
-  const n = Math.max(1, list.length);
-  const gap = 8, W = (r.w - gap * (n + 1)) / n, H = r.h - 16;
-  list.forEach((side, i) => {
-    const x0 = gap + i * (W + gap), y0 = 8;
-    ctx.fillStyle = THEME.panel;
-    ctx.fillRect(x0, y0, W, H);
+  eachSidePanel(r, scene, (side, x0, y0, W, H) => {
     const lens = scene.lenses ? scene.lenses[/** @type {'a'|'b'} */ (side.id)] : null;
-    ctx.font = `700 13px ${FONT}`;
-    ctx.fillStyle = side.color;
-    ctx.fillText(fitText(ctx, `${side.name}  ${side.detail}`, W - 16), x0 + 8, y0 + 17);
     if (!lens) {
       ctx.font = `12px ${FONT}`;
       ctx.fillStyle = THEME.muted;
