@@ -9,11 +9,13 @@ import { THEME, FONT, fitText } from './draw-common.js';
 import { fit } from './charts.js';
 
 /** @typedef {import('./protocol.js').Batches} Batches */
-/** @typedef {{ id: string, color: string, label: string, batches: Batches|null }} BatchSide */
+/** @typedef {{ id: string, color: string, label: string, batches: Batches|null, replay?: boolean }} BatchSide */
 
 /** The figures drawn, for the page's tests: per side and batch { clean share, median and best
  *  above the side's best }. @type {Record<string, { clean: number, median: number, best: number }[]>} */
 export const drawn = {};
+/** The line drawn in place of the chart when no side has a step ('' when the chart is drawn). */
+export const empty = { note: '' };
 
 /** @param {HTMLCanvasElement} canvas @param {BatchSide[]} list @param {HTMLElement} figures */
 export function drawBatchChart(canvas, list, figures) {
@@ -24,10 +26,12 @@ export function drawBatchChart(canvas, list, figures) {
   const total = groups.reduce((k, g) => k + Math.max(1, g.n), 0);
   if (!groups.some((g) => g.n)) {
     ctx.fillStyle = THEME.muted; ctx.font = `11px ${FONT}`;
-    ctx.fillText('no step yet', left, top + 14);
+    empty.note = list.some((s) => s.replay) ? 'a replay: nothing is planned in this tab' : 'no step yet';
+    ctx.fillText(empty.note, left, top + 14);
     figures.textContent = '';
     return;
   }
+  empty.note = '';
   // The log axis: 1 + (cost − the side's best of the step), up to the largest above-best value.
   let max = 1;
   for (const g of groups) {

@@ -44,6 +44,8 @@ export function drawInspector() {
     const canvas = (sel) => { const e = inBox(sel); if (!(e instanceof HTMLCanvasElement)) throw new Error(`${sel} is no canvas`); return e; };
     const shown = info ? shownIteration(side) : null;
     inBox('h4').textContent = side.title || (info ? `${id.toUpperCase()} · ${info.label} · ${budgetOf(info)}` : id.toUpperCase());
+    // A replay plans nothing in the tab: no weights or ESS to draw, only the line that says so.
+    for (const f of box.querySelectorAll('figure')) if (f instanceof HTMLElement) f.hidden = !!(info && info.replay);
     histogram(canvas('.hist'), shown ? shown.it.weights : null, side.color);
     const its = insp && side.inspection ? side.inspection.iterations : null;
     essBars(canvas('.essbars'), its, shown ? shown.index : 0, side.color, scale);

@@ -6,7 +6,7 @@ import { presentation } from './worlds.js';
 import { lineChart } from './charts.js';
 import { drawBatchChart } from './batch-chart.js';
 import { fmt } from './format.js';
-import { budgetOf, shortLabel, statReader, rolloutsPerSecond } from './texts.js';
+import { budgetOf, shortLabel, tableLabel, statReader, rolloutsPerSecond } from './texts.js';
 import { SIDES, changeSteps, pushSteps } from './form.js';
 import { THEME } from './draw-common.js';
 
@@ -20,7 +20,7 @@ export const chartMarks = /** @type {{ step: number, kind: 'push'|'change', colo
 export function updateSummaryHead() {
   for (const id of SIDES) {
     const info = app.sides[id].info;
-    $(`#sum-${id}`).textContent = info ? `${id.toUpperCase()} · ${shortLabel(info)}` : id.toUpperCase();
+    $(`#sum-${id}`).textContent = info ? `${id.toUpperCase()} · ${tableLabel(info)}` : id.toUpperCase();
   }
   /** @param {'a'|'b'} id */
   const who = (id) => { const info = app.sides[id].info; return info ? `${shortLabel(info)} ${budgetOf(info).replace('K ', '').replace(' × L ', '×')}` : '…'; };
@@ -62,7 +62,7 @@ export function drawBatches() {
   if (!(canvas instanceof HTMLCanvasElement)) return;
   drawBatchChart(canvas, sides().map((s) => ({
     id: s.id, color: s.color, label: s.info ? `${s.id.toUpperCase()} ${shortLabel(s.info)}` : s.id.toUpperCase(),
-    batches: s.frame ? s.frame.batches : null,
+    batches: s.frame ? s.frame.batches : null, replay: !!(s.info && s.info.replay),
   })), $('#batch-figures'));
 }
 

@@ -6,7 +6,7 @@ import { renderer } from './animation.js';
 import { inspecting } from './scene.js';
 import { csvText } from './export.js';
 import { chartMarks } from './summary.js';
-import { drawn as drawnBatches } from './batch-chart.js';
+import { drawn as drawnBatches, empty as emptyBatches } from './batch-chart.js';
 import { hudLineOf, planningText, rolloutsPerSecond, statReader } from './texts.js';
 import { play, pause, step, reset, push, runSteps, panic } from './transport.js';
 
@@ -120,6 +120,8 @@ export const hook = Object.freeze({
   /** The cost-per-batch chart as drawn: per side and batch { clean (share), median, best (above
    *  the side's best) }. */
   batches: () => JSON.parse(JSON.stringify(drawnBatches)),
+  /** The line the cost-per-batch chart shows instead of batches ('' when it draws them). */
+  batchChartNote: () => emptyBatches.note,
   /** The race's schedule as applied (pushes, changes, nominal plans). */
   disturb: () => (app.applied ? String(app.applied.disturb ?? '') : null),
   /** The steps the live charts mark: [{ step, kind: 'push'|'change', color }]. */

@@ -39,6 +39,10 @@ export function budgetOf(info) {
 /** The label of a planner without "MPOPI ". @param {ControllerInfo} info */
 export function shortLabel(info) { return info.label.replace('MPOPI ', ''); }
 
+/** The short label for the narrow table header: a replay's mark left to the table's Shown row.
+ *  @param {ControllerInfo} info */
+export function tableLabel(info) { return info.replay ? shortLabel(info).replace(/ \(replay\)$/, '') : shortLabel(info); }
+
 /** The inspector's line about the AIS batch shown. @param {ControllerInfo|null} info @param {Shown|null} shown */
 export function iterationText(info, shown) {
   if (!shown || !info) return info && info.replay ? 'replay of a native run: nothing is planned in this tab' : 'no step yet';

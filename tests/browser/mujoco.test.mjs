@@ -154,6 +154,11 @@ test('HalfCheetah scenarios', async (t) => {
     assert.deepEqual(rows['ESS (final)'], ['none (replay)', 'none (replay)']);
     assert.deepEqual(rows['ms / step'], ['none (replay)', 'none (replay)']);
     assert.deepEqual(rows.Shown, ['native, seed 1', 'native, seed 1']);
+    // The table's header names the planners whole (the Shown row says it is a replay); the
+    // inspector draws no empty weight or ESS axes; the cost-per-batch chart says why it is empty.
+    assert.deepEqual([await page.textContent('#sum-a'), await page.textContent('#sum-b')], ['A · MPPI', 'B · CE']);
+    assert.deepEqual(await page.$$eval('.insp figure', (fs) => fs.map((f) => /** @type {HTMLElement} */ (f).hidden)), [true, true, true, true]);
+    assert.equal(await page.evaluate(() => window.mpopi.batchChartNote()), 'a replay: nothing is planned in this tab');
     // The whole replay, to its last step, then paused: the robot never leaves its lane.
     await waitStatus(page, (s) => s.a.done && s.b.done, null, 40000);
     await frames(page, 5);
