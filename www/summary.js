@@ -69,12 +69,15 @@ export function drawBatches() {
 /** The live charts of the applied world (rebuilt when the world changes). */
 export function drawCharts() {
   const env = app.applied.env;
-  const defs = presentation(env).charts;
+  // A replay plans nothing in the tab, so it has no ESS to chart.
+  const replay = sides().every((s) => s.info && s.info.replay);
+  const defs = presentation(env).charts.filter((d) => !(replay && d.stat === 'ess'));
   const root = $('#charts');
-  if (root.dataset.env !== env) {
+  const shape = replay ? `${env} replay` : env;
+  if (root.dataset.env !== shape) {
     root.innerHTML = defs.map((d) => `<div class="chart" data-chart="${d.stat}"><h5><span>${d.title}</span><span class="vals"></span></h5><canvas></canvas></div>`).join('')
       + '<p class="help chart-key" hidden></p>';
-    root.dataset.env = env;
+    root.dataset.env = shape;
   }
   const xMax = Math.max(10, ...sides().map((s) => s.history.steps.length));
   // The run's schedule on every chart: each side's planner changes, and the pushes both sides get.

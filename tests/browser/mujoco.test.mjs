@@ -159,6 +159,8 @@ test('HalfCheetah scenarios', async (t) => {
     assert.deepEqual([await page.textContent('#sum-a'), await page.textContent('#sum-b')], ['A · MPPI', 'B · CE']);
     assert.deepEqual(await page.$$eval('.insp figure', (fs) => fs.map((f) => /** @type {HTMLElement} */ (f).hidden)), [true, true, true, true]);
     assert.equal(await page.evaluate(() => window.mpopi.batchChartNote()), 'a replay: nothing is planned in this tab');
+    const charts = await page.$$eval('#charts .chart', (cs) => cs.map((c) => /** @type {HTMLElement} */ (c).dataset.chart));
+    assert.ok(charts.length > 0 && !charts.includes('ess'), `no ESS chart in a replay: ${charts}`);
     // The whole replay, to its last step, then paused: the robot never leaves its lane.
     await waitStatus(page, (s) => s.a.done && s.b.done, null, 40000);
     await frames(page, 5);
