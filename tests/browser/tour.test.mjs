@@ -24,6 +24,9 @@ test('the guided tour', async (t) => {
       }
       // Every number with a decimal point in the text is one of its claims.
       for (const num of stop.text.match(/\d+\.\d+/g) || []) assert.ok(stop.claims.some((c) => c.includes(num)), `${stop.title}: ${num} is claimed`);
+      // Where a panel sits depends on the window (the cost-per-batch chart moves to the sidebar at
+      // 1200 px and wider): a stop points at its outlined target, never at a corner of the page.
+      assert.doesNotMatch(stop.text, /\b(top|bottom) (right|left)\b/i, `${stop.title}: no fixed place on the page`);
     }
   });
 
