@@ -45,7 +45,9 @@ export function drawInspector() {
     const shown = info ? shownIteration(side) : null;
     inBox('h4').textContent = side.title || (info ? `${id.toUpperCase()} · ${info.label} · ${budgetOf(info)}` : id.toUpperCase());
     // A replay plans nothing in the tab: no weights or ESS to draw, only the line that says so.
-    for (const f of box.querySelectorAll('figure')) if (f instanceof HTMLElement) f.hidden = !!(info && info.replay);
+    // The lens and the covariance view draw every batch themselves, and take the figures' room.
+    const bare = !!(info && info.replay) || (insp && app.inspect !== '');
+    for (const f of box.querySelectorAll('figure')) if (f instanceof HTMLElement) f.hidden = bare;
     histogram(canvas('.hist'), shown ? shown.it.weights : null, side.color);
     const its = insp && side.inspection ? side.inspection.iterations : null;
     essBars(canvas('.essbars'), its, shown ? shown.index : 0, side.color, scale);
