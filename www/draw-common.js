@@ -165,6 +165,16 @@ export function drawPanelLabel(ctx, side, x0, y0, w, h, scene) {
   return { x: x0, y: y0, w, h, full: shown === hudText, labels: nameShown === name && iterShown === iter };
 }
 
+/** The boxes of `n` panels on `r`: side by side, or one above the other when the canvas is
+ *  portrait (a phone), so each panel keeps a square's room. @param {Surface} r @param {number} n
+ *  @returns {{ x0: number, y0: number, W: number, H: number }[]} */
+export function panelBoxes(r, n) {
+  const k = Math.max(1, n), gap = 8, stacked = k > 1 && r.h > 1.2 * r.w;
+  const W = stacked ? r.w - 2 * gap : (r.w - gap * (k + 1)) / k;
+  const H = stacked ? (r.h - gap * (k + 1)) / k : r.h - 2 * gap;
+  return Array.from({ length: k }, (_, i) => (stacked ? { x0: gap, y0: gap + i * (H + gap), W, H } : { x0: gap + i * (W + gap), y0: gap, W, H }));
+}
+
 /**
  * One panel per side of `scene` (its compare twin left out), side by side on `r`: each filled,
  * titled with the side's name and detail, then handed to `draw` with its box.
@@ -174,10 +184,9 @@ export function drawPanelLabel(ctx, side, x0, y0, w, h, scene) {
 export function eachSidePanel(r, scene, draw) {
   const ctx = r.ctx;
   const list = scene.sides.filter((s) => !s.twinOf);
-  const n = Math.max(1, list.length);
-  const gap = 8, W = (r.w - gap * (n + 1)) / n, H = r.h - 16;
+  const boxes = panelBoxes(r, list.length);
   list.forEach((side, i) => {
-    const x0 = gap + i * (W + gap), y0 = 8;
+    const { x0, y0, W, H } = boxes[i];
     ctx.fillStyle = THEME.panel;
     ctx.fillRect(x0, y0, W, H);
     ctx.font = `700 13px ${FONT}`;

@@ -206,7 +206,9 @@ export function drawLensScene(r, scene) {
     }
     const top = y0 + 52, bottom = y0 + H - 46;
     const g = lens.grid;
-    const s = Math.min((W - 16) / (g.a1 - g.a0), (bottom - top) / (g.b1 - g.b0));
+    // The cells are centred on the grid's points, so the heatmap reaches half a cell past them.
+    const ea = (g.a1 - g.a0) / (g.cells - 1) / 2, eb = (g.b1 - g.b0) / (g.cells - 1) / 2;
+    const s = Math.min((W - 16) / (g.a1 - g.a0 + 2 * ea), (bottom - top) / (g.b1 - g.b0 + 2 * eb));
     const cx = x0 + W / 2, cy = (top + bottom) / 2, ma = (g.a0 + g.a1) / 2, mb = (g.b0 + g.b1) / 2;
     /** @type {PlaneView} */
     const v = { s, X: (a) => cx + (a - ma) * s, Y: (b) => cy - (b - mb) * s };
@@ -214,7 +216,7 @@ export function drawLensScene(r, scene) {
     drawGrid(ctx, g, v, range);
     ctx.save();
     ctx.beginPath();
-    ctx.rect(v.X(g.a0), v.Y(g.b1), (g.a1 - g.a0) * s, (g.b1 - g.b0) * s);
+    ctx.rect(v.X(g.a0 - ea), v.Y(g.b1 + eb), (g.a1 - g.a0 + 2 * ea) * s, (g.b1 - g.b0 + 2 * eb) * s);
     ctx.clip();
     drawBatches(ctx, lens, v, scene.scrub ?? lens.iterations.length - 1, side.color);
     ctx.restore();

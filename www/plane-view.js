@@ -6,7 +6,7 @@
 // step through the lens of its two channels (lens-view.js): each batch's samples as dots by
 // weight rank, each proposal as its 1σ and 2σ ellipses, the mean's path and the plan. A click on
 // a panel places the nominal plan U (the hop both proposals start from) for the shown step.
-import { THEME, FONT, fitText, fitPhrases } from './draw-common.js';
+import { THEME, FONT, fitText, fitPhrases, panelBoxes } from './draw-common.js';
 import { costRange, drawGrid, drawBatches, drawKey, fmtCost } from './lens-view.js';
 
 /** @typedef {import('./protocol.js').Lens} Lens */
@@ -30,10 +30,8 @@ export function drawPlaneScene(r, scene) {
   r.planePanels = [];
   const valley = r.valley;
   if (!valley) return;
-  const list = scene.sides;
-  const n = Math.max(1, list.length);
-  const gap = 8, W = (r.w - gap * (n + 1)) / n, H = r.h - 16;
-  list.forEach((side, i) => drawPanel(r, valley, scene, side, gap + i * (W + gap), 8, W, H));
+  const boxes = panelBoxes(r, scene.sides.length);
+  scene.sides.forEach((side, i) => drawPanel(r, valley, scene, side, boxes[i].x0, boxes[i].y0, boxes[i].W, boxes[i].H));
 }
 
 /** @param {Surface & { planePanels: PlanePanel[] }} r @param {Valley} valley @param {Scene} scene @param {SceneSide} side

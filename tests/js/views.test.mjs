@@ -46,3 +46,14 @@ test('a label of phrases drops whole phrases before it cuts a word', async () =>
   assert.equal(fitPhrases(ctx, label, 36 * 6, false), 'one batch (ℓ = 0)', 'a key keeps its first phrases');
   assert.equal(fitPhrases(ctx, label, 10 * 6, true), 'ESS 16.8 …', 'the last phrase left, and only then cut');
 });
+
+test('two panels sit side by side on a landscape canvas and one above the other on a phone', async () => {
+  const { panelBoxes } = await import('../../www/draw-common.js');
+  const wide = panelBoxes(/** @type {any} */ ({ w: 600, h: 300 }), 2);
+  assert.deepEqual(wide.map((b) => [b.x0, b.y0]), [[8, 8], [304, 8]]);
+  assert.ok(wide.every((b) => b.W === 288 && b.H === 284));
+  const tall = panelBoxes(/** @type {any} */ ({ w: 374, h: 520 }), 2);
+  assert.deepEqual(tall.map((b) => [b.x0, b.y0]), [[8, 8], [8, 264]]);
+  assert.ok(tall.every((b) => b.W === 358 && b.H === 248));
+  assert.equal(panelBoxes(/** @type {any} */ ({ w: 374, h: 520 }), 1)[0].W, 358, 'one panel takes the canvas');
+});
