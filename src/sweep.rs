@@ -514,15 +514,15 @@ pub fn pending(seed: u64, cells: &[Cell], shard: Shard, dir: &Path) -> Result<Pe
     Ok(Pending { todo, skipped, unreadable, stale })
 }
 
-/// A shard's output file, open for appending whole lines.
+/// A shard's output file, appended to one whole line at a time.
 pub struct LineWriter {
-    file: Mutex<File>,
+    lock: Mutex<()>,
     path: PathBuf,
 }
 
 impl LineWriter {
-    /// Opens `path` for appending, first cutting off a partial last line left by a killed run,
-    /// so every line in the file stays whole.
+    /// Checks that `path` can be appended to, first cutting off a partial last line left by a
+    /// killed run, so every line in the file stays whole.
     pub fn open(path: &Path) -> Result<LineWriter, String> {
         let err = |e: std::io::Error| format!("cannot write {}: {e}", path.display());
         if let Ok(bytes) = fs::read(path) {
@@ -531,14 +531,21 @@ impl LineWriter {
                 OpenOptions::new().write(true).open(path).and_then(|f| f.set_len(whole as u64)).map_err(err)?;
             }
         }
-        let file = OpenOptions::new().create(true).append(true).open(path).map_err(err)?;
-        Ok(LineWriter { file: Mutex::new(file), path: path.to_path_buf() })
+        OpenOptions::new().create(true).append(true).open(path).map_err(err)?;
+        Ok(LineWriter { lock: Mutex::new(()), path: path.to_path_buf() })
     }
 
-    /// Appends one line and flushes it, so a killed run loses at most the trials in flight.
+    /// Appends one line and flushes it, so a killed run loses at most the trials in flight. The
+    /// file is opened anew for each line: one replaced while the sweep runs (by a git stash or
+    /// checkout) gets the line, where a file held open would write on into the unlinked copy.
     pub fn write(&self, line: &Value) -> Result<(), String> {
-        let mut f = self.file.lock().expect("no writer panics holding the file");
-        writeln!(f, "{line}").and_then(|_| f.flush()).map_err(|e| format!("cannot write {}: {e}", self.path.display()))
+        let _one_at_a_time = self.lock.lock().expect("no writer panics holding the lock");
+        OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&self.path)
+            .and_then(|mut f| writeln!(f, "{line}").and_then(|_| f.flush()))
+            .map_err(|e| format!("cannot write {}: {e}", self.path.display()))
     }
 }
 

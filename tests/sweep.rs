@@ -366,3 +366,18 @@ fn a_line_of_an_older_world_is_stale_not_done() {
         "{out}{err}"
     );
 }
+
+/// A trials file replaced while a sweep runs (as `git stash` or `git checkout` replace it) still
+/// gets the next line: the writer does not keep appending to the unlinked copy.
+#[test]
+fn a_replaced_trials_file_still_gets_the_next_line() {
+    let dir = temp_dir("replaced");
+    let path = dir.join("trials.jsonl");
+    let writer = sweep::LineWriter::open(&path).unwrap();
+    writer.write(&serde_json::json!({ "trial": 0 })).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    std::fs::write(&path, "{\"trial\":-1}\n").unwrap();
+    writer.write(&serde_json::json!({ "trial": 1 })).unwrap();
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "{\"trial\":-1}\n{\"trial\":1}\n");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
