@@ -90,7 +90,7 @@ export const app = {
   inspect: /** @type {''|'lens'|'covariance'} */ (''),
   /** @type {[number, number][]|null} the lens's two named coordinates, [t, channel] each (null: where B's proposal moved) */
   lensAxes: /** @type {[number, number][]|null} */ (null),
-  /** @type {import('./plane-view.js').Valley|null} the 2-D lesson's valley (geometry and landscape, from the core at start) */
+  /** @type {import('./plane-view.js').Valley|null} the 2-D lesson's valley (its geometry, from the core at start) */
   valley: /** @type {import('./plane-view.js').Valley|null} */ (null),
   fps: 0,
   /** @type {number|null} */

@@ -22,7 +22,11 @@ export function drawBatchChart(canvas, list, figures) {
   const { ctx, w, h } = fit(canvas);
   ctx.clearRect(0, 0, w, h);
   const left = 36, right = 6, top = 6, bottom = 28;
-  const groups = list.map((s) => ({ ...s, n: s.batches ? s.batches.best.length : 0 }));
+  // Each side's best sample of the step: the zero of its costs on the axis.
+  const groups = list.map((s) => ({
+    ...s, n: s.batches ? s.batches.best.length : 0,
+    best: s.batches ? Math.min(...Array.from(s.batches.best).filter(Number.isFinite)) : 0,
+  }));
   const total = groups.reduce((k, g) => k + Math.max(1, g.n), 0);
   if (!groups.some((g) => g.n)) {
     ctx.fillStyle = THEME.muted; ctx.font = `11px ${FONT}`;
@@ -36,8 +40,7 @@ export function drawBatchChart(canvas, list, figures) {
   let max = 1;
   for (const g of groups) {
     if (!g.batches) continue;
-    const best = Math.min(...Array.from(g.batches.best).filter(Number.isFinite));
-    for (const c of g.batches.costs) if (Number.isFinite(c)) max = Math.max(max, c - best);
+    for (const c of g.batches.costs) if (Number.isFinite(c)) max = Math.max(max, c - g.best);
   }
   const top10 = Math.ceil(Math.log10(1 + max));
   const Y = (/** @type {number} */ d) => h - bottom - (Math.log10(1 + Math.max(0, d)) / Math.max(1, top10)) * (h - top - bottom);
@@ -54,7 +57,7 @@ export function drawBatchChart(canvas, list, figures) {
     drawn[g.id] = [];
     const b = g.batches;
     if (!b || !g.n) { x += slot; continue; }
-    const best = Math.min(...Array.from(b.best).filter(Number.isFinite));
+    const best = g.best;
     let at = 0;
     const shares = [];
     for (let l = 0; l < g.n; l++) {

@@ -11,14 +11,19 @@ import { THEME, FONT, fitText, fitPhrases, eachSidePanel } from './draw-common.j
 /** @typedef {import('./draw-common.js').Scene} Scene */
 /** @typedef {import('./draw-common.js').Surface} Surface */
 
-/** A correlation's colour on the scale ±`range`: blue for −range, the panel for 0, red for
- *  +range (beyond it: the end colour). @param {number} r @param {number} [range] */
-export function correlationColour(r, range = 1) {
+/** A correlation's colour on the scale ±`range` as [r, g, b]: blue for −range, the panel for 0,
+ *  red for +range (beyond it: the end colour). @param {number} r @param {number} [range] */
+function correlationRgb(r, range = 1) {
   const t = Math.max(-1, Math.min(1, r / range));
   const base = [22, 27, 34];
   const end = t >= 0 ? [229, 83, 75] : [78, 148, 230];
   const k = Math.abs(t);
-  return `rgb(${base.map((b, i) => Math.round(b + (end[i] - b) * k)).join(',')})`;
+  return base.map((b, i) => Math.round(b + (end[i] - b) * k));
+}
+
+/** The same colour as CSS. @param {number} r @param {number} [range] */
+export function correlationColour(r, range = 1) {
+  return `rgb(${correlationRgb(r, range).join(',')})`;
 }
 
 /** The colour scale of a set of images: the smallest of ±0.05, 0.1, 0.2, 0.5, 1 that holds the
@@ -47,9 +52,8 @@ function imageCanvas(im, range) {
   const g = /** @type {CanvasRenderingContext2D} */ (c.getContext('2d'));
   const data = g.createImageData(im.size, im.size);
   for (let k = 0; k < im.size * im.size; k++) {
-    const m = /rgb\((\d+),(\d+),(\d+)\)/.exec(correlationColour(im.image[k], range));
-    if (!m) continue;
-    data.data[4 * k] = Number(m[1]); data.data[4 * k + 1] = Number(m[2]); data.data[4 * k + 2] = Number(m[3]); data.data[4 * k + 3] = 255;
+    data.data.set(correlationRgb(im.image[k], range), 4 * k);
+    data.data[4 * k + 3] = 255;
   }
   g.putImageData(data, 0, 0);
   cache.set(im.image, { canvas: c, range });

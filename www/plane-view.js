@@ -101,22 +101,26 @@ function drawFloor(ctx, g, v) {
   ctx.strokeStyle = 'rgba(194,189,102,0.22)';
   ctx.lineWidth = 2 * g.half_width * v.s;
   for (const b of g.bends) {
-    ctx.beginPath();
-    if (b[2]) ctx.arc(v.X(b[0]), v.Y(b[1]), g.radius * v.s, Math.PI, 2 * Math.PI);
-    else ctx.arc(v.X(b[0]), v.Y(b[1]), g.radius * v.s, Math.PI, 0, true);
+    bendArc(ctx, g, v, b);
     ctx.stroke();
   }
+}
+
+/** A new path: the centre line of bend `b` of the floor, from angle π to 0 above (b[2] = 1) or
+ *  below its centre. @param {CanvasRenderingContext2D} ctx @param {ValleyGeometry} g @param {PlaneView} v
+ *  @param {Float64Array} b */
+function bendArc(ctx, g, v, b) {
+  ctx.beginPath();
+  if (b[2]) ctx.arc(v.X(b[0]), v.Y(b[1]), g.radius * v.s, Math.PI, 2 * Math.PI);
+  else ctx.arc(v.X(b[0]), v.Y(b[1]), g.radius * v.s, Math.PI, 0, true);
 }
 
 /** The valley floor's centre line, its width, the rocks, the start and the flag.
  *  @param {CanvasRenderingContext2D} ctx @param {ValleyGeometry} g @param {PlaneView} v */
 function drawValley(ctx, g, v) {
   for (const b of g.bends) {
-    const [x, y, up] = [b[0], b[1], b[2]];
-    // The floor: from angle π to 0 above (up) or below the line.
-    ctx.beginPath();
-    if (up) ctx.arc(v.X(x), v.Y(y), g.radius * v.s, Math.PI, 2 * Math.PI);
-    else ctx.arc(v.X(x), v.Y(y), g.radius * v.s, Math.PI, 0, true);
+    const [x, y] = [b[0], b[1]];
+    bendArc(ctx, g, v, b);
     ctx.setLineDash([4, 5]);
     ctx.strokeStyle = 'rgba(230,237,243,0.7)';
     ctx.lineWidth = 1;
@@ -171,7 +175,5 @@ function drawPath(ctx, side, g, v) {
 export function hopAt(panels, x, y) {
   const p = panels.find((q) => x >= q.x && x <= q.x + q.w && y >= q.y + 40 && y <= q.y + q.h - 48);
   if (!p) return null;
-  const wx = p.from[0] + (x - p.v.X(p.from[0])) / p.v.s;
-  const wy = p.from[1] - (y - p.v.Y(p.from[1])) / p.v.s;
-  return { id: p.id, hop: [wx - p.from[0], wy - p.from[1]] };
+  return { id: p.id, hop: [(x - p.v.X(p.from[0])) / p.v.s, -(y - p.v.Y(p.from[1])) / p.v.s] };
 }

@@ -68,7 +68,7 @@ export class SceneRenderer {
     }).observe(canvas);
   }
 
-  /** The 2-D lesson's valley: its geometry and landscape (valley_geometry, valley_landscape). @param {import('./plane-view.js').Valley} valley */
+  /** The 2-D lesson's valley: its geometry (valley_geometry). @param {import('./plane-view.js').Valley} valley */
   setValley(valley) { this.valley = valley; }
 
   /** Track geometry from track_geometry(): [n, centre…, left…, right…, half-width]. @param {Float32Array} geom */
