@@ -77,8 +77,9 @@ export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaV
  * @property {Record<SideId, import('./protocol.js').CovarianceImage[]|null>} covariance   each side's correlation images (covariance view)
  */
 
-/** Where a side's HUD lines were drawn (CSS px); `full`: not shortened; `labels`: the panel's
- *  label lines (name, batch line) not shortened either. @typedef {{ x: number, y: number, w: number, h: number, full: boolean, labels?: boolean }} HudRect */
+/** Where a side's HUD lines were drawn (CSS px); `full`: not shortened; `room`: the widest live
+ *  line would not be either; `labels`: the panel's label lines (name, batch line) not shortened.
+ *  @typedef {{ x: number, y: number, w: number, h: number, full: boolean, room?: boolean, labels?: boolean }} HudRect */
 
 /**
  * A canvas the scene is drawn on (render.js's SceneRenderer).

@@ -12,6 +12,10 @@ import { drawLensScene } from './lens-view.js';
 import { drawCovarianceScene } from './covariance-view.js';
 import { drawPlaneScene } from './plane-view.js';
 
+/** The live HUD line at its widest for steps under 10 s, under 100k rollouts/s and an ESS under
+ *  10k (fmt's widest forms there): the HUD is sized for it, so its text holds still and uncut. */
+const HUD_TEMPLATE = '0000 ms/step · 00.0k rollouts/s · ESS 00.0';
+
 /** @typedef {import('./draw-common.js').Scene} Scene */
 /** @typedef {import('./draw-common.js').SceneSide} SceneSide */
 /** @typedef {import('./draw-common.js').Multiples} Multiples */
@@ -45,7 +49,8 @@ export class SceneRenderer {
     /** @type {{ width: number, height: number } | null} CSS size, kept by a ResizeObserver */
     this.css = null;
     /** @type {Record<string, HudRect>} Where each side's HUD was last drawn (CSS px in the canvas);
-     *  `full`: its lines were drawn without shortening. Read by the page's layout test. */
+     *  `full`: its lines were drawn without shortening; `room`: the widest live line would be too.
+     *  Read by the page's layout test. */
     this.hud = {};
     /** @type {Record<string, DrawnView>} World → CSS px of each side as last drawn, for picking a sample. */
     this.views = {};
@@ -865,36 +870,38 @@ export class SceneRenderer {
   /** @param {HudLine[]} lines @param {number} k */
   hudHeight(lines, k) { return lines.length * 16 * k + 30; }
 
-  /** Width the HUD needs to show every side's lines unshortened: the name lines and a template of
-   *  the live line (so it does not change with the numbers), between 240 and 420 px.
-   *  @param {HudLine[]} lines */
-  hudNeed(lines) {
+  /** Width of the HUD's widest side line at full font size; a live line counts as its template
+   *  (HUD_TEMPLATE), and also as its text when `live`. @param {HudLine[]} lines @param {boolean} live */
+  hudWidest(lines, live) {
     const ctx = this.ctx;
     let widest = 0;
     for (const l of lines) {
       if (!l.side) continue;
       ctx.font = this.hudFont(l);
-      const text = l.mono ? '000.0 ms/step · 00.0k rollouts/s · ESS 000.0' : l.text;
-      widest = Math.max(widest, ctx.measureText(text).width);
+      widest = Math.max(widest, ctx.measureText(l.mono ? HUD_TEMPLATE : l.text).width);
+      if (live && l.mono) widest = Math.max(widest, ctx.measureText(l.text || '').width);
     }
-    return Math.max(240, Math.min(420, Math.ceil(widest) + 22));
+    return widest;
+  }
+
+  /** Width the HUD needs to show every side's lines unshortened (the live lines as their template,
+   *  so it does not change with the numbers), between 240 and 420 px. @param {HudLine[]} lines */
+  hudNeed(lines) {
+    return Math.max(240, Math.min(420, Math.ceil(this.hudWidest(lines, false)) + 22));
   }
 
   /** The HUD box at (x, y), at most w wide; centred in the w × h box unless `compact`. Fonts shrink
-   *  (to 80 %) before text is shortened. Records each side's rectangle in `this.hud`.
+   *  (to 70 %) before text is shortened, sized for the live lines' template so that the text
+   *  neither jitters nor gets cut as the numbers change. Records each side's rectangle in `this.hud`.
    *  @param {Scene} scene @param {number} x @param {number} y @param {number} w @param {number} h */
   drawHud(scene, x, y, w, h, compact = false) {
     const ctx = this.ctx;
     const lines = this.hudLines(scene);
     const padX = 10;
     const bw = Math.min(w, 420);
-    let widest = 0;
-    for (const l of lines) {
-      if (!l.side) continue;
-      ctx.font = this.hudFont(l);
-      widest = Math.max(widest, ctx.measureText(l.text || '').width);
-    }
-    const k = Math.max(0.8, Math.min(1, (bw - 2 * padX) / Math.max(1, widest)));
+    const widest = this.hudWidest(lines, true);
+    const k = Math.max(0.7, Math.min(1, (bw - 2 * padX) / Math.max(1, widest)));
+    const room = this.hudWidest(lines, false) * k <= bw - 2 * padX + 0.5;
     const lh = 16 * k;
     const boxH = this.hudHeight(lines, k);
     const by = compact ? y : y + Math.max(0, (h - boxH) / 2);
@@ -913,7 +920,7 @@ export class SceneRenderer {
       if (text !== (l.text || '')) text = text.slice(0, -1) + '…';
       ctx.fillText(text, bx + padX, by + 16 * k + i * lh);
       if (l.side) {
-        const r = this.hud[l.side] ||= { x: bx, y: by + 4 * k + i * lh, w: bw, h: 0, full: true };
+        const r = this.hud[l.side] ||= { x: bx, y: by + 4 * k + i * lh, w: bw, h: 0, full: true, room };
         r.h = by + 4 * k + (i + 1) * lh - r.y;
         if (text !== (l.text || '')) r.full = false;
       }

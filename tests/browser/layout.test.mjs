@@ -17,7 +17,7 @@ function boxes(page) {
     const box = (el) => { const r = el.getBoundingClientRect(); return { x: r.x, y: r.y, w: r.width, h: r.height }; };
     const canvas = box(document.querySelector('#scene'));
     const hud = {};
-    for (const [id, r] of Object.entries(window.mpopi.hud())) hud[id] = { x: canvas.x + r.x, y: canvas.y + r.y, w: r.w, h: r.h, full: r.full };
+    for (const [id, r] of Object.entries(window.mpopi.hud())) hud[id] = { x: canvas.x + r.x, y: canvas.y + r.y, w: r.w, h: r.h, full: r.full, room: r.room };
     const top = document.querySelector('.top');
     const overflow = [...top.querySelectorAll('*')].filter((e) => e.getClientRects().length)
       .map((e) => ({ el: e.id || e.className || e.tagName, right: e.getBoundingClientRect().right }))
@@ -58,6 +58,8 @@ test('layouts: the race fits the first screen', async (t) => {
         assertInside(b, r, `HUD of ${id}`);
         assert.ok(r.x >= b.canvas.x - 0.5 && r.y >= b.canvas.y - 0.5 && r.x + r.w <= b.canvas.x + b.canvas.w + 0.5 && r.y + r.h <= b.canvas.y + b.canvas.h + 0.5, `HUD of ${id} lies on the canvas`);
         assert.equal(r.full, true, `HUD of ${id} shows its lines unshortened`);
+        // Whatever the numbers (a slow machine's 1000 ms/step, an ESS of 12.5), not only this run's.
+        assert.equal(r.room, true, `HUD of ${id} has room for its widest live line`);
       }
       assertInside(b, b.title, 'the title');
       if (width < 760) {
