@@ -870,24 +870,25 @@ export class SceneRenderer {
   /** @param {HudLine[]} lines @param {number} k */
   hudHeight(lines, k) { return lines.length * 16 * k + 30; }
 
-  /** Width of the HUD's widest side line at full font size; a live line counts as its template
-   *  (HUD_TEMPLATE), and also as its text when `live`. @param {HudLine[]} lines @param {boolean} live */
-  hudWidest(lines, live) {
+  /** The HUD's widest side line at full font size, in px: `template` counts each live line as
+   *  HUD_TEMPLATE, `drawn` also as its text now. One pass of measurements. @param {HudLine[]} lines */
+  hudWidest(lines) {
     const ctx = this.ctx;
-    let widest = 0;
+    let template = 0, drawn = 0;
     for (const l of lines) {
       if (!l.side) continue;
       ctx.font = this.hudFont(l);
-      widest = Math.max(widest, ctx.measureText(l.mono ? HUD_TEMPLATE : l.text).width);
-      if (live && l.mono) widest = Math.max(widest, ctx.measureText(l.text || '').width);
+      const w = ctx.measureText(l.mono ? HUD_TEMPLATE : l.text).width;
+      template = Math.max(template, w);
+      drawn = Math.max(drawn, w, l.mono ? ctx.measureText(l.text || '').width : 0);
     }
-    return widest;
+    return { template, drawn };
   }
 
   /** Width the HUD needs to show every side's lines unshortened (the live lines as their template,
    *  so it does not change with the numbers), between 240 and 420 px. @param {HudLine[]} lines */
   hudNeed(lines) {
-    return Math.max(240, Math.min(420, Math.ceil(this.hudWidest(lines, false)) + 22));
+    return Math.max(240, Math.min(420, Math.ceil(this.hudWidest(lines).template) + 22));
   }
 
   /** The HUD box at (x, y), at most w wide; centred in the w × h box unless `compact`. Fonts shrink
@@ -899,9 +900,9 @@ export class SceneRenderer {
     const lines = this.hudLines(scene);
     const padX = 10;
     const bw = Math.min(w, 420);
-    const widest = this.hudWidest(lines, true);
-    const k = Math.max(0.7, Math.min(1, (bw - 2 * padX) / Math.max(1, widest)));
-    const room = this.hudWidest(lines, false) * k <= bw - 2 * padX + 0.5;
+    const { template, drawn } = this.hudWidest(lines);
+    const k = Math.max(0.7, Math.min(1, (bw - 2 * padX) / Math.max(1, drawn)));
+    const room = template * k <= bw - 2 * padX + 0.5;
     const lh = 16 * k;
     const boxH = this.hudHeight(lines, k);
     const by = compact ? y : y + Math.max(0, (h - boxH) / 2);
