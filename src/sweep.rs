@@ -592,7 +592,7 @@ pub fn run_jobs(
 }
 
 /// The built-in sweeps: (name, what it reproduces).
-pub const PRESETS: [(&str, &str); 11] = [
+pub const PRESETS: [(&str, &str); 12] = [
     ("smoke", "a few seconds of MountainCar and a short car cell: checks the pipeline end to end"),
     (
         "fig2-mountain-car",
@@ -619,7 +619,18 @@ pub const PRESETS: [(&str, &str); 11] = [
         "lesson-2d",
         "the page's 2-D lesson (valley): MPPI with K·L samples against every MPOPI method with K × 5 at 60, 100, 200 and 400 rollouts a step, 1000 trials",
     ),
+    (
+        "lesson-lambda",
+        "the 2-D lesson's λ test: MPPI 200 and 400 and every MPOPI method at 40 × 5, each at every λ of LESSON_LAMBDAS (and λ_ais of LESSON_LAMBDAS_AIS for μ-AIS, μΣ-AIS and PMC), 1000 trials",
+    ),
 ];
+
+/// The λ values of the `lesson-lambda` preset: half-decade steps from "the best sample only" to
+/// "nearly a plain average" for the valley's step costs (tens per hop).
+pub const LESSON_LAMBDAS: [f64; 8] = [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 30.0];
+
+/// The λ_ais values of the `lesson-lambda` preset (decade steps), for the methods that read λ_ais.
+pub const LESSON_LAMBDAS_AIS: [f64; 4] = [0.1, 1.0, 10.0, 100.0];
 
 /// The rollouts per step of the 2-D lesson's preset; MPOPI runs K = budget / 5 with L = 5.
 pub const LESSON_BUDGETS: [usize; 4] = [60, 100, 200, 400];
@@ -720,6 +731,28 @@ pub fn preset(name: &str) -> Result<Spec, String> {
             let mut cells: Vec<CellSpec> = LESSON_BUDGETS.iter().map(|&e| cell("valley", None, "mppi", e, 1)).collect();
             for m in MPOPI {
                 cells.extend(LESSON_BUDGETS.iter().map(|&e| cell("valley", None, m, e / 5, 5)));
+            }
+            (1000, cells)
+        }
+        "lesson-lambda" => {
+            let mut cells = Vec::new();
+            for &lambda in &LESSON_LAMBDAS {
+                let at = |c: CellSpec, lambda_ais: Option<f64>| {
+                    let tag = lambda_ais.map_or(String::new(), |l| format!("-lais{l}"));
+                    let id =
+                        format!("valley-{}-{}x{}-l{lambda}{tag}", c.planner, c.samples.unwrap(), c.iterations.unwrap());
+                    CellSpec { id: Some(id), lambda: Some(lambda), lambda_ais, ..c }
+                };
+                for k in [200, 400] {
+                    cells.push(at(cell("valley", None, "mppi", k, 1), None));
+                }
+                for m in MPOPI {
+                    if matches!(m, "mu" | "mu-sigma" | "pmc") {
+                        cells.extend(LESSON_LAMBDAS_AIS.iter().map(|&l| at(cell("valley", None, m, 40, 5), Some(l))));
+                    } else {
+                        cells.push(at(cell("valley", None, m, 40, 5), None));
+                    }
+                }
             }
             (1000, cells)
         }

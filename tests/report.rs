@@ -451,3 +451,51 @@ fn mujoco_groups_get_the_table_ii_layout_with_the_paper_and_a_verdict() {
     let svg = read(&out, "half-cheetah.svg");
     assert!(svg.contains("Total reward"), "the plot shows Table II's measure");
 }
+
+/// A 2-D lesson line: one planner's (K, L) at λ (and λ_ais) with a given episode cost.
+fn valley_line(planner: &str, k: u64, l: u64, lambda: f64, lambda_ais: f64, seed: u64, cost: f64) -> Value {
+    json!({
+        "type": "trial", "sweep": "lesson-lambda", "version": "0.1.0",
+        "cell": format!("valley-{planner}-{k}x{l}-l{lambda}-lais{lambda_ais}"), "env": "valley", "cars": 1, "max_steps": 30,
+        "planner": planner, "samples": k, "ais_iterations": l, "effective_samples": k * l,
+        "settings": {"method": planner, "samples": k, "ais_iterations": l, "horizon": 1, "lambda": lambda, "lambda_ais": lambda_ais},
+        "disturb": "", "trial": seed - 1, "seed": seed, "success": true,
+        "digest": format!("{:016x}", (lambda * 1e4) as u64 + (lambda_ais * 10.0) as u64 + k * 1000 + seed), "wall_seconds": 0.001,
+        "total_reward": -cost, "steps": 6, "reward_per_step": -cost / 6.0,
+    })
+}
+
+#[test]
+fn lesson_lambda_tables_give_every_lambda_and_each_methods_own_best() {
+    let dir = folder("lesson-lambda");
+    let mut lines = Vec::new();
+    for seed in 1..=4u64 {
+        let s = seed as f64;
+        // MPPI is cheapest at λ = 0.1 and bad at 10; CE is flat and dearer than MPPI's best; μ-AIS
+        // with λ_ais = 1 is cheapest of all at λ = 1, and λ_ais (which MPPI and CE do not read) splits its rows.
+        for (lambda, cost) in [(0.1, 350.0), (1.0, 370.0), (10.0, 1000.0)] {
+            lines.push(valley_line("mppi", 200, 1, lambda, 1.0, seed, cost + s));
+            lines.push(valley_line("ce", 40, 5, lambda, 1.0, seed, 400.0 + s));
+        }
+        for (lambda, lais, cost) in [(0.1, 1.0, 300.0), (1.0, 1.0, 290.0), (0.1, 10.0, 310.0), (1.0, 10.0, 320.0)] {
+            lines.push(valley_line("mu", 40, 5, lambda, lais, seed, cost + s));
+        }
+    }
+    write_lines(&dir.join("trials.jsonl"), &lines);
+    let (out, _) = report(&dir, "lesson-lambda");
+    let md = read(&out, "report.md");
+    let row = |label: &str| {
+        md.lines()
+            .find(|l| l.starts_with(&format!("| {label} |")))
+            .unwrap_or_else(|| panic!("{label}: {md}"))
+            .to_string()
+    };
+    assert!(md.contains("| method | effective | λ = 0.1 | λ = 1 | λ = 10 |"), "{md}");
+    assert_eq!(row("MPPI 200×1"), "| MPPI 200×1 | 200 | **352.5 ± 1.3** | 372.5 ± 1.3 | 1002.5 ± 1.3 |");
+    assert!(row("μ-AIS 40×5, λ_ais 1").contains("| **292.5 ± 1.3** | — |"), "{}", row("μ-AIS 40×5, λ_ais 1"));
+    assert!(row("μ-AIS 40×5, λ_ais 10").contains("| **312.5 ± 1.3** | 322.5 ± 1.3 | — |"));
+    // Own best: MPPI at 0.1, μ-AIS at (1, 1), CE anywhere (ties go to the smallest λ); verdicts against MPPI's best.
+    assert!(md.contains("| MPPI 200×1 | 200 | 0.1 | — | 352.5 ± 1.3 | — |"), "{md}");
+    assert!(md.contains("| μ-AIS 40×5 | 200 | 1 | 1 | 292.5 ± 1.3 | -60.0 (cheaper, apart) |"), "{md}");
+    assert!(md.contains("| CE 40×5 | 200 | 0.1 | — | 402.5 ± 1.3 | +50.0 (dearer, apart) |"), "{md}");
+}

@@ -2,7 +2,7 @@
 
 use super::cells::{planner_label, Cell, Group};
 use super::text::{count, escape, fixed, rate};
-use super::{table1, table2};
+use super::{lambda, table1, table2};
 use crate::experiment::Stats;
 use crate::world::View;
 
@@ -60,6 +60,9 @@ pub(crate) fn report(groups: &[Group], plots: &[Vec<String>]) -> String {
         };
         for plot in plots {
             out += &format!("\n![{plot}]({plot})\n");
+        }
+        if group.view() == View::Plane {
+            out += &lambda::tables(group);
         }
         if group.view() == View::Track && group.cars == Some(4) {
             out += &table1::tables(group);

@@ -12,6 +12,7 @@
 
 mod cells;
 mod csv;
+mod lambda;
 mod load;
 mod markdown;
 mod plot;
