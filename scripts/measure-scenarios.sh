@@ -27,6 +27,7 @@ run car1-starved-cma-50x3     --env car-racing --cars 1 --planner cma --samples 
 run car1-1125-mppi-1125       --env car-racing --cars 1 --planner mppi --samples 1125 --trials 10 --seed 1
 run car1-1125-ce-375x3        --env car-racing --cars 1 --planner ce --samples 375 --iterations 3 --trials 10 --seed 1
 run lesson-2d-mppi-200        --env valley --planner mppi --samples 200 --trials 1000 --seed 1
+run lesson-2d-mu-40x5         --env valley --planner mu --samples 40 --iterations 5 --trials 1000 --seed 1
 run lesson-2d-ce-40x5         --env valley --planner ce --samples 40 --iterations 5 --trials 1000 --seed 1
 run cars4-750-mppi-750        --env car-racing --cars 4 --planner mppi --samples 750 --trials 10 --seed 1
 run cars4-750-ce-150x5        --env car-racing --cars 4 --planner ce --samples 150 --iterations 5 --trials 10 --seed 1

@@ -32,7 +32,10 @@ const OUT = path.join(ROOT, 'www', 'scenarios.js');
 // The presets: env, cars and each side's planner; `file` is the measurement, `cli` its flags.
 /** @type {Preset[]} */
 const PRESETS = [
-  { id: 'lesson-2d', watch: 'the dots of each batch on the cost landscape: MPPI’s 200 samples sit around “stay put” (the plan of one hop starts at 0 every step) and only a few reach the cheap band of the valley; CE’s first batch of 40 is as blind, but each refit moves the ellipse onto the band and bends it along the valley, so its last batch lands where MPPI’s best few did. Over the measured seeds the whole trip costs {mean:b:cost} against {mean:a:cost}, in {mean:b:steps} hops against {mean:a:steps}. Click the landscape to start both proposals somewhere else.', title: 'The 2-D lesson: MPPI 200 vs CE 40×5', env: 'valley', cars: 1,
+  { id: 'lesson-2d', watch: 'the dots of each batch on the cost landscape: MPPI’s 200 samples sit around “stay put” (the plan of one hop starts at 0 every step) and only a few reach the cheap band of the valley; μ-AIS’s first batch of 40 is as blind, but each update moves the centre of its cloud toward its cheapest samples (μ-AIS adapts only the mean: the ellipse keeps its size), so its later batches sample nearer the band. Over the measured seeds, both at λ = {lambda}, the whole trip costs {mean:a:cost} for MPPI against {mean:b:cost} for μ-AIS, in {mean:a:steps} hops against {mean:b:steps}. Click the landscape to start both proposals somewhere else.', title: 'The 2-D lesson: MPPI 200 vs μ-AIS 40×5', env: 'valley', cars: 1,
+    a: { method: 'mppi', samples: 200, ais_iterations: 1, file: 'lesson-2d-mppi-200' },
+    b: { method: 'mu', samples: 40, ais_iterations: 5, file: 'lesson-2d-mu-40x5' } },
+  { id: 'lesson-2d-ce', watch: 'CE’s ellipse: each batch refits it to its 8 best samples (the elites), so it moves and changes shape from batch to batch, where μ-AIS’s only moves. Here that does not pay: over the measured seeds, both at λ = {lambda}, the whole trip costs {mean:a:cost} for MPPI against {mean:b:cost} for CE, in {mean:a:steps} hops against {mean:b:steps}. Drag λ in the lesson’s controls to see where CE does better.', title: 'The 2-D lesson, not always: MPPI 200 vs CE 40×5', env: 'valley', cars: 1,
     a: { method: 'mppi', samples: 200, ais_iterations: 1, file: 'lesson-2d-mppi-200' },
     b: { method: 'ce', samples: 40, ais_iterations: 5, file: 'lesson-2d-ce-40x5' } },
   { id: 'cars4-750', watch: 'the Speed curve and the Laps row: CE’s five adapted batches keep all four of its cars on a clean, fast line (mean speed {mean:b:mean_speed} against {mean:a:mean_speed} m/s over the measured seeds); MPPI’s single cloud of 750 samples over 8 action channels crawls, and on some seeds one of its cars slides past |β| = 45°. On this seed CE finishes 2 laps at {seed:b:lap_2_time} s; MPPI has {seed:a:laps} lap at the {seed:a:steps}-step cap.', title: '4 cars at 750: MPPI 750 vs CE 150×5', env: 'car-racing', cars: 4,
@@ -139,7 +142,9 @@ function failures(X, car) {
  *  the field `cost` is −total_reward (the 2-D lesson's episode cost).
  *  @param {string} text @param {Measured} A @param {Measured} B @param {any} pick */
 function fill(text, A, B, pick) {
-  return text.replace(/\{(mean|seed):(a|b):(\w+)\}/g, (_, kind, side, field) => {
+  const lambdas = [...new Set([...A.trials, ...B.trials].map((t) => t.settings && t.settings.lambda))];
+  if (text.includes('{lambda}') && (lambdas.length !== 1 || typeof lambdas[0] !== 'number')) throw new Error(`{lambda}: the two sides' trials ran at λ ${lambdas.join(', ')}, not one λ`);
+  return text.replaceAll('{lambda}', String(lambdas[0])).replace(/\{(mean|seed):(a|b):(\w+)\}/g, (_, kind, side, field) => {
     const key = field === 'cost' ? 'total_reward' : field;
     const raw = kind === 'mean' ? (side === 'a' ? A : B).summary[key].mean : pick[side][key];
     const v = field === 'cost' ? -raw : raw;
@@ -156,45 +161,123 @@ function costCompare(A, B) {
   return { ...c, key: 'cost', a: neg(c.a), b: neg(c.b) };
 }
 
-/** The 2-D lesson's sweep (results/lesson-2d: every method at 60…400 rollouts a step, 1000
- *  seeds a cell) in a sentence: MPPI's cost as its samples grow, against every MPOPI method at
- *  each budget; a comparison is claimed only where the 95 % intervals are apart. */
-function lessonSweep() {
-  const file = path.join(ROOT, 'results', 'lesson-2d', 'trials.jsonl');
-  if (!fs.existsSync(file)) return '';
-  /** @type {Map<string, number[]>} */
-  const cells = new Map();
+/** The mean cost with its 95 % interval of a list of episode costs. @param {number[]} xs @returns {Stat} */
+function costStat(xs) {
+  const mean = xs.reduce((a, b) => a + b, 0) / xs.length;
+  const sd = Math.sqrt(xs.reduce((a, x) => a + (x - mean) ** 2, 0) / (xs.length - 1));
+  const h = (1.96 * sd) / Math.sqrt(xs.length);
+  return { n: xs.length, mean, lo: mean - h, hi: mean + h };
+}
+
+/** The lesson's λ test (results/lesson-lambda: MPPI 200 and 400 and every MPOPI method at 40×5,
+ *  at every λ of the grid, and every λ_ais for the methods that read it; 1000 seeds a cell):
+ *  one row per method, split and λ_ais with its cost at each λ, and each method's own best.
+ *  @returns {{ n: number, lambdas: number[], rows: { method: string, samples: number, ais_iterations: number, lambda_ais: number|null, cost: [number, number, number][] }[] }|null} */
+function lessonLambda() {
+  const file = path.join(ROOT, 'results', 'lesson-lambda', 'trials.jsonl');
+  if (!fs.existsSync(file)) return null;
+  /** @type {Map<string, { method: string, samples: number, ais_iterations: number, lambda_ais: number|null, by: Map<number, number[]> }>} */
+  const rows = new Map();
   for (const line of fs.readFileSync(file, 'utf8').split('\n')) {
     if (!line) continue;
-    const t = JSON.parse(line);
-    const key = `${t.planner} ${t.effective_samples}`;
-    if (!cells.has(key)) cells.set(key, []);
-    /** @type {number[]} */ (cells.get(key)).push(-t.total_reward);
+    const t = JSON.parse(line), s = t.settings;
+    const reads = method(s.method).params.includes('lambda_ais');
+    const key = `${s.method} ${s.samples}x${s.ais_iterations} ${reads ? s.lambda_ais : ''}`;
+    if (!rows.has(key)) rows.set(key, { method: s.method, samples: s.samples, ais_iterations: s.ais_iterations, lambda_ais: reads ? s.lambda_ais : null, by: new Map() });
+    const by = /** @type {any} */ (rows.get(key)).by;
+    if (!by.has(s.lambda)) by.set(s.lambda, []);
+    by.get(s.lambda).push(-t.total_reward);
   }
-  /** @param {string} planner @param {number} e @returns {Stat|null} */
-  const cost = (planner, e) => {
-    const xs = cells.get(`${planner} ${e}`);
-    if (!xs || xs.length < 2) return null;
-    const mean = xs.reduce((a, b) => a + b, 0) / xs.length;
-    const sd = Math.sqrt(xs.reduce((a, x) => a + (x - mean) ** 2, 0) / (xs.length - 1));
-    const h = (1.96 * sd) / Math.sqrt(xs.length);
-    return { n: xs.length, mean, lo: mean - h, hi: mean + h };
+  const lambdas = [...new Set([...rows.values()].flatMap((r) => [...r.by.keys()]))].sort((x, y) => x - y);
+  const out = [...rows.values()].map((r) => ({
+    method: r.method, samples: r.samples, ais_iterations: r.ais_iterations, lambda_ais: r.lambda_ais,
+    cost: lambdas.map((l) => { const c = costStat(/** @type {number[]} */ (r.by.get(l))); return /** @type {[number, number, number]} */ ([num(c.mean, 6), num(c.lo, 6), num(c.hi, 6)]); }),
+  }));
+  const n = Math.min(...[...rows.values()].flatMap((r) => [...r.by.values()].map((x) => x.length)));
+  return { n, lambdas, rows: out };
+}
+const LAMBDA = lessonLambda();
+
+/** Each method (and split) at its own cheapest (λ, λ_ais) of the λ test.
+ *  @returns {{ method: string, samples: number, ais_iterations: number, lambda: number, lambda_ais: number|null, cost: [number, number, number] }[]} */
+function ownBest() {
+  if (!LAMBDA) return [];
+  /** @type {Map<string, any>} */
+  const best = new Map();
+  for (const r of LAMBDA.rows) {
+    r.cost.forEach((c, i) => {
+      const key = `${r.method} ${r.samples}x${r.ais_iterations}`;
+      const b = best.get(key);
+      if (!b || c[0] < b.cost[0]) best.set(key, { method: r.method, samples: r.samples, ais_iterations: r.ais_iterations, lambda: LAMBDA.lambdas[i], lambda_ais: r.lambda_ais, cost: c });
+    });
+  }
+  return [...best.values()];
+}
+
+/** The lesson's λ test in a sentence: each method at its own best λ against MPPI at its own best,
+ *  a difference claimed only where the 95 % intervals are apart, and how far each cost moves over
+ *  the λ grid. */
+function lessonSweep() {
+  if (!LAMBDA) return '';
+  const best = ownBest();
+  const label = (/** @type {any} */ b) => `${method(b.method).short} ${adapts(b.method) ? `${b.samples}×${b.ais_iterations}` : b.samples}`;
+  const mppi = best.filter((b) => b.method === 'mppi').sort((x, y) => x.samples - y.samples);
+  const [small, big] = [mppi[0], mppi[mppi.length - 1]];
+  const others = best.filter((b) => b.method !== 'mppi');
+  const cheaper = (/** @type {any} */ x, /** @type {any} */ y) => x.cost[2] < y.cost[1];
+  const beatBig = others.filter((b) => cheaper(b, big)).map(label);
+  const beatSmall = others.filter((b) => cheaper(b, small) && !cheaper(b, big)).map(label);
+  const lose = others.filter((b) => cheaper(small, b)).map(label);
+  const at = (/** @type {any} */ b) => `${label(b)} ${b.cost[0].toFixed(1)} (λ ${b.lambda}${b.lambda_ais != null ? `, λ_ais ${b.lambda_ais}` : ''})`;
+  const span = (/** @type {any} */ b) => {
+    const row = LAMBDA.rows.find((r) => r.method === b.method && r.samples === b.samples && r.lambda_ais === b.lambda_ais);
+    const means = /** @type {any} */ (row).cost.map((/** @type {number[]} */ c) => c[0]);
+    return `${label(b)} ${Math.min(...means).toFixed(0)}–${Math.max(...means).toFixed(0)}`;
   };
-  const budgets = [...new Set([...cells.keys()].map((k) => Number(k.split(' ')[1])))].sort((x, y) => x - y);
-  const mppi = budgets.map((e) => cost('mppi', e));
-  if (mppi.some((x) => !x)) return '';
-  const n = /** @type {Stat} */ (mppi[0]).n;
-  const top = /** @type {Stat} */ (mppi[mppi.length - 1]);
-  const others = ['mu', 'mu-sigma', 'pmc', 'ce', 'cma'];
-  const at = (/** @type {number} */ e) => others.map((m) => `${method(m).short} ${/** @type {Stat} */ (cost(m, e)).mean.toFixed(0)}`).join(', ');
-  const mid = budgets.includes(200) ? 200 : budgets[Math.floor(budgets.length / 2)];
-  const beatTop = others.filter((m) => { const c = cost(m, mid); return c && c.hi < top.lo; }).map((m) => method(m).short);
-  const low = budgets[0];
-  const worse = others.filter((m) => { const c = cost(m, low), a = /** @type {Stat} */ (mppi[0]); return c && c.lo > a.hi; }).map((m) => method(m).short);
-  return ` Over the lesson's sweep (results/lesson-2d, ${n} seeds a cell, K = budget/5 and L = 5 for MPOPI) adding samples barely helps MPPI: its episode cost falls only from ${mppi.map((x, i) => `${/** @type {Stat} */ (x).mean.toFixed(0)} at ${budgets[i]}`).join(' to ')} rollouts a step, while at ${mid} ${at(mid)}`
-    + (beatTop.length ? `: ${beatTop.join(', ')} with ${mid} rollouts cost less than MPPI with ${budgets[budgets.length - 1]} (intervals apart)` : '')
-    + (worse.length ? `. With only ${low / 5} samples a batch (${low} rollouts) ${worse.join(', ')} cost more than MPPI ${low}: too few samples to refit from` : '')
-    + '.';
+  const ce = others.find((b) => b.method === 'ce'), mu = others.find((b) => b.method === 'mu');
+  return ` With each method at its own best λ on the λ test (results/lesson-lambda, ${LAMBDA.n} seeds a cell, λ from ${LAMBDA.lambdas[0]} to ${LAMBDA.lambdas[LAMBDA.lambdas.length - 1]}, λ_ais from 0.1 to 100 where read): ${[...mppi, ...others].map(at).join(', ')}.`
+    + (beatBig.length ? ` ${beatBig.join(', ')} cost${beatBig.length === 1 ? 's' : ''} less than ${label(big)} at its best` : '')
+    + (beatSmall.length ? `; ${beatSmall.join(', ')} less than ${label(small)}` : '')
+    + (lose.length ? `; ${lose.join(', ')} cost more than a well-tuned ${label(small)} (intervals apart)` : '')
+    + `. Over the λ grid the mean cost spans ${[small, mu, ce].filter(Boolean).map(span).join(', ')}: MPPI depends on λ far more than the MPOPI methods.`;
+}
+
+/** The λ test as Markdown for docs/results.md (a table of cost against λ, each method's row at
+ *  its own best λ_ais, then each method at its own best λ) and one sentence for the README;
+ *  both are written between `<!-- lesson-lambda:begin -->` and `<!-- lesson-lambda:end -->`. */
+function lessonMarkdown() {
+  if (!LAMBDA) return null;
+  const best = ownBest();
+  const label = (/** @type {any} */ b) => `${method(b.method).short} ${adapts(b.method) ? `${b.samples}×${b.ais_iterations}` : b.samples}`;
+  const rowOf = (/** @type {any} */ b) => /** @type {any} */ (LAMBDA.rows.find((r) => r.method === b.method && r.samples === b.samples && r.lambda_ais === b.lambda_ais));
+  const pm = (/** @type {number[]} */ c) => `${c[0].toFixed(1)} ± ${(c[2] - c[0]).toFixed(1)}`;
+  const head = best.map((b) => `${label(b)}${b.lambda_ais != null ? ` (λ_ais ${b.lambda_ais})` : ''}`);
+  let docs = `| λ | ${head.join(' | ')} |\n|---:|${'---:|'.repeat(best.length)}\n`;
+  LAMBDA.lambdas.forEach((l, i) => {
+    docs += `| ${l} | ${best.map((b) => { const c = rowOf(b).cost[i]; return b.lambda === l ? `**${pm(c)}**` : pm(c); }).join(' | ')} |\n`;
+  });
+  docs += `\nEpisode cost, mean ± 1.96·SE over ${LAMBDA.n} seeds a cell (lower is better); **bold**: the method's own best λ. `
+    + 'Each column is the method at its own best λ_ais (the full grid, every λ_ais, is in `results/lesson-lambda/report/report.md`).\n';
+  const mppi = best.filter((b) => b.method === 'mppi').sort((x, y) => x.samples - y.samples);
+  const small = mppi[0], big = mppi[mppi.length - 1];
+  const mu = /** @type {any} */ (best.find((b) => b.method === 'mu')), ce = /** @type {any} */ (best.find((b) => b.method === 'ce'));
+  const span = (/** @type {any} */ b) => { const m = rowOf(b).cost.map((/** @type {number[]} */ c) => c[0]); return `${Math.min(...m).toFixed(0)}–${Math.max(...m).toFixed(0)}`; };
+  const readme = `with each method at its own best λ (${LAMBDA.n} seeds a cell, λ from ${LAMBDA.lambdas[0]} to ${LAMBDA.lambdas[LAMBDA.lambdas.length - 1]}), `
+    + `${label(mu)} costs ${mu.cost[0].toFixed(1)} a trip against ${label(small)}'s ${small.cost[0].toFixed(1)} and ${label(big)}'s ${big.cost[0].toFixed(1)}, `
+    + `while ${label(ce)} costs ${ce.cost[0].toFixed(1)}: here adapting the mean beats doubling MPPI's samples, and CE's refit does not beat a well-tuned MPPI. `
+    + `Over the λ grid ${label(small)}'s cost spans ${span(small)}, ${label(mu)}'s ${span(mu)} and ${label(ce)}'s ${span(ce)}.`;
+  return { docs, readme };
+}
+
+/** Replaces (or, with `check`, compares) the text between the lesson-lambda markers of a file.
+ *  @param {string} file @param {string} text @param {boolean} check @returns {boolean} whether it was up to date */
+function splice(file, text, check) {
+  const old = fs.readFileSync(file, 'utf8');
+  const m = old.match(/(<!-- lesson-lambda:begin -->\n?)([\s\S]*?)(\n?<!-- lesson-lambda:end -->)/);
+  if (!m) throw new Error(`${file}: no <!-- lesson-lambda:begin --> … <!-- lesson-lambda:end --> markers`);
+  if (m[2] === text) return true;
+  if (!check) fs.writeFileSync(file, old.replace(m[0], `${m[1]}${text}${m[3]}`));
+  return false;
 }
 
 /** @param {Preset} p @returns {any} */
@@ -288,14 +371,23 @@ export const SCENARIOS = ${JSON.stringify(built.filter((p) => !p.missing), null,
 
 /** The scenario the page opens on${DEFAULT_WHY}. */
 export const DEFAULT_SCENARIO = '${built.some((p) => p.id === DEFAULT && !p.missing) ? DEFAULT : built.find((p) => !p.missing).id}';
+
+/** The 2-D lesson's λ test (results/lesson-lambda): every λ of the grid, and one row per method,
+ *  split and λ_ais (null: the method does not read it) with the episode cost [mean, low, high]
+ *  (95 % interval) at each λ over n seeds; the lesson draws the rows of its two sides. */
+export const LESSON_LAMBDA = ${JSON.stringify(LAMBDA)};
 `;
 for (const p of built) {
   if (p.missing) { console.log(`${p.id}: MISSING ${p.missing.join(', ')}`); continue; }
   console.log(`${p.id} (seed ${p.seed}, verdict ${p.verdict}): ${p.sentence}\n  ${p.seedNote}\n  ${JSON.stringify(p.numbers)}`);
 }
-if (process.argv.includes('--check')) {
+const md = lessonMarkdown();
+const check = process.argv.includes('--check');
+const docsFresh = !md || [splice(path.join(ROOT, 'docs', 'results.md'), md.docs, check), splice(path.join(ROOT, 'README.md'), md.readme, check)].every(Boolean);
+if (check) {
   const old = fs.existsSync(OUT) ? fs.readFileSync(OUT, 'utf8') : '';
   if (old !== text) { console.error(`${OUT} is out of date: run node scripts/scenario-texts.mjs`); process.exit(1); }
+  if (!docsFresh) { console.error('the λ test in README.md or docs/results.md is out of date: run node scripts/scenario-texts.mjs'); process.exit(1); }
 } else {
   fs.writeFileSync(OUT, text);
   console.log(`wrote ${path.relative(ROOT, OUT)}`);

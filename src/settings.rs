@@ -475,19 +475,20 @@ impl PlannerSettings {
         }
     }
 
-    /// The 2-D lesson's settings ([`crate::env::valley`]): one hop (T = 1), σ = 1 m per axis,
-    /// λ = λ_ais = 5 (half a metre of the valley); MPPI K = 200, MPOPI K = 40, L = 5 (the same
-    /// 200 rollouts per step).
+    /// The 2-D lesson's settings ([`crate::env::valley`]): one hop (T = 1), σ = 1 m per axis;
+    /// MPPI K = 200, MPOPI K = 40, L = 5 (the same 200 rollouts per step). λ = λ_ais = 1, from
+    /// the `lesson-lambda` sweep: λ = 1 is the grid's common λ at which the worse of MPPI 200 and
+    /// μ-AIS 40×5 is nearest its own best (both within 3.4 %), and λ_ais = 1 is μ-AIS's best.
     pub fn valley(method: Method) -> PlannerSettings {
         PlannerSettings {
             method,
             horizon: 1,
             samples: if method == Method::Mppi { 200 } else { 40 },
             ais_iterations: if method == Method::Mppi { 1 } else { 5 },
-            lambda: 5.0,
+            lambda: 1.0,
             alpha: 1.0,
             action_std: vec![1.0, 1.0],
-            lambda_ais: 5.0,
+            lambda_ais: 1.0,
             elite_fraction: 0.2,
             cov_estimator: CovEstimator::Mle,
             cma_sigma: 0.5,

@@ -47,9 +47,16 @@ fn car_racing(method: Method) -> u64 {
     r.digest
 }
 
-/// The 2-D lesson to the flag (or its 30-hop cap), 24 samples a batch.
+/// The 2-D lesson to the flag (or its 30-hop cap), 24 samples a batch, at λ = λ_ais = 5 (the
+/// lesson's settings when these goldens were printed).
 fn valley(method: Method) -> u64 {
-    let s = PlannerSettings { samples: 24, ais_iterations: iterations(method), ..PlannerSettings::valley(method) };
+    let s = PlannerSettings {
+        samples: 24,
+        ais_iterations: iterations(method),
+        lambda: 5.0,
+        lambda_ais: 5.0,
+        ..PlannerSettings::valley(method)
+    };
     run_trial(&Valley::new(30), &s, 5, 0).unwrap().digest
 }
 

@@ -9,11 +9,11 @@
 export const SCENARIOS = [
   {
     "id": "lesson-2d",
-    "title": "The 2-D lesson: MPPI 200 vs CE 40×5",
-    "watch": "the dots of each batch on the cost landscape: MPPI’s 200 samples sit around “stay put” (the plan of one hop starts at 0 every step) and only a few reach the cheap band of the valley; CE’s first batch of 40 is as blind, but each refit moves the ellipse onto the band and bends it along the valley, so its last batch lands where MPPI’s best few did. Over the measured seeds the whole trip costs 419.5 against 577.7, in 7.6 hops against 9.6. Click the landscape to start both proposals somewhere else.",
+    "title": "The 2-D lesson: MPPI 200 vs μ-AIS 40×5",
+    "watch": "the dots of each batch on the cost landscape: MPPI’s 200 samples sit around “stay put” (the plan of one hop starts at 0 every step) and only a few reach the cheap band of the valley; μ-AIS’s first batch of 40 is as blind, but each update moves the centre of its cloud toward its cheapest samples (μ-AIS adapts only the mean: the ellipse keeps its size), so its later batches sample nearer the band. Over the measured seeds, both at λ = 1, the whole trip costs 366.2 for MPPI against 289.7 for μ-AIS, in 6.5 hops against 5.5. Click the landscape to start both proposals somewhere else.",
     "env": "valley",
     "cars": 1,
-    "seed": 340,
+    "seed": 693,
     "verdict": "b",
     "strength": "clear",
     "a": {
@@ -22,12 +22,12 @@ export const SCENARIOS = [
       "ais_iterations": 1
     },
     "b": {
-      "method": "ce",
+      "method": "mu",
       "samples": 40,
       "ais_iterations": 5
     },
-    "sentence": "CE 40×5 does better than MPPI 200. MPPI 200 vs CE 40×5, 1000 seeds each, mean [95 % interval]: flag reached 1000/1000 vs 1000/1000 (both every time); episode cost 577.7 [572.3, 583.1] vs 419.5 [415.6, 423.4] (CE 40×5 better); hops 9.59 [9.53, 9.64] vs 7.57 [7.51, 7.63] (CE 40×5 better). Over the lesson's sweep (results/lesson-2d, 1000 seeds a cell, K = budget/5 and L = 5 for MPOPI) adding samples barely helps MPPI: its episode cost falls only from 669 at 60 to 627 at 100 to 578 at 200 to 568 at 400 rollouts a step, while at 200 μ-AIS 286, μΣ-AIS 445, PMC 452, CE 419, CMA-ES 522: μ-AIS, μΣ-AIS, PMC, CE, CMA-ES with 200 rollouts cost less than MPPI with 400 (intervals apart). With only 12 samples a batch (60 rollouts) μΣ-AIS, PMC, CE cost more than MPPI 60: too few samples to refit from.",
-    "seedNote": "Start seed 340 shows the typical outcome (the median paired difference in episode cost): MPPI 200 10 hops costing 575.9, CE 40×5 8 hops costing 424.2.",
+    "sentence": "μ-AIS 40×5 does better than MPPI 200. MPPI 200 vs μ-AIS 40×5, 1000 seeds each, mean [95 % interval]: flag reached 1000/1000 vs 1000/1000 (both every time); episode cost 366.2 [364.3, 368.1] vs 289.7 [288.8, 290.6] (μ-AIS 40×5 better); hops 6.53 [6.49, 6.57] vs 5.50 [5.45, 5.55] (μ-AIS 40×5 better). With each method at its own best λ on the λ test (results/lesson-lambda, 1000 seeds a cell, λ from 0.01 to 30, λ_ais from 0.1 to 100 where read): MPPI 200 354.3 (λ 0.1), MPPI 400 333.5 (λ 0.1), μ-AIS 40×5 282.6 (λ 3, λ_ais 1), μΣ-AIS 40×5 395.7 (λ 0.03, λ_ais 10), PMC 40×5 404.3 (λ 0.01, λ_ais 10), CE 40×5 396.3 (λ 0.01), CMA-ES 40×5 441.1 (λ 0.03). μ-AIS 40×5 costs less than MPPI 400 at its best; μΣ-AIS 40×5, PMC 40×5, CE 40×5, CMA-ES 40×5 cost more than a well-tuned MPPI 200 (intervals apart). Over the λ grid the mean cost spans MPPI 200 354–3053, μ-AIS 40×5 283–322, CE 40×5 396–421: MPPI depends on λ far more than the MPOPI methods.",
+    "seedNote": "Start seed 693 shows the typical outcome (the median paired difference in episode cost): MPPI 200 6 hops costing 368.0, μ-AIS 40×5 5 hops costing 294.4.",
     "numbers": {
       "n": 1000,
       "completed": {
@@ -52,29 +52,108 @@ export const SCENARIOS = [
       },
       "cost": {
         "a": [
-          577.704,
-          572.337,
-          583.07
+          366.165,
+          364.28,
+          368.05
         ],
         "b": [
-          419.455,
-          415.56,
-          423.35
+          289.691,
+          288.777,
+          290.605
         ],
         "winner": "b"
       },
       "steps": {
         "a": [
-          9.586,
-          9.533,
-          9.639
+          6.531,
+          6.493,
+          6.569
         ],
         "b": [
-          7.573,
-          7.511,
-          7.635
+          5.503,
+          5.451,
+          5.555
         ],
         "winner": "b"
+      }
+    },
+    "commands": [
+      "mpopi run --env valley --planner mppi --samples 200 --trials 1000 --seed 1 --json",
+      "mpopi run --env valley --planner mu --samples 40 --iterations 5 --trials 1000 --seed 1 --json"
+    ],
+    "files": [
+      "results/scenarios/lesson-2d-mppi-200.jsonl",
+      "results/scenarios/lesson-2d-mu-40x5.jsonl"
+    ]
+  },
+  {
+    "id": "lesson-2d-ce",
+    "title": "The 2-D lesson, not always: MPPI 200 vs CE 40×5",
+    "watch": "CE’s ellipse: each batch refits it to its 8 best samples (the elites), so it moves and changes shape from batch to batch, where μ-AIS’s only moves. Here that does not pay: over the measured seeds, both at λ = 1, the whole trip costs 366.2 for MPPI against 416.4 for CE, in 6.5 hops against 7.5. Drag λ in the lesson’s controls to see where CE does better.",
+    "env": "valley",
+    "cars": 1,
+    "seed": 161,
+    "verdict": "a",
+    "strength": "clear",
+    "a": {
+      "method": "mppi",
+      "samples": 200,
+      "ais_iterations": 1
+    },
+    "b": {
+      "method": "ce",
+      "samples": 40,
+      "ais_iterations": 5
+    },
+    "sentence": "MPPI 200 does better than CE 40×5. MPPI 200 vs CE 40×5, 1000 seeds each, mean [95 % interval]: flag reached 1000/1000 vs 1000/1000 (both every time); episode cost 366.2 [364.3, 368.1] vs 416.4 [412.8, 420.1] (MPPI 200 better); hops 6.53 [6.49, 6.57] vs 7.54 [7.48, 7.60] (MPPI 200 better). With each method at its own best λ on the λ test (results/lesson-lambda, 1000 seeds a cell, λ from 0.01 to 30, λ_ais from 0.1 to 100 where read): MPPI 200 354.3 (λ 0.1), MPPI 400 333.5 (λ 0.1), μ-AIS 40×5 282.6 (λ 3, λ_ais 1), μΣ-AIS 40×5 395.7 (λ 0.03, λ_ais 10), PMC 40×5 404.3 (λ 0.01, λ_ais 10), CE 40×5 396.3 (λ 0.01), CMA-ES 40×5 441.1 (λ 0.03). μ-AIS 40×5 costs less than MPPI 400 at its best; μΣ-AIS 40×5, PMC 40×5, CE 40×5, CMA-ES 40×5 cost more than a well-tuned MPPI 200 (intervals apart). Over the λ grid the mean cost spans MPPI 200 354–3053, μ-AIS 40×5 283–322, CE 40×5 396–421: MPPI depends on λ far more than the MPOPI methods.",
+    "seedNote": "Start seed 161 shows the typical outcome (the median paired difference in episode cost): MPPI 200 6 hops costing 380.4, CE 40×5 7 hops costing 423.5.",
+    "numbers": {
+      "n": 1000,
+      "completed": {
+        "a": [
+          1000,
+          1000
+        ],
+        "b": [
+          1000,
+          1000
+        ]
+      },
+      "wilson": {
+        "a": [
+          0.996,
+          1
+        ],
+        "b": [
+          0.996,
+          1
+        ]
+      },
+      "cost": {
+        "a": [
+          366.165,
+          364.28,
+          368.05
+        ],
+        "b": [
+          416.439,
+          412.809,
+          420.068
+        ],
+        "winner": "a"
+      },
+      "steps": {
+        "a": [
+          6.531,
+          6.493,
+          6.569
+        ],
+        "b": [
+          7.542,
+          7.481,
+          7.603
+        ],
+        "winner": "a"
       }
     },
     "commands": [
@@ -472,3 +551,8 @@ export const SCENARIOS = [
 
 /** The scenario the page opens on: the clearest measured difference (0/10 against 10/10 clean 2-lap finishes) that runs in real time on 2 cores (headless Chromium: 10 steps/s per side at ×1, about 17 as fast as it goes). */
 export const DEFAULT_SCENARIO = 'cars4-750';
+
+/** The 2-D lesson's λ test (results/lesson-lambda): every λ of the grid, and one row per method,
+ *  split and λ_ais (null: the method does not read it) with the episode cost [mean, low, high]
+ *  (95 % interval) at each λ over n seeds; the lesson draws the rows of its two sides. */
+export const LESSON_LAMBDA = {"n":1000,"lambdas":[0.01,0.03,0.1,0.3,1,3,10,30],"rows":[{"method":"mppi","samples":200,"ais_iterations":1,"lambda_ais":null,"cost":[[354.874426,352.911085,356.837768],[354.800335,352.837826,356.762845],[354.348491,352.413289,356.283693],[354.511806,352.630389,356.393223],[366.165277,364.280142,368.050412],[457.830912,454.644903,461.016921],[1048.899382,1030.72085,1067.077914],[3052.794722,3014.8694,3090.720044]]},{"method":"mppi","samples":400,"ais_iterations":1,"lambda_ais":null,"cost":[[333.843666,332.866653,334.820679],[333.626994,332.653656,334.600332],[333.495425,332.545743,334.445106],[334.268356,333.401847,335.134865],[348.268045,347.138673,349.397416],[446.058905,444.14209,447.97572],[1006.509922,990.646192,1022.373651],[2974.983178,2943.639874,3006.326483]]},{"method":"mu","samples":40,"ais_iterations":5,"lambda_ais":0.1,"cost":[[304.683324,303.330378,306.03627],[304.335221,302.994256,305.676187],[304.698804,303.355446,306.042162],[301.708205,300.455809,302.960601],[294.955281,293.898059,296.012503],[288.208588,287.217256,289.199921],[294.088821,292.783528,295.394114],[331.193309,327.852412,334.534206]]},{"method":"mu","samples":40,"ais_iterations":5,"lambda_ais":1,"cost":[[300.629574,299.342143,301.917005],[300.578933,299.304876,301.85299],[300.280821,299.032373,301.529268],[298.263576,296.602643,299.92451],[289.691025,288.776951,290.605098],[282.569301,281.739502,283.3991],[284.437989,283.306078,285.569899],[321.796253,318.386266,325.20624]]},{"method":"mu","samples":40,"ais_iterations":5,"lambda_ais":10,"cost":[[309.390176,307.914936,310.865416],[309.421413,307.930979,310.911847],[308.423715,306.969468,309.877962],[306.103704,304.745205,307.462204],[300.558273,299.326839,301.789707],[299.415602,298.072172,300.759033],[320.060933,316.905278,323.216587],[475.622793,466.57743,484.668156]]},{"method":"mu","samples":40,"ais_iterations":5,"lambda_ais":100,"cost":[[376.899451,373.628642,380.170259],[376.484777,373.239557,379.729997],[376.800787,373.369285,380.232289],[374.667064,371.528638,377.805491],[383.768483,379.109566,388.4274],[424.988771,418.683797,431.293745],[737.542649,722.071591,753.013707],[1850.52003,1817.616717,1883.423344]]},{"method":"mu-sigma","samples":40,"ais_iterations":5,"lambda_ais":0.1,"cost":[[495.940395,489.702991,502.177799],[496.588538,490.350271,502.826804],[497.071481,490.825759,503.317203],[496.753592,490.547626,502.959559],[496.920114,490.698504,503.141723],[497.229615,491.005316,503.453914],[496.969207,490.771152,503.167262],[497.091377,490.885065,503.297689]]},{"method":"mu-sigma","samples":40,"ais_iterations":5,"lambda_ais":1,"cost":[[438.381989,433.590719,443.173259],[438.869367,434.151472,443.587261],[442.404837,437.470626,447.339047],[447.737859,442.917835,452.557883],[453.330582,448.352837,458.308328],[455.300813,450.382537,460.21909],[455.85928,450.933049,460.785512],[455.878171,450.934741,460.821601]]},{"method":"mu-sigma","samples":40,"ais_iterations":5,"lambda_ais":10,"cost":[[396.045438,393.090646,399.000229],[395.70981,392.755745,398.663875],[396.23836,393.326575,399.150146],[404.016029,400.878579,407.15348],[429.877707,426.164409,433.591005],[463.190864,458.677312,467.704416],[490.524971,485.629559,495.420384],[502.799866,497.515398,508.084334]]},{"method":"mu-sigma","samples":40,"ais_iterations":5,"lambda_ais":100,"cost":[[523.16403,518.326518,528.001541],[522.44592,517.592232,527.299608],[523.513428,518.60998,528.416876],[524.267419,519.420835,529.114003],[558.385845,553.078418,563.693272],[690.501003,683.552687,697.449319],[1052.484958,1040.801454,1064.168463],[1427.043774,1411.194507,1442.89304]]},{"method":"pmc","samples":40,"ais_iterations":5,"lambda_ais":0.1,"cost":[[497.282887,491.113136,503.452638],[496.964476,490.798228,503.130723],[497.087875,490.933901,503.241849],[497.105859,490.947224,503.264493],[497.102416,490.944899,503.259933],[497.237737,491.078483,503.39699],[497.229287,491.067695,503.390878],[497.1623,490.999197,503.325403]]},{"method":"pmc","samples":40,"ais_iterations":5,"lambda_ais":1,"cost":[[449.494097,444.499217,454.488978],[450.031112,445.057241,455.004983],[451.464262,446.310517,456.618007],[456.613123,451.40288,461.823365],[459.794286,454.645927,464.942646],[463.002415,457.768676,468.236154],[463.459768,458.317426,468.60211],[463.507661,458.364822,468.650501]]},{"method":"pmc","samples":40,"ais_iterations":5,"lambda_ais":10,"cost":[[404.346083,401.08682,407.605346],[405.600823,402.366119,408.835528],[406.257903,402.980822,409.534984],[412.414094,409.039103,415.789086],[438.88537,434.909973,442.860767],[470.500768,465.838743,475.162793],[499.049957,493.624458,504.475456],[508.458034,502.747571,514.168497]]},{"method":"pmc","samples":40,"ais_iterations":5,"lambda_ais":100,"cost":[[547.367529,541.492649,553.24241],[547.539318,541.535725,553.54291],[549.613807,543.544787,555.682828],[548.062244,542.212916,553.911573],[588.753475,582.222996,595.283954],[729.306688,720.358858,738.254517],[1072.014746,1057.046411,1086.983081],[1468.053908,1446.566933,1489.540883]]},{"method":"ce","samples":40,"ais_iterations":5,"lambda_ais":null,"cost":[[396.282568,393.211415,399.35372],[398.057264,394.92806,401.186468],[402.051708,398.846713,405.256702],[408.805093,405.354245,412.25594],[416.438544,412.808899,420.06819],[418.50715,415.069137,421.945163],[420.736548,416.59068,424.882415],[419.468562,415.888996,423.048127]]},{"method":"cma","samples":40,"ais_iterations":5,"lambda_ais":null,"cost":[[441.742074,439.356993,444.127155],[441.073474,438.651161,443.495787],[443.756529,441.39076,446.122297],[452.938809,450.37933,455.498287],[483.133533,480.30573,485.961336],[514.009738,510.957942,517.061533],[529.27617,526.200484,532.351855],[529.218337,526.16062,532.276055]]}]};
