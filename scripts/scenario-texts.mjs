@@ -15,10 +15,10 @@ import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 import init, * as wasm from '../www/pkg/mpopi.js';
-import { installCore, method, adapts, world } from '../www/core.js';
+import { installCore, method, adapts, world, defaultSettings } from '../www/core.js';
 
 /** A preset side: its planner and the measurement file. @typedef {{ method: string, samples: number, ais_iterations: number, file: string }} PresetSide */
-/** @typedef {{ id: string, watch: string, title: string, env: string, cars: number, a: PresetSide, b: PresetSide }} Preset */
+/** `lambdaTest`: the preset was also measured at other λ (results/race-lambda). @typedef {{ id: string, watch: string, title: string, env: string, cars: number, a: PresetSide, b: PresetSide, lambdaTest?: boolean }} Preset */
 /** One side's trial lines and summary line of `mpopi run --json`. @typedef {{ trials: any[], summary: any }} Measured */
 /** A mean with its interval. @typedef {{ n: number, mean: number, lo: number, hi: number }} Stat */
 /** @typedef {{ key: string, a: Stat, b: Stat, winner: 'a'|'b'|null, what: string, unit: string, digits: number }} Comparison */
@@ -40,7 +40,7 @@ const PRESETS = [
     b: { method: 'ce', samples: 40, ais_iterations: 5, file: 'lesson-2d-ce-40x5' } },
   { id: 'cars4-750', watch: 'the Speed curve and the Laps row: CE’s five adapted batches keep all four of its cars on a clean, fast line (mean speed {mean:b:mean_speed} against {mean:a:mean_speed} m/s over the measured seeds); MPPI’s single cloud of 750 samples over 8 action channels crawls, and on some seeds one of its cars slides past |β| = 45°. On this seed CE finishes 2 laps at {seed:b:lap_2_time} s; MPPI has {seed:a:laps} lap at the {seed:a:steps}-step cap.', title: '4 cars at 750: MPPI 750 vs CE 150×5', env: 'car-racing', cars: 4,
     a: { method: 'mppi', samples: 750, ais_iterations: 1, file: 'cars4-750-mppi-750' },
-    b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' } },
+    b: { method: 'ce', samples: 150, ais_iterations: 5, file: 'cars4-750-ce-150x5' }, lambdaTest: true },
   { id: 'car1-starved', watch: 'the lap times and the reward curve: with 150 rollouts per step, CMA-ES’s three adapted batches find a faster line than MPPI’s single batch, and the two cars drift apart lap by lap. Pause and drag AIS iteration to see CMA’s cloud tighten.', title: '1 starved car: MPPI 150 vs CMA-ES 50×3', env: 'car-racing', cars: 1,
     a: { method: 'mppi', samples: 150, ais_iterations: 1, file: 'car1-starved-mppi-150' },
     b: { method: 'cma', samples: 50, ais_iterations: 3, file: 'car1-starved-cma-50x3' } },
@@ -242,6 +242,47 @@ function lessonSweep() {
     + `. Over the λ grid the mean cost spans ${[small, mu, ce].filter(Boolean).map(span).join(', ')}: MPPI depends on λ far more than the MPOPI methods.`;
 }
 
+/** The default race at other λ (results/race-lambda: MPPI 750 and CE 150×5 with 4 cars at λ = 1,
+ *  100 and 1000 on the scenario's seeds; λ = 10, the paper's, is the scenario's own measurement):
+ *  per λ, each side's clean 2-lap finishes and, where both finish at least twice, their 2-lap
+ *  times; a difference in times is claimed only where the 95 % intervals are apart.
+ *  @param {Preset} p @param {Measured} A @param {Measured} B
+ *  @returns {{ sentence: string, rows: { lambda: number, a: [number, number], b: [number, number], laps: { a: Stat|null, b: Stat|null } }[] }|null} */
+function raceLambda(p, A, B) {
+  const file = path.join(ROOT, 'results', 'race-lambda', 'trials.jsonl');
+  if (!p.lambdaTest || !fs.existsSync(file)) return null;
+  const lines = fs.readFileSync(file, 'utf8').trim().split('\n').map((l) => JSON.parse(l));
+  const seeds = new Set(A.trials.map((t) => t.seed));
+  /** @param {any} t @param {PresetSide} side */
+  const of = (t, side) => t.planner === side.method && t.samples === side.samples && t.ais_iterations === side.ais_iterations && seeds.has(t.seed);
+  // λ of the scenario's own lines (older lines carry no settings: the world's default then).
+  const own = /** @type {number} */ (A.trials[0].settings ? A.trials[0].settings.lambda : defaultSettings(p.env, p.a.method, p.cars).lambda);
+  const lambdas = [...new Set([own, ...lines.map((t) => t.settings.lambda)])].sort((x, y) => x - y);
+  /** @param {any[]} ts */
+  const laps = (ts) => { const xs = ts.filter((t) => t.success).map((t) => t.lap_2_time); return xs.length >= 2 ? costStat(xs) : null; };
+  const rows = lambdas.map((l) => {
+    const a = l === own ? A.trials : lines.filter((t) => of(t, p.a) && t.settings.lambda === l);
+    const b = l === own ? B.trials : lines.filter((t) => of(t, p.b) && t.settings.lambda === l);
+    const count = (/** @type {any[]} */ ts) => /** @type {[number, number]} */ ([ts.filter((t) => t.success).length, ts.length]);
+    return { lambda: l, a: count(a), b: count(b), laps: { a: laps(a), b: laps(b) } };
+  });
+  if (rows.some((r) => r.a[1] < seeds.size || r.b[1] < seeds.size)) return null; // not complete yet
+  const part = (/** @type {any} */ r) => {
+    let t = `λ = ${r.lambda}${r.lambda === own ? ' (the paper’s)' : ''}: ${r.a[0]}/${r.a[1]} vs ${r.b[0]}/${r.b[1]}`;
+    if (r.laps.a && r.laps.b) {
+      const apart = !overlap([r.laps.a.lo, r.laps.a.hi], [r.laps.b.lo, r.laps.b.hi]);
+      t += `, 2 laps in ${r.laps.a.mean.toFixed(1)} s vs ${r.laps.b.mean.toFixed(1)} s${apart ? ` (${short(r.laps.a.mean < r.laps.b.mean ? p.a : p.b)} faster, intervals apart)` : ' (intervals overlap)'}`;
+    }
+    return t;
+  };
+  const holds = rows.filter((r) => r.a[0] === 0 && r.b[0] === r.b[1]).map((r) => r.lambda);
+  const aFinishes = rows.filter((r) => r.a[0] === r.a[1]).map((r) => r.lambda);
+  const sentence = ` The same ${seeds.size} seeds at other λ (results/race-lambda), clean 2-lap finishes ${short(p.a)} vs ${short(p.b)}: ${rows.map(part).join('; ')}.`
+    + ` So ${A.trials.filter((t) => t.success).length}/${A.trials.length} against ${B.trials.filter((t) => t.success).length}/${B.trials.length} holds at λ = ${holds.join(', ')}`
+    + (aFinishes.length ? `; at λ = ${aFinishes.join(', ')} ${short(p.a)} finishes every race too.` : '.');
+  return { sentence, rows };
+}
+
 /** The λ test as Markdown for docs/results.md (a table of cost against λ, each method's row at
  *  its own best λ_ais, then each method at its own best λ) and one sentence for the README;
  *  both are written between `<!-- lesson-lambda:begin -->` and `<!-- lesson-lambda:end -->`. */
@@ -270,11 +311,12 @@ function lessonMarkdown() {
 }
 
 /** Replaces (or, with `check`, compares) the text between the lesson-lambda markers of a file.
- *  @param {string} file @param {string} text @param {boolean} check @returns {boolean} whether it was up to date */
-function splice(file, text, check) {
+ *  @param {string} file @param {string} text @param {boolean} check @param {string} [name] the markers' name
+ *  @returns {boolean} whether it was up to date */
+function splice(file, text, check, name = 'lesson-lambda') {
   const old = fs.readFileSync(file, 'utf8');
-  const m = old.match(/(<!-- lesson-lambda:begin -->\n?)([\s\S]*?)(\n?<!-- lesson-lambda:end -->)/);
-  if (!m) throw new Error(`${file}: no <!-- lesson-lambda:begin --> … <!-- lesson-lambda:end --> markers`);
+  const m = old.match(new RegExp(`(<!-- ${name}:begin -->\\n?)([\\s\\S]*?)(\\n?<!-- ${name}:end -->)`));
+  if (!m) throw new Error(`${file}: no <!-- ${name}:begin --> … <!-- ${name}:end --> markers`);
   if (m[2] === text) return true;
   if (!check) fs.writeFileSync(file, old.replace(m[0], `${m[1]}${text}${m[3]}`));
   return false;
@@ -322,7 +364,8 @@ function build(p) {
     : `${short(p[verdict])} does better than ${short(p[verdict === 'a' ? 'b' : 'a'])}`;
   const fails = /** @type {['a'|'b', string|null][]} */ ([['a', failures(A, car)], ['b', failures(B, car)]]).filter(([, f]) => f);
   if (fails.length) parts.push(`not successful: ${fails.map(([id, f]) => `${short(p[id])} ${f}`).join('; ')}`);
-  const sentence = `${head}. ${short(p.a)} vs ${short(p.b)}, ${n} seeds each, mean [95 % interval]: ${parts.join('; ')}.${lesson ? lessonSweep() : ''}`;
+  const race = raceLambda(p, A, B);
+  const sentence = `${head}. ${short(p.a)} vs ${short(p.b)}, ${n} seeds each, mean [95 % interval]: ${parts.join('; ')}.${lesson ? lessonSweep() : ''}${race ? race.sentence : ''}`;
 
   // The typical seed: paired difference in the main outcome closest to its median.
   const main = car ? (ka !== kb && !successTie ? 'success' : 'lap_2_time') : lesson ? 'cost' : 'steps_to_goal';
@@ -354,7 +397,8 @@ function build(p) {
     b: { method: p.b.method, samples: p.b.samples, ais_iterations: p.b.ais_iterations },
     sentence, seedNote, numbers,
     commands: [cli(p, p.a, A.trials.length), cli(p, p.b, B.trials.length)],
-    files: [`results/scenarios/${p.a.file}.jsonl`, `results/scenarios/${p.b.file}.jsonl`],
+    files: [`results/scenarios/${p.a.file}.jsonl`, `results/scenarios/${p.b.file}.jsonl`, ...(race ? ['results/race-lambda/trials.jsonl'] : [])],
+    ...(race ? { raceLambda: race.sentence } : {}),
   };
 }
 
@@ -367,7 +411,7 @@ const text = `// @ts-check
 // \`mpopi run\` commands measured it. A difference is claimed only where the intervals are apart.
 // \`verdict\`: 'a' or 'b' (that side wins every outcome that differs), 'mixed', or 'tie';
 // \`strength\`: 'small' when a win is only in reward per step by under 2 %, else 'clear' (or the verdict).
-export const SCENARIOS = ${JSON.stringify(built.filter((p) => !p.missing), null, 2)};
+export const SCENARIOS = ${JSON.stringify(built.filter((p) => !p.missing).map(({ raceLambda: _, ...p }) => p), null, 2)};
 
 /** The scenario the page opens on${DEFAULT_WHY}. */
 export const DEFAULT_SCENARIO = '${built.some((p) => p.id === DEFAULT && !p.missing) ? DEFAULT : built.find((p) => !p.missing).id}';
@@ -383,11 +427,17 @@ for (const p of built) {
 }
 const md = lessonMarkdown();
 const check = process.argv.includes('--check');
-const docsFresh = !md || [splice(path.join(ROOT, 'docs', 'results.md'), md.docs, check), splice(path.join(ROOT, 'README.md'), md.readme, check)].every(Boolean);
+const race = built.map((/** @type {any} */ p) => p.raceLambda).find(Boolean);
+const docsFresh = [
+  !md || splice(path.join(ROOT, 'docs', 'results.md'), md.docs, check),
+  !md || splice(path.join(ROOT, 'README.md'), md.readme, check),
+  !race || splice(path.join(ROOT, 'README.md'), race.trim(), check, 'race-lambda'),
+  !race || splice(path.join(ROOT, 'docs', 'results.md'), race.trim(), check, 'race-lambda'),
+].every(Boolean);
 if (check) {
   const old = fs.existsSync(OUT) ? fs.readFileSync(OUT, 'utf8') : '';
   if (old !== text) { console.error(`${OUT} is out of date: run node scripts/scenario-texts.mjs`); process.exit(1); }
-  if (!docsFresh) { console.error('the λ test in README.md or docs/results.md is out of date: run node scripts/scenario-texts.mjs'); process.exit(1); }
+  if (!docsFresh) { console.error('the λ tests in README.md or docs/results.md are out of date: run node scripts/scenario-texts.mjs'); process.exit(1); }
 } else {
   fs.writeFileSync(OUT, text);
   console.log(`wrote ${path.relative(ROOT, OUT)}`);

@@ -5,7 +5,7 @@ import { app, redraw, invalidate, sides, $as, paceOf } from './app.js';
 import { SceneRenderer } from './render.js';
 import { sceneOf } from './scene.js';
 import { drawInspector, updateScrubber } from './inspector.js';
-import { drawSummary, drawCharts, drawBatches } from './summary.js';
+import { drawSummary, drawCharts, drawBatches, drawLessonLambda } from './summary.js';
 import { updateCli } from './settings-panel.js';
 import { planningText } from './texts.js';
 
@@ -62,6 +62,9 @@ function loop(t) {
     if (moving) invalidate();
     drawInspector();
     updateScrubber();
+    // The table reads the frames the scene just drew (it only rewrites cells that changed), so
+    // it never shows an older step than the canvas.
+    drawSummary();
   }
   // Charts go with a scene redraw (one canvas commit for both), or on their own when the scene
   // has not been redrawn for a while.
@@ -70,6 +73,7 @@ function loop(t) {
     lastCharts = t;
     drawSummary();
     drawBatches();
+    drawLessonLambda();
     drawCharts();
     updateCli();
   }

@@ -9,7 +9,7 @@ import { THEME, FONT, fitText } from './draw-common.js';
 import { fit } from './charts.js';
 
 /** @typedef {import('./protocol.js').Batches} Batches */
-/** @typedef {{ id: string, color: string, label: string, batches: Batches|null, replay?: boolean }} BatchSide */
+/** `planned`: the side's L (batches it may draw per step). @typedef {{ id: string, color: string, label: string, batches: Batches|null, replay?: boolean, planned?: number }} BatchSide */
 
 /** The figures drawn, for the page's tests: per side and batch { clean share, median and best
  *  above the side's best }. @type {Record<string, { clean: number, median: number, best: number }[]>} */
@@ -93,7 +93,9 @@ export function drawBatchChart(canvas, list, figures) {
     // The side's letter alone when its label does not fit its batches' width (A's one batch).
     const room = slot * g.n - 4;
     ctx.fillText(ctx.measureText(g.label).width <= room ? g.label : fitText(ctx, g.id.toUpperCase(), room), x + 2, top + 9);
-    texts.push(`<span class="c-${g.id}">${g.id.toUpperCase()}: ${shares.map((s) => `${Math.round(100 * s)}`).join(' → ')} %</span>`);
+    // A batch count under the side's L: the step stopped early (CE, CMA-ES) and spent less.
+    const short = g.planned && g.n < g.planned ? ` (${g.n} of ${g.planned} batches: stopped early)` : '';
+    texts.push(`<span class="c-${g.id}">${g.id.toUpperCase()}: ${shares.map((s) => `${Math.round(100 * s)}`).join(' → ')} %${short}</span>`);
     x += slot * g.n;
     ctx.strokeStyle = THEME.line;
     ctx.beginPath(); ctx.moveTo(x, top); ctx.lineTo(x, h - bottom + 22); ctx.stroke();

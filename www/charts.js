@@ -12,10 +12,16 @@ import { fmt } from './format.js';
 const sizes = new WeakMap();
 /** @type {() => void} */
 let resized = () => {};
-const observer = new ResizeObserver((entries) => {
-  for (const e of entries) sizes.set(e.target, { width: e.contentRect.width, height: e.contentRect.height });
-  resized();
-});
+/** The observer, made at the first chart drawn (so the module loads where there is no DOM). @type {ResizeObserver|null} */
+let observer = null;
+/** @param {Element} canvas */
+function observe(canvas) {
+  observer ??= new ResizeObserver((entries) => {
+    for (const e of entries) sizes.set(e.target, { width: e.contentRect.width, height: e.contentRect.height });
+    resized();
+  });
+  observer.observe(canvas);
+}
 
 /** Calls `fn` whenever a chart's canvas changes size (e.g. a hidden tab is shown), so the page
  *  redraws the charts at their new size even while paused. @param {() => void} fn */
@@ -28,7 +34,7 @@ export function onChartResize(fn) {
 export function fit(canvas) {
   let r = sizes.get(canvas);
   if (!r) {
-    observer.observe(canvas);
+    observe(canvas);
     const b = canvas.getBoundingClientRect();
     r = { width: b.width, height: b.height };
     sizes.set(canvas, r);

@@ -109,6 +109,24 @@ export function fitPhrases(ctx, text, maxWidth, keepLast) {
   return fitText(ctx, parts.join(' · '), maxWidth);
 }
 
+/** `text` made of phrases joined by " · ", broken into lines of at most `maxWidth` px between
+ *  phrases (a phrase wider than a line is shortened with an ellipsis), at most `maxLines` lines
+ *  (phrases past the last line are dropped). @param {CanvasRenderingContext2D} ctx
+ *  @param {string} text @param {number} maxWidth @param {number} maxLines @returns {string[]} */
+export function wrapPhrases(ctx, text, maxWidth, maxLines) {
+  /** @type {string[]} */
+  const lines = [];
+  let line = '';
+  for (const p of text.split(' · ')) {
+    const joined = line ? `${line} · ${p}` : p;
+    if (!line || ctx.measureText(joined).width <= maxWidth) { line = joined; continue; }
+    lines.push(fitText(ctx, line, maxWidth));
+    line = p;
+  }
+  if (line) lines.push(fitText(ctx, line, maxWidth));
+  return lines.slice(0, maxLines);
+}
+
 /** Sets the first of `sizes` (px, largest first) at which `text` fits `maxWidth`, else the last,
  *  and returns the text as it fits there (shortened only at the smallest size).
  *  @param {CanvasRenderingContext2D} ctx @param {string} text @param {number} maxWidth @param {string} weight @param {number[]} sizes */
@@ -147,7 +165,9 @@ export function drawPanelLabel(ctx, side, x0, y0, w, h, scene) {
   const nameShown = fitSized(ctx, name, w - 20, '700 ', [13, 12, 11]);
   ctx.fillText(nameShown, x0 + 10, y0 + 17);
   ctx.fillStyle = THEME.text;
-  const iterShown = fitSized(ctx, iter, w - 20, '', [11, 10.5, 10]);
+  // Too long at the smallest size: whole phrases go first (the last, a figure, stays).
+  const sized = fitSized(ctx, iter, w - 20, '', [11, 10.5, 10]);
+  const iterShown = sized === iter ? iter : fitPhrases(ctx, iter, w - 20, true);
   ctx.fillText(iterShown, x0 + 10, y0 + 33);
   // Bottom strip: timing and the colour key.
   ctx.fillStyle = 'rgba(13,17,23,0.82)';

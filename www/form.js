@@ -140,6 +140,25 @@ export function matchScenario(form, { anySeed = false } = {}) {
   return SCENARIOS.find((sc) => norm(scenarioForm(sc)) === want) || null;
 }
 
+/** The scenario `form` departs from only by what the 2-D lesson invites: start points placed by
+ *  a click (`STEP:nominal:…` entries) and one λ for both sides; null when it departs otherwise
+ *  or not at all. @param {Form} form
+ *  @returns {{ sc: Scenario, nominal: boolean, lambda: string|null }|null} */
+export function nearScenario(form) {
+  const g = cloneForm(form);
+  const kept = g.disturb.split(',').map((x) => x.trim()).filter((x) => x && !/^\d+:nominal:/.test(x));
+  const nominal = kept.length !== g.disturb.split(',').map((x) => x.trim()).filter(Boolean).length;
+  g.disturb = kept.join(',');
+  for (const sc of SCENARIOS) {
+    const base = scenarioForm(sc);
+    const lambda = g.a.lambda === g.b.lambda && g.a.lambda !== base.a.lambda ? g.a.lambda : null;
+    const h = cloneForm(g);
+    if (lambda != null) { h.a.lambda = base.a.lambda; h.b.lambda = base.b.lambda; }
+    if ((nominal || lambda != null) && matchScenario(h, { anySeed: true }) === sc) return { sc, nominal, lambda };
+  }
+  return null;
+}
+
 /** @template T @param {T} f @returns {T} */
 export function cloneForm(f) { return JSON.parse(JSON.stringify(f)); }
 
@@ -298,10 +317,18 @@ function applyLock(form, edited) {
 /** The equal-budget lock after side `edited` changed K, L or its method: the other side's K is set
  *  so that K·L match, unless the edited side is invalid (the core's message shows) or the matching
  *  K would be refused; then neither side changes and the refusal is returned (null when the lock
- *  applied or is off). @param {Form} form @param {SideId} edited @returns {FieldNote|null} */
+ *  applied or is off). A change of L keeps the budget: the edited side's own K becomes the
+ *  other's K·L over the new L (rounded; the other side then follows to the same K·L).
+ *  @param {Form} form @param {SideId} edited @returns {FieldNote|null} */
 export function lockOrRefuse(form, edited, row = 'samples') {
   if (!form.lock) return null;
   const other = otherSide(edited);
+  const budget = effective(form[other]), l = numberish(form[edited].ais_iterations);
+  if (row === 'ais_iterations' && budget && Number.isInteger(l) && Number(l) >= 1) {
+    const kept = cloneForm(form);
+    kept[edited].samples = String(Math.max(1, Math.round(budget / Number(l))));
+    if (!validateForm(kept)[edited]) form[edited].samples = kept[edited].samples;
+  }
   if (validateForm(form)[edited]) return null;
   const trial = cloneForm(form);
   applyLock(trial, edited);

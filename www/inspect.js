@@ -223,17 +223,25 @@ export function costSpread(it) {
   return hi >= lo ? hi - lo : null;
 }
 
+/** A sample with less than this share of the best one's weight takes no real part in the plan. */
+export const ONE_SAMPLE_SHARE = 0.05;
+
 /** One line on why ESS is near 1, from the shown batch's weights: how much weight the runner-up
- *  gets against the best sample, and the cost gap that means at this λ; null when ESS is not
- *  near 1. @param {Iteration|null} it @param {number} lambda */
+ *  gets against the best sample, the cost gap that means at this λ, and how many samples then
+ *  make the plan (those with at least ONE_SAMPLE_SHARE of the best one's weight: at ESS 1.5 the
+ *  runner-up may still hold a quarter, and then two do); null when ESS is not near 1.
+ *  @param {Iteration|null} it @param {number} lambda */
 export function essNote(it, lambda) {
   if (!it || it.ess >= 1.5 || !it.weights || it.weights.length < 2) return null;
   let w1 = 0, w2 = 0;
   for (const w of it.weights) { if (w > w1) { w2 = w1; w1 = w; } else if (w > w2) w2 = w; }
   if (!(w1 > 0)) return null;
+  let makers = 0;
+  for (const w of it.weights) if (w >= ONE_SAMPLE_SHARE * w1) makers++;
   const share = w2 > 0 ? `e^(−${fmt(Math.log(w1 / w2), 1)}) ≈ ${(w2 / w1).toExponential(0)}` : 'less than 10⁻³⁸';
   const gap = w2 > 0 ? `${fmt(lambda * Math.log(w1 / w2), 1)}` : `over ${fmt(87 * lambda, 0)}`;
-  return `ESS ≈ 1 of ${it.samples}: the runner-up costs ${gap} more than the best; at λ = ${lambda} that leaves it ${share} of the best one's weight, so one sample makes the plan.`;
+  const who = makers <= 1 ? 'one sample makes the plan' : `the best ${makers} samples make the plan`;
+  return `ESS ≈ 1 of ${it.samples}: the runner-up costs ${gap} more than the best; at λ = ${lambda} that leaves it ${share} of the best one's weight, so ${who}.`;
 }
 
 /** A larger λ to try where ESS ≈ 1: ten times the cost gap between the best two samples (so

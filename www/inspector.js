@@ -10,6 +10,7 @@ import { inspecting, shownIteration, ownerOf } from './scene.js';
 import { iterationText, budgetOf } from './texts.js';
 import { SIDES, otherSide, configOf } from './form.js';
 import { fmt } from './format.js';
+import { presentation } from './worlds.js';
 
 /** @typedef {import('./protocol.js').SideId} SideId */
 /** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
@@ -60,9 +61,14 @@ export function drawInspector() {
     }
     inBox('.insp-text').textContent = text;
     const lambda = info ? Number(info.settings.lambda) : NaN;
-    const note = its && shown ? essNote(shown.it, lambda) : null;
+    // The 2-D lesson has its own λ control (both sides at once): the note points there, and the
+    // race's "Try λ" offer is not made.
+    const lesson = !!(info && presentation(info.env).immediate);
+    const base = its && shown ? essNote(shown.it, lambda) : null;
+    const note = base && lesson ? `${base} Drag the λ slider above the race’s numbers to see what a larger λ does.` : base;
     const noteEl = inBox('.ess-note');
     noteEl.hidden = !note;
+    inBox('.btn-lambda').hidden = lesson;
     const noteText = noteEl.firstChild;
     if (note && noteText && noteText.textContent !== note) noteText.textContent = note;
     if (shown) {

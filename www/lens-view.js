@@ -179,12 +179,14 @@ function drawStar(ctx, x, y, colour) {
   ctx.stroke();
 }
 
-/** The key under a lens or lesson panel: dots, ellipses, path and plan. @param {CanvasRenderingContext2D} ctx @param {number} x @param {number} y @param {number} w @param {string} colour */
+/** What the marks of a batch mean (the lens's and the lesson's key). */
+export const KEY = '○ means (ℓ = 0 hollow) · 1σ, 2σ dashed · ★ plan · ◌ chosen · grey: other batches';
+
+/** The key under a lens panel: dots, ellipses, path and plan. @param {CanvasRenderingContext2D} ctx @param {number} x @param {number} y @param {number} w @param {string} colour */
 export function drawKey(ctx, x, y, w, colour) {
   ctx.font = `10px ${FONT}`;
   ctx.fillStyle = THEME.muted;
-  const text = '○ means (ℓ = 0 hollow) · 1σ, 2σ dashed · ★ plan · ◌ chosen · grey: other batches';
-  ctx.fillText(fitPhrases(ctx, text, w - 4, false), x, y);
+  ctx.fillText(fitPhrases(ctx, KEY, w - 4, false), x, y);
   ctx.strokeStyle = colour;
   drawRamp(ctx, x, y + 6, Math.min(170, w));
 }

@@ -24,6 +24,7 @@ import { hook } from './test-hook.js';
 import { onChartResize } from './charts.js';
 import { Experiment } from './experiment.js';
 import { Tour } from './tour.js';
+import { LAMBDAS } from './lambda-control.js';
 import {
   play, pause, step, reset, push, applyForm, changeLive, openScenario, openSeed, newSeed, setSpeed, setCap, updateTransport,
   setInspect, placeNominal, updateUrl,
@@ -213,6 +214,15 @@ async function main() {
     if (b instanceof HTMLElement) b.onclick = () => changeLive({ [b.dataset.side === 'b' ? 'b' : 'a']: { lambda: b.dataset.lambda ?? '' } });
   }
   $('#btn-live').onclick = () => changeLive(null);
+  // The lesson's λ control: both sides' λ, re-planned at the step shown (as a Settings change).
+  const range = $as('#lambda-range', HTMLInputElement);
+  range.oninput = () => { $('#lambda-value').textContent = `= ${LAMBDAS[Number(range.value)]}`; };
+  range.onchange = () => {
+    const lambda = String(LAMBDAS[Number(range.value)]);
+    for (const id of SIDES) app.form[id].lambda = lambda;
+    writeSettings(settingsRoot(), app.form);
+    if (showFormErrors()) applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
+  };
   window.addEventListener('resize', () => invalidate({ charts: true }));
   onChartResize(() => invalidate({ charts: true }));
   updatePending();

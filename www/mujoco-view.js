@@ -11,7 +11,7 @@
 // zooms in again only when the content has shrunk well below the lane (no flicker while racing).
 // SceneRenderer.draw (render.js) loads this module on the first scene of a world whose view is
 // 'robot'.
-import { THEME, RDYLGN, rankBucket, FONT, MONO, fitText, drawRamp } from './draw-common.js';
+import { THEME, RDYLGN, rankBucket, FONT, MONO, fitText, fitPhrases, drawRamp } from './draw-common.js';
 import { INFO_STRIDE } from './protocol.js';
 import { chosenNoun } from './texts.js';
 
@@ -429,7 +429,7 @@ function drawHead(ctx, side, lane) {
   ctx.fillText(badge.text, x + w - badge.w - 1, y + 14);
   ctx.fillStyle = side.color;
   ctx.font = `700 13px ${FONT}`;
-  ctx.fillText(fitText(ctx, `${side.name}  ${side.detail || ''}`, w - badge.w - 30), x + 10, y + 15);
+  ctx.fillText(fitPhrases(ctx, `${side.name}  ${side.detail || ''}`, w - badge.w - 30, false), x + 10, y + 15);
   ctx.font = `11px ${FONT}`;
   const [tx] = torsoOf(side);
   const right = `torso x = ${tx.toFixed(2)} m`;
@@ -438,7 +438,7 @@ function drawHead(ctx, side, lane) {
   ctx.fillText(right, x + w - 8, y + 29);
   ctx.textAlign = 'left';
   ctx.fillStyle = THEME.text;
-  ctx.fillText(fitText(ctx, side.iterLabel || '', w - rw - 30), x + 10, y + 29);
+  ctx.fillText(fitPhrases(ctx, side.iterLabel || '', w - rw - 30, true), x + 10, y + 29);
 }
 
 /** The height of a lane's bottom strip: one line, or in a narrow lane two when the weight-rank

@@ -6,8 +6,8 @@
 // step through the lens of its two channels (lens-view.js): each batch's samples as dots by
 // weight rank, each proposal as its 1σ and 2σ ellipses, the mean's path and the plan. A click on
 // a panel places the nominal plan U (the hop both proposals start from) for the shown step.
-import { THEME, FONT, fitText, fitPhrases, panelBoxes } from './draw-common.js';
-import { costRange, drawGrid, drawBatches, drawKey, fmtCost } from './lens-view.js';
+import { THEME, FONT, fitText, fitPhrases, wrapPhrases, drawRamp, panelBoxes } from './draw-common.js';
+import { costRange, drawGrid, drawBatches, KEY, fmtCost } from './lens-view.js';
 
 /** @typedef {import('./protocol.js').Lens} Lens */
 /** @typedef {import('./draw-common.js').Scene} Scene */
@@ -20,7 +20,7 @@ import { costRange, drawGrid, drawBatches, drawKey, fmtCost } from './lens-view.
  *   half_width: number, rock_radius: number, reach: number, bends: Float64Array[] }} ValleyGeometry
  * @typedef {{ geometry: ValleyGeometry }} Valley
  */
-/** Where a lesson panel was drawn, for clicks: its box, its map → px, and the hop's start. @typedef {{ id: string, x: number, y: number, w: number, h: number, v: PlaneView, from: [number, number] }} PlanePanel */
+/** Where a lesson panel was drawn, for clicks: its box, its map → px, the hop's start, and the lines of its key as drawn. @typedef {{ id: string, x: number, y: number, w: number, h: number, v: PlaneView, from: [number, number], key: string[] }} PlanePanel */
 
 /**
  * Both sides of the lesson, each on its own panel centred on the point its shown step hopped from.
@@ -41,7 +41,15 @@ function drawPanel(r, valley, scene, side, x0, y0, W, H) {
   const lens = scene.lenses ? scene.lenses[/** @type {'a'|'b'} */ (side.twinOf ?? side.id)] : null;
   const now = /** @type {[number, number]} */ ([side.state[0], side.state[1]]);
   const from = /** @type {[number, number]} */ (lens ? [lens.from[0], lens.from[1]] : now);
-  const top = y0 + 40, bottom = y0 + H - 48;
+  // The strip under the map: the heatmap's scale, the box and the key, wrapped (never dropped),
+  // then the weight-rank ramp.
+  const range = lens ? costRange(lens.grid.costs, 0.75) : { lo: 0, hi: 1 };
+  ctx.font = `10px ${FONT}`;
+  const note = lens ? `a hop’s cost (its rollout): bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ · box: every hop within ±${g.reach} m · samples beyond it: on its edge · ${KEY}`
+    : side.hudLine;
+  const lines = wrapPhrases(ctx, note, W - 16, 5);
+  const strip = 12 * lines.length + 20;
+  const top = y0 + 40, bottom = y0 + H - strip - 2;
   const span = 2 * g.reach + 0.6;
   const s = Math.min((W - 12) / span, (bottom - top) / span);
   const cx = x0 + W / 2, cy = (top + bottom) / 2;
@@ -58,7 +66,6 @@ function drawPanel(r, valley, scene, side, x0, y0, W, H) {
   // bright where it is cheap.
   /** @type {PlaneView} */
   const hop = { s, X: (a) => v.X(from[0] + a), Y: (b) => v.Y(from[1] + b) };
-  const range = lens ? costRange(lens.grid.costs, 0.75) : { lo: 0, hi: 1 };
   if (lens) drawGrid(ctx, lens.grid, hop, range);
   ctx.strokeStyle = 'rgba(230,237,243,0.55)';
   ctx.lineWidth = 1;
@@ -85,14 +92,12 @@ function drawPanel(r, valley, scene, side, x0, y0, W, H) {
   ctx.fillStyle = THEME.text;
   ctx.fillText(fitPhrases(ctx, side.iterLabel, W - 16, true), x0 + 8, y0 + 31);
   ctx.fillStyle = 'rgba(13,17,23,0.85)';
-  ctx.fillRect(x0, y0 + H - 46, W, 46);
+  ctx.fillRect(x0, y0 + H - strip, W, strip);
   ctx.fillStyle = THEME.muted;
-  ctx.font = `11px ${FONT}`;
-  const note = lens ? `cost: bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ · box: every hop within ±${g.reach} m`
-    : side.hudLine;
-  ctx.fillText(fitPhrases(ctx, note, W - 16, false), x0 + 8, y0 + H - 31);
-  drawKey(ctx, x0 + 8, y0 + H - 17, W - 16, side.color);
-  r.planePanels.push({ id: side.id, x: x0, y: y0, w: W, h: H, v, from });
+  ctx.font = `10px ${FONT}`;
+  lines.forEach((line, i) => ctx.fillText(line, x0 + 8, y0 + H - strip + 12 + 12 * i));
+  drawRamp(ctx, x0 + 8, y0 + H - 14, Math.min(170, W - 16));
+  r.planePanels.push({ id: side.id, x: x0, y: y0, w: W, h: H, v, from, key: lines });
 }
 
 /** The valley floor outside the hop's box: a faint band as wide as the floor.

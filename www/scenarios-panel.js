@@ -4,7 +4,8 @@
 // measured race).
 import { app, $, $as } from './app.js';
 import { method, adapts } from './core.js';
-import { SCENARIOS } from './form.js';
+import { SCENARIOS, nearScenario } from './form.js';
+import { lambdaIndex } from './lambda-control.js';
 import { selectTab } from './tabs.js';
 
 /** @typedef {import('./form.js').Scenario} Scenario */
@@ -26,7 +27,10 @@ export function updateScenario() {
   if (!sc) {
     $('#claim').textContent = 'Same budget: adapting the proposal often beats adding samples, not always (see Scenario).';
     $('#claim').title = $('#claim').textContent ?? '';
-    $('#scenario-verdict').textContent = 'not measured: try the Experiment tab';
+    // The lesson's own invitations (a click's start point, the λ control) say what they changed.
+    const near = nearScenario(app.applied);
+    const parts = near ? [near.lambda != null ? `λ = ${near.lambda} for both: ${lambdaIndex(near.lambda) >= 0 ? 'measured in the λ test (the λ chart above the numbers)' : 'not on the λ test’s grid, not measured'}` : '', near.nominal ? 'your start point: expected after a click, this step is not a measured run' : ''].filter(Boolean) : [];
+    $('#scenario-verdict').textContent = near ? `${near.sc.title}, ${parts.join('; ')}` : 'not measured: try the Experiment tab';
     return;
   }
   const n = sc.numbers.n;

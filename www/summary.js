@@ -6,9 +6,10 @@ import { presentation } from './worlds.js';
 import { lineChart } from './charts.js';
 import { drawBatchChart } from './batch-chart.js';
 import { fmt } from './format.js';
-import { budgetOf, shortLabel, tableLabel, statReader, rolloutsPerSecond } from './texts.js';
+import { budgetOf, shortLabel, paperLabel, tableLabel, statReader, rolloutsPerSecond } from './texts.js';
 import { SIDES, changeSteps, pushSteps } from './form.js';
 import { THEME } from './draw-common.js';
+import { LAMBDAS, drawLambdaChart, lambdaText, lambdaIndex, sharedLambda } from './lambda-control.js';
 
 /** The steps the charts mark, as last drawn (for the tests): { step, kind: 'push'|'change', color }. */
 export const chartMarks = /** @type {{ step: number, kind: 'push'|'change', color: string }[]} */ ([]);
@@ -25,7 +26,7 @@ export function updateSummaryHead() {
   /** @param {'a'|'b'} id */
   const who = (id) => { const info = app.sides[id].info; return info ? `${shortLabel(info)} ${budgetOf(info).replace('K ', '').replace(' × L ', '×')}` : '…'; };
   /** @param {'a'|'b'} id */
-  const short = (id) => { const info = app.sides[id].info; return info ? shortLabel(info) : '…'; };
+  const short = (id) => { const info = app.sides[id].info; return info ? paperLabel(info) : '…'; };
   $('#legend').innerHTML = SIDES.map((id) => `<span class="c-${id}" title="${id.toUpperCase()} (this colour): ${who(id)}"><i class="swatch s-${id}"></i>${id.toUpperCase()} ${short(id)}</span>`).join(' ');
 }
 
@@ -62,8 +63,33 @@ export function drawBatches() {
   if (!(canvas instanceof HTMLCanvasElement)) return;
   drawBatchChart(canvas, sides().map((s) => ({
     id: s.id, color: s.color, label: s.info ? `${s.id.toUpperCase()} ${shortLabel(s.info)}` : s.id.toUpperCase(),
-    batches: s.frame ? s.frame.batches : null, replay: !!(s.info && s.info.replay),
+    batches: s.frame ? s.frame.batches : null, replay: !!(s.info && s.info.replay), planned: s.info ? s.info.ais_iterations : undefined,
   })), $('#batch-figures'));
+}
+
+/** The 2-D lesson's λ control (lambda-control.js): shown in the lesson only; the slider on the
+ *  applied λ of both sides, the measured cost against λ, and each side's ESS in the batch that
+ *  made its plan this step. */
+export function drawLessonLambda() {
+  const box = $('#lesson-lambda');
+  const lesson = presentation(app.applied.env).immediate && LAMBDAS.length > 0;
+  box.hidden = !lesson;
+  if (!lesson) return;
+  const range = /** @type {HTMLInputElement} */ (document.querySelector('#lambda-range'));
+  range.max = String(LAMBDAS.length - 1);
+  const shared = sharedLambda(app.applied.a, app.applied.b);
+  const lambda = shared ?? Number(app.applied.b.lambda);
+  if (document.activeElement !== range && lambdaIndex(lambda) >= 0) range.value = String(lambdaIndex(lambda));
+  $('#lambda-value').textContent = shared != null ? `= ${lambda}` : `A ${app.applied.a.lambda}, B ${app.applied.b.lambda}`;
+  const list = sides().map((s) => {
+    const its = s.inspection ? s.inspection.iterations : null;
+    const it = its && its.length ? its[its.length - 1] : s.frame ? s.frame.iteration : null;
+    return { id: s.id, color: s.color, form: app.applied[s.id], ess: it ? it.ess : null, samples: it ? it.samples : null };
+  });
+  drawLambdaChart(/** @type {HTMLCanvasElement} */ (document.querySelector('#lambda-chart')), list, lambda);
+  const html = lambdaText(list, lambda);
+  const text = $('#lambda-text');
+  if (text.innerHTML !== html) text.innerHTML = html;
 }
 
 /** The live charts of the applied world (rebuilt when the world changes). */

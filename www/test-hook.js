@@ -7,6 +7,7 @@ import { inspecting } from './scene.js';
 import { csvText } from './export.js';
 import { chartMarks } from './summary.js';
 import { drawn as drawnBatches, empty as emptyBatches } from './batch-chart.js';
+import { drawnLambda } from './lambda-control.js';
 import { hudLineOf, planningText, rolloutsPerSecond, statReader } from './texts.js';
 import { play, pause, step, reset, push, runSteps, panic } from './transport.js';
 
@@ -114,9 +115,12 @@ export const hook = Object.freeze({
     const r = renderer.canvas.getBoundingClientRect();
     return renderer.planePanels.map((p) => ({
       side: p.id, x: p.x + r.left, y: p.y + r.top, w: p.w, h: p.h, from: p.from,
-      px: [p.v.X(p.from[0]) + r.left, p.v.Y(p.from[1]) + r.top], s: p.v.s,
+      px: [p.v.X(p.from[0]) + r.left, p.v.Y(p.from[1]) + r.top], s: p.v.s, key: [...p.key],
     }));
   },
+  /** The lesson's λ chart as last drawn: the λ marked and per side whether its settings have a
+   *  row in the λ test and the measured cost there. */
+  lambda: () => JSON.parse(JSON.stringify(drawnLambda)),
   /** The cost-per-batch chart as drawn: per side and batch { clean (share), median, best (above
    *  the side's best) }. */
   batches: () => JSON.parse(JSON.stringify(drawnBatches)),

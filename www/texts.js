@@ -36,6 +36,10 @@ export function budgetOf(info) {
   return `${info.ais_iterations > 1 ? `K ${info.samples} × L ≤ ${info.ais_iterations}` : `K ≤ ${info.samples}`} in ${info.time_budget_ms} ms`;
 }
 
+/** The label of a planner as the paper names its methods: "MPPI", "MPOPI-CE" (the header's
+ *  title says MPPI vs MPOPI, so side B says which MPOPI). @param {ControllerInfo} info */
+export function paperLabel(info) { return info.label.replace('MPOPI ', 'MPOPI-'); }
+
 /** The label of a planner without "MPOPI ". @param {ControllerInfo} info */
 export function shortLabel(info) { return info.label.replace('MPOPI ', ''); }
 
@@ -52,7 +56,7 @@ export function iterationText(info, shown) {
   parts.push(`ESS ${fmt(it.ess)} of ${it.samples}`);
   const chosen = method(info.method).chosen;
   if (chosen === 'elites' && it.final && it.selected > 0 && shown.count < info.ais_iterations) {
-    parts.push(`stopped early: the ${it.selected} elite costs agreed`);
+    parts.push(`stopped early after ${shown.count} of ${info.ais_iterations} batches (${shown.count * it.samples} of ${info.ais_iterations * it.samples} rollouts): its ${it.selected} best samples cost the same to within 0.01`);
   } else if (it.selected > 0) {
     parts.push(CHOSEN[chosen].count(it.selected));
   }

@@ -40,9 +40,17 @@ export const STOPS = [
     scenario: 'lesson-2d', step: 3, targets: ['.canvas-wrap', '#scrub'], view: { multiples: '', inspect: '' },
     title: 'A whole plan as one dot',
     text: 'Here a plan is one hop, two numbers, so every sampled plan is a dot on the cost landscape of this step (bright: cheap; the bright band is the valley floor). '
-      + 'A, MPPI 200: one cloud of 200 dots around “stay put”. B, CE 40×5: five batches of 40, refitted in between; drag AIS iteration from ℓ = 0 to ℓ = 4 and watch its ellipse walk onto the band and bend along it. '
-      + 'Over the measured seeds the whole trip costs 419.5 against 577.7. Click the landscape to start both proposals somewhere else.',
-    claims: ['MPPI 200', 'CE 40×5', 'the whole trip costs 419.5 against 577.7', 'Click the landscape to start both proposals somewhere else'],
+      + 'A, MPPI 200: one cloud of 200 dots around “stay put”. B, μ-AIS 40×5: five batches of 40; between batches μ-AIS moves the centre of its cloud toward its cheapest samples. The slider shows the last batch, ℓ = 4: drag AIS iteration down to ℓ = 0 and back to see the batches one by one. '
+      + 'Over the measured seeds the whole trip costs 366.2 for MPPI against 289.7 for μ-AIS. Click the landscape to start both proposals somewhere else.',
+    claims: ['MPPI 200', 'μ-AIS 40×5', 'the whole trip costs 366.2 for MPPI against 289.7 for μ-AIS', 'Click the landscape to start both proposals somewhere else'],
+  },
+  {
+    scenario: 'lesson-2d', step: 3, targets: ['#lesson-lambda'], view: { multiples: '', inspect: '' },
+    title: 'What λ does',
+    text: 'The plan is the weighted average of a batch, with weights w ∝ exp(−S/λ): a small λ follows the cheapest sample, a large one averages bad samples in. '
+      + 'The chart is measured, 1000 seeds a point, each side at every λ of the grid: MPPI depends on λ far more than the MPOPI methods. Both sides run here at λ = 1, where each is near its own best. '
+      + 'Drag the λ slider: the step re-plans, and beside the chart each side’s ESS says how many samples share the weight. Measured with each method at its own best λ, μ-AIS 40×5 costs less than MPPI 400 at its best.',
+    claims: ['MPPI depends on λ far more than the MPOPI methods', 'μ-AIS 40×5 costs less than MPPI 400 at its best'],
   },
   {
     scenario: 'cars4-750', step: 30, targets: ['.canvas-wrap'], view: { multiples: '' },

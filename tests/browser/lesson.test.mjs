@@ -37,10 +37,10 @@ test('the 2-D lesson', async (t) => {
       assert.deepEqual(lens.axes, [1, 0, 0, 1]);
     }
     assert.equal(v.sides.a.lens.batches, 1, 'MPPI: one batch');
-    assert.equal(v.sides.b.lens.batches, 5, 'CE 40×5: five batches');
-    // CE's proposal moves and shrinks: the last batch's 1σ ellipse is smaller than the first's.
+    assert.equal(v.sides.b.lens.batches, 5, 'μ-AIS 40×5: five batches');
+    // μ-AIS moves only the mean: every batch's 1σ ellipse is the first one's (what the scenario says).
     const cov = v.sides.b.lens.cov;
-    assert.ok(cov[4][0] + cov[4][2] < 0.5 * (cov[0][0] + cov[0][2]), JSON.stringify(cov));
+    for (const c of cov) assert.deepEqual(c, cov[0], JSON.stringify(cov));
     const [m0, m4] = [v.sides.b.lens.means[0], v.sides.b.lens.means[4]];
     assert.deepEqual(m0, [0, 0], 'ℓ = 0 starts at U = 0 (stay put)');
     assert.ok(Math.hypot(m4[0], m4[1]) > 0.5, `the mean walked: ${m4}`);
@@ -49,6 +49,22 @@ test('the 2-D lesson', async (t) => {
     for (const panel of p) assert.ok(panel.w > 200 && panel.h > 200 && panel.s > 20, JSON.stringify(panel));
     await page.screenshot({ path: path.join(ARTIFACTS, 'lesson-2d.png') });
     assert.deepEqual(errors, []);
+  });
+
+  await t.test('the key under each panel is whole: the box, where samples beyond it land, every mark', async () => {
+    for (const panel of await planes(page)) {
+      const key = panel.key.join(' · ');
+      for (const part of ['box: every hop within ±2 m', 'samples beyond it: on its edge', '★ plan', '◌ chosen', 'grey: other batches']) {
+        assert.ok(key.includes(part), `${panel.side}: ${part} in ${JSON.stringify(panel.key)}`);
+      }
+      assert.ok(panel.key.every((/** @type {string} */ l) => !l.endsWith('…')), `no line shortened: ${JSON.stringify(panel.key)}`);
+    }
+    // The legend names B's method as the paper does, and the table shows the step the canvas shows.
+    assert.match(await page.textContent('#legend'), /B MPOPI-μ-AIS/);
+    const hops = await page.$$eval('#summary tbody tr', (rows) => rows.filter((r) => r.cells[0].textContent === 'Hops').map((r) => [r.cells[1].textContent, r.cells[2].textContent])[0]);
+    assert.deepEqual(hops, ['3', '3']);
+    // The lesson's own λ control replaces the race's "Try λ" offer.
+    for (const b of await page.$$('.btn-lambda')) assert.equal(await b.isVisible(), false);
   });
 
   let placed = null;
@@ -71,6 +87,8 @@ test('the 2-D lesson', async (t) => {
     assert.equal(url.searchParams.get('steps'), '3');
     assert.equal(url.searchParams.get('paused'), '1');
     placed = { url: url.search.slice(1), a: after.a.digest, b: after.b.digest };
+    // The scenario bar says the click was expected, not that the race is merely "not measured".
+    assert.match(await page.textContent('#scenario-verdict'), /The 2-D lesson: MPPI 200 vs μ-AIS 40×5, your start point: expected after a click/);
   });
 
   await t.test('the link reopens the same placed step', async () => {
@@ -108,4 +126,60 @@ test('the 2-D lesson', async (t) => {
     await settled(page, 3);
     assert.deepEqual(errors, []);
   });
+
+  await t.test('the equal-budget lock keeps the budget when B’s L changes', async () => {
+    const fresh = await openPage(context, 'scenario=lesson-2d&paused=1&steps=1');
+    await settled(fresh.page, 1);
+    await fresh.page.click('#tab-settings');
+    await fresh.page.fill('[data-side="b"][data-key="ais_iterations"]', '2');
+    const st = await waitStatus(fresh.page, (s) => s.b.iterations === 2 && !s.a.running && !s.b.running, null, 20000);
+    assert.deepEqual([st.a.samples, st.b.samples], [200, 100], 'A keeps 200; B takes K = 100 for 100 × 2 = 200');
+    await fresh.page.close();
+  });
+});
+
+test('the λ control: one λ for both sides from the λ test, the step re-planned, the measured curve and each side’s ESS', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'scenario=lesson-2d&paused=1&steps=3', { viewport: { width: 1280, height: 720 } });
+  const { LESSON_LAMBDA } = await import('../../www/scenarios.js');
+  await settled(page, 3);
+  assert.equal(await page.isVisible('#lesson-lambda'), true);
+  let drawn = await page.evaluate(() => window.mpopi.lambda());
+  assert.equal(drawn.lambda, 1, 'the lesson runs at λ = 1');
+  const row = (/** @type {string} */ m, /** @type {number} */ k) => LESSON_LAMBDA.rows.find((r) => r.method === m && r.samples === k && (r.lambda_ais === null || r.lambda_ais === 1));
+  const at = (/** @type {number} */ l) => LESSON_LAMBDA.lambdas.indexOf(l);
+  assert.equal(drawn.sides.a.cost, row('mppi', 200).cost[at(1)][0]);
+  assert.equal(drawn.sides.b.cost, row('mu', 40).cost[at(1)][0]);
+  const before = await page.evaluate(() => window.mpopi.status());
+  // Paused at ℓ = 4 of the step, Inside one step stays within the page's column at 1280×720.
+  const over = await page.evaluate(() => {
+    const stage = document.querySelector('.stage').getBoundingClientRect().bottom;
+    return Math.max(...[...document.querySelectorAll('.inspector *')].map((e) => e.getBoundingClientRect().bottom)) - stage;
+  });
+  assert.ok(over <= 0, `the inspector runs ${over} px past its column`);
+  await page.screenshot({ path: path.join(ARTIFACTS, 'lesson-lambda-1.png') });
+
+  // The grid's largest λ: MPPI's weights flatten (ESS up), its measured cost is the grid's worst.
+  await page.$eval('#lambda-range', (el) => {
+    const r = /** @type {HTMLInputElement} */ (el);
+    r.value = r.max; r.dispatchEvent(new Event('input')); r.dispatchEvent(new Event('change'));
+  });
+  const last = LESSON_LAMBDA.lambdas[LESSON_LAMBDA.lambdas.length - 1];
+  await waitStatus(page, (s, l) => s.a.lambda === l && s.b.lambda === l, last, 20000);
+  await settled(page, 3);
+  const after = await page.evaluate(() => window.mpopi.status());
+  assert.ok(after.a.ess > 2 * before.a.ess, `A's ESS at λ = ${last}: ${after.a.ess} against ${before.a.ess} at λ = 1`);
+  drawn = await page.evaluate(() => window.mpopi.lambda());
+  assert.equal(drawn.lambda, last);
+  assert.equal(drawn.sides.a.cost, row('mppi', 200).cost[at(last)][0]);
+  const text = await page.textContent('#lambda-text');
+  const shown = Number((text.match(/trip cost ([\d.]+) \(1000 seeds\)/) || [])[1]);
+  assert.ok(Math.abs(shown - row('mppi', 200).cost[at(last)][0]) < 0.5, text);
+  assert.match(text, /this step: ESS [\d.]+ of 200/);
+  const url = new URL(page.url());
+  assert.deepEqual([url.searchParams.get('a.lambda'), url.searchParams.get('b.lambda')], [String(last), String(last)], 'the link holds the λ');
+  assert.match(await page.textContent('#scenario-verdict'), new RegExp(`λ = ${last} for both: measured in the λ test`));
+  await page.screenshot({ path: path.join(ARTIFACTS, 'lesson-lambda-30.png') });
+  assert.deepEqual(errors, []);
 });

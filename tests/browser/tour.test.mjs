@@ -13,7 +13,7 @@ const tour = (page) => page.evaluate(() => window.mpopi.tour());
 
 test('the guided tour', async (t) => {
   await t.test('every stop names a scenario and quotes only its measured texts', () => {
-    assert.ok(STOPS.length >= 5 && STOPS.length <= 8);
+    assert.ok(STOPS.length >= 5 && STOPS.length <= 9);
     for (const stop of STOPS) {
       const sc = SCENARIOS.find((x) => x.id === stop.scenario);
       assert.ok(sc, stop.scenario);

@@ -8,6 +8,7 @@ import assert from 'node:assert/strict';
 import path from 'node:path';
 import { ARTIFACTS, openBrowser, openPage, status, waitStatus, frames } from './helpers.mjs';
 import { SCENARIOS, DEFAULT_SCENARIO } from '../../www/scenarios.js';
+import { STOPS } from '../../www/tour.js';
 
 const SIZES = [[1280, 720], [1024, 640], [390, 844]];
 const HOME = SCENARIOS.find((s) => s.id === DEFAULT_SCENARIO);
@@ -28,9 +29,10 @@ test('the equal-budget lock refuses a bad value and changes nothing', async (t) 
     await page.fill(`[data-side="b"][data-key="${key}"]`, key === 'samples' ? '375' : '3');
     assert.equal(await aK(), before);
   }
-  // A good value still moves A's K.
+  // A good value keeps the budget: B's own K follows its new L (1125 / 2 → 563), and A's K
+  // follows B to the same K·L (1126, the nearest a K × 2 reaches).
   await page.fill('[data-side="b"][data-key="ais_iterations"]', '2');
-  assert.equal(await aK(), '750');
+  assert.deepEqual([await aK(), await page.inputValue('[data-side="b"][data-key="samples"]')], ['1126', '563']);
   assert.deepEqual(errors, []);
 });
 
@@ -127,8 +129,9 @@ test('the tour’s words follow the layout on a phone', async (t) => {
   await page.click('#btn-tour');
   const text = await page.textContent('#tour-text');
   assert.doesNotMatch(text, /\b(Left|right):/);
-  // Stop 3 outlines the cost-per-batch chart: it is in view and the card does not cover it.
-  for (const index of [1, 2]) {
+  // The stop that outlines the cost-per-batch chart: it is in view and the card does not cover it.
+  const at = STOPS.findIndex((x) => x.targets.includes('.batch-chart'));
+  for (let index = 1; index <= at; index++) {
     await page.click('#tour-next');
     await page.waitForFunction((i) => window.mpopi.tour().arrived && window.mpopi.tour().index === i, index, { timeout: 60000 });
   }

@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import './load-core.mjs';
 import { methods, params, validate, world } from '../../www/core.js';
 import { offeredWorlds } from '../../www/worlds.js';
-import { defaultForm, configOf, cliCommand, assignments, cloneForm, sideDefaults, formNoise, effective, switchMethod, SCENARIOS, scenarioForm, validateForm } from '../../www/form.js';
+import { defaultForm, configOf, cliCommand, assignments, cloneForm, sideDefaults, formNoise, effective, switchMethod, SCENARIOS, scenarioForm, validateForm, lockOrRefuse } from '../../www/form.js';
 
 test('every offered world\'s default race and every scenario are configs the core accepts', () => {
   for (const w of offeredWorlds()) {
@@ -58,4 +58,20 @@ test('mid-race changes: the method first, then each changed field, the noise as 
   assert.equal(to.a.ais_iterations, '3', 'leaving MPPI splits the budget into 3 batches');
   assert.equal(effective(to.a), 1125);
   assert.equal(assignments(from, to, 'a')[0], 'method=cma');
+});
+
+test('the equal-budget lock keeps the budget when L changes: the edited side\'s own K follows', () => {
+  const form = scenarioForm(/** @type {any} */ (SCENARIOS.find((x) => x.id === 'lesson-2d')));
+  assert.equal(effective(form.a), 200);
+  form.b.ais_iterations = '2';
+  assert.equal(lockOrRefuse(form, 'b', 'ais_iterations'), null);
+  assert.deepEqual([form.a.samples, form.b.samples, effective(form.b)], ['200', '100', 200]);
+  // Not a divisor: B's K rounds (67 × 3 = 201) and A follows to the same budget.
+  form.b.ais_iterations = '3';
+  assert.equal(lockOrRefuse(form, 'b', 'ais_iterations'), null);
+  assert.deepEqual([form.a.samples, form.b.samples], ['201', '67']);
+  // A change of K still sets the other side's K.
+  form.b.samples = '50';
+  assert.equal(lockOrRefuse(form, 'b', 'samples'), null);
+  assert.deepEqual([form.a.samples, effective(form.b)], ['150', 150]);
 });

@@ -45,7 +45,7 @@ test('each method names what its AIS step chose as the core says', () => {
   for (const m of ['mu', 'mu-sigma', 'pmc']) assert.doesNotMatch(iterationText(infoOf(m), shown), /elite/, m);
   // Only the elites' costs agreeing stops CE and CMA-ES early.
   const early = { it: batch({ final: true, index: 2, count: 3 }), index: 2, count: 3 };
-  assert.match(iterationText(infoOf('cma'), early), /stopped early: the 12 elite costs agreed/);
+  assert.match(iterationText(infoOf('cma'), early), /stopped early after 3 of 5 batches \(300 of 500 rollouts\): its 12 best samples cost the same to within 0\.01/);
   assert.doesNotMatch(iterationText(infoOf('pmc'), early), /elite/);
 });
 

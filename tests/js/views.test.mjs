@@ -10,7 +10,7 @@ import { correlationRange, correlationColour } from '../../www/covariance-view.j
 test('a click on a lesson panel is the hop from the point its step started at', () => {
   const s = 50, from = /** @type {[number, number]} */ ([3, 2]);
   const v = { s, X: (/** @type {number} */ x) => 300 + (x - from[0]) * s, Y: (/** @type {number} */ y) => 200 - (y - from[1]) * s };
-  const panels = [{ id: 'a', x: 0, y: 0, w: 600, h: 400, v, from }];
+  const panels = [{ id: 'a', x: 0, y: 0, w: 600, h: 400, v, from, key: [] }];
   const hit = hopAt(panels, 300 + 1.2 * s, 200 - 0.8 * s);
   assert.ok(hit);
   assert.equal(hit.id, 'a');
