@@ -272,14 +272,18 @@ function raceLambda(p, A, B) {
     if (r.laps.a && r.laps.b) {
       const apart = !overlap([r.laps.a.lo, r.laps.a.hi], [r.laps.b.lo, r.laps.b.hi]);
       t += `, 2 laps in ${r.laps.a.mean.toFixed(1)} s vs ${r.laps.b.mean.toFixed(1)} s${apart ? ` (${short(r.laps.a.mean < r.laps.b.mean ? p.a : p.b)} faster, intervals apart)` : ' (intervals overlap)'}`;
+    } else if (r.laps.a || r.laps.b) {
+      const [who, st] = r.laps.a ? [p.a, r.laps.a] : [p.b, r.laps.b];
+      t += ` (${short(who)}: 2 laps in ${st.mean.toFixed(1)} s)`;
     }
     return t;
   };
   const holds = rows.filter((r) => r.a[0] === 0 && r.b[0] === r.b[1]).map((r) => r.lambda);
-  const aFinishes = rows.filter((r) => r.a[0] === r.a[1]).map((r) => r.lambda);
+  const others = rows.filter((r) => !(r.a[0] === 0 && r.b[0] === r.b[1]));
   const sentence = ` The same ${seeds.size} seeds at other λ (results/race-lambda), clean 2-lap finishes ${short(p.a)} vs ${short(p.b)}: ${rows.map(part).join('; ')}.`
     + ` So ${A.trials.filter((t) => t.success).length}/${A.trials.length} against ${B.trials.filter((t) => t.success).length}/${B.trials.length} holds at λ = ${holds.join(', ')}`
-    + (aFinishes.length ? `; at λ = ${aFinishes.join(', ')} ${short(p.a)} finishes every race too.` : '.');
+    + (others.length ? `, not at λ = ${others.map((r) => `${r.lambda}, where ${short(p.a)} finishes ${r.a[0]}/${r.a[1]} and ${short(p.b)} ${r.b[0]}/${r.b[1]}`).join('; ')}` : '')
+    + '.';
   return { sentence, rows };
 }
 

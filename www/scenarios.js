@@ -184,7 +184,7 @@ export const SCENARIOS = [
       "samples": 150,
       "ais_iterations": 5
     },
-    "sentence": "CE 150×5 does better than MPPI 750. MPPI 750 vs CE 150×5, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 0/10 vs 10/10 (CE 150×5 better; Wilson 95 % intervals apart); lap 1 144.5 [142.3, 146.7] s vs 95.4 [93.7, 97.1] s over 9 and 10 finished races (CE 150×5 better); reward/step -74.03 [-178.71, 30.65] vs 49.46 [48.59, 50.34] (CE 150×5 better); not successful: MPPI 750 4 with a car past |β| = 45°, 6 clean but short of 2 laps at the episode cap.",
+    "sentence": "CE 150×5 does better than MPPI 750. MPPI 750 vs CE 150×5, 10 seeds each, mean [95 % interval]: clean 2-lap finishes 0/10 vs 10/10 (CE 150×5 better; Wilson 95 % intervals apart); lap 1 144.5 [142.3, 146.7] s vs 95.4 [93.7, 97.1] s over 9 and 10 finished races (CE 150×5 better); reward/step -74.03 [-178.71, 30.65] vs 49.46 [48.59, 50.34] (CE 150×5 better); not successful: MPPI 750 4 with a car past |β| = 45°, 6 clean but short of 2 laps at the episode cap. The same 10 seeds at other λ (results/race-lambda), clean 2-lap finishes MPPI 750 vs CE 150×5: λ = 1: 0/10 vs 10/10 (CE 150×5: 2 laps in 201.7 s); λ = 10 (the paper’s): 0/10 vs 10/10 (CE 150×5: 2 laps in 189.4 s); λ = 100: 9/10 vs 10/10, 2 laps in 155.7 s vs 137.9 s (CE 150×5 faster, intervals apart); λ = 1000: 0/10 vs 10/10 (CE 150×5: 2 laps in 125.7 s). So 0/10 against 10/10 holds at λ = 1, 10, 1000, not at λ = 100, where MPPI 750 finishes 9/10 and CE 150×5 10/10.",
     "seedNote": "Start seed 6 shows the typical outcome (the median paired difference in completion, then in reward per step): MPPI 750 1 lap in 2500 steps, CE 150×5 186.6 s for 2 laps.",
     "numbers": {
       "n": 10,
@@ -241,7 +241,8 @@ export const SCENARIOS = [
     ],
     "files": [
       "results/scenarios/cars4-750-mppi-750.jsonl",
-      "results/scenarios/cars4-750-ce-150x5.jsonl"
+      "results/scenarios/cars4-750-ce-150x5.jsonl",
+      "results/race-lambda/trials.jsonl"
     ]
   },
   {

@@ -90,8 +90,9 @@ export const STOPS = [
   {
     scenario: 'cars4-750', step: 120, targets: ['[data-chart="speed"]'], view: { multiples: '' },
     title: 'Four cars: the Speed curve',
-    text: 'Mean speed over each team’s 4 cars in this run so far. Over the 10 measured seeds CE kept all four of its cars on a clean, fast line (mean speed 12.5 against 8.0 m/s), and clean 2-lap finishes were 0/10 vs 10/10 (MPPI 750 vs CE 150×5).',
-    claims: ['all four of its cars on a clean, fast line', 'mean speed 12.5 against 8.0 m/s', '0/10 vs 10/10', 'MPPI 750', 'CE 150×5'],
+    text: 'Mean speed over each team’s 4 cars in this run so far. Over the 10 measured seeds CE kept all four of its cars on a clean, fast line (mean speed 12.5 against 8.0 m/s), and clean 2-lap finishes were 0/10 vs 10/10 (MPPI 750 vs CE 150×5) at the paper’s λ = 10. '
+      + 'The same seeds at other λ (the scenario’s Measured sentence): 0/10 against 10/10 holds at λ = 1, 10, 1000, not at λ = 100, where MPPI 750 finishes 9/10 (its 2 laps slower: CE 150×5 faster, intervals apart).',
+    claims: ['all four of its cars on a clean, fast line', 'mean speed 12.5 against 8.0 m/s', '0/10 vs 10/10', 'MPPI 750', 'CE 150×5', '0/10 against 10/10 holds at λ = 1, 10, 1000, not at λ = 100, where MPPI 750 finishes 9/10', 'CE 150×5 faster, intervals apart'],
   },
   {
     scenario: 'car1-1125', step: 30, targets: ['#claim', '#scenario-verdict'], view: { multiples: '' },
