@@ -94,12 +94,12 @@ export function drawBatchChart(canvas, list, figures) {
     const room = slot * g.n - 4;
     ctx.fillText(ctx.measureText(g.label).width <= room ? g.label : fitText(ctx, g.id.toUpperCase(), room), x + 2, top + 9);
     // A batch count under the side's L: the step stopped early (CE, CMA-ES) and spent less.
-    const short = g.planned && g.n < g.planned ? ` (${g.n} of ${g.planned} batches: stopped early)` : '';
+    const short = g.planned && g.n < g.planned ? ` (stopped early: ${g.n} of ${g.planned} batches)` : '';
     texts.push(`<span class="c-${g.id}">${g.id.toUpperCase()}: ${shares.map((s) => `${Math.round(100 * s)}`).join(' → ')} %${short}</span>`);
     x += slot * g.n;
     ctx.strokeStyle = THEME.line;
     ctx.beginPath(); ctx.moveTo(x, top); ctx.lineTo(x, h - bottom + 22); ctx.stroke();
   }
-  const html = `${texts.join(' · ')} <span class="help">of each batch’s samples met no penalty</span>`;
+  const html = `<span class="help">Share of each batch’s samples that met no penalty:</span> ${texts.join(' · ')}`;
   if (figures.innerHTML !== html) figures.innerHTML = html;
 }

@@ -49,7 +49,7 @@ export function tableLabel(info) { return info.replay ? shortLabel(info).replace
 
 /** The inspector's line about the AIS batch shown. @param {ControllerInfo|null} info @param {Shown|null} shown */
 export function iterationText(info, shown) {
-  if (!shown || !info) return info && info.replay ? 'replay of a native run: nothing is planned in this tab' : 'no step yet';
+  if (!shown || !info) return info && info.replay ? 'replay of a native run · nothing is planned in this tab' : 'no step yet';
   const it = shown.it;
   const parts = [shown.count === 1 ? 'one batch (ℓ = 0)' : `ℓ = ${shown.index} of ${shown.count} batches`];
   if (it.final) parts.push('final batch → plan');

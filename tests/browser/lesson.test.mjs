@@ -138,6 +138,19 @@ test('the 2-D lesson', async (t) => {
   });
 });
 
+test('a batch that stopped early says so, in the batch figures and the inspector', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  // Step 5 of the CE lesson's start seed: CE's 8 elites agree after 4 of its 5 batches.
+  const { page, errors } = await openPage(context, 'scenario=lesson-2d-ce&paused=1&steps=5');
+  await waitStatus(page, (s) => !s.playing && s.b.steps === 5 && !s.b.running, null, 30000);
+  await page.waitForFunction(() => (window.mpopi.batches().b || []).length === 4, null, { timeout: 10000 });
+  assert.match(await page.textContent('#batch-figures'), /B: \d+ → \d+ → \d+ → \d+ % \(stopped early: 4 of 5 batches\)/);
+  await page.waitForFunction(() => /stopped early/.test(document.querySelector('.insp[data-side="b"] .insp-text').textContent), null, { timeout: 10000 });
+  assert.match(await page.textContent('.insp[data-side="b"] .insp-text'), /stopped early after 4 of 5 batches \(160 of 200 rollouts\): its 8 best samples cost the same to within 0\.01/);
+  assert.deepEqual(errors, []);
+});
+
 test('the λ control: one λ for both sides from the λ test, the step re-planned, the measured curve and each side’s ESS', async (t) => {
   const { context, close } = await openBrowser();
   t.after(close);
