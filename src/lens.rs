@@ -109,24 +109,36 @@ impl Plane {
         let last = rec.iterations.last()?;
         let origin = first.mean.clone();
         let n = origin.len();
-        // The rows whose spread shapes the plane: the last update's chosen samples, if any.
+        // The rows whose spread shapes the plane: the last update's chosen samples, if any, as the
+        // proposal drew them.
         let chosen = rec.iterations.iter().rev().find(|it| it.selected.iter().any(|&c| c > 0));
-        let rows: Vec<&[f64]> = match chosen {
-            Some(it) => {
-                (0..it.costs.len()).filter(|&k| it.selected[k] > 0).map(|k| &it.controls[k * n..(k + 1) * n]).collect()
-            }
-            None => {
-                let mut order: Vec<usize> = (0..last.costs.len()).collect();
-                let key = |k: usize| if last.costs[k].is_finite() { last.costs[k] } else { f64::INFINITY };
-                order.sort_by(|&a, &b| key(a).total_cmp(&key(b)).then(a.cmp(&b)));
-                order.truncate((order.len() / 5).max(2));
-                order.into_iter().map(|k| &last.controls[k * n..(k + 1) * n]).collect()
-            }
+        let (it, keep): (_, Vec<usize>) = match chosen {
+            Some(it) => (it, (0..it.costs.len()).filter(|&k| it.selected[k] > 0).collect()),
+            None => (last, best_fifth(last)),
         };
+        let drawn = it.drawn();
+        let rows: Vec<&[f64]> = keep.iter().map(|&k| &drawn[k * n..(k + 1) * n]).collect();
         let moved: Vec<f64> = last.mean.iter().zip(&origin).map(|(a, b)| a - b).collect();
         let e1 = orthonormal(moved, &[]).or_else(|| leading_direction(&rows, &[]))?;
         let e2 = leading_direction(&rows, &[&e1]).or_else(|| {
             // No spread left beside e1: any axis orthogonal to it.
+            (0..n).find_map(|k| orthonormal((0..n).map(|x| if x == k { 1.0 } else { 0.0 }).collect(), &[&e1]))
+        })?;
+        Some(Plane { origin, axes: [e1, e2] })
+    }
+
+    /// The plane of two plans of one state (a step planned by two methods from the same state and
+    /// nominal U): through U, the first axis along the difference of the two plans, the second
+    /// along the leading direction of the spread of both last batches' draws, orthogonal to it;
+    /// when the plans agree, both axes come from that spread. None for an empty record.
+    pub fn between(own: &StepRecord, other: &StepRecord) -> Option<Plane> {
+        let origin = own.iterations.first()?.mean.clone();
+        let n = origin.len();
+        let (a, b) = (own.iterations.last()?.drawn(), other.iterations.last()?.drawn());
+        let rows: Vec<&[f64]> = a.chunks_exact(n).chain(b.chunks_exact(n)).collect();
+        let apart: Vec<f64> = other.plan.iter().zip(&own.plan).map(|(x, y)| x - y).collect();
+        let e1 = orthonormal(apart, &[]).or_else(|| leading_direction(&rows, &[]))?;
+        let e2 = leading_direction(&rows, &[&e1]).or_else(|| {
             (0..n).find_map(|k| orthonormal((0..n).map(|x| if x == k { 1.0 } else { 0.0 }).collect(), &[&e1]))
         })?;
         Some(Plane { origin, axes: [e1, e2] })
@@ -155,6 +167,15 @@ impl Plane {
     pub fn point(&self, a: f64, b: f64) -> Vec<f64> {
         self.origin.iter().zip(&self.axes[0]).zip(&self.axes[1]).map(|((o, x), y)| o + a * x + b * y).collect()
     }
+}
+
+/// The best fifth of a batch by cost (at least two samples), ties by sample number.
+fn best_fifth(it: &crate::planner::IterationRecord) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..it.costs.len()).collect();
+    let key = |k: usize| if it.costs[k].is_finite() { it.costs[k] } else { f64::INFINITY };
+    order.sort_by(|&a, &b| key(a).total_cmp(&key(b)).then(a.cmp(&b)));
+    order.truncate((order.len() / 5).max(2));
+    order
 }
 
 /// A grid over the plane: `cells` × `cells` points, a from `a.0` to `a.1` and b from `b.0` to

@@ -78,12 +78,23 @@ pub struct IterationRecord {
     pub mean_trace: Vec<f32>,
     /// The clamped controls every sample was rolled out with: K × T × m values, sample-major.
     pub controls: Vec<f64>,
+    /// ε_k of every sample as the proposal drew it, before the rollout clamped U′ + ε_k to the
+    /// action box: K × T × m values, sample-major (the lens draws U′ + ε_k).
+    pub noise: Vec<f64>,
     /// Whether each sample's rollout met a penalty (see [`Environment::penalty_terms`]).
     pub penalised: Vec<bool>,
     /// 1/Σw² of `weights`.
     pub ess: f64,
     /// The proposal N(U′, Σ′) this batch was drawn from (U′ is also `mean`).
     pub proposal: Option<Proposal>,
+}
+
+impl IterationRecord {
+    /// The sequences the proposal drew, U′ + ε_k, before any clamping: K × T × m values.
+    pub fn drawn(&self) -> Vec<f64> {
+        let n = self.mean.len();
+        self.noise.chunks_exact(n.max(1)).flat_map(|eps| eps.iter().zip(&self.mean).map(|(e, u)| u + e)).collect()
+    }
 }
 
 /// One sample's cost split into the environment's terms (see [`StepRecord::sample_terms`]).
@@ -112,6 +123,9 @@ pub struct StepRecord {
     pub horizon: usize,
     /// The new nominal sequence (before the shift), clamped to the action box: T × m values.
     pub plan_controls: Vec<f64>,
+    /// The same sequence as the weighted average gave it, before clamping (the lens draws it
+    /// beside the samples as the proposal drew them).
+    pub plan: Vec<f64>,
 }
 
 impl StepRecord {
@@ -380,8 +394,15 @@ impl Planner {
         if self.recording {
             let traces = self.chunk_traces[..done].concat();
             let controls = self.controls[..drawn * n].to_vec();
+            let noise = self.noise[..drawn * n].to_vec();
             let penalised = self.penalised[..drawn].to_vec();
-            self.record.iterations.push(IterationRecord { traces, controls, penalised, ..IterationRecord::default() });
+            self.record.iterations.push(IterationRecord {
+                traces,
+                controls,
+                noise,
+                penalised,
+                ..IterationRecord::default()
+            });
             self.push_record(env, drawn);
         }
         self.status = StepStatus {
@@ -413,6 +434,7 @@ impl Planner {
             self.record.planned.clear();
             let nominal = std::mem::take(&mut self.nominal);
             self.trace_sequence(env, &nominal, None);
+            self.record.plan.clone_from(&nominal);
             self.record.plan_controls.clear();
             for u in nominal.chunks_exact(self.m) {
                 let at = self.record.plan_controls.len();
@@ -438,8 +460,15 @@ impl Planner {
         if self.recording {
             let traces = self.chunk_traces.concat();
             let controls = self.controls.clone();
+            let noise = self.noise.clone();
             let penalised = self.penalised.clone();
-            self.record.iterations.push(IterationRecord { traces, controls, penalised, ..IterationRecord::default() });
+            self.record.iterations.push(IterationRecord {
+                traces,
+                controls,
+                noise,
+                penalised,
+                ..IterationRecord::default()
+            });
         }
     }
 

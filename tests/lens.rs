@@ -197,3 +197,66 @@ fn batch_figures_are_those_of_the_recorded_costs() {
         assert_eq!(f.clean, clean);
     }
 }
+
+/// The samples the lens draws are the proposal's own draws U′ + ε_k (not the clamped controls the
+/// rollouts used), so on the lens's plane their mean lies inside the proposal's 1σ ellipse: the
+/// sample mean of K draws sits about 1/√K of a σ from U′.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn the_drawn_samples_mean_lies_inside_the_projected_proposals_1_sigma() {
+    for method in [Method::Mppi, Method::Mu, Method::MuSigma, Method::Pmc, Method::Ce, Method::Cma] {
+        let (env, planner) = recorded_car_step(method);
+        let env_bounds = |c: usize| env.action_bounds(c);
+        let rec = planner.record().unwrap();
+        let plane = Plane::of_step(rec).unwrap();
+        let n = rec.iterations[0].mean.len();
+        for (i, it) in rec.iterations.iter().enumerate() {
+            let drawn = it.drawn();
+            assert_eq!(drawn.len(), it.controls.len());
+            let k = drawn.len() / n;
+            let (mut a, mut b) = (0.0, 0.0);
+            for x in drawn.chunks_exact(n) {
+                let p = plane.project(x);
+                (a, b) = (a + p[0] / k as f64, b + p[1] / k as f64);
+            }
+            let m = plane.project(&it.mean);
+            let [saa, sab, sbb] = plane.project_covariance(it.proposal.as_ref().unwrap());
+            let (da, db) = (a - m[0], b - m[1]);
+            let det = saa * sbb - sab * sab;
+            let mahalanobis2 = (sbb * da * da - 2.0 * sab * da * db + saa * db * db) / det;
+            assert!(mahalanobis2 < 1.0, "{method:?} ℓ = {i}: the draws' mean is {:.2}σ from U′", mahalanobis2.sqrt());
+            // Each control the rollout used is its draw, clamped to the action box.
+            let m = 2;
+            for (j, (u, v)) in it.controls.iter().zip(&drawn).enumerate() {
+                let (lo, hi) = (env_bounds(j % m).0, env_bounds(j % m).1);
+                assert_eq!(*u, v.clamp(lo, hi), "{method:?} ℓ = {i}: control {j}");
+            }
+        }
+        // The plan is drawn as the weighted average gave it; the executed one is its clamp.
+        assert_eq!(rec.plan.len(), rec.plan_controls.len());
+    }
+}
+
+/// The one-state plane: two methods' plans of one state lie on its first axis, a distance apart
+/// equal to the plans' own distance, and both through the same U.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn the_one_state_plane_runs_from_one_plan_to_the_other() {
+    let (env, mppi) = recorded_car_step(Method::Mppi);
+    let own = mppi.record().unwrap();
+    let s = PlannerSettings {
+        samples: 20,
+        ais_iterations: 3,
+        horizon: mppi.settings().horizon,
+        ..PlannerSettings::car_racing(Method::Ce, 1)
+    };
+    let ce = mppi.replan_last(&env, &own.iterations[0].mean, s).unwrap();
+    let other = ce.record().unwrap();
+    let plane = Plane::between(own, other).unwrap();
+    let (pa, pb) = (plane.project(&own.plan), plane.project(&other.plan));
+    let apart: f64 = own.plan.iter().zip(&other.plan).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt();
+    assert!(apart > 1e-6, "the two methods planned differently");
+    assert!((pb[0] - pa[0] - apart).abs() < 1e-9 * apart.max(1.0), "{pa:?} → {pb:?}, {apart}");
+    assert!((pb[1] - pa[1]).abs() < 1e-9, "{pa:?} → {pb:?}: the second axis is orthogonal to the plans' difference");
+    assert_eq!(plane.origin, own.iterations[0].mean);
+}

@@ -82,3 +82,35 @@ fn a_placed_nominal_plan_is_where_the_step_starts() {
     free.step().unwrap();
     assert_ne!(free.digest(), c.digest());
 }
+
+/// The lens of one state: both methods' batches on one plane over one grid, rolled out once
+/// from that state (the same costs for both panels), the other method's from a copy, and the
+/// race untouched.
+#[wasm_bindgen_test]
+fn one_state_lens_gives_both_methods_one_grid_and_leaves_the_race() {
+    let mut looked = Controller::new(config("car-racing", "mppi", 2, "")).unwrap();
+    let mut plain = Controller::new(config("car-racing", "mppi", 2, "")).unwrap();
+    let ce = Object::new();
+    Reflect::set(&ce, &"method".into(), &"ce".into()).unwrap();
+    for step in 0..3 {
+        looked.step().unwrap();
+        plain.step().unwrap();
+        let pair = looked.lens_pair(ce.clone().into(), 10).unwrap();
+        let (own, other) = (get(&pair, "own"), get(&pair, "other"));
+        let costs = |l: &JsValue| Float64Array::new(&get(&get(l, "grid"), "costs")).to_vec();
+        assert_eq!(costs(&own).len(), 100);
+        assert_eq!(
+            costs(&own).iter().map(|c| c.to_bits()).collect::<Vec<_>>(),
+            costs(&other).iter().map(|c| c.to_bits()).collect::<Vec<_>>()
+        );
+        assert_eq!(Float64Array::new(&get(&own, "axes")).to_vec(), Float64Array::new(&get(&other, "axes")).to_vec());
+        assert_eq!(get(&other, "method").as_string().unwrap(), "ce");
+        assert_eq!(js_sys::Array::from(&get(&own, "iterations")).length(), 1);
+        assert!(js_sys::Array::from(&get(&other, "iterations")).length() >= 1);
+        // The two plans lie on the first axis.
+        let (pa, pb) =
+            (Float64Array::new(&get(&own, "plan")).to_vec(), Float64Array::new(&get(&other, "plan")).to_vec());
+        assert!((pa[1] - pb[1]).abs() < 1e-9 && pb[0] > pa[0], "{pa:?} {pb:?}");
+        assert_eq!(looked.digest(), plain.digest(), "step {step}");
+    }
+}

@@ -49,6 +49,7 @@ import { presentation } from './worlds.js';
  * @property {number[]} times        performance.now() of the latest frames
  * @property {{ step: number, since: number }|null} planning   the step being planned and when it was asked for
  * @property {import('./protocol.js').Lens|null} lens   the shown step through the lens (the lens view, the 2-D lesson)
+ * @property {{ step: number, own: import('./protocol.js').Lens, other: import('./protocol.js').OtherLens }|null} lensPair   the lens of this side's state, both methods (the lens's "one state")
  * @property {{ step: number, images: import('./protocol.js').CovarianceImage[] }|null} covariance   the shown step's correlation images
  */
 
@@ -59,7 +60,7 @@ function newHistory() { return { cols: {}, ms: [], digest: [], steps: [] }; }
 export function freshSide() {
   return {
     info: null, world: null, layout: null, frame: null, history: newHistory(), inspection: null, replan: null, error: null,
-    running: false, done: false, msEma: null, ready: false, snapCamera: true, planning: null, times: [], lens: null, covariance: null,
+    running: false, done: false, msEma: null, ready: false, snapCamera: true, planning: null, times: [], lens: null, lensPair: null, covariance: null,
   };
 }
 
@@ -90,6 +91,8 @@ export const app = {
   inspect: /** @type {''|'lens'|'covariance'} */ (''),
   /** @type {[number, number][]|null} the lens's two named coordinates, [t, channel] each (null: where B's proposal moved) */
   lensAxes: /** @type {[number, number][]|null} */ (null),
+  /** @type {'a'|'b'|'own'} whose state the lens plans both methods from ('own': each side its own) */
+  lensFrom: /** @type {'a'|'b'|'own'} */ ('a'),
   /** @type {import('./plane-view.js').Valley|null} the 2-D lesson's valley (its geometry, from the core at start) */
   valley: /** @type {import('./plane-view.js').Valley|null} */ (null),
   fps: 0,
@@ -125,6 +128,13 @@ export const redraw = { scene: true, charts: true };
 export function invalidate({ charts = false } = {}) {
   redraw.scene = true;
   if (charts) redraw.charts = true;
+}
+
+/** Whether the lens plans both methods from one side's state (the race's worlds; the lesson
+ *  plans each side from its own point on the one landscape of its hop box). */
+export function oneState() {
+  const w = app.sides.a.world || app.sides.b.world;
+  return app.lensFrom !== 'own' && !!w && w.view !== 'plane';
 }
 
 /** Both sides, A first. */

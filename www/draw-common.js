@@ -74,6 +74,7 @@ export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaV
  * @property {''|'lens'|'covariance'} inspect   while paused: the lens or the covariance view instead of the world
  * @property {number|null} scrub       the AIS slider's batch while inspecting (null: the last)
  * @property {Record<SideId, import('./protocol.js').Lens|null>} lenses   each side's lens of the shown step (lens view, the lesson)
+ * @property {SideId|null} [oneState]   the lens draws both methods from this side's state (one grid), or each from its own
  * @property {Record<SideId, import('./protocol.js').CovarianceImage[]|null>} covariance   each side's correlation images (covariance view)
  */
 

@@ -2,7 +2,7 @@
 // "Inside one step": the AIS iteration slider, each side's box (weight histogram, ESS bars, the
 // line about the shown batch, why ESS ≈ 1 and a larger λ to try), the sample card of the picked
 // sample, "Side by side" and the one-state comparison ("What would B do from A's state?").
-import { app, $, $as, invalidate, post, sides } from './app.js';
+import { app, $, $as, invalidate, post, sides, oneState } from './app.js';
 import { ToWorker } from './protocol.js';
 import { histogram, essBars, essScale } from './charts.js';
 import { nextPick, sampleFacts, adaptation, essNote, largerLambda, termHelp } from './inspect.js';
@@ -179,8 +179,15 @@ export function setMultiples(value) {
  *  entries of the plan (each channel at t = 0 against itself a few steps on, and the first two
  *  channels at t = 0), shown only with the lens. */
 export function updateLensAxes() {
+  const w0 = sides().map((s) => s.world).find(Boolean);
+  const lens = app.inspect === 'lens' && !!w0 && w0.view !== 'plane';
+  $('#lens-from-label').hidden = !lens;
+  // Enlarge is offered with the views a class looks at together (the lens, the covariance).
+  const enlarge = $('#btn-enlarge');
+  enlarge.hidden = app.inspect === '' && !document.body.classList.contains('focus-view');
+  // One state's plane is fixed by its rule (along the two plans' difference): no Plane choice.
   const label = $('#lens-axes-label');
-  label.hidden = app.inspect !== 'lens';
+  label.hidden = !lens || oneState();
   const sel = $as('#sel-lens-axes', HTMLSelectElement);
   const w = sides().map((s) => s.world).find(Boolean);
   const info = sides().map((s) => s.info).find(Boolean);

@@ -6,7 +6,7 @@
 // rank, the others faint), each batch's proposal N(U′, Σ′) projected onto the plane as its 1σ and
 // 2σ ellipses, the mean's path from ℓ = 0 to the last batch, and the plan. The 2-D lesson
 // (plane-view.js) draws the same layers on its map; this module holds them.
-import { THEME, RDYLGN, rankBucket, FONT, fitText, fitPhrases, drawRamp, eachSidePanel } from './draw-common.js';
+import { THEME, RDYLGN, rankBucket, FONT, fitText, wrapPhrases, drawRamp, eachSidePanel } from './draw-common.js';
 
 /** @typedef {import('./protocol.js').Lens} Lens */
 /** @typedef {import('./protocol.js').LensBatch} LensBatch */
@@ -182,14 +182,6 @@ function drawStar(ctx, x, y, colour) {
 /** What the marks of a batch mean (the lens's and the lesson's key). */
 export const KEY = '○ means (ℓ = 0 hollow) · 1σ, 2σ dashed · ★ plan · ◌ chosen · grey: other batches';
 
-/** The key under a lens panel: dots, ellipses, path and plan. @param {CanvasRenderingContext2D} ctx @param {number} x @param {number} y @param {number} w @param {string} colour */
-export function drawKey(ctx, x, y, w, colour) {
-  ctx.font = `10px ${FONT}`;
-  ctx.fillStyle = THEME.muted;
-  ctx.fillText(fitPhrases(ctx, KEY, w - 4, false), x, y);
-  ctx.strokeStyle = colour;
-  drawRamp(ctx, x, y + 6, Math.min(170, w));
-}
 
 /**
  * The lens of every side of `scene` (paused, `scene.lenses`): one panel each, side by side, with
@@ -206,7 +198,15 @@ export function drawLensScene(r, scene) {
       ctx.fillText(fitText(ctx, 'rolling out the plane’s grid of sequences…', W - 16), x0 + 8, y0 + 40);
       return;
     }
-    const top = y0 + 52, bottom = y0 + H - 46;
+    // The strip under the map: what the colours and marks are, wrapped (never dropped).
+    const from = scene.oneState ? scene.oneState.toUpperCase() : null;
+    const where = from ? `from ${from}’s state, one scale for both panels` : 'from here';
+    const range = costRange(lens.grid.costs);
+    ctx.font = `10px ${FONT}`;
+    const note = `heatmap: cost S of each plane sequence’s rollout · ${where} · negative: a net reward · bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ (log) · dots: the proposal’s draws · rollouts clamp them to the action box · ${KEY}`;
+    const lines = wrapPhrases(ctx, note, W - 16, 5);
+    const strip = 12 * lines.length + 20;
+    const top = y0 + 52, bottom = y0 + H - strip - 2;
     const g = lens.grid;
     // The cells are centred on the grid's points, so the heatmap reaches half a cell past them.
     const ea = (g.a1 - g.a0) / (g.cells - 1) / 2, eb = (g.b1 - g.b0) / (g.cells - 1) / 2;
@@ -214,7 +214,6 @@ export function drawLensScene(r, scene) {
     const cx = x0 + W / 2, cy = (top + bottom) / 2, ma = (g.a0 + g.a1) / 2, mb = (g.b0 + g.b1) / 2;
     /** @type {PlaneView} */
     const v = { s, X: (a) => cx + (a - ma) * s, Y: (b) => cy - (b - mb) * s };
-    const range = costRange(g.costs);
     drawGrid(ctx, g, v, range);
     ctx.save();
     ctx.beginPath();
@@ -224,12 +223,14 @@ export function drawLensScene(r, scene) {
     ctx.restore();
     ctx.font = `11px ${FONT}`;
     ctx.fillStyle = THEME.text;
-    const names = lens.names || ['e₁: where the proposal’s mean moved', 'e₂: the chosen samples’ widest spread'];
+    const names = lens.names || (from ? ['e₁: from A’s plan to B’s plan', 'e₂: both last batches’ widest spread']
+      : ['e₁: where the proposal’s mean moved', 'e₂: the chosen samples’ widest spread']);
     ctx.fillText(fitText(ctx, `→ ${names[0]}`, W - 16), x0 + 8, y0 + 32);
     ctx.fillText(fitText(ctx, `↑ ${names[1]}`, W - 16), x0 + 8, y0 + 45);
     ctx.fillStyle = THEME.muted;
-    ctx.fillText(fitPhrases(ctx, `cost: bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ (log) · ${g.cells} × ${g.cells} plans rolled out from here`, W - 16, false), x0 + 8, y0 + H - 30);
-    drawKey(ctx, x0 + 8, y0 + H - 16, W - 16, side.color);
+    ctx.font = `10px ${FONT}`;
+    lines.forEach((line, i) => ctx.fillText(line, x0 + 8, y0 + H - strip + 12 + 12 * i));
+    drawRamp(ctx, x0 + 8, y0 + H - 14, Math.min(170, W - 16));
   });
 }
 

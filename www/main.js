@@ -97,6 +97,8 @@ async function main() {
   fillSelect($as('#sel-view', HTMLSelectElement), [...VIEWS], app.view);
   app.inspect = link.page.inspect;
   app.lensAxes = link.page.lens_axes;
+  app.lensFrom = link.page.lens_from;
+  $as('#sel-lens-from', HTMLSelectElement).value = app.lensFrom;
   fillSelect($as('#sel-inspect', HTMLSelectElement), [...INSPECT_VIEWS], app.inspect);
 
   app.applied = cloneForm(link.form);
@@ -159,6 +161,13 @@ async function main() {
   $as('#scrub', HTMLInputElement).oninput = (e) => { app.scrub = Number(selected(e)); invalidate(); };
   $as('#sel-multiples', HTMLSelectElement).onchange = (e) => setMultiples(selected(e));
   $as('#sel-inspect', HTMLSelectElement).onchange = (e) => { setInspect(/** @type {''|'lens'|'covariance'} */ (selected(e))); updateLensAxes(); updateUrl(); };
+  $as('#sel-lens-from', HTMLSelectElement).onchange = (e) => {
+    const v = selected(e);
+    app.lensFrom = v === 'b' || v === 'own' ? v : 'a';
+    setInspect('lens');
+    updateLensAxes();
+    updateUrl();
+  };
   $as('#sel-lens-axes', HTMLSelectElement).onchange = (e) => {
     const v = selected(e);
     setInspect('lens', v ? /** @type {[number, number][]} */ (v.split(',').map((x) => x.split(':').map(Number))) : null);
@@ -185,6 +194,7 @@ async function main() {
     if (e.key === ' ') { e.preventDefault(); if (app.playing) pause(); else play(); }
     else if (e.key === 'ArrowRight') { e.preventDefault(); step(); }
     else if (e.key === ']' || e.key === '[') { e.preventDefault(); movePick(e.key === ']' ? 1 : -1); }
+    else if (e.key === 'Escape' && document.body.classList.contains('focus-view')) $('#btn-enlarge').click();
     else if (e.key === 'Escape' && app.pick) clearPick();
   });
   // Point at (or tap) a sample or a plan while paused: the sample card shows its cost terms.
@@ -214,6 +224,12 @@ async function main() {
     if (b instanceof HTMLElement) b.onclick = () => changeLive({ [b.dataset.side === 'b' ? 'b' : 'a']: { lambda: b.dataset.lambda ?? '' } });
   }
   $('#btn-live').onclick = () => changeLive(null);
+  // Enlarge: the view over the whole window, so each lens panel gets a class's room.
+  $('#btn-enlarge').onclick = () => {
+    const on = document.body.classList.toggle('focus-view');
+    $('#btn-enlarge').textContent = on ? 'Back' : 'Enlarge';
+    invalidate({ charts: true });
+  };
   // The lesson's λ control: both sides' λ, re-planned at the step shown (as a Settings change).
   const range = $as('#lambda-range', HTMLInputElement);
   range.oninput = () => { $('#lambda-value').textContent = `= ${LAMBDAS[Number(range.value)]}`; };

@@ -87,6 +87,8 @@ class ReplayController {
   /** @returns {object} */
   lens() { throw new Error('a replay has no batches to see through the lens: choose the live scenario'); }
   /** @returns {object} */
+  lens_pair() { throw new Error('a replay has no batches to see through the lens: choose the live scenario'); }
+  /** @returns {object} */
   correlation() { throw new Error('a replay has no proposal to show: choose the live scenario'); }
   change() { throw new Error('a replay of a native run cannot change its settings: choose the live scenario'); }
   free() { this.ctl.free(); }

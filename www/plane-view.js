@@ -45,7 +45,7 @@ function drawPanel(r, valley, scene, side, x0, y0, W, H) {
   // then the weight-rank ramp.
   const range = lens ? costRange(lens.grid.costs, 0.75) : { lo: 0, hi: 1 };
   ctx.font = `10px ${FONT}`;
-  const note = lens ? `a hop’s cost (its rollout): bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ · box: every hop within ±${g.reach} m · samples beyond it: on its edge · ${KEY}`
+  const note = lens ? `a hop’s cost (its rollout): bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ · box: every hop within ±${g.reach} m · a sample beyond it hops to its edge · ${KEY}`
     : side.hudLine;
   const lines = wrapPhrases(ctx, note, W - 16, 5);
   const strip = 12 * lines.length + 20;

@@ -27,6 +27,7 @@ export const ToWorker = Object.freeze({
   CHANGE: 'change',
   REPLAN: 'replan',
   LENS: 'lens',
+  LENS_PAIR: 'lens_pair',
   COVARIANCE: 'covariance',
   PANIC: 'panic',
 });
@@ -78,6 +79,13 @@ export const ToWorker = Object.freeze({
  * @typedef {{ type: 'lens', plane: LensPlane|null, cells: number, range: number[]|null }} LensMessage
  */
 /**
+ * The lens of one state (Controller.lens_pair): the last step as planned, and planned again by a
+ * copy with `planner` settings (the other side's) from the same state, on one plane (along the two
+ * plans' difference) over one grid of `cells` × `cells` sequences. Replies LENS_PAIR. The race is
+ * not touched.
+ * @typedef {{ type: 'lens_pair', planner: PlannerConfig, cells: number }} LensPairMessage
+ */
+/**
  * Every batch's proposal of the last control step as a correlation image of at most `size`
  * pixels a side (Controller.correlation); replies COVARIANCE.
  * @typedef {{ type: 'covariance', size: number }} CovarianceMessage
@@ -87,7 +95,7 @@ export const ToWorker = Object.freeze({
 /**
  * @typedef {InitMessage | RunMessage | PauseMessage | StepMessage | LimitMessage | SpeedMessage
  *   | InspectMessage | SetMessage | DisturbMessage | ChangeMessage | ReplanMessage | LensMessage
- *   | CovarianceMessage | PanicMessage} ToWorkerMessage
+ *   | LensPairMessage | CovarianceMessage | PanicMessage} ToWorkerMessage
  */
 
 /** Messages a race worker sends to the main thread (`type` field). */
@@ -100,6 +108,7 @@ export const FromWorker = Object.freeze({
   STATE: 'state',
   PLANNING: 'planning',
   LENS: 'lens',
+  LENS_PAIR: 'lens_pair',
   COVARIANCE: 'covariance',
   ERROR: 'error',
 });
@@ -130,6 +139,8 @@ export const FromWorker = Object.freeze({
  */
 /** A REPLAN's answer. @typedef {{ type: 'replanned', step: number, result: Replan }} ReplannedBody */
 /** A LENS's answer (null, with `error`, when the step could not be seen so). @typedef {{ type: 'lens', step: number, lens: Lens|null, error?: string }} LensBody */
+/** The other method's lens of one state: a Lens with the copy's method. @typedef {Lens & { label: string, method: string, samples: number, ais_iterations: number }} OtherLens */
+/** A LENS_PAIR's answer (null, with `error`, when it could not be made). @typedef {{ type: 'lens_pair', step: number, pair: { own: Lens, other: OtherLens }|null, error?: string }} LensPairBody */
 /** A COVARIANCE's answer: one image per batch of the step. @typedef {{ type: 'covariance', step: number, images: CovarianceImage[] }} CovarianceBody */
 /** A scheduled parameter change took effect: the new Controller.info(). @typedef {{ type: 'info', info: ControllerInfo }} InfoBody */
 /**
@@ -148,7 +159,7 @@ export const FromWorker = Object.freeze({
  */
 /**
  * @typedef {ReadyBody | FrameBody | InspectionBody | ReplannedBody | InfoBody | StateBody
- *   | PlanningBody | LensBody | CovarianceBody | ErrorBody} FromWorkerBody
+ *   | PlanningBody | LensBody | LensPairBody | CovarianceBody | ErrorBody} FromWorkerBody
  */
 /** @typedef {FromWorkerBody & { id: SideId, epoch: number }} FromWorkerMessage */
 
@@ -302,7 +313,7 @@ export const INFO_STRIDE = 4;
  * www/mujoco-worker.js's ReplayController implements too (a missing one is a type error).
  * @typedef {Pick<import('./pkg/mpopi.js').Controller, 'info' | 'steps' | 'done' | 'digest' | 'step'
  *   | 'state' | 'stats' | 'planned' | 'iterations' | 'iteration' | 'inspect' | 'disturb'
- *   | 'settings_changed' | 'plan_terms' | 'replan' | 'change' | 'batches' | 'lens' | 'correlation' | 'free'>} ControllerApi
+ *   | 'settings_changed' | 'plan_terms' | 'replan' | 'change' | 'batches' | 'lens' | 'lens_pair' | 'correlation' | 'free'>} ControllerApi
  */
 
 /** Default number of sampled trajectories per iteration sent to the page. */
@@ -313,7 +324,7 @@ export function transferables(msg) {
   /** @type {ArrayBuffer[]} */
   const out = [];
   /** @param {ArrayBufferView|null|undefined} a */
-  const add = (a) => { if (a && a.buffer instanceof ArrayBuffer) out.push(a.buffer); };
+  const add = (a) => { if (a && a.buffer instanceof ArrayBuffer && !out.includes(a.buffer)) out.push(a.buffer); };
   /** @param {Iteration|null} it */
   const addIter = (it) => { if (it) for (const a of [it.traces, it.info, it.weights, it.mean, it.sample, it.terms, it.cost]) add(a); };
   if (msg.type === 'frame') {
@@ -321,11 +332,14 @@ export function transferables(msg) {
     addIter(msg.iteration);
     if (msg.batches) for (const a of Object.values(msg.batches)) add(a);
   }
-  if (msg.type === 'lens' && msg.lens) {
-    const l = msg.lens;
+  /** @param {Lens} l */
+  const addLens = (l) => {
     for (const a of [l.axes, l.origin, l.plan, l.grid.costs, l.from]) add(a);
     for (const it of l.iterations) for (const a of [it.points, it.mean, it.cov, it.costs, it.chosen]) add(a);
-  }
+  };
+  if (msg.type === 'lens' && msg.lens) addLens(msg.lens);
+  // The pair's two lenses share one grid (one array, listed once).
+  if (msg.type === 'lens_pair' && msg.pair) { addLens(msg.pair.own); addLens(msg.pair.other); }
   if (msg.type === 'covariance') for (const im of msg.images) add(im.image);
   if (msg.type === 'inspection') { add(msg.planTerms); msg.iterations.forEach(addIter); }
   if (msg.type === 'replanned') { add(msg.result.planned); add(msg.result.planTerms); msg.result.iterations.forEach(addIter); }

@@ -2,7 +2,7 @@
 // The scene handed to the renderer each frame, from the sides' latest messages: every side's
 // state, plan and shown AIS batch, the one-state comparison's twin, the small multiples, the
 // HUD's lines and the foot line.
-import { app, sides, allDone, reachedSpeed } from './app.js';
+import { app, sides, allDone, reachedSpeed, oneState } from './app.js';
 import { THEME } from './draw-common.js';
 import { world } from './core.js';
 import { presentation } from './worlds.js';
@@ -86,10 +86,28 @@ export function sceneOf() {
     inspect: insp && !compared ? app.inspect : '',
     scrub: insp ? app.scrub : null,
     lenses: { a: app.sides.a.lens, b: app.sides.b.lens },
+    oneState: null,
     covariance: { a: app.sides.a.covariance ? app.sides.a.covariance.images : null, b: app.sides.b.covariance ? app.sides.b.covariance.images : null },
   };
+  onePair(scene);
   app.lastScene = scene;
   return scene;
+}
+
+/** The lens of one state: when paused on the lens with both methods planned from one side's
+ *  state (app.lensFrom), both panels draw that pair, the other side's titled as its method from
+ *  that state, on the pair's one grid. @param {Scene} scene */
+function onePair(scene) {
+  if (scene.inspect !== 'lens' || !oneState()) return;
+  const from = app.sides[/** @type {'a'|'b'} */ (app.lensFrom)];
+  const pair = from.lensPair;
+  if (!pair || !from.frame || pair.step !== from.frame.step) { scene.lenses = { a: null, b: null }; return; }
+  const other = otherSide(from.id);
+  scene.lenses = /** @type {Scene['lenses']} */ ({ [from.id]: pair.own, [other]: pair.other });
+  scene.oneState = from.id;
+  scene.sides = scene.sides.map((s) => (s.id === other
+    ? { ...s, name: `${other.toUpperCase()} · ${pair.other.label} from ${from.id.toUpperCase()}’s state`, detail: `K ${pair.other.samples} × L ${pair.other.ais_iterations}`, iterLabel: `${pair.other.iterations.length} batches, planned again from ${from.id.toUpperCase()}’s state (a copy: the race is untouched)` }
+    : s.id === from.id ? { ...s, name: `${s.name} (as it ran)` } : s));
 }
 
 /** The one-state comparison: side X's step as it ran, beside the same step re-planned by the

@@ -53,6 +53,7 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
  * @property {number} speed
  * @property {ViewName} view
  * @property {''|'lens'|'covariance'} inspect   while paused: the lens or the covariance view
+ * @property {'a'|'b'|'own'} lens_from   whose state the lens plans both methods from ('own': each its own)
  * @property {[number, number][]|null} lens_axes   the lens's two named coordinates, [t, channel] each (null: automatic)
  */
 
@@ -131,6 +132,11 @@ const PAGE_PROPS = [
     name: 'inspect', scope: 'page', link: true, default: '',
     parse: (t) => (INSPECT_VIEWS.some((x) => x.value === t && t) ? { value: t } : { error: oneOf(INSPECT_VIEWS.filter((x) => x.value).map((x) => x.value)) }),
     write: (v) => v || null,
+  },
+  {
+    name: 'lens_from', scope: 'page', link: true, default: 'a',
+    parse: (t) => (['a', 'b', 'own'].includes(t) ? { value: t } : { error: oneOf(['a', 'b', 'own']) }),
+    write: (v) => (v === 'a' ? null : v),
   },
   {
     name: 'lens_axes', scope: 'page', link: true, default: null,

@@ -99,6 +99,26 @@ export const hook = Object.freeze({
   views: () => ({
     inspect: app.inspect,
     lensAxes: app.lensAxes,
+    lensFrom: app.lensFrom,
+    /** The lens of one state as the scene draws it: per panel its batches, the grid's costs
+     *  hashed (bit for bit), the plan, each batch's drawn-sample mean and its 1σ ellipse. */
+    oneState: (() => {
+      const scene = app.lastScene;
+      if (!scene || !scene.oneState) return null;
+      /** @param {Float64Array} a */
+      const hash = (a) => { let h = 2166136261; for (const w of new Uint32Array(a.buffer, a.byteOffset, a.length * 2)) h = Math.imul(h ^ w, 16777619) >>> 0; return h; };
+      return {
+        from: scene.oneState,
+        panels: Object.fromEntries(/** @type {const} */ (['a', 'b']).map((id) => {
+          const l = scene.lenses[id];
+          return [id, l ? {
+            batches: l.iterations.length, grid: hash(l.grid.costs), cells: l.grid.cells, plan: Array.from(l.plan), axes: Array.from(l.axes.slice(0, 4)),
+            drawnMeans: l.iterations.map((it) => { let a = 0, b = 0; const k = it.points.length / 2; for (let j = 0; j < k; j++) { a += it.points[2 * j] / k; b += it.points[2 * j + 1] / k; } return [a, b]; }),
+            means: l.iterations.map((it) => Array.from(it.mean)), cov: l.iterations.map((it) => Array.from(it.cov)),
+          } : null];
+        })),
+      };
+    })(),
     sides: Object.fromEntries(sides().map((s) => [s.id, {
       lens: s.lens ? {
         step: s.lens.step, batches: s.lens.iterations.length, cells: s.lens.grid.cells, names: s.lens.names,

@@ -69,8 +69,8 @@ export const STOPS = [
   {
     scenario: 'cars4-750', step: 40, targets: ['.canvas-wrap', '#sel-inspect'], view: { multiples: '', inspect: 'lens' },
     title: 'Through the lens',
-    text: 'Show → lens draws this paused step as in the 2-D lesson, on a plane of the 400-number plans: by default the plane in which B’s proposal moved and changed most. '
-      + 'Each batch is a cloud of dots, each proposal an ellipse, and the heatmap is the cost of the plane’s sequences, rolled out from this state with the planner’s own rollout. A’s batch is drawn on the same plane.',
+    text: 'Show → lens draws this paused step as in the 2-D lesson, on a plane of the 400-number plans. By default both methods plan from A’s state (B’s method on a copy: the race is untouched), on the plane from A’s plan to B’s plan, over one heatmap with one colour scale: the two clouds differ only by the method. '
+      + 'Each batch is a cloud of dots (the sequences its proposal drew), each proposal an ellipse, each plan a star; the heatmap is the cost of the plane’s sequences rolled out from that state (negative: a net reward). Enlarge gives the panels the whole window; From chooses B’s state, or each side’s own.',
     claims: [],
   },
   {

@@ -3,13 +3,13 @@
 // lockstep that keeps them within LEAD steps of each other, Play / Pause / Step, building both
 // controllers from a form (Reset, a scenario, a seed), pushes and mid-race changes (schedule
 // entries of the run), and the URL the page keeps in the address bar (Copy link's).
-import { app, $, invalidate, post, sides, activeSides, allDone, freshSide, stepsShown } from './app.js';
+import { app, $, invalidate, post, sides, activeSides, allDone, freshSide, stepsShown, oneState } from './app.js';
 import { ToWorker, FromWorker, StatLayout } from './protocol.js';
 import { world } from './core.js';
 import { presentation } from './worlds.js';
 import { linkOf } from './state.js';
 import {
-  SIDES, cloneForm, configOf, validateForm, matchScenario, assignments, scenarioForm, invalidParts, warnings,
+  SIDES, otherSide, cloneForm, configOf, validateForm, matchScenario, assignments, scenarioForm, invalidParts, warnings,
 } from './form.js';
 import { showBanner, hideBanner } from './banner.js';
 import { selectTab } from './tabs.js';
@@ -97,6 +97,7 @@ function onWorkerMessage(side, msg) {
       if (side.inspection && side.inspection.step !== msg.step) side.inspection = null;
       if (side.replan && side.replan.step !== msg.step) side.replan = null;
       if (side.lens && side.lens.step !== msg.step) side.lens = null;
+      if (side.lensPair && side.lensPair.step !== msg.step) side.lensPair = null;
       if (side.covariance && side.covariance.step !== msg.step) side.covariance = null;
       // The 2-D lesson draws every step through the lens of its two channels (cheap: one hop).
       if (side.world && side.world.view === 'plane' && msg.step > 0 && (!app.playing || app.speed !== Infinity)) requestLens(side);
@@ -128,6 +129,12 @@ function onWorkerMessage(side, msg) {
       if (msg.error && app.inspect === 'lens') showBanner(`${side.id.toUpperCase()}: the lens failed: ${msg.error}`, true);
       // The default plane is B's (where its proposal moved and changed most): A's batch is drawn on it.
       if (side.id === 'b' && msg.lens && app.inspect === 'lens' && !app.lensAxes) requestLens(app.sides.a, { axes: msg.lens.axes });
+      invalidate();
+      break;
+    case FromWorker.LENS_PAIR:
+      if (!side.frame || msg.step !== side.frame.step) break;
+      side.lensPair = msg.pair ? { step: msg.step, own: msg.pair.own, other: msg.pair.other } : null;
+      if (msg.error && app.inspect === 'lens') showBanner(`${side.id.toUpperCase()}: the one-state lens failed: ${msg.error}`, true);
       invalidate();
       break;
     case FromWorker.COVARIANCE:
@@ -217,7 +224,13 @@ export function requestLens(side, plane = null) {
  *  first; the covariance: every batch's correlation image). */
 export function requestViews() {
   if (app.playing) return;
-  if (app.inspect === 'lens') {
+  if (app.inspect === 'lens' && oneState()) {
+    // Both methods from one side's state: that side's worker plans the other's method too.
+    const from = app.sides[/** @type {'a'|'b'} */ (app.lensFrom)];
+    if (from.ready && !from.fatal && from.frame && from.frame.step > 0) {
+      post(from, { type: ToWorker.LENS_PAIR, planner: configOf(app.applied, otherSide(from.id)).planner, cells: LENS_CELLS });
+    }
+  } else if (app.inspect === 'lens') {
     const b = app.sides.b;
     if (app.lensAxes || !b.ready || b.fatal) for (const s of sides()) requestLens(s);
     else requestLens(b);
@@ -231,7 +244,7 @@ export function requestViews() {
 export function setInspect(view, axes = app.lensAxes) {
   app.inspect = view;
   app.lensAxes = axes;
-  for (const s of sides()) { s.lens = s.world && s.world.view === 'plane' ? s.lens : null; s.covariance = null; }
+  for (const s of sides()) { s.lens = s.world && s.world.view === 'plane' ? s.lens : null; s.lensPair = null; s.covariance = null; }
   requestViews();
   invalidate();
 }
@@ -484,7 +497,7 @@ export function updateUrl() {
   const page = {
     scenario: app.scenario ? app.scenario.id : null,
     paused, steps: paused ? stepsShown() : null,
-    inspect: app.inspect, lens_axes: app.lensAxes,
+    inspect: app.inspect, lens_axes: app.lensAxes, lens_from: app.lensFrom,
   };
   history.replaceState(null, '', `${location.pathname}?${linkOf(app.applied, page)}`);
 }

@@ -228,6 +228,19 @@ async function handle(msg) {
         post(out, transferables(out));
         break;
       }
+      case ToWorker.LENS_PAIR: {
+        if (!ctl) break;
+        const step = ctl.steps();
+        /** @type {FromWorkerBody} */
+        let out;
+        try {
+          out = { type: FromWorker.LENS_PAIR, step, pair: /** @type {any} */ (ctl.lens_pair(msg.planner, msg.cells)) };
+        } catch (e) {
+          out = { type: FromWorker.LENS_PAIR, step, pair: null, error: errorText(e) };
+        }
+        post(out, transferables(out));
+        break;
+      }
       case ToWorker.COVARIANCE: {
         if (!ctl) break;
         const images = [];

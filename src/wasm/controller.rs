@@ -359,35 +359,11 @@ impl Controller {
     pub fn lens(&self, plane: JsValue, cells: usize, range: JsValue) -> Result<Object, JsError> {
         let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         let (world, _) = self.before.as_ref().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
-        if !(2..=200).contains(&cells) {
-            return Err(JsError::new(&format!("invalid cells: got {cells}, expected 2 to 200 points a side")));
-        }
+        check_cells(cells)?;
         let m = self.world.action_dim();
-        let u = &rec.iterations[0].mean;
-        let n = u.len();
+        let n = rec.iterations[0].mean.len();
         let (plane, names) = self.lens_plane(rec, &plane, m, n)?;
-        let mut points_all: Vec<[f64; 2]> = Vec::new();
-        let iterations: Array = rec
-            .iterations
-            .iter()
-            .map(|it| {
-                let points: Vec<[f64; 2]> = it.controls.chunks_exact(n).map(|x| plane.project(x)).collect();
-                points_all.extend(&points);
-                let mean = plane.project(&it.mean);
-                points_all.push(mean);
-                let cov = it.proposal.as_ref().map_or([f64::NAN; 3], |p| plane.project_covariance(p));
-                let o = Object::new();
-                let flat: Vec<f32> = points.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect();
-                set(&o, "points", &Float32Array::from(&flat[..]));
-                set(&o, "mean", &Float64Array::from(&mean[..]));
-                set(&o, "cov", &Float64Array::from(&cov[..]));
-                set(&o, "costs", &Float64Array::from(&it.costs[..]));
-                set(&o, "chosen", &js_sys::Uint32Array::from(&it.selected[..]));
-                JsValue::from(o)
-            })
-            .collect();
-        let plan = plane.project(&rec.plan_controls);
-        points_all.push(plan);
+        let (iterations, plan, points) = lens_batches(rec, &plane);
         let range: Option<Vec<f64>> = if range.is_undefined() || range.is_null() {
             None
         } else {
@@ -399,25 +375,63 @@ impl Controller {
         };
         let grid = match range {
             Some(r) => Grid { a: (r[0], r[1]), b: (r[2], r[3]), cells },
-            None => {
-                let span = |k: usize| {
-                    let lo = points_all.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min);
-                    let hi =
-                        points_all.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
-                    let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (-1.0, 1.0) };
-                    let pad = 0.1 * (hi - lo);
-                    (lo - pad, hi + pad)
-                };
-                Grid { a: span(0), b: span(1), cells }
-            }
+            None => grid_around(&points, cells),
         };
-        let costs = grid_costs(world, &plane, &grid, self.planner.settings().horizon);
-        let g = Object::new();
-        for (k, v) in [("a0", grid.a.0), ("a1", grid.a.1), ("b0", grid.b.0), ("b1", grid.b.1), ("cells", cells as f64)]
-        {
-            set(&g, k, &JsValue::from_f64(v));
+        let g = grid_object(world, &plane, &grid, self.planner.settings().horizon);
+        Ok(self.lens_object(&plane, names, iterations, plan, &g))
+    }
+
+    /// The lens of one state: the last step as planned (this side's method) and the same step
+    /// planned again by a copy with `planner` settings from the same state, nominal U and noise
+    /// streams (as [`Controller::replan`]), both on one plane ([`Plane::between`]: along the
+    /// difference of the two plans, then the two last batches' widest spread) over one grid of
+    /// `cells` × `cells` sequences rolled out once from that state, so the two clouds differ only
+    /// by the method. Returns `{ own, other }`, each as [`Controller::lens`] returns, sharing the
+    /// same `grid` object, and `other` with the copy's `label`, `method`, `samples`,
+    /// `ais_iterations`. The race is not touched.
+    pub fn lens_pair(&self, planner: JsValue, cells: usize) -> Result<Object, JsError> {
+        let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
+        let (world, nominal) =
+            self.before.as_ref().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
+        check_cells(cells)?;
+        let (settings, _) = planner_settings(&self.spec, &planner, false, "").map_err(js_error)?;
+        let horizon = self.planner.settings().horizon;
+        if settings.horizon != horizon {
+            return Err(JsError::new(&format!(
+                "one state's lens needs both methods to plan the same horizon: T = {horizon} here, {} for the other",
+                settings.horizon
+            )));
         }
-        set(&g, "costs", &Float64Array::from(&costs[..]));
+        let copy = self.planner.replan_last(world, nominal, settings).map_err(|e| JsError::new(&e.to_string()))?;
+        let theirs = copy.record().ok_or_else(|| JsError::new("the re-plan recorded nothing"))?;
+        let plane = Plane::between(rec, theirs).ok_or_else(|| JsError::new("the step recorded no batch"))?;
+        let (own_its, own_plan, mut points) = lens_batches(rec, &plane);
+        let (their_its, their_plan, their_points) = lens_batches(theirs, &plane);
+        points.extend(their_points);
+        let grid = grid_around(&points, cells);
+        let g = grid_object(world, &plane, &grid, horizon);
+        let own = self.lens_object(&plane, None, own_its, own_plan, &g);
+        let other = self.lens_object(&plane, None, their_its, their_plan, &g);
+        let s = copy.settings();
+        set(&other, "label", &JsValue::from_str(s.method.label()));
+        set(&other, "method", &JsValue::from_str(s.method.name()));
+        set(&other, "samples", &JsValue::from_f64(s.samples as f64));
+        set(&other, "ais_iterations", &JsValue::from_f64(s.ais_iterations as f64));
+        let o = Object::new();
+        set(&o, "own", &own);
+        set(&o, "other", &other);
+        Ok(o)
+    }
+
+    /// A lens object (see [`Controller::lens`]) of batches already projected, on `grid`.
+    fn lens_object(
+        &self,
+        plane: &Plane,
+        names: Option<[String; 2]>,
+        iterations: Array,
+        plan: [f64; 2],
+        grid: &Object,
+    ) -> Object {
         let o = Object::new();
         let axes: Vec<f64> = plane.axes.iter().flatten().copied().collect();
         set(&o, "axes", &Float64Array::from(&axes[..]));
@@ -425,12 +439,14 @@ impl Controller {
         set(&o, "names", &names.map_or(JsValue::NULL, |[a, b]| Array::of2(&a.into(), &b.into()).into()));
         set(&o, "iterations", &iterations);
         set(&o, "plan", &Float64Array::from(&plan[..]));
-        set(&o, "grid", &g);
+        set(&o, "grid", grid);
         let mut from = Vec::new();
-        world.snapshot(&mut from);
+        if let Some((world, _)) = self.before.as_ref() {
+            world.snapshot(&mut from);
+        }
         set(&o, "from", &Float32Array::from(&from[..]));
         set(&o, "step", &JsValue::from_f64(self.steps as f64));
-        Ok(o)
+        o
     }
 
     /// The name of entry (t, channel) of a plan: "car 2 pedal at t = 10", "hop x at t = 0".
@@ -467,6 +483,69 @@ impl Controller {
         set(&o, "horizon", &JsValue::from_f64(rec.horizon as f64));
         Ok(o)
     }
+}
+
+/// A grid size the lens accepts.
+fn check_cells(cells: usize) -> Result<(), JsError> {
+    if (2..=200).contains(&cells) {
+        Ok(())
+    } else {
+        Err(JsError::new(&format!("invalid cells: got {cells}, expected 2 to 200 points a side")))
+    }
+}
+
+/// Every batch of `rec` on `plane` as the lens's `iterations` (each sample as the proposal drew
+/// it, U′ + ε_k, before the rollout clamped it), the plan's point, and every point drawn.
+fn lens_batches(rec: &StepRecord, plane: &Plane) -> (Array, [f64; 2], Vec<[f64; 2]>) {
+    let n = rec.iterations[0].mean.len();
+    let mut all: Vec<[f64; 2]> = Vec::new();
+    let iterations: Array = rec
+        .iterations
+        .iter()
+        .map(|it| {
+            let points: Vec<[f64; 2]> = it.drawn().chunks_exact(n).map(|x| plane.project(x)).collect();
+            all.extend(&points);
+            let mean = plane.project(&it.mean);
+            all.push(mean);
+            let cov = it.proposal.as_ref().map_or([f64::NAN; 3], |p| plane.project_covariance(p));
+            let o = Object::new();
+            let flat: Vec<f32> = points.iter().flat_map(|p| [p[0] as f32, p[1] as f32]).collect();
+            set(&o, "points", &Float32Array::from(&flat[..]));
+            set(&o, "mean", &Float64Array::from(&mean[..]));
+            set(&o, "cov", &Float64Array::from(&cov[..]));
+            set(&o, "costs", &Float64Array::from(&it.costs[..]));
+            set(&o, "chosen", &js_sys::Uint32Array::from(&it.selected[..]));
+            JsValue::from(o)
+        })
+        .collect();
+    let plan = plane.project(&rec.plan);
+    all.push(plan);
+    (iterations, plan, all)
+}
+
+/// A grid covering every point drawn, with a tenth of each span as margin.
+fn grid_around(points: &[[f64; 2]], cells: usize) -> Grid {
+    let span = |k: usize| {
+        let lo = points.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min);
+        let hi = points.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (-1.0, 1.0) };
+        let pad = 0.1 * (hi - lo);
+        (lo - pad, hi + pad)
+    };
+    Grid { a: span(0), b: span(1), cells }
+}
+
+/// The lens's `grid` object: its ranges, size and the cost of every point's sequence rolled out
+/// from `world` (the state the step was planned from).
+fn grid_object(world: &PageWorld, plane: &Plane, grid: &Grid, horizon: usize) -> Object {
+    let costs = grid_costs(world, plane, grid, horizon);
+    let g = Object::new();
+    for (k, v) in [("a0", grid.a.0), ("a1", grid.a.1), ("b0", grid.b.0), ("b1", grid.b.1), ("cells", grid.cells as f64)]
+    {
+        set(&g, k, &JsValue::from_f64(v));
+    }
+    set(&g, "costs", &Float64Array::from(&costs[..]));
+    g
 }
 
 impl Controller {

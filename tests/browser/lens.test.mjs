@@ -22,7 +22,48 @@ test('the lens, the covariance view and the cost per batch', async (t) => {
   const ref = await waitStatus(plain.page, (s, n) => !s.playing && s.a.steps === n && s.b.steps === n, N, 90000);
 
   const { page, errors } = await openPage(context, `${RACE}&paused=1&steps=${N}&inspect=lens`);
-  await t.test('?inspect=lens opens the lens: both sides on B’s plane, the grid rolled out', async () => {
+  await t.test('?inspect=lens opens the lens of one state: both methods from A’s state, one grid, the race untouched', async () => {
+    await waitStatus(page, (s, n) => !s.playing && s.a.steps === n && s.b.steps === n, N, 90000);
+    await page.waitForFunction(() => { const v = window.mpopi.views(); return v.oneState && v.oneState.panels.a && v.oneState.panels.b; }, null, { timeout: 60000, polling: 100 });
+    const v = await views(page);
+    assert.equal(v.lensFrom, 'a');
+    const { a, b } = v.oneState.panels;
+    assert.equal(a.grid, b.grid, 'one heatmap: the same costs, bit for bit');
+    assert.deepEqual(a.axes, b.axes, 'one plane');
+    assert.equal(a.batches, 1, 'A: MPPI’s one batch as it ran');
+    assert.equal(b.batches, 5, 'B: CE 150×5 planned again from A’s state');
+    // The default plane's rule: its first axis runs from A's plan to B's plan.
+    assert.ok(Math.abs(a.plan[1] - b.plan[1]) < 1e-6 && b.plan[0] > a.plan[0], `${a.plan} → ${b.plan}`);
+    // Every batch's drawn samples average inside that batch's projected 1σ ellipse.
+    for (const p of [a, b]) {
+      p.drawnMeans.forEach((/** @type {number[]} */ m, /** @type {number} */ i) => {
+        const [saa, sab, sbb] = p.cov[i], [da, db] = [m[0] - p.means[i][0], m[1] - p.means[i][1]];
+        const d2 = (sbb * da * da - 2 * sab * da * db + saa * db * db) / (saa * sbb - sab * sab);
+        assert.ok(d2 < 1, `batch ${i}: the draws' mean is ${Math.sqrt(d2).toFixed(2)}σ from the proposal's`);
+      });
+    }
+    const st = await page.evaluate(() => window.mpopi.status());
+    assert.equal(st.a.digest, ref.a.digest, 'the lens leaves A’s run as it was');
+    assert.equal(st.b.digest, ref.b.digest, 'the lens leaves B’s run as it was');
+    await page.screenshot({ path: path.join(ARTIFACTS, 'lens-one-state.png') });
+  });
+
+  await t.test('Enlarge gives each lens panel a class’s room, and Esc brings the page back', async () => {
+    await page.setViewportSize({ width: 1280, height: 720 });
+    assert.equal(await page.isVisible('#btn-enlarge'), true);
+    await page.click('#btn-enlarge');
+    await page.waitForFunction(() => document.querySelector('#scene').getBoundingClientRect().width >= 1200, null, { timeout: 5000 });
+    const r = await page.evaluate(() => { const b = document.querySelector('#scene').getBoundingClientRect(); return { w: b.width, h: b.height }; });
+    // Two panels side by side: each at least 400 px wide and tall.
+    assert.ok(r.w / 2 >= 400 && r.h >= 400, JSON.stringify(r));
+    await page.screenshot({ path: path.join(ARTIFACTS, 'lens-enlarged-1280x720.png') });
+    await page.keyboard.press('Escape');
+    await page.waitForFunction(() => !document.body.classList.contains('focus-view'), null, { timeout: 5000 });
+  });
+
+  await t.test('each its own state: both sides on B’s plane, the grid rolled out', async () => {
+    await page.selectOption('#sel-lens-from', 'own');
+    assert.equal(new URL(page.url()).searchParams.get('lens_from'), 'own');
     await waitStatus(page, (s, n) => !s.playing && s.a.steps === n && s.b.steps === n, N, 90000);
     await page.waitForFunction((n) => { const v = window.mpopi.views(); return v.sides.a.lens && v.sides.b.lens && v.sides.a.lens.step === n && v.sides.b.lens.step === n; }, N, { timeout: 30000, polling: 100 });
     const v = await views(page);

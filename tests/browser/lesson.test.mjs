@@ -54,7 +54,7 @@ test('the 2-D lesson', async (t) => {
   await t.test('the key under each panel is whole: the box, where samples beyond it land, every mark', async () => {
     for (const panel of await planes(page)) {
       const key = panel.key.join(' · ');
-      for (const part of ['box: every hop within ±2 m', 'samples beyond it: on its edge', '★ plan', '◌ chosen', 'grey: other batches']) {
+      for (const part of ['box: every hop within ±2 m', 'a sample beyond it hops to its edge', '★ plan', '◌ chosen', 'grey: other batches']) {
         assert.ok(key.includes(part), `${panel.side}: ${part} in ${JSON.stringify(panel.key)}`);
       }
       assert.ok(panel.key.every((/** @type {string} */ l) => !l.endsWith('…')), `no line shortened: ${JSON.stringify(panel.key)}`);

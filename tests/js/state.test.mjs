@@ -32,7 +32,7 @@ test('a form round-trips through its link: every race and planner field', () => 
   assert.equal(linkOf(link.form), linkOf(form));
   // Every parameter Copy link carries is in this link (budget_ms and max_steps only when set;
   // the page's own only where they are not their default: a paused step and its view).
-  const q = new URLSearchParams(linkOf(form, { scenario: SCENARIOS[1].id, paused: true, steps: 40, inspect: 'lens', lens_axes: [[0, 0], [10, 0]] }));
+  const q = new URLSearchParams(linkOf(form, { scenario: SCENARIOS[1].id, paused: true, steps: 40, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [10, 0]] }));
   for (const p of linkedProps()) assert.ok(q.has(p.name), `the link carries ${p.name}`);
   assert.equal(q.get('lens_axes'), '0:0,10:0');
 });
@@ -50,13 +50,15 @@ test('the page\'s own parameters round-trip, and are not in Copy link unless dec
   assert.deepEqual(link.page, { ...defaultPage(), ...page });
   for (const s of SPEEDS) assert.equal(readLink(linkOf(opening(), { speed: s.value })).page.speed, s.value);
   const carried = linkedProps().filter((p) => p.scope === 'page').map((p) => p.name);
-  assert.deepEqual(carried, ['scenario', 'paused', 'steps', 'inspect', 'lens_axes']);
+  assert.deepEqual(carried, ['scenario', 'paused', 'steps', 'inspect', 'lens_from', 'lens_axes']);
   // A paused step's view opens by link: ?…&paused=1&steps=40&inspect=lens.
   const lens = readLink('scenario=cars4-750&paused=1&steps=40&inspect=lens&lens_axes=0:0,10:0');
   assert.deepEqual(lens.ignored, []);
   assert.equal(lens.page.inspect, 'lens');
   assert.deepEqual(lens.page.lens_axes, [[0, 0], [10, 0]]);
-  for (const bad of ['inspect=zoom', 'lens_axes=0:0,0:0', 'lens_axes=1']) assert.equal(readLink(bad).ignored.length, 1, bad);
+  assert.equal(lens.page.lens_from, 'a', 'by default the lens plans both methods from A’s state');
+  assert.equal(readLink('inspect=lens&lens_from=b').page.lens_from, 'b');
+  for (const bad of ['inspect=zoom', 'lens_axes=0:0,0:0', 'lens_axes=1', 'lens_from=c']) assert.equal(readLink(bad).ignored.length, 1, bad);
 });
 
 test('?speed=11 is named and the opening race runs at the default speed', () => {
