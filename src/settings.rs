@@ -303,7 +303,7 @@ pub const PARAMS: [ParamInfo; 12] = [
         name: "cov_estimator",
         symbol: "",
         label: "CE covariance",
-        help: "how CE fits Σ′ to its elites: mle (sample covariance) or a shrinkage estimator steadier with few elites (lw, ss, rblw, oas)",
+        help: "how CE fits Σ′ to its elites: mle (the sample covariance) or a shrinkage estimator, steadier with few elites: lw (Ledoit–Wolf), ss (Schäfer–Strimmer), rblw (Rao–Blackwell Ledoit–Wolf), oas (oracle approximating shrinkage)",
         flag: "--cov-estimator",
         kind: ParamKind::Choice,
         range: "one of: mle, lw, ss, rblw, oas",

@@ -40,6 +40,17 @@ export function correlationRange(images) {
   return { range: [0.05, 0.1, 0.2, 0.5, 1].find((r) => p99 <= r) ?? 1, max };
 }
 
+/** What a side's correlation images show, in words computed from them: the largest |r| off the
+ *  diagonal over its batches and what that means here (issue 29 §3: a caption true of the data).
+ *  @param {number} max @param {number} batches @param {number} range */
+export function correlationMeaning(max, batches, range) {
+  const r = `largest |r| off the diagonal ${max.toFixed(2)}`;
+  if (batches === 1) return `MPPI: Σ is fixed and the same for every step, ${r}: no correlation across time.`;
+  if (max < 0.1) return `${r}: the refits narrow and move the cloud but add almost no correlation across time (the colours are stretched to ±${range} to show what there is).`;
+  if (max < 0.3) return `${r}: weak correlations across time; the refits mostly narrow and move the cloud.`;
+  return `${r}: lit off the diagonal, controls at different times move together (a manoeuvre), not as noise per step.`;
+}
+
 /** @type {WeakMap<Float32Array, { canvas: HTMLCanvasElement, range: number }>} one canvas per image and scale */
 const cache = new WeakMap();
 
@@ -126,7 +137,15 @@ export function drawCovarianceScene(r, scene) {
     ctx.fillText('0', x0 + 66, ky + 19);
     ctx.fillText(`+${range}`, x0 + 114, ky + 19);
     ctx.fillText(fitText(ctx, `max |r| off diagonal ${max.toFixed(3)}`, W - 152), x0 + 146, ky + 8);
-    ctx.fillText(fitText(ctx, 'Lit off the diagonal: a control now moving', W - 16), x0 + 8, ky + 31);
-    ctx.fillText(fitText(ctx, 'with later ones (a manoeuvre), not noise per step.', W - 16), x0 + 8, ky + 42);
+    // The caption, computed from the images, wrapped to two lines.
+    const words = correlationMeaning(max, images.length, range).split(' ');
+    const lines = [''];
+    for (const word of words) {
+      const next = lines[lines.length - 1] ? `${lines[lines.length - 1]} ${word}` : word;
+      if (ctx.measureText(next).width <= W - 16 || !lines[lines.length - 1]) lines[lines.length - 1] = next;
+      else if (lines.length < 2) lines.push(word);
+      else { lines[1] = fitText(ctx, `${lines[1]} ${word}…`, W - 16); break; }
+    }
+    lines.forEach((line, i) => ctx.fillText(line, x0 + 8, ky + 31 + 11 * i));
   });
 }

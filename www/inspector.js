@@ -161,7 +161,9 @@ export function updateScrubber() {
   const value = app.scrub == null ? max - 1 : Math.min(app.scrub, max - 1);
   scrub.value = String(value);
   $('#scrub-label').textContent = insp ? `ℓ = ${value} (0–${max - 1})` : 'ℓ = —';
-  $('#scrub-hint').textContent = !insp ? 'Pause or Step first'
+  const view = app.inspect === 'lens' ? 'the lens' : app.inspect === 'covariance' ? 'the covariance view' : '';
+  $('#scrub-hint').textContent = !insp && view ? `${view} shows a paused step: press Pause (or Step) and it opens on that step`
+    : !insp ? 'Pause or Step first'
     : max === 1 ? 'one batch: nothing adapts (MPPI, or L = 1)'
     : value === 0 ? 'ℓ = 0: the unadapted proposal N(U, Σ)'
     : value === max - 1 ? `ℓ = ${value}: the last batch, refitted ${value}×; it forms the plan`

@@ -16,7 +16,7 @@ import { LAPTOP, placeBatchChart, selectTab } from './tabs.js';
 import { buildSettings, onFormChange, showForm, showFormErrors, writeSettings, settingsRoot, updatePending } from './settings-panel.js';
 import { buildScenarioMenu } from './scenarios-panel.js';
 import { movePick, clearPick, toggleCompare, setMultiples, updateLensAxes } from './inspector.js';
-import { inspecting } from './scene.js';
+import { inspecting, sceneOf } from './scene.js';
 import { hitTest } from './inspect.js';
 import { renderer, animate } from './animation.js';
 import { download, fileStem, csvText } from './export.js';
@@ -117,7 +117,10 @@ async function main() {
   if (link.page.paused && steps == null) { app.playing = false; updateTransport(); }
   const notes = [];
   if (link.refused) {
-    notes.push(`This link’s settings are invalid: ${link.rejected.join('\n')}\nRunning the page’s default race instead (${link.fallback ? link.fallback.title : ''}); fix the fields in Settings and press Apply & reset.`);
+    const instead = link.fallback && link.page.scenario === link.fallback.id
+      ? `Running ${link.fallback.title} without ${link.rejected.length === 1 ? 'it' : 'them'}`
+      : `Running the page’s default race instead (${link.fallback ? link.fallback.title : ''})`;
+    notes.push(`This link’s settings are invalid: ${link.rejected.join('\n')}\n${instead}; fix the fields in Settings and press Apply & reset.`);
   }
   if (link.ignored.length) notes.push(`Ignored in this link: ${link.ignored.map((x) => cut(x, 120)).join(', ')}.`);
   // A legal but degenerate setting (λ = 1e9) runs, and says what it does.
@@ -187,7 +190,11 @@ async function main() {
     try { await navigator.clipboard.writeText(url); showBanner('Link copied: opening it reproduces this run step for step.', true, { info: true }); }
     catch { showBanner(`Copy this link: ${url}`, true, { info: true }); }
   };
-  $('#btn-png').onclick = () => renderer.canvas.toBlob((b) => b && download(`${fileStem()}.png`, b), 'image/png');
+  // A projector's 1920 × 1080, laid out for that size, whatever the window.
+  $('#btn-png').onclick = () => {
+    renderer.exportPng(sceneOf(), PNG_SIZE[0], PNG_SIZE[1], (b) => b && download(`${fileStem()}.png`, b));
+    invalidate({ charts: true });
+  };
   $('#btn-csv').onclick = () => download(`${fileStem()}.csv`, new Blob([csvText()], { type: 'text/csv' }));
   document.addEventListener('keydown', (e) => {
     if (e.target instanceof Element && e.target.closest('input, select, textarea')) return;
@@ -211,7 +218,7 @@ async function main() {
   // of the shown step start from, and plans that step again.
   renderer.canvas.addEventListener('click', (e) => {
     const r = renderer.canvas.getBoundingClientRect();
-    const hit = app.lastScene && app.lastScene.world.view === 'plane' && !app.lastScene.inspect ? hopAt(renderer.planePanels, e.clientX - r.left, e.clientY - r.top) : null;
+    const hit = app.lastScene && app.lastScene.world.view === 'plane' && !app.lastScene.inspect ? hopAt(renderer.planePanels, e.clientX - r.left, e.clientY - r.top, app.valley ? app.valley.geometry.reach : 2) : null;
     if (hit) placeNominal(hit.hop); else pickAt(e, true);
   });
   $('#sample-better').onclick = () => movePick(-1);
@@ -244,6 +251,9 @@ async function main() {
   updatePending();
   animate();
 }
+
+/** The PNG export's size: a projector's, laid out for it (the canvas here may be 600 px wide). */
+const PNG_SIZE = [1920, 1080];
 
 /** The value of the input or select an event came from. @param {Event} e */
 function selected(e) {

@@ -176,9 +176,14 @@ function drawPath(ctx, side, g, v) {
 }
 
 /** The panel and hop (metres from the point the shown step hopped from) under a click, or null.
- *  @param {PlanePanel[]} panels @param {number} x @param {number} y @returns {{ id: string, hop: [number, number] }|null} */
-export function hopAt(panels, x, y) {
-  const p = panels.find((q) => x >= q.x && x <= q.x + q.w && y >= q.y + 40 && y <= q.y + q.h - 48);
-  if (!p) return null;
-  return { id: p.id, hop: [(x - p.v.X(p.from[0])) / p.v.s, -(y - p.v.Y(p.from[1])) / p.v.s] };
+ *  Outside the box of hops the world allows (±`reach` m, the square drawn) a click places nothing.
+ *  @param {PlanePanel[]} panels @param {number} x @param {number} y @param {number} [reach] @returns {{ id: string, hop: [number, number] }|null} */
+export function hopAt(panels, x, y, reach = Infinity) {
+  for (const p of panels) {
+    if (!(x >= p.x && x <= p.x + p.w && y >= p.y && y <= p.y + p.h)) continue;
+    const hop = /** @type {[number, number]} */ ([(x - p.v.X(p.from[0])) / p.v.s, -(y - p.v.Y(p.from[1])) / p.v.s]);
+    // Only a hop inside the box of reachable hops (the square drawn) places U.
+    return Math.abs(hop[0]) <= reach && Math.abs(hop[1]) <= reach ? { id: p.id, hop } : null;
+  }
+  return null;
 }

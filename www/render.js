@@ -48,6 +48,8 @@ export class SceneRenderer {
     this.cams = {};
     /** @type {{ width: number, height: number } | null} CSS size, kept by a ResizeObserver */
     this.css = null;
+    /** A pixel ratio that overrides the screen's while exporting (exportPng), else null. @type {number|null} */
+    this.fixedDpr = null;
     /** @type {Record<string, HudRect>} Where each side's HUD was last drawn (CSS px in the canvas);
      *  `full`: its lines were drawn without shortening; `room`: the widest live line would be too.
      *  Read by the page's layout test. */
@@ -99,7 +101,7 @@ export class SceneRenderer {
 
   resize() {
     const r = this.css || this.canvas.getBoundingClientRect();
-    const dpr = Math.min(2, window.devicePixelRatio || 1);
+    const dpr = this.fixedDpr ?? Math.min(2, window.devicePixelRatio || 1);
     const w = Math.max(200, Math.round(r.width)), h = Math.max(200, Math.round(r.height));
     if (w !== this.w || h !== this.h || dpr !== this.dpr) {
       this.w = w; this.h = h; this.dpr = dpr;
@@ -109,6 +111,21 @@ export class SceneRenderer {
       return true;
     }
     return false;
+  }
+
+  /** Draws `scene` laid out for a `width` × `height` screen into an image of that many pixels
+   *  (a projector's, whatever the canvas's size here) and hands it to `done` as a PNG; the
+   *  canvas is drawn at its own size again at the next frame. @param {Scene} scene
+   *  @param {number} width @param {number} height @param {(blob: Blob|null) => void} done */
+  exportPng(scene, width, height, done) {
+    const keep = this.css;
+    this.css = { width, height };
+    this.fixedDpr = 1;
+    this.draw(scene);
+    // toBlob copies the bitmap now, so the canvas can go back to its own size at once.
+    this.canvas.toBlob(done, 'image/png');
+    this.css = keep;
+    this.fixedDpr = null;
   }
 
   // --- transforms ---------------------------------------------------------------------------

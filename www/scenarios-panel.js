@@ -29,8 +29,13 @@ export function updateScenario() {
     $('#claim').title = $('#claim').textContent ?? '';
     // The lesson's own invitations (a click's start point, the λ control) say what they changed.
     const near = nearScenario(app.applied);
-    const parts = near ? [near.lambda != null ? `λ = ${near.lambda} for both: ${lambdaIndex(near.lambda) >= 0 ? 'measured in the λ test (the λ chart above the numbers)' : 'not on the λ test’s grid, not measured'}` : '', near.nominal ? 'your start point: expected after a click, this step is not a measured run' : ''].filter(Boolean) : [];
-    $('#scenario-verdict').textContent = near ? `${near.sc.title}, ${parts.join('; ')}` : 'not measured: try the Experiment tab';
+    const parts = near ? [near.lambda != null ? `λ = ${near.lambda}: ${lambdaIndex(near.lambda) >= 0 ? 'measured (λ chart)' : 'not measured'}` : '', near.nominal ? 'your start point' : ''].filter(Boolean) : [];
+    const verdict = $('#scenario-verdict');
+    verdict.textContent = near ? `${near.sc.title.replace(/:.*/, '')}, ${parts.join(', ')}` : 'not measured: try the Experiment tab';
+    // The whole story on hover: what changed, and that it was expected.
+    verdict.title = near ? [`${near.sc.title}, changed as the lesson invites:`,
+      near.lambda != null ? `both sides at λ = ${near.lambda}${lambdaIndex(near.lambda) >= 0 ? ', which the λ test measured over 1000 seeds (the λ chart beside the race)' : ', a λ the λ test did not measure'}.` : '',
+      near.nominal ? 'a click placed the nominal plan U both proposals start from: this step is your experiment, not a measured run (the link, the CSV and the CLI command carry it).' : ''].filter(Boolean).join(' ') : '';
     return;
   }
   const n = sc.numbers.n;

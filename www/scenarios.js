@@ -248,7 +248,7 @@ export const SCENARIOS = [
   {
     "id": "car1-starved",
     "title": "1 starved car: MPPI 150 vs CMA-ES 50×3",
-    "watch": "the lap times and the reward curve: with 150 rollouts per step, CMA-ES’s three adapted batches find a faster line than MPPI’s single batch, and the two cars drift apart lap by lap. Pause and drag AIS iteration to see CMA’s cloud tighten.",
+    "watch": "the lap times and the reward curve: with 150 rollouts per step, CMA-ES’s three adapted batches find a faster line than MPPI’s single batch, and the two cars drift apart lap by lap. Pause and drag AIS iteration: each batch is drawn from the proposal CMA-ES adapted to the previous batch’s best samples (the inspector gives each batch’s ±1σ band and how far its mean moved).",
     "env": "car-racing",
     "cars": 1,
     "seed": 1,

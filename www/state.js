@@ -302,15 +302,23 @@ export function readLink(query) {
   const errors = validateForm(form);
   if (!errors.a && !errors.b) return { form, page, ignored, refused: null, rejected: [], fallback: null };
   const rejected = [];
+  /** @type {Set<FormProp>} */
+  const bad = new Set();
   for (const [prop, v] of applies) {
     const alone = formOf(w, applies.filter(([x]) => x.name === 'cars' || x === prop), base);
     const errs = validateForm(alone);
     const err = errs.a || errs.b;
     // The core's message whole (it names every bad entry of a disturb list, each cut); only the
     // page's own echo of the value, and a long value the core repeats, are cut.
-    if (err) rejected.push(`${prop.name}=${cut(v, 40)}: ${echoCut(err.message)}`);
+    if (err) { rejected.push(`${prop.name}=${cut(v, 40)}: ${echoCut(err.message)}`); bad.add(prop); }
   }
   if (!rejected.length) rejected.push(String((errors.a || errors.b)?.message));
+  // A link that names a scenario keeps it: only the refused fields are dropped.
+  if (scenario && bad.size) {
+    const kept = formOf(w, applies.filter(([prop]) => !bad.has(prop)), base);
+    const still = validateForm(kept);
+    if (!still.a && !still.b) return { form: kept, page, ignored, refused: form, rejected, fallback: scenario };
+  }
   const fallback = openingScenario();
   return { form: scenarioForm(fallback), page, ignored, refused: form, rejected, fallback };
 }

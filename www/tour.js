@@ -76,9 +76,9 @@ export const STOPS = [
   {
     scenario: 'car1-starved', step: 40, targets: ['.canvas-wrap', '#sel-multiples'], view: { multiples: 'b' },
     title: 'The elites, batch by batch',
-    text: 'All 3 batches of CMA-ES 50×3 in this step in one viewport, elites bold, proposal mean dashed: the scenario’s note says this is where to see CMA’s cloud tighten, so compare the faint lines of ℓ = 0 and ℓ = 2. '
+    text: 'All 3 batches of CMA-ES 50×3 in this step in one viewport, elites bold, proposal mean dashed: each batch is drawn from the proposal CMA-ES adapted to the previous batch’s best samples. Compare the faint lines of ℓ = 0 and ℓ = 2, and read each batch’s ±1σ band and how far its mean moved in the inspector below: a cloud need not narrow to move onto a better line. '
       + 'Over 10 seeds CMA-ES 50×3 drove 2 laps in 95.9 s on average, MPPI 150 in 101.0 s.',
-    claims: ['CMA-ES 50×3', 'see CMA’s cloud tighten', '95.9', '101.0', 'MPPI 150'],
+    claims: ['CMA-ES 50×3', 'each batch is drawn from the proposal CMA-ES adapted to the previous batch’s best samples', '95.9', '101.0', 'MPPI 150'],
   },
   {
     scenario: 'car1-starved', step: 40, targets: ['#sample-card'], view: { multiples: '' },

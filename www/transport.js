@@ -263,7 +263,8 @@ export function placeNominal(hop) {
   app.form = { ...cloneForm(app.form), disturb };
   writeSettings(settingsRoot(), app.form);
   applyForm(form, { until: at + 1, speed: Infinity });
-  showBanner(`Step ${at}: both proposals start at the hop (${round(hop[0])}, ${round(hop[1])}) m (${entry}; in the link, the CSV and the CLI command).`, true, { info: true });
+  // No banner (it would push the landscape down under the pointer): the scenario bar says that
+  // the start point is the learner's, and the link, the CSV and the CLI command carry it.
 }
 
 // --- transport -------------------------------------------------------------------------------
@@ -275,6 +276,7 @@ export function play(until = Infinity, speed = app.speed) {
   hideBanner(true);
   app.playing = true;
   app.scrub = null;
+  app.compare = null; // the comparison is of a paused step
   lastLimit = null;
   for (const s of sides()) {
     s.inspection = null;
@@ -335,6 +337,8 @@ export function applyForm(form, { until = null, speed = app.speed } = {}) {
   const wasPlaying = app.playing || until != null;
   app.playing = false;
   app.scrub = null;
+  // A rebuilt race has no paused step to compare: "Back to the race" does not outlive it.
+  app.compare = null;
   hideBanner();
   const pace_s = presentation(app.applied.env).pace_s;
   for (const id of SIDES) {

@@ -88,7 +88,10 @@ test('the 2-D lesson', async (t) => {
     assert.equal(url.searchParams.get('paused'), '1');
     placed = { url: url.search.slice(1), a: after.a.digest, b: after.b.digest };
     // The scenario bar says the click was expected, not that the race is merely "not measured".
-    assert.match(await page.textContent('#scenario-verdict'), /The 2-D lesson: MPPI 200 vs μ-AIS 40×5, your start point: expected after a click/);
+    assert.equal(await page.textContent('#scenario-verdict'), 'The 2-D lesson, your start point');
+    assert.match(await page.getAttribute('#scenario-verdict', 'title'), /a click placed the nominal plan U both proposals start from: this step is your experiment, not a measured run/);
+    // No banner: nothing pushes the landscape down under the pointer.
+    assert.equal(await page.isVisible('#banner'), false);
   });
 
   await t.test('the link reopens the same placed step', async () => {
@@ -192,7 +195,7 @@ test('the λ control: one λ for both sides from the λ test, the step re-planne
   assert.match(text, /this step: ESS [\d.]+ of 200/);
   const url = new URL(page.url());
   assert.deepEqual([url.searchParams.get('a.lambda'), url.searchParams.get('b.lambda')], [String(last), String(last)], 'the link holds the λ');
-  assert.match(await page.textContent('#scenario-verdict'), new RegExp(`λ = ${last} for both: measured in the λ test`));
+  assert.equal(await page.textContent('#scenario-verdict'), `The 2-D lesson, λ = ${last}: measured (λ chart)`);
   await page.screenshot({ path: path.join(ARTIFACTS, 'lesson-lambda-30.png') });
   assert.deepEqual(errors, []);
 });

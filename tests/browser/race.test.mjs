@@ -3,6 +3,7 @@
 // scrubber changes what is drawn.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import fs from 'node:fs';
 import path from 'node:path';
 import { ARTIFACTS, openBrowser, openPage, status, waitStatus, canvasStats, frames } from './helpers.mjs';
 import { SCENARIOS, DEFAULT_SCENARIO } from '../../www/scenarios.js';
@@ -95,6 +96,9 @@ test(`default race: the scenario ${SC.title}`, async (t) => {
   await t.test('PNG and CSV export', async () => {
     const [png] = await Promise.all([page.waitForEvent('download'), page.click('#btn-png')]);
     assert.match(png.suggestedFilename(), /\.png$/);
+    // A projector's size whatever the canvas's here (issue 29 §5): the PNG header's width and height.
+    const bytes = fs.readFileSync(await png.path());
+    assert.deepEqual([bytes.readUInt32BE(16), bytes.readUInt32BE(20)], [1920, 1080]);
     const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#btn-csv')]);
     assert.match(csv.suggestedFilename(), /\.csv$/);
     const text = await page.evaluate(() => window.mpopi.csv());

@@ -331,3 +331,19 @@ test('screenshots: the inspector, the adaptation view and the one-state comparis
     await page.close();
   }
 });
+
+test('"Back to the race" does not outlive its comparison: another scenario ends it (issue 29 §6.4)', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, `${ONE}&paused=1`);
+  await stepTo(page, 4);
+  await inspected(page);
+  await page.click('.btn-compare[data-side="a"]');
+  await waitStatus(page, () => window.mpopi.compare() !== null);
+  assert.equal(await page.textContent('.btn-compare[data-side="a"]'), 'Back to the race');
+  await page.selectOption('#sel-scenario', 'car1-1125');
+  await waitStatus(page, () => window.mpopi.scenario() === 'car1-1125' && window.mpopi.compare() === null);
+  await frames(page);
+  assert.equal(await page.textContent('.btn-compare[data-side="a"]'), 'What would B do from A’s state?');
+  assert.deepEqual(errors, []);
+});

@@ -122,3 +122,13 @@ test('a new method takes its own reference defaults before the link\'s other fie
   assert.equal(link.form.b.cma_sigma, sideDefaults('car-racing', 'cma', 1).cma_sigma);
   assert.equal(link.form.b.samples, '40');
 });
+
+test('a link that names a scenario keeps it when a field is refused: only that field is dropped (issue 29 §6.1)', () => {
+  const link = readLink('scenario=lesson-2d&a.samples=0');
+  assert.match(link.rejected.join(), /^a\.samples=0: /);
+  assert.equal(link.fallback && link.fallback.id, 'lesson-2d');
+  assert.equal(link.form.env, 'valley');
+  assert.equal(link.form.a.samples, '200', 'the scenario’s own K, not the bad one');
+  // Without a scenario the opening race runs, as before.
+  assert.notEqual(readLink('env=valley&a.samples=0').fallback?.id, 'lesson-2d');
+});

@@ -5,18 +5,19 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { hopAt } from '../../www/plane-view.js';
 import { costRange } from '../../www/lens-view.js';
-import { correlationRange, correlationColour } from '../../www/covariance-view.js';
+import { correlationRange, correlationColour, correlationMeaning } from '../../www/covariance-view.js';
 
 test('a click on a lesson panel is the hop from the point its step started at', () => {
   const s = 50, from = /** @type {[number, number]} */ ([3, 2]);
   const v = { s, X: (/** @type {number} */ x) => 300 + (x - from[0]) * s, Y: (/** @type {number} */ y) => 200 - (y - from[1]) * s };
   const panels = [{ id: 'a', x: 0, y: 0, w: 600, h: 400, v, from, key: [] }];
-  const hit = hopAt(panels, 300 + 1.2 * s, 200 - 0.8 * s);
+  const hit = hopAt(panels, 300 + 1.2 * s, 200 - 0.8 * s, 2);
   assert.ok(hit);
   assert.equal(hit.id, 'a');
   assert.ok(Math.abs(hit.hop[0] - 1.2) < 1e-12 && Math.abs(hit.hop[1] - 0.8) < 1e-12, String(hit.hop));
-  assert.equal(hopAt(panels, 300, 10), null, 'the label strip is not the landscape');
-  assert.equal(hopAt(panels, 700, 200), null, 'outside every panel');
+  assert.equal(hopAt(panels, 300, 10, 2), null, 'the label strip is not the landscape');
+  assert.equal(hopAt(panels, 700, 200, 2), null, 'outside every panel');
+  assert.equal(hopAt(panels, 300 + 2.3 * s, 200, 2), null, 'outside the square of reachable hops (issue 29 §6.3)');
 });
 
 test('the heatmap spans the cheapest cell to a quantile, so a penalty does not flatten it', () => {
@@ -56,4 +57,11 @@ test('two panels sit side by side on a landscape canvas and one above the other 
   assert.deepEqual(tall.map((b) => [b.x0, b.y0]), [[8, 8], [8, 264]]);
   assert.ok(tall.every((b) => b.W === 358 && b.H === 248));
   assert.equal(panelBoxes(/** @type {any} */ ({ w: 374, h: 520 }), 1)[0].W, 358, 'one panel takes the canvas');
+});
+
+test('the covariance caption is computed from the images: it promises a manoeuvre only where |r| is large (issue 29 §3)', () => {
+  assert.match(correlationMeaning(0, 1, 0.05), /^MPPI: Σ is fixed/);
+  assert.match(correlationMeaning(0.054, 5, 0.05), /largest \|r\| off the diagonal 0\.05: the refits narrow and move the cloud but add almost no correlation across time/);
+  assert.doesNotMatch(correlationMeaning(0.054, 5, 0.05), /manoeuvre/);
+  assert.match(correlationMeaning(0.62, 5, 1), /move together \(a manoeuvre\)/);
 });
