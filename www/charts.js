@@ -67,7 +67,7 @@ function robustRange(all) {
   return [lo - pad, hi + pad, clipped];
 }
 
-/** A line of a chart. @typedef {{ xs: number[], ys: number[], color: string }} Series */
+/** A line of a chart (`dash`: drawn dashed). @typedef {{ xs: number[], ys: number[], color: string, dash?: boolean }} Series */
 /** A step marked on the charts: dashed (a side's planner setting changed) or solid (a push).
  *  @typedef {{ step: number, color: string, solid?: boolean }} ChartMark */
 /** Line chart of several series against the step index, with marks at some steps.
@@ -114,6 +114,7 @@ export function lineChart(canvas, { series, xMax, zero = false, marks = [] }) {
     if (!n) continue;
     const stride = Math.max(1, Math.floor(n / pw));
     ctx.strokeStyle = s.color; ctx.lineWidth = 1.6;
+    ctx.setLineDash(s.dash ? [4, 3] : []);
     ctx.beginPath();
     let started = false;
     for (let i = 0; i < n; i += stride) {
@@ -123,6 +124,7 @@ export function lineChart(canvas, { series, xMax, zero = false, marks = [] }) {
       if (!started) { ctx.moveTo(X(s.xs[i]), py); started = true; } else ctx.lineTo(X(s.xs[i]), py);
     }
     ctx.stroke();
+    ctx.setLineDash([]);
     if (clipped) {
       ctx.fillStyle = s.color;
       for (let i = 0; i < n; i++) {

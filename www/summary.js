@@ -126,6 +126,21 @@ export function drawCharts() {
     if (!canvas || !el) continue;
     const series = [];
     const vals = [];
+    if (d.stat === 'clean') {
+      for (const s of sides()) {
+        const running = (/** @type {number[]} */ xs) => { let sum = 0, k = 0; return xs.map((x) => { if (Number.isFinite(x)) { sum += x; k++; } return k ? (100 * sum) / k : NaN; }); };
+        const first = running(s.history.cols.clean_first || []), last = running(s.history.cols.clean_last || []);
+        const adapts = s.info ? s.info.ais_iterations > 1 : false;
+        if (adapts) series.push({ xs: s.history.steps, ys: first, color: s.color, dash: true });
+        series.push({ xs: s.history.steps, ys: last, color: s.color });
+        const now = (/** @type {number[]} */ ys) => (ys.length ? fmt(ys[ys.length - 1], 0) : '—');
+        vals.push(`<span class="c-${s.id}">${adapts ? `${now(first)} → ${now(last)}` : now(last)}</span>`);
+      }
+      lineChart(canvas, { series, xMax, marks });
+      const v = vals.join(' · ');
+      if (el.innerHTML !== v) el.innerHTML = v;
+      continue;
+    }
     for (const s of sides()) {
       const cols = s.history.cols;
       const raw = cols[d.stat] || [];

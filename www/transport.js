@@ -90,6 +90,10 @@ function onWorkerMessage(side, msg) {
         side.info.stat_names.forEach((name, i) => (h.cols[name] ||= []).push(msg.stats[i]));
         h.ms.push(msg.msPerStep);
         h.digest.push(msg.digest);
+        // Each step's share of samples that met no penalty, in its first and last batch.
+        const b = msg.batches, n = b ? b.samples.length : 0;
+        (h.cols.clean_first ||= []).push(b && n ? b.clean[0] / b.samples[0] : NaN);
+        (h.cols.clean_last ||= []).push(b && n ? b.clean[n - 1] / b.samples[n - 1] : NaN);
         side.msEma = side.msEma == null ? msg.msPerStep : 0.85 * side.msEma + 0.15 * msg.msPerStep;
         side.times.push(performance.now());
         if (side.times.length > 60) side.times.shift();

@@ -37,8 +37,9 @@ export function offeredWorlds() { return worlds().filter((w) => DRAWN_VIEWS.incl
 /** @typedef {{ label: string, tip: string, text: (c: RowContext) => string, mono?: boolean }} SummaryRow */
 /**
  * One live chart: a stat over the steps. `share`: ESS drawn as % of the batch's K; `value`: the
- * stat mapped before it is drawn.
- * @typedef {{ stat: StatName, title: string, digits: number, share?: boolean, value?: (v: number) => number }} ChartDef
+ * stat mapped before it is drawn; `clean`: the running share of penalty-free samples (the page's
+ * own history of each step's batches, not a core stat).
+ * @typedef {{ stat: StatName|'clean', title: string, digits: number, share?: boolean, value?: (v: number) => number }} ChartDef
  */
 /**
  * One row of the Experiment tab's summary: a completion rate, or the mean of a trial field.
@@ -132,6 +133,10 @@ const REWARD = { stat: 'reward', title: 'Reward per step', digits: 1 };
 const TOTAL_CHART = { stat: 'total_reward', title: 'Cumulative reward', digits: 1 };
 /** @type {ChartDef} */
 const ESS_CHART = { stat: 'ess', title: 'ESS as % of K (final batch)', digits: 1, share: true };
+/** The running mean over the race so far of each step's share of samples that met no penalty:
+ *  A's one batch, B's first batch (dashed) and its last, so the steady difference shows and not
+ *  one noisy step. @type {ChartDef} */
+const CLEAN_CHART = { stat: 'clean', title: 'Clean samples % (running; ℓ0 dashed)', digits: 0 };
 
 /** @type {ExperimentPage} */
 const GENERIC_EXPERIMENT = {
@@ -197,10 +202,12 @@ function carRacing(w) {
       },
       ESS, msPerStep(1), ROLLOUTS, DIGEST,
     ],
+    // The running clean share takes the cumulative reward's place (the table gives the total).
     charts: [
-      REWARD, TOTAL_CHART,
+      REWARD,
       { stat: 'speed', title: 'Speed (m/s, mean over cars)', digits: 1 },
       { stat: 'beta_deg', title: '|β| drift angle (°, max over cars)', digits: 1 },
+      CLEAN_CHART,
       ESS_CHART,
     ],
     // Why an episode ended, in a few words (short enough for every HUD width).
@@ -428,7 +435,7 @@ export function checkPresentations() {
       try { f(); } catch (e) { throw new Error(`worlds.js, ${w.name}, ${what}: ${e instanceof Error ? e.message : e}`); }
     };
     for (const row of page.summary) where(`summary row '${row.label}'`, () => row.text({ v, info, msEma: 1, rolloutsPerSecond: 1, digest: '' }));
-    for (const chart of page.charts) where(`chart '${chart.title}'`, () => layout.at(chart.stat));
+    for (const chart of page.charts) if (chart.stat !== 'clean') { const stat = chart.stat; where(`chart '${chart.title}'`, () => layout.at(stat)); }
     where('HUD line of an episode that is over', () => page.over(v));
   }
 }

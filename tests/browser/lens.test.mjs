@@ -114,6 +114,8 @@ test('the lens, the covariance view and the cost per batch', async (t) => {
       assert.ok(x.best >= 0 && x.median >= x.best, JSON.stringify(x));
     }
     assert.match(await page.textContent('#batch-figures'), /A: \d+ % · B: \d+ → \d+ → \d+ → \d+ → \d+ %/);
+    // The running chart of the clean share: A's one batch, B's first → last (issue 29 §2).
+    assert.match(await page.textContent('[data-chart="clean"] .vals'), /^\d+ · \d+ → \d+$/);
     assert.deepEqual(errors, []);
   });
 });

@@ -39,7 +39,8 @@ test('every row, chart and HUD text reads a real frame of its world', () => {
       assert.equal(typeof text, 'string', `${w.name} ${row.label}`);
       assert.ok(!text.includes('undefined'), `${w.name} ${row.label}: ${text}`);
     }
-    for (const chart of page.charts) assert.ok(layout.has(chart.stat), `${w.name} chart ${chart.stat}`);
+    // Every chart reads a stat of the world's frames, or (clean) the frames' batches.
+    for (const chart of page.charts) assert.ok(chart.stat === 'clean' ? ctl.batches() !== null : layout.has(chart.stat), `${w.name} chart ${chart.stat}`);
     assert.match(page.over(v), /over|goal|out of time/, w.name);
     assert.match(page.clock(v('time_s')), /\d/, w.name);
     ctl.free();
