@@ -141,9 +141,9 @@ export function matchScenario(form, { anySeed = false } = {}) {
 }
 
 /** The scenario `form` departs from only by what the 2-D lesson invites: start points placed by
- *  a click (`STEP:nominal:…` entries) and one λ for both sides; null when it departs otherwise
- *  or not at all. @param {Form} form
- *  @returns {{ sc: Scenario, nominal: boolean, lambda: string|null }|null} */
+ *  a click (`STEP:nominal:…` entries), one λ for both sides and A's samples off the equal budget
+ *  (the lock off); null when it departs otherwise or not at all. @param {Form} form
+ *  @returns {{ sc: Scenario, nominal: boolean, lambda: string|null, samples: string|null }|null} */
 export function nearScenario(form) {
   const g = cloneForm(form);
   const kept = g.disturb.split(',').map((x) => x.trim()).filter((x) => x && !/^\d+:nominal:/.test(x));
@@ -152,9 +152,12 @@ export function nearScenario(form) {
   for (const sc of SCENARIOS) {
     const base = scenarioForm(sc);
     const lambda = g.a.lambda === g.b.lambda && g.a.lambda !== base.a.lambda ? g.a.lambda : null;
+    const samples = !g.lock && g.a.samples !== base.a.samples ? g.a.samples : null;
     const h = cloneForm(g);
     if (lambda != null) { h.a.lambda = base.a.lambda; h.b.lambda = base.b.lambda; }
-    if ((nominal || lambda != null) && matchScenario(h, { anySeed: true }) === sc) return { sc, nominal, lambda };
+    if (samples != null) h.a.samples = base.a.samples;
+    h.lock = true;
+    if ((nominal || lambda != null || samples != null) && matchScenario(h, { anySeed: true }) === sc) return { sc, nominal, lambda, samples };
   }
   return null;
 }

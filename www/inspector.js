@@ -157,6 +157,7 @@ export function updateScrubber() {
   const max = Math.max(1, ...counts);
   const scrub = $as('#scrub', HTMLInputElement);
   scrub.disabled = !insp;
+  $as('#btn-scrub-play', HTMLButtonElement).disabled = !insp || max < 2;
   scrub.max = String(max - 1);
   const value = app.scrub == null ? max - 1 : Math.min(app.scrub, max - 1);
   scrub.value = String(value);

@@ -9,7 +9,7 @@ import { installCore } from './core.js';
 import { checkPresentations, presentation } from './worlds.js';
 import { readLink, linkOf, SPEEDS, VIEWS, INSPECT_VIEWS, speedText } from './state.js';
 import { hopAt } from './plane-view.js';
-import { SIDES, SCENARIOS, cloneForm, configOf, experimentCommand, scenarioForm, warnings } from './form.js';
+import { SIDES, SCENARIOS, cloneForm, configOf, experimentCommand, scenarioForm, warnings, effective } from './form.js';
 import { cut, errorText } from './format.js';
 import { showBanner, hideBanner } from './banner.js';
 import { LAPTOP, placeBatchChart, selectTab } from './tabs.js';
@@ -162,6 +162,18 @@ async function main() {
   $as('#sel-cap', HTMLSelectElement).onchange = (e) => setCap(Number(selected(e)));
   for (const id of SIDES) $as(`#show-${id}`, HTMLInputElement).onchange = (e) => { app.show[id] = e.target instanceof HTMLInputElement && e.target.checked; invalidate(); };
   $as('#scrub', HTMLInputElement).oninput = (e) => { app.scrub = Number(selected(e)); invalidate(); };
+  // ▶ ℓ: the paused step's batches one after another, from the unadapted ℓ = 0 to the plan's.
+  $('#btn-scrub-play').onclick = () => {
+    const scrub = $as('#scrub', HTMLInputElement), last = Number(scrub.max);
+    let l = 0;
+    const show = () => {
+      if (!inspecting()) return;
+      app.scrub = l;
+      invalidate();
+      if (++l <= last) setTimeout(show, SCRUB_MS);
+    };
+    show();
+  };
   $as('#sel-multiples', HTMLSelectElement).onchange = (e) => setMultiples(selected(e));
   $as('#sel-inspect', HTMLSelectElement).onchange = (e) => { setInspect(/** @type {''|'lens'|'covariance'} */ (selected(e))); updateLensAxes(); updateUrl(); };
   $as('#sel-lens-from', HTMLSelectElement).onchange = (e) => {
@@ -231,6 +243,15 @@ async function main() {
     if (b instanceof HTMLElement) b.onclick = () => changeLive({ [b.dataset.side === 'b' ? 'b' : 'a']: { lambda: b.dataset.lambda ?? '' } });
   }
   $('#btn-live').onclick = () => changeLive(null);
+  // The lesson's experiment: MPPI with twice the samples (off the equal budget), and back.
+  $('#btn-double').onclick = () => {
+    const k = Number(app.applied.a.samples), kb = effective(app.applied.b) ?? k;
+    // Doubled: back to B's budget with the lock on again; else twice the samples, lock off.
+    app.form.lock = k > kb;
+    app.form.a.samples = String(k > kb ? kb : 2 * k);
+    writeSettings(settingsRoot(), app.form);
+    if (showFormErrors()) applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
+  };
   // Enlarge: the view over the whole window, so each lens panel gets a class's room.
   $('#btn-enlarge').onclick = () => {
     const on = document.body.classList.toggle('focus-view');
@@ -251,6 +272,9 @@ async function main() {
   updatePending();
   animate();
 }
+
+/** How long ▶ ℓ shows each batch of a step. */
+const SCRUB_MS = 700;
 
 /** The PNG export's size: a projector's, laid out for it (the canvas here may be 600 px wide). */
 const PNG_SIZE = [1920, 1080];

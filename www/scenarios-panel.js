@@ -5,7 +5,7 @@
 import { app, $, $as } from './app.js';
 import { method, adapts } from './core.js';
 import { SCENARIOS, nearScenario } from './form.js';
-import { lambdaIndex } from './lambda-control.js';
+import { lambdaIndex, lambdaRow } from './lambda-control.js';
 import { selectTab } from './tabs.js';
 
 /** @typedef {import('./form.js').Scenario} Scenario */
@@ -29,12 +29,16 @@ export function updateScenario() {
     $('#claim').title = $('#claim').textContent ?? '';
     // The lesson's own invitations (a click's start point, the λ control) say what they changed.
     const near = nearScenario(app.applied);
-    const parts = near ? [near.lambda != null ? `λ = ${near.lambda}: ${lambdaIndex(near.lambda) >= 0 ? 'measured (λ chart)' : 'not measured'}` : '', near.nominal ? 'your start point' : ''].filter(Boolean) : [];
+    // Measured when the λ test ran both sides' settings at this λ (and no start point was placed).
+    const measured = !!near && !near.nominal && lambdaIndex(app.applied.a.lambda) >= 0 && !!lambdaRow(app.applied.a) && !!lambdaRow(app.applied.b);
+    const parts = near ? [near.lambda != null ? `λ = ${near.lambda}` : '', near.samples != null ? `A at K = ${near.samples}` : '', near.nominal ? 'your start point' : ''].filter(Boolean) : [];
     const verdict = $('#scenario-verdict');
-    verdict.textContent = near ? `${near.sc.title.replace(/:.*/, '')}, ${parts.join(', ')}` : 'not measured: try the Experiment tab';
+    verdict.textContent = near ? `${near.sc.title.replace(/:.*/, '')}, ${parts.join(', ')}${near.nominal ? '' : measured ? ': measured (λ chart)' : ': not measured'}` : 'not measured: try the Experiment tab';
     // The whole story on hover: what changed, and that it was expected.
     verdict.title = near ? [`${near.sc.title}, changed as the lesson invites:`,
-      near.lambda != null ? `both sides at λ = ${near.lambda}${lambdaIndex(near.lambda) >= 0 ? ', which the λ test measured over 1000 seeds (the λ chart beside the race)' : ', a λ the λ test did not measure'}.` : '',
+      near.lambda != null ? `both sides at λ = ${near.lambda}.` : '',
+      near.samples != null ? `A’s MPPI with K = ${near.samples}, off the equal budget.` : '',
+      !near.nominal ? (measured ? 'The λ test measured these settings over 1000 seeds (the λ chart beside the race).' : 'The λ test did not measure these settings.') : '',
       near.nominal ? 'a click placed the nominal plan U both proposals start from: this step is your experiment, not a measured run (the link, the CSV and the CLI command carry it).' : ''].filter(Boolean).join(' ') : '';
     return;
   }

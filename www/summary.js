@@ -88,6 +88,9 @@ export function drawLessonLambda() {
   });
   drawLambdaChart(/** @type {HTMLCanvasElement} */ (document.querySelector('#lambda-chart')), list, lambda);
   const html = lambdaText(list, lambda);
+  const double = $('#btn-double');
+  const k = Number(app.applied.a.samples), kb = Number(app.applied.b.samples) * (Number(app.applied.b.ais_iterations) || 1);
+  double.textContent = k > kb ? `Back to ${kb} for A (the equal budget)` : `Double A’s samples (MPPI ${2 * k})`;
   const text = $('#lambda-text');
   if (text.innerHTML !== html) text.innerHTML = html;
 }

@@ -59,6 +59,8 @@ test('the 2-D lesson', async (t) => {
       }
       assert.ok(panel.key.every((/** @type {string} */ l) => !l.endsWith('…')), `no line shortened: ${JSON.stringify(panel.key)}`);
     }
+    // The landscape's legend: rocks, the floor's centre line, the goal, the bright band.
+    assert.match(await page.textContent('#lesson-legend'), /bright band is the valley floor.*brown discs are rocks.*dashed line is the floor’s centre.*ring and flag are the goal/);
     // The legend names B's method as the paper does, and the table shows the step the canvas shows.
     assert.match(await page.textContent('#legend'), /B MPOPI-μ-AIS/);
     const hops = await page.$$eval('#summary tbody tr', (rows) => rows.filter((r) => r.cells[0].textContent === 'Hops').map((r) => [r.cells[1].textContent, r.cells[2].textContent])[0]);
@@ -197,5 +199,15 @@ test('the λ control: one λ for both sides from the λ test, the step re-planne
   assert.deepEqual([url.searchParams.get('a.lambda'), url.searchParams.get('b.lambda')], [String(last), String(last)], 'the link holds the λ');
   assert.equal(await page.textContent('#scenario-verdict'), `The 2-D lesson, λ = ${last}: measured (λ chart)`);
   await page.screenshot({ path: path.join(ARTIFACTS, 'lesson-lambda-30.png') });
+
+  // One click doubles MPPI's samples (off the equal budget): its measured cost joins the chart.
+  await page.click('#btn-double');
+  await waitStatus(page, (s) => s.a.samples === 400 && s.b.samples === 40 && !s.a.running, null, 20000);
+  await settled(page, 3);
+  await page.waitForFunction((c) => window.mpopi.lambda().sides.a.cost === c, row('mppi', 400).cost[at(last)][0], { timeout: 10000 });
+  assert.equal(await page.textContent('#scenario-verdict'), `The 2-D lesson, λ = ${last}, A at K = 400: measured (λ chart)`);
+  assert.match(await page.textContent('#btn-double'), /^Back to 200 for A/);
+  await page.click('#btn-double');
+  await waitStatus(page, (s) => s.a.samples === 200, null, 20000);
   assert.deepEqual(errors, []);
 });
