@@ -65,6 +65,10 @@ test('the 2-D lesson', async (t) => {
     assert.match(await page.textContent('#legend'), /B MPOPI-μ-AIS/);
     const hops = await page.$$eval('#summary tbody tr', (rows) => rows.filter((r) => r.cells[0].textContent === 'Hops').map((r) => [r.cells[1].textContent, r.cells[2].textContent])[0]);
     assert.deepEqual(hops, ['3', '3']);
+    // ▶ ℓ walks the step's batches from ℓ = 0 to the last.
+    await page.click('#btn-scrub-play');
+    await page.waitForFunction(() => document.querySelector('#scrub-label').textContent === 'ℓ = 0 (0–4)', null, { timeout: 5000 });
+    await page.waitForFunction(() => document.querySelector('#scrub-label').textContent === 'ℓ = 4 (0–4)', null, { timeout: 10000 });
     // The lesson's own λ control replaces the race's "Try λ" offer.
     for (const b of await page.$$('.btn-lambda')) assert.equal(await b.isVisible(), false);
   });
