@@ -202,7 +202,7 @@ pub const WORLDS: [WorldInfo; 5] = [
     WorldInfo {
         name: "valley",
         version: 1,
-        label: "2-D lesson: the valley",
+        label: "2-D lesson",
         about: "a point hops along a narrow winding valley, around rocks, to a flag; its whole plan is one hop, two numbers, so every sample is a dot on the cost landscape",
         tag: "valley",
         view: View::Plane,

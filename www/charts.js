@@ -160,6 +160,8 @@ export function histogram(canvas, weights, color) {
   const pw = w - left - right, ph = h - top - bottom;
   const bw = pw / nb;
   ctx.font = `9px ${FONT}`;
+  /** Where each count was written: [x0, y0, x1, y1], so the 1/K label keeps clear of them. @type {number[][]} */
+  const taken = [];
   for (let b = 0; b < nb; b++) {
     const frac = k ? counts[b] / k : 0;
     const bh = frac * ph;
@@ -169,7 +171,9 @@ export function histogram(canvas, weights, color) {
     ctx.globalAlpha = 1;
     if (counts[b]) {
       ctx.fillStyle = THEME.text; ctx.textAlign = 'center';
-      ctx.fillText(String(counts[b]), left + (b + 0.5) * bw, Math.max(9, top + ph - bh - 2));
+      const cx = left + (b + 0.5) * bw, cy = Math.max(9, top + ph - bh - 2), cw = ctx.measureText(String(counts[b])).width;
+      ctx.fillText(String(counts[b]), cx, cy);
+      taken.push([cx - cw / 2 - 1, cy - 9, cx + cw / 2 + 1, cy + 2]);
     }
   }
   // Edge labels under the bin boundaries (bin 0 holds everything below 1e-6).
@@ -187,10 +191,14 @@ export function histogram(canvas, weights, color) {
     const x = left + (b + (l - lowEdge) / (highEdge - lowEdge)) * bw;
     ctx.strokeStyle = color; ctx.setLineDash([3, 2]); ctx.lineWidth = 1;
     ctx.beginPath(); ctx.moveTo(x, top - 2); ctx.lineTo(x, top + ph); ctx.stroke(); ctx.setLineDash([]);
-    // Beside the line, half-way down, on the panel colour: clear of the bar counts above the bars.
-    const right = x > w - 40, ly = top + ph / 2;
+    // Beside the line on the panel colour, at the first height (half-way down, then higher or
+    // lower) where it covers none of the bar counts.
+    const right = x > w - 40;
     ctx.font = `9px ${FONT}`;
     const tw = ctx.measureText('1/K').width;
+    const lx0 = right ? x - tw - 5 : x + 2, lx1 = lx0 + tw + 4;
+    const clear = (/** @type {number} */ y) => taken.every(([a, b0, c, d]) => c < lx0 || a > lx1 || d < y - 9 || b0 > y + 3);
+    const ly = [top + ph / 2, top + ph / 4, top + (3 * ph) / 4, top + 8, top + ph].find(clear) ?? top + ph / 2;
     ctx.fillStyle = THEME.panel;
     ctx.fillRect(right ? x - tw - 5 : x + 2, ly - 9, tw + 4, 12);
     ctx.fillStyle = color; ctx.textAlign = right ? 'right' : 'left';
