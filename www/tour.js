@@ -10,9 +10,10 @@
 
 /** @typedef {import('./form.js').Scenario} Scenario */
 /**
- * A stop. `targets`: CSS selectors to outline; `view`: the inspector's state on arrival
- * (`multiples`: the side drawn side by side, or ''; `inspect`: the lens or the covariance view, or '').
- * @typedef {{ scenario: string, step: number, targets: string[], view: { multiples: string, inspect?: ''|'lens'|'covariance' }, title: string, text: string, claims: string[] }} Stop
+ * A stop. `targets`: CSS selectors to outline; `keep`: what the text talks about besides them, for
+ * the card to leave clear where it can; `view`: the inspector's state on arrival (`multiples`: the
+ * side drawn side by side, or ''; `inspect`: the lens or the covariance view, or '').
+ * @typedef {{ scenario: string, step: number, targets: string[], keep?: string[], view: { multiples: string, inspect?: ''|'lens'|'covariance' }, title: string, text: string, claims: string[] }} Stop
  */
 /**
  * What the tour needs of the race:
@@ -60,7 +61,7 @@ export const STOPS = [
     claims: ['MPPI’s single cloud of 750 samples over 8 action channels', '150×5'],
   },
   {
-    scenario: 'cars4-750', step: 40, targets: ['.batch-chart'], view: { multiples: '', inspect: '' },
+    scenario: 'cars4-750', step: 40, targets: ['.batch-chart'], keep: ['.canvas-wrap'], view: { multiples: '', inspect: '' },
     title: 'The same, in 400 dimensions',
     text: 'The race plans 50 steps of 4 cars × 2 channels: 400 numbers, no longer one dot. The outlined chart, Cost per batch, draws this step’s sample costs batch by batch instead (above each side’s best, log scale), '
       + 'and under each batch the share of its samples that met no penalty (no collision, no drift past 45°, no step off the track). Compare B’s ℓ = 0 with its ℓ = 4, and both with A’s one batch.',
@@ -95,7 +96,7 @@ export const STOPS = [
     claims: ['all four of its cars on a clean, fast line', 'mean speed 12.5 against 8.0 m/s', '0/10 vs 10/10', 'MPPI 750', 'CE 150×5', '0/10 against 10/10 holds at λ = 1, 10, 1000, not at λ = 100, where MPPI 750 finishes 9/10', 'CE 150×5 faster, intervals apart'],
   },
   {
-    scenario: 'car1-1125', step: 30, targets: ['#claim', '#scenario-verdict'], view: { multiples: '' },
+    scenario: 'car1-1125', step: 30, targets: ['#claim', '#scenario-verdict'], keep: ['#summary'], view: { multiples: '' },
     title: 'Not always',
     text: 'With 1125 rollouts per step, MPPI 1125 and CE 375×3 drove 2 laps in 95.5 s and 95.5 s on average over 10 seeds: a near tie, CE 375×3 is ahead only on reward per step, and only slightly (the header and the tag say the same). At this generous budget adapting buys almost nothing.',
     claims: ['1125 rollouts per step', 'MPPI 1125', 'CE 375×3', '95.5', 'ahead only on reward per step, and only slightly', 'At this generous budget adapting buys almost nothing'],
@@ -282,6 +283,9 @@ export class Tour {
       const ix = Math.max(0, Math.min(x + w, r.right) - Math.max(x, r.left)), iy = Math.max(0, Math.min(y + h, r.bottom) - Math.max(y, r.top));
       return sum + (ix * iy) / Math.max(1, r.width * r.height);
     }, 0);
+    // What the stop's text also talks about: kept clear where a place allows it.
+    const keep = (STOPS[this.index].keep || []).map((sel) => document.querySelector(sel)).filter(Boolean).map((el) => /** @type {Element} */ (el).getBoundingClientRect());
+    const spares = (/** @type {number} */ x, /** @type {number} */ y, /** @type {number} */ w, /** @type {number} */ h) => keep.every((r) => x >= r.right || x + w <= r.left || y >= r.bottom || y + h <= r.top);
     /** @type {number[]|null} */
     let pick = null;
     let best = Infinity;
@@ -290,8 +294,9 @@ export class Tour {
       const h = card.offsetHeight || 180;
       const y = y0 == null ? (u ? u.top : 0) - gap - 4 - h : y0;
       const x = clampX(x0, w), yy = clampY(y, h);
-      if (!hits(x, yy, w, h)) { pick = [x, yy, w]; break; }
-      const c = covered(x, yy, w, h);
+      if (!hits(x, yy, w, h) && spares(x, yy, w, h)) { pick = [x, yy, w]; break; }
+      // Covering a kept area counts, less than covering a target.
+      const c = covered(x, yy, w, h) + (spares(x, yy, w, h) ? 0 : 0.5);
       if (c < best) { best = c; pick = [x, yy, w]; }
     }
     if (!pick) pick = [m, clampY(H, card.offsetHeight || 180), full];

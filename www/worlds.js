@@ -136,7 +136,7 @@ const ESS_CHART = { stat: 'ess', title: 'ESS as % of K (final batch)', digits: 1
 /** The running mean over the race so far of each step's share of samples that met no penalty:
  *  A's one batch, B's first batch (dashed) and its last, so the steady difference shows and not
  *  one noisy step. @type {ChartDef} */
-const CLEAN_CHART = { stat: 'clean', title: 'Clean samples % (running; ℓ0 dashed)', digits: 0 };
+const CLEAN_CHART = { stat: 'clean', title: 'Clean samples % (ℓ0 dashed)', digits: 0 };
 
 /** @type {ExperimentPage} */
 const GENERIC_EXPERIMENT = {
