@@ -16,6 +16,9 @@ import { drawPlaneScene } from './plane-view.js';
  *  10k (fmt's widest forms there): the HUD is sized for it, so its text holds still and uncut. */
 const HUD_TEMPLATE = '0000 ms/step · 00.0k rollouts/s · ESS 00.0';
 
+/** Where a car's number may go, around the car (px from its centre), in order of preference. */
+const LABEL_SPOTS = [[8, -8], [8, 12], [-16, -8], [-16, 12], [8, -20], [-16, -20], [8, 24], [-16, 24]];
+
 /** @typedef {import('./draw-common.js').Scene} Scene */
 /** @typedef {import('./draw-common.js').SceneSide} SceneSide */
 /** @typedef {import('./draw-common.js').Multiples} Multiples */
@@ -59,6 +62,8 @@ export class SceneRenderer {
     /** @type {{ side: string, x: number, y: number, w: number, h: number }[]} Where the cars were last
      *  drawn (CSS px boxes), for the layout test: nothing may cover them. */
     this.carBoxes = [];
+    /** @type {number[][]} Where this frame's car numbers went (text baseline-left, CSS px). */
+    this.labelBoxes = [];
     /** @type {import('./mujoco-view.js').RobotBox[]} Where the robots and their clouds were last
      *  drawn (CSS px in the canvas), for the MuJoCo tests: inside their lanes, clear of the strips. */
     this.robotBoxes = [];
@@ -161,6 +166,7 @@ export class SceneRenderer {
     this.hud = {};
     this.views = {};
     this.carBoxes = [];
+    this.labelBoxes = [];
     const ctx = this.ctx;
     this.setScreen();
     ctx.fillStyle = THEME.bg;
@@ -587,7 +593,11 @@ export class SceneRenderer {
       if (side.info.cars > 1 && v.s > 1.5) {
         ctx.fillStyle = THEME.text;
         ctx.font = `600 10px ${FONT}`;
-        ctx.fillText(String(c + 1), x + 8, y - 8);
+        // Cars close together (the start grid) would stack their numbers: each takes the first
+        // place around its car that no number drawn this frame holds.
+        const at = LABEL_SPOTS.map(([dx, dy]) => [x + dx, y + dy]).find(([lx, ly]) => this.labelBoxes.every((b) => lx + 8 < b[0] || lx > b[0] + 8 || ly < b[1] - 10 || ly - 10 > b[1])) ?? [x + 8, y - 8];
+        this.labelBoxes.push(at);
+        ctx.fillText(String(c + 1), at[0], at[1]);
       }
     }
   }
