@@ -1,8 +1,8 @@
 // @ts-check
 // Cost per batch, while racing: for each side, every sample cost of the current control step,
 // batch by batch (ℓ = 0 … L − 1 for MPOPI, one batch for MPPI), on one log axis both sides share:
-// the cost above the side's best sample of the step, so that collision penalties (tens of
-// thousands) do not flatten the rest. Each batch shows its median (white bar) and best (green
+// the cost above the better side's best sample of the step (one zero for both, so the two sides'
+// costs compare), so that collision penalties (tens of thousands) do not flatten the rest. Each batch shows its median (white bar) and best (green
 // bar), and the figure a learner reads at a glance: the share of its samples whose rollout met
 // no penalty (no collision, no drift past |β| = 45°, no step off the track; the lesson: no rock).
 import { THEME, FONT, fitText } from './draw-common.js';
@@ -22,11 +22,10 @@ export function drawBatchChart(canvas, list, figures) {
   const { ctx, w, h } = fit(canvas);
   ctx.clearRect(0, 0, w, h);
   const left = 36, right = 6, top = 6, bottom = 28;
-  // Each side's best sample of the step: the zero of its costs on the axis.
-  const groups = list.map((s) => ({
-    ...s, n: s.batches ? s.batches.best.length : 0,
-    best: s.batches ? Math.min(...Array.from(s.batches.best).filter(Number.isFinite)) : 0,
-  }));
+  // The better side's best sample of the step: one zero of the costs on the axis for both.
+  const bests = list.map((s) => (s.batches ? Math.min(...Array.from(s.batches.best).filter(Number.isFinite)) : Infinity));
+  const zero = Math.min(...bests.filter(Number.isFinite), Infinity);
+  const groups = list.map((s) => ({ ...s, n: s.batches ? s.batches.best.length : 0, best: Number.isFinite(zero) ? zero : 0 }));
   const total = groups.reduce((k, g) => k + Math.max(1, g.n), 0);
   if (!groups.some((g) => g.n)) {
     ctx.fillStyle = THEME.muted; ctx.font = `11px ${FONT}`;

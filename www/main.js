@@ -213,6 +213,7 @@ async function main() {
     if (e.key === ' ') { e.preventDefault(); if (app.playing) pause(); else play(); }
     else if (e.key === 'ArrowRight') { e.preventDefault(); step(); }
     else if (e.key === ']' || e.key === '[') { e.preventDefault(); movePick(e.key === ']' ? 1 : -1); }
+    else if (e.key === 'Escape' && document.querySelector('.batch-chart.enlarged')) batchChart.click();
     else if (e.key === 'Escape' && document.body.classList.contains('focus-view')) $('#btn-enlarge').click();
     else if (e.key === 'Escape' && app.pick) clearPick();
   });
@@ -252,6 +253,9 @@ async function main() {
     writeSettings(settingsRoot(), app.form);
     if (showFormErrors()) applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
   };
+  // The cost-per-batch chart enlarges on a click, for a class (Esc or a click closes it).
+  const batchChart = /** @type {HTMLElement} */ (document.querySelector('.batch-chart'));
+  batchChart.onclick = () => { batchChart.classList.toggle('enlarged'); invalidate({ charts: true }); };
   // Enlarge: the view over the whole window, so each lens panel gets a class's room.
   $('#btn-enlarge').onclick = () => {
     const on = document.body.classList.toggle('focus-view');

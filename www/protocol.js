@@ -293,7 +293,8 @@ export const INFO_STRIDE = 4;
 /**
  * One batch through the lens: each sample's coordinates (a, b), the proposal's mean and its
  * covariance on the plane (aa, ab, bb), the costs and how often the AIS step chose each sample.
- * @typedef {{ points: Float32Array, mean: Float64Array, cov: Float64Array, costs: Float64Array, chosen: Uint32Array }} LensBatch
+ * `clean`: how many of its samples' rollouts met no penalty.
+ * @typedef {{ points: Float32Array, mean: Float64Array, cov: Float64Array, costs: Float64Array, chosen: Uint32Array, clean: number }} LensBatch
  */
 /**
  * Controller.lens(): the last step on a plane (src/lens.rs); `grid.costs` row-major by b then a;

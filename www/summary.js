@@ -57,14 +57,36 @@ export function drawSummary() {
   });
 }
 
-/** The cost-per-batch chart of the current step (batch-chart.js), both sides. */
+/** A lens's batches as the cost-per-batch chart reads them. @param {import('./protocol.js').Lens} l
+ *  @returns {import('./protocol.js').Batches} */
+function lensBatches(l) {
+  const its = l.iterations;
+  const col = (/** @type {(it: import('./protocol.js').LensBatch) => number} */ f) => Float64Array.from(its.map(f));
+  const median = (/** @type {Float64Array} */ c) => { const s = Array.from(c).sort((p, q) => p - q); return s[Math.floor((s.length - 1) / 2)]; };
+  return {
+    samples: col((it) => it.costs.length), best: col((it) => Math.min(...it.costs)), median: col((it) => median(it.costs)),
+    clean: col((it) => it.clean), costs: Float64Array.from(its.flatMap((it) => Array.from(it.costs))),
+  };
+}
+
+/** The cost-per-batch chart of the current step (batch-chart.js), both sides on one axis; paused
+ *  on the lens of one state, both methods' batches of that one state (the same problem). */
 export function drawBatches() {
   const canvas = document.querySelector('#batch-costs');
   if (!(canvas instanceof HTMLCanvasElement)) return;
-  drawBatchChart(canvas, sides().map((s) => ({
-    id: s.id, color: s.color, label: s.info ? `${s.id.toUpperCase()} ${shortLabel(s.info)}` : s.id.toUpperCase(),
-    batches: s.frame ? s.frame.batches : null, replay: !!(s.info && s.info.replay), planned: s.info ? s.info.ais_iterations : undefined,
-  })), $('#batch-figures'));
+  const scene = app.lastScene;
+  const one = scene && scene.inspect === 'lens' && scene.oneState ? scene : null;
+  const title = $('#batch-title');
+  const note = one ? `(both from ${String(one.oneState).toUpperCase()}’s state, above the better best; log)` : '(above the better side’s best; log)';
+  if (title.textContent !== note) title.textContent = note;
+  drawBatchChart(canvas, sides().map((s) => {
+    const lens = one ? one.lenses[s.id] : null;
+    return {
+      id: s.id, color: s.color, label: s.info ? `${s.id.toUpperCase()} ${shortLabel(s.info)}` : s.id.toUpperCase(),
+      batches: lens ? lensBatches(lens) : s.frame ? s.frame.batches : null, replay: !!(s.info && s.info.replay),
+      planned: lens ? lens.iterations.length : s.info ? s.info.ais_iterations : undefined,
+    };
+  }), $('#batch-figures'));
 }
 
 /** The 2-D lesson's λ control (lambda-control.js): shown in the lesson only; the slider on the

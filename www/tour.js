@@ -63,7 +63,7 @@ export const STOPS = [
   {
     scenario: 'cars4-750', step: 40, targets: ['.batch-chart'], keep: ['.canvas-wrap'], view: { multiples: '', inspect: '' },
     title: 'The same, in 400 dimensions',
-    text: 'The race plans 50 steps of 4 cars × 2 channels: 400 numbers, no longer one dot. The outlined chart, Cost per batch, draws this step’s sample costs batch by batch instead (above each side’s best, log scale), '
+    text: 'The race plans 50 steps of 4 cars × 2 channels: 400 numbers, no longer one dot. The outlined chart, Cost per batch, draws this step’s sample costs batch by batch instead (above the better side’s best, log scale; a click enlarges it), '
       + 'and under each batch the share of its samples that met no penalty (no collision, no drift past 45°, no step off the track). Compare B’s ℓ = 0 with its ℓ = 4, and both with A’s one batch.',
     claims: [],
   },

@@ -515,6 +515,8 @@ fn lens_batches(rec: &StepRecord, plane: &Plane) -> (Array, [f64; 2], Vec<[f64; 
             set(&o, "cov", &Float64Array::from(&cov[..]));
             set(&o, "costs", &Float64Array::from(&it.costs[..]));
             set(&o, "chosen", &js_sys::Uint32Array::from(&it.selected[..]));
+            let clean = it.penalised.iter().filter(|&&p| !p).count();
+            set(&o, "clean", &JsValue::from_f64(clean as f64));
             JsValue::from(o)
         })
         .collect();

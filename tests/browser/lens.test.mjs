@@ -46,6 +46,17 @@ test('the lens, the covariance view and the cost per batch', async (t) => {
     assert.equal(st.a.digest, ref.a.digest, 'the lens leaves A’s run as it was');
     assert.equal(st.b.digest, ref.b.digest, 'the lens leaves B’s run as it was');
     await page.screenshot({ path: path.join(ARTIFACTS, 'lens-one-state.png') });
+    // Cost per batch then draws both methods' batches of that one state, on one axis.
+    await page.waitForFunction(() => /both from A’s state/.test(document.querySelector('#batch-title').textContent), null, { timeout: 10000 });
+    const drawn = await page.evaluate(() => window.mpopi.batches());
+    assert.deepEqual([drawn.a.length, drawn.b.length], [1, 5]);
+    assert.ok(Math.min(...[...drawn.a, ...drawn.b].map((x) => x.best)) === 0, 'one zero: the better side’s best');
+    // A click enlarges it for a class; Esc puts it back.
+    await page.click('.batch-chart');
+    const big = await page.evaluate(() => document.querySelector('#batch-costs').getBoundingClientRect().height);
+    assert.ok(big >= 300, `enlarged: ${big} px tall`);
+    await page.keyboard.press('Escape');
+    await page.waitForFunction(() => !document.querySelector('.batch-chart.enlarged'), null, { timeout: 5000 });
   });
 
   await t.test('Enlarge gives each lens panel a class’s room, and Esc brings the page back', async () => {
