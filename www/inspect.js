@@ -244,6 +244,29 @@ export function essNote(it, lambda) {
   return `ESS ≈ 1 of ${it.samples}: the runner-up costs ${gap} more than the best; at λ = ${lambda} that leaves it ${share} of the best one's weight, so ${who}.`;
 }
 
+/** What a λ changed mid-race did to a side, from its history: the mean reward per step, speed
+ *  (car racing) and ESS over the steps since the change against as many steps before it (up to
+ *  30 each), in one sentence; null before the change has run 5 steps. The page states the
+ *  experiment's consequence from the run itself: a larger ESS is not a better drive in itself.
+ *  @param {{ steps: number[], cols: Record<string, number[]> }} h @param {number} at the change's step
+ *  @param {string} lambda @param {string} who */
+export function lambdaOutcome(h, at, lambda, who) {
+  const after = h.steps.map((s, i) => [s, i]).filter(([s]) => s > at).map(([, i]) => i);
+  if (after.length < 5) return null;
+  const n = Math.min(30, after.length);
+  const before = h.steps.map((s, i) => [s, i]).filter(([s]) => s <= at).map(([, i]) => i).slice(-n);
+  if (!before.length) return null;
+  const mean = (/** @type {string} */ k, /** @type {number[]} */ idx) => { const c = h.cols[k]; return c ? idx.reduce((a, i) => a + c[i], 0) / idx.length : NaN; };
+  const part = (/** @type {string} */ k, /** @type {string} */ what, /** @type {number} */ d) => {
+    const a = mean(k, after.slice(0, n)), b = mean(k, before);
+    return Number.isFinite(a) && Number.isFinite(b) ? `${what} ${fmt(a, d)} (before: ${fmt(b, d)})` : null;
+  };
+  const parts = [part('reward', 'reward per step', 1), part('speed', 'speed', 1), part('ess', 'ESS', 1)].filter(Boolean);
+  const r = mean('reward', after.slice(0, n)) - mean('reward', before);
+  const verdict = r > 0 ? 'it drove better' : 'it drove worse';
+  return `${who} at λ = ${lambda} since step ${at + 1}, over ${n} steps against the ${before.length} before: ${parts.join(', ')}: ${verdict}${r <= 0 && mean('ess', after.slice(0, n)) > mean('ess', before) ? ', with more samples sharing the weight' : ''}.`;
+}
+
 /** A larger λ to try where ESS ≈ 1: ten times the cost gap between the best two samples (so
  *  the runner-up keeps e^(−0.1) of the best one's weight), rounded up to one significant digit; the
  *  gap scales with the world (thousands for the cars, a few units for HalfCheetah).

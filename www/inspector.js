@@ -5,7 +5,7 @@
 import { app, $, $as, invalidate, post, sides, oneState } from './app.js';
 import { ToWorker } from './protocol.js';
 import { histogram, essBars, essScale } from './charts.js';
-import { nextPick, sampleFacts, adaptation, essNote, largerLambda, termHelp } from './inspect.js';
+import { nextPick, sampleFacts, adaptation, essNote, largerLambda, termHelp, lambdaOutcome } from './inspect.js';
 import { inspecting, shownIteration, ownerOf } from './scene.js';
 import { iterationText, budgetOf } from './texts.js';
 import { SIDES, otherSide, configOf } from './form.js';
@@ -66,6 +66,13 @@ export function drawInspector() {
     const lesson = !!(info && presentation(info.env).immediate);
     const base = its && shown ? essNote(shown.it, lambda) : null;
     const note = base && lesson ? `${base} Drag the λ slider above the race’s numbers to see what a larger λ does.` : base;
+    // A λ changed mid-race: what it did, from the run itself (reward, speed, ESS before and after).
+    const changes = [...String(app.applied.disturb ?? '').matchAll(new RegExp(`(\\d+):set:${id}\\.lambda=([^,]+)`, 'g'))];
+    const last = changes.length ? changes[changes.length - 1] : null;
+    const outcome = last && !side.title ? lambdaOutcome(app.sides[id].history, Number(last[1]), last[2], id.toUpperCase()) : null;
+    const resultEl = inBox('.lambda-result');
+    resultEl.hidden = !outcome;
+    if (outcome && resultEl.textContent !== outcome) resultEl.textContent = outcome;
     const noteEl = inBox('.ess-note');
     noteEl.hidden = !note;
     inBox('.btn-lambda').hidden = lesson;

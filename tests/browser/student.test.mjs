@@ -184,9 +184,11 @@ test('the adaptation view and the ESS ≈ 1 note with its larger λ', async (t) 
   assert.ok(lambda >= 10 * gap * 0.99 && lambda <= 20 * gap * 1.01, `λ ${lambda} for a gap of ${gap}`);
   await note.locator('button').click();
   await waitStatus(page, (_, v) => new URL(location.href).searchParams.get('disturb') === `5:set:b.lambda=${v}`, lambda);
-  await stepTo(page, 7);
+  await stepTo(page, 12);
   const st = await status(page);
   assert.equal(st.b.lambda, lambda);
+  // The experiment's consequence, from the run: B's drive before and after the change.
+  assert.match(await page.textContent('.insp[data-side="b"] .lambda-result'), new RegExp(`^B at λ = ${lambda} since step 6, over 7 steps against the 5 before: reward per step -?[\\d.]+ \\(before: -?[\\d.]+\\), speed [\\d.]+ \\(before: [\\d.]+\\), ESS [\\d.]+ \\(before: [\\d.]+\\): it drove (better|worse)`));
   assert.equal(st.a.lambda, 10);
   assert.ok(st.b.ess > 1.5, `ESS ${st.b.ess} with λ = ${lambda}`);
   assert.match(await page.textContent('#cli'), new RegExp(`--planner ce .*--disturb 5:set:lambda=${lambda}`));

@@ -9,7 +9,7 @@ import './load-core.mjs';
 import { SCENARIOS, LESSON_LAMBDA } from '../../www/scenarios.js';
 import { scenarioForm, nearScenario, cloneForm } from '../../www/form.js';
 import { lambdaRow, lambdaIndex, essMeaning, sharedLambda, lambdaText, LAMBDAS } from '../../www/lambda-control.js';
-import { essNote, ONE_SAMPLE_SHARE } from '../../www/inspect.js';
+import { essNote, ONE_SAMPLE_SHARE, lambdaOutcome } from '../../www/inspect.js';
 
 /** @param {string} id */
 const scenario = (id) => /** @type {import('../../www/form.js').Scenario} */ (SCENARIOS.find((x) => x.id === id));
@@ -66,4 +66,13 @@ test('a click’s start point and the λ control are told apart from other custo
   const other = cloneForm(clicked);
   other.a.samples = '150';
   assert.equal(nearScenario(other), null, 'another K is custom');
+});
+
+test('a λ changed mid-race is judged by the run: reward, speed and ESS before and after (issue 29 §4)', () => {
+  const steps = Array.from({ length: 20 }, (_, i) => i + 1);
+  // Steps 1–10 at the old λ, 11–20 at the new one: ESS up, reward and speed down.
+  const h = { steps, cols: { reward: steps.map((s) => (s <= 10 ? 20 : 5)), speed: steps.map((s) => (s <= 10 ? 12 : 6)), ess: steps.map((s) => (s <= 10 ? 1 : 300)) } };
+  assert.equal(lambdaOutcome({ steps: steps.slice(0, 13), cols: h.cols }, 10, '2000', 'A'), null, 'not before 5 steps at the new λ');
+  assert.equal(lambdaOutcome(h, 10, '2000', 'A'),
+    'A at λ = 2000 since step 11, over 10 steps against the 10 before: reward per step 5.0 (before: 20.0), speed 6.0 (before: 12.0), ESS 300 (before: 1.0): it drove worse, with more samples sharing the weight.');
 });
