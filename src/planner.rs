@@ -393,16 +393,7 @@ impl Planner {
         let finite = softmax_weights(&self.costs[..drawn], self.settings.lambda, &mut self.weights[..drawn]);
         if self.recording {
             let traces = self.chunk_traces[..done].concat();
-            let controls = self.controls[..drawn * n].to_vec();
-            let noise = self.noise[..drawn * n].to_vec();
-            let penalised = self.penalised[..drawn].to_vec();
-            self.record.iterations.push(IterationRecord {
-                traces,
-                controls,
-                noise,
-                penalised,
-                ..IterationRecord::default()
-            });
+            self.push_batch_record(traces, drawn);
             self.push_record(env, drawn);
         }
         self.status = StepStatus {
@@ -459,17 +450,21 @@ impl Planner {
         self.roll_out_chunks(env, iteration, 0..self.settings.samples.div_ceil(CHUNK));
         if self.recording {
             let traces = self.chunk_traces.concat();
-            let controls = self.controls.clone();
-            let noise = self.noise.clone();
-            let penalised = self.penalised.clone();
-            self.record.iterations.push(IterationRecord {
-                traces,
-                controls,
-                noise,
-                penalised,
-                ..IterationRecord::default()
-            });
+            self.push_batch_record(traces, self.settings.samples);
         }
+    }
+
+    /// Records the batch just rolled out, its first `drawn` samples: their traces, the clamped
+    /// controls the rollouts used, the noise the proposal drew and which met a penalty.
+    fn push_batch_record(&mut self, traces: Vec<f32>, drawn: usize) {
+        let n = self.nominal.len();
+        self.record.iterations.push(IterationRecord {
+            traces,
+            controls: self.controls[..drawn * n].to_vec(),
+            noise: self.noise[..drawn * n].to_vec(),
+            penalised: self.penalised[..drawn].to_vec(),
+            ..IterationRecord::default()
+        });
     }
 
     /// Draws and rolls out the chunks `chunks` of AIS iteration `iteration` (in parallel natively
