@@ -462,7 +462,9 @@ function drawFoot(ctx, side, lane, foot, scene, cam) {
   ctx.fillStyle = side.busy ? THEME.busy : THEME.text;
   ctx.font = `11px ${MONO}`;
   const hud = side.hudLine || '';
-  const shown = fitText(ctx, hud, room);
+  // Narrow lanes (a phone) drop whole phrases from the end (a replay's digest first) before any
+  // phrase is cut.
+  const shown = fitPhrases(ctx, hud, room, false);
   ctx.fillText(shown, x + 10, top + 14);
   // How to read the robot, where the line leaves room for it.
   const key = `${cam.label} · back legs darker`;
@@ -476,7 +478,8 @@ function drawFoot(ctx, side, lane, foot, scene, cam) {
     ctx.fillText(`${scene.fps.toFixed(0)} fps`, x + w - 10, y + h - 6);
     ctx.textAlign = 'left';
   }
-  return { x, y, w, h, full: shown === hud };
+  // Whole: no phrase cut (a phrase dropped on a narrow lane still leaves every shown one whole).
+  return { x, y, w, h, full: !shown.endsWith('…') };
 }
 
 /** Draws a MuJoCo scene (scene.multiples: every AIS iteration of one side in a grid); returns

@@ -215,3 +215,21 @@ test('HalfCheetah scenarios', async (t) => {
     await page.close();
   });
 });
+
+test('HalfCheetah on a phone: the robot fills its lane and the labels and HUD are whole (issue 32 §5.6)', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'scenario=half-cheetah-replay', { viewport: { width: 390, height: 844 } });
+  await waitStatus(page, (s) => s.a.steps >= 20 && s.b.steps >= 20, null, 60000);
+  await frames(page, 3);
+  const boxes = await page.evaluate(() => window.mpopi.robots());
+  assert.ok(boxes.length >= 2);
+  for (const b of boxes) {
+    assert.ok(b.robot, `${b.side}: a robot is drawn`);
+    // Not a tiny robot in a tall empty lane: it spans a good part of the lane's drawn area.
+    assert.ok(b.robot.w >= 0.3 * b.content.w || b.robot.h >= 0.3 * b.content.h, `${b.side}: robot ${JSON.stringify(b.robot)} in ${JSON.stringify(b.content)}`);
+  }
+  for (const [id, h] of Object.entries(await page.evaluate(() => window.mpopi.hud()))) assert.ok(h.full, `${id}'s HUD line is whole: ${JSON.stringify(h)}`);
+  await page.screenshot({ path: path.join(ARTIFACTS, 'half-cheetah-390x844.png') });
+  assert.deepEqual(errors, []);
+});
