@@ -65,8 +65,8 @@ test('the lens, the covariance view and the cost per batch', async (t) => {
     await page.click('#btn-enlarge');
     await page.waitForFunction(() => document.querySelector('#scene').getBoundingClientRect().width >= 1200, null, { timeout: 5000 });
     const r = await page.evaluate(() => { const b = document.querySelector('#scene').getBoundingClientRect(); return { w: b.width, h: b.height }; });
-    // Two panels side by side: each at least 400 px wide and tall.
-    assert.ok(r.w / 2 >= 400 && r.h >= 400, JSON.stringify(r));
+    // Two panels side by side (8 px gaps): each over 600 px wide, as the README says, and 400 tall.
+    assert.ok((r.w - 24) / 2 > 600 && r.h - 16 >= 400, JSON.stringify(r));
     await page.screenshot({ path: path.join(ARTIFACTS, 'lens-enlarged-1280x720.png') });
     await page.keyboard.press('Escape');
     await page.waitForFunction(() => !document.body.classList.contains('focus-view'), null, { timeout: 5000 });
