@@ -164,7 +164,8 @@ export function updateScrubber() {
   const max = Math.max(1, ...counts);
   const scrub = $as('#scrub', HTMLInputElement);
   scrub.disabled = !insp;
-  $as('#btn-scrub-play', HTMLButtonElement).disabled = !insp || max < 2;
+  // Offered only while a paused step has batches to walk through (it takes no room while racing).
+  $as('#btn-scrub-play', HTMLButtonElement).hidden = !insp || max < 2;
   scrub.max = String(max - 1);
   const value = app.scrub == null ? max - 1 : Math.min(app.scrub, max - 1);
   scrub.value = String(value);

@@ -112,6 +112,8 @@ export class Tour {
     this.active = false;   // the card is shown
     this.started = false;  // a tour was started and not finished (Resume offered)
     this.arrived = false;
+    /** performance.now() at arrival. */
+    this.arrivedAt = 0;
     /** @type {HTMLElement[]} */
     this.rings = [];
     /** @type {ReturnType<typeof setInterval>|undefined} */
@@ -161,6 +163,7 @@ export class Tour {
       const now = this.hooks.at(this.scenarioOf(stop));
       if (now.same && now.steps.every((s) => s === stop.step) && now.stopped && now.inspected) {
         this.arrived = true;
+        this.arrivedAt = performance.now();
         this.hooks.view(stop.view);
         this.render();
       }
@@ -247,6 +250,9 @@ export class Tour {
    *  the Side by side menu, stays clear and the card sits on a corner of the large canvas instead). */
   place() {
     if (!this.active) return;
+    // For a moment after arriving, panels still filling in (the inspector's texts) can push the
+    // targets off a phone's screen: bring them back into view.
+    if (this.arrived && performance.now() - this.arrivedAt < 1500) this.scrollToTargets(STOPS[this.index]);
     /** @type {DOMRect[]} */
     const rects = [];
     for (const ring of this.rings) {

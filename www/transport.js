@@ -139,7 +139,8 @@ function onWorkerMessage(side, msg) {
       if (!side.frame || msg.step !== side.frame.step) break;
       side.lensPair = msg.pair ? { step: msg.step, own: msg.pair.own, other: msg.pair.other } : null;
       if (msg.error && app.inspect === 'lens') showBanner(`${side.id.toUpperCase()}: the one-state lens failed: ${msg.error}`, true);
-      invalidate();
+      // The cost-per-batch chart then draws the pair's batches: the charts redraw too.
+      invalidate({ charts: true });
       break;
     case FromWorker.COVARIANCE:
       if (!side.frame || msg.step !== side.frame.step) break;

@@ -130,3 +130,17 @@ test('the lens, the covariance view and the cost per batch', async (t) => {
     assert.deepEqual(errors, []);
   });
 });
+
+test('two splits of one method from one state, batch by batch: CE 375×2 against CE 150×5 (issue 29 §2)', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'scenario=cars4-split&paused=1&steps=6&inspect=lens');
+  await waitStatus(page, (s) => !s.playing && s.a.steps === 6 && s.b.steps === 6, null, 90000);
+  await page.waitForFunction(() => { const v = window.mpopi.views(); return v.oneState && v.oneState.panels.a && v.oneState.panels.b; }, null, { timeout: 60000, polling: 100 });
+  const { a, b } = (await views(page)).oneState.panels;
+  assert.deepEqual([a.batches, b.batches], [2, 5], 'A: 375×2 as it ran; B: 150×5 from A’s state');
+  assert.equal(a.grid, b.grid, 'one landscape');
+  const drawn = await page.evaluate(() => window.mpopi.batches());
+  assert.deepEqual([drawn.a.length, drawn.b.length], [2, 5], 'cost per batch: both splits’ batches of the one state');
+  assert.deepEqual(errors, []);
+});
