@@ -73,6 +73,14 @@ fn leading_direction(rows: &[&[f64]], basis: &[&[f64]]) -> Option<Vec<f64>> {
     Some(v)
 }
 
+/// The plane's second axis: the leading direction of the spread of `rows` orthogonal to `e1`, or,
+/// with no spread left beside it, any unit axis orthogonal to it.
+fn second_axis(rows: &[&[f64]], e1: &[f64]) -> Option<Vec<f64>> {
+    let n = e1.len();
+    leading_direction(rows, &[e1])
+        .or_else(|| (0..n).find_map(|k| orthonormal((0..n).map(|x| if x == k { 1.0 } else { 0.0 }).collect(), &[e1])))
+}
+
 impl Plane {
     /// The plane through `origin` of two entries of the sequence, each a (time step, channel)
     /// of a world with `m` channels per step: their unit vectors.
@@ -120,10 +128,7 @@ impl Plane {
         let rows: Vec<&[f64]> = keep.iter().map(|&k| &drawn[k * n..(k + 1) * n]).collect();
         let moved: Vec<f64> = last.mean.iter().zip(&origin).map(|(a, b)| a - b).collect();
         let e1 = orthonormal(moved, &[]).or_else(|| leading_direction(&rows, &[]))?;
-        let e2 = leading_direction(&rows, &[&e1]).or_else(|| {
-            // No spread left beside e1: any axis orthogonal to it.
-            (0..n).find_map(|k| orthonormal((0..n).map(|x| if x == k { 1.0 } else { 0.0 }).collect(), &[&e1]))
-        })?;
+        let e2 = second_axis(&rows, &e1)?;
         Some(Plane { origin, axes: [e1, e2] })
     }
 
@@ -138,9 +143,7 @@ impl Plane {
         let rows: Vec<&[f64]> = a.chunks_exact(n).chain(b.chunks_exact(n)).collect();
         let apart: Vec<f64> = other.plan.iter().zip(&own.plan).map(|(x, y)| x - y).collect();
         let e1 = orthonormal(apart, &[]).or_else(|| leading_direction(&rows, &[]))?;
-        let e2 = leading_direction(&rows, &[&e1]).or_else(|| {
-            (0..n).find_map(|k| orthonormal((0..n).map(|x| if x == k { 1.0 } else { 0.0 }).collect(), &[&e1]))
-        })?;
+        let e2 = second_axis(&rows, &e1)?;
         Some(Plane { origin, axes: [e1, e2] })
     }
 

@@ -22,27 +22,22 @@ pub(crate) fn cost(cell: &Cell) -> Option<(f64, f64, usize)> {
     cell.stats.total_reward.as_ref().map(|s: &Stats| (-s.mean, s.ci95_high - s.mean, s.n))
 }
 
-/// A settings field of the cell (λ, λ_ais).
-fn setting(cell: &Cell, name: &str) -> Option<f64> {
-    serde_json::from_str::<serde_json::Value>(&cell.key.settings).ok()?.get(name)?.as_f64()
-}
-
 /// The group's cells as rows (planner, split, λ_ais if read, other settings), in the group's
 /// order; rows that hold one λ only are left out.
 pub(crate) fn rows(group: &Group) -> Vec<Row<'_>> {
     let mut rows: Vec<(String, Row)> = Vec::new();
     for cell in &group.cells {
-        let Some(lambda) = setting(cell, "lambda") else { continue };
+        // The cell's settings without λ (and λ_ais where the method does not read it) key its row.
+        let Ok(serde_json::Value::Object(mut rest)) = serde_json::from_str(&cell.key.settings) else { continue };
+        let Some(lambda) = rest.remove("lambda").and_then(|v| v.as_f64()) else { continue };
         let reads_ais = Method::parse(&cell.planner).is_ok_and(|m| m.uses("lambda_ais"));
-        let lambda_ais = if reads_ais { setting(cell, "lambda_ais") } else { None };
-        let mut rest: serde_json::Value = serde_json::from_str(&cell.key.settings).unwrap_or_default();
-        if let Some(map) = rest.as_object_mut() {
-            map.remove("lambda");
-            if !reads_ais {
-                map.remove("lambda_ais");
-            }
-        }
-        let key = format!("{rest} {} {}", cell.key.disturb, cell.key.distance);
+        let lambda_ais = if reads_ais {
+            rest.get("lambda_ais").and_then(|v| v.as_f64())
+        } else {
+            rest.remove("lambda_ais");
+            None
+        };
+        let key = format!("{} {} {}", serde_json::Value::Object(rest), cell.key.disturb, cell.key.distance);
         match rows.iter_mut().find(|(k, _)| *k == key) {
             Some((_, row)) => row.cells.push((lambda, cell)),
             None => rows.push((
