@@ -128,6 +128,25 @@ export function wrapPhrases(ctx, text, maxWidth, maxLines) {
   return lines.slice(0, maxLines);
 }
 
+/** The strip under a lens or lesson map: `note` (phrases joined by " · ") wrapped to at most
+ *  `maxLines` lines in 10 px type, and the strip's height with the weight-rank ramp under them.
+ *  @param {CanvasRenderingContext2D} ctx @param {string} note @param {number} width @param {number} maxLines */
+export function keyStrip(ctx, note, width, maxLines) {
+  ctx.font = `10px ${FONT}`;
+  const lines = wrapPhrases(ctx, note, width, maxLines);
+  return { lines, height: 12 * lines.length + 20 };
+}
+
+/** Draws a key strip (keyStrip) at the bottom of the panel at (x0, y0, W, H): its lines, then
+ *  the ramp. @param {CanvasRenderingContext2D} ctx @param {{ lines: string[], height: number }} strip
+ *  @param {number} x0 @param {number} y0 @param {number} W @param {number} H */
+export function drawKeyStrip(ctx, strip, x0, y0, W, H) {
+  ctx.fillStyle = THEME.muted;
+  ctx.font = `10px ${FONT}`;
+  strip.lines.forEach((line, i) => ctx.fillText(line, x0 + 8, y0 + H - strip.height + 12 + 12 * i));
+  drawRamp(ctx, x0 + 8, y0 + H - 14, Math.min(170, W - 16));
+}
+
 /** Sets the first of `sizes` (px, largest first) at which `text` fits `maxWidth`, else the last,
  *  and returns the text as it fits there (shortened only at the smallest size).
  *  @param {CanvasRenderingContext2D} ctx @param {string} text @param {number} maxWidth @param {string} weight @param {number[]} sizes */

@@ -146,8 +146,9 @@ export function matchScenario(form, { anySeed = false } = {}) {
  *  @returns {{ sc: Scenario, nominal: boolean, lambda: string|null, samples: string|null }|null} */
 export function nearScenario(form) {
   const g = cloneForm(form);
-  const kept = g.disturb.split(',').map((x) => x.trim()).filter((x) => x && !/^\d+:nominal:/.test(x));
-  const nominal = kept.length !== g.disturb.split(',').map((x) => x.trim()).filter(Boolean).length;
+  const entries = g.disturb.split(',').map((x) => x.trim()).filter(Boolean);
+  const kept = entries.filter((x) => !/^\d+:nominal:/.test(x));
+  const nominal = kept.length !== entries.length;
   g.disturb = kept.join(',');
   for (const sc of SCENARIOS) {
     const base = scenarioForm(sc);

@@ -251,20 +251,21 @@ export function essNote(it, lambda) {
  *  @param {{ steps: number[], cols: Record<string, number[]> }} h @param {number} at the change's step
  *  @param {string} lambda @param {string} who */
 export function lambdaOutcome(h, at, lambda, who) {
-  const after = h.steps.map((s, i) => [s, i]).filter(([s]) => s > at).map(([, i]) => i);
-  if (after.length < 5) return null;
-  const n = Math.min(30, after.length);
-  const before = h.steps.map((s, i) => [s, i]).filter(([s]) => s <= at).map(([, i]) => i).slice(-n);
+  const indices = h.steps.map((_, i) => i);
+  const since = indices.filter((i) => h.steps[i] > at);
+  if (since.length < 5) return null;
+  const n = Math.min(30, since.length);
+  const after = since.slice(0, n), before = indices.filter((i) => h.steps[i] <= at).slice(-n);
   if (!before.length) return null;
   const mean = (/** @type {string} */ k, /** @type {number[]} */ idx) => { const c = h.cols[k]; return c ? idx.reduce((a, i) => a + c[i], 0) / idx.length : NaN; };
   const part = (/** @type {string} */ k, /** @type {string} */ what, /** @type {number} */ d) => {
-    const a = mean(k, after.slice(0, n)), b = mean(k, before);
+    const a = mean(k, after), b = mean(k, before);
     return Number.isFinite(a) && Number.isFinite(b) ? `${what} ${fmt(a, d)} (before: ${fmt(b, d)})` : null;
   };
   const parts = [part('reward', 'reward per step', 1), part('speed', 'speed', 1), part('ess', 'ESS', 1)].filter(Boolean);
-  const r = mean('reward', after.slice(0, n)) - mean('reward', before);
+  const r = mean('reward', after) - mean('reward', before);
   const verdict = r > 0 ? 'it drove better' : 'it drove worse';
-  return `${who} at λ = ${lambda} since step ${at + 1}, over ${n} steps against the ${before.length} before: ${parts.join(', ')}: ${verdict}${r <= 0 && mean('ess', after.slice(0, n)) > mean('ess', before) ? ', with more samples sharing the weight' : ''}.`;
+  return `${who} at λ = ${lambda} since step ${at + 1}, over ${n} steps against the ${before.length} before: ${parts.join(', ')}: ${verdict}${r <= 0 && mean('ess', after) > mean('ess', before) ? ', with more samples sharing the weight' : ''}.`;
 }
 
 /** A larger λ to try where ESS ≈ 1: ten times the cost gap between the best two samples (so

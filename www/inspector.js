@@ -8,7 +8,7 @@ import { histogram, essBars, essScale } from './charts.js';
 import { nextPick, sampleFacts, adaptation, essNote, largerLambda, termHelp, lambdaOutcome } from './inspect.js';
 import { inspecting, shownIteration, ownerOf } from './scene.js';
 import { iterationText, budgetOf } from './texts.js';
-import { SIDES, otherSide, configOf } from './form.js';
+import { SIDES, otherSide, configOf, sideSchedule } from './form.js';
 import { fmt } from './format.js';
 import { presentation } from './worlds.js';
 
@@ -67,8 +67,9 @@ export function drawInspector() {
     const base = its && shown ? essNote(shown.it, lambda) : null;
     const note = base && lesson ? `${base} Drag the λ slider above the race’s numbers to see what a larger λ does.` : base;
     // A λ changed mid-race: what it did, from the run itself (reward, speed, ESS before and after).
-    const changes = [...String(app.applied.disturb ?? '').matchAll(new RegExp(`(\\d+):set:${id}\\.lambda=([^,]+)`, 'g'))];
-    const last = changes.length ? changes[changes.length - 1] : null;
+    // The side's own schedule (sideSchedule: its `SIDE.` dropped, changes for both kept), latest λ change.
+    const changes = sideSchedule(app.applied.disturb, id).split(',').map((e) => /^(\d+):set:lambda=(.+)$/.exec(e)).filter((m) => m !== null);
+    const last = changes.reduce((/** @type {RegExpExecArray|null} */ l, m) => (!l || Number(m[1]) >= Number(l[1]) ? m : l), null);
     const outcome = last && !side.title ? lambdaOutcome(app.sides[id].history, Number(last[1]), last[2], id.toUpperCase()) : null;
     const resultEl = inBox('.lambda-result');
     resultEl.hidden = !outcome;

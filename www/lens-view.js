@@ -6,7 +6,7 @@
 // rank, the others faint), each batch's proposal N(U′, Σ′) projected onto the plane as its 1σ and
 // 2σ ellipses, the mean's path from ℓ = 0 to the last batch, and the plan. The 2-D lesson
 // (plane-view.js) draws the same layers on its map; this module holds them.
-import { THEME, RDYLGN, rankBucket, FONT, fitText, wrapPhrases, drawRamp, eachSidePanel } from './draw-common.js';
+import { THEME, RDYLGN, rankBucket, FONT, fitText, keyStrip, drawKeyStrip, eachSidePanel } from './draw-common.js';
 
 /** @typedef {import('./protocol.js').Lens} Lens */
 /** @typedef {import('./protocol.js').LensBatch} LensBatch */
@@ -202,11 +202,8 @@ export function drawLensScene(r, scene) {
     const from = scene.oneState ? scene.oneState.toUpperCase() : null;
     const where = from ? `from ${from}’s state, one scale for both panels` : 'from here';
     const range = costRange(lens.grid.costs);
-    ctx.font = `10px ${FONT}`;
-    const note = `heatmap: cost S of each plane sequence’s rollout · ${where} · negative: a net reward · bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ (log) · dots: the proposal’s draws · rollouts clamp them to the action box · ${KEY}`;
-    const lines = wrapPhrases(ctx, note, W - 16, 5);
-    const strip = 12 * lines.length + 20;
-    const top = y0 + 52, bottom = y0 + H - strip - 2;
+    const strip = keyStrip(ctx, `heatmap: cost S of each plane sequence’s rollout · ${where} · negative: a net reward · bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ (log) · dots: the proposal’s draws · rollouts clamp them to the action box · ${KEY}`, W - 16, 5);
+    const top = y0 + 52, bottom = y0 + H - strip.height - 2;
     const g = lens.grid;
     // The cells are centred on the grid's points, so the heatmap reaches half a cell past them.
     const ea = (g.a1 - g.a0) / (g.cells - 1) / 2, eb = (g.b1 - g.b0) / (g.cells - 1) / 2;
@@ -227,10 +224,7 @@ export function drawLensScene(r, scene) {
       : ['e₁: where the proposal’s mean moved', 'e₂: the chosen samples’ widest spread']);
     ctx.fillText(fitText(ctx, `→ ${names[0]}`, W - 16), x0 + 8, y0 + 32);
     ctx.fillText(fitText(ctx, `↑ ${names[1]}`, W - 16), x0 + 8, y0 + 45);
-    ctx.fillStyle = THEME.muted;
-    ctx.font = `10px ${FONT}`;
-    lines.forEach((line, i) => ctx.fillText(line, x0 + 8, y0 + H - strip + 12 + 12 * i));
-    drawRamp(ctx, x0 + 8, y0 + H - 14, Math.min(170, W - 16));
+    drawKeyStrip(ctx, strip, x0, y0, W, H);
   });
 }
 

@@ -86,9 +86,7 @@ async function main() {
   // In the 2-D lesson a valid change of the settings re-plans at once, at the step shown.
   buildSettings(settingsRoot(), (kind, side, key, value) => {
     onFormChange(kind, side, key, value);
-    if (app.form.env === app.applied.env && presentation(app.applied.env).immediate && showFormErrors()) {
-      applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
-    }
+    if (app.form.env === app.applied.env && presentation(app.applied.env).immediate) replanShown();
   });
   buildScenarioMenu((sc) => openScenario(sc));
   app.speed = link.page.speed;
@@ -251,7 +249,7 @@ async function main() {
     app.form.lock = k > kb;
     app.form.a.samples = String(k > kb ? kb : 2 * k);
     writeSettings(settingsRoot(), app.form);
-    if (showFormErrors()) applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
+    replanShown();
   };
   // The cost-per-batch chart enlarges on a click, for a class (Esc or a click closes it).
   const batchChart = /** @type {HTMLElement} */ (document.querySelector('.batch-chart'));
@@ -269,12 +267,18 @@ async function main() {
     const lambda = String(LAMBDAS[Number(range.value)]);
     for (const id of SIDES) app.form[id].lambda = lambda;
     writeSettings(settingsRoot(), app.form);
-    if (showFormErrors()) applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
+    replanShown();
   };
   window.addEventListener('resize', () => invalidate({ charts: true }));
   onChartResize(() => invalidate({ charts: true }));
   updatePending();
   animate();
+}
+
+/** The 2-D lesson's way with a change: when the form is valid, the race is rebuilt with it and
+ *  run at once to the step shown, so that step is planned again. */
+function replanShown() {
+  if (showFormErrors()) applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
 }
 
 /** How long ▶ ℓ shows each batch of a step. */

@@ -6,7 +6,7 @@
 // step through the lens of its two channels (lens-view.js): each batch's samples as dots by
 // weight rank, each proposal as its 1σ and 2σ ellipses, the mean's path and the plan. A click on
 // a panel places the nominal plan U (the hop both proposals start from) for the shown step.
-import { THEME, FONT, fitText, fitPhrases, wrapPhrases, drawRamp, panelBoxes } from './draw-common.js';
+import { THEME, FONT, fitText, fitPhrases, keyStrip, drawKeyStrip, panelBoxes } from './draw-common.js';
 import { costRange, drawGrid, drawBatches, KEY, fmtCost } from './lens-view.js';
 
 /** @typedef {import('./protocol.js').Lens} Lens */
@@ -44,12 +44,9 @@ function drawPanel(r, valley, scene, side, x0, y0, W, H) {
   // The strip under the map: the heatmap's scale, the box and the key, wrapped (never dropped),
   // then the weight-rank ramp.
   const range = lens ? costRange(lens.grid.costs, 0.75) : { lo: 0, hi: 1 };
-  ctx.font = `10px ${FONT}`;
-  const note = lens ? `a hop’s cost (its rollout): bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ · box: every hop within ±${g.reach} m · a sample beyond it hops to its edge · ${KEY}`
-    : side.hudLine;
-  const lines = wrapPhrases(ctx, note, W - 16, 5);
-  const strip = 12 * lines.length + 20;
-  const top = y0 + 40, bottom = y0 + H - strip - 2;
+  const strip = keyStrip(ctx, lens ? `a hop’s cost (its rollout): bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ · box: every hop within ±${g.reach} m · a sample beyond it hops to its edge · ${KEY}`
+    : side.hudLine, W - 16, 5);
+  const top = y0 + 40, bottom = y0 + H - strip.height - 2;
   const span = 2 * g.reach + 0.6;
   const s = Math.min((W - 12) / span, (bottom - top) / span);
   const cx = x0 + W / 2, cy = (top + bottom) / 2;
@@ -92,12 +89,9 @@ function drawPanel(r, valley, scene, side, x0, y0, W, H) {
   ctx.fillStyle = THEME.text;
   ctx.fillText(fitPhrases(ctx, side.iterLabel, W - 16, true), x0 + 8, y0 + 31);
   ctx.fillStyle = 'rgba(13,17,23,0.85)';
-  ctx.fillRect(x0, y0 + H - strip, W, strip);
-  ctx.fillStyle = THEME.muted;
-  ctx.font = `10px ${FONT}`;
-  lines.forEach((line, i) => ctx.fillText(line, x0 + 8, y0 + H - strip + 12 + 12 * i));
-  drawRamp(ctx, x0 + 8, y0 + H - 14, Math.min(170, W - 16));
-  r.planePanels.push({ id: side.id, x: x0, y: y0, w: W, h: H, v, from, key: lines });
+  ctx.fillRect(x0, y0 + H - strip.height, W, strip.height);
+  drawKeyStrip(ctx, strip, x0, y0, W, H);
+  r.planePanels.push({ id: side.id, x: x0, y: y0, w: W, h: H, v, from, key: strip.lines });
 }
 
 /** The valley floor outside the hop's box: a faint band as wide as the floor.

@@ -7,7 +7,7 @@ import { lineChart } from './charts.js';
 import { drawBatchChart } from './batch-chart.js';
 import { fmt } from './format.js';
 import { budgetOf, shortLabel, paperLabel, tableLabel, statReader, rolloutsPerSecond } from './texts.js';
-import { SIDES, changeSteps, pushSteps } from './form.js';
+import { SIDES, changeSteps, pushSteps, effective } from './form.js';
 import { THEME } from './draw-common.js';
 import { LAMBDAS, drawLambdaChart, lambdaText, lambdaIndex, sharedLambda } from './lambda-control.js';
 
@@ -111,10 +111,17 @@ export function drawLessonLambda() {
   drawLambdaChart(/** @type {HTMLCanvasElement} */ (document.querySelector('#lambda-chart')), list, lambda);
   const html = lambdaText(list, lambda);
   const double = $('#btn-double');
-  const k = Number(app.applied.a.samples), kb = Number(app.applied.b.samples) * (Number(app.applied.b.ais_iterations) || 1);
+  const k = Number(app.applied.a.samples), kb = effective(app.applied.b) ?? k;
   double.textContent = k > kb ? `Back to ${kb} for A (the equal budget)` : `Double A’s samples (MPPI ${2 * k})`;
   const text = $('#lambda-text');
   if (text.innerHTML !== html) text.innerHTML = html;
+}
+
+/** The running mean (in %) of shares over the steps so far; a step without one (NaN) keeps it.
+ *  @param {number[]} xs @returns {number[]} */
+function runningPercent(xs) {
+  let sum = 0, k = 0;
+  return xs.map((x) => { if (Number.isFinite(x)) { sum += x; k++; } return k ? (100 * sum) / k : NaN; });
 }
 
 /** The live charts of the applied world (rebuilt when the world changes). */
@@ -151,29 +158,24 @@ export function drawCharts() {
     if (!canvas || !el) continue;
     const series = [];
     const vals = [];
-    if (d.stat === 'clean') {
-      for (const s of sides()) {
-        const running = (/** @type {number[]} */ xs) => { let sum = 0, k = 0; return xs.map((x) => { if (Number.isFinite(x)) { sum += x; k++; } return k ? (100 * sum) / k : NaN; }); };
-        const first = running(s.history.cols.clean_first || []), last = running(s.history.cols.clean_last || []);
+    const now = (/** @type {number[]} */ ys) => (ys.length ? fmt(ys[ys.length - 1], d.digits) : '—');
+    for (const s of sides()) {
+      const cols = s.history.cols;
+      if (d.stat === 'clean') {
+        // The running mean of each step's clean share: B's first batch dashed, its last solid.
+        const first = runningPercent(cols.clean_first || []), last = runningPercent(cols.clean_last || []);
         const adapts = s.info ? s.info.ais_iterations > 1 : false;
         if (adapts) series.push({ xs: s.history.steps, ys: first, color: s.color, dash: true });
         series.push({ xs: s.history.steps, ys: last, color: s.color });
-        const now = (/** @type {number[]} */ ys) => (ys.length ? fmt(ys[ys.length - 1], 0) : '—');
         vals.push(`<span class="c-${s.id}">${adapts ? `${now(first)} → ${now(last)}` : now(last)}</span>`);
+        continue;
       }
-      lineChart(canvas, { series, xMax, marks });
-      const v = vals.join(' · ');
-      if (el.innerHTML !== v) el.innerHTML = v;
-      continue;
-    }
-    for (const s of sides()) {
-      const cols = s.history.cols;
       const raw = cols[d.stat] || [];
       // ESS as a share of the batch's K: one scale for both sides, whatever their K.
       const ys = d.share && cols.rollouts && cols.iterations ? raw.map((v, i) => (100 * v * cols.iterations[i]) / cols.rollouts[i])
         : d.value ? raw.map(d.value) : raw;
       series.push({ xs: s.history.steps, ys, color: s.color });
-      vals.push(`<span class="c-${s.id}">${ys.length ? fmt(ys[ys.length - 1], d.digits) : '—'}</span>`);
+      vals.push(`<span class="c-${s.id}">${now(ys)}</span>`);
     }
     lineChart(canvas, { series, xMax, zero: d.stat === 'ess', marks });
     const v = vals.join(' · ');
