@@ -200,9 +200,9 @@ export function drawLensScene(r, scene) {
     }
     // The strip under the map: what the colours and marks are, wrapped (never dropped).
     const from = scene.oneState ? scene.oneState.toUpperCase() : null;
-    const where = from ? `from ${from}’s state, one scale for both panels` : 'from here';
+    const where = from ? `from ${from}’s state · one scale for both` : 'from here';
     const range = costRange(lens.grid.costs);
-    const strip = keyStrip(ctx, `heatmap: cost S of each plane sequence’s rollout · ${where} · negative: a net reward · bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ (log) · dots: the proposal’s draws · rollouts clamp them to the action box · ${KEY}`, W - 16, 5);
+    const strip = keyStrip(ctx, `heatmap: rollout cost S ${where} · < 0: a net reward · bright ${fmtCost(range.lo)} … dark ${fmtCost(range.hi)}+ (log) · dots: the proposal’s draws (rollouts clamp them) · ${KEY}`, W - 16, 6);
     const top = y0 + 52, bottom = y0 + H - strip.height - 2;
     const g = lens.grid;
     // The cells are centred on the grid's points, so the heatmap reaches half a cell past them.
