@@ -195,6 +195,8 @@ test('the λ control: one λ for both sides from the λ test, the step re-planne
   drawn = await page.evaluate(() => window.mpopi.lambda());
   assert.equal(drawn.lambda, last);
   assert.equal(drawn.sides.a.cost, row('mppi', 200).cost[at(last)][0]);
+  // Each side's ESS joins the text once its re-planned step's inspection has arrived.
+  await page.waitForFunction(() => (document.querySelector('#lambda-text').textContent.match(/this step: ESS/g) || []).length === 2, null, { timeout: 10000 });
   const text = await page.textContent('#lambda-text');
   const shown = Number((text.match(/trip cost ([\d.]+) \(1000 seeds\)/) || [])[1]);
   assert.ok(Math.abs(shown - row('mppi', 200).cost[at(last)][0]) < 0.5, text);
