@@ -254,6 +254,15 @@ pub fn correlation_image(proposal: &Proposal, m: usize, size: usize) -> (Vec<f32
     (image, size)
 }
 
+/// Each element's standard deviation under the proposal, in the correlation image's order
+/// (channel-major: channel c at time t is entry c·T + t): where along the horizon, and in which
+/// channel, a refit narrowed or widened the cloud.
+pub fn spread_by_channel(proposal: &Proposal, m: usize) -> Vec<f64> {
+    let var = proposal.variances();
+    let horizon = var.len() / m.max(1);
+    (0..var.len()).map(|p| var[(p % horizon) * m + p / horizon].sqrt()).collect()
+}
+
 /// What one batch of a recorded step shows at a glance: its best and median cost and how many
 /// of its samples met no penalty (no collision, no drift past the limit, no off-track step).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,7 +6,7 @@
 use mpopi::env::car::CarRacing;
 use mpopi::env::valley::Valley;
 use mpopi::env::{rollout_penalised_by_steps, Environment};
-use mpopi::lens::{correlation_image, grid_costs, Grid, Plane};
+use mpopi::lens::{correlation_image, grid_costs, spread_by_channel, Grid, Plane};
 use mpopi::{Method, Planner, PlannerSettings};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -97,6 +97,45 @@ fn a_grid_cell_costs_what_the_planner_rolled_out() {
             let through = lens.through(&it.controls[k * n..(k + 1) * n]);
             let costs = grid_costs(&cars, &through, &Grid { a: (0.0, 1.0), b: (0.0, 1.0), cells: 2 }, 10);
             assert_eq!(costs[0].to_bits(), it.costs[k].to_bits(), "car sample {k}");
+        }
+    }
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn the_spread_is_the_root_of_the_covariances_diagonal_by_channel() {
+    let (m, t) = (2, 5);
+    for method in [Method::Mppi, Method::Mu, Method::MuSigma, Method::Pmc, Method::Ce, Method::Cma] {
+        let (_, planner) = recorded_car_step(method);
+        let rec = planner.record().unwrap();
+        let prior = &planner.settings().action_std;
+        for (l, it) in rec.iterations.iter().enumerate() {
+            let p = it.proposal.as_ref().unwrap();
+            let dense = p.covariance();
+            let spread = spread_by_channel(p, m);
+            assert_eq!(spread.len(), m * t);
+            // Entry c·T + t is channel c at time t, element t·m + c of the sequence.
+            for (k, s) in spread.iter().enumerate() {
+                let i = (k % t) * m + k / t;
+                assert!((s - dense[(i, i)].sqrt()).abs() < 1e-12 * (1.0 + s), "{method:?} ℓ = {l}, entry {k}");
+            }
+            // The first batch is drawn from the prior (CMA-ES's from its own initial step size),
+            // and MPPI and μ-AIS never leave it.
+            if (l == 0 && method != Method::Cma) || matches!(method, Method::Mppi | Method::Mu) {
+                for (k, s) in spread.iter().enumerate() {
+                    assert!(
+                        (s - prior[k / t]).abs() < 1e-12,
+                        "{method:?} ℓ = {l}: σ {s} against the prior's {}",
+                        prior[k / t]
+                    );
+                }
+            }
+        }
+        // CE's refits narrow the cloud on the whole (an element may widen).
+        if method == Method::Ce {
+            let last = spread_by_channel(rec.iterations.last().unwrap().proposal.as_ref().unwrap(), m);
+            let ratio = last.iter().enumerate().map(|(k, s)| s / prior[k / t]).sum::<f64>() / last.len() as f64;
+            assert!(ratio < 1.0, "CE's last batch: σ {ratio} of the prior's on average");
         }
     }
 }

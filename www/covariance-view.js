@@ -5,7 +5,7 @@
 // beside the same side's every batch as thumbnails. MPPI's Σ is the constant diagonal; an
 // off-diagonal block that lights up means the proposal moves a channel now together with later
 // steps (a manoeuvre, not independent noise per step).
-import { THEME, FONT, fitText, fitPhrases, eachSidePanel } from './draw-common.js';
+import { THEME, FONT, fitText, fitPhrases, wrapWords, eachSidePanel } from './draw-common.js';
 
 /** @typedef {import('./protocol.js').CovarianceImage} CovarianceImage */
 /** @typedef {import('./draw-common.js').Scene} Scene */
@@ -41,14 +41,137 @@ export function correlationRange(images) {
 }
 
 /** What a side's correlation images show, in words computed from them: the largest |r| off the
- *  diagonal over its batches and what that means here (issue 29 §3: a caption true of the data).
- *  @param {number} max @param {number} batches @param {number} range */
-export function correlationMeaning(max, batches, range) {
+ *  diagonal over its batches and what that means here (issue 29 §3: a caption true of the data;
+ *  the spread chart's line says how σ changed). @param {number} max @param {number} batches
+ *  @param {number} horizon */
+export function correlationMeaning(max, batches, horizon) {
   const r = `largest |r| off the diagonal ${max.toFixed(2)}`;
-  if (batches === 1) return `MPPI: Σ is fixed and the same for every step, ${r}: no correlation across time.`;
-  if (max < 0.1) return `${r}: the refits narrow and move the cloud but add almost no correlation across time (the colours are stretched to ±${range} to show what there is).`;
-  if (max < 0.3) return `${r}: weak correlations across time; the refits mostly narrow and move the cloud.`;
-  return `${r}: lit off the diagonal, controls at different times move together (a manoeuvre), not as noise per step.`;
+  // With one time step the only correlations are between the channels of that step.
+  const across = horizon === 1 ? 'between the channels' : 'across time';
+  if (batches === 1) return `MPPI: Σ is fixed, the same every step, ${r}: no correlation ${across}.`;
+  if (max < 0.1) return `${r}: the refits add almost no correlation ${across}.`;
+  if (max < 0.3) return `${r}: weak correlations ${across}.`;
+  if (horizon === 1) return `${r}: the channels move together: the cloud is a tilted ellipse.`;
+  return `${r}: lit off the diagonal: controls at different times move together (a manoeuvre).`;
+}
+
+/** The two captions of a side's images as the view draws them (the shown batch `shown`):
+ *  { correlation, spread }. @param {CovarianceImage[]} images @param {number} shown */
+export function covarianceCaptions(images, shown) {
+  return { correlation: correlationMeaning(correlationRange(images).max, images.length, images[0].horizon), spread: spreadMeaning(images, shown) };
+}
+
+/** A channel's kind, its name without the car: "car 2 steering" → "steering". @param {string} name */
+const kindOf = (name) => name.replace(/^car \d+ /, '');
+
+/**
+ * What the spread chart draws of one batch: per channel kind (steering, pedal, …; averaged over
+ * the cars, or over every channel when there are more than three kinds) σ / σ_prior at each time
+ * step, and that ratio averaged over the channels at the first and the last step.
+ * @param {CovarianceImage} im
+ * @returns {{ kinds: string[], ratio: number[][], first: number, last: number }}
+ */
+export function spreadRatios(im) {
+  const T = im.horizon, m = im.channels.length;
+  const names = im.channels.map(kindOf);
+  let kinds = [...new Set(names)];
+  if (kinds.length > 3) kinds = [`mean over the ${m} channels`];
+  const ratio = kinds.map((k) => {
+    const chans = names.map((_, c) => c).filter((c) => kinds.length === 1 || names[c] === k);
+    return Array.from({ length: T }, (_, t) => chans.reduce((sum, c) => sum + im.spread[c * T + t] / im.prior[c], 0) / chans.length);
+  });
+  const at = (/** @type {number} */ t) => im.channels.reduce((sum, _, c) => sum + im.spread[c * T + t] / im.prior[c], 0) / m;
+  return { kinds, ratio, first: at(0), last: at(T - 1) };
+}
+
+/** A batch's σ / σ_prior averaged over every element. @param {CovarianceImage} im */
+export function meanSpread(im) {
+  return im.spread.reduce((sum, x, k) => sum + x / im.prior[Math.floor(k / im.horizon)], 0) / im.spread.length;
+}
+
+/** Whether a batch's σ is the prior's at every element. @param {CovarianceImage} im */
+const isPrior = (im) => im.spread.every((x, k) => Math.abs(x / im.prior[Math.floor(k / im.horizon)] - 1) < 1e-9);
+
+/** Where the proposal's spread changed, in words computed from it. @param {CovarianceImage[]} images @param {number} shown */
+export function spreadMeaning(images, shown) {
+  const r = spreadRatios(images[shown]);
+  if (images.length === 1) return 'σ is the prior’s at every step: MPPI never refits.';
+  if (images.every(isPrior)) {
+    return 'σ stays the prior’s in every batch: this method moves only the mean.';
+  }
+  const T = images[shown].horizon;
+  if (T === 1) return `ℓ = ${shown}: σ is ${r.first.toFixed(2)} of the prior’s (mean over channels).`;
+  return `ℓ = ${shown}: σ is ${r.first.toFixed(2)} of the prior’s at t = 0 and ${r.last.toFixed(2)} at t = ${T - 1} (mean over channels).`;
+}
+
+/** The kinds' line colours (steering, pedal, …). */
+const KIND_COLOURS = ['#e6edf3', '#e3b341', '#56d364'];
+
+/**
+ * The spread chart in (x, y, w, h): σ / σ_prior over the horizon for the shown batch, one line
+ * per channel kind, the other batches' mean faint, the prior dashed at 1.
+ * @param {CanvasRenderingContext2D} ctx @param {CovarianceImage[]} images @param {number} shown
+ * @param {number} x @param {number} y @param {number} w @param {number} h @param {string} colour
+ */
+function drawSpread(ctx, images, shown, x, y, w, h, colour) {
+  const all = images.map(spreadRatios);
+  const top = Math.max(1.2, ...all.flatMap((r) => r.ratio.flat())) * 1.05;
+  const T = images[shown].horizon;
+  const left = 30, foot = 12;
+  const X = (/** @type {number} */ t) => x + left + (T > 1 ? (t / (T - 1)) * (w - left - 4) : (w - left - 4) / 2);
+  const Y = (/** @type {number} */ v) => y + 14 + (1 - v / top) * (h - 14 - foot);
+  ctx.font = `10px ${FONT}`;
+  // The title, then the key: each kind's colour, the prior dashed.
+  const kinds = all[shown].kinds;
+  const colourOf = (/** @type {number} */ k) => (kinds.length === 1 ? colour : KIND_COLOURS[k]);
+  ctx.fillStyle = THEME.muted;
+  const cars = images[shown].channels.length > kinds.length && kinds.length > 1;
+  const title = fitText(ctx, cars ? 'σ ÷ prior’s σ, cars averaged:' : 'σ ÷ prior’s σ:', w);
+  ctx.fillText(title, x, y + 9);
+  let kx = x + ctx.measureText(title).width + 6;
+  /** @type {[number, string][]} */
+  const key = [...kinds.entries(), [-1, 'prior']];
+  for (const [k, label] of key) {
+    if (kx + 16 + ctx.measureText(label).width > x + w) break;
+    ctx.strokeStyle = k < 0 ? THEME.muted : colourOf(k); ctx.lineWidth = 2;
+    ctx.setLineDash(k < 0 ? [4, 3] : []);
+    ctx.beginPath(); ctx.moveTo(kx, y + 6); ctx.lineTo(kx + 12, y + 6); ctx.stroke();
+    ctx.setLineDash([]);
+    ctx.fillStyle = THEME.muted;
+    ctx.fillText(label, kx + 15, y + 9);
+    kx += 15 + ctx.measureText(label).width + 8;
+  }
+  ctx.strokeStyle = 'rgba(230,237,243,0.25)'; ctx.lineWidth = 1;
+  ctx.beginPath(); ctx.moveTo(x + left, Y(0)); ctx.lineTo(x + w - 4, Y(0)); ctx.moveTo(x + left, Y(0)); ctx.lineTo(x + left, Y(top)); ctx.stroke();
+  ctx.textAlign = 'right';
+  ctx.fillText('0', x + left - 3, Y(0) + 3);
+  ctx.fillText('1', x + left - 3, Y(1) + 3);
+  ctx.textAlign = 'left';
+  if (T > 1) {
+    ctx.fillText('t = 0', x + left, y + h);
+    ctx.textAlign = 'right';
+    ctx.fillText(`t = ${T - 1}`, x + w - 4, y + h);
+  } else {
+    ctx.textAlign = 'center';
+    ctx.fillText('t = 0 (one step)', X(0), y + h);
+  }
+  ctx.textAlign = 'left';
+  // The prior: σ / σ_prior = 1 at every step.
+  ctx.setLineDash([4, 3]); ctx.strokeStyle = THEME.muted;
+  ctx.beginPath(); ctx.moveTo(x + left, Y(1)); ctx.lineTo(x + w - 4, Y(1)); ctx.stroke();
+  ctx.setLineDash([]);
+  // One time step (the 2-D lesson) is one point per line, drawn as a dot.
+  const line = (/** @type {number[]} */ v) => {
+    ctx.beginPath();
+    if (v.length === 1) { ctx.arc(X(0), Y(v[0]), 3, 0, 2 * Math.PI); ctx.fillStyle = ctx.strokeStyle; ctx.fill(); return; }
+    v.forEach((r, t) => (t ? ctx.lineTo(X(t), Y(r)) : ctx.moveTo(X(t), Y(r))));
+    ctx.stroke();
+  };
+  // The other batches, faint (the mean over the kinds).
+  ctx.strokeStyle = colour; ctx.globalAlpha = 0.35; ctx.lineWidth = 1;
+  all.forEach((r, k) => { if (k !== shown) line(r.ratio[0].map((_, t) => r.ratio.reduce((sum, v) => sum + v[t], 0) / r.ratio.length)); });
+  ctx.globalAlpha = 1; ctx.lineWidth = 2;
+  kinds.forEach((_, k) => { ctx.strokeStyle = colourOf(k); line(all[shown].ratio[k]); });
 }
 
 /** @type {WeakMap<Float32Array, { canvas: HTMLCanvasElement, range: number }>} one canvas per image and scale */
@@ -111,15 +234,21 @@ export function drawCovarianceScene(r, scene) {
       return;
     }
     const shown = Math.min(scene.scrub ?? images.length - 1, images.length - 1);
-    const { range, max } = correlationRange(images);
-    const thumbs = images.length > 1 ? Math.min(56, (W - 100) / images.length - 6) : 0;
-    const px = Math.max(40, Math.min(W - 104, H - 104 - (thumbs ? thumbs + 22 : 0)));
+    const { range } = correlationRange(images);
+    // The spread chart goes beside the image in a wide panel, else under it (the thumbnails
+    // only where the panel is tall enough for all three).
+    const wide = W >= 1.5 * H;
+    const chartH = wide ? 0 : Math.max(60, Math.min(120, 0.27 * H));
+    const below = 30 + 16 + 46 + (wide ? 0 : chartH + 36);
+    let thumbs = images.length > 1 ? Math.min(56, (W - 100) / images.length - 6) : 0;
+    if (H - below - thumbs - 22 < 100) thumbs = 0;
+    const px = Math.max(40, Math.min(W - 104 - (wide ? 196 : 0), H - below - (thumbs ? thumbs + 22 : 0)));
     const ix = x0 + 96, iy = y0 + 30;
     drawImage(ctx, images[shown], ix, iy, px, true, range);
     ctx.font = `11px ${FONT}`;
     ctx.fillStyle = THEME.text;
     const what = images.length === 1 ? 'fixed: Σ never adapts' : `batch ℓ = ${shown} of ${images.length}`;
-    ctx.fillText(fitPhrases(ctx, `corr(Σ′), ${what} · T = ${images[shown].horizon} per channel`, W - 16, false), x0 + 8, iy + px + 16);
+    ctx.fillText(fitPhrases(ctx, `corr(Σ′), ${what} · T = ${images[shown].horizon} per channel`, wide ? px + 88 : W - 16, false), x0 + 8, iy + px + 16);
     if (thumbs) {
       images.forEach((im, k) => {
         const tx = ix + k * (thumbs + 6), ty = iy + px + 24;
@@ -129,23 +258,29 @@ export function drawCovarianceScene(r, scene) {
         ctx.fillText(`ℓ ${k}`, tx, ty + thumbs + 11);
       });
     }
+    // Where the proposal changes: each batch's σ per time step and channel against the prior's.
+    const sx = wide ? ix + px + 16 : x0 + 8;
+    const sy = wide ? iy : iy + px + 24 + (thumbs ? thumbs + 22 : 0);
+    const sw = wide ? x0 + W - 8 - sx : W - 16;
+    const sh = wide ? px - 26 : chartH;
+    drawSpread(ctx, images, shown, sx, sy, sw, sh, side.color);
+    ctx.font = `10px ${FONT}`;
+    ctx.fillStyle = THEME.text;
+    const captions = covarianceCaptions(images, shown);
+    wrapWords(ctx, captions.spread, [sw, sw]).forEach((line, i) => ctx.fillText(line, sx, sy + sh + 13 + 11 * i));
     // Key and caption.
-    const ky = y0 + H - 42;
+    const ky = y0 + H - 46;
     for (let k = 0; k <= 40; k++) { ctx.fillStyle = correlationColour((-1 + k / 20) * range, range); ctx.fillRect(x0 + 8 + k * 3, ky, 3, 8); }
     ctx.fillStyle = THEME.muted; ctx.font = `10px ${FONT}`;
     ctx.fillText(`−${range}`, x0 + 8, ky + 19);
     ctx.fillText('0', x0 + 66, ky + 19);
     ctx.fillText(`+${range}`, x0 + 114, ky + 19);
-    ctx.fillText(fitText(ctx, `max |r| off diagonal ${max.toFixed(3)}`, W - 152), x0 + 146, ky + 8);
-    // The caption, computed from the images, wrapped to two lines.
-    const words = correlationMeaning(max, images.length, range).split(' ');
-    const lines = [''];
-    for (const word of words) {
-      const next = lines[lines.length - 1] ? `${lines[lines.length - 1]} ${word}` : word;
-      if (ctx.measureText(next).width <= W - 16 || !lines[lines.length - 1]) lines[lines.length - 1] = next;
-      else if (lines.length < 2) lines.push(word);
-      else { lines[1] = fitText(ctx, `${lines[1]} ${word}…`, W - 16); break; }
-    }
-    lines.forEach((line, i) => ctx.fillText(line, x0 + 8, ky + 31 + 11 * i));
+    // The caption, computed from the images: two lines beside the key, two more under it,
+    // clear of the Enlarge button at the canvas's corner.
+    const last = side.id === scene.sides.filter((x) => !x.twinOf).slice(-1)[0].id;
+    const low = W - 16 - (last ? 80 : 0);
+    const spots = [{ x: x0 + 146, y: ky + 8, w: W - 154 }, { x: x0 + 146, y: ky + 20, w: W - 154 }, { x: x0 + 8, y: ky + 32, w: low }, { x: x0 + 8, y: ky + 43, w: low }];
+    const lines = wrapWords(ctx, captions.correlation, spots.map((p) => p.w));
+    lines.forEach((line, i) => ctx.fillText(line, spots[i].x, spots[i].y));
   });
 }

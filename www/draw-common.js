@@ -79,8 +79,9 @@ export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaV
  */
 
 /** Where a side's HUD lines were drawn (CSS px); `full`: not shortened; `room`: the widest live
- *  line would not be either; `labels`: the panel's label lines (name, batch line) not shortened.
- *  @typedef {{ x: number, y: number, w: number, h: number, full: boolean, room?: boolean, labels?: boolean }} HudRect */
+ *  line would not be either; `labels`: the panel's label lines (name, batch line) not shortened;
+ *  `text`: the line drawn (MuJoCo lanes).
+ *  @typedef {{ x: number, y: number, w: number, h: number, full: boolean, room?: boolean, labels?: boolean, text?: string }} HudRect */
 
 /**
  * A canvas the scene is drawn on (render.js's SceneRenderer).
@@ -126,6 +127,21 @@ export function wrapPhrases(ctx, text, maxWidth, maxLines) {
   }
   if (line) lines.push(fitText(ctx, line, maxWidth));
   return lines.slice(0, maxLines);
+}
+
+/** `text` broken between words into lines, line i at most `widths[i]` px wide (as many lines as
+ *  widths; what is left past the last one is cut with an ellipsis).
+ *  @param {CanvasRenderingContext2D} ctx @param {string} text @param {number[]} widths @returns {string[]} */
+export function wrapWords(ctx, text, widths) {
+  const lines = [''];
+  for (const word of text.split(' ')) {
+    const k = lines.length - 1;
+    const next = lines[k] ? `${lines[k]} ${word}` : word;
+    if (ctx.measureText(next).width <= widths[k] || !lines[k]) lines[k] = next;
+    else if (lines.length < widths.length) lines.push(word);
+    else { lines[k] = fitText(ctx, `${lines[k]} ${word}…`, widths[k]); break; }
+  }
+  return lines;
 }
 
 /** The strip under a lens or lesson map: `note` (phrases joined by " · ") wrapped to at most

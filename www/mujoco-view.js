@@ -478,8 +478,9 @@ function drawFoot(ctx, side, lane, foot, scene, cam) {
     ctx.fillText(`${scene.fps.toFixed(0)} fps`, x + w - 10, y + h - 6);
     ctx.textAlign = 'left';
   }
-  // Whole: no phrase cut (a phrase dropped on a narrow lane still leaves every shown one whole).
-  return { x, y, w, h, full: !shown.endsWith('…') };
+  // Whole: no phrase cut (a phrase dropped on a narrow lane still leaves every shown one whole);
+  // the text drawn, for the tests.
+  return { x, y, w, h, full: !shown.endsWith('…'), text: shown };
 }
 
 /** Draws a MuJoCo scene (scene.multiples: every AIS iteration of one side in a grid); returns

@@ -305,8 +305,9 @@ export const INFO_STRIDE = 4;
  */
 /**
  * Controller.correlation(): a batch's proposal as its correlation matrix, channel-major (each
- * channel's T steps together), `size` × `size` pixels averaged over blocks.
- * @typedef {{ image: Float32Array, size: number, channels: string[], horizon: number }} CovarianceImage
+ * channel's T steps together), `size` × `size` pixels averaged over blocks; `spread`: each
+ * element's σ in that order (mT), `prior`: the prior's σ per channel (m).
+ * @typedef {{ image: Float32Array, size: number, channels: string[], horizon: number, spread: Float64Array, prior: number[] }} CovarianceImage
  */
 
 /**

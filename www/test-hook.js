@@ -8,6 +8,7 @@ import { csvText } from './export.js';
 import { chartMarks } from './summary.js';
 import { drawn as drawnBatches, empty as emptyBatches } from './batch-chart.js';
 import { drawnLambda } from './lambda-control.js';
+import { meanSpread, covarianceCaptions } from './covariance-view.js';
 import { hudLineOf, planningText, rolloutsPerSecond, statReader } from './texts.js';
 import { play, pause, step, reset, push, runSteps, panic } from './transport.js';
 
@@ -126,9 +127,15 @@ export const hook = Object.freeze({
         means: s.lens.iterations.map((it) => Array.from(it.mean)), plan: Array.from(s.lens.plan),
         gridCosts: s.lens.grid.costs.length, from: Array.from(s.lens.from),
       } : null,
-      covariance: s.covariance ? { step: s.covariance.step, count: s.covariance.images.length, size: s.covariance.images[0] ? s.covariance.images[0].size : 0 } : null,
+      covariance: s.covariance ? {
+        step: s.covariance.step, count: s.covariance.images.length, size: s.covariance.images[0] ? s.covariance.images[0].size : 0,
+        // Per batch, σ / σ_prior averaged over every channel and time step.
+        spread: s.covariance.images.map(meanSpread),
+      } : null,
     }])),
   }),
+  /** The covariance view's captions per side ({ correlation, spread } with its last batch shown). */
+  covarianceCaptions: () => Object.fromEntries(sides().map((s) => [s.id, s.covariance && s.covariance.images.length ? covarianceCaptions(s.covariance.images, s.covariance.images.length - 1) : null])),
   /** Where the 2-D lesson's panels were last drawn (page CSS px) and the point each hops from:
    *  [{ side, x, y, w, h, from, px (the from point in page px), s (px per metre) }]. */
   planes: () => {

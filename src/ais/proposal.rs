@@ -240,6 +240,25 @@ impl Proposal {
         }
     }
 
+    /// The diagonal of Σ′ (each element's variance), from the factor without the dense matrix:
+    /// what the page's spread chart shows of each batch.
+    pub fn variances(&self) -> Vec<f64> {
+        let n = self.dim();
+        match &self.factor {
+            Factor::Diagonal(s) => s.iter().map(|s| s * s).collect(),
+            Factor::LowRank { std, vectors } => {
+                let mut out: Vec<f64> = std.iter().map(|s| s * s).collect();
+                for v in vectors.chunks_exact(n) {
+                    out.iter_mut().zip(v).for_each(|(o, v)| *o += v * v);
+                }
+                out
+            }
+            Factor::Dense(a) => {
+                (0..n).map(|i| a[i * (i + 1) / 2..i * (i + 1) / 2 + i + 1].iter().map(|x| x * x).sum()).collect()
+            }
+        }
+    }
+
     /// Σ′ as a dense matrix (A Aᵀ), for inspection and tests.
     pub fn covariance(&self) -> DMatrix<f64> {
         let n = self.dim();

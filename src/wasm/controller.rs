@@ -6,7 +6,7 @@ use super::{get, set};
 use crate::disturb::Schedule;
 use crate::env::Environment;
 use crate::experiment::Digest;
-use crate::lens::{batch_figures, correlation_image, grid_costs, BatchFigures, Grid, Plane};
+use crate::lens::{batch_figures, correlation_image, grid_costs, spread_by_channel, BatchFigures, Grid, Plane};
 use crate::planner::{IterationRecord, Planner, Progress, StepRecord};
 use crate::settings::PlannerSettings;
 use crate::world::{WorldSpec, CAR_SNAPSHOT_LEN};
@@ -462,8 +462,9 @@ impl Controller {
 
     /// The proposal of batch `iteration` of the last step as a correlation image: `{ image
     /// (Float32Array, size × size, row-major), size, channels (names, in the image's order:
-    /// channel-major, each channel's T time steps together), horizon }`; blocks averaged when
-    /// mT > `size`.
+    /// channel-major, each channel's T time steps together), horizon, spread (Float64Array of
+    /// mT: each element's σ in that order), prior (the prior's σ per channel) }`; blocks averaged
+    /// when mT > `size`.
     pub fn correlation(&self, iteration: usize, size: usize) -> Result<Object, JsError> {
         let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         let it = rec.iterations.get(iteration).ok_or_else(|| {
@@ -481,6 +482,9 @@ impl Controller {
         let names: Array = (0..m).map(|c| JsValue::from_str(&self.channel_name(c))).collect();
         set(&o, "channels", &names);
         set(&o, "horizon", &JsValue::from_f64(rec.horizon as f64));
+        set(&o, "spread", &Float64Array::from(&spread_by_channel(p, m)[..]));
+        let prior: Array = self.planner.settings().action_std.iter().map(|&s| JsValue::from_f64(s)).collect();
+        set(&o, "prior", &prior);
         Ok(o)
     }
 }

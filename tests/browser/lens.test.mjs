@@ -106,7 +106,18 @@ test('the lens, the covariance view and the cost per batch', async (t) => {
     assert.equal(v.sides.a.covariance.count, 1, 'MPPI: one batch, its fixed Σ');
     assert.equal(v.sides.b.covariance.count, 5);
     assert.equal(v.sides.b.covariance.size, 256);
-    assert.equal(new URL(page.url()).searchParams.get('inspect'), 'covariance');
+    // The spread, per time step and channel against the prior's: MPPI's is the prior's, CE's
+    // first batch too (drawn from the prior); CE's refits narrow the cloud (issue 29 §3).
+    assert.ok(Math.abs(v.sides.a.covariance.spread[0] - 1) < 1e-9, `A: σ / σ_prior ${v.sides.a.covariance.spread}`);
+    assert.ok(Math.abs(v.sides.b.covariance.spread[0] - 1) < 1e-9, `B ℓ = 0: ${v.sides.b.covariance.spread}`);
+    const sb = v.sides.b.covariance.spread;
+    assert.ok(sb.every((x, k) => k === 0 || x < sb[k - 1]) && sb[4] < 0.95, `B: each refit narrower: ${sb}`);
+    // The captions say what the same data show: σ's change at both ends of the horizon, and
+    // (|r| at most about 0.05 here) no manoeuvre.
+    const captions = await page.evaluate(() => window.mpopi.covarianceCaptions());
+    assert.match(captions.a.spread, /MPPI never refits/);
+    assert.match(captions.b.spread, /^ℓ = 4: σ is [\d.]+ of the prior’s at t = 0 and [\d.]+ at t = 49 \(mean over channels\)\.$/);
+    assert.match(captions.b.correlation, /the refits add almost no correlation across time/);
     const st = await page.evaluate(() => window.mpopi.status());
     assert.equal(st.b.digest, ref.b.digest);
     await page.screenshot({ path: path.join(ARTIFACTS, 'covariance.png') });

@@ -41,7 +41,7 @@ async function watchBoxes(page) {
   await page.evaluate((insideSrc) => {
     const inside = eval(insideSrc);
     const w = /** @type {any} */ (window);
-    w.boxWatch = { frames: 0, faults: [], lanes: 0, steps: new Set() };
+    w.boxWatch = { frames: 0, faults: [], lanes: 0, steps: new Set(), stepFaults: [] };
     const tick = () => {
       const watch = w.boxWatch;
       if (!watch) return;
@@ -49,6 +49,13 @@ async function watchBoxes(page) {
       const canvas = { x: c.left, y: c.top, w: c.width, h: c.height };
       const boxes = w.mpopi.robots();
       if (boxes.length) { watch.frames++; watch.lanes = Math.max(watch.lanes, boxes.length); watch.steps.add(w.mpopi.status().a.steps); }
+      // A replay's lane reads "replay · step N of M": N is the table's step count of that side.
+      const rows = [...document.querySelectorAll('#summary tbody tr')].find((tr) => /^Steps/.test(tr.cells[0].textContent));
+      for (const [k, id] of ['a', 'b'].entries()) {
+        const drawn = ((w.mpopi.hud()[id] || {}).text || '').match(/^replay · step (\d+) of/);
+        const table = rows ? rows.cells[k + 1].textContent.match(/^(\d+)/) : null;
+        if (drawn && (!table || drawn[1] !== table[1]) && watch.stepFaults.length < 5) watch.stepFaults.push(`${id}: lane step ${drawn[1]}, table ${table && table[1]}`);
+      }
       for (const b of boxes) {
         const ok = b.robot && inside(b.robot, b.content) && inside(b.content, canvas) && (!b.cloud || inside(b.cloud, b.content));
         if (!ok && watch.faults.length < 5) watch.faults.push({ step: w.mpopi.status().a.steps, ...b });
@@ -60,7 +67,7 @@ async function watchBoxes(page) {
   return () => page.evaluate(() => {
     const w = /** @type {any} */ (window);
     const r = w.boxWatch; w.boxWatch = null;
-    return { frames: r.frames, faults: r.faults, lanes: r.lanes, steps: r.steps.size };
+    return { frames: r.frames, faults: r.faults, lanes: r.lanes, steps: r.steps.size, stepFaults: r.stepFaults };
   });
 }
 
@@ -191,6 +198,8 @@ test('HalfCheetah scenarios', async (t) => {
     await ant.page.click('#btn-play');
     await waitStatus(ant.page, (s) => s.a.done && s.b.done, null, 40000);
     const watchedAnt = await stopAnt();
+    // The table and the lanes show one step: every frame's drawn line names the table's count.
+    assert.deepEqual(watchedAnt.stepFaults, []);
     assert.deepEqual(watchedAnt.faults, []);
     assert.ok(watchedAnt.frames > 100 && watchedAnt.steps > 200, `watched ${JSON.stringify(watchedAnt)}`);
     assert.deepEqual(ant.errors, []);

@@ -5,7 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { hopAt } from '../../www/plane-view.js';
 import { costRange } from '../../www/lens-view.js';
-import { correlationRange, correlationColour, correlationMeaning } from '../../www/covariance-view.js';
+import { correlationRange, correlationColour, correlationMeaning, spreadRatios, meanSpread, spreadMeaning } from '../../www/covariance-view.js';
 
 test('a click on a lesson panel is the hop from the point its step started at', () => {
   const s = 50, from = /** @type {[number, number]} */ ([3, 2]);
@@ -29,7 +29,7 @@ test('the heatmap spans the cheapest cell to a quantile, so a penalty does not f
 
 test('the covariance view scales its colours to the off-diagonal correlations it shows', () => {
   /** @param {number} r @returns {import('../../www/protocol.js').CovarianceImage} */
-  const image = (r) => ({ image: Float32Array.from([1, r, r, 1]), size: 2, channels: ['x'], horizon: 2 });
+  const image = (r) => ({ image: Float32Array.from([1, r, r, 1]), size: 2, channels: ['x'], horizon: 2, spread: Float64Array.from([1, 1]), prior: [1] });
   assert.equal(correlationRange([image(0.03)]).range, 0.05, 'a nearly diagonal Σ′ gets ±0.05');
   assert.equal(correlationRange([image(-0.3)]).range, 0.5);
   assert.equal(correlationRange([image(0.99)]).range, 1, 'a collapsed proposal: ±1');
@@ -60,8 +60,24 @@ test('two panels sit side by side on a landscape canvas and one above the other 
 });
 
 test('the covariance caption is computed from the images: it promises a manoeuvre only where |r| is large (issue 29 §3)', () => {
-  assert.match(correlationMeaning(0, 1, 0.05), /^MPPI: Σ is fixed/);
-  assert.match(correlationMeaning(0.054, 5, 0.05), /largest \|r\| off the diagonal 0\.05: the refits narrow and move the cloud but add almost no correlation across time/);
-  assert.doesNotMatch(correlationMeaning(0.054, 5, 0.05), /manoeuvre/);
-  assert.match(correlationMeaning(0.62, 5, 1), /move together \(a manoeuvre\)/);
+  assert.match(correlationMeaning(0, 1, 50), /^MPPI: Σ is fixed/);
+  assert.equal(correlationMeaning(0.054, 5, 50), 'largest |r| off the diagonal 0.05: the refits add almost no correlation across time.');
+  assert.doesNotMatch(correlationMeaning(0.2, 5, 50), /manoeuvre/);
+  assert.match(correlationMeaning(0.62, 5, 50), /move together \(a manoeuvre\)/);
+  assert.equal(correlationMeaning(1, 5, 1), 'largest |r| off the diagonal 1.00: the channels move together: the cloud is a tilted ellipse.', 'one time step: no time to correlate across');
+});
+
+test('the spread chart reads σ per channel kind against the prior’s, cars averaged', () => {
+  // Two cars × (steering, pedal), T = 2; channel-major: entry c·T + t.
+  const im = { image: new Float32Array(16), size: 4, channels: ['car 1 steering', 'car 1 pedal', 'car 2 steering', 'car 2 pedal'], horizon: 2,
+    spread: Float64Array.from([0.5, 1, 2, 2, 0.25, 0.5, 2, 6]), prior: [1, 2, 0.5, 2] };
+  const r = spreadRatios(im);
+  assert.deepEqual(r.kinds, ['steering', 'pedal']);
+  assert.deepEqual(r.ratio, [[0.5, 1], [1, 2]]);
+  assert.equal(r.first, (0.5 + 1 + 0.5 + 1) / 4);
+  assert.equal(meanSpread(im), 9 / 8);
+  const prior = { ...im, spread: Float64Array.from([1, 1, 2, 2, 0.5, 0.5, 2, 2]) };
+  assert.match(spreadMeaning([prior], 0), /MPPI never refits/);
+  assert.match(spreadMeaning([prior, prior], 1), /moves only the mean/);
+  assert.equal(spreadMeaning([prior, im], 1), 'ℓ = 1: σ is 0.75 of the prior’s at t = 0 and 1.50 at t = 1 (mean over channels).');
 });
