@@ -80,6 +80,9 @@ pub struct CellSpec {
     /// reference's 48-point chord approximation, which the paper's runs used). Car racing only.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub distance: Option<String>,
+    /// Where the rocks are, `x,y/x,y/x,y` (the 2-D lesson only; default: one inside each bend).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rocks: Option<String>,
     /// Pushes, `STEP:kick:VALUE[,...]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub disturb: Option<String>,
@@ -116,7 +119,9 @@ impl CellSpec {
     /// the page's configurations take too). `trials` is the spec's count.
     pub fn build(&self, trials: usize) -> Result<Cell, String> {
         let method = Method::parse(&self.planner)?;
-        let options = WorldOptions { cars: self.cars, max_steps: self.max_steps, distance: self.distance.clone() };
+        let rocks = self.rocks.as_deref().map(crate::world::parse_rocks).transpose()?;
+        let options =
+            WorldOptions { cars: self.cars, max_steps: self.max_steps, distance: self.distance.clone(), rocks };
         let spec = WorldSpec::new(&self.env, &options)?;
         let settings = self.apply(&spec, spec.defaults(method))?;
         let schedule = spec.check_run(&settings, self.disturb.as_deref().unwrap_or(""), Target::Native)?;
@@ -162,6 +167,7 @@ impl Cell {
             settings: canonical(&settings_value(&self.settings)),
             disturb: self.schedule.to_string(),
             distance: self.world.variant().to_string(),
+            rocks: self.world.spec().options.rocks.as_ref().map_or(String::new(), crate::world::rocks_text),
             world_version: u64::from(self.world.info().version),
         }
     }
@@ -343,7 +349,7 @@ pub fn jobs(cells: &[Cell], shard: Shard) -> Vec<Job> {
 }
 
 /// What identifies a cell for `mpopi sweep`'s resume and `mpopi report` (a trial is its cell's key
-/// and seed): world, cap, settings, pushes, distance mode; not the name. Field order sorts cells.
+/// and seed): world, cap, settings, pushes, distance mode, rocks; not the name. Field order sorts cells.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub struct CellKey {
     /// The world's name (`mountain-car`, `car-racing`, …).
@@ -358,6 +364,8 @@ pub struct CellKey {
     pub disturb: String,
     /// "" (exact track distance, the default) or e.g. "coarse".
     pub distance: String,
+    /// "" (the lesson's rocks where it places them) or a moved layout, `x,y/x,y/x,y`.
+    pub rocks: String,
     /// The world's version when the line was written (see [`crate::world::WorldInfo::version`];
     /// 1 for a line without one).
     pub world_version: u64,
@@ -365,7 +373,7 @@ pub struct CellKey {
 
 impl CellKey {
     /// The key as JSON fields: `env`, `cars`, `max_steps`, `settings`, `disturb`,
-    /// `world_version`, and `distance` only when it is not the default.
+    /// `world_version`, and `distance` and `rocks` only when they are not the default.
     pub fn fields(&self) -> Value {
         let settings: Value = serde_json::from_str(&self.settings).expect("canonical JSON");
         let mut o = json!({
@@ -375,11 +383,14 @@ impl CellKey {
         if !self.distance.is_empty() {
             o["distance"] = json!(self.distance);
         }
+        if !self.rocks.is_empty() {
+            o["rocks"] = json!(self.rocks);
+        }
         o
     }
 
-    /// The key of a trial line's fields: absent `cars` is None, absent `disturb` and `distance`
-    /// are "", absent `world_version` is 1; Err names the first field missing or of the wrong type.
+    /// The key of a trial line's fields: absent `cars` is None, absent `disturb`, `distance` and
+    /// `rocks` are "", absent `world_version` is 1; Err names the first field missing or of the wrong type.
     pub fn read(fields: &Map<String, Value>) -> Result<CellKey, String> {
         let cars = match fields.get("cars") {
             None | Some(Value::Null) => None,
@@ -392,6 +403,7 @@ impl CellKey {
             settings: canonical(fields.get("settings").ok_or("field settings: missing")?),
             disturb: text(fields, "disturb", Some(""))?,
             distance: text(fields, "distance", Some(""))?,
+            rocks: text(fields, "rocks", Some(""))?,
             world_version: match fields.get("world_version") {
                 None | Some(Value::Null) => 1,
                 Some(_) => whole(fields, "world_version")?,

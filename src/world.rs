@@ -320,6 +320,43 @@ pub struct WorldOptions {
     pub max_steps: Option<usize>,
     /// The track distance mode, `exact` or `coarse` (car racing only).
     pub distance: Option<String>,
+    /// Where the rocks are (the 2-D lesson only): one centre per bend, dragged on the page.
+    pub rocks: Option<[[f64; 2]; valley::BENDS]>,
+}
+
+/// Reads a rock layout written as `x,y/x,y/x,y` (m, one pair per bend; the page's link and the
+/// CLI's `--rocks`), each centre on the lesson's map.
+pub fn parse_rocks(text: &str) -> Result<[[f64; 2]; valley::BENDS], ConfigError> {
+    let bad = |why: String| {
+        ConfigError::world(
+            "rocks",
+            format!("invalid rocks: {why}; expected {} centres x,y (m) separated by /", valley::BENDS),
+        )
+    };
+    let pairs: Vec<&str> = text.split('/').map(str::trim).collect();
+    if pairs.len() != valley::BENDS {
+        return Err(bad(format!("got {} centres in \"{}\"", pairs.len(), shown(text))));
+    }
+    let mut rocks = valley::ROCKS;
+    for (rock, pair) in rocks.iter_mut().zip(&pairs) {
+        let xy: Vec<f64> = pair
+            .split(',')
+            .map(|v| v.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|_| bad(format!("\"{}\" is not two numbers", shown(pair))))?;
+        let [x, y] = xy[..] else { return Err(bad(format!("\"{}\" is not two numbers", shown(pair)))) };
+        let [w, h] = valley::MAP;
+        if !(x.is_finite() && y.is_finite() && (0.0..=w).contains(&x) && (0.0..=h).contains(&y)) {
+            return Err(bad(format!("({x}, {y}) is off the map (x from 0 to {w}, y from 0 to {h})")));
+        }
+        *rock = [x, y];
+    }
+    Ok(rocks)
+}
+
+/// A rock layout as [`parse_rocks`] reads it, each number in its shortest exact form.
+pub fn rocks_text(rocks: &[[f64; 2]; valley::BENDS]) -> String {
+    rocks.iter().map(|[x, y]| format!("{x},{y}")).collect::<Vec<_>>().join("/")
 }
 
 /// A world's entry with a run's options, checked: all a run's settings are validated against,
@@ -362,6 +399,12 @@ impl WorldSpec {
                     format!("invalid distance: got \"{}\", expected exact or coarse", shown(other)),
                 ))
             }
+        }
+        if options.rocks.is_some() && info.name != "valley" {
+            return Err(ConfigError::world(
+                "rocks",
+                format!("invalid rocks: they apply to the 2-D lesson (valley) only, not {}", info.name),
+            ));
         }
         match options.max_steps {
             Some(_) if !info.max_steps_settable => {
@@ -484,7 +527,9 @@ impl WorldSpec {
                 World::CarRacing(Box::new(env))
             }
             "mountain-car" => World::MountainCar(MountainCar::new()),
-            "valley" => World::Valley(Valley::new(self.max_steps())),
+            "valley" => {
+                World::Valley(Valley::with_rocks(self.max_steps(), self.options.rocks.unwrap_or(valley::ROCKS)))
+            }
             robot => {
                 let robot = Robot::parse(robot).expect("every other entry is a robot");
                 World::Robot(Box::new(
@@ -638,6 +683,10 @@ impl<R: RobotSim> World<R> {
             distance: match self.variant() {
                 "" => None,
                 v => Some(v.to_string()),
+            },
+            rocks: match self {
+                World::Valley(v) if v.rocks != valley::ROCKS => Some(v.rocks),
+                _ => None,
             },
         };
         WorldSpec { info, options }
@@ -885,5 +934,33 @@ mod tests {
         assert!(e.message.contains("mountain-car"), "{e}");
         let e = World::<NoRobot>::build("pong", &WorldOptions::default()).unwrap_err();
         assert!(e.message.contains("\"pong\"") && e.message.contains("valley"), "{e}");
+        let rocks = WorldOptions { rocks: Some(valley::ROCKS), ..WorldOptions::default() };
+        let e = World::<NoRobot>::build("car-racing", &rocks).unwrap_err();
+        assert_eq!(e.parameter, "rocks");
+    }
+
+    /// A rock layout reads back from the text it writes; bad layouts are refused, named.
+    #[test]
+    fn rock_layouts() {
+        let moved = [[4.0, 3.5], [6.25, 1.0], [0.5, 5.75]];
+        assert_eq!(parse_rocks(&rocks_text(&moved)).unwrap(), moved);
+        assert_eq!(parse_rocks(" 4 , 3.5 / 6.25,1/0.5,5.75").unwrap(), moved);
+        assert_eq!(parse_rocks(&rocks_text(&valley::ROCKS)).unwrap(), valley::ROCKS);
+        for (bad, says) in [
+            ("4,3.5/6.25,1", "got 2 centres"),
+            ("4,3.5/6.25,1/1", "\"1\" is not two numbers"),
+            ("4,3.5/6.25,x/1,1", "\"6.25,x\" is not two numbers"),
+            ("4,3.5/6.25,1/11,1", "(11, 1) is off the map"),
+            ("4,3.5/6.25,1/NaN,1", "off the map"),
+        ] {
+            let e = parse_rocks(bad).unwrap_err();
+            assert!(e.parameter == "rocks" && e.message.contains(says), "{bad}: {e}");
+        }
+        // The built world keeps them, and its spec gives them back (the default gives none).
+        let spec = WorldSpec::new("valley", &WorldOptions { rocks: Some(moved), ..WorldOptions::default() }).unwrap();
+        let world: World<NoRobot> = spec.build().unwrap();
+        assert_eq!(world.spec().options.rocks, Some(moved));
+        let plain: World<NoRobot> = World::build("valley", &WorldOptions::default()).unwrap();
+        assert_eq!(plain.spec().options.rocks, None);
     }
 }

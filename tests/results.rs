@@ -69,6 +69,7 @@ fn replay(line: &Value) -> TrialResult {
         cars: info.cars.and(line["cars"].as_u64().map(|c| c as usize)),
         max_steps: info.max_steps_settable.then(|| line["max_steps"].as_u64().unwrap() as usize),
         distance: line["distance"].as_str().map(String::from),
+        rocks: line["rocks"].as_str().map(|t| mpopi::world::parse_rocks(t).unwrap()),
     };
     let world: World = World::build(env, &options).unwrap_or_else(|e| panic!("{env}: {e}"));
     mpopi::experiment::with_threads(2, || run_trial_disturbed(&world, &settings, seed, 0, &schedule).unwrap())

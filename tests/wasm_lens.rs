@@ -65,7 +65,7 @@ fn the_lesson_plane_is_the_hop_plane_and_its_grid_the_landscape() {
     for (j, i) in [(0, 0), (2, 3), (4, 1)] {
         let (a, b) = (-2.0 + i as f64, -2.0 + j as f64);
         let effort = mpopi::env::valley::COST_PER_METRE * mpopi::env::valley::HOP_COST * (a * a + b * b);
-        let expected = mpopi::env::valley::Valley::landscape([start[0] + a, start[1] + b]) + effort;
+        let expected = mpopi::env::valley::Valley::new(30).landscape([start[0] + a, start[1] + b]) + effort;
         assert!((costs[j * 5 + i] - expected).abs() < 1e-9, "({i}, {j})");
     }
 }

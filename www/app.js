@@ -93,6 +93,8 @@ export const app = {
   lensAxes: /** @type {[number, number][]|null} */ (null),
   /** @type {'a'|'b'|'own'} whose state the lens plans both methods from ('own': each side its own) */
   lensFrom: /** @type {'a'|'b'|'own'} */ ('a'),
+  /** @type {{ index: number, at: [number, number] }|null} the 2-D lesson's rock being dragged, and where it is now */
+  rockDrag: /** @type {{ index: number, at: [number, number] }|null} */ (null),
   /** @type {import('./plane-view.js').Valley|null} the 2-D lesson's valley (its geometry, from the core at start) */
   valley: /** @type {import('./plane-view.js').Valley|null} */ (null),
   fps: 0,

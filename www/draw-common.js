@@ -76,6 +76,7 @@ export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaV
  * @property {Record<SideId, import('./protocol.js').Lens|null>} lenses   each side's lens of the shown step (lens view, the lesson)
  * @property {SideId|null} [oneState]   the lens draws both methods from this side's state (one grid), or each from its own
  * @property {Record<SideId, import('./protocol.js').CovarianceImage[]|null>} covariance   each side's correlation images (covariance view)
+ * @property {[number, number][]|null} [rocks]   the 2-D lesson's rocks as drawn (a dragged one where the pointer has it)
  */
 
 /** Where a side's HUD lines were drawn (CSS px); `full`: not shortened; `room`: the widest live

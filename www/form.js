@@ -35,6 +35,7 @@ import { MUJOCO_SCENARIOS } from './scenarios-mujoco.js';
  * @property {'samples'|'time'} budget
  * @property {string} budget_ms
  * @property {string} disturb     the schedule, STEP:kick:VALUE,…,STEP:set:SIDE.FIELD=VALUE,…
+ * @property {string} [rocks]     the 2-D lesson's rocks moved, x,y/x,y/x,y ('' or absent: where the lesson places them)
  * @property {boolean} [replay]
  * @property {SideForm} a
  * @property {SideForm} b
@@ -141,11 +142,13 @@ export function matchScenario(form, { anySeed = false } = {}) {
 }
 
 /** The scenario `form` departs from only by what the 2-D lesson invites: start points placed by
- *  a click (`STEP:nominal:…` entries), one λ for both sides and A's samples off the equal budget
- *  (the lock off); null when it departs otherwise or not at all. @param {Form} form
- *  @returns {{ sc: Scenario, nominal: boolean, lambda: string|null, samples: string|null }|null} */
+ *  a click (`STEP:nominal:…` entries), rocks dragged, one λ for both sides and A's samples off
+ *  the equal budget (the lock off); null when it departs otherwise or not at all. @param {Form} form
+ *  @returns {{ sc: Scenario, nominal: boolean, rocks: boolean, lambda: string|null, samples: string|null }|null} */
 export function nearScenario(form) {
   const g = cloneForm(form);
+  const rocks = movedRocks(g) != null;
+  delete g.rocks;
   const entries = g.disturb.split(',').map((x) => x.trim()).filter(Boolean);
   const kept = entries.filter((x) => !/^\d+:nominal:/.test(x));
   const nominal = kept.length !== entries.length;
@@ -158,7 +161,7 @@ export function nearScenario(form) {
     if (lambda != null) { h.a.lambda = base.a.lambda; h.b.lambda = base.b.lambda; }
     if (samples != null) h.a.samples = base.a.samples;
     h.lock = true;
-    if ((nominal || lambda != null || samples != null) && matchScenario(h, { anySeed: true }) === sc) return { sc, nominal, lambda, samples };
+    if ((nominal || rocks || lambda != null || samples != null) && matchScenario(h, { anySeed: true }) === sc) return { sc, nominal, rocks, lambda, samples };
   }
   return null;
 }
@@ -196,7 +199,15 @@ export function configOf(form, side, { race = false } = {}) {
   if (race && form.replay) config.replay = true;
   if (w.cars) config.cars = cars;
   if (w.max_steps_settable && String(form.max_steps).trim() !== '') config.max_steps = numberish(form.max_steps);
+  const rocks = movedRocks(form);
+  if (rocks) config.rocks = rocks;
   return config;
+}
+
+/** The form's moved rock layout (the 2-D lesson only), or null. @param {Form} form */
+export function movedRocks(form) {
+  const t = String(form.rocks ?? '').trim();
+  return form.env === 'valley' && t !== '' ? t : null;
 }
 
 /** The core's FIELD=VALUE assignments that take side `side` from form `from` to form `to`
@@ -407,6 +418,8 @@ export function cliCommand(form, side, steps, trials = 1) {
   }
   parts.push(`--trials ${trials}`, `--seed ${String(form.seed).trim()}`);
   if (w.max_steps_settable && steps != null) parts.push(`--max-steps ${steps}`);
+  const rocks = movedRocks(form);
+  if (rocks) parts.push(`--rocks ${rocks}`);
   const disturb = sideSchedule(form.disturb, side);
   if (disturb !== '') parts.push(`--disturb ${disturb}`);
   parts.push('--json');

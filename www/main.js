@@ -8,7 +8,7 @@ import { app, $, $as, invalidate, sides, stepsShown } from './app.js';
 import { installCore } from './core.js';
 import { checkPresentations, presentation } from './worlds.js';
 import { readLink, linkOf, SPEEDS, VIEWS, INSPECT_VIEWS, speedText } from './state.js';
-import { hopAt } from './plane-view.js';
+import { hopAt, rockAt, mapPoint, rocksText, rockCentres } from './plane-view.js';
 import { SIDES, SCENARIOS, cloneForm, configOf, experimentCommand, scenarioForm, warnings, effective } from './form.js';
 import { cut, errorText } from './format.js';
 import { showBanner, hideBanner } from './banner.js';
@@ -225,9 +225,50 @@ async function main() {
     else if (!hit && sticky && app.pick) { app.pick = null; invalidate(); }
   };
   renderer.canvas.addEventListener('pointermove', (e) => { if (e.pointerType === 'mouse') pickAt(e, false); });
+  // The 2-D lesson: a rock dragged to a new place changes the world: both runs are rebuilt on
+  // the new landscape and run to the step shown (the layout goes into the link and the CLI
+  // command). A press that does not move is a click.
+  /** @type {{ index: number, panel: import('./plane-view.js').PlanePanel, x: number, y: number, moved: boolean }|null} */
+  let drag = null;
+  let dragged = false;
+  renderer.canvas.addEventListener('pointerdown', (e) => {
+    const scene = app.lastScene, g = app.valley ? app.valley.geometry : null;
+    if (!scene || scene.world.view !== 'plane' || scene.inspect || !scene.rocks || !g) return;
+    const r = renderer.canvas.getBoundingClientRect();
+    const hit = rockAt(renderer.planePanels, e.clientX - r.left, e.clientY - r.top, scene.rocks, g.rock_radius);
+    if (!hit) return;
+    drag = { ...hit, x: e.clientX, y: e.clientY, moved: false };
+    renderer.canvas.setPointerCapture(e.pointerId);
+  });
+  renderer.canvas.addEventListener('pointermove', (e) => {
+    const g = app.valley ? app.valley.geometry : null;
+    if (!drag || !g) return;
+    if (!drag.moved && Math.hypot(e.clientX - drag.x, e.clientY - drag.y) < 4) return;
+    drag.moved = true;
+    const r = renderer.canvas.getBoundingClientRect();
+    app.rockDrag = { index: drag.index, at: mapPoint(drag.panel, e.clientX - r.left, e.clientY - r.top, g) };
+    invalidate();
+  });
+  const endDrag = () => {
+    if (drag && drag.moved && app.rockDrag && app.lastScene && app.lastScene.rocks && app.valley) {
+      const text = rocksText(app.lastScene.rocks);
+      // Dragged back where the lesson has them: the measured layout again.
+      if (text === rocksText(rockCentres(null, app.valley.geometry))) delete app.form.rocks;
+      else app.form.rocks = text;
+      dragged = true;
+      replanShown();
+    }
+    drag = null;
+    app.rockDrag = null;
+    invalidate();
+  };
+  renderer.canvas.addEventListener('pointerup', endDrag);
+  renderer.canvas.addEventListener('pointercancel', endDrag);
   // The 2-D lesson: a click (or tap) on the landscape places the nominal plan U both proposals
   // of the shown step start from, and plans that step again.
   renderer.canvas.addEventListener('click', (e) => {
+    // The click that ends a rock's drag places nothing.
+    if (dragged) { dragged = false; return; }
     const r = renderer.canvas.getBoundingClientRect();
     const hit = app.lastScene && app.lastScene.world.view === 'plane' && !app.lastScene.inspect ? hopAt(renderer.planePanels, e.clientX - r.left, e.clientY - r.top, app.valley ? app.valley.geometry.reach : 2) : null;
     if (hit) placeNominal(hit.hop); else pickAt(e, true);
@@ -242,6 +283,7 @@ async function main() {
     if (b instanceof HTMLElement) b.onclick = () => changeLive({ [b.dataset.side === 'b' ? 'b' : 'a']: { lambda: b.dataset.lambda ?? '' } });
   }
   $('#btn-live').onclick = () => changeLive(null);
+  $('#btn-rocks').onclick = () => { delete app.form.rocks; replanShown(); };
   // The lesson's experiment: MPPI with twice the samples (off the equal budget), and back.
   $('#btn-double').onclick = () => {
     const k = Number(app.applied.a.samples), kb = effective(app.applied.b) ?? k;

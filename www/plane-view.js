@@ -17,7 +17,7 @@ import { costRange, drawGrid, drawBatches, KEY, fmtCost } from './lens-view.js';
 /**
  * The valley as the core describes it (valley_geometry).
  * @typedef {{ map: Float64Array, start: Float64Array, goal: Float64Array, goal_radius: number, radius: number,
- *   half_width: number, rock_radius: number, reach: number, bends: Float64Array[] }} ValleyGeometry
+ *   half_width: number, rock_radius: number, reach: number, bends: Float64Array[], rocks: Float64Array[] }} ValleyGeometry
  * @typedef {{ geometry: ValleyGeometry }} Valley
  */
 /** Where a lesson panel was drawn, for clicks: its box, its map → px, the hop's start, and the lines of its key as drawn. @typedef {{ id: string, x: number, y: number, w: number, h: number, v: PlaneView, from: [number, number], key: string[] }} PlanePanel */
@@ -67,7 +67,7 @@ function drawPanel(r, valley, scene, side, x0, y0, W, H) {
   ctx.strokeStyle = 'rgba(230,237,243,0.55)';
   ctx.lineWidth = 1;
   ctx.strokeRect(hop.X(-g.reach), hop.Y(g.reach), 2 * g.reach * s, 2 * g.reach * s);
-  drawValley(ctx, g, v);
+  drawValley(ctx, g, v, scene.rocks || rockCentres(null, g));
   drawPath(ctx, side, g, v);
   if (lens) drawBatches(ctx, lens, hop, scene.scrub ?? lens.iterations.length - 1, side.color);
   // The point now (after the shown step's hop).
@@ -114,18 +114,51 @@ function bendArc(ctx, g, v, b) {
   else ctx.arc(v.X(b[0]), v.Y(b[1]), g.radius * v.s, Math.PI, 0, true);
 }
 
+/** The rocks of layout `text` (x,y/x,y/x,y, as the core reads it), or where the lesson places
+ *  them when it is null or not three pairs. @param {string|null} text @param {ValleyGeometry} g
+ *  @returns {[number, number][]} */
+export function rockCentres(text, g) {
+  const pairs = (text || '').split('/').map((p) => p.split(',').map(Number));
+  if (pairs.length === g.rocks.length && pairs.every((p) => p.length === 2 && p.every(Number.isFinite))) return pairs.map(([x, y]) => [x, y]);
+  return g.rocks.map((r) => [r[0], r[1]]);
+}
+
+/** A rock layout as the link and the CLI's --rocks write it (to the centimetre).
+ *  @param {[number, number][]} rocks */
+export function rocksText(rocks) {
+  return rocks.map(([x, y]) => `${Math.round(100 * x) / 100},${Math.round(100 * y) / 100}`).join('/');
+}
+
+/** The rock under (x, y) (canvas px) on a lesson panel, and the panel, or null.
+ *  @param {PlanePanel[]} panels @param {number} x @param {number} y @param {[number, number][]} rocks @param {number} radius */
+export function rockAt(panels, x, y, rocks, radius) {
+  for (const p of panels) {
+    if (!(x >= p.x && x <= p.x + p.w && y >= p.y && y <= p.y + p.h)) continue;
+    const index = rocks.findIndex(([rx, ry]) => Math.hypot(x - p.v.X(rx), y - p.v.Y(ry)) <= radius * p.v.s);
+    return index >= 0 ? { index, panel: p } : null;
+  }
+  return null;
+}
+
+/** The map point (m) under canvas px (x, y) of a panel, kept on the map.
+ *  @param {PlanePanel} p @param {number} x @param {number} y @param {ValleyGeometry} g @returns {[number, number]} */
+export function mapPoint(p, x, y, g) {
+  const clamp = (/** @type {number} */ t, /** @type {number} */ hi) => Math.max(0, Math.min(hi, t));
+  return [clamp(p.from[0] + (x - p.v.X(p.from[0])) / p.v.s, g.map[0]), clamp(p.from[1] - (y - p.v.Y(p.from[1])) / p.v.s, g.map[1])];
+}
+
 /** The valley floor's centre line, its width, the rocks, the start and the flag.
- *  @param {CanvasRenderingContext2D} ctx @param {ValleyGeometry} g @param {PlaneView} v */
-function drawValley(ctx, g, v) {
+ *  @param {CanvasRenderingContext2D} ctx @param {ValleyGeometry} g @param {PlaneView} v @param {[number, number][]} rocks */
+function drawValley(ctx, g, v, rocks) {
   for (const b of g.bends) {
-    const [x, y] = [b[0], b[1]];
     bendArc(ctx, g, v, b);
     ctx.setLineDash([4, 5]);
     ctx.strokeStyle = 'rgba(230,237,243,0.7)';
     ctx.lineWidth = 1;
     ctx.stroke();
     ctx.setLineDash([]);
-    // The rock inside the bend.
+  }
+  for (const [x, y] of rocks) {
     ctx.beginPath();
     ctx.arc(v.X(x), v.Y(y), g.rock_radius * v.s, 0, 2 * Math.PI);
     ctx.fillStyle = '#4a3f35';

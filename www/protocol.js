@@ -206,9 +206,9 @@ export const FromExperiment = Object.freeze({ RESULT: 'result', ERROR: 'error' }
  * `replay` (MuJoCo): play the committed native run of these settings (www/data/); `disturb`:
  * the schedule `STEP:kick:VALUE,...,STEP:set:FIELD=VALUE,...`; `time_budget_ms`: a same-time
  * race (MPPI's batch grows to 8192 samples in that time, MPOPI stops its AIS iterations when it
- * is spent).
+ * is spent); `rocks` (the 2-D lesson): its rocks moved, `x,y/x,y/x,y`.
  * @typedef {{ env: string, seed: string, planner: PlannerConfig, cars?: number|string,
- *   replay?: boolean, max_steps?: number|string, disturb?: string, time_budget_ms?: number|string }} Config
+ *   replay?: boolean, max_steps?: number|string, disturb?: string, time_budget_ms?: number|string, rocks?: string }} Config
  */
 /**
  * validate()'s answer for an invalid config: the field and the core's learner-readable message.
@@ -294,7 +294,7 @@ export const INFO_STRIDE = 4;
  * One batch through the lens: each sample's coordinates (a, b), the proposal's mean and its
  * covariance on the plane (aa, ab, bb), the costs and how often the AIS step chose each sample.
  * `clean`: how many of its samples' rollouts met no penalty.
- * @typedef {{ points: Float32Array, mean: Float64Array, cov: Float64Array, costs: Float64Array, chosen: Uint32Array, clean: number }} LensBatch
+ * @typedef {{ points: Float32Array, mean: Float64Array, cov: Float64Array, costs: Float64Array, chosen: Uint32Array, clean: number, ess: number }} LensBatch
  */
 /**
  * Controller.lens(): the last step on a plane (src/lens.rs); `grid.costs` row-major by b then a;

@@ -30,10 +30,10 @@ export function updateScenario() {
     // The lesson's own invitations (a click's start point, the λ control) say what they changed.
     const near = nearScenario(app.applied);
     // Measured when the λ test ran both sides' settings at this λ (and no start point was placed).
-    const measured = !!near && !near.nominal && lambdaIndex(app.applied.a.lambda) >= 0 && !!lambdaRow(app.applied.a) && !!lambdaRow(app.applied.b);
-    const parts = near ? [near.lambda != null ? `λ = ${near.lambda}` : '', near.samples != null ? `A at K = ${near.samples}` : '', near.nominal ? 'your start point' : ''].filter(Boolean) : [];
+    const measured = !!near && !near.nominal && !near.rocks && lambdaIndex(app.applied.a.lambda) >= 0 && !!lambdaRow(app.applied.a) && !!lambdaRow(app.applied.b);
+    const parts = near ? [near.lambda != null ? `λ = ${near.lambda}` : '', near.samples != null ? `A at K = ${near.samples}` : '', near.nominal ? 'your start point' : '', near.rocks ? 'your rocks' : ''].filter(Boolean) : [];
     const verdict = $('#scenario-verdict');
-    verdict.textContent = near ? `${near.sc.title.replace(/:.*/, '')}, ${parts.join(', ')}${near.nominal ? '' : measured ? ': measured (λ chart)' : ': not measured'}` : 'not measured: try the Experiment tab';
+    verdict.textContent = near ? `${near.sc.title.replace(/:.*/, '')}, ${parts.join(', ')}${near.nominal && !near.rocks ? '' : measured ? ': measured (λ chart)' : ': not measured'}` : 'not measured: try the Experiment tab';
     // The whole story on hover: what changed, and that it was expected.
     verdict.title = near ? [`${near.sc.title}, changed as the lesson invites:`,
       near.lambda != null ? `both sides at λ = ${near.lambda}.` : '',

@@ -6,7 +6,8 @@ import { app, sides, allDone, reachedSpeed, oneState } from './app.js';
 import { THEME } from './draw-common.js';
 import { world } from './core.js';
 import { presentation } from './worlds.js';
-import { otherSide } from './form.js';
+import { otherSide, movedRocks } from './form.js';
+import { rockCentres } from './plane-view.js';
 import { fmt } from './format.js';
 import { budgetOf, iterationText, hudLineOf, planningText } from './texts.js';
 import { spread, adaptation } from './inspect.js';
@@ -88,10 +89,21 @@ export function sceneOf() {
     lenses: { a: app.sides.a.lens, b: app.sides.b.lens },
     oneState: null,
     covariance: { a: app.sides.a.covariance ? app.sides.a.covariance.images : null, b: app.sides.b.covariance ? app.sides.b.covariance.images : null },
+    rocks: rocksShown(),
   };
   onePair(scene);
   app.lastScene = scene;
   return scene;
+}
+
+/** The 2-D lesson's rocks as the applied run has them (a rock being dragged where the pointer
+ *  holds it), or null in another world. @returns {[number, number][]|null} */
+function rocksShown() {
+  const g = app.valley ? app.valley.geometry : null;
+  if (!g || !app.applied || app.applied.env !== 'valley') return null;
+  const rocks = rockCentres(movedRocks(app.applied), g);
+  if (app.rockDrag) rocks[app.rockDrag.index] = app.rockDrag.at;
+  return rocks;
 }
 
 /** The lens of one state: when paused on the lens with both methods planned from one side's

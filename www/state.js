@@ -183,6 +183,13 @@ const RACE_HEAD = [
     read: (form, t) => { form.max_steps = t; },
     write: (form) => (findWorld(form.env)?.max_steps_settable && trimmed(form.max_steps) !== '' ? trimmed(form.max_steps) : null),
   },
+  {
+    // The 2-D lesson's rocks, where a learner dragged them (the core checks they lie on the map).
+    name: 'rocks', scope: 'race', link: true,
+    refuse: (t, w) => (w.name !== 'valley' ? `${w.label} has no rocks` : /^\s*-?[\d.]+\s*,\s*-?[\d.]+(\s*\/\s*-?[\d.]+\s*,\s*-?[\d.]+){2}\s*$/.test(t) ? null : 'not three rock centres x,y/x,y/x,y'),
+    read: (form, t) => { form.rocks = t; },
+    write: (form) => (form.env === 'valley' && trimmed(form.rocks ?? '') !== '' ? trimmed(form.rocks ?? '') : null),
+  },
 ];
 
 /** The race's fields after both sides' planner fields. @type {FormProp[]} */

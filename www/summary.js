@@ -7,7 +7,7 @@ import { lineChart } from './charts.js';
 import { drawBatchChart } from './batch-chart.js';
 import { fmt } from './format.js';
 import { budgetOf, shortLabel, paperLabel, tableLabel, statReader, rolloutsPerSecond } from './texts.js';
-import { SIDES, changeSteps, pushSteps, effective } from './form.js';
+import { SIDES, changeSteps, pushSteps, effective, movedRocks } from './form.js';
 import { THEME } from './draw-common.js';
 import { LAMBDAS, drawLambdaChart, lambdaText, lambdaIndex, sharedLambda } from './lambda-control.js';
 
@@ -93,6 +93,7 @@ export function drawBatches() {
  *  applied λ of both sides, the measured cost against λ, and each side's ESS in the batch that
  *  made its plan this step. */
 export function drawLessonLambda() {
+  $('#btn-rocks').hidden = !movedRocks(app.applied);
   const box = $('#lesson-lambda');
   const lesson = presentation(app.applied.env).immediate && LAMBDAS.length > 0;
   box.hidden = !lesson;

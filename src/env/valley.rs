@@ -53,8 +53,12 @@ pub const MAX_STEPS: usize = 30;
 /// Length of the valley floor from start to flag (m).
 pub const FLOOR_LENGTH: f64 = PI * RADIUS * BENDS as f64;
 
+/// The rocks where the lesson places them: one at the centre of each bend (a layout dragged on
+/// the page moves them; [`Valley::with_rocks`]).
+pub const ROCKS: [[f64; 2]; BENDS] = [bend(0).0, bend(1).0, bend(2).0];
+
 /// Centre of bend `i` and whether it goes up.
-pub fn bend(i: usize) -> ([f64; 2], bool) {
+pub const fn bend(i: usize) -> ([f64; 2], bool) {
     ([START[0] + RADIUS * (2 * i + 1) as f64, BASE_Y], i.is_multiple_of(2))
 }
 
@@ -99,22 +103,28 @@ pub struct Valley {
     pub max_steps: usize,
     /// Σ of the distance from the floor after each hop (m), for the mean.
     off_floor_sum: f64,
+    /// Where the rocks are (their centres, m).
+    pub rocks: [[f64; 2]; BENDS],
 }
 
 impl Valley {
-    /// At the start, with a cap of `max_steps` hops.
+    /// At the start, with a cap of `max_steps` hops and the rocks where the lesson places them.
     pub fn new(max_steps: usize) -> Valley {
-        Valley { position: START, steps: 0, max_steps, off_floor_sum: 0.0 }
+        Valley::with_rocks(max_steps, ROCKS)
+    }
+
+    /// At the start, with the rocks at `rocks` (a layout the page's learner dragged).
+    pub fn with_rocks(max_steps: usize, rocks: [[f64; 2]; BENDS]) -> Valley {
+        Valley { position: START, steps: 0, max_steps, off_floor_sum: 0.0, rocks }
     }
 
     /// The cost of landing at `p`, split into its terms: (to go along the floor, the wall
     /// ((distance from the floor)/half-width)², the rock). Their sum is [`Valley::landscape`].
-    pub fn terms(p: [f64; 2]) -> [f64; 3] {
+    pub fn terms(&self, p: [f64; 2]) -> [f64; 3] {
         let (to_go, off) = floor_coordinates(p);
         let to_go = COST_PER_METRE * to_go;
         let wall = COST_PER_METRE * (off / HALF_WIDTH) * (off / HALF_WIDTH);
-        let on_rock = (0..BENDS).any(|i| {
-            let (c, _) = bend(i);
+        let on_rock = self.rocks.iter().any(|c| {
             let (rx, ry) = (p[0] - c[0], p[1] - c[1]);
             rx * rx + ry * ry <= ROCK_RADIUS * ROCK_RADIUS
         });
@@ -123,8 +133,8 @@ impl Valley {
     }
 
     /// The cost of landing at `p`: what one hop there costs (reward = −cost).
-    pub fn landscape(p: [f64; 2]) -> f64 {
-        let [to_go, wall, rock] = Valley::terms(p);
+    pub fn landscape(&self, p: [f64; 2]) -> f64 {
+        let [to_go, wall, rock] = self.terms(p);
         to_go + wall + rock
     }
 
@@ -140,7 +150,7 @@ impl Valley {
         self.position = [self.position[0] + dx, self.position[1] + dy];
         self.steps += 1;
         self.off_floor_sum += floor_coordinates(self.position).1;
-        let [to_go, wall, rock] = Valley::terms(self.position);
+        let [to_go, wall, rock] = self.terms(self.position);
         [to_go, wall, rock, COST_PER_METRE * HOP_COST * (dx * dx + dy * dy)]
     }
 }
@@ -154,9 +164,10 @@ impl Environment for Valley {
         (-REACH, REACH)
     }
 
-    /// Back to the start; the start is the same for every seed (the seed draws the samples).
+    /// Back to the start, the rocks kept; the start is the same for every seed (the seed draws
+    /// the samples).
     fn reset(&mut self, _seed: u64) {
-        *self = Valley::new(self.max_steps);
+        *self = Valley::with_rocks(self.max_steps, self.rocks);
     }
 
     /// Hops by `action` (clamped to the box) and returns −(the landscape where it lands + the
@@ -251,11 +262,26 @@ mod tests {
         assert!(!up);
         let bottom = [c1[0], c1[1] - RADIUS];
         assert!((floor_coordinates(bottom).0 - (FLOOR_LENGTH - 1.5 * PI * RADIUS)).abs() < 1e-12);
-        assert!(Valley::landscape(GOAL) < 1e-12);
+        let v = Valley::new(MAX_STEPS);
+        assert!(v.landscape(GOAL) < 1e-12);
         // Half a width off the floor costs a quarter of a metre's cost; on a rock 500 more.
         let near = [c0[0], c0[1] + RADIUS + HALF_WIDTH / 2.0];
-        assert!((Valley::terms(near)[1] - 0.25 * COST_PER_METRE).abs() < 1e-12);
-        assert_eq!(Valley::terms(c1)[2], ROCK_COST);
+        assert!((v.terms(near)[1] - 0.25 * COST_PER_METRE).abs() < 1e-12);
+        assert_eq!(v.terms(c1)[2], ROCK_COST);
+    }
+
+    #[test]
+    fn a_moved_rock_costs_where_it_lies_now_and_stays_through_a_reset() {
+        let (c1, _) = bend(1);
+        let moved = [c1[0] + 1.0, c1[1] - RADIUS];
+        let mut v = Valley::with_rocks(MAX_STEPS, [ROCKS[0], moved, ROCKS[2]]);
+        assert_eq!(v.terms(c1)[2], 0.0, "no rock where it was");
+        assert_eq!(v.terms(moved)[2], ROCK_COST);
+        assert_eq!(v.terms([moved[0] + 0.9 * ROCK_RADIUS, moved[1]])[2], ROCK_COST);
+        assert_eq!(v.terms([moved[0] + 1.1 * ROCK_RADIUS, moved[1]])[2], 0.0);
+        v.step(&[1.0, 1.0]);
+        v.reset(3);
+        assert_eq!((v.position, v.steps, v.rocks[1]), (START, 0, moved));
     }
 
     #[test]

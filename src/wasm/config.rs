@@ -116,7 +116,17 @@ pub(super) fn parse_config(config: &JsValue) -> Result<Config, ConfigError> {
     let max_steps = whole_option(config, "max_steps", "a whole number ≥ 1 (control steps per episode)")?;
     let distance_v = get(config, "distance");
     let distance = if distance_v.is_undefined() || distance_v.is_null() { None } else { distance_v.as_string() };
-    let options = WorldOptions { cars: cars.map(|c| c as usize), max_steps: max_steps.map(|s| s as usize), distance };
+    let rocks_v = get(config, "rocks");
+    let rocks = if rocks_v.is_undefined() || rocks_v.is_null() {
+        None
+    } else {
+        let text = rocks_v.as_string().ok_or_else(|| {
+            ConfigError::world("rocks", format!("invalid rocks: got {}, expected text x,y/x,y/x,y", describe(&rocks_v)))
+        })?;
+        Some(crate::world::parse_rocks(&text)?)
+    };
+    let options =
+        WorldOptions { cars: cars.map(|c| c as usize), max_steps: max_steps.map(|s| s as usize), distance, rocks };
     let spec = WorldSpec::new(&name, &options)?;
 
     let disturb_v = get(config, "disturb");

@@ -521,6 +521,7 @@ fn lens_batches(rec: &StepRecord, plane: &Plane) -> (Array, [f64; 2], Vec<[f64; 
             set(&o, "chosen", &js_sys::Uint32Array::from(&it.selected[..]));
             let clean = it.penalised.iter().filter(|&&p| !p).count();
             set(&o, "clean", &JsValue::from_f64(clean as f64));
+            set(&o, "ess", &JsValue::from_f64(it.ess));
             JsValue::from(o)
         })
         .collect();

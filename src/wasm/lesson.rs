@@ -7,7 +7,8 @@ use js_sys::{Float64Array, Object};
 use wasm_bindgen::prelude::*;
 
 /// The valley as numbers: `{ map: [w, h], start, goal ([x, y]), goal_radius, radius,
-/// half_width, rock_radius, reach, bends: [[cx, cy, up (1/0)], …] }`, in metres.
+/// half_width, rock_radius, reach, bends: [[cx, cy, up (1/0)], …], rocks: [[x, y], …] (where the
+/// lesson places them; a run's `rocks` moves them) }`, in metres.
 #[wasm_bindgen]
 pub fn valley_geometry() -> Object {
     let o = Object::new();
@@ -31,5 +32,7 @@ pub fn valley_geometry() -> Object {
         })
         .collect();
     set(&o, "bends", &bends);
+    let rocks: js_sys::Array = valley::ROCKS.iter().map(|c| JsValue::from(Float64Array::from(&c[..]))).collect();
+    set(&o, "rocks", &rocks);
     o
 }

@@ -217,3 +217,67 @@ test('the λ control: one λ for both sides from the λ test, the step re-planne
   await waitStatus(page, (s) => s.a.samples === 200, null, 20000);
   assert.deepEqual(errors, []);
 });
+
+test('a rock dragged onto B’s plan: both re-plan on the new landscape, the link holds the layout and the CLI replays it', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'scenario=lesson-2d&paused=1&steps=3', { viewport: { width: 1280, height: 720 } });
+  await settled(page, 3);
+  const before = await page.evaluate(() => window.mpopi.status());
+  const rocks = await page.evaluate(() => window.mpopi.rocks());
+  assert.equal(rocks.length, 3);
+  // B's panel: where its plan lands (the hop from where the step started), and the rock nearest it.
+  const panel = (await page.evaluate(() => window.mpopi.planes())).find((p) => p.side === 'b');
+  const plan = (await views(page)).sides.b.lens.plan;
+  // The hop is clamped to the box of ±2 m (valley::REACH) before it lands.
+  const hop = (/** @type {number[]} */ p) => p.map((x) => Math.max(-2, Math.min(2, x)));
+  const land = [panel.from[0] + hop(plan)[0], panel.from[1] + hop(plan)[1]];
+  const px = (/** @type {number[]} */ m) => [panel.px[0] + (m[0] - panel.from[0]) * panel.s, panel.px[1] - (m[1] - panel.from[1]) * panel.s];
+  const index = rocks.map((r, i) => [Math.hypot(r[0] - land[0], r[1] - land[1]), i]).sort((x, y) => x[0] - y[0])[0][1];
+  const [x0, y0] = px(rocks[index]), [x1, y1] = px(land);
+  assert.ok(x0 > panel.x && x0 < panel.x + panel.w && y0 > panel.y && y0 < panel.y + panel.h, 'the rock is on B’s panel, to be grabbed');
+  await page.mouse.move(x0, y0);
+  await page.mouse.down();
+  for (let k = 1; k <= 8; k++) await page.mouse.move(x0 + ((x1 - x0) * k) / 8, y0 + ((y1 - y0) * k) / 8);
+  await page.mouse.up();
+  await page.waitForFunction(() => { const r = new URL(location.href).searchParams.get('rocks'); return r && r.split('/').length === 3; }, null, { timeout: 10000 });
+  // B planned around the rock that now lies where its plan landed: its run changes.
+  const changed = await page.waitForFunction((d) => window.mpopi.status().b.digest !== d, before.b.digest, { timeout: 20000 }).then(() => true, () => false);
+  assert.ok(changed, 'B planned around the rock that now lies where its plan landed');
+  await settled(page, 3);
+  const moved = await page.evaluate(() => window.mpopi.rocks());
+  assert.ok(Math.hypot(moved[index][0] - land[0], moved[index][1] - land[1]) < 0.1, `rock ${index} now at ${moved[index]}, B's plan landed at ${land}`);
+  const after = await page.evaluate(() => window.mpopi.status());
+  assert.equal(after.b.steps, 3, 'run again to the step shown');
+  const newPlan = (await views(page)).sides.b.lens.plan;
+  const newLand = [panel.from[0] + hop(newPlan)[0], panel.from[1] + hop(newPlan)[1]];
+  assert.ok(Math.hypot(newLand[0] - moved[index][0], newLand[1] - moved[index][1]) > 0.7, `B's new plan lands off the rock: ${newLand}`);
+  assert.equal(await page.textContent('#scenario-verdict'), 'The 2-D lesson, your rocks: not measured');
+  assert.equal(await page.isVisible('#btn-rocks'), true);
+  await page.screenshot({ path: path.join(ARTIFACTS, 'lesson-rock-dragged.png') });
+
+  // The link opens the same layout to the same digests; the CLI command it shows replays them.
+  const link = new URL(page.url()).search.slice(1);
+  const again = await openPage(context, link);
+  const st = await waitStatus(again.page, (s) => !s.playing && s.a.steps === 3 && s.b.steps === 3, null, 30000);
+  assert.deepEqual([st.a.digest, st.b.digest], [after.a.digest, after.b.digest]);
+  await again.page.close();
+  const cli = process.env.MPOPI_CLI || path.join(ROOT, 'target', 'release', 'mpopi');
+  if (fs.existsSync(cli)) {
+    const commands = (await page.textContent('#cli')).split('\n').filter((l) => l.startsWith('mpopi run'));
+    for (const [cmd, digest] of [[commands[0], after.a.digest], [commands[1], after.b.digest]]) {
+      assert.match(cmd, / --rocks [\d.]+,[\d.]+\/[\d.]+,[\d.]+\/[\d.]+,[\d.]+ /);
+      const out = execFileSync(cli, ['run', ...cmd.split(/\s+/).slice(2), '--threads', '1'], { encoding: 'utf8' });
+      assert.equal(JSON.parse(out.split('\n').find((l) => l.includes('"type":"trial"'))).digest, digest, cmd);
+    }
+  }
+  // Put back: the measured lesson again, to its digests.
+  await page.click('#btn-rocks');
+  await page.waitForFunction(() => !new URL(location.href).searchParams.get('rocks'), null, { timeout: 10000 });
+  await page.waitForFunction((d) => window.mpopi.status().b.digest === d, before.b.digest, { timeout: 20000 });
+  await settled(page, 3);
+  const back = await page.evaluate(() => window.mpopi.status());
+  assert.deepEqual([back.a.digest, back.b.digest], [before.a.digest, before.b.digest]);
+  assert.equal(await page.isVisible('#btn-rocks'), false);
+  assert.deepEqual(errors, []);
+});

@@ -33,8 +33,23 @@ test('a form round-trips through its link: every race and planner field', () => 
   // Every parameter Copy link carries is in this link (budget_ms and max_steps only when set;
   // the page's own only where they are not their default: a paused step and its view).
   const q = new URLSearchParams(linkOf(form, { scenario: SCENARIOS[1].id, paused: true, steps: 40, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [10, 0]] }));
-  for (const p of linkedProps()) assert.ok(q.has(p.name), `the link carries ${p.name}`);
+  // (rocks belong to the 2-D lesson: the next test.)
+  for (const p of linkedProps()) if (p.name !== 'rocks') assert.ok(q.has(p.name), `the link carries ${p.name}`);
   assert.equal(q.get('lens_axes'), '0:0,10:0');
+});
+
+test('the 2-D lesson’s dragged rocks round-trip through the link; another world refuses them, named', () => {
+  const form = { ...defaultForm('valley'), rocks: '4.19,0.74/5,3/7.5,3' };
+  const q = new URLSearchParams(linkOf(form));
+  assert.equal(q.get('rocks'), '4.19,0.74/5,3/7.5,3');
+  const link = readLink(linkOf(form));
+  assert.equal(link.refused, null, link.rejected.join('; '));
+  assert.equal(link.form.rocks, '4.19,0.74/5,3/7.5,3');
+  assert.equal(new URLSearchParams(linkOf(defaultForm('valley'))).get('rocks'), null, 'where the lesson has them: no field');
+  const car = readLink('env=car-racing&rocks=1,1/2,2/3,3');
+  assert.deepEqual(car.ignored, ['rocks=1,1/2,2/3,3 (Car racing has no rocks)']);
+  const bad = readLink('env=valley&rocks=1,1/2');
+  assert.ok([...bad.rejected, ...bad.ignored].some((r) => /rocks/.test(r) && /three rock centres/.test(r)), JSON.stringify(bad));
 });
 
 test('every planner field of the core\'s params() is a URL parameter of both sides', () => {

@@ -90,6 +90,10 @@ struct RunArgs {
     /// 48-point chord approximation that the paper's runs used [default: exact].
     #[arg(long, value_name = "exact|coarse")]
     distance: Option<String>,
+    /// Where the rocks are (valley only): x,y/x,y/x,y in m, one centre per bend, as the page's
+    /// link writes a dragged layout [default: one inside each bend].
+    #[arg(long, value_name = "X,Y/X,Y/X,Y")]
+    rocks: Option<String>,
     /// Pushes, parameter changes and nominal plans applied before planning the given control
     /// steps, e.g. 120:kick:3.0, 200:set:lambda=50 (FIELD: a planner setting; action_std values
     /// split by /) or 0:nominal:1.2/0.8 (U, m·T values split by /: the page's 2-D lesson).
@@ -323,6 +327,7 @@ impl RunArgs {
             max_rollouts: self.max_rollouts,
             max_steps: self.max_steps,
             distance: self.distance.clone(),
+            rocks: self.rocks.clone(),
             disturb: self.disturb.clone(),
             trials: None,
         }
