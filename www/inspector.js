@@ -30,6 +30,23 @@ function inspectorSource(id) {
   return { ...app.sides[id], info: twin.info, inspection: { step: from.replan.step, iterations: from.replan.iterations }, frame: from.frame, title: twin.name };
 }
 
+/** Under the lens of one state, the other side's box speaks of its method re-planned from the
+ *  compared side's state (what its panel draws), not of its own race: { title, text }, or null.
+ *  @param {SideId} id */
+function pairBox(id) {
+  const scene = app.lastScene;
+  const from = scene && scene.oneState;
+  const pair = from ? app.sides[from].lensPair : null;
+  if (!from || from === id || !pair || !inspecting()) return null;
+  const its = pair.other.iterations;
+  const i = app.scrub == null ? its.length - 1 : Math.min(app.scrub, its.length - 1);
+  const it = its[i], k = it.costs.length, F = from.toUpperCase();
+  return {
+    title: `${id.toUpperCase()} · ${pair.other.label} · K ${pair.other.samples} × L ${pair.other.ais_iterations} from ${F}’s state`,
+    text: `planned again from ${F}’s state of step ${pair.step} (a copy: the race is untouched) · ℓ = ${i} of ${its.length} batches · ESS ${fmt(it.ess, 1)} of ${k} · ${it.clean} of ${k} samples met no penalty`,
+  };
+}
+
 /** Both sides' inspector boxes, then the sample card. */
 export function drawInspector() {
   const sources = { a: inspectorSource('a'), b: inspectorSource('b') };
@@ -59,6 +76,8 @@ export function drawInspector() {
       text += ` · ±1σ band ${fmt(change.band, 1)} m${shown.index > 0 ? ` (ℓ = 0: ${fmt(change.band0, 1)} m)` : ''}`;
       if (change.move != null) text += ` · mean moved ${fmt(change.move, 2)} m since ℓ = ${shown.index - 1}`;
     }
+    const paired = pairBox(id);
+    if (paired) { text = paired.text; inBox('h4').textContent = paired.title; }
     inBox('.insp-text').textContent = text;
     const lambda = info ? Number(info.settings.lambda) : NaN;
     // The 2-D lesson has its own λ control (both sides at once): the note points there, and the
@@ -70,13 +89,13 @@ export function drawInspector() {
     // The side's own schedule (sideSchedule: its `SIDE.` dropped, changes for both kept), latest λ change.
     const changes = sideSchedule(app.applied.disturb, id).split(',').map((e) => /^(\d+):set:lambda=(.+)$/.exec(e)).filter((m) => m !== null);
     const last = changes.reduce((/** @type {RegExpExecArray|null} */ l, m) => (!l || Number(m[1]) >= Number(l[1]) ? m : l), null);
-    const outcome = last && !side.title ? lambdaOutcome(app.sides[id].history, Number(last[1]), last[2], id.toUpperCase()) : null;
+    const outcome = last && !side.title && !paired ? lambdaOutcome(app.sides[id].history, Number(last[1]), last[2], id.toUpperCase()) : null;
     const resultEl = inBox('.lambda-result');
     resultEl.hidden = !outcome;
     if (outcome && resultEl.textContent !== outcome) resultEl.textContent = outcome;
     const noteEl = inBox('.ess-note');
-    noteEl.hidden = !note;
-    inBox('.btn-lambda').hidden = lesson;
+    noteEl.hidden = !note || !!paired;
+    inBox('.btn-lambda').hidden = lesson || !!paired;
     const noteText = noteEl.firstChild;
     if (note && noteText && noteText.textContent !== note) noteText.textContent = note;
     if (shown) {

@@ -10,7 +10,7 @@ export const SCENARIOS = [
   {
     "id": "lesson-2d",
     "title": "The 2-D lesson: MPPI 200 vs μ-AIS 40×5",
-    "watch": "the dots of each batch on the cost landscape: MPPI’s 200 samples sit around “stay put” (the plan of one hop starts at 0 every step) and only a few reach the cheap band of the valley; μ-AIS’s first batch of 40 is as blind, but each update moves the centre of its cloud toward its cheapest samples (μ-AIS adapts only the mean: the ellipse keeps its size), so its later batches sample nearer the band. Over the measured seeds, both at λ = 1, the whole trip costs 366.2 for MPPI against 289.7 for μ-AIS, in 6.5 hops against 5.5. Click the landscape to start both proposals somewhere else.",
+    "watch": "the dots of each batch on the cost landscape: MPPI’s 200 samples sit around “stay put” (the plan of one hop starts at 0 every step) and only a few reach the cheap band of the valley; μ-AIS’s first batch of 40 is as blind, but each update moves the centre of its cloud to the batch’s average weighted toward its cheapest samples (μ-AIS adapts only the mean: the ellipse keeps its size), so its later batches sample nearer the band. Over the measured seeds, both at λ = 1, the whole trip costs 366.2 for MPPI against 289.7 for μ-AIS, in 6.5 hops against 5.5. Click the landscape to start both proposals somewhere else.",
     "env": "valley",
     "cars": 1,
     "seed": 693,

@@ -24,6 +24,8 @@ function sideStatus(s) {
     samples: s.info ? s.info.samples : null,
     iterations: s.info ? s.info.ais_iterations : null,
     lambda: s.info ? s.info.settings.lambda : null,
+    horizon: s.info ? s.info.horizon : null,
+    actionDim: s.info ? s.info.action_dim : null,
     steps: s.frame ? s.frame.step : 0,
     totalReward: v ? v('total_reward') : 0,
     laps: v && s.layout && s.layout.has('laps') && Number.isFinite(v('laps')) ? v('laps') : 0,
@@ -125,6 +127,8 @@ export const hook = Object.freeze({
         step: s.lens.step, batches: s.lens.iterations.length, cells: s.lens.grid.cells, names: s.lens.names,
         axes: Array.from(s.lens.axes), cov: s.lens.iterations.map((it) => Array.from(it.cov)),
         means: s.lens.iterations.map((it) => Array.from(it.mean)), plan: Array.from(s.lens.plan),
+        // How many points each batch drew.
+        drawn: s.lens.iterations.map((it) => it.points.length / 2),
         gridCosts: s.lens.grid.costs.length, from: Array.from(s.lens.from),
       } : null,
       covariance: s.covariance ? {
@@ -136,6 +140,14 @@ export const hook = Object.freeze({
   }),
   /** The covariance view's captions per side ({ correlation, spread } with its last batch shown). */
   covarianceCaptions: () => Object.fromEntries(sides().map((s) => [s.id, s.covariance && s.covariance.images.length ? covarianceCaptions(s.covariance.images, s.covariance.images.length - 1) : null])),
+  /** Batch `l` of side `id`'s lens as drawn: each sample's point (as its proposal drew it) and cost. */
+  lensBatch: (/** @type {'a'|'b'} */ id, /** @type {number} */ l) => {
+    const lens = app.sides[id].lens;
+    const it = lens ? lens.iterations[l] : null;
+    return it ? { points: Array.from(it.points), costs: Array.from(it.costs) } : null;
+  },
+  /** The 2-D lesson's rocks as last drawn ([[x, y], …] in m), or null in another world. */
+  rocks: () => (app.lastScene && app.lastScene.rocks ? app.lastScene.rocks.map((r) => [...r]) : null),
   /** Where the 2-D lesson's panels were last drawn (page CSS px) and the point each hops from:
    *  [{ side, x, y, w, h, from, px (the from point in page px), s (px per metre) }]. */
   planes: () => {

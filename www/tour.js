@@ -41,7 +41,7 @@ export const STOPS = [
     scenario: 'lesson-2d', step: 3, targets: ['.canvas-wrap', '#scrub'], view: { multiples: '', inspect: '' },
     title: 'A whole plan as one dot',
     text: 'Here a plan is one hop, two numbers, so every sampled plan is a dot on the cost landscape of this step (bright: cheap; the bright band is the valley floor). '
-      + 'A, MPPI 200: one cloud of 200 dots around “stay put”. B, μ-AIS 40×5: five batches of 40; between batches μ-AIS moves the centre of its cloud toward its cheapest samples. The slider shows the last batch, ℓ = 4: drag AIS iteration down to ℓ = 0 and back to see the batches one by one. '
+      + 'A, MPPI 200: one cloud of 200 dots around “stay put”. B, μ-AIS 40×5: five batches of 40; between batches μ-AIS moves the centre of its cloud to the batch’s average weighted by exp(−cost/λ_ais), which its cheapest few samples dominate. The slider shows the last batch, ℓ = 4: drag AIS iteration down to ℓ = 0 and back to see the batches one by one. '
       + 'Over the measured seeds the whole trip costs 366.2 for MPPI against 289.7 for μ-AIS. Click the landscape to start both proposals somewhere else.',
     claims: ['MPPI 200', 'μ-AIS 40×5', 'the whole trip costs 366.2 for MPPI against 289.7 for μ-AIS', 'Click the landscape to start both proposals somewhere else'],
   },

@@ -46,6 +46,11 @@ test('the lens, the covariance view and the cost per batch', async (t) => {
     assert.equal(st.a.digest, ref.a.digest, 'the lens leaves A’s run as it was');
     assert.equal(st.b.digest, ref.b.digest, 'the lens leaves B’s run as it was');
     await page.screenshot({ path: path.join(ARTIFACTS, 'lens-one-state.png') });
+    // B's box speaks of what B's panel draws (its method from A's state), not of B's own race.
+    await page.waitForFunction(() => /from A’s state/.test(document.querySelector('.insp[data-side="b"] h4').textContent), null, { timeout: 10000 });
+    assert.match(await page.textContent('.insp[data-side="b"] .insp-text'), new RegExp(`^planned again from A’s state of step ${N} \\(a copy: the race is untouched\\) · ℓ = 4 of 5 batches · ESS [\\d.]+ of 150 · \\d+ of 150 samples met no penalty$`));
+    assert.equal(await page.isHidden('.insp[data-side="b"] .ess-note'), true, 'no note about B’s own race');
+    assert.doesNotMatch(await page.textContent('.insp[data-side="a"] h4'), /from/, 'A’s box: its own step');
     // Cost per batch then draws both methods' batches of that one state, on one axis.
     await page.waitForFunction(() => /both from A’s state/.test(document.querySelector('#batch-title').textContent), null, { timeout: 10000 });
     const drawn = await page.evaluate(() => window.mpopi.batches());
