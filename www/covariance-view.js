@@ -49,7 +49,8 @@ export function correlationMeaning(max, batches, horizon) {
   // With one time step the only correlations are between the channels of that step.
   const across = horizon === 1 ? 'between the channels' : 'across time';
   if (batches === 1) return `MPPI: Σ is fixed, the same every step, ${r}: no correlation ${across}.`;
-  if (max < 0.1) return `${r}: the refits add almost no correlation ${across}.`;
+  // Where a real correlation is to be seen: the CE lesson's ellipse tilts (|r| near 1).
+  if (max < 0.1) return `${r}: the refits add almost no correlation ${across}${horizon > 1 ? ' (a real one: the CE lesson’s ellipse)' : ''}.`;
   if (max < 0.3) return `${r}: weak correlations ${across}.`;
   if (horizon === 1) return `${r}: the channels move together: the cloud is a tilted ellipse.`;
   return `${r}: lit off the diagonal: controls at different times move together (a manoeuvre).`;

@@ -262,6 +262,13 @@ async function main() {
     app.rockDrag = null;
     invalidate();
   };
+  // On a touch screen a finger on a rock drags the rock, not the page.
+  renderer.canvas.addEventListener('touchstart', (e) => {
+    const scene = app.lastScene, g = app.valley ? app.valley.geometry : null, t = e.touches[0];
+    if (!scene || scene.world.view !== 'plane' || scene.inspect || !scene.rocks || !g || !t) return;
+    const r = renderer.canvas.getBoundingClientRect();
+    if (rockAt(renderer.planePanels, t.clientX - r.left, t.clientY - r.top, scene.rocks, g.rock_radius)) e.preventDefault();
+  }, { passive: false });
   renderer.canvas.addEventListener('pointerup', endDrag);
   renderer.canvas.addEventListener('pointercancel', endDrag);
   // The 2-D lesson: a click (or tap) on the landscape places the nominal plan U both proposals

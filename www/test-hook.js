@@ -140,11 +140,12 @@ export const hook = Object.freeze({
   }),
   /** The covariance view's captions per side ({ correlation, spread } with its last batch shown). */
   covarianceCaptions: () => Object.fromEntries(sides().map((s) => [s.id, s.covariance && s.covariance.images.length ? covarianceCaptions(s.covariance.images, s.covariance.images.length - 1) : null])),
-  /** Batch `l` of side `id`'s lens as drawn: each sample's point (as its proposal drew it) and cost. */
+  /** Batch `l` of side `id`'s lens as drawn: each sample's point (as its proposal drew it), cost
+   *  and how often the AIS step chose it, and the proposal's covariance on the plane. */
   lensBatch: (/** @type {'a'|'b'} */ id, /** @type {number} */ l) => {
     const lens = app.sides[id].lens;
     const it = lens ? lens.iterations[l] : null;
-    return it ? { points: Array.from(it.points), costs: Array.from(it.costs) } : null;
+    return it ? { points: Array.from(it.points), costs: Array.from(it.costs), chosen: Array.from(it.chosen), cov: Array.from(it.cov) } : null;
   },
   /** The 2-D lesson's rocks as last drawn ([[x, y], …] in m), or null in another world. */
   rocks: () => (app.lastScene && app.lastScene.rocks ? app.lastScene.rocks.map((r) => [...r]) : null),

@@ -116,7 +116,8 @@ test('the lens, the covariance view and the cost per batch', async (t) => {
     assert.ok(Math.abs(v.sides.a.covariance.spread[0] - 1) < 1e-9, `A: σ / σ_prior ${v.sides.a.covariance.spread}`);
     assert.ok(Math.abs(v.sides.b.covariance.spread[0] - 1) < 1e-9, `B ℓ = 0: ${v.sides.b.covariance.spread}`);
     const sb = v.sides.b.covariance.spread;
-    assert.ok(sb.every((x, k) => k === 0 || x < sb[k - 1]) && sb[4] < 0.95, `B: each refit narrower: ${sb}`);
+    // (The README: "about 0.9 of the prior's σ".)
+    assert.ok(sb.every((x, k) => k === 0 || x < sb[k - 1]) && sb[4] > 0.85 && sb[4] < 0.95, `B: each refit a little narrower: ${sb}`);
     // The captions say what the same data show: σ's change at both ends of the horizon, and
     // (|r| at most about 0.05 here) no manoeuvre.
     const captions = await page.evaluate(() => window.mpopi.covarianceCaptions());

@@ -281,3 +281,53 @@ test('a rock dragged onto B’s plan: both re-plan on the new landscape, the lin
   assert.equal(await page.isVisible('#btn-rocks'), false);
   assert.deepEqual(errors, []);
 });
+
+test('the covariance view of the CE lesson: σ collapses and the ellipse tilts, and the captions say so (the README’s figures)', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const { page, errors } = await openPage(context, 'scenario=lesson-2d-ce&paused=1&steps=3&inspect=covariance');
+  await page.waitForFunction(() => { const v = window.mpopi.views(); return v.sides.a.covariance && v.sides.b.covariance; }, null, { timeout: 30000, polling: 100 });
+  const sb = (await views(page)).sides.b.covariance.spread;
+  assert.ok(sb[0] === 1 && sb[4] < 0.1, `CE's σ ÷ the prior's by batch: ${sb}`);
+  const captions = await page.evaluate(() => window.mpopi.covarianceCaptions());
+  assert.match(captions.b.correlation, /^largest \|r\| off the diagonal (0\.9\d|1\.00): the channels move together: the cloud is a tilted ellipse\.$/);
+  assert.match(captions.b.spread, /^ℓ = 4: σ is 0\.0\d of the prior’s \(mean over channels\)\.$/);
+  assert.match(captions.a.correlation, /no correlation between the channels/);
+  await page.screenshot({ path: path.join(ARTIFACTS, 'lesson-ce-covariance.png') });
+  assert.deepEqual(errors, []);
+});
+
+test('what the lesson scenarios’ notes say of their pictures holds for the step shown (issue 29 §4)', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  const med = (/** @type {number[]} */ xs) => { const s = [...xs].sort((a, b) => a - b); return s[Math.floor(s.length / 2)]; };
+  const batches = async (page, id, n) => { const out = []; for (let l = 0; l < n; l++) out.push(await page.evaluate(([id, l]) => window.mpopi.lensBatch(id, l), [id, l])); return out; };
+  for (const sc of ['lesson-2d', 'lesson-2d-ce']) {
+    const { page, errors } = await openPage(context, `scenario=${sc}&paused=1&steps=3`);
+    await settled(page, 3);
+    const [a] = await batches(page, 'a', 1);
+    const b = await batches(page, 'b', 5);
+    if (sc === 'lesson-2d') {
+      // "MPPI's 200 samples … only a few reach the cheap band of the valley": under a tenth land
+      // as cheaply as the median of μ-AIS's last batch.
+      const band = med(b[4].costs);
+      assert.ok(a.costs.filter((c) => c <= band).length < 0.1 * a.costs.length, `A: ${a.costs.filter((c) => c <= band).length} of 200 at or under ${band}`);
+      // "μ-AIS's first batch of 40 is as blind": its median within a quarter of MPPI's.
+      assert.ok(Math.abs(med(b[0].costs) - med(a.costs)) < 0.25 * med(a.costs), `medians ${med(b[0].costs)} and ${med(a.costs)}`);
+      // "(the ellipse keeps its size), so its later batches sample nearer the band".
+      for (const x of b) assert.deepEqual(x.cov, b[0].cov);
+      assert.ok(med(b[4].costs) < 0.75 * med(b[0].costs), `B's medians ${b.map((x) => med(x.costs))}`);
+    } else {
+      // "each batch refits it to its 8 best samples (the elites), so it moves and changes shape
+      // from batch to batch": the refit batches choose their 8 cheapest, and the ellipse differs.
+      for (let l = 0; l < 4; l++) {
+        const chosen = b[l].chosen.map((c, k) => [c, k]).filter(([c]) => c > 0).map(([, k]) => k).sort((x, y) => x - y);
+        const cheapest = b[l].costs.map((c, k) => [c, k]).sort((x, y) => x[0] - y[0]).slice(0, 8).map(([, k]) => k).sort((x, y) => x - y);
+        assert.deepEqual(chosen, cheapest, `batch ${l}'s elites are its 8 cheapest`);
+        assert.notDeepEqual(b[l + 1].cov, b[l].cov, `batch ${l + 1}'s ellipse is refitted`);
+      }
+    }
+    assert.deepEqual(errors, []);
+    await page.close();
+  }
+});

@@ -61,7 +61,7 @@ test('two panels sit side by side on a landscape canvas and one above the other 
 
 test('the covariance caption is computed from the images: it promises a manoeuvre only where |r| is large (issue 29 §3)', () => {
   assert.match(correlationMeaning(0, 1, 50), /^MPPI: Σ is fixed/);
-  assert.equal(correlationMeaning(0.054, 5, 50), 'largest |r| off the diagonal 0.05: the refits add almost no correlation across time.');
+  assert.equal(correlationMeaning(0.054, 5, 50), 'largest |r| off the diagonal 0.05: the refits add almost no correlation across time (a real one: the CE lesson’s ellipse).');
   assert.doesNotMatch(correlationMeaning(0.2, 5, 50), /manoeuvre/);
   assert.match(correlationMeaning(0.62, 5, 50), /move together \(a manoeuvre\)/);
   assert.equal(correlationMeaning(1, 5, 1), 'largest |r| off the diagonal 1.00: the channels move together: the cloud is a tilted ellipse.', 'one time step: no time to correlate across');
