@@ -7,7 +7,7 @@
 
 use crate::disturb::Schedule;
 use crate::env::{Environment, Metric};
-use crate::planner::Planner;
+use crate::episode::Episode;
 use crate::settings::{PlannerSettings, SettingsError};
 use serde::Serialize;
 
@@ -60,27 +60,11 @@ pub fn run_trial_disturbed<E: Environment>(
     schedule: &Schedule,
 ) -> Result<TrialResult, SettingsError> {
     let seed_i = trial_seed(seed, trial);
-    let mut env = env.clone();
-    env.reset(seed_i);
-    schedule.check(settings, env.action_dim())?;
-    let mut planner = Planner::new(&env, settings.clone(), seed_i)?;
-    let mut digest = Digest::new();
-    let (mut total, mut steps) = (0.0, 0usize);
-    while !env.done() {
-        schedule.apply(&mut env, steps);
-        if let Some(next) = schedule.settings_at(steps, planner.settings(), env.action_dim())? {
-            planner = planner.continued(&env, next)?;
-        }
-        if let Some(u) = schedule.nominal_at(steps) {
-            planner.set_nominal(u)?;
-        }
-        let action = planner.plan(&env);
-        action.iter().for_each(|a| digest.push(*a));
-        let r = env.step(action);
-        digest.push(r);
-        total += r;
-        steps += 1;
+    let mut run = Episode::new(env, settings.clone(), seed_i, schedule.clone())?;
+    while !run.env.done() {
+        run.step()?;
     }
+    let (total, steps, env) = (run.total_reward, run.steps, &run.env);
     Ok(TrialResult {
         trial,
         seed: seed_i,
@@ -90,7 +74,7 @@ pub fn run_trial_disturbed<E: Environment>(
         reward_per_step: if steps > 0 { total / steps as f64 } else { 0.0 },
         success: env.success(),
         metrics: env.metrics(),
-        digest: digest.value(),
+        digest: run.digest.value(),
     })
 }
 

@@ -26,6 +26,7 @@ pub mod budget;
 pub mod covariance;
 pub mod disturb;
 pub mod env;
+pub mod episode;
 pub mod experiment;
 pub mod lanes;
 pub mod lens;

@@ -299,6 +299,11 @@ impl Planner {
         self.reference_rollouts = on;
     }
 
+    /// The action the last control step planned (its plan's first control, clamped to the box).
+    pub fn action(&self) -> &[f64] {
+        &self.action
+    }
+
     /// The last control step's iterations, if recording was on.
     pub fn record(&self) -> Option<&StepRecord> {
         self.recording.then_some(&self.record)

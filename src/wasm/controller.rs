@@ -5,9 +5,9 @@ use super::frames::iteration_object;
 use super::{get, set};
 use crate::disturb::Schedule;
 use crate::env::Environment;
-use crate::experiment::Digest;
+use crate::episode::Episode;
 use crate::lens::{batch_figures, correlation_image, grid_costs, spread_by_channel, BatchFigures, Grid, Plane};
-use crate::planner::{IterationRecord, Planner, Progress, StepRecord};
+use crate::planner::{IterationRecord, Progress, StepRecord};
 use crate::settings::PlannerSettings;
 use crate::world::{WorldSpec, CAR_SNAPSHOT_LEN};
 use js_sys::{Array, Float32Array, Float64Array, Object};
@@ -39,17 +39,12 @@ pub const CAR_STATE_LEN: usize = CAR_SNAPSHOT_LEN;
 /// One side of the race: an environment and its planner, stepped by the page's worker.
 #[wasm_bindgen]
 pub struct Controller {
-    world: PageWorld,
+    /// The run: world, planner, schedule, digest and totals, stepped by the loop the CLI's
+    /// trials run too.
+    run: Episode<PageWorld>,
     spec: WorldSpec,
-    planner: Planner,
     seed: u64,
     max_steps: Option<usize>,
-    digest: Digest,
-    steps: usize,
-    reward: f64,
-    total_reward: f64,
-    action: Vec<f64>,
-    schedule: Schedule,
     time_budget_ms: Option<f64>,
     kick: f64,
     /// The world and the nominal U the last control step was planned from (for its inspection
@@ -78,23 +73,14 @@ impl Controller {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<Controller, JsError> {
         let c = parse_config(&config).map_err(js_error)?;
-        let mut world: PageWorld = c.spec.build().map_err(js_error)?;
-        world.reset(c.seed);
-        let planner = Planner::new(&world, c.settings, c.seed).map_err(|e| JsError::new(&e.to_string()))?;
-        let mut planner = planner;
-        planner.set_recording(true);
+        let world: PageWorld = c.spec.build().map_err(js_error)?;
+        let mut run = Episode::new(&world, c.settings, c.seed, c.schedule).map_err(|e| JsError::new(&e.to_string()))?;
+        run.planner.set_recording(true);
         Ok(Controller {
-            world,
+            run,
             spec: c.spec,
-            planner,
             seed: c.seed,
             max_steps: c.max_steps,
-            digest: Digest::new(),
-            steps: 0,
-            reward: 0.0,
-            total_reward: 0.0,
-            action: Vec::new(),
-            schedule: c.schedule,
             time_budget_ms: c.time_budget_ms,
             kick: 0.0,
             before: None,
@@ -105,19 +91,19 @@ impl Controller {
     /// Schedules a push of `value` (see `crate::disturb`) before control step `step` (0-based:
     /// when `step` steps have been taken). Fails for a step already planned or a bad value.
     pub fn disturb(&mut self, step: usize, value: f64) -> Result<(), JsError> {
-        if step < self.steps {
+        if step < self.run.steps {
             return Err(JsError::new(&format!(
                 "invalid disturb: step {step} is already past ({} steps taken)",
-                self.steps
+                self.run.steps
             )));
         }
         let one = Schedule::parse(&format!("{step}:kick:{value}")).map_err(|m| JsError::new(&m))?;
-        let mut all = self.schedule.clone();
+        let mut all = self.run.schedule.clone();
         for d in one.entries() {
             all.push(*d);
         }
         // Re-parse to apply the schedule's own limits.
-        self.schedule = Schedule::parse(&all.to_string()).map_err(|m| JsError::new(&m))?;
+        self.run.schedule = Schedule::parse(&all.to_string()).map_err(|m| JsError::new(&m))?;
         Ok(())
     }
 
@@ -125,23 +111,23 @@ impl Controller {
     /// control step `step` on. Fails for a step already planned, or a value the planner would refuse
     /// there; then the schedule is unchanged.
     pub fn change(&mut self, step: usize, assignment: &str) -> Result<(), JsError> {
-        if step < self.steps {
+        if step < self.run.steps {
             return Err(JsError::new(&format!(
                 "invalid change: step {step} is already past ({} steps taken)",
-                self.steps
+                self.run.steps
             )));
         }
         let entries: Vec<String> = assignment.split(',').map(|a| format!("{step}:set:{}", a.trim())).collect();
         let one = Schedule::parse(&entries.join(",")).map_err(|m| JsError::new(&m))?;
-        let mut all = self.schedule.clone();
+        let mut all = self.run.schedule.clone();
         for c in one.changes() {
             all.push_change(c.clone());
         }
         let all = Schedule::parse(&all.to_string()).map_err(|m| JsError::new(&m))?;
         // Checked from the settings in force now: earlier changes are already applied.
-        all.check_from(self.steps, self.planner.settings(), self.world.action_dim())
+        all.check_from(self.run.steps, self.run.planner.settings(), self.run.env.action_dim())
             .map_err(|e| JsError::new(&e.to_string()))?;
-        self.schedule = all;
+        self.run.schedule = all;
         Ok(())
     }
 
@@ -153,7 +139,7 @@ impl Controller {
 
     /// The disturbance schedule as `STEP:kick:VALUE,...` (the URL's and the CLI's `--disturb`).
     pub fn schedule(&self) -> String {
-        self.schedule.to_string()
+        self.run.schedule.to_string()
     }
 
     /// Plans one control step, applies the action and returns the step's reward. Fails once the
@@ -162,59 +148,47 @@ impl Controller {
         if self.done() {
             return Err(JsError::new("the episode is over: press Reset to start again"));
         }
-        self.kick = self.schedule.kick_at(self.steps);
-        self.schedule.apply(&mut self.world, self.steps);
-        let m = self.world.action_dim();
-        let changed = self.schedule.settings_at(self.steps, self.planner.settings(), m);
-        if let Some(next) = changed.map_err(|e| JsError::new(&e.to_string()))? {
-            self.planner = self.planner.continued(&self.world, next).map_err(|e| JsError::new(&e.to_string()))?;
-        }
-        if let Some(u) = self.schedule.nominal_at(self.steps) {
-            self.planner.set_nominal(u).map_err(|e| JsError::new(&e.to_string()))?;
-        }
-        self.changed = self.schedule.changes().iter().any(|c| c.step == self.steps);
-        self.before = Some((self.world.clone(), self.planner.nominal().to_vec()));
-        self.action.clear();
-        match self.time_budget_ms {
-            None => self.action.extend_from_slice(self.planner.plan(&self.world)),
-            Some(budget) => {
-                let t0 =
-                    now_ms().ok_or_else(|| JsError::new("no performance.now() clock here: a time budget needs one"))?;
-                let mut stop = |_: &Progress| now_ms().is_none_or(|t| t - t0 >= budget);
-                self.action.extend_from_slice(self.planner.plan_anytime(&self.world, &mut stop));
+        self.kick = self.run.schedule.kick_at(self.run.steps);
+        self.changed = self.run.prepare().map_err(|e| JsError::new(&e.to_string()))?;
+        self.before = Some((self.run.env.clone(), self.run.planner.nominal().to_vec()));
+        let budget = self.time_budget_ms;
+        let t0 = match budget {
+            None => None,
+            Some(_) => {
+                Some(now_ms().ok_or_else(|| JsError::new("no performance.now() clock here: a time budget needs one"))?)
             }
-        }
-        for &a in &self.action {
-            self.digest.push(a);
-        }
-        let r = self.world.step(&self.action);
-        self.digest.push(r);
-        self.steps += 1;
-        self.reward = r;
-        self.total_reward += r;
-        Ok(r)
+        };
+        Ok(self.run.act(|p, world| match (budget, t0) {
+            (Some(budget), Some(t0)) => {
+                let mut stop = |_: &Progress| now_ms().is_none_or(|t| t - t0 >= budget);
+                p.plan_anytime(world, &mut stop);
+            }
+            _ => {
+                p.plan(world);
+            }
+        }))
     }
 
     /// Whether the episode is over (car: 2 laps, a violation limit or the step cap;
     /// MountainCar: goal or 200 steps).
     pub fn done(&self) -> bool {
-        self.world.done()
+        self.run.env.done()
     }
 
     /// Control steps taken.
     pub fn steps(&self) -> usize {
-        self.steps
+        self.run.steps
     }
 
     /// The running FNV-1a digest over every action value and reward, as 16 hex digits (the
     /// CLI's `digest` for a run of the same number of steps).
     pub fn digest(&self) -> String {
-        format!("{:016x}", self.digest.value())
+        format!("{:016x}", self.run.digest.value())
     }
 
     /// The last action applied (2 per car: steer, pedal; MountainCar: force).
     pub fn action(&self) -> Float64Array {
-        Float64Array::from(&self.action[..])
+        Float64Array::from(&self.run.action[..])
     }
 
     /// Static facts about this controller: `{ env, cars, seed, max_steps, method, label,
@@ -222,10 +196,10 @@ impl Controller {
     /// car_state_len, disturb, time_budget_ms, control_period_s (simulated seconds per control
     /// step: car 0.1, MuJoCo 0.05, MountainCar 1), settings }`.
     pub fn info(&self) -> Result<JsValue, JsError> {
-        let s = self.planner.settings();
+        let s = self.run.planner.settings();
         let o = Object::new();
-        set(&o, "env", &JsValue::from_str(self.world.name()));
-        set(&o, "cars", &JsValue::from_f64(self.world.cars() as f64));
+        set(&o, "env", &JsValue::from_str(self.run.env.name()));
+        set(&o, "cars", &JsValue::from_f64(self.run.env.cars() as f64));
         set(&o, "seed", &JsValue::from_str(&self.seed.to_string()));
         set(&o, "max_steps", &self.max_steps.map_or(JsValue::NULL, |m| JsValue::from_f64(m as f64)));
         set(&o, "method", &JsValue::from_str(s.method.name()));
@@ -237,10 +211,10 @@ impl Controller {
         set(&o, "trace_len", &JsValue::from_f64(self.trace_len() as f64));
         set(&o, "action_dim", &JsValue::from_f64(self.action_dim() as f64));
         set(&o, "car_state_len", &JsValue::from_f64(CAR_STATE_LEN as f64));
-        let world_stats = self.world.info().stats.iter().map(|s| s.name);
+        let world_stats = self.run.env.info().stats.iter().map(|s| s.name);
         let names: Array = RUN_STATS.iter().copied().chain(world_stats).map(JsValue::from_str).collect();
         set(&o, "stat_names", &names);
-        set(&o, "disturb", &JsValue::from_str(&self.schedule.to_string()));
+        set(&o, "disturb", &JsValue::from_str(&self.run.schedule.to_string()));
         let terms: Array = self.cost_terms().iter().map(|n| JsValue::from_str(n)).collect();
         set(&o, "cost_terms", &terms);
         set(&o, "time_budget_ms", &self.time_budget_ms.map_or(JsValue::NULL, JsValue::from_f64));
@@ -259,7 +233,7 @@ impl Controller {
     /// worker draws the bodies from it with `mj_kinematics`).
     pub fn state(&self) -> Float32Array {
         let mut out = Vec::new();
-        self.world.snapshot(&mut out);
+        self.run.env.snapshot(&mut out);
         Float32Array::from(&out[..])
     }
 
@@ -284,14 +258,14 @@ impl Controller {
                 rec.iterations.len()
             ))
         })?;
-        Ok(iteration_object(rec, it, index, cap, self.planner.settings()).0)
+        Ok(iteration_object(rec, it, index, cap, self.run.planner.settings()).0)
     }
 
     /// Every AIS iteration of the last control step, as an array of [`Controller::iteration`]
     /// objects, each kept sample's cost split into its terms (see [`Controller::with_terms`]).
     pub fn inspect(&self, cap: usize) -> Result<Array, JsError> {
         let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
-        Ok(self.inspection(rec, self.planner.settings(), cap))
+        Ok(self.inspection(rec, self.run.planner.settings(), cap))
     }
 
     /// The plan of the last control step rolled out from the state it was planned from, split
@@ -309,11 +283,11 @@ impl Controller {
         let (world, nominal) =
             self.before.as_ref().ok_or_else(|| JsError::new("nothing to re-plan yet: take a step first"))?;
         let (settings, _) = planner_settings(&self.spec, &planner, false, "").map_err(js_error)?;
-        let other = self.planner.replan_last(world, nominal, settings).map_err(|e| JsError::new(&e.to_string()))?;
+        let other = self.run.planner.replan_last(world, nominal, settings).map_err(|e| JsError::new(&e.to_string()))?;
         let rec = other.record().ok_or_else(|| JsError::new("the re-plan recorded nothing"))?;
         let s = other.settings();
         let o = Object::new();
-        set(&o, "step", &JsValue::from_f64(self.steps as f64));
+        set(&o, "step", &JsValue::from_f64(self.run.steps as f64));
         set(&o, "label", &JsValue::from_str(s.method.label()));
         set(&o, "method", &JsValue::from_str(s.method.name()));
         set(&o, "samples", &JsValue::from_f64(s.samples as f64));
@@ -360,7 +334,7 @@ impl Controller {
         let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         let (world, _) = self.before.as_ref().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         check_cells(cells)?;
-        let m = self.world.action_dim();
+        let m = self.run.env.action_dim();
         let n = rec.iterations[0].mean.len();
         let (plane, names) = self.lens_plane(rec, &plane, m, n)?;
         let (iterations, plan, points) = lens_batches(rec, &plane);
@@ -377,7 +351,7 @@ impl Controller {
             Some(r) => Grid { a: (r[0], r[1]), b: (r[2], r[3]), cells },
             None => grid_around(&points, cells),
         };
-        let g = grid_object(world, &plane, &grid, self.planner.settings().horizon);
+        let g = grid_object(world, &plane, &grid, self.run.planner.settings().horizon);
         Ok(self.lens_object(&plane, names, iterations, plan, &g))
     }
 
@@ -395,14 +369,14 @@ impl Controller {
             self.before.as_ref().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         check_cells(cells)?;
         let (settings, _) = planner_settings(&self.spec, &planner, false, "").map_err(js_error)?;
-        let horizon = self.planner.settings().horizon;
+        let horizon = self.run.planner.settings().horizon;
         if settings.horizon != horizon {
             return Err(JsError::new(&format!(
                 "one state's lens needs both methods to plan the same horizon: T = {horizon} here, {} for the other",
                 settings.horizon
             )));
         }
-        let copy = self.planner.replan_last(world, nominal, settings).map_err(|e| JsError::new(&e.to_string()))?;
+        let copy = self.run.planner.replan_last(world, nominal, settings).map_err(|e| JsError::new(&e.to_string()))?;
         let theirs = copy.record().ok_or_else(|| JsError::new("the re-plan recorded nothing"))?;
         let plane = Plane::between(rec, theirs).ok_or_else(|| JsError::new("the step recorded no batch"))?;
         let (own_its, own_plan, mut points) = lens_batches(rec, &plane);
@@ -445,13 +419,13 @@ impl Controller {
             world.snapshot(&mut from);
         }
         set(&o, "from", &Float32Array::from(&from[..]));
-        set(&o, "step", &JsValue::from_f64(self.steps as f64));
+        set(&o, "step", &JsValue::from_f64(self.run.steps as f64));
         o
     }
 
     /// The name of entry (t, channel) of a plan: "car 2 pedal at t = 10", "hop x at t = 0".
     pub fn coordinate_name(&self, t: usize, channel: usize) -> String {
-        let info = self.world.info();
+        let info = self.run.env.info();
         let per_body = info.channels.len();
         let what = info.channels[channel % per_body];
         match info.cars {
@@ -474,7 +448,7 @@ impl Controller {
             ))
         })?;
         let p = it.proposal.as_ref().ok_or_else(|| JsError::new("this batch recorded no proposal"))?;
-        let m = self.world.action_dim();
+        let m = self.run.env.action_dim();
         let (image, size) = correlation_image(p, m, size.clamp(1, 2000));
         let o = Object::new();
         set(&o, "image", &Float32Array::from(&image[..]));
@@ -483,7 +457,7 @@ impl Controller {
         set(&o, "channels", &names);
         set(&o, "horizon", &JsValue::from_f64(rec.horizon as f64));
         set(&o, "spread", &Float64Array::from(&spread_by_channel(p, m)[..]));
-        let prior: Array = self.planner.settings().action_std.iter().map(|&s| JsValue::from_f64(s)).collect();
+        let prior: Array = self.run.planner.settings().action_std.iter().map(|&s| JsValue::from_f64(s)).collect();
         set(&o, "prior", &prior);
         Ok(o)
     }
@@ -646,36 +620,36 @@ impl Controller {
     }
 
     fn cost_terms(&self) -> &'static [&'static str] {
-        self.world.cost_terms()
+        self.run.env.cost_terms()
     }
 
     fn record(&self) -> Option<&StepRecord> {
-        self.planner.record().filter(|r| !r.iterations.is_empty())
+        self.run.planner.record().filter(|r| !r.iterations.is_empty())
     }
 
     fn trace_len(&self) -> usize {
-        self.world.trace_len()
+        self.run.env.trace_len()
     }
 
     fn control_period_s(&self) -> f64 {
-        self.world.control_period_s()
+        self.run.env.control_period_s()
     }
 
     fn action_dim(&self) -> usize {
-        self.world.action_dim()
+        self.run.env.action_dim()
     }
 
     fn stats_vec(&self) -> Vec<f64> {
-        let st = self.planner.status();
-        let s = self.planner.settings();
+        let st = self.run.planner.status();
+        let s = self.run.planner.settings();
         let b = |x: bool| if x { 1.0 } else { 0.0 };
         let mut v = vec![
-            self.steps as f64,
-            self.steps as f64 * self.world.control_period_s(),
-            self.reward,
-            self.total_reward,
-            b(self.world.done()),
-            b(self.world.success()),
+            self.run.steps as f64,
+            self.run.steps as f64 * self.run.env.control_period_s(),
+            self.run.reward,
+            self.run.total_reward,
+            b(self.run.env.done()),
+            b(self.run.env.success()),
             st.iterations as f64,
             st.rollouts as f64,
             st.ess,
@@ -685,8 +659,8 @@ impl Controller {
             s.ais_iterations as f64,
             self.kick,
         ];
-        self.world.stats(&mut v);
-        debug_assert_eq!(v.len(), RUN_STATS.len() + self.world.info().stats.len());
+        self.run.env.stats(&mut v);
+        debug_assert_eq!(v.len(), RUN_STATS.len() + self.run.env.info().stats.len());
         v
     }
 }

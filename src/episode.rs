@@ -1,0 +1,96 @@
+//! One episode of a planner in a world: the control-step loop that the CLI's trials
+//! ([`crate::experiment::run_trial_disturbed`]) and the page's controllers (`wasm::Controller`)
+//! both run, so a run seen in the page and its CLI replay take the same steps by construction.
+//!
+//! A control step is two calls: [`Episode::prepare`] applies what the schedule holds for the
+//! step (a push, a settings change, a nominal plan), then [`Episode::act`] plans with the caller's
+//! planning call (the plain one, or an anytime one under a clock), applies the action and mixes
+//! the action and the reward into the digest.
+
+use crate::disturb::Schedule;
+use crate::env::Environment;
+use crate::experiment::Digest;
+use crate::planner::Planner;
+use crate::settings::{PlannerSettings, SettingsError};
+
+/// A run in progress: the world, its planner and schedule, and what the steps so far gave.
+pub struct Episode<E> {
+    /// The world as the planner plans from it.
+    pub env: E,
+    /// The planner, seeded with the run's seed.
+    pub planner: Planner,
+    /// Pushes, settings changes and nominal plans by control step.
+    pub schedule: Schedule,
+    /// FNV-1a over every action value and reward so far (the CLI's and the page's `digest`).
+    pub digest: Digest,
+    /// Control steps taken.
+    pub steps: usize,
+    /// The last step's reward.
+    pub reward: f64,
+    /// The sum of the rewards so far.
+    pub total_reward: f64,
+    /// The last action applied (clamped to the action box).
+    pub action: Vec<f64>,
+}
+
+impl<E: Environment> Episode<E> {
+    /// The start of a run: `env` reset from `seed`, a planner with `settings` seeded with `seed`,
+    /// and `schedule` checked against the settings.
+    pub fn new(env: &E, settings: PlannerSettings, seed: u64, schedule: Schedule) -> Result<Episode<E>, SettingsError> {
+        let mut env = env.clone();
+        env.reset(seed);
+        schedule.check(&settings, env.action_dim())?;
+        let planner = Planner::new(&env, settings, seed)?;
+        Ok(Episode {
+            env,
+            planner,
+            schedule,
+            digest: Digest::new(),
+            steps: 0,
+            reward: 0.0,
+            total_reward: 0.0,
+            action: Vec::new(),
+        })
+    }
+
+    /// Applies what the schedule holds before the next control step: its push, its settings
+    /// change and its nominal plan. Returns whether the settings changed.
+    pub fn prepare(&mut self) -> Result<bool, SettingsError> {
+        self.schedule.apply(&mut self.env, self.steps);
+        let next = self.schedule.settings_at(self.steps, self.planner.settings(), self.env.action_dim())?;
+        let changed = next.is_some();
+        if let Some(next) = next {
+            self.planner = self.planner.continued(&self.env, next)?;
+        }
+        if let Some(u) = self.schedule.nominal_at(self.steps) {
+            self.planner.set_nominal(u)?;
+        }
+        Ok(changed)
+    }
+
+    /// Plans the step with `plan` (e.g. `|p, e| { p.plan(e); }`), applies the planner's action
+    /// and returns its reward.
+    pub fn act(&mut self, plan: impl FnOnce(&mut Planner, &E)) -> f64 {
+        plan(&mut self.planner, &self.env);
+        self.action.clear();
+        self.action.extend_from_slice(self.planner.action());
+        for &a in &self.action {
+            self.digest.push(a);
+        }
+        let r = self.env.step(&self.action);
+        self.digest.push(r);
+        self.steps += 1;
+        self.reward = r;
+        self.total_reward += r;
+        r
+    }
+
+    /// One whole control step with the plain planning call: [`Episode::prepare`], then
+    /// [`Episode::act`] with [`Planner::plan`].
+    pub fn step(&mut self) -> Result<f64, SettingsError> {
+        self.prepare()?;
+        Ok(self.act(|p, e| {
+            p.plan(e);
+        }))
+    }
+}
