@@ -178,6 +178,24 @@ pub struct Planner {
     status: StepStatus,
     recording: bool,
     record: StepRecord,
+    /// Batches drawn in the control step under way.
+    drawn: usize,
+    /// The control step under way is planned ([`Planner::ask`] answers [`Ask::Done`]).
+    planned: bool,
+}
+
+/// What a control step asks its caller for next ([`Planner::ask`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ask {
+    /// Roll out batch ℓ = `iteration`: its `samples` sequences drawn from the proposal.
+    Batch {
+        /// ℓ, from 0.
+        iteration: usize,
+        /// K.
+        samples: usize,
+    },
+    /// The step is planned: [`Planner::action`] is its action.
+    Done,
 }
 
 impl Planner {
@@ -213,6 +231,8 @@ impl Planner {
             status: StepStatus::default(),
             recording: false,
             record: StepRecord::default(),
+            drawn: 0,
+            planned: false,
             seed,
             settings,
         })
@@ -316,57 +336,112 @@ impl Planner {
 
     /// Like [`Planner::plan`], but before each further AIS iteration asks `stop` (e.g. a clock
     /// the caller reads) whether to end early; the batch at hand then becomes the final one.
+    /// The loop over [`Planner::ask`] and [`Planner::tell`] with each batch rolled out in place.
     pub fn plan_with<E: Environment>(&mut self, env: &E, stop: &mut dyn FnMut(&Progress) -> bool) -> &[f64] {
-        let k = self.settings.samples;
-        let n = self.nominal.len();
-        let iterations = self.settings.ais_iterations;
+        self.begin_step(env);
+        while let Ask::Batch { iteration, samples } = self.ask() {
+            self.roll_out(env, iteration, 0..samples);
+            let progress = Progress { iterations: iteration + 1, rollouts: (iteration + 1) * samples };
+            let stop = stop(&progress);
+            self.tell(env, stop);
+        }
+        &self.action
+    }
+
+    /// Starts a control step from the nominal U: the proposal N(U, Σ), the AIS strategy reset,
+    /// nothing drawn yet. [`Planner::ask`] then names the first batch.
+    pub fn begin_step<E: Environment>(&mut self, env: &E) {
         self.proposal.mean.copy_from_slice(&self.nominal);
         self.proposal.set_diagonal(&self.variances);
         if let Some(s) = self.strategy.as_mut() {
-            s.begin(&mut self.proposal, iterations);
+            s.begin(&mut self.proposal, self.settings.ais_iterations);
         }
         if self.recording {
             self.begin_record(env);
         }
-        let mut drawn = 0;
-        loop {
-            self.sample_and_roll_out(env, drawn);
-            drawn += 1;
-            if self.recording {
-                self.push_record(env, k);
-            }
-            let progress = Progress { iterations: drawn, rollouts: drawn * k };
-            let budget_left = self.settings.max_rollouts.is_none_or(|b| progress.rollouts + k <= b);
-            if drawn == iterations || !budget_left || stop(&progress) {
-                break;
-            }
-            let Some(strategy) = self.strategy.as_mut() else { break };
-            self.selected.iter_mut().for_each(|s| *s = 0);
-            let batch = Batch { noise: &self.noise, costs: &self.costs, dim: n };
-            let mut rng = self.ais_streams.at(self.step, drawn - 1, 0);
-            let flow = strategy.update(&mut self.proposal, &batch, drawn - 1, &mut self.selected, &mut rng);
-            if let Some(last) = self.record.iterations.last_mut().filter(|_| self.recording) {
-                last.selected.copy_from_slice(&self.selected);
-            }
-            if flow == Flow::Stop {
-                break;
+        self.drawn = 0;
+        self.planned = false;
+    }
+
+    /// What the control step needs next: a batch to roll out (its index ℓ and its K samples,
+    /// drawn from [`Planner::proposal`]), or nothing once the step is planned.
+    pub fn ask(&self) -> Ask {
+        if self.planned {
+            Ask::Done
+        } else {
+            Ask::Batch { iteration: self.drawn, samples: self.settings.samples }
+        }
+    }
+
+    /// Draws the samples `samples` (a range of the asked batch, whole chunks of [`CHUNK`] but
+    /// the last) of batch `iteration` from the proposal and rolls them out from `env`: their
+    /// costs, and when recording their traces. Sample j is the same draw whoever rolls it out.
+    pub fn roll_out<E: Environment>(&mut self, env: &E, iteration: usize, samples: Range<usize>) {
+        self.roll_out_chunks(env, iteration, samples.start / CHUNK..samples.end.div_ceil(CHUNK));
+    }
+
+    /// The asked batch is rolled out: records it, then either updates the proposal from it (the
+    /// next [`Planner::ask`] names another batch) or, after the last batch, when the rollout budget
+    /// is spent, when `stop` or when the strategy stops early, plans the step from it (the
+    /// weighted average with the main λ) and shifts U; [`Planner::action`] is then the action.
+    pub fn tell<E: Environment>(&mut self, env: &E, stop: bool) {
+        let k = self.settings.samples;
+        let n = self.nominal.len();
+        if self.recording {
+            let traces = self.chunk_traces.concat();
+            self.push_batch_record(traces, k);
+        }
+        self.drawn += 1;
+        let drawn = self.drawn;
+        if self.recording {
+            self.push_record(env, k);
+        }
+        let budget_left = self.settings.max_rollouts.is_none_or(|b| drawn * k + k <= b);
+        let mut last = drawn == self.settings.ais_iterations || !budget_left || stop;
+        if !last {
+            match self.strategy.as_mut() {
+                None => last = true,
+                Some(strategy) => {
+                    self.selected.iter_mut().for_each(|s| *s = 0);
+                    let batch = Batch { noise: &self.noise, costs: &self.costs, dim: n };
+                    let mut rng = self.ais_streams.at(self.step, drawn - 1, 0);
+                    let flow = strategy.update(&mut self.proposal, &batch, drawn - 1, &mut self.selected, &mut rng);
+                    if let Some(rec) = self.record.iterations.last_mut().filter(|_| self.recording) {
+                        rec.selected.copy_from_slice(&self.selected);
+                    }
+                    last = flow == Flow::Stop;
+                }
             }
         }
-        // Final weighted average over the last batch, with the main λ.
-        let finite = softmax_weights(&self.costs, self.settings.lambda, &mut self.weights);
+        if last {
+            self.plan_from_batch(env, drawn, k);
+        }
+    }
+
+    /// The proposal the asked batch is drawn from.
+    pub fn proposal(&self) -> &Proposal {
+        &self.proposal
+    }
+
+    /// Ends the control step from the last batch's first `drawn` samples (`iterations` batches
+    /// drawn in all): the final weights with the main λ, the status, U ← U′ + Σ w ε, the action.
+    fn plan_from_batch<E: Environment>(&mut self, env: &E, iterations: usize, drawn: usize) {
+        let n = self.nominal.len();
+        let finite = softmax_weights(&self.costs[..drawn], self.settings.lambda, &mut self.weights[..drawn]);
         self.status = StepStatus {
-            iterations: drawn,
-            rollouts: drawn * k,
-            ess: effective_sample_size(&self.weights),
-            min_cost: self.costs.iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min),
+            iterations,
+            rollouts: (iterations - 1) * self.settings.samples + drawn,
+            ess: effective_sample_size(&self.weights[..drawn]),
+            min_cost: self.costs[..drawn].iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min),
             degenerate: !finite,
         };
         if finite {
             self.nominal.copy_from_slice(&self.proposal.mean);
-            let batch = Batch { noise: &self.noise, costs: &self.costs, dim: n };
-            ais::add_weighted_mean(&batch, &self.weights, &mut self.nominal);
+            let batch = Batch { noise: &self.noise[..drawn * n], costs: &self.costs[..drawn], dim: n };
+            ais::add_weighted_mean(&batch, &self.weights[..drawn], &mut self.nominal);
         }
-        self.finish_step(env)
+        self.finish_step(env);
+        self.planned = true;
     }
 
     /// The anytime path of a time budget. MPOPI (L > 1) is [`Planner::plan_with`]: `stop` is
@@ -378,12 +453,7 @@ impl Planner {
             return self.plan_with(env, stop);
         }
         let k = self.settings.samples;
-        let n = self.nominal.len();
-        self.proposal.mean.copy_from_slice(&self.nominal);
-        self.proposal.set_diagonal(&self.variances);
-        if self.recording {
-            self.begin_record(env);
-        }
+        self.begin_step(env);
         let chunks = k.div_ceil(CHUNK);
         let mut done = 0;
         while done < chunks {
@@ -395,25 +465,14 @@ impl Planner {
             }
         }
         let drawn = (done * CHUNK).min(k);
-        let finite = softmax_weights(&self.costs[..drawn], self.settings.lambda, &mut self.weights[..drawn]);
         if self.recording {
             let traces = self.chunk_traces[..done].concat();
             self.push_batch_record(traces, drawn);
             self.push_record(env, drawn);
         }
-        self.status = StepStatus {
-            iterations: 1,
-            rollouts: drawn,
-            ess: effective_sample_size(&self.weights[..drawn]),
-            min_cost: self.costs[..drawn].iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min),
-            degenerate: !finite,
-        };
-        if finite {
-            self.nominal.copy_from_slice(&self.proposal.mean);
-            let batch = Batch { noise: &self.noise[..drawn * n], costs: &self.costs[..drawn], dim: n };
-            ais::add_weighted_mean(&batch, &self.weights[..drawn], &mut self.nominal);
-        }
-        self.finish_step(env)
+        self.drawn = 1;
+        self.plan_from_batch(env, 1, drawn);
+        &self.action
     }
 
     /// Clears the record for a new control step.
@@ -424,7 +483,7 @@ impl Planner {
     }
 
     /// Recording of the planned trajectory, the clamped first control and the shift by one.
-    fn finish_step<E: Environment>(&mut self, env: &E) -> &[f64] {
+    fn finish_step<E: Environment>(&mut self, env: &E) {
         let n = self.nominal.len();
         if self.recording {
             self.record.planned.clear();
@@ -446,17 +505,6 @@ impl Planner {
         let tail = n - self.m;
         self.nominal[tail..].iter_mut().for_each(|u| *u = 0.0);
         self.step += 1;
-        &self.action
-    }
-
-    /// Draws the K noise sequences of AIS iteration `iteration` from the proposal and fills
-    /// `costs` with their rollout costs (and, when recording, a record with their traces).
-    fn sample_and_roll_out<E: Environment>(&mut self, env: &E, iteration: usize) {
-        self.roll_out_chunks(env, iteration, 0..self.settings.samples.div_ceil(CHUNK));
-        if self.recording {
-            let traces = self.chunk_traces.concat();
-            self.push_batch_record(traces, self.settings.samples);
-        }
     }
 
     /// Records the batch just rolled out, its first `drawn` samples: their traces, the clamped

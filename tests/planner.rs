@@ -324,3 +324,48 @@ fn anytime_mpopi_stops_between_batches() {
     p.plan_anytime(&env, &mut |pr| pr.iterations == 2);
     assert_eq!((p.status().iterations, p.status().rollouts), (2, 40));
 }
+
+/// Actions of the same episode prefix, each control step driven by hand through ask/tell with
+/// every batch rolled out in `pieces` ranges of whole chunks, last first (as a pool of workers
+/// might return them).
+fn actions_asked(settings: &PlannerSettings, seed: u64, steps: usize, pieces: usize) -> Vec<f64> {
+    use mpopi::planner::{Ask, CHUNK};
+    let mut env = MountainCar::new();
+    env.reset(seed);
+    let mut planner = Planner::new(&env, settings.clone(), seed).unwrap();
+    let mut out = Vec::new();
+    for _ in 0..steps {
+        planner.begin_step(&env);
+        let mut asked = 0;
+        while let Ask::Batch { iteration, samples } = planner.ask() {
+            assert_eq!(iteration, asked);
+            asked += 1;
+            let chunks = samples.div_ceil(CHUNK);
+            let edges: Vec<usize> = (0..=pieces).map(|p| (p * chunks / pieces * CHUNK).min(samples)).collect();
+            for w in edges.windows(2).rev() {
+                planner.roll_out(&env, iteration, w[0]..w[1]);
+            }
+            planner.tell(&env, false);
+        }
+        let a = planner.action().to_vec();
+        env.step(&a);
+        out.extend(a);
+    }
+    out
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn ask_and_tell_with_batches_split_any_way_is_the_plan_bit_for_bit() {
+    for method in Method::ALL {
+        let s = PlannerSettings {
+            samples: 200,
+            ais_iterations: if method == Method::Mppi { 1 } else { 3 },
+            ..PlannerSettings::mountain_car(method)
+        };
+        let planned = bits(&actions(&s, 3, 12, false));
+        for pieces in [1, 2, 3, 4] {
+            assert_eq!(bits(&actions_asked(&s, 3, 12, pieces)), planned, "{} in {pieces} pieces", method.name());
+        }
+    }
+}
