@@ -58,9 +58,31 @@ pub struct GuardWork {
     pub unit: &'static str,
 }
 
+/// Which world an entry is, for the dispatch that gives its defaults and builds it: matched
+/// without a fallback arm, so a world added to the table without its arms does not compile.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// [`CarRacing`].
+    CarRacing,
+    /// [`MountainCar`].
+    MountainCar,
+    /// The 2-D lesson, [`Valley`].
+    Valley,
+    /// A MuJoCo robot of Table II.
+    Robot(Robot),
+}
+
+/// The entry of world `kind` in [`WORLDS`].
+pub fn entry(kind: Kind) -> &'static WorldInfo {
+    WORLDS.iter().find(|w| w.kind == kind).expect("every kind has its entry (tested)")
+}
+
 /// One world of the registry: what the CLI, sweeps, reports and the page know of it.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct WorldInfo {
+    /// Which world this is (the dispatch's key).
+    #[serde(skip)]
+    pub kind: Kind,
     /// The name on the command line, in URLs and in result lines (`car-racing`, …).
     pub name: &'static str,
     /// The world's version: raised whenever its dynamics, reward or episode rules change, so
@@ -105,6 +127,7 @@ const CAR_WORK: GuardWork = GuardWork { native: 1, browser: 1, unit: "cars" };
 /// Every world, in the order the CLI and the page list them.
 pub const WORLDS: [WorldInfo; 5] = [
     WorldInfo {
+        kind: Kind::CarRacing,
         name: "car-racing",
         version: 1,
         label: "Car racing",
@@ -137,6 +160,7 @@ pub const WORLDS: [WorldInfo; 5] = [
         needs_mujoco: false,
     },
     WorldInfo {
+        kind: Kind::MountainCar,
         name: "mountain-car",
         version: 1,
         label: "MountainCar",
@@ -159,6 +183,7 @@ pub const WORLDS: [WorldInfo; 5] = [
         needs_mujoco: false,
     },
     WorldInfo {
+        kind: Kind::Robot(Robot::HalfCheetah),
         name: "half-cheetah",
         version: 1,
         label: "HalfCheetah",
@@ -181,6 +206,7 @@ pub const WORLDS: [WorldInfo; 5] = [
         needs_mujoco: true,
     },
     WorldInfo {
+        kind: Kind::Robot(Robot::Ant),
         name: "ant",
         version: 1,
         label: "Ant",
@@ -200,6 +226,7 @@ pub const WORLDS: [WorldInfo; 5] = [
         needs_mujoco: true,
     },
     WorldInfo {
+        kind: Kind::Valley,
         name: "valley",
         version: 1,
         label: "2-D lesson",
@@ -386,7 +413,7 @@ impl WorldSpec {
         }
         match options.distance.as_deref() {
             None => {}
-            Some(_) if info.name != "car-racing" => {
+            Some(_) if info.kind != Kind::CarRacing => {
                 return Err(ConfigError::world(
                     "distance",
                     format!("invalid distance: it applies to car-racing only, not {}", info.name),
@@ -400,7 +427,7 @@ impl WorldSpec {
                 ))
             }
         }
-        if options.rocks.is_some() && info.name != "valley" {
+        if options.rocks.is_some() && info.kind != Kind::Valley {
             return Err(ConfigError::world(
                 "rocks",
                 format!("invalid rocks: they apply to the 2-D lesson (valley) only, not {}", info.name),
@@ -441,11 +468,11 @@ impl WorldSpec {
 
     /// The reference settings of `method` in this world.
     pub fn defaults(&self, method: Method) -> PlannerSettings {
-        match self.info.name {
-            "car-racing" => PlannerSettings::car_racing(method, self.cars()),
-            "mountain-car" => PlannerSettings::mountain_car(method),
-            "valley" => PlannerSettings::valley(method),
-            _ => PlannerSettings::mujoco(method, self.action_dim()),
+        match self.info.kind {
+            Kind::CarRacing => PlannerSettings::car_racing(method, self.cars()),
+            Kind::MountainCar => PlannerSettings::mountain_car(method),
+            Kind::Valley => PlannerSettings::valley(method),
+            Kind::Robot(_) => PlannerSettings::mujoco(method, self.action_dim()),
         }
     }
 
@@ -516,8 +543,8 @@ impl WorldSpec {
 
     /// Builds the world at its reset state of seed 0, with the robots on simulator `R`.
     pub fn build<R: RobotSim>(&self) -> Result<World<R>, ConfigError> {
-        let world = match self.info.name {
-            "car-racing" => {
+        let world = match self.info.kind {
+            Kind::CarRacing => {
                 let mut env = CarRacing::new(self.cars())
                     .map_err(|m| ConfigError::world("cars", format!("invalid cars: {m}")))?;
                 env = env.with_max_steps(self.max_steps());
@@ -526,16 +553,13 @@ impl WorldSpec {
                 }
                 World::CarRacing(Box::new(env))
             }
-            "mountain-car" => World::MountainCar(MountainCar::new()),
-            "valley" => {
+            Kind::MountainCar => World::MountainCar(MountainCar::new()),
+            Kind::Valley => {
                 World::Valley(Valley::with_rocks(self.max_steps(), self.options.rocks.unwrap_or(valley::ROCKS)))
             }
-            robot => {
-                let robot = Robot::parse(robot).expect("every other entry is a robot");
-                World::Robot(Box::new(
-                    R::new_robot(robot, self.options.max_steps).map_err(|m| ConfigError::world("env", m))?,
-                ))
-            }
+            Kind::Robot(robot) => World::Robot(Box::new(
+                R::new_robot(robot, self.options.max_steps).map_err(|m| ConfigError::world("env", m))?,
+            )),
         };
         Ok(world)
     }
@@ -803,7 +827,7 @@ impl<R: RobotSim> Environment for World<R> {
 
 impl Registered for MountainCar {
     fn info(&self) -> &'static WorldInfo {
-        &WORLDS[1]
+        entry(Kind::MountainCar)
     }
     fn max_steps(&self) -> usize {
         mountain_car::MAX_STEPS as usize
@@ -825,7 +849,7 @@ pub const CAR_SNAPSHOT_LEN: usize = 6;
 
 impl Registered for CarRacing {
     fn info(&self) -> &'static WorldInfo {
-        &WORLDS[0]
+        entry(Kind::CarRacing)
     }
     fn car_count(&self) -> usize {
         self.num_cars()
@@ -877,10 +901,7 @@ impl Registered for CarRacing {
 
 /// The entry of a robot.
 pub fn robot_info(robot: Robot) -> &'static WorldInfo {
-    match robot {
-        Robot::HalfCheetah => &WORLDS[2],
-        Robot::Ant => &WORLDS[3],
-    }
+    entry(Kind::Robot(robot))
 }
 
 #[cfg(test)]
@@ -923,6 +944,17 @@ mod tests {
         assert_eq!(valley.action_std(&[0.3, 0.4]).unwrap(), [0.3, 0.4]);
         let e = valley.action_std(&[0.1, 0.2, 0.3, 0.4]).unwrap_err();
         assert!(e.message.ends_with("expected 1 value or 2 (one per channel: hop x, hop y)"), "{e}");
+    }
+
+    /// Every kind has exactly one entry, and the entry's world says it is that kind.
+    #[test]
+    fn every_kind_has_one_entry() {
+        let kinds = [Kind::CarRacing, Kind::MountainCar, Kind::Valley].into_iter().chain(Robot::ALL.map(Kind::Robot));
+        for kind in kinds {
+            assert_eq!(WORLDS.iter().filter(|w| w.kind == kind).count(), 1, "{kind:?}");
+            assert_eq!(entry(kind).kind, kind);
+        }
+        assert_eq!(WORLDS.len(), 3 + Robot::ALL.len(), "an entry of a kind not listed here");
     }
 
     /// Options a world does not take are refused with its name.

@@ -15,7 +15,7 @@
 //! always 0) mostly misses: the proposal has to move and bend to it.
 
 use super::{Environment, Metric};
-use crate::world::{Registered, WorldInfo, WORLDS};
+use crate::world::{entry, Kind, Registered, WorldInfo};
 use serde_json::Value;
 use std::f64::consts::PI;
 
@@ -228,7 +228,7 @@ impl Environment for Valley {
 
 impl Registered for Valley {
     fn info(&self) -> &'static WorldInfo {
-        &WORLDS[4]
+        entry(Kind::Valley)
     }
     fn max_steps(&self) -> usize {
         self.max_steps
