@@ -263,6 +263,24 @@ pub fn spread_by_channel(proposal: &Proposal, m: usize) -> Vec<f64> {
     (0..var.len()).map(|p| var[(p % horizon) * m + p / horizon].sqrt()).collect()
 }
 
+/// The samples of a batch the page draws, as (rank by cost, sample number) from the worst kept
+/// to the best (so the best is drawn on top): every sample when there are at most `cap`, else
+/// `cap` spread evenly over the ranks, the best and the worst among them.
+pub fn drawn_by_rank(costs: &[f64], cap: usize) -> Vec<(usize, usize)> {
+    let k = costs.len();
+    let mut order = Vec::new();
+    crate::ais::rank_by_cost(costs, &mut order);
+    let cap = cap.max(1);
+    let ranks: Vec<usize> = if k <= cap {
+        (0..k).collect()
+    } else if cap == 1 {
+        vec![0]
+    } else {
+        (0..cap).map(|i| ((i as f64) * (k - 1) as f64 / (cap - 1) as f64).round() as usize).collect()
+    };
+    ranks.into_iter().rev().map(|rank| (rank, order[rank])).collect()
+}
+
 /// What one batch of a recorded step shows at a glance: its best and median cost and how many
 /// of its samples met no penalty (no collision, no drift past the limit, no off-track step).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -6,7 +6,7 @@
 use mpopi::env::car::CarRacing;
 use mpopi::env::valley::Valley;
 use mpopi::env::{rollout_penalised_by_steps, Environment};
-use mpopi::lens::{correlation_image, grid_costs, spread_by_channel, Grid, Plane};
+use mpopi::lens::{correlation_image, drawn_by_rank, grid_costs, spread_by_channel, Grid, Plane};
 use mpopi::{Method, Planner, PlannerSettings};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -298,4 +298,16 @@ fn the_one_state_plane_runs_from_one_plan_to_the_other() {
     assert!((pb[0] - pa[0] - apart).abs() < 1e-9 * apart.max(1.0), "{pa:?} → {pb:?}, {apart}");
     assert!((pb[1] - pa[1]).abs() < 1e-9, "{pa:?} → {pb:?}: the second axis is orthogonal to the plans' difference");
     assert_eq!(plane.origin, own.iterations[0].mean);
+}
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn the_drawn_samples_are_ranked_by_cost_and_thinned_evenly_best_last() {
+    let costs = [5.0, f64::NAN, 1.0, 3.0, 1.0, f64::INFINITY, 2.0];
+    // Ranks: 2 (1.0), 4 (1.0, the later of a tie), 6, 3, 0, then the non-finite ones in order.
+    let all = drawn_by_rank(&costs, 10);
+    assert_eq!(all, [(6, 5), (5, 1), (4, 0), (3, 3), (2, 6), (1, 4), (0, 2)]);
+    assert_eq!(drawn_by_rank(&costs, 3), [(6, 5), (3, 3), (0, 2)], "the worst, the middle and the best");
+    assert_eq!(drawn_by_rank(&costs, 1), [(0, 2)], "only the best");
+    assert_eq!(drawn_by_rank(&costs, 0), [(0, 2)], "a cap of 0 is 1");
 }

@@ -2,6 +2,7 @@
 //! recorded AIS iteration (frames and inspections).
 
 use super::set;
+use crate::lens::drawn_by_rank;
 use crate::planner::{IterationRecord, StepRecord};
 use crate::settings::{Chosen, PlannerSettings};
 use js_sys::{Float32Array, Object, Uint32Array};
@@ -49,25 +50,14 @@ pub(super) fn iteration_object(
 ) -> (Object, Vec<usize>) {
     let k = it.costs.len();
     let per = s.horizon * rec.trace_len;
-    // Rank by cost (ascending = weight descending, without the ties of underflowed weights).
-    let key = |i: usize| if it.costs[i].is_finite() { it.costs[i] } else { f64::INFINITY };
-    let mut order: Vec<usize> = (0..k).collect();
-    order.sort_by(|&a, &b| key(a).total_cmp(&key(b)).then(a.cmp(&b)));
-    let cap = cap.max(1);
-    let ranks: Vec<usize> = if k <= cap {
-        (0..k).collect()
-    } else if cap == 1 {
-        vec![0]
-    } else {
-        (0..cap).map(|i| ((i as f64) * (k - 1) as f64 / (cap - 1) as f64).round() as usize).collect()
-    };
-    let kept = ranks.len();
+    // Ranked by cost (ascending = weight descending, without the ties of underflowed weights).
+    let drawn = drawn_by_rank(&it.costs, cap);
+    let kept = drawn.len();
     let mut traces = Vec::with_capacity(kept * per);
     let mut info = Vec::with_capacity(kept * 4);
     let denom = (k.max(2) - 1) as f64;
     let mut samples = Vec::with_capacity(kept);
-    for &rank in ranks.iter().rev() {
-        let i = order[rank];
+    for &(rank, i) in &drawn {
         samples.push(i);
         if it.traces.len() >= (i + 1) * per {
             traces.extend_from_slice(&it.traces[i * per..(i + 1) * per]);
