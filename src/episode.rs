@@ -85,6 +85,42 @@ impl<E: Environment> Episode<E> {
         r
     }
 
+    /// Schedules a push of `value` before control step `step` (0-based: when `step` steps have
+    /// been taken). Fails, leaving the schedule as it was, for a step already past or a value
+    /// the schedule's limits refuse.
+    pub fn schedule_kick(&mut self, step: usize, value: f64) -> Result<(), String> {
+        if step < self.steps {
+            return Err(format!("invalid disturb: step {step} is already past ({} steps taken)", self.steps));
+        }
+        let one = Schedule::parse(&format!("{step}:kick:{value}"))?;
+        let mut all = self.schedule.clone();
+        for d in one.entries() {
+            all.push(*d);
+        }
+        // Read again, so the merged schedule meets the limits a parsed one does.
+        self.schedule = Schedule::parse(&all.to_string())?;
+        Ok(())
+    }
+
+    /// Schedules planner parameter changes `FIELD=VALUE[,...]` from control step `step` on.
+    /// Fails, leaving the schedule as it was, for a step already past or a value the planner
+    /// would refuse there (checked from the settings in force now: earlier changes are applied).
+    pub fn schedule_changes(&mut self, step: usize, assignment: &str) -> Result<(), String> {
+        if step < self.steps {
+            return Err(format!("invalid change: step {step} is already past ({} steps taken)", self.steps));
+        }
+        let entries: Vec<String> = assignment.split(',').map(|a| format!("{step}:set:{}", a.trim())).collect();
+        let one = Schedule::parse(&entries.join(","))?;
+        let mut all = self.schedule.clone();
+        for c in one.changes() {
+            all.push_change(c.clone());
+        }
+        let all = Schedule::parse(&all.to_string())?;
+        all.check_from(self.steps, self.planner.settings(), self.env.action_dim()).map_err(|e| e.to_string())?;
+        self.schedule = all;
+        Ok(())
+    }
+
     /// One whole control step with the plain planning call: [`Episode::prepare`], then
     /// [`Episode::act`] with [`Planner::plan`].
     pub fn step(&mut self) -> Result<f64, SettingsError> {

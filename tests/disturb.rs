@@ -110,3 +110,34 @@ fn a_disturbed_mountain_car_run_is_deterministic() {
     assert_eq!(one.digest, run_trial_disturbed(&MountainCar::new(), &s, 2, 0, &push).unwrap().digest);
     assert_ne!(one.digest, plain.digest);
 }
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn a_running_episode_takes_pushes_and_changes_for_steps_to_come_only() {
+    use mpopi::episode::Episode;
+    let s = PlannerSettings { samples: 20, ..PlannerSettings::mountain_car(Method::Mppi) };
+    let mut run = Episode::new(&MountainCar::new(), s, 1, Schedule::none()).unwrap();
+    for _ in 0..3 {
+        run.step().unwrap();
+    }
+    run.schedule_kick(5, 2.0).unwrap();
+    run.schedule_kick(4, -1.0).unwrap();
+    assert_eq!(run.schedule.to_string(), "4:kick:-1,5:kick:2");
+    let e = run.schedule_kick(2, 1.0).unwrap_err();
+    assert_eq!(e, "invalid disturb: step 2 is already past (3 steps taken)");
+    run.schedule_changes(6, "lambda=50, samples=30").unwrap();
+    assert_eq!(run.schedule.changes().len(), 2);
+    let before = run.schedule.clone();
+    let e = run.schedule_changes(7, "samples=0").unwrap_err();
+    assert!(e.contains("samples"), "{e}");
+    assert_eq!(run.schedule, before, "a refused change leaves the schedule as it was");
+    assert!(run.schedule_changes(1, "lambda=5").unwrap_err().contains("already past"));
+    // They take effect at their steps: the change at 6, as prepare() reports.
+    for step in 3..7 {
+        assert_eq!(run.prepare().unwrap(), step == 6, "step {step}");
+        run.act(|p, e| {
+            p.plan(e);
+        });
+    }
+    assert_eq!((run.planner.settings().lambda, run.planner.settings().samples), (50.0, 30));
+}

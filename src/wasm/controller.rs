@@ -3,7 +3,6 @@
 use super::config::{js_error, parse_config, planner_settings, PageWorld};
 use super::frames::iteration_object;
 use super::{get, set};
-use crate::disturb::Schedule;
 use crate::env::Environment;
 use crate::episode::Episode;
 use crate::lens::{batch_figures, correlation_image, grid_costs, spread_by_channel, BatchFigures, Grid, Plane};
@@ -91,44 +90,14 @@ impl Controller {
     /// Schedules a push of `value` (see `crate::disturb`) before control step `step` (0-based:
     /// when `step` steps have been taken). Fails for a step already planned or a bad value.
     pub fn disturb(&mut self, step: usize, value: f64) -> Result<(), JsError> {
-        if step < self.run.steps {
-            return Err(JsError::new(&format!(
-                "invalid disturb: step {step} is already past ({} steps taken)",
-                self.run.steps
-            )));
-        }
-        let one = Schedule::parse(&format!("{step}:kick:{value}")).map_err(|m| JsError::new(&m))?;
-        let mut all = self.run.schedule.clone();
-        for d in one.entries() {
-            all.push(*d);
-        }
-        // Re-parse to apply the schedule's own limits.
-        self.run.schedule = Schedule::parse(&all.to_string()).map_err(|m| JsError::new(&m))?;
-        Ok(())
+        self.run.schedule_kick(step, value).map_err(|m| JsError::new(&m))
     }
 
     /// Schedules planner parameter changes, `FIELD=VALUE[,...]` (see `crate::disturb`), from
     /// control step `step` on. Fails for a step already planned, or a value the planner would refuse
     /// there; then the schedule is unchanged.
     pub fn change(&mut self, step: usize, assignment: &str) -> Result<(), JsError> {
-        if step < self.run.steps {
-            return Err(JsError::new(&format!(
-                "invalid change: step {step} is already past ({} steps taken)",
-                self.run.steps
-            )));
-        }
-        let entries: Vec<String> = assignment.split(',').map(|a| format!("{step}:set:{}", a.trim())).collect();
-        let one = Schedule::parse(&entries.join(",")).map_err(|m| JsError::new(&m))?;
-        let mut all = self.run.schedule.clone();
-        for c in one.changes() {
-            all.push_change(c.clone());
-        }
-        let all = Schedule::parse(&all.to_string()).map_err(|m| JsError::new(&m))?;
-        // Checked from the settings in force now: earlier changes are already applied.
-        all.check_from(self.run.steps, self.run.planner.settings(), self.run.env.action_dim())
-            .map_err(|e| JsError::new(&e.to_string()))?;
-        self.run.schedule = all;
-        Ok(())
+        self.run.schedule_changes(step, assignment).map_err(|m| JsError::new(&m))
     }
 
     /// Whether a scheduled parameter change took effect at the last control step (then
