@@ -122,6 +122,19 @@ pub struct WorldInfo {
     pub needs_mujoco: bool,
 }
 
+impl WorldInfo {
+    /// The name of action channel `channel` of the whole action: "car 2 pedal" where there are
+    /// cars, else the channel's own ("hop x").
+    pub fn channel_name(&self, channel: usize) -> String {
+        let per_body = self.channels.len();
+        let what = self.channels[channel % per_body];
+        match self.cars {
+            Some(_) => format!("car {} {what}", channel / per_body + 1),
+            None => what.to_string(),
+        }
+    }
+}
+
 const CAR_WORK: GuardWork = GuardWork { native: 1, browser: 1, unit: "cars" };
 
 /// Every world, in the order the CLI and the page list them.
@@ -944,6 +957,15 @@ mod tests {
         assert_eq!(valley.action_std(&[0.3, 0.4]).unwrap(), [0.3, 0.4]);
         let e = valley.action_std(&[0.1, 0.2, 0.3, 0.4]).unwrap_err();
         assert!(e.message.ends_with("expected 1 value or 2 (one per channel: hop x, hop y)"), "{e}");
+    }
+
+    /// Channels are named by car where there are cars.
+    #[test]
+    fn channel_names() {
+        assert_eq!(entry(Kind::CarRacing).channel_name(3), "car 2 pedal");
+        assert_eq!(entry(Kind::CarRacing).channel_name(0), "car 1 steering");
+        assert_eq!(entry(Kind::Valley).channel_name(1), "hop y");
+        assert_eq!(entry(Kind::MountainCar).channel_name(0), "force");
     }
 
     /// Every kind has exactly one entry, and the entry's world says it is that kind.

@@ -394,13 +394,7 @@ impl Controller {
 
     /// The name of entry (t, channel) of a plan: "car 2 pedal at t = 10", "hop x at t = 0".
     pub fn coordinate_name(&self, t: usize, channel: usize) -> String {
-        let info = self.run.env.info();
-        let per_body = info.channels.len();
-        let what = info.channels[channel % per_body];
-        match info.cars {
-            Some(_) => format!("car {} {what} at t = {t}", channel / per_body + 1),
-            None => format!("{what} at t = {t}"),
-        }
+        format!("{} at t = {t}", self.run.env.info().channel_name(channel))
     }
 
     /// The proposal of batch `iteration` of the last step as a correlation image: `{ image
@@ -422,7 +416,7 @@ impl Controller {
         let o = Object::new();
         set(&o, "image", &Float32Array::from(&image[..]));
         set(&o, "size", &JsValue::from_f64(size as f64));
-        let names: Array = (0..m).map(|c| JsValue::from_str(&self.channel_name(c))).collect();
+        let names: Array = (0..m).map(|c| JsValue::from_str(&self.run.env.info().channel_name(c))).collect();
         set(&o, "channels", &names);
         set(&o, "horizon", &JsValue::from_f64(rec.horizon as f64));
         set(&o, "spread", &Float64Array::from(&spread_by_channel(p, m)[..]));
@@ -537,12 +531,6 @@ impl Controller {
         let plane = Plane::coordinates(&origin, m, first, second).map_err(|e| JsError::new(&e))?;
         let names = [self.coordinate_name(first.0, first.1), self.coordinate_name(second.0, second.1)];
         Ok((plane, Some(names)))
-    }
-
-    /// The name of action channel `c` ("car 1 steering", "hop x").
-    fn channel_name(&self, c: usize) -> String {
-        let name = self.coordinate_name(0, c);
-        name.trim_end_matches(" at t = 0").to_string()
     }
 
     /// Every iteration of `rec` as inspection objects, with their samples' cost terms.
