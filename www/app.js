@@ -87,8 +87,8 @@ export const app = {
   scrub: null,
   /** @type {SideId|''} the side whose AIS iterations are drawn side by side while inspecting */
   multiples: '',
-  /** @type {''|'lens'|'covariance'} while paused: the lens or the covariance view */
-  inspect: /** @type {''|'lens'|'covariance'} */ (''),
+  /** @type {import('./state.js').InspectView} while paused: the lens or the covariance view */
+  inspect: /** @type {import('./state.js').InspectView} */ (''),
   /** @type {[number, number][]|null} the lens's two named coordinates, [t, channel] each (null: where B's proposal moved) */
   lensAxes: /** @type {[number, number][]|null} */ (null),
   /** @type {'a'|'b'|'own'} whose state the lens plans both methods from ('own': each side its own) */

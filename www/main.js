@@ -173,7 +173,7 @@ async function main() {
     show();
   };
   $as('#sel-multiples', HTMLSelectElement).onchange = (e) => setMultiples(selected(e));
-  $as('#sel-inspect', HTMLSelectElement).onchange = (e) => { setInspect(/** @type {''|'lens'|'covariance'} */ (selected(e))); updateLensAxes(); updateUrl(); };
+  $as('#sel-inspect', HTMLSelectElement).onchange = (e) => { setInspect(/** @type {import('./state.js').InspectView} */ (selected(e))); updateLensAxes(); updateUrl(); };
   $as('#sel-lens-from', HTMLSelectElement).onchange = (e) => {
     const v = selected(e);
     app.lensFrom = v === 'b' || v === 'own' ? v : 'a';

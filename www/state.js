@@ -35,6 +35,8 @@ export const INSPECT_VIEWS = /** @type {const} */ ([
   { value: '', text: 'futures in the world' }, { value: 'lens', text: 'lens: a 2-D plane of the plans' },
   { value: 'covariance', text: 'covariance across time' },
 ]);
+/** The name of an inspector view of a paused step, one of INSPECT_VIEWS' values.
+ *  @typedef {typeof INSPECT_VIEWS[number]['value']} InspectView */
 /** The side column's tabs ('numbers' only on a laptop: elsewhere the metrics have their own column). */
 const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experiment']);
 
@@ -52,7 +54,7 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
  * @property {number|null} steps        run this many steps, then pause
  * @property {number} speed
  * @property {ViewName} view
- * @property {''|'lens'|'covariance'} inspect   while paused: the lens or the covariance view
+ * @property {InspectView} inspect   while paused: the lens or the covariance view
  * @property {'a'|'b'|'own'} lens_from   whose state the lens plans both methods from ('own': each its own)
  * @property {[number, number][]|null} lens_axes   the lens's two named coordinates, [t, channel] each (null: automatic)
  */

@@ -245,7 +245,7 @@ export function requestViews() {
 }
 
 /** The inspector's view changed (Trajectories, Lens, Covariance) or the lens's axes: asks for it.
- *  @param {''|'lens'|'covariance'} view @param {[number, number][]|null} [axes] */
+ *  @param {import('./state.js').InspectView} view @param {[number, number][]|null} [axes] */
 export function setInspect(view, axes = app.lensAxes) {
   app.inspect = view;
   app.lensAxes = axes;
