@@ -194,6 +194,39 @@ pub struct Grid {
 }
 
 impl Grid {
+    /// The grid over `range` = [a0, a1, b0, b1] (the page's request), `cells` points a side;
+    /// refuses a range that is not two increasing finite spans, or cells outside 2 to 200.
+    pub fn over(range: &[f64], cells: usize) -> Result<Grid, String> {
+        Grid::check_cells(cells)?;
+        if range.len() != 4 || range.iter().any(|v| !v.is_finite()) || range[0] >= range[1] || range[2] >= range[3] {
+            return Err("invalid range: expected [a0, a1, b0, b1] with a0 < a1 and b0 < b1".into());
+        }
+        Ok(Grid { a: (range[0], range[1]), b: (range[2], range[3]), cells })
+    }
+
+    /// A grid covering every finite point of `points`, with a tenth of each span as margin
+    /// (−1.1 … 1.1 along a coordinate with no span), `cells` points a side.
+    pub fn around(points: &[[f64; 2]], cells: usize) -> Result<Grid, String> {
+        Grid::check_cells(cells)?;
+        let span = |k: usize| {
+            let lo = points.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min);
+            let hi = points.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+            let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (-1.0, 1.0) };
+            let pad = 0.1 * (hi - lo);
+            (lo - pad, hi + pad)
+        };
+        Ok(Grid { a: span(0), b: span(1), cells })
+    }
+
+    /// A grid size the lens accepts: 2 to 200 points a side.
+    pub fn check_cells(cells: usize) -> Result<(), String> {
+        if (2..=200).contains(&cells) {
+            Ok(())
+        } else {
+            Err(format!("invalid cells: got {cells}, expected 2 to 200 points a side"))
+        }
+    }
+
     /// Coordinates of point (i, j): i along a, j along b.
     pub fn at(&self, i: usize, j: usize) -> (f64, f64) {
         let f = |(lo, hi): (f64, f64), k: usize| lo + (hi - lo) * k as f64 / (self.cells - 1) as f64;

@@ -311,3 +311,22 @@ fn the_drawn_samples_are_ranked_by_cost_and_thinned_evenly_best_last() {
     assert_eq!(drawn_by_rank(&costs, 1), [(0, 2)], "only the best");
     assert_eq!(drawn_by_rank(&costs, 0), [(0, 2)], "a cap of 0 is 1");
 }
+
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn a_grid_is_a_requested_range_or_every_point_with_a_margin() {
+    let g = Grid::around(&[[0.0, 1.0], [2.0, 3.0], [f64::NAN, 2.0]], 5).unwrap();
+    assert_eq!((g.a, g.b, g.cells), ((-0.2, 2.2), (0.8, 3.2), 5), "a tenth of each span either side; NaN ignored");
+    let flat = Grid::around(&[[1.0, 1.0]], 3).unwrap();
+    assert_eq!((flat.a, flat.b), ((-1.2, 1.2), (-1.2, 1.2)), "no span: −1 … 1 with its margin");
+    let r = Grid::over(&[0.0, 1.0, -2.0, 2.0], 4).unwrap();
+    assert_eq!((r.a, r.b, r.cells), ((0.0, 1.0), (-2.0, 2.0), 4));
+    for bad in [&[0.0, 1.0, 2.0][..], &[1.0, 0.0, 0.0, 1.0], &[0.0, f64::INFINITY, 0.0, 1.0]] {
+        assert!(Grid::over(bad, 4).unwrap_err().starts_with("invalid range"), "{bad:?}");
+    }
+    assert_eq!(
+        Grid::over(&[0.0, 1.0, 0.0, 1.0], 1).unwrap_err(),
+        "invalid cells: got 1, expected 2 to 200 points a side"
+    );
+    assert!(Grid::around(&[], 201).is_err());
+}

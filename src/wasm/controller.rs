@@ -302,24 +302,16 @@ impl Controller {
     pub fn lens(&self, plane: JsValue, cells: usize, range: JsValue) -> Result<Object, JsError> {
         let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         let (world, _) = self.before.as_ref().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
-        check_cells(cells)?;
         let m = self.run.env.action_dim();
         let n = rec.iterations[0].mean.len();
         let (plane, names) = self.lens_plane(rec, &plane, m, n)?;
         let (iterations, plan, points) = lens_batches(rec, &plane);
-        let range: Option<Vec<f64>> = if range.is_undefined() || range.is_null() {
-            None
+        let grid = if range.is_undefined() || range.is_null() {
+            Grid::around(&points, cells)
         } else {
-            let r: Vec<f64> = Float64Array::new(&range).to_vec();
-            if r.len() != 4 || r.iter().any(|v| !v.is_finite()) || r[0] >= r[1] || r[2] >= r[3] {
-                return Err(JsError::new("invalid range: expected [a0, a1, b0, b1] with a0 < a1 and b0 < b1"));
-            }
-            Some(r)
-        };
-        let grid = match range {
-            Some(r) => Grid { a: (r[0], r[1]), b: (r[2], r[3]), cells },
-            None => grid_around(&points, cells),
-        };
+            Grid::over(&Float64Array::new(&range).to_vec(), cells)
+        }
+        .map_err(|m| JsError::new(&m))?;
         let g = grid_object(world, &plane, &grid, self.run.planner.settings().horizon);
         Ok(self.lens_object(&plane, names, iterations, plan, &g))
     }
@@ -336,7 +328,7 @@ impl Controller {
         let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         let (world, nominal) =
             self.before.as_ref().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
-        check_cells(cells)?;
+        Grid::check_cells(cells).map_err(|m| JsError::new(&m))?;
         let (settings, _) = planner_settings(&self.spec, &planner, false, "").map_err(js_error)?;
         let horizon = self.run.planner.settings().horizon;
         if settings.horizon != horizon {
@@ -351,7 +343,7 @@ impl Controller {
         let (own_its, own_plan, mut points) = lens_batches(rec, &plane);
         let (their_its, their_plan, their_points) = lens_batches(theirs, &plane);
         points.extend(their_points);
-        let grid = grid_around(&points, cells);
+        let grid = Grid::around(&points, cells).map_err(|m| JsError::new(&m))?;
         let g = grid_object(world, &plane, &grid, horizon);
         let own = self.lens_object(&plane, None, own_its, own_plan, &g);
         let other = self.lens_object(&plane, None, their_its, their_plan, &g);
@@ -426,15 +418,6 @@ impl Controller {
     }
 }
 
-/// A grid size the lens accepts.
-fn check_cells(cells: usize) -> Result<(), JsError> {
-    if (2..=200).contains(&cells) {
-        Ok(())
-    } else {
-        Err(JsError::new(&format!("invalid cells: got {cells}, expected 2 to 200 points a side")))
-    }
-}
-
 /// Every batch of `rec` on `plane` as the lens's `iterations` (each sample as the proposal drew
 /// it, U′ + ε_k, before the rollout clamped it), the plan's point, and every point drawn.
 fn lens_batches(rec: &StepRecord, plane: &Plane) -> (Array, [f64; 2], Vec<[f64; 2]>) {
@@ -465,18 +448,6 @@ fn lens_batches(rec: &StepRecord, plane: &Plane) -> (Array, [f64; 2], Vec<[f64; 
     let plan = plane.project(&rec.plan);
     all.push(plan);
     (iterations, plan, all)
-}
-
-/// A grid covering every point drawn, with a tenth of each span as margin.
-fn grid_around(points: &[[f64; 2]], cells: usize) -> Grid {
-    let span = |k: usize| {
-        let lo = points.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::INFINITY, f64::min);
-        let hi = points.iter().map(|p| p[k]).filter(|v| v.is_finite()).fold(f64::NEG_INFINITY, f64::max);
-        let (lo, hi) = if lo.is_finite() && hi > lo { (lo, hi) } else { (-1.0, 1.0) };
-        let pad = 0.1 * (hi - lo);
-        (lo - pad, hi + pad)
-    };
-    Grid { a: span(0), b: span(1), cells }
 }
 
 /// The lens's `grid` object: its ranges, size and the cost of every point's sequence rolled out
