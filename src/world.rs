@@ -2,9 +2,11 @@
 //! runs any of them (it implements [`Environment`] by delegation).
 //!
 //! The CLI, sweeps, the committed-results replay and the page's controllers all build their
-//! worlds here ([`World::build`]) and read what they show of them from the entries, so a new
-//! world is one file (its [`Environment`] and [`Registered`] impls) and one entry: a [`WORLDS`]
-//! line, a [`World`] variant with its arm in `each_world!`, and its arm in [`World::build`].
+//! worlds here ([`World::build`]) and read what they show of them from the entries. A world is
+//! its own file (or folder) under `src/env/`: its [`Environment`] and [`Registered`] impls and
+//! its entry, a [`WorldInfo`] const; here it takes a [`Kind`], a line of [`WORLDS`], a [`World`]
+//! variant with its arm in `each_world!`, and its arms in [`WorldSpec::defaults`] and
+//! [`WorldSpec::build`] (the compiler names any that are missing).
 //!
 //! The Table II robots run on two MuJoCo builds: natively the C library (the `mujoco` feature),
 //! in the page MuJoCo's wasm build driven from JS. [`World`] takes that simulator as its type
@@ -12,9 +14,9 @@
 
 use crate::budget::{self, Limits, Shape};
 use crate::disturb::Schedule;
-use crate::env::car::{CarRacing, DistanceMode};
+use crate::env::car::{self, CarRacing, DistanceMode};
 use crate::env::mountain_car::{self, MountainCar};
-use crate::env::mujoco::{Robot, EPISODE_STEPS};
+use crate::env::mujoco::{self, Robot};
 use crate::env::valley::{self, Valley};
 use crate::env::{Environment, Metric};
 use crate::settings::{Method, PlannerSettings};
@@ -135,142 +137,13 @@ impl WorldInfo {
     }
 }
 
-const CAR_WORK: GuardWork = GuardWork { native: 1, browser: 1, unit: "cars" };
+/// What one control step of a car world costs the resource guard: one car-step per car.
+pub const CAR_WORK: GuardWork = GuardWork { native: 1, browser: 1, unit: "cars" };
 
-/// Every world, in the order the CLI and the page list them.
-pub const WORLDS: [WorldInfo; 5] = [
-    WorldInfo {
-        kind: Kind::CarRacing,
-        name: "car-racing",
-        version: 1,
-        label: "Car racing",
-        about: "1 to 6 single-track cars with a brush tyre model on a 1.18 km track: 2 laps, no drifting past 45°, off the track or within 4 m of another car",
-        tag: "cars",
-        view: View::Track,
-        cars: Some((1, crate::env::car::MAX_CARS)),
-        max_steps: 2500,
-        max_steps_settable: true,
-        control_period_s: 0.1,
-        clamps_itself: false,
-        channels: &["steering", "pedal"],
-        stats: &[
-            Stat { name: "laps", label: "laps counted", unit: "" },
-            Stat { name: "lap1_time", label: "time of lap 1", unit: "s" },
-            Stat { name: "lap2_time", label: "time of laps 1 and 2", unit: "s" },
-            Stat { name: "speed", label: "mean speed over the cars", unit: "m/s" },
-            Stat { name: "speed_max", label: "largest speed over the cars", unit: "m/s" },
-            Stat { name: "beta_deg", label: "largest drift angle |β|", unit: "°" },
-            Stat { name: "distance", label: "largest distance from the centre line", unit: "m" },
-            Stat { name: "viol_beta", label: "steps with some |β| > 45°", unit: "" },
-            Stat { name: "viol_track", label: "steps with some car off the track", unit: "" },
-            Stat { name: "viol_collision", label: "steps with two cars within 4 m", unit: "" },
-            Stat { name: "progress_laps", label: "laps driven by the slowest car", unit: "" },
-            Stat { name: "cars", label: "cars", unit: "" },
-        ],
-        trace: "x, y of every car (m)",
-        trace_len: 2,
-        work: CAR_WORK,
-        needs_mujoco: false,
-    },
-    WorldInfo {
-        kind: Kind::MountainCar,
-        name: "mountain-car",
-        version: 1,
-        label: "MountainCar",
-        about: "gymnasium's continuous MountainCar: an underpowered car must swing up to the flag at x = 0.45 within 200 steps",
-        tag: "mc",
-        view: View::Hill,
-        cars: None,
-        max_steps: mountain_car::MAX_STEPS as usize,
-        max_steps_settable: false,
-        control_period_s: 1.0,
-        clamps_itself: false,
-        channels: &["force"],
-        stats: &[
-            Stat { name: "position", label: "position x", unit: "" },
-            Stat { name: "velocity", label: "velocity v", unit: "" },
-        ],
-        trace: "position x",
-        trace_len: 1,
-        work: CAR_WORK,
-        needs_mujoco: false,
-    },
-    WorldInfo {
-        kind: Kind::Robot(Robot::HalfCheetah),
-        name: "half-cheetah",
-        version: 1,
-        label: "HalfCheetah",
-        about: "gymnasium's HalfCheetah-v4 on MuJoCo: a planar runner with 6 motors, rewarded for forward speed",
-        tag: "half-cheetah",
-        view: View::Robot,
-        cars: None,
-        max_steps: EPISODE_STEPS,
-        max_steps_settable: true,
-        control_period_s: 0.05,
-        clamps_itself: true,
-        channels: &["back thigh", "back shin", "back foot", "front thigh", "front shin", "front foot"],
-        stats: ROBOT_STATS,
-        trace: ROBOT_TRACE,
-        trace_len: 3,
-        // A MuJoCo control step (5 substeps of about 20 µs in wasm) costs about 400 car-steps of
-        // the guard's model; natively the guard does not model it (Table II's largest cells plan
-        // a step in tens of seconds, which sweeps run).
-        work: GuardWork { native: 1, browser: 400, unit: "car-steps' worth of work (one MuJoCo control step costs that many)" },
-        needs_mujoco: true,
-    },
-    WorldInfo {
-        kind: Kind::Robot(Robot::Ant),
-        name: "ant",
-        version: 1,
-        label: "Ant",
-        about: "gymnasium's Ant-v4 on MuJoCo: a quadruped with 8 motors, rewarded for forward speed and for staying healthy",
-        tag: "ant",
-        view: View::Robot,
-        cars: None,
-        max_steps: EPISODE_STEPS,
-        max_steps_settable: true,
-        control_period_s: 0.05,
-        clamps_itself: true,
-        channels: &["hip 1", "ankle 1", "hip 2", "ankle 2", "hip 3", "ankle 3", "hip 4", "ankle 4"],
-        stats: ROBOT_STATS,
-        trace: ROBOT_TRACE,
-        trace_len: 3,
-        work: GuardWork { native: 1, browser: 1400, unit: "car-steps' worth of work (one MuJoCo control step costs that many)" },
-        needs_mujoco: true,
-    },
-    WorldInfo {
-        kind: Kind::Valley,
-        name: "valley",
-        version: 1,
-        label: "2-D lesson",
-        about: "a point hops along a narrow winding valley, around rocks, to a flag; its whole plan is one hop, two numbers, so every sample is a dot on the cost landscape",
-        tag: "valley",
-        view: View::Plane,
-        cars: None,
-        max_steps: valley::MAX_STEPS,
-        max_steps_settable: true,
-        control_period_s: 1.0,
-        clamps_itself: false,
-        channels: &["hop x", "hop y"],
-        stats: &[
-            Stat { name: "x", label: "position x", unit: "m" },
-            Stat { name: "y", label: "position y", unit: "m" },
-            Stat { name: "to_go", label: "distance left along the valley", unit: "m" },
-            Stat { name: "off_floor", label: "distance from the valley floor", unit: "m" },
-        ],
-        trace: "the point's position x, y after the hop (m)",
-        trace_len: 2,
-        work: CAR_WORK,
-        needs_mujoco: false,
-    },
-];
-
-const ROBOT_TRACE: &str = "the torso's position x, y, z (m)";
-
-const ROBOT_STATS: &[Stat] = &[
-    Stat { name: "speed", label: "forward speed of the last step", unit: "m/s" },
-    Stat { name: "position", label: "forward position x", unit: "m" },
-];
+/// Every world, in the order the CLI and the page list them; each entry lives in its world's
+/// own file.
+pub const WORLDS: [WorldInfo; 5] =
+    [car::entry::INFO, mountain_car::INFO, mujoco::entry::HALF_CHEETAH, mujoco::entry::ANT, valley::INFO];
 
 /// Where a run plans: natively (the CLI, sweeps) or in a browser worker (the page).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -835,80 +708,6 @@ impl<R: RobotSim> Environment for World<R> {
         penalised: &mut [bool],
     ) {
         each_world!(self, w => w.rollout_penalised(controls, horizon, costs, traces, penalised))
-    }
-}
-
-impl Registered for MountainCar {
-    fn info(&self) -> &'static WorldInfo {
-        entry(Kind::MountainCar)
-    }
-    fn max_steps(&self) -> usize {
-        mountain_car::MAX_STEPS as usize
-    }
-    fn stats(&self, out: &mut Vec<f64>) {
-        out.extend([self.position, self.velocity]);
-    }
-    fn state_fields(&self) -> Vec<(&'static str, Value)> {
-        vec![("position", Value::from(self.position)), ("velocity", Value::from(self.velocity))]
-    }
-    /// [x, v, sin(3x)]: position, velocity and the hill's height there.
-    fn snapshot(&self, out: &mut Vec<f32>) {
-        out.extend([self.position, self.velocity, MountainCar::height(self.position)].map(|v| v as f32));
-    }
-}
-
-/// Values per car in a car-racing [`Registered::snapshot`]: x, y, ψ, |v|, β, δ.
-pub const CAR_SNAPSHOT_LEN: usize = 6;
-
-impl Registered for CarRacing {
-    fn info(&self) -> &'static WorldInfo {
-        entry(Kind::CarRacing)
-    }
-    fn car_count(&self) -> usize {
-        self.num_cars()
-    }
-    fn max_steps(&self) -> usize {
-        CarRacing::max_steps(self)
-    }
-    fn stats(&self, out: &mut Vec<f64>) {
-        let n = self.num_cars();
-        let dt = self.params().dt;
-        let lap = |k: usize| self.lap_steps().get(k).map_or(f64::NAN, |&st| st as f64 * dt);
-        let speeds = (0..n).map(|i| self.speed(i));
-        let viol = self.violations();
-        out.extend([
-            self.laps() as f64,
-            lap(0),
-            lap(1),
-            speeds.clone().sum::<f64>() / n as f64,
-            speeds.fold(0.0, f64::max),
-            (0..n).map(|i| self.beta(i).abs()).fold(0.0, f64::max).to_degrees(),
-            (0..n).map(|i| self.distance(i)).fold(0.0, f64::max),
-            viol.beta as f64,
-            viol.track as f64,
-            viol.collision as f64,
-            (0..n).map(|i| self.progress_laps(i)).fold(f64::MAX, f64::min),
-            n as f64,
-        ]);
-    }
-    fn state_fields(&self) -> Vec<(&'static str, Value)> {
-        let cars: Vec<Value> = self.cars().iter().map(|c| Value::from(c.to_array().to_vec())).collect();
-        vec![("cars", Value::from(cars))]
-    }
-    /// [`CAR_SNAPSHOT_LEN`] values per car: x, y in m, ψ in rad, |v| in m/s, β in rad, δ in rad.
-    fn snapshot(&self, out: &mut Vec<f32>) {
-        for c in self.cars() {
-            out.extend([c.x, c.y, c.psi, c.speed(), c.beta(), c.delta].map(|v| v as f32));
-        }
-    }
-    fn control_period_s(&self) -> f64 {
-        self.params().dt
-    }
-    fn variant(&self) -> &'static str {
-        match self.distance_mode() {
-            DistanceMode::Coarse => "coarse",
-            _ => "",
-        }
     }
 }
 

@@ -3,7 +3,9 @@
 //! r = 100000·[goal] + |v| − 1 (the −1 dropped once the episode is over).
 
 use super::{Environment, Metric};
+use crate::world::{Kind, Registered, Stat, View, WorldInfo, CAR_WORK};
 use rand::RngExt;
+use serde_json::Value;
 
 /// Engine power: v gains 0.0015·a per step.
 pub const POWER: f64 = 0.0015;
@@ -130,5 +132,50 @@ impl Environment for MountainCar {
             Metric { name: "steps_to_goal", value: Some(self.steps as f64 - 1.0) },
             Metric { name: "reached_goal", value: Some(if self.at_goal() { 1.0 } else { 0.0 }) },
         ]
+    }
+}
+
+/// MountainCar's row of [`crate::world::WORLDS`].
+pub const INFO: WorldInfo = WorldInfo {
+    kind: Kind::MountainCar,
+    name: "mountain-car",
+    version: 1,
+    label: "MountainCar",
+    about:
+        "gymnasium's continuous MountainCar: an underpowered car must swing up to the flag at x = 0.45 within 200 steps",
+    tag: "mc",
+    view: View::Hill,
+    cars: None,
+    max_steps: MAX_STEPS as usize,
+    max_steps_settable: false,
+    control_period_s: 1.0,
+    clamps_itself: false,
+    channels: &["force"],
+    stats: &[
+        Stat { name: "position", label: "position x", unit: "" },
+        Stat { name: "velocity", label: "velocity v", unit: "" },
+    ],
+    trace: "position x",
+    trace_len: 1,
+    work: CAR_WORK,
+    needs_mujoco: false,
+};
+
+impl Registered for MountainCar {
+    fn info(&self) -> &'static WorldInfo {
+        &INFO
+    }
+    fn max_steps(&self) -> usize {
+        MAX_STEPS as usize
+    }
+    fn stats(&self, out: &mut Vec<f64>) {
+        out.extend([self.position, self.velocity]);
+    }
+    fn state_fields(&self) -> Vec<(&'static str, Value)> {
+        vec![("position", Value::from(self.position)), ("velocity", Value::from(self.velocity))]
+    }
+    /// [x, v, sin(3x)]: position, velocity and the hill's height there.
+    fn snapshot(&self, out: &mut Vec<f32>) {
+        out.extend([self.position, self.velocity, MountainCar::height(self.position)].map(|v| v as f32));
     }
 }

@@ -15,7 +15,7 @@
 //! always 0) mostly misses: the proposal has to move and bend to it.
 
 use super::{Environment, Metric};
-use crate::world::{entry, Kind, Registered, WorldInfo};
+use crate::world::{Kind, Registered, Stat, View, WorldInfo, CAR_WORK};
 use serde_json::Value;
 use std::f64::consts::PI;
 
@@ -228,7 +228,7 @@ impl Environment for Valley {
 
 impl Registered for Valley {
     fn info(&self) -> &'static WorldInfo {
-        entry(Kind::Valley)
+        &INFO
     }
     fn max_steps(&self) -> usize {
         self.max_steps
@@ -246,6 +246,33 @@ impl Registered for Valley {
         out.extend([self.position[0], self.position[1], to_go, off].map(|v| v as f32));
     }
 }
+
+/// The 2-D lesson's row of [`crate::world::WORLDS`].
+pub const INFO: WorldInfo = WorldInfo {
+    kind: Kind::Valley,
+    name: "valley",
+    version: 1,
+    label: "2-D lesson",
+    about: "a point hops along a narrow winding valley, around rocks, to a flag; its whole plan is one hop, two numbers, so every sample is a dot on the cost landscape",
+    tag: "valley",
+    view: View::Plane,
+    cars: None,
+    max_steps: MAX_STEPS,
+    max_steps_settable: true,
+    control_period_s: 1.0,
+    clamps_itself: false,
+    channels: &["hop x", "hop y"],
+    stats: &[
+        Stat { name: "x", label: "position x", unit: "m" },
+        Stat { name: "y", label: "position y", unit: "m" },
+        Stat { name: "to_go", label: "distance left along the valley", unit: "m" },
+        Stat { name: "off_floor", label: "distance from the valley floor", unit: "m" },
+    ],
+    trace: "the point's position x, y after the hop (m)",
+    trace_len: 2,
+    work: CAR_WORK,
+    needs_mujoco: false,
+};
 
 #[cfg(test)]
 mod tests {

@@ -3,12 +3,13 @@
 use super::config::{js_error, parse_config, planner_settings, PageWorld};
 use super::frames::iteration_object;
 use super::{get, set};
+use crate::env::car::entry::CAR_SNAPSHOT_LEN;
 use crate::env::Environment;
 use crate::episode::Episode;
 use crate::lens::{batch_figures, correlation_image, grid_costs, spread_by_channel, BatchFigures, Grid, Plane};
 use crate::planner::{IterationRecord, Progress, StepRecord};
 use crate::settings::PlannerSettings;
-use crate::world::{WorldSpec, CAR_SNAPSHOT_LEN};
+use crate::world::WorldSpec;
 use js_sys::{Array, Float32Array, Float64Array, Object};
 use wasm_bindgen::prelude::*;
 use web_sys::{Performance, WorkerGlobalScope};

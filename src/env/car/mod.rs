@@ -5,6 +5,7 @@
 //! collision terms). The distance to the centre line is exact by default; the reference used the
 //! coarse 48-point approximation, available as [`DistanceMode::Coarse`].
 
+pub mod entry;
 pub mod model;
 pub mod tire;
 pub mod track;

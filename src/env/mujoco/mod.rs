@@ -10,6 +10,7 @@
 //! Model files: `data/mujoco/*.xml`, byte-exact from gymnasium 1.4.0 (MIT, © 2016 OpenAI,
 //! © 2022 Farama Foundation; `data/mujoco/gymnasium-LICENSE.txt`).
 
+pub mod entry;
 #[cfg(all(feature = "mujoco", not(target_arch = "wasm32")))]
 pub mod native;
 
