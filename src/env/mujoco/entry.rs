@@ -42,29 +42,16 @@ pub const HALF_CHEETAH: WorldInfo = WorldInfo {
     needs_mujoco: true,
 };
 
-/// Ant's row of [`crate::world::WORLDS`].
+/// Ant's row of [`crate::world::WORLDS`]: HalfCheetah's but for its name, motors and cost.
 pub const ANT: WorldInfo = WorldInfo {
     kind: Kind::Robot(Robot::Ant),
     name: "ant",
-    version: 1,
     label: "Ant",
     about:
         "gymnasium's Ant-v4 on MuJoCo: a quadruped with 8 motors, rewarded for forward speed and for staying healthy",
     tag: "ant",
-    view: View::Robot,
-    cars: None,
-    max_steps: EPISODE_STEPS,
-    max_steps_settable: true,
-    control_period_s: 0.05,
-    clamps_itself: true,
     channels: &["hip 1", "ankle 1", "hip 2", "ankle 2", "hip 3", "ankle 3", "hip 4", "ankle 4"],
-    stats: ROBOT_STATS,
-    trace: ROBOT_TRACE,
-    trace_len: 3,
-    work: GuardWork {
-        native: 1,
-        browser: 1400,
-        unit: "car-steps' worth of work (one MuJoCo control step costs that many)",
-    },
-    needs_mujoco: true,
+    // The guard's model of its MuJoCo control step (in car-steps, as HalfCheetah's).
+    work: GuardWork { browser: 1400, ..HALF_CHEETAH.work },
+    ..HALF_CHEETAH
 };
