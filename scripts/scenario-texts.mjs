@@ -197,6 +197,8 @@ function lessonLambda() {
   return { n, lambdas, rows: out };
 }
 const LAMBDA = lessonLambda();
+// The page's live MuJoCo speed, as its script measured it in Chromium (never typed by hand).
+const LIVE = JSON.parse(fs.readFileSync(path.join(ROOT, 'results', 'speed', 'half-cheetah-live.json'), 'utf8'));
 
 /** Each method (and split) at its own cheapest (λ, λ_ais) of the λ test.
  *  @returns {{ method: string, samples: number, ais_iterations: number, lambda: number, lambda_ais: number|null, cost: [number, number, number] }[]} */
@@ -424,6 +426,10 @@ export const DEFAULT_SCENARIO = '${built.some((p) => p.id === DEFAULT && !p.miss
  *  split and λ_ais (null: the method does not read it) with the episode cost [mean, low, high]
  *  (95 % interval) at each λ over n seeds; the lesson draws the rows of its two sides. */
 export const LESSON_LAMBDA = ${JSON.stringify(LAMBDA)};
+
+/** The live HalfCheetah race's control steps per second per side, measured in the page
+ *  (results/speed/half-cheetah-live.json, written by \`${LIVE.command}\`). */
+export const MUJOCO_LIVE = ${JSON.stringify(LIVE)};
 `;
 for (const p of built) {
   if (p.missing) { console.log(`${p.id}: MISSING ${p.missing.join(', ')}`); continue; }

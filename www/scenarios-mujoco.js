@@ -5,6 +5,8 @@
 // against MPOPI-CE 50×5 (T = 50, λ = 1, σ = 0.5, CE with the ss estimator and 0.2 elites), live
 // in the tab or as the replay of a committed native run (www/data/, examples/mujoco-replay.rs).
 // `claim` replaces the header's measured verdict: nothing here is a many-seed measurement.
+import { MUJOCO_LIVE } from './scenarios.js';
+
 const PAPER = 'The paper (Table II, 10 runs of 250 steps) reports a total reward of 1554 ± 224 for MPPI 250 and 2154 ± 223 for CE 50×5.';
 const COMMANDS = [
   'mpopi run --env half-cheetah --planner mppi --samples 250 --trials 1 --seed 1 --json   # needs --features mujoco',
@@ -23,11 +25,10 @@ const base = {
   files: ['www/data/half-cheetah-mppi-seed1.json', 'www/data/half-cheetah-ce-seed1.json'],
 };
 
-// The live race's speed as measured in the page: headless Chromium on this 2-core machine with
-// nothing else running, MPPI 250 against CE 50×5, `node scripts/mujoco-page-speed.mjs 100`:
-// 1.10 and 1.11 control steps per second per side (0.56 and 0.50 while two background sweeps
-// shared the cores). A step of Ant in node: 4.3 s, against HalfCheetah's 0.7 s.
-const LIVE_RATE = '1.1';
+// The live race's speed as measured in the page (MUJOCO_LIVE, generated from
+// results/speed/half-cheetah-live.json): the slower side's control steps per second. A step of
+// Ant in node: 4.3 s, against HalfCheetah's 0.7 s.
+const LIVE_RATE = Math.min(MUJOCO_LIVE.steps_per_s.a, MUJOCO_LIVE.steps_per_s.b).toFixed(1);
 const EPISODE_MIN = Math.round(250 / Number(LIVE_RATE) / 60);
 
 const ANT_PAPER = 'The paper (Table II, 10 runs of 250 steps) reports 1444 ± 92 for MPPI 250 and 1711 ± 161 for CE 50×5.';
@@ -48,7 +49,7 @@ export const MUJOCO_SCENARIOS = [
     id: 'half-cheetah-live',
     title: 'HalfCheetah, live (slow): MPPI 250 vs CE 50×5',
     claim: `HalfCheetah at 250 rollouts per step, planned live: about ${LIVE_RATE} steps/s per side.`,
-    watch: `each side’s cloud of predicted torso paths (red → green by weight), the bold plan, and with Pause the AIS iteration slider: CE’s five batches of 50 move their cloud forward, MPPI draws one batch of 250. Each control step rolls out 12 500 MuJoCo control steps per side; measured in headless Chromium on 2 cores, the race reached about ${LIVE_RATE} control steps per second per side (node scripts/mujoco-page-speed.mjs 100), so a whole 250-step episode takes about ${EPISODE_MIN} minutes there. The HUD shows this tab’s own ms per step; the replay scenario shows whole runs.`,
+    watch: `each side’s cloud of predicted torso paths (red → green by weight), the bold plan, and with Pause the AIS iteration slider: CE’s five batches of 50 move their cloud forward, MPPI draws one batch of 250. Each control step rolls out 12 500 MuJoCo control steps per side; measured in headless Chromium on ${MUJOCO_LIVE.cores} cores, the race reached about ${LIVE_RATE} control steps per second per side (${MUJOCO_LIVE.command}), so a whole 250-step episode takes about ${EPISODE_MIN} minutes there. The HUD shows this tab’s own ms per step; the replay scenario shows whole runs.`,
     sentence: `The live run is seed 1 in MuJoCo 3.3.8 (wasm); natively (3.3.7) seed 1 gave MPPI 1455.7 and CE 2394.6 over 250 steps, but the CLI does not replay this live run: 3.3.8 and 3.3.7 differ in the last bits, and the planner’s 50-step rollouts amplify that within two steps (docs/mujoco-drift.md). ${PAPER}`,
     seedNote: 'Seed 1: the same settings as the CLI commands below (which run them on native MuJoCo 3.3.7).',
   },
