@@ -388,14 +388,10 @@ impl Planner {
         let k = self.settings.samples;
         let n = self.nominal.len();
         if self.recording {
-            let traces = self.chunk_traces.concat();
-            self.push_batch_record(traces, k);
+            self.record_batch(env, k);
         }
         self.drawn += 1;
         let drawn = self.drawn;
-        if self.recording {
-            self.push_record(env, k);
-        }
         let budget_left = self.settings.max_rollouts.is_none_or(|b| drawn * k + k <= b);
         let mut last = drawn == self.settings.ais_iterations || !budget_left || stop;
         if !last {
@@ -466,11 +462,8 @@ impl Planner {
         }
         let drawn = (done * CHUNK).min(k);
         if self.recording {
-            let traces = self.chunk_traces[..done].concat();
-            self.push_batch_record(traces, drawn);
-            self.push_record(env, drawn);
+            self.record_batch(env, drawn);
         }
-        self.drawn = 1;
         self.plan_from_batch(env, 1, drawn);
         &self.action
     }
@@ -507,16 +500,29 @@ impl Planner {
         self.step += 1;
     }
 
-    /// Records the batch just rolled out, its first `drawn` samples: their traces, the clamped
-    /// controls the rollouts used, the noise the proposal drew and which met a penalty.
-    fn push_batch_record(&mut self, traces: Vec<f32>, drawn: usize) {
+    /// Records the batch just rolled out, its first `drawn` samples (whole chunks but the last):
+    /// their traces, the clamped controls the rollouts used, the noise the proposal drew, which
+    /// met a penalty, their costs and weights with the main λ, the proposal and its mean's trace.
+    fn record_batch<E: Environment>(&mut self, env: &E, drawn: usize) {
         let n = self.nominal.len();
+        let costs = self.costs[..drawn].to_vec();
+        let mut weights = vec![0.0; drawn];
+        softmax_weights(&costs, self.settings.lambda, &mut weights);
+        let mean = self.proposal.mean.clone();
+        let mut mean_trace = Vec::new();
+        self.trace_sequence(env, &mean, Some(&mut mean_trace));
         self.record.iterations.push(IterationRecord {
-            traces,
+            traces: self.chunk_traces[..drawn.div_ceil(CHUNK)].concat(),
             controls: self.controls[..drawn * n].to_vec(),
             noise: self.noise[..drawn * n].to_vec(),
             penalised: self.penalised[..drawn].to_vec(),
-            ..IterationRecord::default()
+            ess: effective_sample_size(&weights),
+            costs,
+            weights,
+            selected: vec![0; drawn],
+            mean,
+            mean_trace,
+            proposal: Some(self.proposal.clone()),
         });
     }
 
@@ -583,25 +589,6 @@ impl Planner {
                 .enumerate()
                 .for_each(run);
         }
-    }
-
-    /// Fills the newest iteration record with the costs and weights of its first `drawn`
-    /// samples, the mean and the mean's trace.
-    fn push_record<E: Environment>(&mut self, env: &E, drawn: usize) {
-        let costs = &self.costs[..drawn];
-        let mut weights = vec![0.0; drawn];
-        softmax_weights(costs, self.settings.lambda, &mut weights);
-        let mean = self.proposal.mean.clone();
-        let mut mean_trace = Vec::new();
-        self.trace_sequence(env, &mean, Some(&mut mean_trace));
-        let rec = self.record.iterations.last_mut().expect("sample_and_roll_out pushed a record");
-        rec.ess = effective_sample_size(&weights);
-        rec.costs = self.costs[..drawn].to_vec();
-        rec.weights = weights;
-        rec.selected = vec![0; drawn];
-        rec.mean = mean;
-        rec.mean_trace = mean_trace;
-        rec.proposal = Some(self.proposal.clone());
     }
 
     /// Rolls `sequence` (clamped) out from `env` and appends its trace to `out`, or to
