@@ -89,16 +89,7 @@ impl<E: Environment> Episode<E> {
     /// been taken). Fails, leaving the schedule as it was, for a step already past or a value
     /// the schedule's limits refuse.
     pub fn schedule_kick(&mut self, step: usize, value: f64) -> Result<(), String> {
-        if step < self.steps {
-            return Err(format!("invalid disturb: step {step} is already past ({} steps taken)", self.steps));
-        }
-        let one = Schedule::parse(&format!("{step}:kick:{value}"))?;
-        let mut all = self.schedule.clone();
-        for d in one.entries() {
-            all.push(*d);
-        }
-        // Read again, so the merged schedule meets the limits a parsed one does.
-        self.schedule = Schedule::parse(&all.to_string())?;
+        self.schedule = self.scheduled_with(step, "disturb", &format!("{step}:kick:{value}"))?;
         Ok(())
     }
 
@@ -106,19 +97,21 @@ impl<E: Environment> Episode<E> {
     /// Fails, leaving the schedule as it was, for a step already past or a value the planner
     /// would refuse there (checked from the settings in force now: earlier changes are applied).
     pub fn schedule_changes(&mut self, step: usize, assignment: &str) -> Result<(), String> {
-        if step < self.steps {
-            return Err(format!("invalid change: step {step} is already past ({} steps taken)", self.steps));
-        }
         let entries: Vec<String> = assignment.split(',').map(|a| format!("{step}:set:{}", a.trim())).collect();
-        let one = Schedule::parse(&entries.join(","))?;
-        let mut all = self.schedule.clone();
-        for c in one.changes() {
-            all.push_change(c.clone());
-        }
-        let all = Schedule::parse(&all.to_string())?;
+        let all = self.scheduled_with(step, "change", &entries.join(","))?;
         all.check_from(self.steps, self.planner.settings(), self.env.action_dim()).map_err(|e| e.to_string())?;
         self.schedule = all;
         Ok(())
+    }
+
+    /// The schedule with `entries` (for step `step`, not yet taken) added: read as one text, so
+    /// it meets the limits a parsed schedule does; an error in `entries` names only them.
+    fn scheduled_with(&self, step: usize, what: &str, entries: &str) -> Result<Schedule, String> {
+        if step < self.steps {
+            return Err(format!("invalid {what}: step {step} is already past ({} steps taken)", self.steps));
+        }
+        Schedule::parse(entries)?;
+        Schedule::parse(&format!("{},{entries}", self.schedule))
     }
 
     /// One whole control step with the plain planning call: [`Episode::prepare`], then
