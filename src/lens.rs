@@ -263,8 +263,7 @@ pub fn correlation_image(proposal: &Proposal, m: usize, size: usize) -> (Vec<f32
     let n = proposal.dim();
     let horizon = n / m.max(1);
     let cov = proposal.covariance();
-    // Position p of the image holds entry index(p): channel p / T at time p % T.
-    let index = |p: usize| (p % horizon) * m + p / horizon;
+    let index = |p: usize| channel_major(p, m, horizon);
     let size = size.clamp(1, n.max(1));
     let mut image = vec![0.0f32; size * size];
     let edge = |k: usize| k * n / size;
@@ -287,13 +286,19 @@ pub fn correlation_image(proposal: &Proposal, m: usize, size: usize) -> (Vec<f32
     (image, size)
 }
 
+/// The sequence element (interleaved by time step) at position `p` of the channel-major order
+/// the correlation image and the spread use: channel p / T at time p % T.
+fn channel_major(p: usize, m: usize, horizon: usize) -> usize {
+    (p % horizon) * m + p / horizon
+}
+
 /// Each element's standard deviation under the proposal, in the correlation image's order
 /// (channel-major: channel c at time t is entry c·T + t): where along the horizon, and in which
 /// channel, a refit narrowed or widened the cloud.
 pub fn spread_by_channel(proposal: &Proposal, m: usize) -> Vec<f64> {
     let var = proposal.variances();
     let horizon = var.len() / m.max(1);
-    (0..var.len()).map(|p| var[(p % horizon) * m + p / horizon].sqrt()).collect()
+    (0..var.len()).map(|p| var[channel_major(p, m, horizon)].sqrt()).collect()
 }
 
 /// The samples of a batch the page draws, as (rank by cost, sample number) from the worst kept
