@@ -121,19 +121,20 @@ impl Controller {
         self.kick = self.run.schedule.kick_at(self.run.steps);
         self.changed = self.run.prepare().map_err(|e| JsError::new(&e.to_string()))?;
         self.before = Some((self.run.env.clone(), self.run.planner.nominal().to_vec()));
-        let budget = self.time_budget_ms;
-        let t0 = match budget {
+        // A time budget plans against the clock from now: (budget, start) in ms.
+        let clock = match self.time_budget_ms {
             None => None,
-            Some(_) => {
-                Some(now_ms().ok_or_else(|| JsError::new("no performance.now() clock here: a time budget needs one"))?)
-            }
+            Some(budget) => Some((
+                budget,
+                now_ms().ok_or_else(|| JsError::new("no performance.now() clock here: a time budget needs one"))?,
+            )),
         };
-        Ok(self.run.act(|p, world| match (budget, t0) {
-            (Some(budget), Some(t0)) => {
+        Ok(self.run.act(|p, world| match clock {
+            Some((budget, t0)) => {
                 let mut stop = |_: &Progress| now_ms().is_none_or(|t| t - t0 >= budget);
                 p.plan_anytime(world, &mut stop);
             }
-            _ => {
+            None => {
                 p.plan(world);
             }
         }))
