@@ -57,9 +57,11 @@ export function correlationMeaning(max, batches, horizon) {
 }
 
 /** The two captions of a side's images as the view draws them (the shown batch `shown`):
- *  { correlation, spread }. @param {CovarianceImage[]} images @param {number} shown */
-export function covarianceCaptions(images, shown) {
-  return { correlation: correlationMeaning(correlationRange(images).max, images.length, images[0].horizon), spread: spreadMeaning(images, shown) };
+ *  { correlation, spread }. `max`: the images' largest |r| off the diagonal, when the caller
+ *  has it already (correlationRange sorts every pixel). @param {CovarianceImage[]} images
+ *  @param {number} shown @param {number} [max] */
+export function covarianceCaptions(images, shown, max = correlationRange(images).max) {
+  return { correlation: correlationMeaning(max, images.length, images[0].horizon), spread: spreadMeaning(images, shown) };
 }
 
 /** A channel's kind, its name without the car: "car 2 steering" → "steering". @param {string} name */
@@ -235,7 +237,7 @@ export function drawCovarianceScene(r, scene) {
       return;
     }
     const shown = Math.min(scene.scrub ?? images.length - 1, images.length - 1);
-    const { range } = correlationRange(images);
+    const { range, max } = correlationRange(images);
     // The spread chart goes beside the image in a wide panel, else under it (the thumbnails
     // only where the panel is tall enough for all three).
     const wide = W >= 1.5 * H;
@@ -267,7 +269,7 @@ export function drawCovarianceScene(r, scene) {
     drawSpread(ctx, images, shown, sx, sy, sw, sh, side.color);
     ctx.font = `10px ${FONT}`;
     ctx.fillStyle = THEME.text;
-    const captions = covarianceCaptions(images, shown);
+    const captions = covarianceCaptions(images, shown, max);
     wrapWords(ctx, captions.spread, [sw, sw]).forEach((line, i) => ctx.fillText(line, sx, sy + sh + 13 + 11 * i));
     // Key and caption.
     const ky = y0 + H - 46;
