@@ -231,11 +231,16 @@ async function main() {
   /** @type {{ index: number, panel: import('./plane-view.js').PlanePanel, x: number, y: number, moved: boolean }|null} */
   let drag = null;
   let dragged = false;
-  renderer.canvas.addEventListener('pointerdown', (e) => {
+  /** The lesson's rock under a pointer at (clientX, clientY), and its panel, or null.
+   *  @param {number} clientX @param {number} clientY */
+  const rockUnder = (clientX, clientY) => {
     const scene = app.lastScene, g = app.valley ? app.valley.geometry : null;
-    if (!scene || scene.world.view !== 'plane' || scene.inspect || !scene.rocks || !g) return;
+    if (!scene || scene.world.view !== 'plane' || scene.inspect || !scene.rocks || !g) return null;
     const r = renderer.canvas.getBoundingClientRect();
-    const hit = rockAt(renderer.planePanels, e.clientX - r.left, e.clientY - r.top, scene.rocks, g.rock_radius);
+    return rockAt(renderer.planePanels, clientX - r.left, clientY - r.top, scene.rocks, g.rock_radius);
+  };
+  renderer.canvas.addEventListener('pointerdown', (e) => {
+    const hit = rockUnder(e.clientX, e.clientY);
     if (!hit) return;
     drag = { ...hit, x: e.clientX, y: e.clientY, moved: false };
     renderer.canvas.setPointerCapture(e.pointerId);
@@ -264,10 +269,8 @@ async function main() {
   };
   // On a touch screen a finger on a rock drags the rock, not the page.
   renderer.canvas.addEventListener('touchstart', (e) => {
-    const scene = app.lastScene, g = app.valley ? app.valley.geometry : null, t = e.touches[0];
-    if (!scene || scene.world.view !== 'plane' || scene.inspect || !scene.rocks || !g || !t) return;
-    const r = renderer.canvas.getBoundingClientRect();
-    if (rockAt(renderer.planePanels, t.clientX - r.left, t.clientY - r.top, scene.rocks, g.rock_radius)) e.preventDefault();
+    const t = e.touches[0];
+    if (t && rockUnder(t.clientX, t.clientY)) e.preventDefault();
   }, { passive: false });
   renderer.canvas.addEventListener('pointerup', endDrag);
   renderer.canvas.addEventListener('pointercancel', endDrag);

@@ -14,6 +14,7 @@ import { findWorld, isMethod } from './core.js';
 import { offeredWorlds } from './worlds.js';
 import {
   SIDES, SCENARIOS, openingScenario, defaultForm, scenarioForm, sideDefaults, cloneForm, formParams, formNoise, validateForm,
+  movedRocks,
 } from './form.js';
 import { cut, echoCut } from './format.js';
 
@@ -190,7 +191,7 @@ const RACE_HEAD = [
     name: 'rocks', scope: 'race', link: true,
     refuse: (t, w) => (w.name !== 'valley' ? `${w.label} has no rocks` : /^\s*-?[\d.]+\s*,\s*-?[\d.]+(\s*\/\s*-?[\d.]+\s*,\s*-?[\d.]+){2}\s*$/.test(t) ? null : 'not three rock centres x,y/x,y/x,y'),
     read: (form, t) => { form.rocks = t; },
-    write: (form) => (form.env === 'valley' && trimmed(form.rocks ?? '') !== '' ? trimmed(form.rocks ?? '') : null),
+    write: (form) => movedRocks(form),
   },
 ];
 
