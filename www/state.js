@@ -2,7 +2,9 @@
 // Every URL parameter of the page in one declarative table (PROPS), read and written here only:
 // for each its name, how a link's text is parsed (or why it is refused), its default, how it is
 // written back, whether it is a field of the race (the form: env, cars, …), of one side's
-// planner (a.samples, …) or of the page (speed, view, …), and whether Copy link carries it.
+// planner (a.samples, …) or of the page (speed, view, …), and whether Copy link carries it; a
+// page parameter it carries says how its value is read from the live page (`live`, of a LiveView
+// that transport.js's updateUrl fills), so the address bar and Copy link write every one of them.
 //
 // Reading a link (readLink): a parameter the table does not know, or a value it refuses, is
 // named in the page's note and left out, so it takes its default; with nothing left, the page
@@ -63,15 +65,29 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
 /** @typedef {{ value: unknown } | { error: string }} Parsed */
 
 /**
+ * What Copy link reads of the live page (transport.js's updateUrl fills it from the app state):
+ * the linked page parameters' values are each a `live` of it.
+ * @typedef {object} LiveView
+ * @property {string|null} scenario   the preset the applied race matches (any seed)
+ * @property {boolean} playing
+ * @property {number} step            the larger control step the sides show
+ * @property {InspectView} inspect
+ * @property {'a'|'b'|'own'} lensFrom
+ * @property {[number, number][]|null} lensAxes
+ */
+
+/**
  * A parameter of the page: `parse` the link's text (or say why not), `write` a value back.
- * @typedef {object} PageProp
+ * @typedef {object} PageField
  * @property {keyof PageState} name
  * @property {'page'} scope
- * @property {boolean} link          Copy link carries it
  * @property {(text: string) => Parsed} parse
  * @property {unknown} default
  * @property {(value: any) => string|null} write   null: left out of the link
  */
+/** A page parameter; one Copy link carries (`link: true`) says how its value is read from the
+ *  live page (`live`), so none can be left out of the link.
+ *  @typedef {PageField & ({ link: true, live: (view: LiveView) => unknown } | { link: false })} PageProp */
 /**
  * A field of the race's form: applies (`read`) when the link's world has it (`refuse`: why
  * not), written from the form (`write`; null: left out). Its default is the base race's value.
@@ -93,11 +109,13 @@ const whole = (text) => (/^[1-9][0-9]*$/.test(text) ? { value: Number(text) } : 
 const always = () => null;
 /** @param {string} text */
 const trimmed = (text) => String(text ?? '').trim();
+/** The step a paused page shows (null: playing, or not started). @param {LiveView} v */
+const pausedAt = (v) => (!v.playing && v.step > 0 ? v.step : null);
 
 /** @type {PageProp[]} */
 const PAGE_PROPS = [
   {
-    name: 'scenario', scope: 'page', link: true, default: null,
+    name: 'scenario', scope: 'page', link: true, default: null, live: (v) => v.scenario,
     parse: (t) => (SCENARIOS.some((x) => x.id === t) ? { value: t } : { error: 'no such scenario' }),
     write: (v) => v,
   },
@@ -113,11 +131,14 @@ const PAGE_PROPS = [
     write: (v) => v,
   },
   {
-    name: 'paused', scope: 'page', link: true, default: false,
+    name: 'paused', scope: 'page', link: true, default: false, live: (v) => pausedAt(v) != null,
     parse: (t) => (t === '0' || t === '1' ? { value: t === '1' } : { error: 'not 0 or 1' }),
     write: (v) => (v ? '1' : null),
   },
-  { name: 'steps', scope: 'page', link: true, default: null, parse: whole, write: (v) => (v == null ? null : String(v)) },
+  {
+    name: 'steps', scope: 'page', link: true, default: null, live: pausedAt,
+    parse: whole, write: (v) => (v == null ? null : String(v)),
+  },
   {
     name: 'speed', scope: 'page', link: false, default: 1,
     parse: (t) => {
@@ -132,17 +153,17 @@ const PAGE_PROPS = [
     write: (v) => (v === 'auto' ? null : v),
   },
   {
-    name: 'inspect', scope: 'page', link: true, default: '',
+    name: 'inspect', scope: 'page', link: true, default: '', live: (v) => v.inspect,
     parse: (t) => (INSPECT_VIEWS.some((x) => x.value === t && t) ? { value: t } : { error: oneOf(INSPECT_VIEWS.filter((x) => x.value).map((x) => x.value)) }),
     write: (v) => v || null,
   },
   {
-    name: 'lens_from', scope: 'page', link: true, default: 'a',
+    name: 'lens_from', scope: 'page', link: true, default: 'a', live: (v) => v.lensFrom,
     parse: (t) => (['a', 'b', 'own'].includes(t) ? { value: t } : { error: oneOf(['a', 'b', 'own']) }),
     write: (v) => (v === 'a' ? null : v),
   },
   {
-    name: 'lens_axes', scope: 'page', link: true, default: null,
+    name: 'lens_axes', scope: 'page', link: true, default: null, live: (v) => v.lensAxes,
     parse: (t) => {
       const m = /^(\d+):(\d+),(\d+):(\d+)$/.exec(t);
       if (!m) return { error: 'not T:CHANNEL,T:CHANNEL (two entries of the plan: time step and channel)' };
@@ -347,7 +368,7 @@ function formOf(w, fields, base) {
 }
 
 /** The query string of `form` and the page parameters in `page` (each written where it is not
- *  its default); Copy link's URL is linkOf(applied, { scenario }). @param {Form} form @param {Partial<PageState>} page */
+ *  its default); Copy link's URL is linkOf(applied, livePage(view)). @param {Form} form @param {Partial<PageState>} page */
 export function linkOf(form, page = {}) {
   const q = new URLSearchParams();
   for (const prop of props()) {
@@ -359,3 +380,9 @@ export function linkOf(form, page = {}) {
 
 /** Every URL parameter Copy link carries. */
 export function linkedProps() { return props().filter((x) => x.link); }
+
+/** The page parameters Copy link carries, each as the live page `view` shows it (its `live`).
+ *  @param {LiveView} view @returns {Partial<PageState>} */
+export function livePage(view) {
+  return Object.fromEntries(PAGE_PROPS.flatMap((p) => (p.link ? [[p.name, p.live(view)]] : [])));
+}

@@ -7,7 +7,7 @@ import { app, $, invalidate, post, sides, activeSides, allDone, freshSide, steps
 import { ToWorker, FromWorker, StatLayout } from './protocol.js';
 import { world } from './core.js';
 import { presentation } from './worlds.js';
-import { linkOf } from './state.js';
+import { linkOf, livePage } from './state.js';
 import {
   SIDES, otherSide, cloneForm, configOf, validateForm, matchScenario, assignments, scenarioForm, invalidParts, warnings,
 } from './form.js';
@@ -499,15 +499,13 @@ export function updateTransport() {
   $('#btn-play').title = over ? 'Both episodes are over: run the race again from the start (as Reset)' : 'Play / pause (space)';
 }
 
-/** The address bar's URL: the applied race and its scenario, and while paused the step it shows
- *  and the inspector's view (what Copy link copies). */
+/** The address bar's URL (what Copy link copies): the applied race, and every page parameter
+ *  Copy link carries as the live page shows it (state.js's table: each one's `live`). */
 export function updateUrl() {
-  const paused = !app.playing && stepsShown() > 0;
-  const page = {
-    scenario: app.scenario ? app.scenario.id : null,
-    paused, steps: paused ? stepsShown() : null,
-    inspect: app.inspect, lens_axes: app.lensAxes, lens_from: app.lensFrom,
-  };
+  const page = livePage({
+    scenario: app.scenario ? app.scenario.id : null, playing: app.playing, step: stepsShown(),
+    inspect: app.inspect, lensFrom: app.lensFrom, lensAxes: app.lensAxes,
+  });
   history.replaceState(null, '', `${location.pathname}?${linkOf(app.applied, page)}`);
 }
 

@@ -75,3 +75,79 @@ test('links without env, and fields a link cannot apply', async (t) => {
     await mc.page.close();
   });
 });
+
+/** Links that between them set every parameter Copy link carries away from its default (checked
+ *  in the page against state.js's table, so a new linked parameter fails here until a link sets
+ *  it): every race and planner field of car racing, the 2-D lesson's world and dragged rocks, a
+ *  scenario with another seed, and a paused step with each view of it. */
+const SAMPLES = [
+  [
+    'env=car-racing', 'cars=3', 'seed=41', 'max_steps=900',
+    'a.method=pmc', 'a.samples=90', 'a.ais_iterations=4', 'a.horizon=33', 'a.lambda=12.5', 'a.lambda_ais=3', 'a.alpha=0.5', 'a.action_std=0.4,0.2',
+    'a.elite_fraction=0.35', 'a.cov_estimator=lw', 'a.cma_sigma=0.7',
+    'b.method=cma', 'b.samples=70', 'b.ais_iterations=6', 'b.horizon=40', 'b.lambda=20', 'b.lambda_ais=5', 'b.alpha=0.8', 'b.action_std=0.25,0.15',
+    'b.elite_fraction=0.3', 'b.cov_estimator=oas', 'b.cma_sigma=0.8',
+    'lock=0', 'budget=time', 'budget_ms=35', 'disturb=40:kick:3,60:set:b.lambda=50',
+    'paused=1', 'steps=3', 'inspect=lens', 'lens_from=own', 'lens_axes=0:0,10:0',
+  ].join('&'),
+  'env=valley&rocks=4.19,0.74/5,3/7.5,3&paused=1&steps=2&inspect=covariance&lens_from=b',
+  'scenario=car1-starved&seed=9&paused=1&steps=2',
+];
+
+/** Opens `query`, waits for the paused step it names, presses Copy link and returns the link it
+ *  copied, with what the page shows of the step. @param {import('playwright-core').BrowserContext} context @param {string} query */
+async function openAndCopy(context, query) {
+  const { page, errors } = await openPage(context, query);
+  const steps = Number(new URLSearchParams(query).get('steps'));
+  await waitStatus(page, (s, n) => !s.playing && s.a.steps === n && s.b.steps === n, steps, 60000);
+  await page.waitForFunction((n) => new URL(location.href).searchParams.get('steps') === String(n), steps);
+  assert.equal(await banner(page), null, `nothing of ${query} was ignored or refused`);
+  await page.evaluate(() => {
+    // The clipboard of a headless browser: keep what Copy link writes.
+    Object.defineProperty(navigator, 'clipboard', { value: { writeText: async (/** @type {string} */ text) => { /** @type {any} */ (window).copied = text; } } });
+  });
+  await page.click('#btn-link');
+  await page.waitForFunction(() => /** @type {any} */ (window).copied);
+  const copied = new URL(await page.evaluate(() => /** @type {any} */ (window).copied)).search.slice(1);
+  const shown = await page.evaluate(() => {
+    const v = window.mpopi.views();
+    return { scenario: window.mpopi.scenario(), inspect: v.inspect, lensAxes: v.lensAxes, lensFrom: v.lensFrom, env: window.mpopi.status().env };
+  });
+  // Each linked parameter as the opened link gives it, as that link without it gives it (its
+  // default), and as the copied link gives it: read by the page's own state.js.
+  const said = await page.evaluate(async ({ query, copied }) => {
+    const { linkedProps, readLink } = await import(new URL('./state.js', location.href).href);
+    /** @param {any} p @param {string} q */
+    const say = (p, q) => { const l = readLink(q); return p.scope === 'page' ? l.page[p.name] : p.write(l.form); };
+    /** @param {string} q @param {string} name */
+    const without = (q, name) => { const u = new URLSearchParams(q); u.delete(name); return u.toString(); };
+    return linkedProps().map((/** @type {any} */ p) => ({ name: p.name, given: say(p, query), dropped: say(p, without(query, p.name)), copied: say(p, copied) }));
+  }, { query, copied });
+  assert.deepEqual(errors, []);
+  await page.close();
+  return { copied, shown, said };
+}
+
+test('every parameter Copy link carries (state.js’s table), away from its default, survives Copy link → open', async (t) => {
+  const { context, close } = await openBrowser();
+  t.after(close);
+  /** @type {Set<string>} */
+  const away = new Set();
+  /** @type {string[]} */
+  let linked = [];
+  for (const query of SAMPLES) {
+    await t.test(`?${query.length > 60 ? `${query.slice(0, 60)}…` : query}`, async () => {
+      const first = await openAndCopy(context, query);
+      linked = first.said.map((x) => x.name);
+      for (const x of first.said) if (JSON.stringify(x.given) !== JSON.stringify(x.dropped)) away.add(x.name);
+      for (const x of first.said) assert.deepEqual(x.copied, x.given, `Copy link carries ${x.name} as the link gave it`);
+      // The copied link opens the same step, the same views of it, and copies the same link.
+      const again = await openAndCopy(context, first.copied);
+      assert.equal(again.copied, first.copied, 'the copied link, opened and copied again, is the same link');
+      assert.deepEqual(again.shown, first.shown, 'the same race and views of its step');
+      assert.deepEqual(again.said.map((x) => x.copied), first.said.map((x) => x.copied));
+    });
+  }
+  assert.ok(linked.length > 0);
+  for (const name of linked) assert.ok(away.has(name), `no link of SAMPLES sets ${name} away from its default: add it to one`);
+});

@@ -4,11 +4,14 @@
 // so a link with nothing else opens the opening race.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
+import { isDeepStrictEqual } from 'node:util';
 import './load-core.mjs';
-import { readLink, linkOf, props, linkedProps, defaultPage, SPEEDS } from '../../www/state.js';
+import { readLink, linkOf, props, linkedProps, livePage, defaultPage, SPEEDS } from '../../www/state.js';
 import { openingScenario, scenarioForm, defaultForm, sideDefaults, formParams, SCENARIOS, sameForm } from '../../www/form.js';
 
 /** @typedef {import('../../www/form.js').Form} Form */
+/** @typedef {import('../../www/state.js').Prop} Prop */
+/** @typedef {import('../../www/state.js').PageState} PageState */
 
 const opening = () => scenarioForm(openingScenario());
 
@@ -19,8 +22,41 @@ function everyField() {
   form.a = { ...sideDefaults('car-racing', 'pmc', 3), samples: '90', ais_iterations: '4' };
   form.b = { ...sideDefaults('car-racing', 'cma', 3), samples: '70', ais_iterations: '6' };
   form.a.horizon = '33'; form.a.lambda = '12.5'; form.a.lambda_ais = '3'; form.a.alpha = '0.5'; form.a.std0 = '0.4'; form.a.std1 = '0.2';
+  form.a.elite_fraction = '0.35'; form.a.cov_estimator = 'lw'; form.a.cma_sigma = '0.7';
+  form.b.horizon = '40'; form.b.lambda = '20'; form.b.lambda_ais = '5'; form.b.alpha = '0.8'; form.b.cov_estimator = 'oas';
   form.b.elite_fraction = '0.3'; form.b.cma_sigma = '0.8'; form.b.std0 = '0.25'; form.b.std1 = '0.15';
   return form;
+}
+
+/** Links that between them set every parameter Copy link carries away from its default (the
+ *  test below checks that against state.js's table, so a new linked parameter fails it until a
+ *  link here sets it): every race and planner field of car racing, the 2-D lesson's world and
+ *  its dragged rocks, a scenario (with another seed), and the page's paused step and its views.
+ *  @returns {{ form: Form, page: Partial<PageState> }[]} */
+const SAMPLES = () => [
+  { form: everyField(), page: { paused: true, steps: 40, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [10, 0]] } },
+  { form: { ...defaultForm('valley'), rocks: '4.19,0.74/5,3/7.5,3' }, page: { paused: true, steps: 7, inspect: 'covariance', lens_from: 'b' } },
+  { form: { ...scenarioForm(SCENARIOS[1]), seed: '9' }, page: { scenario: SCENARIOS[1].id } },
+];
+
+/** What a link says of prop `p`: its value of the page, or how the race it reads writes `p`.
+ *  @param {Prop} p @param {string} query */
+function said(p, query) {
+  const link = readLink(query);
+  return p.scope === 'page' ? link.page[p.name] : p.write(link.form);
+}
+
+/** What a sample gives prop `p` (a page parameter it leaves out: the default). @param {Prop} p @param {ReturnType<typeof SAMPLES>[number]} s */
+function given(p, s) {
+  if (p.scope !== 'page') return p.write(s.form);
+  return p.name in s.page ? s.page[p.name] : p.default;
+}
+
+/** `query` without parameter `name`. @param {string} query @param {string} name */
+function without(query, name) {
+  const q = new URLSearchParams(query);
+  q.delete(name);
+  return q.toString();
 }
 
 test('a form round-trips through its link: every race and planner field', () => {
@@ -36,6 +72,41 @@ test('a form round-trips through its link: every race and planner field', () => 
   // (rocks belong to the 2-D lesson: the next test.)
   for (const p of linkedProps()) if (p.name !== 'rocks') assert.ok(q.has(p.name), `the link carries ${p.name}`);
   assert.equal(q.get('lens_axes'), '0:0,10:0');
+});
+
+test('every parameter Copy link carries (state.js’s table), away from its default, survives linkOf → readLink', () => {
+  const samples = SAMPLES();
+  for (const s of samples) {
+    const link = readLink(linkOf(s.form, s.page));
+    assert.deepEqual(link.ignored, []);
+    assert.equal(link.refused, null, link.rejected.join('; '));
+  }
+  const linked = linkedProps();
+  assert.ok(linked.some((p) => p.scope === 'page') && linked.some((p) => p.scope === 'race') && linked.some((p) => p.scope === 'planner'));
+  for (const p of linked) {
+    // Away from its default: the link without it says otherwise.
+    const away = samples.filter((x) => !isDeepStrictEqual(said(p, without(linkOf(x.form, x.page), p.name)), given(p, x)));
+    assert.ok(away.length, `no link of SAMPLES sets ${p.name} away from its default: add it to one`);
+    for (const s of away) {
+      const query = linkOf(s.form, s.page);
+      assert.ok(new URLSearchParams(query).has(p.name), `the link carries ${p.name}=${JSON.stringify(given(p, s))}`);
+      assert.deepEqual(said(p, query), given(p, s), `${p.name} comes back as it was`);
+    }
+  }
+});
+
+test('Copy link’s page parameters are each read from the live page (livePage): a paused step and its view round-trip', () => {
+  /** @type {import('../../www/state.js').LiveView} */
+  const view = { scenario: 'lesson-2d', playing: false, step: 12, inspect: 'lens', lensFrom: 'own', lensAxes: [[0, 0], [3, 1]] };
+  const page = livePage(view);
+  assert.deepEqual(Object.keys(page), linkedProps().filter((p) => p.scope === 'page').map((p) => p.name), 'every linked page parameter, none other');
+  assert.deepEqual(page, { scenario: 'lesson-2d', paused: true, steps: 12, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [3, 1]] });
+  assert.deepEqual(readLink(linkOf(scenarioForm(SCENARIOS[1]), page)).page, { ...defaultPage(), ...page });
+  // Playing, or not started: no paused step in the link.
+  for (const v of [{ ...view, playing: true }, { ...view, step: 0 }]) {
+    const q = new URLSearchParams(linkOf(opening(), livePage(v)));
+    assert.equal(q.has('paused') || q.has('steps'), false, JSON.stringify(v));
+  }
 });
 
 test('the 2-D lesson’s dragged rocks round-trip through the link; another world refuses them, named', () => {
