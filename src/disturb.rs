@@ -5,6 +5,7 @@
 //! the disturbance through [`Environment::kick`](crate::env::Environment::kick), so a disturbed
 //! run replays to the bit. The first kind is `kick`: car racing adds VALUE m/s of lateral velocity
 //! and 0.3·VALUE rad/s of yaw rate to every car; MountainCar adds 0.01·VALUE to the velocity;
+//! CartPole taps the pole, 0.1·VALUE rad/s of angular speed;
 //! HalfCheetah is shoved back by VALUE m/s with 0.3·VALUE rad/s of pitch, Ant sideways with yaw
 //! (see [`crate::env::mujoco::Robot::kick`]); the 2-D lesson's point is shoved 0.1·VALUE m up.
 //!

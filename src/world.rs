@@ -15,6 +15,7 @@
 use crate::budget::{self, Limits, Shape};
 use crate::disturb::Schedule;
 use crate::env::car::{self, CarRacing, DistanceMode};
+use crate::env::cart_pole::{self, CartPole};
 use crate::env::mountain_car::{self, MountainCar};
 use crate::env::mujoco::{self, Robot};
 use crate::env::valley::{self, Valley};
@@ -36,6 +37,24 @@ pub enum View {
     Robot,
     /// The plane of a two-number plan: its cost landscape, the samples as dots (the 2-D lesson).
     Plane,
+    /// A cart on a rail with its pole, the sampled futures as the pole's tips (CartPole).
+    CartPole,
+}
+
+/// How a sweep report tables and plots a world's cells (apart from how the page draws it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Layout {
+    /// Laps, lap times and violations (car racing; Table I's tables at 4 cars).
+    Race,
+    /// Steps to a goal and how often it was reached (MountainCar, Fig. 2).
+    StepsToGoal,
+    /// Total reward beside the paper's Table II.
+    Table2,
+    /// The episode's cost (−total reward), its hops and the flag (the 2-D lesson, with its λ test).
+    Lesson,
+    /// Total reward (steps balanced) and how often the whole episode was balanced (CartPole).
+    Balance,
 }
 
 /// A named per-step statistic of a world, as the page's tables, charts and CSV show it.
@@ -70,6 +89,8 @@ pub enum Kind {
     MountainCar,
     /// The 2-D lesson, [`Valley`].
     Valley,
+    /// [`CartPole`].
+    CartPole,
     /// A MuJoCo robot of Table II.
     Robot(Robot),
 }
@@ -99,6 +120,8 @@ pub struct WorldInfo {
     pub tag: &'static str,
     /// How the page draws it.
     pub view: View,
+    /// How a sweep report tables and plots it.
+    pub layout: Layout,
     /// Cars raced together (min, max) when the world has several; None otherwise.
     pub cars: Option<(usize, usize)>,
     /// The episode cap in control steps.
@@ -142,8 +165,14 @@ pub const CAR_WORK: GuardWork = GuardWork { native: 1, browser: 1, unit: "cars" 
 
 /// Every world, in the order the CLI and the page list them; each entry lives in its world's
 /// own file.
-pub const WORLDS: [WorldInfo; 5] =
-    [car::entry::INFO, mountain_car::INFO, mujoco::entry::HALF_CHEETAH, mujoco::entry::ANT, valley::INFO];
+pub const WORLDS: [WorldInfo; 6] = [
+    car::entry::INFO,
+    mountain_car::INFO,
+    cart_pole::INFO,
+    mujoco::entry::HALF_CHEETAH,
+    mujoco::entry::ANT,
+    valley::INFO,
+];
 
 /// Where a run plans: natively (the CLI, sweeps) or in a browser worker (the page).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -358,6 +387,7 @@ impl WorldSpec {
             Kind::CarRacing => PlannerSettings::car_racing(method, self.cars()),
             Kind::MountainCar => PlannerSettings::mountain_car(method),
             Kind::Valley => PlannerSettings::valley(method),
+            Kind::CartPole => cart_pole::defaults(method),
             Kind::Robot(_) => PlannerSettings::mujoco(method, self.action_dim()),
         }
     }
@@ -440,6 +470,7 @@ impl WorldSpec {
                 World::CarRacing(Box::new(env))
             }
             Kind::MountainCar => World::MountainCar(MountainCar::new()),
+            Kind::CartPole => World::CartPole(CartPole::new()),
             Kind::Valley => {
                 World::Valley(Valley::with_rocks(self.max_steps(), self.options.rocks.unwrap_or(valley::ROCKS)))
             }
@@ -564,6 +595,8 @@ pub enum World<R = NativeRobot> {
     Robot(Box<R>),
     /// The 2-D lesson.
     Valley(Valley),
+    /// Continuous CartPole.
+    CartPole(CartPole),
 }
 
 /// `$body` for whichever world `$world` holds, bound to `$w` (the one place that lists them).
@@ -574,6 +607,7 @@ macro_rules! each_world {
             World::CarRacing($w) => $body,
             World::Robot($w) => $body,
             World::Valley($w) => $body,
+            World::CartPole($w) => $body,
         }
     };
 }
@@ -770,12 +804,12 @@ mod tests {
     /// Every kind has exactly one entry, and the entry's world says it is that kind.
     #[test]
     fn every_kind_has_one_entry() {
-        let kinds = [Kind::CarRacing, Kind::MountainCar, Kind::Valley].into_iter().chain(Robot::ALL.map(Kind::Robot));
-        for kind in kinds {
+        let plain = [Kind::CarRacing, Kind::MountainCar, Kind::Valley, Kind::CartPole];
+        for kind in plain.into_iter().chain(Robot::ALL.map(Kind::Robot)) {
             assert_eq!(WORLDS.iter().filter(|w| w.kind == kind).count(), 1, "{kind:?}");
             assert_eq!(entry(kind).kind, kind);
         }
-        assert_eq!(WORLDS.len(), 3 + Robot::ALL.len(), "an entry of a kind not listed here");
+        assert_eq!(WORLDS.len(), plain.len() + Robot::ALL.len(), "an entry of a kind not listed here");
     }
 
     /// Options a world does not take are refused with its name.

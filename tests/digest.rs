@@ -1,11 +1,12 @@
-//! Cross-target determinism: seeded runs of every method in MountainCar, car racing and the 2-D
-//! lesson must give the same digest natively (at every thread count) and in wasm. The golden
+//! Cross-target determinism: seeded runs of every method in MountainCar, car racing, the 2-D
+//! lesson and CartPole must give the same digest natively (at every thread count) and in wasm. The golden
 //! values, one per method and world (so a new method adds its own and re-blesses none of the
 //! others), were printed by the native build; a run that differs in any bit of any action or
 //! reward fails here, naming its method and world. The car runs use K = 80 > `planner::CHUNK`,
 //! so natively their samples are drawn and rolled out by several threads, in SIMD lanes.
 
 use mpopi::env::car::CarRacing;
+use mpopi::env::cart_pole::CartPole;
 use mpopi::env::mountain_car::MountainCar;
 use mpopi::env::valley::Valley;
 use mpopi::experiment::run_trial;
@@ -13,14 +14,15 @@ use mpopi::{Method, PlannerSettings};
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test;
 
-/// (method, MountainCar seed 42, two cars for 6 steps seed 9, the valley seed 5) digests.
-const GOLDEN: [(Method, u64, u64, u64); 6] = [
-    (Method::Mppi, 0x00da_cfcd_c3a2_4646, 0xf279_75fe_933f_d594, 0x6cb3_ade4_efb0_a9f9),
-    (Method::Mu, 0x7847_2272_afe8_d34f, 0x28ca_2044_1a72_a4d0, 0xdad5_88b8_39fb_4812),
-    (Method::MuSigma, 0xda45_2ebf_b4fa_2f0f, 0xefbb_c786_3898_a603, 0x18d3_89b3_dad3_6946),
-    (Method::Pmc, 0x0b00_ae6a_596e_aae0, 0x5812_5c9d_9d9f_a41d, 0x0c4d_e6ce_b52b_6cc6),
-    (Method::Ce, 0x1e66_b3bd_1452_cf26, 0x17ba_3d18_3020_3dc0, 0x01db_14fd_a156_3783),
-    (Method::Cma, 0x03a1_6858_d56a_9a0b, 0x0088_729d_ae76_7cf8, 0x7f29_8d0a_107e_a8c1),
+/// (method, MountainCar seed 42, two cars for 6 steps seed 9, the valley seed 5, CartPole seed 7
+/// with two taps) digests.
+const GOLDEN: [(Method, u64, u64, u64, u64); 6] = [
+    (Method::Mppi, 0x00da_cfcd_c3a2_4646, 0xf279_75fe_933f_d594, 0x6cb3_ade4_efb0_a9f9, 0x0835_292d_d802_20cf),
+    (Method::Mu, 0x7847_2272_afe8_d34f, 0x28ca_2044_1a72_a4d0, 0xdad5_88b8_39fb_4812, 0x0ff0_062f_83ca_d577),
+    (Method::MuSigma, 0xda45_2ebf_b4fa_2f0f, 0xefbb_c786_3898_a603, 0x18d3_89b3_dad3_6946, 0x425d_792c_0a1c_c213),
+    (Method::Pmc, 0x0b00_ae6a_596e_aae0, 0x5812_5c9d_9d9f_a41d, 0x0c4d_e6ce_b52b_6cc6, 0x8108_a7fc_0e14_cfb4),
+    (Method::Ce, 0x1e66_b3bd_1452_cf26, 0x17ba_3d18_3020_3dc0, 0x01db_14fd_a156_3783, 0xf295_0134_0c4a_8c03),
+    (Method::Cma, 0x03a1_6858_d56a_9a0b, 0x0088_729d_ae76_7cf8, 0x7f29_8d0a_107e_a8c1, 0x875f_883b_3238_70a7),
 ];
 
 /// L = 3 for every MPOPI method (MPPI: 1).
@@ -60,14 +62,23 @@ fn valley(method: Method) -> u64 {
     run_trial(&Valley::new(30), &s, 5, 0).unwrap().digest
 }
 
+/// CartPole with two taps on the pole (steps 40 and 80), at the reference example's settings
+/// with L = 3: the whole episode, 201 steps when the pole stays up.
+fn cart_pole(method: Method) -> u64 {
+    let s = PlannerSettings { ais_iterations: iterations(method), ..mpopi::env::cart_pole::defaults(method) };
+    let schedule = mpopi::disturb::Schedule::parse("40:kick:12,80:kick:-12").unwrap();
+    mpopi::experiment::run_trial_disturbed(&CartPole::new(), &s, 7, 0, &schedule).unwrap().digest
+}
+
 /// Every method's runs against their goldens; the failures, each named.
 fn wrong() -> Vec<String> {
     let mut out = Vec::new();
-    for (method, mc, car, lesson) in GOLDEN {
+    for (method, mc, car, lesson, pole) in GOLDEN {
         for (world, got, want) in [
             ("mountain-car", mountain_car(method), mc),
             ("car-racing", car_racing(method), car),
             ("valley", valley(method), lesson),
+            ("cart-pole", cart_pole(method), pole),
         ] {
             if got != want {
                 out.push(format!("{} in {world}: digest {got:#018x}, golden {want:#018x}", method.name()));

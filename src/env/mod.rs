@@ -7,6 +7,7 @@
 //! in SIMD lanes) as long as the result is the same to the bit.
 
 pub mod car;
+pub mod cart_pole;
 pub mod mountain_car;
 pub mod mujoco;
 pub mod point_mass;

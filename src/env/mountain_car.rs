@@ -3,7 +3,7 @@
 //! r = 100000·[goal] + |v| − 1 (the −1 dropped once the episode is over).
 
 use super::{Environment, Metric};
-use crate::world::{Kind, Registered, Stat, View, WorldInfo, CAR_WORK};
+use crate::world::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use rand::RngExt;
 use serde_json::Value;
 
@@ -145,6 +145,7 @@ pub const INFO: WorldInfo = WorldInfo {
         "gymnasium's continuous MountainCar: an underpowered car must swing up to the flag at x = 0.45 within 200 steps",
     tag: "mc",
     view: View::Hill,
+    layout: Layout::StepsToGoal,
     cars: None,
     max_steps: MAX_STEPS as usize,
     max_steps_settable: false,

@@ -15,7 +15,7 @@
 //! always 0) mostly misses: the proposal has to move and bend to it.
 
 use super::{Environment, Metric};
-use crate::world::{Kind, Registered, Stat, View, WorldInfo, CAR_WORK};
+use crate::world::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use serde_json::Value;
 use std::f64::consts::PI;
 
@@ -256,6 +256,7 @@ pub const INFO: WorldInfo = WorldInfo {
     about: "a point hops along a narrow winding valley, around rocks, to a flag; its whole plan is one hop, two numbers, so every sample is a dot on the cost landscape",
     tag: "valley",
     view: View::Plane,
+    layout: Layout::Lesson,
     cars: None,
     max_steps: MAX_STEPS,
     max_steps_settable: true,

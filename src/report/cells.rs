@@ -5,7 +5,7 @@ use super::stats::CellStats;
 use crate::settings::Method;
 use crate::settings::METHODS;
 use crate::sweep::CellKey;
-use crate::world::View;
+use crate::world::Layout;
 use crate::world::{WorldOptions, WorldSpec};
 use serde_json::Value;
 use std::collections::BTreeMap;
@@ -63,16 +63,16 @@ pub(crate) struct Group {
 }
 
 impl Group {
-    /// How the registry draws the group's world, which decides its table and plot (a world the
+    /// The report layout of the group's world, which decides its table and plot (a world the
     /// registry does not know is read as one of steps to a goal).
-    pub fn view(&self) -> View {
-        crate::world::info(&self.env).map_or(View::Hill, |w| w.view)
+    pub fn layout(&self) -> Layout {
+        crate::world::info(&self.env).map_or(Layout::StepsToGoal, |w| w.layout)
     }
 
     /// "car-racing · 4 cars · cap 2500 steps · sweep table1-cars-4".
     pub fn title(&self) -> String {
         let mut title = self.env.clone();
-        if let Some(cars) = self.cars.filter(|_| self.view() == View::Track) {
+        if let Some(cars) = self.cars.filter(|_| self.layout() == Layout::Race) {
             title += &format!(" · {cars} car{}", if cars == 1 { "" } else { "s" });
         }
         title += &format!(" · cap {} steps", self.max_steps);

@@ -4,7 +4,7 @@ use super::cells::{planner_label, Cell, Group};
 use super::text::{count, escape, fixed, rate};
 use super::{lambda, table1, table2};
 use crate::experiment::Stats;
-use crate::world::View;
+use crate::world::Layout;
 
 fn mean_ci(stats: &Option<Stats>, decimals: usize) -> String {
     match stats {
@@ -52,19 +52,20 @@ pub(crate) fn report(groups: &[Group], plots: &[Vec<String>]) -> String {
     );
     for (group, plots) in groups.iter().zip(plots) {
         out += &format!("\n## {}\n\n", group.title());
-        out += &match group.view() {
-            View::Track => car_table(group),
-            View::Robot => table2::table(group),
-            View::Plane => lesson_table(group),
-            View::Hill => steps_table(group),
+        out += &match group.layout() {
+            Layout::Race => car_table(group),
+            Layout::Table2 => table2::table(group),
+            Layout::Lesson => lesson_table(group),
+            Layout::StepsToGoal => steps_table(group),
+            Layout::Balance => balance_table(group),
         };
         for plot in plots {
             out += &format!("\n![{plot}]({plot})\n");
         }
-        if group.view() == View::Plane {
+        if group.layout() == Layout::Lesson {
             out += &lambda::tables(group);
         }
-        if group.view() == View::Track && group.cars == Some(4) {
+        if group.layout() == Layout::Race && group.cars == Some(4) {
             out += &table1::tables(group);
         }
     }
@@ -106,6 +107,27 @@ fn steps_table(group: &Group) -> String {
             row_start(cell),
             mean_ci(&s.steps, 1),
             median_ci(&s.steps, 1),
+            rate(s.success),
+            cell_name(cell)
+        );
+    }
+    out
+}
+
+/// CartPole: the total reward (steps balanced, 200 at most) and how often all 200 were.
+fn balance_table(group: &Group) -> String {
+    let mut out = String::from(
+        "| planner | K×L | effective | n | total reward (steps upright), mean ± 1.96·SE | \
+         total reward, median [95 %] | balanced to the end, k/n (rate [Wilson 95 %]) | cell |\n\
+         |---|---|---:|---:|---:|---:|---:|---|\n",
+    );
+    for cell in &group.cells {
+        let s = &cell.stats;
+        out += &format!(
+            "{} {} | {} | {} | {} |\n",
+            row_start(cell),
+            mean_ci(&s.total_reward, 1),
+            median_ci(&s.total_reward, 1),
             rate(s.success),
             cell_name(cell)
         );

@@ -3,7 +3,7 @@
 
 use super::cells::{planner_label, planner_rank, Group};
 use super::text::fixed;
-use crate::world::View;
+use crate::world::Layout;
 use std::collections::BTreeMap;
 use std::fmt::{Error, Write};
 
@@ -99,13 +99,13 @@ pub(crate) fn plots(groups: &[Group]) -> Result<Vec<Vec<Plot>>, String> {
             } else {
                 base.clone()
             };
-            let measure = match group.view() {
-                View::Track => Measure::RewardPerStep,
-                View::Robot | View::Plane => Measure::TotalReward,
-                View::Hill => Measure::Steps,
+            let measure = match group.layout() {
+                Layout::Race => Measure::RewardPerStep,
+                Layout::Table2 | Layout::Lesson | Layout::Balance => Measure::TotalReward,
+                Layout::StepsToGoal => Measure::Steps,
             };
             let mut measures = vec![(stem.clone(), measure)];
-            if group.view() == View::Track && group.cars.is_some_and(|c| c >= 4) {
+            if group.layout() == Layout::Race && group.cars.is_some_and(|c| c >= 4) {
                 measures.push((format!("{stem}-completion"), Measure::Completion));
             }
             for (stem, measure) in measures {

@@ -2,7 +2,7 @@
 //! know of it ([`INFO`]) and what it shows of a run ([`Registered`]).
 
 use super::{CarRacing, DistanceMode};
-use crate::world::{Kind, Registered, Stat, View, WorldInfo, CAR_WORK};
+use crate::world::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use serde_json::Value;
 
 /// Car racing's row of [`crate::world::WORLDS`].
@@ -14,6 +14,7 @@ pub const INFO: WorldInfo = WorldInfo {
     about: "1 to 6 single-track cars with a brush tyre model on a 1.18 km track: 2 laps, no drifting past 45°, off the track or within 4 m of another car",
     tag: "cars",
     view: View::Track,
+    layout: Layout::Race,
     cars: Some((1, super::MAX_CARS)),
     max_steps: 2500,
     max_steps_settable: true,

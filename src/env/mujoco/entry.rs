@@ -2,7 +2,7 @@
 //! the page know of HalfCheetah and Ant.
 
 use super::{Robot, EPISODE_STEPS};
-use crate::world::{GuardWork, Kind, Stat, View, WorldInfo};
+use crate::world::{GuardWork, Kind, Layout, Stat, View, WorldInfo};
 
 /// What one point of a robot's trace holds.
 const ROBOT_TRACE: &str = "the torso's position x, y, z (m)";
@@ -22,6 +22,7 @@ pub const HALF_CHEETAH: WorldInfo = WorldInfo {
     about: "gymnasium's HalfCheetah-v4 on MuJoCo: a planar runner with 6 motors, rewarded for forward speed",
     tag: "half-cheetah",
     view: View::Robot,
+    layout: Layout::Table2,
     cars: None,
     max_steps: EPISODE_STEPS,
     max_steps_settable: true,
