@@ -32,3 +32,5 @@ run lesson-2d-ce-40x5         --env valley --planner ce --samples 40 --iteration
 run cars4-750-mppi-750        --env car-racing --cars 4 --planner mppi --samples 750 --trials 10 --seed 1
 run cars4-750-ce-150x5        --env car-racing --cars 4 --planner ce --samples 150 --iterations 5 --trials 10 --seed 1
 run cars4-750-ce-375x2        --env car-racing --cars 4 --planner ce --samples 375 --iterations 2 --trials 10 --seed 1
+run cart-pole-taps-mppi-100   --env cart-pole --planner mppi --samples 100 --trials 100 --seed 1 --disturb 50:kick:10,100:kick:-10,150:kick:10
+run cart-pole-taps-ce-20x5    --env cart-pole --planner ce --samples 20 --iterations 5 --trials 100 --seed 1 --disturb 50:kick:10,100:kick:-10,150:kick:10

@@ -18,7 +18,7 @@ import init, * as wasm from '../www/pkg/mpopi.js';
 import { installCore, method, adapts, world, defaultSettings } from '../www/core.js';
 
 /** A preset side: its planner and the measurement file. @typedef {{ method: string, samples: number, ais_iterations: number, file: string }} PresetSide */
-/** `lambdaTest`: the preset was also measured at other λ (results/race-lambda). @typedef {{ id: string, watch: string, title: string, env: string, cars: number, a: PresetSide, b: PresetSide, lambdaTest?: boolean }} Preset */
+/** `lambdaTest`: the preset was also measured at other λ (results/race-lambda); `disturb`: the pushes of every run (`--disturb`). @typedef {{ id: string, watch: string, title: string, env: string, cars: number, a: PresetSide, b: PresetSide, lambdaTest?: boolean, disturb?: string }} Preset */
 /** One side's trial lines and summary line of `mpopi run --json`. @typedef {{ trials: any[], summary: any }} Measured */
 /** A mean with its interval. @typedef {{ n: number, mean: number, lo: number, hi: number }} Stat */
 /** @typedef {{ key: string, a: Stat, b: Stat, winner: 'a'|'b'|null, what: string, unit: string, digits: number }} Comparison */
@@ -53,6 +53,10 @@ const PRESETS = [
   { id: 'car1-1125', watch: 'the lap times: with 1125 rollouts per step both cars drive the same line to within a few tenths of a second, and the measured 2-lap times tie; only the reward per step (speed minus distance from the centre line) is slightly higher for CE, by about 0.3 of 47. At this generous budget adapting buys almost nothing.', title: '1 car at 1125: MPPI 1125 vs CE 375×3', env: 'car-racing', cars: 1,
     a: { method: 'mppi', samples: 1125, ais_iterations: 1, file: 'car1-1125-mppi-1125' },
     b: { method: 'ce', samples: 375, ais_iterations: 3, file: 'car1-1125-ce-375x3' } },
+  { id: 'cart-pole-taps', watch: 'the θ strips and B’s “stopped early”: with α = 1 a sampled future’s cost is minus the steps its pole stays up, so any two futures that both stay up cost the same. Whenever CE’s 4 best futures stay up, its elites agree to within 0.01 and it stops after its first batch, planning from 20 futures where MPPI weighs 100. Three taps on the pole (steps 50, 100 and 150) disturb both. On this seed MPPI earns {seed:a:total_reward} and CE {seed:b:total_reward} of 200; the difference is in how often CE falls short (Measured).', title: 'CartPole, tapped: MPPI 100 vs CE 20×5 (MPOPI loses)', env: 'cart-pole', cars: 1,
+    disturb: '50:kick:10,100:kick:-10,150:kick:10',
+    a: { method: 'mppi', samples: 100, ais_iterations: 1, file: 'cart-pole-taps-mppi-100' },
+    b: { method: 'ce', samples: 20, ais_iterations: 5, file: 'cart-pole-taps-ce-20x5' } },
 ];
 
 // The scenario the page opens on: the clearest measured difference that runs in real time on a
@@ -80,7 +84,9 @@ function cli(p, s, n) {
   if (world(p.env).cars) parts.push(`--cars ${p.cars}`);
   parts.push(`--planner ${s.method}`, `--samples ${s.samples}`);
   if (adapts(s.method)) parts.push(`--iterations ${s.ais_iterations}`);
-  parts.push(`--trials ${n}`, '--seed 1', '--json');
+  parts.push(`--trials ${n}`, '--seed 1');
+  if (p.disturb) parts.push(`--disturb ${p.disturb}`);
+  parts.push('--json');
   return parts.join(' ');
 }
 
@@ -121,10 +127,15 @@ function lapsCompare(A, B) {
 }
 
 /** How the trials of a side that did not succeed ended (car racing), e.g. "4 stopped by |β| > 45°".
- *  @param {Measured} X @param {boolean} car */
-function failures(X, car) {
+ *  @param {Measured} X @param {boolean} car @param {boolean} balance */
+function failures(X, car, balance = false) {
   const bad = X.trials.filter((t) => !t.success);
   if (!bad.length) return null;
+  if (balance) {
+    const at = bad.map((t) => t.failed_at_step).sort((x, y) => x - y), rail = bad.filter((t) => t.cart_off_rail).length;
+    const how = [bad.length - rail && `${bad.length - rail} with the pole past 12°`, rail && `${rail} with the cart off the rail`].filter(Boolean).join(', ');
+    return `${bad.length} failed after ${at[0]} to ${at[at.length - 1]} steps (${how})`;
+  }
   if (!car) return `${bad.length} without the goal by the episode cap`;
   const beta = bad.filter((t) => t.beta_violations > 0).length;
   const track = bad.filter((t) => t.beta_violations === 0 && t.track_violations > 0).length;
@@ -336,14 +347,14 @@ function build(p) {
   // The races of cars are judged by their laps, the MountainCar hill by its goal, the 2-D
   // lesson by the cost of the whole trip and its hops.
   const car = !!world(p.env).cars;
-  const lesson = world(p.env).view === 'plane';
+  const lesson = world(p.env).layout === 'lesson', balance = world(p.env).layout === 'balance';
   const ka = A.trials.filter((t) => t.success).length, kb = B.trials.filter((t) => t.success).length;
   const wa = wilson(ka, A.trials.length), wb = wilson(kb, B.trials.length);
   const successTie = overlap(wa, wb);
   const parts = [];
   /** @type {('a'|'b')[]} */
   const claims = [];
-  const what = car ? 'clean 2-lap finishes' : lesson ? 'flag reached' : 'goal reached';
+  const what = car ? 'clean 2-lap finishes' : lesson ? 'flag reached' : balance ? 'balanced to the end' : 'goal reached';
   const countText = `${what} ${ka}/${A.trials.length} vs ${kb}/${B.trials.length}`;
   if (ka === A.trials.length && kb === B.trials.length) parts.push(`${countText} (both every time)`);
   else if (successTie) parts.push(`${countText} (Wilson 95 % intervals overlap: not distinguishable)`);
@@ -352,6 +363,7 @@ function build(p) {
     ? [lapsCompare(A, B),
        compare(A, B, 'reward_per_step', { what: 'reward/step', unit: '', digits: 2, better: 'high' })]
     : lesson ? [costCompare(A, B), compare(A, B, 'steps', { what: 'hops', unit: '', digits: 2, better: 'low' })]
+    : balance ? [compare(A, B, 'total_reward', { what: 'steps upright', unit: '', digits: 1, better: 'high' })]
     : [compare(A, B, 'steps_to_goal', { what: 'steps to the goal', unit: '', digits: 1, better: 'low' })];
   for (const c of /** @type {Comparison[]} */ (cmps.filter(Boolean))) {
     const nn = c.a.n === n && c.b.n === n ? '' : ` over ${c.a.n} and ${c.b.n} finished races`;
@@ -368,13 +380,13 @@ function build(p) {
     : verdict === 'mixed' ? `Mixed: each side is better on some outcome`
     : small ? `A near tie: equal finishes and lap times; ${short(p[verdict])} is ahead only on reward per step, and only slightly`
     : `${short(p[verdict])} does better than ${short(p[verdict === 'a' ? 'b' : 'a'])}`;
-  const fails = /** @type {['a'|'b', string|null][]} */ ([['a', failures(A, car)], ['b', failures(B, car)]]).filter(([, f]) => f);
+  const fails = /** @type {['a'|'b', string|null][]} */ ([['a', failures(A, car, balance)], ['b', failures(B, car, balance)]]).filter(([, f]) => f);
   if (fails.length) parts.push(`not successful: ${fails.map(([id, f]) => `${short(p[id])} ${f}`).join('; ')}`);
   const race = raceLambda(p, A, B);
   const sentence = `${head}. ${short(p.a)} vs ${short(p.b)}, ${n} seeds each, mean [95 % interval]: ${parts.join('; ')}.${lesson ? lessonSweep() : ''}${race ? race.sentence : ''}`;
 
   // The typical seed: paired difference in the main outcome closest to its median.
-  const main = car ? (ka !== kb && !successTie ? 'success' : 'lap_2_time') : lesson ? 'cost' : 'steps_to_goal';
+  const main = car || balance ? (ka !== kb && !successTie ? 'success' : car ? 'lap_2_time' : 'total_reward') : lesson ? 'cost' : 'steps_to_goal';
   const value = (/** @type {any} */ t) => (main === 'success' ? (t.success ? 1 : 0) : main === 'cost' ? -t.total_reward : t[main] ?? 1e9);
   const bySeed = new Map(B.trials.map((t) => [t.seed, t]));
   const diffs = A.trials.filter((t) => bySeed.has(t.seed)).map((t) => ({ seed: t.seed, d: value(t) - value(bySeed.get(t.seed)), a: t, b: bySeed.get(t.seed) }));
@@ -386,7 +398,7 @@ function build(p) {
   const rmed = rd.length % 2 ? rd[(rd.length - 1) / 2] : 0.5 * (rd[rd.length / 2 - 1] + rd[rd.length / 2]);
   const score = (/** @type {any} */ x) => [Math.abs(x.d - med), Math.abs(x.a.reward_per_step - x.b.reward_per_step - rmed)];
   const pick = diffs.reduce((/** @type {any} */ best, x) => { const [s1, s2] = score(x), [b1, b2] = score(best); return s1 < b1 - 1e-12 || (Math.abs(s1 - b1) <= 1e-12 && s2 < b2) ? x : best; }, diffs[0]);
-  const outcome = (/** @type {any} */ t) => (lesson ? `${t.steps} hops costing ${(-t.total_reward).toFixed(1)}` : car ? (t.lap_2_time != null ? `${t.lap_2_time.toFixed(1)} s for 2 laps${t.success ? '' : ', with violations'}` : `${t.laps} lap${t.laps === 1 ? '' : 's'}${t.beta_violations || t.track_violations || t.collision_violations ? ', with violations' : ''} in ${t.steps} steps`)
+  const outcome = (/** @type {any} */ t) => (lesson ? `${t.steps} hops costing ${(-t.total_reward).toFixed(1)}` : balance ? (t.success ? `balanced, ${t.total_reward} of 200` : `${t.cart_off_rail ? 'off the rail' : 'fell'} after ${t.failed_at_step} steps`) : car ? (t.lap_2_time != null ? `${t.lap_2_time.toFixed(1)} s for 2 laps${t.success ? '' : ', with violations'}` : `${t.laps} lap${t.laps === 1 ? '' : 's'}${t.beta_violations || t.track_violations || t.collision_violations ? ', with violations' : ''} in ${t.steps} steps`)
     : (t.reached_goal || t.success ? `goal in ${t.steps_to_goal} steps` : 'no goal'));
   const tied = diffs.filter((x) => Math.abs(x.d - med) <= 1e-12).length > 1;
   const seedNote = `Start seed ${pick.seed} shows the typical outcome (the median paired difference in ${main === 'success' ? 'completion' : main === 'cost' ? 'episode cost' : main.replaceAll('_', ' ').replace('lap 2 time', '2-lap time')}${tied ? ', then in reward per step' : ''}): ${short(p.a)} ${outcome(pick.a)}, ${short(p.b)} ${outcome(pick.b)}.`;
@@ -399,6 +411,7 @@ function build(p) {
   for (const c of /** @type {Comparison[]} */ (cmps.filter(Boolean))) numbers[c.key] = { a: [num(c.a.mean, 3), num(c.a.lo, 3), num(c.a.hi, 3)], b: [num(c.b.mean, 3), num(c.b.lo, 3), num(c.b.hi, 3)], winner: c.winner };
   return {
     id: p.id, title: p.title, watch: fill(p.watch, A, B, pick), env: p.env, cars: p.cars, seed: pick.seed, verdict, strength,
+    ...(p.disturb ? { disturb: p.disturb } : {}),
     a: { method: p.a.method, samples: p.a.samples, ais_iterations: p.a.ais_iterations },
     b: { method: p.b.method, samples: p.b.samples, ais_iterations: p.b.ais_iterations },
     sentence, seedNote, numbers,

@@ -15,7 +15,8 @@
  * @property {string} label
  * @property {string} about
  * @property {string} tag
- * @property {'track'|'hill'|'robot'|'plane'} view   how it is drawn
+ * @property {'track'|'hill'|'robot'|'plane'|'cart-pole'} view   how it is drawn
+ * @property {'race'|'steps-to-goal'|'table2'|'lesson'|'balance'} layout   how a sweep report tables it
  * @property {[number, number]|null} cars            the cars per side it takes, or null (no cars)
  * @property {number} max_steps                      the default episode cap
  * @property {boolean} max_steps_settable

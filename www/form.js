@@ -42,7 +42,8 @@ import { MUJOCO_SCENARIOS } from './scenarios-mujoco.js';
  */
 /**
  * A scenario preset (scenarios.js, scenarios-mujoco.js).
- * @typedef {{ id: string, title: string, env: string, cars: number, seed: number, replay?: boolean,
+ * `disturb`: the pushes every measured run had (the schedule of the form and of the commands).
+ * @typedef {{ id: string, title: string, env: string, cars: number, seed: number, replay?: boolean, disturb?: string,
  *   verdict: string, strength?: string, claim?: string, watch: string, sentence: string, seedNote: string,
  *   numbers: { n: number }, commands: string[], files: string[],
  *   a: { method: string, samples: number, ais_iterations: number },
@@ -129,6 +130,7 @@ export function scenarioForm(sc) {
     form[id] = s;
   }
   form.seed = String(sc.seed);
+  if (sc.disturb) form.disturb = sc.disturb;
   if (sc.replay) form.replay = true; // MuJoCo: play the committed native run of these settings
   return form;
 }

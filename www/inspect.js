@@ -12,8 +12,10 @@ import { fmt } from './format.js';
 /** @typedef {import('./draw-common.js').SceneSide} SceneSide */
 /**
  * Where a side was last drawn, world → CSS px: the track's x, y (X, Y), or the hill's futures
- * strip, x at future step t (X, TY).
- * @typedef {{ X: (x: number) => number, Y: ((y: number) => number)|null, TY?: (t: number) => number }} DrawnView
+ * strip, x at future step t (X, TY), or for any other view `P`: the px point of future step t of
+ * the trace that starts at arr[at] (CartPole's strip: t and the pole's angle).
+ * @typedef {{ X: (x: number) => number, Y: ((y: number) => number)|null, TY?: (t: number) => number,
+ *   P?: (arr: ArrayLike<number>, at: number, t: number) => [number, number] }} DrawnView
  */
 /** A picked sample: { side (a scene side's id), j (index among the kept, or 'plan') }. @typedef {{ side: string, j: number|'plan' }} Pick */
 /**
@@ -25,7 +27,7 @@ import { fmt } from './format.js';
 
 /** The kept sample (index j among `it.traces`, or 'plan') of the scene sides nearest to the
  *  canvas point (x, y) in CSS px, within `radius` px, or null. `views[id]` maps world to CSS px
- *  for each side drawn on the track or the hill.
+ *  for each side drawn on the track, the hill or CartPole's strip.
  *  @param {SceneSide[]} sides @param {Record<string, DrawnView>} views @param {number} x @param {number} y @returns {Pick|null} */
 export function hitTest(sides, views, x, y, radius = 8) {
   /** @type {Pick|null} */
@@ -33,8 +35,8 @@ export function hitTest(sides, views, x, y, radius = 8) {
   for (const s of sides) {
     const v = views[s.id];
     if (!v) continue;
-    const hill = s.world.view === 'hill', track = s.world.view === 'track';
-    if (!hill && !track) continue;
+    const hill = s.world.view === 'hill', track = s.world.view === 'track', P = v.P;
+    if (!hill && !track && !P) continue;
     const tl = s.info.trace_len, cars = track ? s.info.cars : 0;
     const TY = v.TY, Y = v.Y;
     /** @param {ArrayLike<number>} arr @param {number} at @param {number} T */
@@ -42,6 +44,7 @@ export function hitTest(sides, views, x, y, radius = 8) {
       let d = Infinity;
       for (let t = 0; t < T; t++) {
         if (hill && TY) { const dx = v.X(arr[at + t]) - x, dy = TY(t) - y; d = Math.min(d, dx * dx + dy * dy); }
+        if (P) { const [px, py] = P(arr, at, t); d = Math.min(d, (px - x) ** 2 + (py - y) ** 2); }
         for (let c = 0; c < cars && Y; c++) {
           const dx = v.X(arr[at + t * tl + 2 * c]) - x, dy = Y(arr[at + t * tl + 2 * c + 1]) - y;
           d = Math.min(d, dx * dx + dy * dy);
@@ -95,6 +98,9 @@ const TERM_HELP = /** @type {Record<string, Record<string, [string, string]>>} *
     'goal bonus': ['−100 000 for reaching the goal', 'reaching the goal earns 100 000 (a cost of −100 000)'],
     'speed bonus': ['−|v|', 'the reward adds the speed |v| every step'],
     time: ['1 per step', 'every step costs 1 until the episode is over'],
+  },
+  'cart-pole': {
+    upright: ['−1 per step upright', 'the reward is 1 for every step after which the pole is within 12° of upright and the cart within 2.4 m of the centre (a cost of −1), 0 outside'],
   },
   'half-cheetah': {
     'forward speed': ['− the torso’s forward speed', 'the reward adds the torso’s forward speed every step'],

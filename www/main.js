@@ -76,6 +76,7 @@ async function main() {
   // The 2-D lesson's valley, drawn from the core's geometry.
   app.valley = { geometry: /** @type {import('./plane-view.js').ValleyGeometry} */ (wasm.valley_geometry()) };
   renderer.setValley(app.valley);
+  renderer.setCartPole(/** @type {import('./cart-pole-view.js').CartPoleGeometry} */ (wasm.cart_pole_geometry()));
 
   const link = readLink(location.search);
   // On a laptop the side column opens on the race's numbers; leaving that layout while they are

@@ -357,7 +357,7 @@ export const RUN_STATS = /** @type {const} */ (['steps', 'time_s', 'reward', 'to
  *  checks both lists against the core, so a renamed stat fails there and in the type check). */
 export const WORLD_STATS = /** @type {const} */ (['laps', 'lap1_time', 'lap2_time', 'speed', 'speed_max', 'beta_deg',
   'distance', 'viol_beta', 'viol_track', 'viol_collision', 'progress_laps', 'cars', 'position', 'velocity',
-  'x', 'y', 'to_go', 'off_floor']);
+  'x', 'y', 'to_go', 'off_floor', 'angle_deg']);
 
 /** @typedef {typeof RUN_STATS[number] | typeof WORLD_STATS[number]} StatName */
 

@@ -2,8 +2,8 @@
 // Drawing of the scene canvas: the track (or the MountainCar hill), every controller's sampled
 // trajectories coloured by weight rank (RdYlGn, red = low weight, green = high, as the paper's
 // Fig. 1), the proposal mean, the bold planned trajectory, the cars and a HUD. Which drawing a
-// scene gets follows its world's view (core.js worlds()): 'track', 'hill', or 'robot'
-// (mujoco-view.js, loaded on the first such scene); a view the page cannot draw yet shows its HUD
+// scene gets follows its world's view (core.js worlds()): 'track', 'hill', 'plane' (plane-view.js),
+// 'cart-pole' (cart-pole-view.js) or 'robot' (mujoco-view.js, loaded on the first such scene); a view the page cannot draw yet shows its HUD
 // and says so.
 import { INFO_STRIDE } from './protocol.js';
 import { THEME, RDYLGN, rankBucket, FONT, MONO, fitText, drawRamp, drawPanelLabel } from './draw-common.js';
@@ -11,6 +11,7 @@ import { chosenNoun } from './texts.js';
 import { drawLensScene } from './lens-view.js';
 import { drawCovarianceScene } from './covariance-view.js';
 import { drawPlaneScene } from './plane-view.js';
+import { drawCartPoleScene } from './cart-pole-view.js';
 
 /** The live HUD line at its widest for steps under 10 s, under 100k rollouts/s and an ESS under
  *  10k (fmt's widest forms there): the HUD is sized for it, so its text holds still and uncut. */
@@ -73,6 +74,10 @@ export class SceneRenderer {
     this.valley = null;
     /** @type {import('./plane-view.js').PlanePanel[]} where the lesson's panels were last drawn, for clicks */
     this.planePanels = [];
+    /** @type {import('./cart-pole-view.js').CartPoleGeometry | null} CartPole's limits (setCartPole) */
+    this.cartPole = null;
+    /** @type {import('./cart-pole-view.js').PolePanel[]} where CartPole's futures strips were last drawn, for the tests */
+    this.polePanels = [];
     /** @type {Promise<void> | null} */
     this.mujocoLoading = null;
     new ResizeObserver((entries) => {
@@ -82,6 +87,9 @@ export class SceneRenderer {
 
   /** The 2-D lesson's valley: its geometry (valley_geometry). @param {import('./plane-view.js').Valley} valley */
   setValley(valley) { this.valley = valley; }
+
+  /** CartPole's limits and pole (cart_pole_geometry). @param {import('./cart-pole-view.js').CartPoleGeometry} g */
+  setCartPole(g) { this.cartPole = g; }
 
   /** Track geometry from track_geometry(): [n, centre…, left…, right…, half-width]. @param {Float32Array} geom */
   setTrack(geom) {
@@ -177,6 +185,7 @@ export class SceneRenderer {
     if (scene.inspect === 'covariance') { drawCovarianceScene(this, scene); return false; }
     switch (scene.world.view) {
       case 'plane': drawPlaneScene(this, scene); break;
+      case 'cart-pole': drawCartPoleScene(this, scene); break;
       case 'robot': return this.drawMujoco(scene);
       case 'hill':
         if (scene.multiples) this.drawMultiples(scene.multiples, scene);

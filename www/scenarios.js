@@ -547,6 +547,73 @@ export const SCENARIOS = [
       "results/scenarios/car1-1125-mppi-1125.jsonl",
       "results/scenarios/car1-1125-ce-375x3.jsonl"
     ]
+  },
+  {
+    "id": "cart-pole-taps",
+    "title": "CartPole, tapped: MPPI 100 vs CE 20×5 (MPOPI loses)",
+    "watch": "the θ strips and B’s “stopped early”: with α = 1 a sampled future’s cost is minus the steps its pole stays up, so any two futures that both stay up cost the same. Whenever CE’s 4 best futures stay up, its elites agree to within 0.01 and it stops after its first batch, planning from 20 futures where MPPI weighs 100. Three taps on the pole (steps 50, 100 and 150) disturb both. On this seed MPPI earns 200 and CE 200 of 200; the difference is in how often CE falls short (Measured).",
+    "env": "cart-pole",
+    "cars": 1,
+    "seed": 1,
+    "verdict": "a",
+    "strength": "clear",
+    "disturb": "50:kick:10,100:kick:-10,150:kick:10",
+    "a": {
+      "method": "mppi",
+      "samples": 100,
+      "ais_iterations": 1
+    },
+    "b": {
+      "method": "ce",
+      "samples": 20,
+      "ais_iterations": 5
+    },
+    "sentence": "MPPI 100 does better than CE 20×5. MPPI 100 vs CE 20×5, 100 seeds each, mean [95 % interval]: balanced to the end 100/100 vs 89/100 (MPPI 100 better; Wilson 95 % intervals apart); steps upright 200.0 [200.0, 200.0] vs 199.4 [198.9, 200.0] (MPPI 100 better); not successful: CE 20×5 11 failed after 175 to 201 steps (6 with the pole past 12°, 5 with the cart off the rail).",
+    "seedNote": "Start seed 1 shows the typical outcome (the median paired difference in completion, then in reward per step): MPPI 100 balanced, 200 of 200, CE 20×5 balanced, 200 of 200.",
+    "numbers": {
+      "n": 100,
+      "completed": {
+        "a": [
+          100,
+          100
+        ],
+        "b": [
+          89,
+          100
+        ]
+      },
+      "wilson": {
+        "a": [
+          0.963,
+          1
+        ],
+        "b": [
+          0.814,
+          0.937
+        ]
+      },
+      "total_reward": {
+        "a": [
+          200,
+          200,
+          200
+        ],
+        "b": [
+          199.41,
+          198.851,
+          199.969
+        ],
+        "winner": "a"
+      }
+    },
+    "commands": [
+      "mpopi run --env cart-pole --planner mppi --samples 100 --trials 100 --seed 1 --disturb 50:kick:10,100:kick:-10,150:kick:10 --json",
+      "mpopi run --env cart-pole --planner ce --samples 20 --iterations 5 --trials 100 --seed 1 --disturb 50:kick:10,100:kick:-10,150:kick:10 --json"
+    ],
+    "files": [
+      "results/scenarios/cart-pole-taps-mppi-100.jsonl",
+      "results/scenarios/cart-pole-taps-ce-20x5.jsonl"
+    ]
   }
 ];
 

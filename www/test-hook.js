@@ -158,6 +158,22 @@ export const hook = Object.freeze({
       px: [p.v.X(p.from[0]) + r.left, p.v.Y(p.from[1]) + r.top], s: p.v.s, key: [...p.key],
     }));
   },
+  /** Where CartPole's futures strips were last drawn (page CSS px): [{ side, x, y, w, h, futures
+   *  (sampled lines drawn), span (± degrees shown), limitsShown }]. */
+  poles: () => {
+    const r = renderer.canvas.getBoundingClientRect();
+    return renderer.polePanels.map((p) => ({ side: p.id, x: p.x + r.left, y: p.y + r.top, w: p.w, h: p.h, futures: p.futures, span: p.span, limitsShown: p.limitsShown }));
+  },
+  /** Page px of future step t of kept sample j (or 'plan') of `side` as CartPole's strip drew it, or null.
+   *  @param {string} side @param {number|'plan'} j @param {number} t */
+  polePoint: (side, j, t) => {
+    const v = renderer.views[side], s = app.lastScene ? app.lastScene.sides.find((x) => x.id === side) : null;
+    if (!v || !v.P || !s) return null;
+    const r = renderer.canvas.getBoundingClientRect();
+    const it = s.iteration;
+    const [x, y] = j === 'plan' ? v.P(s.planned, 0, t) : it ? v.P(it.traces, j * (it.traces.length / it.kept), t) : [NaN, NaN];
+    return [x + r.left, y + r.top];
+  },
   /** The lesson's λ chart as last drawn: the λ marked and per side whether its settings have a
    *  row in the λ test and the measured cost there. */
   lambda: () => JSON.parse(JSON.stringify(drawnLambda)),

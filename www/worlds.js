@@ -16,9 +16,9 @@ import { fmt, capitalise } from './format.js';
 /** @typedef {import('./protocol.js').StatName} StatName */
 /** @typedef {import('./protocol.js').TrialResult} TrialResult */
 
-/** The world views the page draws (render.js; 'robot': mujoco-view.js; 'plane': plane-view.js). A world whose view is
- *  not here is not offered: the Settings menu and links leave it out. */
-export const DRAWN_VIEWS = ['track', 'hill', 'robot', 'plane'];
+/** The world views the page draws (render.js; 'robot': mujoco-view.js; 'plane': plane-view.js; 'cart-pole':
+ *  cart-pole-view.js). A world whose view is not here is not offered: the Settings menu and links leave it out. */
+export const DRAWN_VIEWS = ['track', 'hill', 'robot', 'plane', 'cart-pole'];
 
 /** The worlds the page offers, in the core's order. */
 export function offeredWorlds() { return worlds().filter((w) => DRAWN_VIEWS.includes(w.view)); }
@@ -384,6 +384,43 @@ function valley(w) {
   };
 }
 
+// --- CartPole ----------------------------------------------------------------------------------
+
+/** @param {WorldInfo} w @returns {WorldPage} */
+function cartPole(w) {
+  const balanced = w.max_steps - 1;
+  return {
+    ...generic(w),
+    summary: [
+      BUDGET, stepsTime(w, 2),
+      { label: 'Steps upright', tip: `Total reward: 1 for every step after which the pole is within its limit and the cart on the rail (${balanced} at most)`, text: ({ v }) => fmt(v('total_reward'), 0) },
+      { label: 'x · θ', tip: 'The cart’s position and the pole’s angle from upright', text: ({ v }) => `${fmt(v('position'), 2)} m · ${fmt(v('angle_deg'), 1)}°` },
+      ESS, msPerStep(2), ROLLOUTS, DIGEST,
+    ],
+    charts: [
+      { stat: 'angle_deg', title: 'Pole angle θ (°), ends past ±12°', digits: 1 },
+      { stat: 'position', title: 'Cart x (m), ends past ±2.4 m', digits: 2 },
+      TOTAL_CHART,
+      ESS_CHART,
+    ],
+    over: (v) => (v('success') ? `over: balanced, ${fmt(v('total_reward'), 0)} of ${balanced}` : `over: fell after ${v('steps')} steps`),
+    clock: (t) => `t = ${fmt(t, 2)} s`,
+    // The reference example's K = 20, L = 5, and MPPI with the same 100 rollouts a step.
+    race: { a: { samples: 100, ais_iterations: 1 }, b: { samples: 20, ais_iterations: 5 } },
+    noiseHelp: ['Std of the noise on the push (range −1…1, times 10 N) per time step.'],
+    experiment: {
+      rows: [
+        { label: 'Balanced to the end', kind: 'rate' },
+        { label: 'Steps upright', kind: 'mean', field: 'total_reward', digits: 1, better: 'high' },
+      ],
+      cell: (r) => (r.success ? `${r.total_reward}` : `${trialNumber(r, 'cart_off_rail') ? 'off the rail' : 'fell'} at ${trialNumber(r, 'failed_at_step')}`),
+      note: `✓ balanced all ${balanced} steps · steps upright, or the step the pole fell (or the cart ran off the rail) at. Click a row to watch that seed.`,
+      plots: [{ field: 'total_reward', title: 'steps upright per seed' }],
+      omit: [],
+    },
+  };
+}
+
 /** The entries, by the core's world name. */
 const PAGES = /** @type {Record<string, (w: WorldInfo) => WorldPage>} */ ({
   'car-racing': carRacing,
@@ -391,6 +428,7 @@ const PAGES = /** @type {Record<string, (w: WorldInfo) => WorldPage>} */ ({
   'half-cheetah': robot,
   ant: robot,
   valley,
+  'cart-pole': cartPole,
 });
 
 /** @type {Map<string, WorldPage>} */

@@ -62,12 +62,6 @@ impl CartPole {
         self.angle.abs() <= ANGLE_LIMIT && self.position.abs() <= POSITION_LIMIT
     }
 
-    /// The pole's tip (x, height) in m: what the page draws of a sampled future.
-    pub fn tip(&self) -> [f64; 2] {
-        let length = 2.0 * HALF_LENGTH;
-        [self.position + length * libm::sin(self.angle), length * libm::cos(self.angle)]
-    }
-
     /// One explicit Euler step under force 10·a, every update from the state before the step.
     fn advance(&mut self, action: &[f64]) {
         let force = FORCE_MAG * action[0].clamp(-1.0, 1.0);
@@ -144,17 +138,23 @@ impl Environment for CartPole {
         2
     }
 
-    /// Pushes the pole's tip (x, height).
+    /// Pushes the cart's x and the pole's angle θ (the page draws the pole's tip from them).
     fn trace(&self, out: &mut Vec<f32>) {
-        out.extend(self.tip().map(|v| v as f32));
+        out.extend([self.position as f32, self.angle as f32]);
     }
 
     fn metrics(&self) -> Vec<Metric> {
         let balanced = self.success();
+        let failed = !self.upright();
         vec![
             Metric { name: "balanced", value: Some(if balanced { 1.0 } else { 0.0 }) },
-            // The step after which the pole or cart left its limits; None when it never did.
-            Metric { name: "fell_at_step", value: (!self.upright()).then_some(self.steps as f64) },
+            // The step after which the pole or the cart left its limits; None when neither did.
+            Metric { name: "failed_at_step", value: failed.then_some(self.steps as f64) },
+            // Whether that was the cart running off the rail (else the pole falling past 12°).
+            Metric {
+                name: "cart_off_rail",
+                value: failed.then_some(if self.position.abs() > POSITION_LIMIT { 1.0 } else { 0.0 }),
+            },
         ]
     }
 }
@@ -185,7 +185,7 @@ pub const INFO: WorldInfo = WorldInfo {
         Stat { name: "position", label: "cart x", unit: "m" },
         Stat { name: "angle_deg", label: "pole angle θ", unit: "°" },
     ],
-    trace: "pole tip x, height",
+    trace: "cart x, pole angle θ",
     trace_len: 2,
     work: CAR_WORK,
     needs_mujoco: false,
@@ -209,10 +209,9 @@ impl Registered for CartPole {
             ("angular_velocity", Value::from(self.angular_velocity)),
         ]
     }
-    /// [x, ẋ, θ, θ̇, tip x, tip height].
+    /// [x, ẋ, θ, θ̇].
     fn snapshot(&self, out: &mut Vec<f32>) {
-        let [tx, ty] = self.tip();
-        out.extend([self.position, self.velocity, self.angle, self.angular_velocity, tx, ty].map(|v| v as f32));
+        out.extend([self.position, self.velocity, self.angle, self.angular_velocity].map(|v| v as f32));
     }
 }
 
@@ -251,6 +250,7 @@ mod tests {
         assert_eq!(total, (cp.steps - 1) as f64, "every step but the last earned 1");
         let metrics = cp.metrics();
         assert_eq!(metrics[1].value, Some(cp.steps as f64));
+        assert_eq!(metrics[2].value, Some(0.0), "the pole fell, the cart stayed on the rail");
         let (mut a, mut b) = (CartPole::new(), CartPole::new());
         a.step(&[7.0]);
         b.step(&[1.0]);

@@ -21,11 +21,12 @@
 //! [`Controller`] type and its stats); `frames.rs` (the track geometry and the iteration objects
 //! of frames and inspections); `experiment.rs` (one whole seeded trial, as the CLI runs it, for the Experiment tab);
 //! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`); `lesson.rs` (the 2-D lesson's
-//! valley geometry); `mujoco.rs` (HalfCheetah and Ant
+//! valley geometry); `cart_pole.rs` (CartPole's limits and pole, for its drawing); `mujoco.rs` (HalfCheetah and Ant
 //! over MuJoCo's wasm build, which the worker drives from JS); `seed.rs` (a fresh seed from the
 //! platform's randomness, the page's "New seed").
 
 mod bench;
+mod cart_pole;
 mod config;
 mod controller;
 mod experiment;
@@ -35,6 +36,7 @@ mod mujoco;
 mod seed;
 
 pub use bench::{bench_car, bench_mujoco};
+pub use cart_pole::cart_pole_geometry;
 pub use config::{default_settings, methods, params, validate, worlds};
 pub use controller::{Controller, CAR_STATE_LEN, RUN_STATS};
 pub use experiment::run_trial;

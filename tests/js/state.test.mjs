@@ -7,6 +7,7 @@ import assert from 'node:assert/strict';
 import { isDeepStrictEqual } from 'node:util';
 import './load-core.mjs';
 import { readLink, linkOf, props, linkedProps, livePage, defaultPage, SPEEDS } from '../../www/state.js';
+import { offeredWorlds } from '../../www/worlds.js';
 import { openingScenario, scenarioForm, defaultForm, sideDefaults, formParams, SCENARIOS, sameForm } from '../../www/form.js';
 
 /** @typedef {import('../../www/form.js').Form} Form */
@@ -157,7 +158,9 @@ test('?speed=11 is named and the opening race runs at the default speed', () => 
 
 test('?env=pong is named and the opening race runs, not another one', () => {
   const link = readLink('env=pong');
-  assert.match(link.ignored.join(), /^env=pong \(not one of car-racing, mountain-car, half-cheetah, ant, valley\)$/);
+  const offered = offeredWorlds().map((w) => w.name);
+  assert.ok(offered.length >= 6 && offered.includes('cart-pole'), offered.join());
+  assert.equal(link.ignored.join(), `env=pong (not one of ${offered.join(', ')})`);
   assert.ok(sameForm(link.form, opening()), 'the opening race');
   assert.equal(link.refused, null);
   // Nothing else in the link: any unknown or refused parameter alone gives the opening race.
