@@ -89,7 +89,7 @@ impl CovEstimator {
             let names: Vec<&str> = Self::ALL.iter().map(|e| e.name()).collect();
             format!(
                 "unknown covariance estimator '{}' (expected one of: {})",
-                crate::world::shown(name),
+                crate::message::shown(name),
                 names.join(", ")
             )
         })

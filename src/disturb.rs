@@ -128,7 +128,7 @@ impl Schedule {
         for entry in text.split(',').map(str::trim).filter(|e| !e.is_empty()) {
             count += 1;
             if let Err(why) = out.parse_entry(entry) {
-                bad_entries.push(format!("\"{}\" ({why})", crate::world::shown(entry)));
+                bad_entries.push(format!("\"{}\" ({why})", crate::message::shown(entry)));
             }
         }
         const EXPECTED: &str = "expected STEP:kick:VALUE, STEP:set:FIELD=VALUE or STEP:nominal:V/V/…";

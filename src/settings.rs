@@ -366,7 +366,7 @@ impl Method {
     /// Parses a short name; the error lists the allowed names.
     pub fn parse(name: &str) -> Result<Method, String> {
         Method::ALL.iter().copied().find(|m| m.name() == name).ok_or_else(|| {
-            format!("unknown planner '{}' (expected one of: {})", crate::world::shown(name), Method::names())
+            format!("unknown planner '{}' (expected one of: {})", crate::message::shown(name), Method::names())
         })
     }
 

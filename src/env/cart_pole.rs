@@ -9,8 +9,8 @@
 //! ([`INFO`]), its planner defaults ([`defaults`]) and what it shows.
 
 use super::{Environment, Metric};
+use crate::env::registry::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use crate::settings::{Method, PlannerSettings};
-use crate::world::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use rand::RngExt;
 use serde_json::Value;
 

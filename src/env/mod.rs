@@ -5,12 +5,16 @@
 //! through the horizon ([`rollout_by_steps`], the reference path), so `Clone` must be cheap
 //! (plain fixed-size values, no heap growth in `step`). A world may batch it (car racing does,
 //! in SIMD lanes) as long as the result is the same to the bit.
+//!
+//! [`registry`] holds what a world implements and fills in to join the registry of worlds
+//! ([`crate::world`], which sits above the worlds and lists them).
 
 pub mod car;
 pub mod cart_pole;
 pub mod mountain_car;
 pub mod mujoco;
 pub mod point_mass;
+pub mod registry;
 pub mod valley;
 
 /// A named scalar outcome of one episode (e.g. `steps`, `max_speed`), for tables and JSON.

@@ -3,7 +3,7 @@
 //! r = 100000·[goal] + |v| − 1 (the −1 dropped once the episode is over).
 
 use super::{Environment, Metric};
-use crate::world::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
+use crate::env::registry::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use rand::RngExt;
 use serde_json::Value;
 

@@ -15,7 +15,7 @@
 //! always 0) mostly misses: the proposal has to move and bend to it.
 
 use super::{Environment, Metric};
-use crate::world::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
+use crate::env::registry::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use serde_json::Value;
 use std::f64::consts::PI;
 

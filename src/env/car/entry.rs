@@ -2,7 +2,7 @@
 //! know of it ([`INFO`]) and what it shows of a run ([`Registered`]).
 
 use super::{CarRacing, DistanceMode};
-use crate::world::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
+use crate::env::registry::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use serde_json::Value;
 
 /// Car racing's row of [`crate::world::WORLDS`].

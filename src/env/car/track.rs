@@ -631,7 +631,7 @@ mod tests {
     /// The grid built on one thread is the grid built on two.
     #[test]
     fn grid_does_not_depend_on_threads() {
-        let on = |n| crate::experiment::with_threads(n, Track::new);
+        let on = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap().install(Track::new);
         let (one, two) = (on(1), on(2));
         assert_eq!(one.cell_start, two.cell_start);
         assert_eq!(one.cell_segs, two.cell_segs);

@@ -2,7 +2,7 @@
 //! the page know of HalfCheetah and Ant.
 
 use super::{Robot, EPISODE_STEPS};
-use crate::world::{GuardWork, Kind, Layout, Stat, View, WorldInfo};
+use crate::env::registry::{GuardWork, Kind, Layout, Stat, View, WorldInfo};
 
 /// What one point of a robot's trace holds.
 const ROBOT_TRACE: &str = "the torso's position x, y, z (m)";
@@ -56,3 +56,11 @@ pub const ANT: WorldInfo = WorldInfo {
     work: GuardWork { browser: 1400, ..HALF_CHEETAH.work },
     ..HALF_CHEETAH
 };
+
+/// The entry of a robot (its row of [`crate::world::WORLDS`]).
+pub fn robot_info(robot: Robot) -> &'static WorldInfo {
+    match robot {
+        Robot::HalfCheetah => &HALF_CHEETAH,
+        Robot::Ant => &ANT,
+    }
+}

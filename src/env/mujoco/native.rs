@@ -7,9 +7,10 @@
 //! each sample depends only on the start state and its controls, so results do not depend on
 //! the thread count.
 
+use super::entry::robot_info;
 use super::{Episode, Reading, Robot, FRAME_SKIP};
+use crate::env::registry::{Registered, RobotSim, WorldInfo};
 use crate::env::{Environment, Metric};
-use crate::world::{robot_info, Registered, RobotSim, WorldInfo};
 use mujoco_rs::prelude::{MjData, MjModel, MjtObj};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
