@@ -12,15 +12,16 @@
 //! A schedule may also change a planner parameter mid-run: `STEP:set:FIELD=VALUE` (e.g.
 //! `120:set:lambda=50`) gives the planner that setting from control step STEP on, continuing
 //! from its state ([`crate::Planner::continued`]), so such a run replays to the bit too. FIELD
-//! is a [`PlannerSettings`] field (`action_std` takes its values separated by `/`).
+//! is a [`PlannerSettings`] field whose [`PARAMS`] row is live (`action_std` takes its values
+//! separated by `/`).
 //!
 //! And it may set the nominal plan U a control step starts from: `STEP:nominal:V/V/…` (m·T values,
 //! interleaved by time step as the planner holds U): the page's 2-D lesson places U by a click,
 //! and the link, the CSV and the CLI replay that run to the bit.
 
-use crate::covariance::CovEstimator;
 use crate::env::Environment;
-use crate::settings::{Method, PlannerSettings, SettingsError, PARAMS};
+use crate::settings::{param, ParamKind, PlannerSettings, SettingsError, PARAMS};
+use serde_json::Value;
 use std::fmt;
 
 /// Most disturbances one schedule may hold.
@@ -55,34 +56,39 @@ pub fn settable() -> impl Iterator<Item = &'static str> {
 }
 
 impl Change {
-    /// Writes this change into `s`; the error says what the field takes.
+    /// Writes this change into `s`; the error says what the field takes. The field's [`PARAMS`]
+    /// row says whether it may change mid-run and how its value reads; the value is then set by
+    /// name through the settings' serde form, whose keys are the rows' names (tests/params.rs).
     pub fn apply(&self, s: &mut PlannerSettings) -> Result<(), String> {
+        let field = self.field.as_str();
+        let Some(p) = param(field).filter(|p| p.live) else {
+            return Err(format!("FIELD one of: {}", settable().collect::<Vec<_>>().join(", ")));
+        };
         let v = self.value.trim();
-        let bad = |what: &str| format!("{} {what}", self.field);
-        let whole = || v.parse::<usize>().map_err(|_| bad("a whole number"));
-        let number = || v.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| bad("a finite number"));
-        match self.field.as_str() {
-            "method" => s.method = Method::parse(v).map_err(|m| bad(&m))?,
-            "samples" => s.samples = whole()?,
-            "ais_iterations" => s.ais_iterations = whole()?,
-            "horizon" => s.horizon = whole()?,
-            "lambda" => s.lambda = number()?,
-            "lambda_ais" => s.lambda_ais = number()?,
-            "alpha" => s.alpha = number()?,
-            "elite_fraction" => s.elite_fraction = number()?,
-            "cma_sigma" => s.cma_sigma = number()?,
-            "cov_estimator" => s.cov_estimator = CovEstimator::parse(v).map_err(|m| bad(&m))?,
-            "action_std" => {
+        let bad = |what: &str| format!("{field} {what}");
+        let mut form = serde_json::to_value(&*s).expect("settings serialise");
+        let value = match p.kind {
+            ParamKind::Whole => Value::from(v.parse::<usize>().map_err(|_| bad("a whole number"))?),
+            ParamKind::Number => {
+                Value::from(v.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| bad("a finite number"))?)
+            }
+            ParamKind::Choice if p.choices.contains(&v) => Value::from(v),
+            ParamKind::Choice => return Err(bad(&format!("one of: {}", p.choices.join(", ")))),
+            ParamKind::Numbers => {
                 let parts: Result<Vec<f64>, _> = v.split('/').map(|x| x.trim().parse::<f64>()).collect();
                 let parts = parts.map_err(|_| bad("numbers separated by '/'"))?;
-                let m = s.action_std.len();
+                let m = form[field].as_array().map_or(0, Vec::len);
                 if parts.is_empty() || !m.is_multiple_of(parts.len()) {
                     return Err(bad(&format!("1 or {m} numbers (or a divisor of {m}) separated by '/'")));
                 }
-                s.action_std = (0..m).map(|i| parts[i % parts.len()]).collect();
+                if parts.iter().any(|x| !x.is_finite()) {
+                    return Err(bad("finite numbers separated by '/'"));
+                }
+                Value::from((0..m).map(|i| parts[i % parts.len()]).collect::<Vec<f64>>())
             }
-            _ => return Err(format!("FIELD one of: {}", settable().collect::<Vec<_>>().join(", "))),
-        }
+        };
+        form[field] = value;
+        *s = serde_json::from_value(form).map_err(|e| bad(&e.to_string()))?;
         Ok(())
     }
 }

@@ -186,7 +186,7 @@ pub struct ParamInfo {
     pub label: &'static str,
     /// What it does, in one sentence (the CLI's help and the page's tooltip).
     pub help: &'static str,
-    /// The `mpopi run` flag.
+    /// The `mpopi run` flag; without its `--`, the key of a sweep spec's cell.
     pub flag: &'static str,
     /// What its value is.
     pub kind: ParamKind,
@@ -198,7 +198,8 @@ pub struct ParamInfo {
     pub live: bool,
 }
 
-/// Every planner parameter, in the order the page's form and the CLI's help list them.
+/// Every planner parameter, in the order the page's form and the CLI's help list them: the one
+/// table the settings' fields, `STEP:set:`, sweep cells and `mpopi run` follow (tests/params.rs).
 pub const PARAMS: [ParamInfo; 12] = [
     ParamInfo {
         name: "method",

@@ -26,7 +26,8 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 /// One cell as written in a spec file: the world and the `mpopi run` flags (unset ones keep the
-/// reference's defaults for that world).
+/// reference's defaults for that world). Its planner fields are the rows of
+/// [`PARAMS`](crate::settings::PARAMS), each under its flag's name (tests/params.rs checks each is read).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case", deny_unknown_fields)]
 pub struct CellSpec {

@@ -43,7 +43,8 @@ enum Command {
 }
 
 /// `mpopi run`: a world, a planner and the planner's parameters (unset ones keep the reference's
-/// defaults for that world; see the README).
+/// defaults for that world; see the README). A flag for every row of the core's `PARAMS`, with
+/// its help from the row (checked in this file's tests).
 #[derive(Args)]
 #[command(allow_negative_numbers = true)]
 struct RunArgs {
@@ -501,4 +502,43 @@ fn report(a: ReportArgs) -> Result<(), String> {
         s.files_written.join(", ")
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mpopi::settings::{ParamKind, PARAMS};
+    use serde_json::json;
+
+    /// Every row of the core's parameter table is a flag of `mpopi run` with the row's help, and
+    /// `run` hands its value to its cell under the key a spec file's cell gives it (that the cell
+    /// reads each one into the settings is tests/params.rs's check).
+    #[test]
+    fn run_takes_every_parameter() {
+        let command = Cli::command();
+        let run = command.find_subcommand("run").expect("mpopi run");
+        for p in &PARAMS {
+            let long = p.flag.strip_prefix("--").expect("a long flag");
+            let arg = run.get_arguments().find(|a| a.get_long() == Some(long));
+            let arg = arg.unwrap_or_else(|| panic!("mpopi run has no {} for {}", p.flag, p.name));
+            assert_eq!(arg.get_help().map(|h| h.to_string()), Some(param_help(p.name)), "{}", p.flag);
+            let (text, value) = match p.kind {
+                ParamKind::Whole => ("7", json!(7)),
+                ParamKind::Number => ("0.5", json!(0.5)),
+                ParamKind::Numbers => ("0.5,0.25", json!([0.5, 0.25])),
+                ParamKind::Choice => (p.choices[1], json!(p.choices[1])),
+            };
+            let mut args = vec!["mpopi", "run", "--env", "mountain-car", p.flag, text];
+            if p.flag != "--planner" {
+                args.extend(["--planner", "ce"]);
+            }
+            let Command::Run(a) = Cli::try_parse_from(&args).unwrap_or_else(|e| panic!("{args:?}: {e}")).command else {
+                panic!("{args:?} is not a run")
+            };
+            let mut cell = json!({ "env": "mountain-car", "planner": "ce" });
+            cell[long] = value;
+            let want: CellSpec = serde_json::from_value(cell).expect("a spec file's cell");
+            assert_eq!(a.cell(), want, "{args:?}");
+        }
+    }
 }
