@@ -25,7 +25,7 @@ fn bad_input_gets_a_clear_error_and_a_non_zero_exit() {
         (&["run", "--env", "mountain-car", "--planner", "nope"], "unknown planner 'nope'"),
         (
             &["run", "--env", "moon", "--planner", "ce"],
-            "invalid env: got \"moon\", expected one of: car-racing, mountain-car, half-cheetah, ant, valley",
+            "invalid env: got \"moon\", expected one of: car-racing, mountain-car, cart-pole, half-cheetah, ant, valley",
         ),
         (&["run", "--env", "car-racing", "--cars", "7", "--planner", "ce"], "between 1 and 6"),
         (
@@ -212,7 +212,7 @@ fn every_command_has_help_with_its_flags_and_defaults() {
     assert_eq!(code, 0);
     for needle in [
         "--samples <K>",
-        "[default: car-racing 150, mountain-car 20, half-cheetah 50 (MPPI 250), ant 50 (MPPI 250), valley 40 (MPPI 200)]",
+        "[default: car-racing 150, mountain-car 20, cart-pole 20, half-cheetah 50 (MPPI 250), ant 50 (MPPI 250), valley 40 (MPPI 200)]",
         "--trials <N>",
         "[default: 10]",
         "--cov-estimator <NAME>",
