@@ -238,11 +238,16 @@ impl Schedule {
         self.kicks.iter().filter(|d| d.step == step).map(|d| d.value).sum()
     }
 
+    /// The values of the kicks that hit control step `step`, in the order they are applied.
+    pub fn kicks_at(&self, step: usize) -> impl Iterator<Item = f64> + '_ {
+        self.kicks.iter().filter(move |d| d.step == step).map(|d| d.value)
+    }
+
     /// Applies every push scheduled for control step `step` to `env`; returns how many did.
     pub fn apply<E: Environment>(&self, env: &mut E, step: usize) -> usize {
         let mut n = 0;
-        for d in self.kicks.iter().filter(|d| d.step == step) {
-            env.kick(d.value);
+        for value in self.kicks_at(step) {
+            env.kick(value);
             n += 1;
         }
         n

@@ -5,12 +5,15 @@
 //! A control step is two calls: [`Episode::prepare`] applies what the schedule holds for the
 //! step (a push, a settings change, a nominal plan), then [`Episode::act`] plans with the caller's
 //! planning call (the plain one, or an anytime one under a clock), applies the action and mixes
-//! the action and the reward into the digest.
+//! the action and the reward into the digest. A caller that rolls batches out elsewhere (the
+//! page's rollout pool, [`crate::pool`]) drives the planner's ask/tell itself between
+//! [`Episode::prepare`] and [`Episode::apply_action`], and replays [`Episode::log`] on its
+//! replicas of the world.
 
 use crate::disturb::Schedule;
 use crate::env::Environment;
-use crate::experiment::Digest;
 use crate::planner::Planner;
+use crate::pool::EnvOp;
 use crate::settings::{PlannerSettings, SettingsError};
 
 /// A run in progress: the world, its planner and schedule, and what the steps so far gave.
@@ -31,6 +34,9 @@ pub struct Episode<E> {
     pub total_reward: f64,
     /// The last action applied (clamped to the action box).
     pub action: Vec<f64>,
+    /// Everything done to the world since its reset, in order: pushes and steps (what a replica
+    /// of the world replays to follow it).
+    pub log: Vec<EnvOp>,
 }
 
 impl<E: Environment> Episode<E> {
@@ -50,12 +56,14 @@ impl<E: Environment> Episode<E> {
             reward: 0.0,
             total_reward: 0.0,
             action: Vec::new(),
+            log: Vec::new(),
         })
     }
 
     /// Applies what the schedule holds before the next control step: its push, its settings
     /// change and its nominal plan. Returns whether the settings changed.
     pub fn prepare(&mut self) -> Result<bool, SettingsError> {
+        self.log.extend(self.schedule.kicks_at(self.steps).map(EnvOp::Kick));
         self.schedule.apply(&mut self.env, self.steps);
         let next = self.schedule.settings_at(self.steps, self.planner.settings(), self.env.action_dim())?;
         let changed = next.is_some();
@@ -72,12 +80,18 @@ impl<E: Environment> Episode<E> {
     /// and returns its reward.
     pub fn act(&mut self, plan: impl FnOnce(&mut Planner, &E)) -> f64 {
         plan(&mut self.planner, &self.env);
+        self.apply_action()
+    }
+
+    /// Applies the action of the step the planner has just planned and returns its reward.
+    pub fn apply_action(&mut self) -> f64 {
         self.action.clear();
         self.action.extend_from_slice(self.planner.action());
         for &a in &self.action {
             self.digest.push(a);
         }
         let r = self.env.step(&self.action);
+        self.log.push(EnvOp::Step(self.action.clone()));
         self.digest.push(r);
         self.steps += 1;
         self.reward = r;
@@ -121,5 +135,35 @@ impl<E: Environment> Episode<E> {
         Ok(self.act(|p, e| {
             p.plan(e);
         }))
+    }
+}
+
+/// FNV-1a over the bit patterns of f64 values: a cheap fingerprint of a run, equal across targets.
+#[derive(Clone, Copy, Debug)]
+pub struct Digest(u64);
+
+impl Default for Digest {
+    fn default() -> Self {
+        Digest::new()
+    }
+}
+
+impl Digest {
+    /// The empty digest.
+    pub fn new() -> Digest {
+        Digest(0xcbf2_9ce4_8422_2325)
+    }
+
+    /// Mixes one value's bits in.
+    pub fn push(&mut self, x: f64) {
+        for b in x.to_bits().to_le_bytes() {
+            self.0 ^= u64::from(b);
+            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+
+    /// The digest so far.
+    pub fn value(&self) -> u64 {
+        self.0
     }
 }

@@ -7,6 +7,7 @@
 
 use crate::disturb::Schedule;
 use crate::env::{Environment, Metric};
+pub use crate::episode::Digest;
 use crate::episode::Episode;
 use crate::settings::{PlannerSettings, SettingsError};
 use serde::Serialize;
@@ -231,35 +232,5 @@ impl TrialResult {
             "reward_per_step" => Some(self.reward_per_step),
             _ => self.metrics.iter().find(|m| m.name == name).and_then(|m| m.value),
         }
-    }
-}
-
-/// FNV-1a over the bit patterns of f64 values: a cheap fingerprint of a run, equal across targets.
-#[derive(Clone, Copy, Debug)]
-pub struct Digest(u64);
-
-impl Default for Digest {
-    fn default() -> Self {
-        Digest::new()
-    }
-}
-
-impl Digest {
-    /// The empty digest.
-    pub fn new() -> Digest {
-        Digest(0xcbf2_9ce4_8422_2325)
-    }
-
-    /// Mixes one value's bits in.
-    pub fn push(&mut self, x: f64) {
-        for b in x.to_bits().to_le_bytes() {
-            self.0 ^= u64::from(b);
-            self.0 = self.0.wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-
-    /// The digest so far.
-    pub fn value(&self) -> u64 {
-        self.0
     }
 }

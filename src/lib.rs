@@ -1,17 +1,20 @@
 //! mpopi: MPPI and MPOPI (Model Predictive Optimized Path Integral) control, after Asmar et al.,
 //! "Model Predictive Optimized Path Integral Strategies", ICRA 2023.
 //!
-//! Crate map, from the top layer down: a module uses only the modules listed below it
-//! ([`episode`] and [`experiment`], one layer, use each other). The worlds sit between the
-//! registry above them ([`world`]) and the types they fill in to join it ([`env::registry`]).
+//! Crate map, from the top layer down: a module uses only the modules listed below it. The
+//! worlds sit between the registry above them ([`world`]) and the types they fill in to join
+//! it ([`env::registry`]).
 //! - `wasm` (wasm32 only): the wasm-bindgen facade the page's workers use.
 //! - [`report`] (native only): tables, CSV and SVG plots from a sweep's trial lines.
 //! - [`sweep`] (native only): resumable, shardable sweeps of many cells × trials into JSON lines.
 //! - [`lens`]: a recorded control step projected onto a plane of sequence space, the grid of
 //!   costs under it, and the proposal's correlations across time (the page's inspector views).
 //! - [`experiment`]: seeded trials and summaries with confidence intervals (CLI and page).
-//! - [`episode`]: one episode's control-step loop, shared by the CLI's trials and the page.
+//! - [`episode`]: one episode's control-step loop, shared by the CLI's trials and the page,
+//!   its digest and its world's log.
 //! - [`world`]: the registry of worlds and [`world::World`], the one type that runs any of them.
+//! - [`pool`]: rollouts away from the planner (the page's rollout workers): a world's replica
+//!   that replays an episode's log, and the pieces a batch is split into.
 //! - [`planner`]: the loop shared by MPPI and MPOPI (sampling, rollouts, weights, shift).
 //! - [`ais`]: one type per AIS strategy (μ, μΣ, PMC, CE, CMA-ES) behind one trait.
 //! - [`disturb`]: scheduled pushes (kicks) applied to a run at given control steps.
@@ -37,6 +40,7 @@ pub mod lanes;
 pub mod lens;
 pub mod message;
 pub mod planner;
+pub mod pool;
 pub mod random;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod report;

@@ -151,6 +151,18 @@ impl StepRecord {
     }
 }
 
+/// The rollouts of a piece of a batch: each sample's rollout cost (−Σ r, without the control
+/// cost), whether it met a penalty, and its trace (T × trace_len values per sample, in order).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Rollouts {
+    /// −Σ_t r_t of each sample's rollout.
+    pub costs: Vec<f64>,
+    /// Whether each sample's rollout met a penalty term.
+    pub penalised: Vec<bool>,
+    /// The samples' traces, one after the other (empty when not recorded).
+    pub traces: Vec<f32>,
+}
+
 /// An MPPI/MPOPI planner with its nominal sequence U, its RNG and preallocated buffers.
 pub struct Planner {
     settings: PlannerSettings,
@@ -419,6 +431,59 @@ impl Planner {
         &self.proposal
     }
 
+    /// Draws every sample of batch `iteration` (the same draws [`Planner::roll_out`] makes) and
+    /// returns their clamped control sequences, K × (T·m), for rollouts made elsewhere (the
+    /// page's rollout workers, [`crate::pool`]); [`Planner::take_rollouts`] then takes them back.
+    pub fn draw_batch(&mut self, iteration: usize) -> &[f64] {
+        let n = self.nominal.len();
+        let k = self.settings.samples;
+        let draw = Draw {
+            streams: &self.noise_streams,
+            step: self.step,
+            iteration,
+            proposal: &self.proposal,
+            bounds: &self.bounds,
+        };
+        draw.draw(0, &mut self.noise[..k * n], &mut self.controls[..k * n]);
+        &self.controls[..k * n]
+    }
+
+    /// The rollouts of `samples` (a range of [`crate::pool::pieces`]: from a chunk's start, to a
+    /// chunk's start or K) of the batch [`Planner::draw_batch`] drew, made elsewhere: their
+    /// rollout costs, penalty marks and, when recording, traces; adds the control cost, as
+    /// [`Planner::roll_out`] would have, to the bit.
+    pub fn take_rollouts(&mut self, samples: Range<usize>, rollouts: &Rollouts) -> Result<(), String> {
+        let (k, n) = (self.settings.samples, self.nominal.len());
+        let count = samples.len();
+        if !samples.start.is_multiple_of(CHUNK)
+            || samples.end > k
+            || (!samples.end.is_multiple_of(CHUNK) && samples.end != k)
+        {
+            return Err(format!("rollouts of samples {samples:?}: not whole chunks of {CHUNK} of the batch of {k}"));
+        }
+        let per = if self.recording { rollouts.traces.len() / count.max(1) } else { 0 };
+        if rollouts.costs.len() != count || rollouts.penalised.len() != count || per * count != rollouts.traces.len() {
+            return Err(format!(
+                "rollouts of samples {samples:?}: {} costs, {} marks and {} trace values for {count} samples",
+                rollouts.costs.len(),
+                rollouts.penalised.len(),
+                rollouts.traces.len()
+            ));
+        }
+        let costs = &mut self.costs[samples.clone()];
+        costs.copy_from_slice(&rollouts.costs);
+        self.penalised[samples.clone()].copy_from_slice(&rollouts.penalised);
+        let noise = &self.noise[samples.start * n..samples.end * n];
+        add_control_cost(costs, noise, &self.proposal.mean, &self.inv_variances, &self.nominal, self.gamma);
+        if self.recording {
+            for (c, chunk) in (samples.start / CHUNK..).zip(rollouts.traces.chunks(CHUNK * per.max(1))) {
+                self.chunk_traces[c].clear();
+                self.chunk_traces[c].extend_from_slice(chunk);
+            }
+        }
+        Ok(())
+    }
+
     /// Ends the control step from the last batch's first `drawn` samples (`iterations` batches
     /// drawn in all): the final weights with the main λ, the status, U ← U′ + Σ w ε, the action.
     fn plan_from_batch<E: Environment>(&mut self, env: &E, iterations: usize, drawn: usize) {
@@ -534,13 +599,15 @@ impl Planner {
         let (lo, hi) = (chunks.start * CHUNK, (chunks.end * CHUNK).min(k));
         let job = ChunkJob {
             env,
-            streams: &self.noise_streams,
-            step: self.step,
-            iteration,
-            proposal: &self.proposal,
+            draw: Draw {
+                streams: &self.noise_streams,
+                step: self.step,
+                iteration,
+                proposal: &self.proposal,
+                bounds: &self.bounds,
+            },
             nominal: &self.nominal,
             inv_variances: &self.inv_variances,
-            bounds: &self.bounds,
             gamma: self.gamma,
             horizon: self.settings.horizon,
             reference: self.reference_rollouts,
@@ -617,37 +684,21 @@ fn clamp_to_box(bounds: &[(f64, f64)], out: &mut [f64], control: impl Fn(usize) 
     }
 }
 
-/// What every chunk of one batch shares: where its noise comes from and how it is costed.
-struct ChunkJob<'a, E> {
-    env: &'a E,
+/// Where the samples of one batch come from: their streams and the proposal.
+struct Draw<'a> {
     streams: &'a Streams,
     step: u64,
     iteration: usize,
     proposal: &'a Proposal,
-    nominal: &'a [f64],
-    inv_variances: &'a [f64],
     bounds: &'a [(f64, f64)],
-    gamma: f64,
-    horizon: usize,
-    reference: bool,
-    record_traces: bool,
 }
 
-impl<E: Environment> ChunkJob<'_, E> {
-    /// The samples from sample `first` on (as many as `costs` holds): draws their ε from their own
-    /// streams, clamps U′ + ε into the action box, rolls them out and adds the control cost
-    /// γ U′ᵀΣ⁻¹(ε + U′ − U). Each sample's bits depend on neither `first` nor the group it is in.
-    /// When recording, also marks the samples whose rollout met a penalty.
-    fn run(
-        &self,
-        first: usize,
-        noise: &mut [f64],
-        controls: &mut [f64],
-        costs: &mut [f64],
-        penalised: &mut [bool],
-        traces: &mut Vec<f32>,
-    ) {
-        let n = self.nominal.len();
+impl Draw<'_> {
+    /// The samples from sample `first` on (as many as `noise` holds): draws their ε from their
+    /// own streams and clamps U′ + ε into the action box. Each sample's bits depend on neither
+    /// `first` nor the group it is in.
+    fn draw(&self, first: usize, noise: &mut [f64], controls: &mut [f64]) {
+        let n = self.proposal.mean.len();
         let m = self.bounds.len();
         let r = self.proposal.extra_normals();
         let mut extra = vec![0.0; r * noise.len() / n];
@@ -663,6 +714,57 @@ impl<E: Environment> ChunkJob<'_, E> {
                 clamp_to_box(self.bounds, u_t, |ch| mean[at + ch] + eps[at + ch]);
             }
         }
+    }
+}
+
+/// Adds the control cost γ U′ᵀΣ⁻¹(ε + U′ − U) to each sample's rollout cost (nothing when γ = 0).
+fn add_control_cost(
+    costs: &mut [f64],
+    noise: &[f64],
+    mean: &[f64],
+    inv_variances: &[f64],
+    nominal: &[f64],
+    gamma: f64,
+) {
+    if gamma == 0.0 {
+        return;
+    }
+    let n = mean.len();
+    for (cost, eps) in costs.iter_mut().zip(noise.chunks_exact(n)) {
+        let mut ctrl = 0.0;
+        for i in 0..n {
+            ctrl += mean[i] * inv_variances[i] * (eps[i] + mean[i] - nominal[i]);
+        }
+        *cost += gamma * ctrl;
+    }
+}
+
+/// What every chunk of one batch shares: where its noise comes from and how it is costed.
+struct ChunkJob<'a, E> {
+    env: &'a E,
+    draw: Draw<'a>,
+    nominal: &'a [f64],
+    inv_variances: &'a [f64],
+    gamma: f64,
+    horizon: usize,
+    reference: bool,
+    record_traces: bool,
+}
+
+impl<E: Environment> ChunkJob<'_, E> {
+    /// The samples from sample `first` on (as many as `costs` holds): draws them, rolls them out
+    /// and adds the control cost. When recording, also marks the samples whose rollout met a
+    /// penalty.
+    fn run(
+        &self,
+        first: usize,
+        noise: &mut [f64],
+        controls: &mut [f64],
+        costs: &mut [f64],
+        penalised: &mut [bool],
+        traces: &mut Vec<f32>,
+    ) {
+        self.draw.draw(first, noise, controls);
         traces.clear();
         match (self.record_traces, self.reference) {
             (true, true) => {
@@ -672,14 +774,7 @@ impl<E: Environment> ChunkJob<'_, E> {
             (false, true) => rollout_by_steps(self.env, controls, self.horizon, costs, None),
             (false, false) => self.env.rollout(controls, self.horizon, costs, None),
         }
-        if self.gamma != 0.0 {
-            for (cost, eps) in costs.iter_mut().zip(noise.chunks_exact(n)) {
-                let mut ctrl = 0.0;
-                for i in 0..n {
-                    ctrl += mean[i] * self.inv_variances[i] * (eps[i] + mean[i] - self.nominal[i]);
-                }
-                *cost += self.gamma * ctrl;
-            }
-        }
+        let mean = &self.draw.proposal.mean;
+        add_control_cost(costs, noise, mean, self.inv_variances, self.nominal, self.gamma);
     }
 }

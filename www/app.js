@@ -93,6 +93,8 @@ export const app = {
   lensAxes: /** @type {[number, number][]|null} */ (null),
   /** @type {'a'|'b'|'own'} whose state the lens plans both methods from ('own': each side its own) */
   lensFrom: /** @type {'a'|'b'|'own'} */ ('a'),
+  /** @type {number|null} rollout workers per side the link or Settings set (null: poolSize() from the machine's cores) */
+  cores: /** @type {number|null} */ (null),
   /** @type {{ index: number, at: [number, number] }|null} the 2-D lesson's rock being dragged, and where it is now */
   rockDrag: /** @type {{ index: number, at: [number, number] }|null} */ (null),
   /** @type {import('./plane-view.js').Valley|null} the 2-D lesson's valley (its geometry, from the core at start) */
@@ -185,3 +187,12 @@ export function $as(sel, type) {
 
 /** The element `sel` (an HTMLElement). @param {string} sel */
 export function $(sel) { return $as(sel, HTMLElement); }
+
+/** Rollout workers per side: the link's or Settings' `cores`, else the machine's cores less one
+ *  for drawing, split between the two sides (at least one each; one means the side's own worker
+ *  rolls out, no pool). */
+export function poolSize() {
+  if (app.cores != null) return app.cores;
+  const cores = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 2;
+  return Math.max(1, Math.floor((cores - 1) / 2));
+}

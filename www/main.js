@@ -97,6 +97,7 @@ async function main() {
   app.inspect = link.page.inspect;
   app.lensAxes = link.page.lens_axes;
   app.lensFrom = link.page.lens_from;
+  app.cores = link.page.cores;
   $as('#sel-lens-from', HTMLSelectElement).value = app.lensFrom;
   fillSelect($as('#sel-inspect', HTMLSelectElement), [...INSPECT_VIEWS], app.inspect);
 

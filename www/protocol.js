@@ -30,12 +30,14 @@ export const ToWorker = Object.freeze({
   LENS_PAIR: 'lens_pair',
   COVARIANCE: 'covariance',
   PANIC: 'panic',
+  POOL_FAULT: 'pool_fault',
 });
 
 /**
  * Build a new Controller from `config`, dropping the old one; the worker stays paused. Replies
  * READY then FRAME (step 0), or ERROR. `pace_s`: wall seconds per control step at speed 1.
- * @typedef {{ type: 'init', id: SideId, epoch: number, config: Config, pace_s: number }} InitMessage
+ * `pool`: rollout workers to plan with (pool.js; 1 or absent: none, the side's own worker rolls out).
+ * @typedef {{ type: 'init', id: SideId, epoch: number, config: Config, pace_s: number, pool?: number }} InitMessage
  */
 /**
  * Play. `seq`: a number the page increases with every RUN/PAUSE/STEP; STATE echoes the latest,
@@ -91,11 +93,14 @@ export const ToWorker = Object.freeze({
  * @typedef {{ type: 'covariance', size: number }} CovarianceMessage
  */
 /** Test hook: make the wasm module panic with `message`. @typedef {{ type: 'panic', message: string }} PanicMessage */
+/** Test hook: make rollout worker `index` throw on its next job, or terminate it. @typedef {{ type: 'pool_fault', index: number, how: 'throw'|'terminate' }} PoolFaultMessage */
+/** The rollout workers a side plans with: `size` (1: none, its own worker rolls out), the
+ *  `asked` size, and `why` it is smaller ('' when it is not). @typedef {{ size: number, asked: number, why: string }} PoolInfo */
 
 /**
  * @typedef {InitMessage | RunMessage | PauseMessage | StepMessage | LimitMessage | SpeedMessage
  *   | InspectMessage | SetMessage | DisturbMessage | ChangeMessage | ReplanMessage | LensMessage
- *   | LensPairMessage | CovarianceMessage | PanicMessage} ToWorkerMessage
+ *   | LensPairMessage | CovarianceMessage | PanicMessage | PoolFaultMessage} ToWorkerMessage
  */
 
 /** Messages a race worker sends to the main thread (`type` field). */
@@ -238,6 +243,7 @@ export const FromExperiment = Object.freeze({ RESULT: 'result', ERROR: 'error' }
  * @property {number|null} time_budget_ms   null: same samples
  * @property {number} control_period_s
  * @property {PlannerSettings} settings
+ * @property {PoolInfo} [pool]       the rollout workers it plans with (the worker sets it at READY)
  * @property {Geoms} [geoms]
  * @property {{ seed: number, mujoco: string, digest: string, steps: number }} [replay]
  */

@@ -60,6 +60,7 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
  * @property {InspectView} inspect   while paused: the lens or the covariance view
  * @property {'a'|'b'|'own'} lens_from   whose state the lens plans both methods from ('own': each its own)
  * @property {[number, number][]|null} lens_axes   the lens's two named coordinates, [t, channel] each (null: automatic)
+ * @property {number|null} cores     rollout workers per side (null: from the machine's cores, app.js poolSize)
  */
 
 /** @typedef {{ value: unknown } | { error: string }} Parsed */
@@ -74,6 +75,7 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
  * @property {InspectView} inspect
  * @property {'a'|'b'|'own'} lensFrom
  * @property {[number, number][]|null} lensAxes
+ * @property {number|null} cores     the rollout workers per side the link set (null: the machine's)
  */
 
 /**
@@ -101,6 +103,9 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
  * @property {(form: Form) => string|null} write
  */
 /** @typedef {PageProp | FormProp} Prop */
+
+/** Most rollout workers a side may have (`cores` in a link). */
+export const MAX_POOL = 16;
 
 /** @param {readonly (string|number)[]} allowed */
 const oneOf = (allowed) => `not one of ${allowed.join(', ')}`;
@@ -156,6 +161,11 @@ const PAGE_PROPS = [
     name: 'inspect', scope: 'page', link: true, default: '', live: (v) => v.inspect,
     parse: (t) => (INSPECT_VIEWS.some((x) => x.value === t && t) ? { value: t } : { error: oneOf(INSPECT_VIEWS.filter((x) => x.value).map((x) => x.value)) }),
     write: (v) => v || null,
+  },
+  {
+    name: 'cores', scope: 'page', link: true, default: null, live: (v) => v.cores,
+    parse: (t) => (/^[1-9][0-9]*$/.test(t) && Number(t) <= MAX_POOL ? { value: Number(t) } : { error: `not a whole number from 1 to ${MAX_POOL}` }),
+    write: (v) => (v == null ? null : String(v)),
   },
   {
     name: 'lens_from', scope: 'page', link: true, default: 'a', live: (v) => v.lensFrom,

@@ -10,7 +10,7 @@ import { drawn as drawnBatches, empty as emptyBatches } from './batch-chart.js';
 import { drawnLambda } from './lambda-control.js';
 import { meanSpread, covarianceCaptions } from './covariance-view.js';
 import { hudLineOf, planningText, rolloutsPerSecond, statReader } from './texts.js';
-import { play, pause, step, reset, push, runSteps, panic } from './transport.js';
+import { play, pause, step, reset, push, runSteps, panic, poolFault } from './transport.js';
 
 /** @typedef {import('./app.js').Side} Side */
 
@@ -63,6 +63,10 @@ export const hook = Object.freeze({
   reset,
   /** Test hook: make one controller's wasm module panic. */
   panic,
+  /** Test hook: make a side's rollout worker throw, or terminate it. */
+  poolFault,
+  /** Each side's rollout workers as its worker reported them at READY ({ size, asked, why }). */
+  pools: () => Object.fromEntries(sides().map((s) => [s.id, s.info && s.info.pool ? { ...s.info.pool } : null])),
   csv: csvText,
   /** The Experiment tab: { running, n, seed, done, total, results: { a: [...], b: [...] }, summary, csv }. */
   experiment: () => (app.experiment ? JSON.parse(JSON.stringify(app.experiment.snapshot())) : null),

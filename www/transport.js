@@ -3,7 +3,7 @@
 // lockstep that keeps them within LEAD steps of each other, Play / Pause / Step, building both
 // controllers from a form (Reset, a scenario, a seed), pushes and mid-race changes (schedule
 // entries of the run), and the URL the page keeps in the address bar (Copy link's).
-import { app, $, invalidate, post, sides, activeSides, allDone, freshSide, stepsShown, oneState } from './app.js';
+import { app, $, invalidate, post, sides, activeSides, allDone, freshSide, stepsShown, oneState, poolSize } from './app.js';
 import { ToWorker, FromWorker, StatLayout } from './protocol.js';
 import { world } from './core.js';
 import { presentation } from './worlds.js';
@@ -355,7 +355,7 @@ export function applyForm(form, { until = null, speed = app.speed } = {}) {
       side.worker = spawn(side);
       side.fatal = false;
     }
-    post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: configOf(app.applied, id, { race: true }), pace_s });
+    post(side, { type: ToWorker.INIT, id, epoch: side.epoch, config: configOf(app.applied, id, { race: true }), pace_s, pool: poolSize() });
     post(side, { type: ToWorker.SET, cap: app.cap });
   }
   if (wasPlaying) play(until ?? Infinity, speed);
@@ -504,10 +504,14 @@ export function updateTransport() {
 export function updateUrl() {
   const page = livePage({
     scenario: app.scenario ? app.scenario.id : null, playing: app.playing, step: stepsShown(),
-    inspect: app.inspect, lensFrom: app.lensFrom, lensAxes: app.lensAxes,
+    inspect: app.inspect, lensFrom: app.lensFrom, lensAxes: app.lensAxes, cores: app.cores,
   });
   history.replaceState(null, '', `${location.pathname}?${linkOf(app.applied, page)}`);
 }
 
 /** Test hook: make one controller's wasm module panic. @param {SideId} id */
 export function panic(id, message = 'test panic from the page') { post(app.sides[id], { type: ToWorker.PANIC, message }); }
+
+/** Test hook: make rollout worker `index` of one side throw on its next job, or terminate it.
+ *  @param {SideId} id @param {number} index @param {'throw'|'terminate'} how */
+export function poolFault(id, index, how) { post(app.sides[id], { type: ToWorker.POOL_FAULT, index, how }); }

@@ -5,6 +5,7 @@ import init, * as wasm from './pkg/mpopi.js';
 import { ToWorker, FromWorker, DEFAULT_TRACE_CAP, transferables } from './protocol.js';
 import { installCore, world } from './core.js';
 import { errorText } from './format.js';
+import { RolloutPool } from './pool.js';
 
 /** @typedef {import('./protocol.js').SideId} SideId */
 /** @typedef {import('./protocol.js').ToWorkerMessage} ToWorkerMessage */
@@ -37,13 +38,17 @@ let cap = DEFAULT_TRACE_CAP;
 let paceS = 0.1;      // real-time pace: wall seconds per control step at speed 1 (INIT's pace_s)
 /** @type {MujocoExtras|null} a MuJoCo scenario's extras (mujoco-worker.js, loaded only then) */
 let mujoco = null;
+/** @type {RolloutPool|null} the rollout workers of this side (pool.js), when INIT asks for more than one */
+let pool = null;
 let nextAt = 0;
 let scheduled = false;
 
 // Zero-delay scheduling between steps (setTimeout would clamp to 4 ms); messages from the main
 // thread are handled between two steps.
 const channel = new MessageChannel();
-channel.port1.onmessage = () => { scheduled = false; tick(); };
+// A step runs in the same queue as the messages, so none is handled while the planner is mid-step
+// (a pooled step awaits its rollout workers).
+channel.port1.onmessage = () => { scheduled = false; queue = queue.then(tick); };
 /** @param {number} delayMs */
 function schedule(delayMs) {
   if (scheduled) return;
@@ -57,7 +62,11 @@ function post(msg, transfer = []) { self.postMessage({ id, epoch, ...msg }, { tr
 
 /** @param {unknown} e */
 function fail(e, extra = {}) {
-  if (e instanceof WebAssembly.RuntimeError) {
+  if (e instanceof PoolError) {
+    dead = true;
+    running = false;
+    post({ type: FromWorker.ERROR, fatal: true, message: `${e.message}: this side stopped mid-step (press Reset)` });
+  } else if (e instanceof WebAssembly.RuntimeError) {
     let message = null;
     try { message = wasm.take_panic(); } catch { /* the instance is gone */ }
     dead = true;
@@ -94,16 +103,26 @@ function frame(c, msPerStep) {
   post(msg, transferables(msg));
 }
 
+/** A step the rollout pool could not finish: the planner is mid-step, so the side stops. */
+class PoolError extends Error {}
+
 /** @param {ControllerApi} c */
-function stepOnce(c) {
+async function stepOnce(c) {
   post({ type: FromWorker.PLANNING, step: c.steps() + 1 });
   const t0 = performance.now();
-  c.step();
+  if (pool) {
+    const p = pool;
+    await p.step(/** @type {import('./pool.js').PooledController} */ (/** @type {unknown} */ (c))).catch((e) => {
+      throw e instanceof WebAssembly.RuntimeError ? e : new PoolError(errorText(e));
+    });
+  } else {
+    c.step();
+  }
   if (c.settings_changed()) post({ type: FromWorker.INFO, info: c.info() });
   frame(c, performance.now() - t0);
 }
 
-function tick() {
+async function tick() {
   if (!running || !ctl || dead) return;
   if (ctl.done() || ctl.steps() >= until) {
     running = false;
@@ -118,7 +137,7 @@ function tick() {
     return;
   }
   try {
-    stepOnce(ctl);
+    await stepOnce(ctl);
     if (Number.isFinite(speed)) {
       // Keep to the ideal timeline (so timer slop and one slow step are caught up), but never
       // build up more than two periods of debt.
@@ -132,6 +151,17 @@ function tick() {
     return;
   }
   schedule(0);
+}
+
+/** The rollout workers this side plans with, as INIT asks (`pool`) and the run allows: MuJoCo's
+ *  simulator lives in this worker and a time budget stops between chunks, so both plan here.
+ *  @param {import('./protocol.js').InitMessage} msg @param {ControllerInfo} info @returns {import('./protocol.js').PoolInfo} */
+function poolSize(msg, info) {
+  const asked = Math.max(1, msg.pool ?? 1);
+  if (asked === 1) return { size: 1, asked, why: 'one worker asked' };
+  if (world(info.env).needs_mujoco) return { size: 1, asked, why: 'MuJoCo’s simulator runs in the side’s own worker' };
+  if (info.time_budget_ms != null) return { size: 1, asked, why: 'a time budget plans in the side’s own worker' };
+  return { size: asked, asked, why: '' };
 }
 
 // One message at a time, in order (INIT of a MuJoCo scenario awaits the simulator's loading).
@@ -150,6 +180,7 @@ async function handle(msg) {
         paceS = msg.pace_s;
         running = false;
         if (ctl) { ctl.free(); ctl = null; }
+        if (pool) { pool.close(); pool = null; }
         mujoco = null;
         if (world(msg.config.env).needs_mujoco) {
           mujoco = await (await import('./mujoco-worker.js')).makeMujocoController(msg.config);
@@ -158,6 +189,11 @@ async function handle(msg) {
           ctl = new wasm.Controller(msg.config);
         }
         const info = /** @type {ControllerInfo} */ (ctl.info());
+        info.pool = poolSize(msg, info);
+        if (info.pool.size > 1) {
+          pool = new RolloutPool(info.pool.size, msg.config);
+          await pool.ready.catch((e) => { throw new PoolError(errorText(e)); });
+        }
         post({ type: FromWorker.READY, info: mujoco ? mujoco.info(info) : info });
         frame(ctl, 0);
         break;
@@ -183,7 +219,7 @@ async function handle(msg) {
       case ToWorker.STEP:
         seq = msg.seq;
         running = false;
-        if (ctl && !ctl.done()) stepOnce(ctl);
+        if (ctl && !ctl.done()) await stepOnce(ctl);
         sendState();
         break;
       case ToWorker.LIMIT:
@@ -259,6 +295,11 @@ async function handle(msg) {
         break;
       case ToWorker.PANIC:
         wasm.trigger_panic_for_test(msg.message);
+        break;
+      case ToWorker.POOL_FAULT:
+        if (!pool) break;
+        if (msg.how === 'terminate') pool.kill(msg.index);
+        else pool.sabotage(msg.index);
         break;
       default:
         post({ type: FromWorker.ERROR, fatal: false, message: `unknown message type '${/** @type {{ type: string }} */ (msg).type}'` });

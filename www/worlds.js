@@ -119,6 +119,11 @@ const ESS = {
 /** @param {number} digits @returns {SummaryRow} */
 const msPerStep = (digits) => ({ label: 'ms / step', tip: 'Wall time to plan and take one control step (in this browser)', text: (c) => fmt(c.msEma, digits) });
 /** @type {SummaryRow} */
+const WORKERS = {
+  label: 'Workers', tip: 'Rollout workers this side plans with (the link’s cores, else the machine’s cores less one, split between the sides); 1: its own worker rolls out',
+  text: ({ info }) => { const p = info.pool; return !p ? '—' : p.size > 1 ? `${p.size} rollout` : p.why && p.asked > 1 ? `1 (${p.why})` : '1'; },
+};
+/** @type {SummaryRow} */
 const ROLLOUTS = { label: 'Rollouts / s', tip: 'Simulated futures per second of wall time', text: (c) => fmt(c.rolloutsPerSecond, 0) };
 /** @type {SummaryRow} */
 const DIGEST = {
@@ -160,7 +165,7 @@ function generic(w) {
         label: capitalise(s.label), tip: `${capitalise(s.label)} (the world's stat ${s.name})`,
         text: /** @param {RowContext} c */ ({ v }) => `${fmt(v(/** @type {StatName} */ (s.name)), 2)}${s.unit ? ` ${s.unit}` : ''}`,
       })),
-      ESS, msPerStep(1), ROLLOUTS, DIGEST],
+      ESS, msPerStep(1), WORKERS, ROLLOUTS, DIGEST],
     charts: [REWARD, TOTAL_CHART,
       ...w.stats.map((s) => ({ stat: /** @type {StatName} */ (s.name), title: `${capitalise(s.label)}${s.unit ? ` (${s.unit})` : ''}`, digits: 2 })),
       ESS_CHART],
@@ -200,7 +205,7 @@ function carRacing(w) {
         label: 'Steps β·trk·col', tip: 'Violations: steps with some car drifting past |β| = 45° / some car off the track / two cars within 4 m',
         text: ({ v }) => `${v('viol_beta')} / ${v('viol_track')} / ${v('viol_collision')}`,
       },
-      ESS, msPerStep(1), ROLLOUTS, DIGEST,
+      ESS, msPerStep(1), WORKERS, ROLLOUTS, DIGEST,
     ],
     // The running clean share takes the cumulative reward's place (the table gives the total).
     charts: [
@@ -275,7 +280,7 @@ function mountainCar(w) {
         text: ({ v }) => { const total = v('total_reward'), success = v('success'); return fmt(total - (success ? GOAL_BONUS : 0), 2); },
       },
       { label: 'x · v', tip: 'MountainCar state: position x and velocity v', text: ({ v }) => `${fmt(v('position'), 3)} · ${fmt(v('velocity'), 4)}` },
-      ESS, msPerStep(2), ROLLOUTS, DIGEST,
+      ESS, msPerStep(2), WORKERS, ROLLOUTS, DIGEST,
     ],
     charts: [
       { stat: 'position', title: 'Position x (goal at 0.45)', digits: 3 },
@@ -354,7 +359,7 @@ function valley(w) {
       { label: 'To go', tip: 'Distance still to go along the valley floor to the flag', text: ({ v }) => `${fmt(v('to_go'), 2)} m` },
       { label: 'Off the floor', tip: 'Distance from the valley floor’s centre line after the last hop (the floor is 0.25 m wide each side)', text: ({ v }) => `${fmt(v('off_floor'), 2)} m` },
       { label: 'x · y', tip: 'The point’s position', text: ({ v }) => `${fmt(v('x'), 2)} · ${fmt(v('y'), 2)} m` },
-      ESS, msPerStep(2), DIGEST,
+      ESS, msPerStep(2), WORKERS, DIGEST,
     ],
     charts: [
       { stat: 'to_go', title: 'Distance to go along the floor (m)', digits: 2 },
@@ -395,7 +400,7 @@ function cartPole(w) {
       BUDGET, stepsTime(w, 2),
       { label: 'Steps upright', tip: `Total reward: 1 for every step after which the pole is within its limit and the cart on the rail (${balanced} at most)`, text: ({ v }) => fmt(v('total_reward'), 0) },
       { label: 'x · θ', tip: 'The cart’s position and the pole’s angle from upright', text: ({ v }) => `${fmt(v('position'), 2)} m · ${fmt(v('angle_deg'), 1)}°` },
-      ESS, msPerStep(2), ROLLOUTS, DIGEST,
+      ESS, msPerStep(2), WORKERS, ROLLOUTS, DIGEST,
     ],
     charts: [
       { stat: 'angle_deg', title: 'Pole angle θ (°), ends past ±12°', digits: 1 },

@@ -7,10 +7,11 @@ use crate::env::car::entry::CAR_SNAPSHOT_LEN;
 use crate::env::Environment;
 use crate::episode::Episode;
 use crate::lens::{batch_figures, correlation_image, grid_costs, spread_by_channel, BatchFigures, Grid, Plane};
-use crate::planner::{IterationRecord, Progress, StepRecord};
+use crate::planner::{Ask, IterationRecord, Progress, Rollouts, StepRecord};
+use crate::pool::{encode, pieces};
 use crate::settings::PlannerSettings;
 use crate::world::WorldSpec;
-use js_sys::{Array, Float32Array, Float64Array, Object};
+use js_sys::{Array, Float32Array, Float64Array, Object, Uint32Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 use web_sys::{Performance, WorkerGlobalScope};
 
@@ -115,12 +116,7 @@ impl Controller {
     /// Plans one control step, applies the action and returns the step's reward. Fails once the
     /// episode is over.
     pub fn step(&mut self) -> Result<f64, JsError> {
-        if self.done() {
-            return Err(JsError::new("the episode is over: press Reset to start again"));
-        }
-        self.kick = self.run.schedule.kick_at(self.run.steps);
-        self.changed = self.run.prepare().map_err(|e| JsError::new(&e.to_string()))?;
-        self.before = Some((self.run.env.clone(), self.run.planner.nominal().to_vec()));
+        self.prepare_step()?;
         // A time budget plans against the clock from now: (budget, start) in ms.
         let clock = match self.time_budget_ms {
             None => None,
@@ -138,6 +134,84 @@ impl Controller {
                 p.plan(world);
             }
         }))
+    }
+
+    /// Starts a control step whose batches the page's rollout pool rolls out: the schedule's
+    /// push and changes, then the planner's first ask. Then, while [`Controller::ask`] names a
+    /// batch: [`Controller::draw_batch`], the pieces to the pool, [`Controller::take_rollouts`]
+    /// for each, [`Controller::tell`]; then [`Controller::end_step`]. The same bits as `step()`.
+    pub fn begin_step(&mut self) -> Result<(), JsError> {
+        if self.time_budget_ms.is_some() {
+            return Err(JsError::new("a time-budgeted run plans in its side's own worker, not in the rollout pool"));
+        }
+        self.prepare_step()?;
+        self.run.planner.begin_step(&self.run.env);
+        Ok(())
+    }
+
+    /// The batch ℓ the step under way needs rolled out next, or −1 once it is planned.
+    pub fn ask(&self) -> i32 {
+        match self.run.planner.ask() {
+            Ask::Batch { iteration, .. } => iteration as i32,
+            Ask::Done => -1,
+        }
+    }
+
+    /// Draws batch `iteration` and returns its control sequences, K × (T·m).
+    pub fn draw_batch(&mut self, iteration: usize) -> Float64Array {
+        Float64Array::from(self.run.planner.draw_batch(iteration))
+    }
+
+    /// The pieces of the asked batch for `workers` rollout workers: [start, end, start, end, …].
+    pub fn pieces(&self, workers: usize) -> Uint32Array {
+        let ranges = pieces(self.run.planner.settings().samples, workers);
+        let flat: Vec<u32> = ranges.iter().flat_map(|r| [r.start as u32, r.end as u32]).collect();
+        Uint32Array::from(&flat[..])
+    }
+
+    /// Takes back the rollouts of samples `start..end` (`RolloutWorker::roll_out`'s answer).
+    pub fn take_rollouts(
+        &mut self,
+        start: usize,
+        end: usize,
+        costs: Float64Array,
+        penalised: Uint8Array,
+        traces: Float32Array,
+    ) -> Result<(), JsError> {
+        let rollouts = Rollouts {
+            costs: costs.to_vec(),
+            penalised: penalised.to_vec().into_iter().map(|b| b != 0).collect(),
+            traces: traces.to_vec(),
+        };
+        self.run.planner.take_rollouts(start..end, &rollouts).map_err(|m| JsError::new(&m))
+    }
+
+    /// The asked batch is rolled out: the planner updates its proposal, or plans the step.
+    pub fn tell(&mut self) {
+        self.run.planner.tell(&self.run.env, false);
+    }
+
+    /// Takes the planned step: applies its action, returns its reward.
+    pub fn end_step(&mut self) -> Result<f64, JsError> {
+        if self.ask() != -1 {
+            return Err(JsError::new("the control step is not planned yet: roll out every batch it asks for first"));
+        }
+        Ok(self.run.apply_action())
+    }
+
+    /// T: the horizon the asked batch is rolled out over.
+    pub fn horizon(&self) -> usize {
+        self.run.planner.settings().horizon
+    }
+
+    /// The world log from entry `from` on (`RolloutWorker::apply` replays it).
+    pub fn log_since(&self, from: usize) -> Float64Array {
+        Float64Array::from(&encode(&self.run.log[from.min(self.run.log.len())..])[..])
+    }
+
+    /// Entries in the world log.
+    pub fn log_len(&self) -> usize {
+        self.run.log.len()
     }
 
     /// Whether the episode is over (car: 2 laps, a violation limit or the step cap;
@@ -547,6 +621,18 @@ impl Controller {
         let mut out = t.terms;
         out.push(t.cost);
         Float64Array::from(&out[..])
+    }
+
+    /// What every control step starts with: the episode must go on; the schedule's push and
+    /// changes; the world and U it is planned from, kept for its inspection.
+    fn prepare_step(&mut self) -> Result<(), JsError> {
+        if self.done() {
+            return Err(JsError::new("the episode is over: press Reset to start again"));
+        }
+        self.kick = self.run.schedule.kick_at(self.run.steps);
+        self.changed = self.run.prepare().map_err(|e| JsError::new(&e.to_string()))?;
+        self.before = Some((self.run.env.clone(), self.run.planner.nominal().to_vec()));
+        Ok(())
     }
 
     fn cost_terms(&self) -> &'static [&'static str] {

@@ -21,7 +21,7 @@
 //! [`Controller`] type and its stats); `frames.rs` (the track geometry and the iteration objects
 //! of frames and inspections); `experiment.rs` (one whole seeded trial, as the CLI runs it, for the Experiment tab);
 //! `bench.rs` (timed car workloads for `scripts/bench-wasm.sh`); `lesson.rs` (the 2-D lesson's
-//! valley geometry); `cart_pole.rs` (CartPole's limits and pole, for its drawing); `mujoco.rs` (HalfCheetah and Ant
+//! valley geometry); `cart_pole.rs` (CartPole's limits and pole, for its drawing); `pool.rs` (the rollout pool's workers); `mujoco.rs` (HalfCheetah and Ant
 //! over MuJoCo's wasm build, which the worker drives from JS); `seed.rs` (a fresh seed from the
 //! platform's randomness, the page's "New seed").
 
@@ -33,6 +33,7 @@ mod experiment;
 mod frames;
 mod lesson;
 mod mujoco;
+mod pool;
 mod seed;
 
 pub use bench::{bench_car, bench_mujoco};
@@ -43,6 +44,7 @@ pub use experiment::run_trial;
 pub use frames::track_geometry;
 pub use lesson::valley_geometry;
 pub use mujoco::{mujoco_model_xml, mujoco_rollout_check};
+pub use pool::RolloutWorker;
 pub use seed::random_seed;
 
 use js_sys::{Object, Reflect};

@@ -90,7 +90,7 @@ const SAMPLES = [
     'lock=0', 'budget=time', 'budget_ms=35', 'disturb=40:kick:3,60:set:b.lambda=50',
     'paused=1', 'steps=3', 'inspect=lens', 'lens_from=own', 'lens_axes=0:0,10:0',
   ].join('&'),
-  'env=valley&rocks=4.19,0.74/5,3/7.5,3&paused=1&steps=2&inspect=covariance&lens_from=b',
+  'env=valley&rocks=4.19,0.74/5,3/7.5,3&paused=1&steps=2&inspect=covariance&lens_from=b&cores=3',
   'scenario=car1-starved&seed=9&paused=1&steps=2',
 ];
 

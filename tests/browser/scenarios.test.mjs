@@ -49,7 +49,7 @@ test('scenario presets', async (t) => {
       else assert.doesNotMatch(claim, /tie/);
       if (sc.strength === 'small') assert.match(await page.textContent('#scenario-verdict'), /near tie/);
       assert.equal(await page.textContent('#scenario-sentence'), `Measured: ${sc.sentence}`);
-      assert.match(await page.textContent('#scenario-cli'), /mpopi run .*--trials \d+ --seed 1 --json/);
+      assert.match(await page.textContent('#scenario-cli'), /mpopi run .*--trials \d+ --seed 1( --disturb \S+)? --json/);
       await page.screenshot({ path: path.join(ARTIFACTS, `scenario-${sc.id}.png`) });
       assert.deepEqual(errors, []);
       await page.close();

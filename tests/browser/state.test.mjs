@@ -26,7 +26,7 @@ const formShown = (page) => page.evaluate(() => Object.fromEntries([...document.
 test('a bad link names the bad field and opens the opening race', async (t) => {
   const { context, close } = await openBrowser();
   t.after(close);
-  for (const [query, named] of /** @type {[string, RegExp][]} */ ([['speed=11', /speed=11 \(not one of 0\.25, 0\.5, 1, 2, 4, max\)/], ['env=pong', /env=pong \(not one of car-racing, mountain-car, half-cheetah, ant, valley\)/]])) {
+  for (const [query, named] of /** @type {[string, RegExp][]} */ ([['speed=11', /speed=11 \(not one of 0\.25, 0\.5, 1, 2, 4, max\)/], ['env=pong', /env=pong \(not one of car-racing, mountain-car, cart-pole, half-cheetah, ant, valley\)/]])) {
     await t.test(`?${query}`, async () => {
       const { page, errors } = await openPage(context, `${query}&paused=1`);
       await waitStatus(page, (s) => s.a.steps === 0 && s.b.samples != null);
@@ -95,7 +95,7 @@ test('a world the page has no view of yet draws its HUD and says so, not a crash
     document.body.append(canvas);
     const r = new SceneRenderer(canvas);
     // A registered world whose view has no drawing yet: the valley's record under a new view name.
-    const w = { ...world('valley'), view: 'cart-pole' };
+    const w = { ...world('valley'), view: 'pendulum' };
     const scene = { world: w, camera: 'track', sides: [], fps: 60, footLine: 'foot', thinNote: null, multiples: null };
     r.draw(scene);
     const { data } = /** @type {CanvasRenderingContext2D} */ (canvas.getContext('2d')).getImageData(0, 0, canvas.width, canvas.height);
@@ -104,7 +104,7 @@ test('a world the page has no view of yet draws its HUD and says so, not a crash
     canvas.remove();
     return { view: w.view, lit };
   });
-  assert.equal(drawn.view, 'cart-pole');
+  assert.equal(drawn.view, 'pendulum');
   assert.ok(drawn.lit > 50, 'its note and HUD are drawn');
   assert.deepEqual(errors, []);
 });

@@ -36,7 +36,7 @@ function everyField() {
  *  @returns {{ form: Form, page: Partial<PageState> }[]} */
 const SAMPLES = () => [
   { form: everyField(), page: { paused: true, steps: 40, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [10, 0]] } },
-  { form: { ...defaultForm('valley'), rocks: '4.19,0.74/5,3/7.5,3' }, page: { paused: true, steps: 7, inspect: 'covariance', lens_from: 'b' } },
+  { form: { ...defaultForm('valley'), rocks: '4.19,0.74/5,3/7.5,3' }, page: { paused: true, steps: 7, inspect: 'covariance', lens_from: 'b', cores: 3 } },
   { form: { ...scenarioForm(SCENARIOS[1]), seed: '9' }, page: { scenario: SCENARIOS[1].id } },
 ];
 
@@ -69,7 +69,7 @@ test('a form round-trips through its link: every race and planner field', () => 
   assert.equal(linkOf(link.form), linkOf(form));
   // Every parameter Copy link carries is in this link (budget_ms and max_steps only when set;
   // the page's own only where they are not their default: a paused step and its view).
-  const q = new URLSearchParams(linkOf(form, { scenario: SCENARIOS[1].id, paused: true, steps: 40, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [10, 0]] }));
+  const q = new URLSearchParams(linkOf(form, { scenario: SCENARIOS[1].id, paused: true, steps: 40, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [10, 0]], cores: 4 }));
   // (rocks belong to the 2-D lesson: the next test.)
   for (const p of linkedProps()) if (p.name !== 'rocks') assert.ok(q.has(p.name), `the link carries ${p.name}`);
   assert.equal(q.get('lens_axes'), '0:0,10:0');
@@ -98,10 +98,10 @@ test('every parameter Copy link carries (state.js’s table), away from its defa
 
 test('Copy link’s page parameters are each read from the live page (livePage): a paused step and its view round-trip', () => {
   /** @type {import('../../www/state.js').LiveView} */
-  const view = { scenario: 'lesson-2d', playing: false, step: 12, inspect: 'lens', lensFrom: 'own', lensAxes: [[0, 0], [3, 1]] };
+  const view = { scenario: 'lesson-2d', playing: false, step: 12, inspect: 'lens', lensFrom: 'own', lensAxes: [[0, 0], [3, 1]], cores: 2 };
   const page = livePage(view);
   assert.deepEqual(Object.keys(page), linkedProps().filter((p) => p.scope === 'page').map((p) => p.name), 'every linked page parameter, none other');
-  assert.deepEqual(page, { scenario: 'lesson-2d', paused: true, steps: 12, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [3, 1]] });
+  assert.deepEqual(page, { scenario: 'lesson-2d', paused: true, steps: 12, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [3, 1]], cores: 2 });
   assert.deepEqual(readLink(linkOf(scenarioForm(SCENARIOS[1]), page)).page, { ...defaultPage(), ...page });
   // Playing, or not started: no paused step in the link.
   for (const v of [{ ...view, playing: true }, { ...view, step: 0 }]) {
@@ -137,7 +137,7 @@ test('the page\'s own parameters round-trip, and are not in Copy link unless dec
   assert.deepEqual(link.page, { ...defaultPage(), ...page });
   for (const s of SPEEDS) assert.equal(readLink(linkOf(opening(), { speed: s.value })).page.speed, s.value);
   const carried = linkedProps().filter((p) => p.scope === 'page').map((p) => p.name);
-  assert.deepEqual(carried, ['scenario', 'paused', 'steps', 'inspect', 'lens_from', 'lens_axes']);
+  assert.deepEqual(carried, ['scenario', 'paused', 'steps', 'inspect', 'cores', 'lens_from', 'lens_axes']);
   // A paused step's view opens by link: ?…&paused=1&steps=40&inspect=lens.
   const lens = readLink('scenario=cars4-750&paused=1&steps=40&inspect=lens&lens_axes=0:0,10:0');
   assert.deepEqual(lens.ignored, []);
@@ -145,7 +145,8 @@ test('the page\'s own parameters round-trip, and are not in Copy link unless dec
   assert.deepEqual(lens.page.lens_axes, [[0, 0], [10, 0]]);
   assert.equal(lens.page.lens_from, 'a', 'by default the lens plans both methods from A’s state');
   assert.equal(readLink('inspect=lens&lens_from=b').page.lens_from, 'b');
-  for (const bad of ['inspect=zoom', 'lens_axes=0:0,0:0', 'lens_axes=1', 'lens_from=c']) assert.equal(readLink(bad).ignored.length, 1, bad);
+  for (const bad of ['inspect=zoom', 'lens_axes=0:0,0:0', 'lens_axes=1', 'lens_from=c', 'cores=0', 'cores=17', 'cores=two']) assert.equal(readLink(bad).ignored.length, 1, bad);
+  assert.equal(readLink('cores=3').page.cores, 3);
 });
 
 test('?speed=11 is named and the opening race runs at the default speed', () => {

@@ -628,7 +628,8 @@ impl Default for Track {
 mod tests {
     use super::*;
 
-    /// The grid built on one thread is the grid built on two.
+    /// The grid built on one thread is the grid built on two (natively: wasm has no threads).
+    #[cfg(not(target_arch = "wasm32"))]
     #[test]
     fn grid_does_not_depend_on_threads() {
         let on = |n| rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap().install(Track::new);

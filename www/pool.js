@@ -1,0 +1,96 @@
+// @ts-check
+// A side's rollout pool: `size` module workers (rollout-worker.js), each a replica of the side's
+// world, roll out the pieces of every batch the side's Controller draws; the Controller takes
+// them back in sample order, so a run has the same bits for any pool size as with none
+// (src/pool.rs, tests/pool.rs). A worker that fails or is terminated rejects the step with a
+// message naming it; the side then stops (its planner is mid-step and cannot go on).
+
+/** The part of the wasm Controller a pooled step drives. @typedef {Pick<import('./pkg/mpopi.js').Controller,
+ *  'begin_step' | 'ask' | 'draw_batch' | 'pieces' | 'take_rollouts' | 'tell' | 'end_step' | 'horizon' | 'log_since' | 'log_len'>} PooledController */
+/** A rolled piece. @typedef {{ costs: Float64Array, penalised: Uint8Array, traces: Float32Array }} Rolled */
+/** @typedef {{ resolve: (r: Rolled) => void, reject: (e: Error) => void }} Pending */
+/** One worker of the pool. @typedef {{ worker: Worker, applied: number, pending: Map<number, Pending>, dead: string|null }} Member */
+
+export class RolloutPool {
+  /** @param {number} size @param {unknown} config the side's Controller configuration */
+  constructor(size, config) {
+    this.size = size;
+    this.job = 0;
+    /** @type {Member[]} */
+    this.members = Array.from({ length: size }, (_, i) => this.spawn(i));
+    /** @type {Promise<void>[]} */
+    const acks = this.members.map((m) => new Promise((resolve, reject) => {
+      m.pending.set(-1, { resolve: () => resolve(), reject });
+      m.worker.postMessage({ type: 'init', config });
+    }));
+    /** Settles once every worker has built its replica (rejects naming one that could not). */
+    this.ready = Promise.all(acks).then(() => undefined);
+  }
+
+  /** Worker `i`, wired to settle its jobs. @param {number} i @returns {Member} */
+  spawn(i) {
+    const worker = new Worker(new URL('./rollout-worker.js', import.meta.url), { type: 'module' });
+    /** @type {Member} */
+    const m = { worker, applied: 0, pending: new Map(), dead: null };
+    worker.onmessage = (/** @type {MessageEvent<any>} */ e) => {
+      const msg = e.data;
+      const key = msg.type === 'ready' || (msg.type === 'error' && msg.job == null) ? -1 : msg.job;
+      const p = m.pending.get(key);
+      if (msg.type === 'error') { this.kill(i, `failed: ${msg.message}`); return; }
+      if (!p) return;
+      m.pending.delete(key);
+      p.resolve(msg);
+    };
+    worker.onerror = (e) => { e.preventDefault(); this.kill(i, `failed: ${e.message || 'its script did not load'}`); };
+    return m;
+  }
+
+  /** Worker `i` is gone (`why`): every job it holds, and every later one, fails with that.
+   *  @param {number} i @param {string} why */
+  kill(i, why = 'was terminated') {
+    const m = this.members[i];
+    if (m.dead) return;
+    m.dead = `rollout worker ${i + 1} of ${this.size} ${why}`;
+    m.worker.terminate();
+    for (const p of m.pending.values()) p.reject(new Error(m.dead));
+    m.pending.clear();
+  }
+
+  /** Test hook: make worker `i` throw on its next message. @param {number} i */
+  sabotage(i) { this.members[i].worker.postMessage({ type: 'throw', message: 'test failure of a rollout worker' }); }
+
+  /** Rolls samples [start, end) of `controls` out on worker `i`, after replaying the side's log.
+   *  @param {number} i @param {PooledController} ctl @param {Float64Array} controls @param {number} n values per sample
+   *  @param {number} start @param {number} end @returns {Promise<Rolled>} */
+  roll(i, ctl, controls, n, start, end) {
+    const m = this.members[i];
+    if (m.dead) return Promise.reject(new Error(m.dead));
+    const job = ++this.job;
+    const log = ctl.log_since(m.applied);
+    m.applied = ctl.log_len();
+    const piece = controls.slice(start * n, end * n);
+    return new Promise((resolve, reject) => {
+      m.pending.set(job, { resolve, reject });
+      m.worker.postMessage({ type: 'roll', job, log, controls: piece, horizon: ctl.horizon(), record: true }, [log.buffer, piece.buffer]);
+    });
+  }
+
+  /** One control step with every batch rolled out by the pool; the reward. @param {PooledController} ctl */
+  async step(ctl) {
+    ctl.begin_step();
+    for (let it = ctl.ask(); it >= 0; it = ctl.ask()) {
+      const controls = ctl.draw_batch(it);
+      const pieces = ctl.pieces(this.size);
+      const n = controls.length / pieces[pieces.length - 1];
+      const jobs = [];
+      for (let i = 0; 2 * i < pieces.length; i++) jobs.push(this.roll(i, ctl, controls, n, pieces[2 * i], pieces[2 * i + 1]));
+      const rolled = await Promise.all(jobs);
+      rolled.forEach((r, i) => ctl.take_rollouts(pieces[2 * i], pieces[2 * i + 1], r.costs, r.penalised, r.traces));
+      ctl.tell();
+    }
+    return ctl.end_step();
+  }
+
+  /** Ends every worker. */
+  close() { this.members.forEach((m) => { m.dead ??= 'was closed'; m.worker.terminate(); }); }
+}
