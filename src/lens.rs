@@ -81,6 +81,49 @@ fn second_axis(rows: &[&[f64]], e1: &[f64]) -> Option<Vec<f64>> {
         .or_else(|| (0..n).find_map(|k| orthonormal((0..n).map(|x| if x == k { 1.0 } else { 0.0 }).collect(), &[e1])))
 }
 
+/// A lens's plane, and the two (time step, channel) entries it is spanned by when it is named so.
+pub type ChosenPlane = (Plane, Option<[(usize, usize); 2]>);
+
+/// Which plane a lens is drawn on, as the page asks for it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlaneChoice {
+    /// The plane in which the step's proposal moved and changed most ([`Plane::of_step`]).
+    Auto,
+    /// Two given axes of 2·mT values (another side's), through this step's nominal U.
+    Axes(Vec<f64>),
+    /// Two named entries (time step, channel), through U, or through 0 when `zero`.
+    Coordinates {
+        /// The first axis's entry.
+        first: (usize, usize),
+        /// The second axis's entry.
+        second: (usize, usize),
+        /// Through the origin 0 instead of U.
+        zero: bool,
+    },
+}
+
+impl PlaneChoice {
+    /// The plane of `rec` (a world of `m` channels per step) this choice names, and the two named
+    /// entries when it names them; the error says what is wrong with the choice.
+    pub fn plane(&self, rec: &StepRecord, m: usize) -> Result<ChosenPlane, String> {
+        let u = &rec.iterations.first().ok_or("the step recorded no batch")?.mean;
+        let n = u.len();
+        match self {
+            PlaneChoice::Auto => {
+                Plane::of_step(rec).map(|p| (p, None)).ok_or_else(|| "the step recorded no batch".into())
+            }
+            PlaneChoice::Axes(v) if v.len() != 2 * n => {
+                Err(format!("invalid axes: got {} values, expected 2 × mT = {}", v.len(), 2 * n))
+            }
+            PlaneChoice::Axes(v) => Ok((Plane { origin: u.clone(), axes: [v[..n].to_vec(), v[n..].to_vec()] }, None)),
+            PlaneChoice::Coordinates { first, second, zero } => {
+                let origin = if *zero { vec![0.0; n] } else { u.clone() };
+                Ok((Plane::coordinates(&origin, m, *first, *second)?, Some([*first, *second])))
+            }
+        }
+    }
+}
+
 impl Plane {
     /// The plane through `origin` of two entries of the sequence, each a (time step, channel)
     /// of a world with `m` channels per step: their unit vectors.

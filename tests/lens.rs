@@ -330,3 +330,30 @@ fn a_grid_is_a_requested_range_or_every_point_with_a_margin() {
     );
     assert!(Grid::around(&[], 201).is_err());
 }
+
+/// The page's choices of a lens's plane: automatic is the step's own plane; given axes go
+/// through U and must be 2·mT values; named entries go through U or 0 and must exist.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn a_lens_plane_is_the_one_the_page_chose() {
+    use mpopi::lens::PlaneChoice;
+    let (_, planner) = recorded_car_step(Method::Ce);
+    let rec = planner.record().unwrap();
+    let u = rec.iterations[0].mean.clone();
+    let n = u.len();
+    let (auto, names) = PlaneChoice::Auto.plane(rec, 2).unwrap();
+    assert_eq!((auto.axes.clone(), names), (Plane::of_step(rec).unwrap().axes, None));
+    let axes: Vec<f64> = (0..2 * n).map(|i| i as f64).collect();
+    let (given, _) = PlaneChoice::Axes(axes.clone()).plane(rec, 2).unwrap();
+    assert_eq!((given.origin, given.axes), (u.clone(), [axes[..n].to_vec(), axes[n..].to_vec()]));
+    let e = PlaneChoice::Axes(vec![0.0; 3]).plane(rec, 2).unwrap_err();
+    assert_eq!(e, format!("invalid axes: got 3 values, expected 2 × mT = {}", 2 * n));
+    for zero in [false, true] {
+        let (p, names) = PlaneChoice::Coordinates { first: (0, 1), second: (4, 0), zero }.plane(rec, 2).unwrap();
+        assert_eq!(names, Some([(0, 1), (4, 0)]));
+        assert_eq!(p.origin, if zero { vec![0.0; n] } else { u.clone() });
+        assert_eq!((p.axes[0][1], p.axes[1][8]), (1.0, 1.0));
+    }
+    let e = PlaneChoice::Coordinates { first: (5, 0), second: (0, 0), zero: false }.plane(rec, 2).unwrap_err();
+    assert!(e.contains("no entry at t = 5"), "{e}");
+}

@@ -6,7 +6,9 @@ use super::{get, set};
 use crate::env::car::entry::CAR_SNAPSHOT_LEN;
 use crate::env::Environment;
 use crate::episode::Episode;
-use crate::lens::{batch_figures, correlation_image, grid_costs, spread_by_channel, BatchFigures, Grid, Plane};
+use crate::lens::{
+    batch_figures, correlation_image, grid_costs, spread_by_channel, BatchFigures, Grid, Plane, PlaneChoice,
+};
 use crate::planner::{Ask, IterationRecord, Progress, Rollouts, StepRecord};
 use crate::pool::{encode, pieces};
 use crate::settings::PlannerSettings;
@@ -379,8 +381,7 @@ impl Controller {
         let rec = self.record().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         let (world, _) = self.before.as_ref().ok_or_else(|| JsError::new("nothing recorded yet: take a step first"))?;
         let m = self.run.env.action_dim();
-        let n = rec.iterations[0].mean.len();
-        let (plane, names) = self.lens_plane(rec, &plane, m, n)?;
+        let (plane, names) = self.lens_plane(rec, &plane, m)?;
         let (iterations, plan, points) = lens_batches(rec, &plane);
         let grid = if range.is_undefined() || range.is_null() {
             Grid::around(&points, cells)
@@ -541,43 +542,29 @@ fn grid_object(world: &PageWorld, plane: &Plane, grid: &Grid, horizon: usize) ->
 
 impl Controller {
     /// The lens's plane from the page's request (see [`Controller::lens`]) and its axes' names.
-    fn lens_plane(
-        &self,
-        rec: &StepRecord,
-        spec: &JsValue,
-        m: usize,
-        n: usize,
-    ) -> Result<(Plane, Option<[String; 2]>), JsError> {
-        let u = &rec.iterations[0].mean;
-        if spec.is_undefined() || spec.is_null() {
-            return Plane::of_step(rec).map(|p| (p, None)).ok_or_else(|| JsError::new("the step recorded no batch"));
-        }
-        let axes = get(spec, "axes");
-        if !axes.is_undefined() {
-            let v = Float64Array::new(&axes).to_vec();
-            if v.len() != 2 * n {
-                return Err(JsError::new(&format!(
-                    "invalid axes: got {} values, expected 2 × mT = {}",
-                    v.len(),
-                    2 * n
-                )));
-            }
-            let plane = Plane { origin: u.clone(), axes: [v[..n].to_vec(), v[n..].to_vec()] };
-            return Ok((plane, None));
-        }
-        let entry = |key: &str| -> Result<(usize, usize), JsError> {
-            let v = Float64Array::new(&get(spec, key)).to_vec();
-            match v[..] {
-                [t, c] if t >= 0.0 && c >= 0.0 && t.fract() == 0.0 && c.fract() == 0.0 => Ok((t as usize, c as usize)),
-                _ => Err(JsError::new(&format!("invalid {key}: expected [t, channel], two whole numbers"))),
+    fn lens_plane(&self, rec: &StepRecord, spec: &JsValue, m: usize) -> Result<(Plane, Option<[String; 2]>), JsError> {
+        let choice = if spec.is_undefined() || spec.is_null() {
+            PlaneChoice::Auto
+        } else if !get(spec, "axes").is_undefined() {
+            PlaneChoice::Axes(Float64Array::new(&get(spec, "axes")).to_vec())
+        } else {
+            let entry = |key: &str| -> Result<(usize, usize), JsError> {
+                let v = Float64Array::new(&get(spec, key)).to_vec();
+                match v[..] {
+                    [t, c] if t >= 0.0 && c >= 0.0 && t.fract() == 0.0 && c.fract() == 0.0 => {
+                        Ok((t as usize, c as usize))
+                    }
+                    _ => Err(JsError::new(&format!("invalid {key}: expected [t, channel], two whole numbers"))),
+                }
+            };
+            PlaneChoice::Coordinates {
+                first: entry("first")?,
+                second: entry("second")?,
+                zero: get(spec, "zero").as_bool() == Some(true),
             }
         };
-        let (first, second) = (entry("first")?, entry("second")?);
-        let zero = get(spec, "zero").as_bool() == Some(true);
-        let origin = if zero { vec![0.0; n] } else { u.clone() };
-        let plane = Plane::coordinates(&origin, m, first, second).map_err(|e| JsError::new(&e))?;
-        let names = [self.coordinate_name(first.0, first.1), self.coordinate_name(second.0, second.1)];
-        Ok((plane, Some(names)))
+        let (plane, named) = choice.plane(rec, m).map_err(|e| JsError::new(&e))?;
+        Ok((plane, named.map(|[a, b]| [self.coordinate_name(a.0, a.1), self.coordinate_name(b.0, b.1)])))
     }
 
     /// Every iteration of `rec` as inspection objects, with their samples' cost terms.
