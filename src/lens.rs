@@ -362,6 +362,53 @@ pub fn drawn_by_rank(costs: &[f64], cap: usize) -> Vec<(usize, usize)> {
     ranks.into_iter().rev().map(|rank| (rank, order[rank])).collect()
 }
 
+/// One recorded batch as the page draws it (a frame's or an inspection's iteration): the kept
+/// samples from the worst-ranked to the best, and what the AIS step chose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrawnBatch {
+    /// Each kept sample's number k, in drawing order (worst-ranked first).
+    pub samples: Vec<usize>,
+    /// Their traces, kept × T × trace_len, in the same order.
+    pub traces: Vec<f32>,
+    /// Per kept sample: [rank fraction (0 best … 1 worst), weight, times selected, cost].
+    pub info: Vec<f32>,
+    /// Distinct samples the AIS step chose (elites, resampled).
+    pub selected: usize,
+    /// Samples chosen, with multiplicity.
+    pub selected_total: u64,
+    /// The lowest finite cost (∞ when none is).
+    pub min_cost: f64,
+}
+
+/// The batch `it` as drawn: at most `cap` samples ([`drawn_by_rank`]), each with its trace of
+/// `per` values (T × trace_len), its rank fraction, weight, selection count and cost.
+pub fn drawn_batch(it: &crate::planner::IterationRecord, per: usize, cap: usize) -> DrawnBatch {
+    let k = it.costs.len();
+    let drawn = drawn_by_rank(&it.costs, cap);
+    let denom = (k.max(2) - 1) as f64;
+    let mut out = DrawnBatch {
+        samples: Vec::with_capacity(drawn.len()),
+        traces: Vec::with_capacity(drawn.len() * per),
+        info: Vec::with_capacity(drawn.len() * 4),
+        selected: it.selected.iter().filter(|&&c| c > 0).count(),
+        selected_total: it.selected.iter().map(|&c| u64::from(c)).sum(),
+        min_cost: it.costs.iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min),
+    };
+    for &(rank, i) in &drawn {
+        out.samples.push(i);
+        if it.traces.len() >= (i + 1) * per {
+            out.traces.extend_from_slice(&it.traces[i * per..(i + 1) * per]);
+        }
+        out.info.extend([
+            (rank as f64 / denom) as f32,
+            it.weights.get(i).copied().unwrap_or(0.0) as f32,
+            it.selected.get(i).copied().unwrap_or(0) as f32,
+            it.costs[i] as f32,
+        ]);
+    }
+    out
+}
+
 /// What one batch of a recorded step shows at a glance: its best and median cost and how many
 /// of its samples met no penalty (no collision, no drift past the limit, no off-track step).
 #[derive(Clone, Copy, Debug, PartialEq)]

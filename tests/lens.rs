@@ -357,3 +357,30 @@ fn a_lens_plane_is_the_one_the_page_chose() {
     let e = PlaneChoice::Coordinates { first: (5, 0), second: (0, 0), zero: false }.plane(rec, 2).unwrap_err();
     assert!(e.contains("no entry at t = 5"), "{e}");
 }
+
+/// A batch as the page draws it: its kept samples worst-ranked first with their own traces, and
+/// each one's rank fraction, weight, selection count and cost from the record.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn a_drawn_batch_is_its_record_ranked_worst_first() {
+    use mpopi::lens::drawn_batch;
+    let (_, planner) = recorded_car_step(Method::Ce);
+    let rec = planner.record().unwrap();
+    let it = &rec.iterations[1];
+    let per = rec.horizon * rec.trace_len;
+    for cap in [40, 7] {
+        let d = drawn_batch(it, per, cap);
+        assert_eq!(d.samples.len(), cap.min(it.costs.len()));
+        assert_eq!(d.traces.len(), d.samples.len() * per);
+        for (j, &i) in d.samples.iter().enumerate() {
+            assert_eq!(&d.traces[j * per..(j + 1) * per], &it.traces[i * per..(i + 1) * per]);
+            let info = &d.info[4 * j..4 * j + 4];
+            assert_eq!((info[1], info[2], info[3]), (it.weights[i] as f32, it.selected[i] as f32, it.costs[i] as f32));
+        }
+        // Worst first: rank fractions fall to 0 (the best, drawn last), costs never rise.
+        assert_eq!(d.info[4 * (d.samples.len() - 1)], 0.0);
+        assert!(d.info.chunks(4).zip(d.info.chunks(4).skip(1)).all(|(a, b)| a[0] > b[0] && a[3] >= b[3]));
+        assert_eq!(d.selected, it.selected.iter().filter(|&&c| c > 0).count());
+        assert_eq!(d.min_cost, it.costs.iter().copied().fold(f64::INFINITY, f64::min));
+    }
+}

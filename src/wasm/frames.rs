@@ -2,7 +2,7 @@
 //! recorded AIS iteration (frames and inspections).
 
 use super::set;
-use crate::lens::drawn_by_rank;
+use crate::lens::drawn_batch;
 use crate::planner::{IterationRecord, StepRecord};
 use crate::settings::{Chosen, PlannerSettings};
 use js_sys::{Float32Array, Object, Uint32Array};
@@ -49,31 +49,10 @@ pub(super) fn iteration_object(
     s: &PlannerSettings,
 ) -> (Object, Vec<usize>) {
     let k = it.costs.len();
-    let per = s.horizon * rec.trace_len;
-    // Ranked by cost (ascending = weight descending, without the ties of underflowed weights).
-    let drawn = drawn_by_rank(&it.costs, cap);
-    let kept = drawn.len();
-    let mut traces = Vec::with_capacity(kept * per);
-    let mut info = Vec::with_capacity(kept * 4);
-    let denom = (k.max(2) - 1) as f64;
-    let mut samples = Vec::with_capacity(kept);
-    for &(rank, i) in &drawn {
-        samples.push(i);
-        if it.traces.len() >= (i + 1) * per {
-            traces.extend_from_slice(&it.traces[i * per..(i + 1) * per]);
-        }
-        info.extend([
-            (rank as f64 / denom) as f32,
-            it.weights.get(i).copied().unwrap_or(0.0) as f32,
-            it.selected.get(i).copied().unwrap_or(0) as f32,
-            it.costs[i] as f32,
-        ]);
-    }
+    let d = drawn_batch(it, s.horizon * rec.trace_len, cap);
+    let kept = d.samples.len();
     let weights: Vec<f32> = it.weights.iter().map(|&w| w as f32).collect();
-    let selected = it.selected.iter().filter(|&&c| c > 0).count();
-    let selected_total: u64 = it.selected.iter().map(|&c| u64::from(c)).sum();
     let elites = if s.method.info().chosen == Chosen::Elites { s.elites() } else { 0 };
-    let min_cost = it.costs.iter().copied().filter(|c| c.is_finite()).fold(f64::INFINITY, f64::min);
     let o = Object::new();
     let num = |x: f64| JsValue::from_f64(x);
     set(&o, "index", &num(index as f64));
@@ -83,15 +62,15 @@ pub(super) fn iteration_object(
     set(&o, "kept", &num(kept as f64));
     set(&o, "thinned", &JsValue::from_bool(kept < k));
     set(&o, "ess", &num(it.ess));
-    set(&o, "minCost", &num(min_cost));
-    set(&o, "selected", &num(selected as f64));
-    set(&o, "selectedTotal", &num(selected_total as f64));
+    set(&o, "minCost", &num(d.min_cost));
+    set(&o, "selected", &num(d.selected as f64));
+    set(&o, "selectedTotal", &num(d.selected_total as f64));
     set(&o, "elites", &num(elites as f64));
-    set(&o, "traces", &Float32Array::from(&traces[..]));
-    set(&o, "info", &Float32Array::from(&info[..]));
+    set(&o, "traces", &Float32Array::from(&d.traces[..]));
+    set(&o, "info", &Float32Array::from(&d.info[..]));
     set(&o, "weights", &Float32Array::from(&weights[..]));
     set(&o, "mean", &Float32Array::from(&it.mean_trace[..]));
-    let numbers: Vec<u32> = samples.iter().map(|&i| i as u32).collect();
+    let numbers: Vec<u32> = d.samples.iter().map(|&i| i as u32).collect();
     set(&o, "sample", &Uint32Array::from(&numbers[..]));
-    (o, samples)
+    (o, d.samples)
 }
