@@ -1,18 +1,36 @@
 #!/usr/bin/env bash
 # Measures the page's scenario presets with the CLI and keeps the raw JSON lines (one per trial,
 # then a summary) in results/scenarios/, so the claims the page makes can be checked and
-# regenerated. Resumable: a file that already ends in a summary line is skipped.
-#   scripts/measure-scenarios.sh
+# regenerated. Resumable, and it reruns what is stale: a file that ends in a summary line is kept
+# only if its trial lines carry their settings and world version and its first trial, rerun,
+# gives the digest it records (a changed world or planner makes it stale).
+#   scripts/measure-scenarios.sh [NAME ...]    # every preset's files, or only these
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --bin mpopi
 BIN=target/release/mpopi
 OUT=results/scenarios
 mkdir -p "$OUT"
+ONLY=" $* "
+# Whether $1 (a file of `mpopi run --json` lines) is current for the flags after it.
+current() {
+  local file=$1; shift
+  [ -s "$file" ] && tail -n 1 "$file" | grep -q '"type":"summary"' || return 1
+  local first
+  first=$(head -n 1 "$file")
+  python3 -c 'import json,sys; l=json.loads(sys.argv[1]); sys.exit(0 if "settings" in l and "world_version" in l else 1)' "$first" || return 1
+  local args=() again
+  while [ $# -gt 0 ]; do
+    if [ "$1" = --trials ]; then shift 2; else args+=("$1"); shift; fi
+  done
+  again=$("$BIN" run "${args[@]}" --trials 1 --json | head -n 1)
+  python3 -c 'import json,sys; a,b=(json.loads(x) for x in sys.argv[1:3]); sys.exit(0 if (a["digest"],a["world_version"])==(b["digest"],b["world_version"]) else 1)' "$first" "$again"
+}
 run() { # name, then the mpopi run flags
   local name=$1; shift
-  if [ -s "$OUT/$name.jsonl" ] && tail -n 1 "$OUT/$name.jsonl" | grep -q '"type":"summary"'; then
-    echo "measure-scenarios: $name done already"; return
+  if [ "$ONLY" != "  " ] && [[ "$ONLY" != *" $name "* ]]; then return; fi
+  if current "$OUT/$name.jsonl" "$@"; then
+    echo "measure-scenarios: $name is current"; return
   fi
   echo "measure-scenarios: $name: mpopi run $*"
   local t0=$SECONDS
