@@ -191,8 +191,10 @@ export function $(sel) { return $as(sel, HTMLElement); }
 /** Rollout workers per side: the link's or Settings' `cores`, else the machine's cores less one
  *  for drawing, split between the two sides (at least one each; one means the side's own worker
  *  rolls out, no pool). */
-export function poolSize() {
-  if (app.cores != null) return app.cores;
+export function poolSize() { return app.cores ?? autoPool(); }
+
+/** The pool size of this machine: its cores less one for drawing, split between the two sides. */
+export function autoPool() {
   const cores = typeof navigator !== 'undefined' && navigator.hardwareConcurrency ? navigator.hardwareConcurrency : 2;
   return Math.max(1, Math.floor((cores - 1) / 2));
 }

@@ -98,6 +98,10 @@ async function main() {
   app.lensAxes = link.page.lens_axes;
   app.lensFrom = link.page.lens_from;
   app.cores = link.page.cores;
+  // Workers per side: the page's own setting (the link's cores), applied when a race starts.
+  const coresSel = $as('#f-cores', HTMLSelectElement);
+  coresSel.value = app.cores == null ? 'auto' : String(app.cores);
+  coresSel.onchange = () => { app.cores = coresSel.value === 'auto' ? null : Number(coresSel.value); updateUrl(); updatePending(); };
   $as('#sel-lens-from', HTMLSelectElement).value = app.lensFrom;
   fillSelect($as('#sel-inspect', HTMLSelectElement), [...INSPECT_VIEWS], app.inspect);
 

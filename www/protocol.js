@@ -95,7 +95,8 @@ export const ToWorker = Object.freeze({
 /** Test hook: make the wasm module panic with `message`. @typedef {{ type: 'panic', message: string }} PanicMessage */
 /** Test hook: make rollout worker `index` throw on its next job, or terminate it. @typedef {{ type: 'pool_fault', index: number, how: 'throw'|'terminate' }} PoolFaultMessage */
 /** The rollout workers a side plans with: `size` (1: none, its own worker rolls out), the
- *  `asked` size, and `why` it is smaller ('' when it is not). @typedef {{ size: number, asked: number, why: string }} PoolInfo */
+ *  `asked` size, and `why` it is smaller in a word or two ('MuJoCo': its simulator lives in the side's worker;
+ *  'time budget': the clock stops between chunks there). @typedef {{ size: number, asked: number, why: string }} PoolInfo */
 
 /**
  * @typedef {InitMessage | RunMessage | PauseMessage | StepMessage | LimitMessage | SpeedMessage
@@ -323,6 +324,9 @@ export const INFO_STRIDE = 4;
  *   | 'state' | 'stats' | 'planned' | 'iterations' | 'iteration' | 'inspect' | 'disturb'
  *   | 'settings_changed' | 'plan_terms' | 'replan' | 'change' | 'batches' | 'lens' | 'lens_pair' | 'correlation' | 'free'>} ControllerApi
  */
+
+/** Most rollout workers a side may have (`cores` in a link, Settings' Workers per side). */
+export const MAX_POOL = 16;
 
 /** Default number of sampled trajectories per iteration sent to the page. */
 export const DEFAULT_TRACE_CAP = 200;

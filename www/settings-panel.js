@@ -3,8 +3,9 @@
 // (the equal-budget lock, the core's messages beside the fields, warnings for legal but
 // degenerate values), the "changes pending" note, and the `mpopi run` commands that replay the
 // race. Applying the form is the transport's (transport.js).
-import { app, $, stepsShown } from './app.js';
+import { app, $, stepsShown, autoPool } from './app.js';
 import { costSpread } from './inspect.js';
+import { MAX_POOL } from './protocol.js';
 import { world, methods, usesParam, adapts } from './core.js';
 import { offeredWorlds, presentation } from './worlds.js';
 import { sentence, capitalise, echoCut } from './format.js';
@@ -101,7 +102,7 @@ export function buildSettings(root, onChange) {
   };
   const envSel = el('select', { id: 'f-env', 'data-key': 'env' },
     ...offeredWorlds().map((w) => el('option', { value: w.name, text: `${w.label}${w.needs_mujoco ? ' (MuJoCo)' : ''}` })));
-  envRow('env', 'Environment', envSel, 'The track with 1–6 cars per side, the MountainCar hill, or a Table II MuJoCo robot (loads MuJoCo, 11 MB).');
+  envRow('env', 'Environment', envSel, 'The track with 1–6 cars per side, the MountainCar hill, CartPole, the 2-D lesson, or a Table II MuJoCo robot (loads MuJoCo, 11 MB).');
   envRow('cars', 'Cars', el('select', { id: 'f-cars', 'data-key': 'cars' }), 'Each planner drives all its cars with one joint action (2 per car).');
   envRow('seed', 'Seed', el('div', { class: 'seed-row' },
     el('input', { id: 'f-seed', 'data-key': 'seed', type: 'text', inputmode: 'numeric', autocomplete: 'off' }),
@@ -118,6 +119,12 @@ export function buildSettings(root, onChange) {
     'The milliseconds each side may plan one control step in the same-time mode.');
   envRow('disturb', 'Pushes and changes', el('input', { id: 'f-disturb', 'data-key': 'disturb', type: 'text', autocomplete: 'off', placeholder: 'e.g. 120:kick:3,200:set:b.lambda=50' }),
     'STEP:kick:VALUE,…: before that step each car gets VALUE m/s sideways and 0.3·VALUE rad/s of yaw (MountainCar: 0.01·VALUE of velocity); the Push button adds one. STEP:set:b.lambda=50 changes a planner setting of one side (a. or b.) from that step on, without a reset; Apply from the next step adds them.');
+
+  // Not a field of the race: the page's own (the link's `cores`), applied when a race starts.
+  const coresSel = el('select', { id: 'f-cores' }, el('option', { value: 'auto', text: `Auto: ${autoPool()} (this machine)` }),
+    ...Array.from({ length: MAX_POOL }, (_, i) => el('option', { value: String(i + 1), text: String(i + 1) })));
+  envRow('cores', 'Workers per side', coresSel,
+    'Rollout workers each side plans with: same digests for any number. Auto: this machine’s cores less one, split between the sides. 1: the side’s own worker rolls out. MuJoCo and the same-time budget always use 1. Applied at Reset.');
 
   const grid = el('div', { class: 'set-grid planner-grid' });
   grid.append(el('div', { class: 'set-head' }), el('div', { class: 'set-head side-a', text: 'A' }), el('div', { class: 'set-head side-b', text: 'B' }));

@@ -13,6 +13,7 @@
 // racing's without `env`). A race the core refuses (validate()) is named field by field, and the
 // page opens its opening race instead, keeping the link's values in the Settings form to fix.
 import { findWorld, isMethod } from './core.js';
+import { MAX_POOL } from './protocol.js';
 import { offeredWorlds } from './worlds.js';
 import {
   SIDES, SCENARIOS, openingScenario, defaultForm, scenarioForm, sideDefaults, cloneForm, formParams, formNoise, validateForm,
@@ -103,9 +104,6 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
  * @property {(form: Form) => string|null} write
  */
 /** @typedef {PageProp | FormProp} Prop */
-
-/** Most rollout workers a side may have (`cores` in a link). */
-export const MAX_POOL = 16;
 
 /** @param {readonly (string|number)[]} allowed */
 const oneOf = (allowed) => `not one of ${allowed.join(', ')}`;

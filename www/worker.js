@@ -159,8 +159,8 @@ async function tick() {
 function poolSize(msg, info) {
   const asked = Math.max(1, msg.pool ?? 1);
   if (asked === 1) return { size: 1, asked, why: 'one worker asked' };
-  if (world(info.env).needs_mujoco) return { size: 1, asked, why: 'MuJoCo’s simulator runs in the side’s own worker' };
-  if (info.time_budget_ms != null) return { size: 1, asked, why: 'a time budget plans in the side’s own worker' };
+  if (world(info.env).needs_mujoco) return { size: 1, asked, why: 'MuJoCo' };
+  if (info.time_budget_ms != null) return { size: 1, asked, why: 'time budget' };
   return { size: asked, asked, why: '' };
 }
 

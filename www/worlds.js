@@ -120,8 +120,8 @@ const ESS = {
 const msPerStep = (digits) => ({ label: 'ms / step', tip: 'Wall time to plan and take one control step (in this browser)', text: (c) => fmt(c.msEma, digits) });
 /** @type {SummaryRow} */
 const WORKERS = {
-  label: 'Workers', tip: 'Rollout workers this side plans with (the link’s cores, else the machine’s cores less one, split between the sides); 1: its own worker rolls out',
-  text: ({ info }) => { const p = info.pool; return !p ? '—' : p.size > 1 ? `${p.size} rollout` : p.why && p.asked > 1 ? `1 (${p.why})` : '1'; },
+  label: 'Workers', tip: 'Rollout workers this side plans with (the link’s cores, else the machine’s cores less one, split between the sides); 1: its own worker rolls out (always for MuJoCo, whose simulator lives there, and for a time budget)',
+  text: ({ info }) => { const p = info.pool; return !p ? '—' : p.size > 1 ? `${p.size} pooled` : p.why && p.asked > 1 ? `1 (${p.why})` : '1'; },
 };
 /** @type {SummaryRow} */
 const ROLLOUTS = { label: 'Rollouts / s', tip: 'Simulated futures per second of wall time', text: (c) => fmt(c.rolloutsPerSecond, 0) };

@@ -42,7 +42,7 @@ test('a run has the same digests with 1, 2 and 3 rollout workers a side, and the
         assert.equal(pooled.st.a.digest, one.st.a.digest, `${env}, A with ${cores} workers`);
         assert.equal(pooled.st.b.digest, one.st.b.digest, `${env}, B with ${cores} workers`);
         const rows = await pooled.page.evaluate(() => [...document.querySelectorAll('#summary tbody tr')].map((tr) => [...tr.cells].map((c) => c.textContent)));
-        assert.deepEqual(rows.find((r) => r[0] === 'Workers'), ['Workers', `${cores} rollout`, `${cores} rollout`]);
+        assert.deepEqual(rows.find((r) => r[0] === 'Workers'), ['Workers', `${cores} pooled`, `${cores} pooled`]);
         assert.deepEqual(pooled.errors, []);
         await pooled.page.close();
       }
@@ -128,5 +128,28 @@ test('a rollout worker that throws, or is terminated, stops its side with a mess
       assert.ok(st.a.fatal, 'the side is stopped');
       await page.close();
     });
+  }
+});
+
+test('Settings’ Workers per side sets the pool at Reset, and the link carries it', async () => {
+  const { context, close } = await openBrowser();
+  try {
+    const { page, errors } = await openPage(context, 'env=car-racing&cars=1&seed=3&a.samples=200&paused=1&tab=settings');
+    await waitStatus(page, (s) => s.a.samples != null && s.b.samples != null);
+    const auto = await page.evaluate(() => Math.max(1, Math.floor((navigator.hardwareConcurrency - 1) / 2)));
+    assert.equal((await page.evaluate(() => window.mpopi.pools())).a.size, auto, 'auto: the machine’s cores less one, split between the sides');
+    assert.equal(await page.inputValue('#f-cores'), 'auto');
+    await page.selectOption('#f-cores', '2');
+    assert.equal(new URL(page.url()).searchParams.get('cores'), '2');
+    await page.click('#btn-reset');
+    await page.waitForFunction(() => { const p = window.mpopi.pools(); return p.a && p.a.size === 2 && p.b && p.b.size === 2; }, null, { timeout: 20000 });
+    assert.deepEqual(errors, []);
+    // A time-budgeted race plans in each side's own worker, and the Workers row says why.
+    const timed = await openPage(context, 'env=car-racing&cars=1&seed=3&budget=time&budget_ms=40&cores=2&paused=1');
+    await timed.page.waitForFunction(() => { const p = window.mpopi.pools(); return p.a && p.b; }, null, { timeout: 20000 });
+    assert.deepEqual((await timed.page.evaluate(() => window.mpopi.pools())).a, { size: 1, asked: 2, why: 'time budget' });
+    await timed.page.waitForFunction(() => /1 \(time budget\)/.test(document.querySelector('#summary').textContent), null, { timeout: 10000 });
+  } finally {
+    await close();
   }
 });
