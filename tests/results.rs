@@ -105,18 +105,24 @@ fn committed_mujoco_lines_replay_to_their_digests() {
 fn committed_trial_lines_replay_to_their_digests() {
     let mut checked = 0;
     let mut wrong = Vec::new();
-    for (sweep, lines) in sweeps().into_iter().filter(|(_, lines)| !is_mujoco(&lines[0])) {
-        let on_track = mpopi::world::info(lines[0]["env"].as_str().unwrap()).unwrap().view == mpopi::world::View::Track;
-        let sample: Vec<&Value> = if !on_track {
-            let every = lines.len().div_ceil(CHEAP_LINES);
-            lines.iter().step_by(every).collect()
-        } else {
-            let mut cheap: Vec<&Value> =
-                lines.iter().filter(|l| l["wall_seconds"].as_f64().is_some_and(|s| s < CAR_SECONDS)).collect();
-            cheap.sort_by(|a, b| a["wall_seconds"].as_f64().unwrap().total_cmp(&b["wall_seconds"].as_f64().unwrap()));
-            cheap.truncate(CAR_LINES);
-            cheap
-        };
+    for (sweep, lines) in sweeps() {
+        // A folder may hold several worlds (results/scenarios/): each line is sampled by its own.
+        let on_track =
+            |l: &Value| mpopi::world::info(l["env"].as_str().unwrap()).unwrap().view == mpopi::world::View::Track;
+        let cheap_world: Vec<&Value> = lines.iter().filter(|l| !on_track(l) && !is_mujoco(l)).collect();
+        let mut sample: Vec<&Value> =
+            cheap_world.iter().step_by(cheap_world.len().div_ceil(CHEAP_LINES).max(1)).copied().collect();
+        // Car lines: the cheapest by recorded wall time, or, for lines that record none (`mpopi run
+        // --json`, the scenarios), the fewest steps.
+        let mut cars: Vec<&Value> = lines
+            .iter()
+            .filter(|l| on_track(l) && l["wall_seconds"].as_f64().is_none_or(|s| s < CAR_SECONDS))
+            .collect();
+        let cost =
+            |l: &Value| l["wall_seconds"].as_f64().unwrap_or(l["steps"].as_f64().unwrap_or(f64::INFINITY) * 1e-3);
+        cars.sort_by(|a, b| cost(a).total_cmp(&cost(b)));
+        cars.truncate(CAR_LINES);
+        sample.extend(cars);
         for line in sample {
             let r = replay(line);
             checked += 1;
