@@ -1,6 +1,7 @@
 //! `report.md`: one table per group, the Table I layout for 4 cars, links to the plots.
 
 use super::cells::{planner_label, Cell, Group};
+use super::stats::CellStats;
 use super::text::{count, escape, fixed, rate};
 use super::{lambda, table1, table2};
 use crate::experiment::Stats;
@@ -56,8 +57,15 @@ pub(crate) fn report(groups: &[Group], plots: &[Vec<String>]) -> String {
             Layout::Race => car_table(group),
             Layout::Table2 => table2::table(group),
             Layout::Lesson => lesson_table(group),
-            Layout::StepsToGoal => steps_table(group),
-            Layout::Balance => balance_table(group),
+            Layout::StepsToGoal => {
+                let reached = if group.env == "mountain-car" { "goal reached" } else { "success" };
+                measure_table(group, ("steps to goal", "steps to goal", reached), |s| &s.steps)
+            }
+            Layout::Balance => {
+                measure_table(group, ("total reward (steps upright)", "total reward", "balanced to the end"), |s| {
+                    &s.total_reward
+                })
+            }
         };
         for plot in plots {
             out += &format!("\n![{plot}]({plot})\n");
@@ -94,40 +102,25 @@ fn cell_name(cell: &Cell) -> String {
     escape(&name)
 }
 
-fn steps_table(group: &Group) -> String {
-    let reached = if group.env == "mountain-car" { "goal reached" } else { "success" };
+/// One episode measure per cell, its mean and median, with how often the episode succeeded:
+/// MountainCar's steps to the goal, CartPole's total reward. `mean` and `median` head the two
+/// columns of `stat`, `success` the rate's.
+fn measure_table(
+    group: &Group,
+    (mean, median, success): (&str, &str, &str),
+    stat: impl Fn(&CellStats) -> &Option<Stats>,
+) -> String {
     let mut out = format!(
-        "| planner | K×L | effective | n | steps to goal, mean ± 1.96·SE | steps to goal, median [95 %] | \
-         {reached}, k/n (rate [Wilson 95 %]) | cell |\n|---|---|---:|---:|---:|---:|---:|---|\n"
+        "| planner | K×L | effective | n | {mean}, mean ± 1.96·SE | {median}, median [95 %] | \
+         {success}, k/n (rate [Wilson 95 %]) | cell |\n|---|---|---:|---:|---:|---:|---:|---|\n"
     );
     for cell in &group.cells {
         let s = &cell.stats;
         out += &format!(
             "{} {} | {} | {} | {} |\n",
             row_start(cell),
-            mean_ci(&s.steps, 1),
-            median_ci(&s.steps, 1),
-            rate(s.success),
-            cell_name(cell)
-        );
-    }
-    out
-}
-
-/// CartPole: the total reward (steps balanced, 200 at most) and how often all 200 were.
-fn balance_table(group: &Group) -> String {
-    let mut out = String::from(
-        "| planner | K×L | effective | n | total reward (steps upright), mean ± 1.96·SE | \
-         total reward, median [95 %] | balanced to the end, k/n (rate [Wilson 95 %]) | cell |\n\
-         |---|---|---:|---:|---:|---:|---:|---|\n",
-    );
-    for cell in &group.cells {
-        let s = &cell.stats;
-        out += &format!(
-            "{} {} | {} | {} | {} |\n",
-            row_start(cell),
-            mean_ci(&s.total_reward, 1),
-            median_ci(&s.total_reward, 1),
+            mean_ci(stat(s), 1),
+            median_ci(stat(s), 1),
             rate(s.success),
             cell_name(cell)
         );
