@@ -12,10 +12,10 @@ import { INFO_STRIDE } from './protocol.js';
 /** @typedef {import('./draw-common.js').Surface} Surface */
 
 /** CartPole's limits and pole as the core gives them (cart_pole_geometry, src/env/cart_pole.rs).
- *  @typedef {{ rail_limit: number, pole_length: number, angle_limit_deg: number, dt: number }} CartPoleGeometry */
+ *  @typedef {{ rail_limit: number, pole_length: number, angle_limit_deg: number }} CartPoleGeometry */
 
 /** Where a panel's futures strip was drawn, for the page's tests: its box and its angle scale.
- *  @typedef {{ id: string, x: number, y: number, w: number, h: number, degPerPx: number, futures: number, span: number, limitsShown: boolean }} PolePanel */
+ *  @typedef {{ id: string, x: number, y: number, w: number, h: number, futures: number, span: number, limitsShown: boolean }} PolePanel */
 
 /** @typedef {Surface & { polePanels: PolePanel[], cartPole: CartPoleGeometry|null, views: Record<string, import('./inspect.js').DrawnView> }} PoleSurface */
 
@@ -199,5 +199,5 @@ function drawStrip(r, g, side, x0, y0, W, H, T, per) {
   const scale = limitsShown ? `scale ±${span.toFixed(0)}° · dashed: ±${limit}°, the episode ends` : `scale ±${span.toFixed(1)}° · the ±${limit}° limits lie beyond`;
   ctx.fillText(fitText(ctx, scale, W - 12), x0 + W - 6, y0 + H - 6);
   ctx.textAlign = 'left';
-  r.polePanels.push({ id: side.id, x: x0, y: y0, w: W, h: H, degPerPx, futures, span, limitsShown });
+  r.polePanels.push({ id: side.id, x: x0, y: y0, w: W, h: H, futures, span, limitsShown });
 }

@@ -34,9 +34,10 @@ export class RolloutPool {
     const m = { worker, applied: 0, pending: new Map(), dead: null };
     worker.onmessage = (/** @type {MessageEvent<any>} */ e) => {
       const msg = e.data;
-      const key = msg.type === 'ready' || (msg.type === 'error' && msg.job == null) ? -1 : msg.job;
-      const p = m.pending.get(key);
+      // A worker that fails fails every job it holds (its replica may be behind the side's world).
       if (msg.type === 'error') { this.kill(i, `failed: ${msg.message}`); return; }
+      const key = msg.type === 'ready' ? -1 : msg.job;
+      const p = m.pending.get(key);
       if (!p) return;
       m.pending.delete(key);
       p.resolve(msg);

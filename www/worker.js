@@ -65,7 +65,7 @@ function fail(e, extra = {}) {
   if (e instanceof PoolError) {
     dead = true;
     running = false;
-    post({ type: FromWorker.ERROR, fatal: true, message: `${e.message}: this side stopped mid-step (press Reset)` });
+    post({ type: FromWorker.ERROR, fatal: true, message: e.message });
   } else if (e instanceof WebAssembly.RuntimeError) {
     let message = null;
     try { message = wasm.take_panic(); } catch { /* the instance is gone */ }
@@ -103,7 +103,8 @@ function frame(c, msPerStep) {
   post(msg, transferables(msg));
 }
 
-/** A step the rollout pool could not finish: the planner is mid-step, so the side stops. */
+/** The rollout pool failed (at INIT, or mid-step, where the planner cannot go on): the side
+ *  stops, and the message says where. */
 class PoolError extends Error {}
 
 /** @param {ControllerApi} c */
@@ -111,9 +112,8 @@ async function stepOnce(c) {
   post({ type: FromWorker.PLANNING, step: c.steps() + 1 });
   const t0 = performance.now();
   if (pool) {
-    const p = pool;
-    await p.step(/** @type {import('./pool.js').PooledController} */ (/** @type {unknown} */ (c))).catch((e) => {
-      throw e instanceof WebAssembly.RuntimeError ? e : new PoolError(errorText(e));
+    await pool.step(/** @type {import('./pool.js').PooledController} */ (/** @type {unknown} */ (c))).catch((e) => {
+      throw e instanceof WebAssembly.RuntimeError ? e : new PoolError(`${errorText(e)}: this side stopped mid-step (press Reset)`);
     });
   } else {
     c.step();
@@ -192,7 +192,7 @@ async function handle(msg) {
         info.pool = poolSize(msg, info);
         if (info.pool.size > 1) {
           pool = new RolloutPool(info.pool.size, msg.config);
-          await pool.ready.catch((e) => { throw new PoolError(errorText(e)); });
+          await pool.ready.catch((e) => { throw new PoolError(`${errorText(e)}: this side could not start its rollout workers (press Reset)`); });
         }
         post({ type: FromWorker.READY, info: mujoco ? mujoco.info(info) : info });
         frame(ctl, 0);

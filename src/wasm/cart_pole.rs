@@ -6,7 +6,7 @@ use crate::env::cart_pole;
 use js_sys::Object;
 use wasm_bindgen::prelude::*;
 
-/// `{ rail_limit (m), pole_length (m), angle_limit_deg, dt (s) }`.
+/// `{ rail_limit (m), pole_length (m), angle_limit_deg }`.
 #[wasm_bindgen]
 pub fn cart_pole_geometry() -> Object {
     let o = Object::new();
@@ -14,7 +14,6 @@ pub fn cart_pole_geometry() -> Object {
         ("rail_limit", cart_pole::POSITION_LIMIT),
         ("pole_length", 2.0 * cart_pole::HALF_LENGTH),
         ("angle_limit_deg", cart_pole::ANGLE_LIMIT.to_degrees()),
-        ("dt", cart_pole::DT),
     ] {
         set(&o, k, &JsValue::from_f64(v));
     }
