@@ -1,7 +1,7 @@
 // @ts-check
 // The animation loop: draws the scene and the inspector when something changed (invalidate()),
 // and the summary table, charts and CLI text a few times a second; measures the frame rate.
-import { app, redraw, invalidate, sides, $as, paceOf } from './app.js';
+import { app, redraw, invalidate, sides, $as, paceOf } from './page-state.js';
 import { SceneRenderer } from './render.js';
 import { sceneOf } from './scene.js';
 import { drawInspector, updateScrubber } from './inspector.js';
@@ -9,7 +9,7 @@ import { drawSummary, drawCharts, drawBatches, drawLessonLambda } from './summar
 import { updateCli } from './settings-panel.js';
 import { planningText } from './texts.js';
 
-/** @typedef {import('./app.js').Side} Side */
+/** @typedef {import('./page-state.js').Side} Side */
 /** @typedef {import('./protocol.js').FrameBody} FrameBody */
 
 export const renderer = new SceneRenderer($as('#scene', HTMLCanvasElement));

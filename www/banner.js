@@ -1,7 +1,7 @@
 // @ts-check
 // The banner above the race: a sticky note (a link's problems, a crash) or a transient one that
 // fades after a few seconds (a push, a copied link); `info` styles it as news, not trouble.
-import { $ } from './app.js';
+import { $ } from './page-state.js';
 
 let sticky = false;
 

@@ -71,7 +71,7 @@ export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaV
  * @property {string} footLine
  * @property {string|null} thinNote
  * @property {Multiples|null} multiples
- * @property {import('./state.js').InspectView} inspect   while paused: the lens or the covariance view instead of the world
+ * @property {import('./link.js').InspectView} inspect   while paused: the lens or the covariance view instead of the world
  * @property {number|null} scrub       the AIS slider's batch while inspecting (null: the last)
  * @property {Record<SideId, import('./protocol.js').Lens|null>} lenses   each side's lens of the shown step (lens view, the lesson)
  * @property {SideId|null} [oneState]   the lens draws both methods from this side's state (one grid), or each from its own

@@ -1,6 +1,6 @@
 // @ts-check
 // The race's exports: the canvas as PNG, the per-step metrics of both controllers as CSV.
-import { app, sides, stepsShown } from './app.js';
+import { app, sides, stepsShown } from './page-state.js';
 import { world } from './core.js';
 import { sideSchedule } from './form.js';
 

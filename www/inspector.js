@@ -1,8 +1,10 @@
 // @ts-check
 // "Inside one step": the AIS iteration slider, each side's box (weight histogram, ESS bars, the
 // line about the shown batch, why ESS ≈ 1 and a larger λ to try), the sample card of the picked
-// sample, "Side by side" and the one-state comparison ("What would B do from A's state?").
-import { app, $, $as, invalidate, post, sides, oneState } from './app.js';
+// sample, "Side by side" and the one-state comparison ("What would B do from A's state?"); and
+// what it asks the paused sides' workers for: all the step's AIS batches, and the view chosen
+// (the lens, the covariance images; the 2-D lesson's lens of every step).
+import { app, $, $as, invalidate, post, sides, oneState } from './page-state.js';
 import { ToWorker } from './protocol.js';
 import { histogram, essBars, essScale } from './charts.js';
 import { nextPick, sampleFacts, adaptation, essNote, largerLambda, termHelp, lambdaOutcome } from './inspect.js';
@@ -15,7 +17,7 @@ import { presentation } from './worlds.js';
 /** @typedef {import('./protocol.js').SideId} SideId */
 /** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
 /** @typedef {import('./protocol.js').Iteration} Iteration */
-/** @typedef {import('./app.js').Side} Side */
+/** @typedef {import('./page-state.js').Side} Side */
 /**
  * What one inspector box shows: the side itself, or in the one-state comparison, for the other
  * side's box, its method re-planned from the compared side's state.
@@ -239,3 +241,61 @@ export function updateLensAxes() {
   sel.value = app.lensAxes ? app.lensAxes.map((e) => `${e[0]}:${e[1]}`).join(',') : '';
 }
 
+// --- what the inspector asks the workers for ----------------------------------------------------
+
+/** Asks every paused side with a step for all the AIS batches of that step, and for the view
+ *  the inspector shows (the lens, the covariance). */
+export function requestInspection() {
+  for (const s of sides()) {
+    if (!s.ready || s.fatal || !s.frame || s.frame.step === 0) continue;
+    if (!(s.inspection && s.inspection.step === s.frame.step)) post(s, { type: ToWorker.INSPECT, cap: app.cap });
+  }
+  requestViews();
+}
+
+/** The lens's grid points a side. */
+export const LENS_CELLS = 24;
+
+/** Asks side `side` for its shown step through the lens: the lesson's plane of its two channels
+ *  through 0 over the whole hop box, the named coordinates of the lens, `plane` (B's axes, for
+ *  A), or where the side's own proposal moved (B first: A follows on B's axes).
+ *  @param {Side} side @param {import('./protocol.js').LensPlane|null} [plane] */
+export function requestLens(side, plane = null) {
+  if (!side.ready || side.fatal || !side.frame || side.frame.step === 0 || !side.world) return;
+  if (side.world.view === 'plane') {
+    const reach = app.valley ? app.valley.geometry.reach : 2;
+    post(side, { type: ToWorker.LENS, plane: { first: [0, 0], second: [0, 1], zero: true }, cells: 48, range: [-reach, reach, -reach, reach] });
+    return;
+  }
+  const named = app.lensAxes ? { first: app.lensAxes[0], second: app.lensAxes[1] } : null;
+  post(side, { type: ToWorker.LENS, plane: plane ?? named, cells: LENS_CELLS, range: null });
+}
+
+/** While paused, asks both sides for what the inspector's view needs (the lens: B's default plane
+ *  first; the covariance: every batch's correlation image). */
+export function requestViews() {
+  if (app.playing) return;
+  if (app.inspect === 'lens' && oneState()) {
+    // Both methods from one side's state: that side's worker plans the other's method too.
+    const from = app.sides[/** @type {'a'|'b'} */ (app.lensFrom)];
+    if (from.ready && !from.fatal && from.frame && from.frame.step > 0) {
+      post(from, { type: ToWorker.LENS_PAIR, planner: configOf(app.applied, otherSide(from.id)).planner, cells: LENS_CELLS });
+    }
+  } else if (app.inspect === 'lens') {
+    const b = app.sides.b;
+    if (app.lensAxes || !b.ready || b.fatal) for (const s of sides()) requestLens(s);
+    else requestLens(b);
+  } else if (app.inspect === 'covariance') {
+    for (const s of sides()) if (s.ready && !s.fatal && s.frame && s.frame.step > 0) post(s, { type: ToWorker.COVARIANCE, size: 256 });
+  }
+}
+
+/** The inspector's view changed (Trajectories, Lens, Covariance) or the lens's axes: asks for it.
+ *  @param {import('./link.js').InspectView} view @param {[number, number][]|null} [axes] */
+export function setInspect(view, axes = app.lensAxes) {
+  app.inspect = view;
+  app.lensAxes = axes;
+  for (const s of sides()) { s.lens = s.world && s.world.view === 'plane' ? s.lens : null; s.lensPair = null; s.covariance = null; }
+  requestViews();
+  invalidate();
+}

@@ -1,21 +1,20 @@
 // @ts-check
-// The page's wiring: loads the core, reads the link (state.js), builds the panels and hooks
-// every control to its module. The page owns no simulation state: one module worker per side
-// (transport.js) runs each controller, and the animation loop (animation.js) draws their latest
-// frames.
+// The page's wiring: loads the core, reads the link (link.js), builds the panels and hooks
+// every control to its module (the 2-D lesson's own in lesson.js). The page owns no simulation
+// state: one module worker per side (transport.js) runs each controller, and the animation loop
+// (animation.js) draws their latest frames.
 import init, * as wasm from './pkg/mpopi.js';
-import { app, $, $as, invalidate, sides, stepsShown } from './app.js';
+import { app, $, $as, invalidate, sides } from './page-state.js';
 import { installCore } from './core.js';
 import { checkPresentations, presentation } from './worlds.js';
-import { readLink, linkOf, SPEEDS, VIEWS, INSPECT_VIEWS, speedText } from './state.js';
-import { hopAt, rockAt, mapPoint, rocksText, rockCentres } from './plane-view.js';
-import { SIDES, SCENARIOS, cloneForm, configOf, experimentCommand, scenarioForm, warnings, effective } from './form.js';
+import { readLink, linkOf, SPEEDS, VIEWS, INSPECT_VIEWS, speedText } from './link.js';
+import { SIDES, SCENARIOS, cloneForm, configOf, experimentCommand, scenarioForm, warnings } from './form.js';
 import { cut, errorText } from './format.js';
 import { showBanner, hideBanner } from './banner.js';
 import { LAPTOP, placeBatchChart, selectTab } from './tabs.js';
 import { buildSettings, onFormChange, showForm, showFormErrors, writeSettings, settingsRoot, updatePending } from './settings-panel.js';
 import { buildScenarioMenu } from './scenarios-panel.js';
-import { movePick, clearPick, toggleCompare, setMultiples, updateLensAxes } from './inspector.js';
+import { movePick, clearPick, toggleCompare, setMultiples, updateLensAxes, setInspect } from './inspector.js';
 import { inspecting, sceneOf } from './scene.js';
 import { hitTest } from './inspect.js';
 import { renderer, animate } from './animation.js';
@@ -24,13 +23,14 @@ import { hook } from './test-hook.js';
 import { onChartResize } from './charts.js';
 import { Experiment } from './experiment.js';
 import { Tour } from './tour.js';
-import { LAMBDAS } from './lambda-control.js';
 import {
-  play, pause, step, reset, push, applyForm, changeLive, openScenario, openSeed, newSeed, setSpeed, setCap, updateTransport,
-  setInspect, placeNominal, updateUrl,
+  play, pause, step, reset, applyForm, replanShown, openScenario, openSeed, newSeed, setSpeed, setCap, updateTransport,
 } from './transport.js';
+import { push, changeLive } from './live-changes.js';
+import { updateUrl } from './address-bar.js';
+import { wireLesson, lessonClick } from './lesson.js';
 
-/** @typedef {import('./state.js').TabName} TabName */
+/** @typedef {import('./link.js').TabName} TabName */
 
 window.mpopi = hook;
 
@@ -179,7 +179,7 @@ async function main() {
     show();
   };
   $as('#sel-multiples', HTMLSelectElement).onchange = (e) => setMultiples(selected(e));
-  $as('#sel-inspect', HTMLSelectElement).onchange = (e) => { setInspect(/** @type {import('./state.js').InspectView} */ (selected(e))); updateLensAxes(); updateUrl(); };
+  $as('#sel-inspect', HTMLSelectElement).onchange = (e) => { setInspect(/** @type {import('./link.js').InspectView} */ (selected(e))); updateLensAxes(); updateUrl(); };
   $as('#sel-lens-from', HTMLSelectElement).onchange = (e) => {
     const v = selected(e);
     app.lensFrom = v === 'b' || v === 'own' ? v : 'a';
@@ -231,64 +231,8 @@ async function main() {
     else if (!hit && sticky && app.pick) { app.pick = null; invalidate(); }
   };
   renderer.canvas.addEventListener('pointermove', (e) => { if (e.pointerType === 'mouse') pickAt(e, false); });
-  // The 2-D lesson: a rock dragged to a new place changes the world: both runs are rebuilt on
-  // the new landscape and run to the step shown (the layout goes into the link and the CLI
-  // command). A press that does not move is a click.
-  /** @type {{ index: number, panel: import('./plane-view.js').PlanePanel, x: number, y: number, moved: boolean }|null} */
-  let drag = null;
-  let dragged = false;
-  /** The lesson's rock under a pointer at (clientX, clientY), and its panel, or null.
-   *  @param {number} clientX @param {number} clientY */
-  const rockUnder = (clientX, clientY) => {
-    const scene = app.lastScene, g = app.valley ? app.valley.geometry : null;
-    if (!scene || scene.world.view !== 'plane' || scene.inspect || !scene.rocks || !g) return null;
-    const r = renderer.canvas.getBoundingClientRect();
-    return rockAt(renderer.planePanels, clientX - r.left, clientY - r.top, scene.rocks, g.rock_radius);
-  };
-  renderer.canvas.addEventListener('pointerdown', (e) => {
-    const hit = rockUnder(e.clientX, e.clientY);
-    if (!hit) return;
-    drag = { ...hit, x: e.clientX, y: e.clientY, moved: false };
-    renderer.canvas.setPointerCapture(e.pointerId);
-  });
-  renderer.canvas.addEventListener('pointermove', (e) => {
-    const g = app.valley ? app.valley.geometry : null;
-    if (!drag || !g) return;
-    if (!drag.moved && Math.hypot(e.clientX - drag.x, e.clientY - drag.y) < 4) return;
-    drag.moved = true;
-    const r = renderer.canvas.getBoundingClientRect();
-    app.rockDrag = { index: drag.index, at: mapPoint(drag.panel, e.clientX - r.left, e.clientY - r.top, g) };
-    invalidate();
-  });
-  const endDrag = () => {
-    if (drag && drag.moved && app.rockDrag && app.lastScene && app.lastScene.rocks && app.valley) {
-      const text = rocksText(app.lastScene.rocks);
-      // Dragged back where the lesson has them: the measured layout again.
-      if (text === rocksText(rockCentres(null, app.valley.geometry))) delete app.form.rocks;
-      else app.form.rocks = text;
-      dragged = true;
-      replanShown();
-    }
-    drag = null;
-    app.rockDrag = null;
-    invalidate();
-  };
-  // On a touch screen a finger on a rock drags the rock, not the page.
-  renderer.canvas.addEventListener('touchstart', (e) => {
-    const t = e.touches[0];
-    if (t && rockUnder(t.clientX, t.clientY)) e.preventDefault();
-  }, { passive: false });
-  renderer.canvas.addEventListener('pointerup', endDrag);
-  renderer.canvas.addEventListener('pointercancel', endDrag);
-  // The 2-D lesson: a click (or tap) on the landscape places the nominal plan U both proposals
-  // of the shown step start from, and plans that step again.
-  renderer.canvas.addEventListener('click', (e) => {
-    // The click that ends a rock's drag places nothing.
-    if (dragged) { dragged = false; return; }
-    const r = renderer.canvas.getBoundingClientRect();
-    const hit = app.lastScene && app.lastScene.world.view === 'plane' && !app.lastScene.inspect ? hopAt(renderer.planePanels, e.clientX - r.left, e.clientY - r.top, app.valley ? app.valley.geometry.reach : 2) : null;
-    if (hit) placeNominal(hit.hop); else pickAt(e, true);
-  });
+  wireLesson();
+  renderer.canvas.addEventListener('click', (e) => { if (!lessonClick(e)) pickAt(e, true); });
   $('#sample-better').onclick = () => movePick(-1);
   $('#sample-worse').onclick = () => movePick(1);
   $('#sample-close').onclick = clearPick;
@@ -299,16 +243,6 @@ async function main() {
     if (b instanceof HTMLElement) b.onclick = () => changeLive({ [b.dataset.side === 'b' ? 'b' : 'a']: { lambda: b.dataset.lambda ?? '' } });
   }
   $('#btn-live').onclick = () => changeLive(null);
-  $('#btn-rocks').onclick = () => { delete app.form.rocks; replanShown(); };
-  // The lesson's experiment: MPPI with twice the samples (off the equal budget), and back.
-  $('#btn-double').onclick = () => {
-    const k = Number(app.applied.a.samples), kb = effective(app.applied.b) ?? k;
-    // Doubled: back to B's budget with the lock on again; else twice the samples, lock off.
-    app.form.lock = k > kb;
-    app.form.a.samples = String(k > kb ? kb : 2 * k);
-    writeSettings(settingsRoot(), app.form);
-    replanShown();
-  };
   // The cost-per-batch chart enlarges on a click, for a class (Esc or a click closes it).
   const batchChart = /** @type {HTMLElement} */ (document.querySelector('.batch-chart'));
   batchChart.onclick = () => { batchChart.classList.toggle('enlarged'); invalidate({ charts: true }); };
@@ -318,25 +252,10 @@ async function main() {
     $('#btn-enlarge').textContent = on ? 'Back' : 'Enlarge';
     invalidate({ charts: true });
   };
-  // The lesson's λ control: both sides' λ, re-planned at the step shown (as a Settings change).
-  const range = $as('#lambda-range', HTMLInputElement);
-  range.oninput = () => { $('#lambda-value').textContent = `= ${LAMBDAS[Number(range.value)]}`; };
-  range.onchange = () => {
-    const lambda = String(LAMBDAS[Number(range.value)]);
-    for (const id of SIDES) app.form[id].lambda = lambda;
-    writeSettings(settingsRoot(), app.form);
-    replanShown();
-  };
   window.addEventListener('resize', () => invalidate({ charts: true }));
   onChartResize(() => invalidate({ charts: true }));
   updatePending();
   animate();
-}
-
-/** The 2-D lesson's way with a change: when the form is valid, the race is rebuilt with it and
- *  run at once to the step shown, so that step is planned again. */
-function replanShown() {
-  if (showFormErrors()) applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
 }
 
 /** How long ▶ ℓ shows each batch of a step. */

@@ -2,7 +2,7 @@
 // The Scenario menu, the header's claim, the one-line verdict beside the menu and the "This
 // race" block of How it works: what the applied race's preset measured (or that it is not a
 // measured race).
-import { app, $, $as } from './app.js';
+import { app, $, $as } from './page-state.js';
 import { method, adapts } from './core.js';
 import { SCENARIOS, nearScenario } from './form.js';
 import { lambdaIndex, lambdaRow } from './lambda-control.js';

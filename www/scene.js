@@ -2,7 +2,7 @@
 // The scene handed to the renderer each frame, from the sides' latest messages: every side's
 // state, plan and shown AIS batch, the one-state comparison's twin, the small multiples, the
 // HUD's lines and the foot line.
-import { app, sides, allDone, reachedSpeed, oneState } from './app.js';
+import { app, sides, allDone, reachedSpeed, oneState } from './page-state.js';
 import { THEME } from './draw-common.js';
 import { world } from './core.js';
 import { presentation } from './worlds.js';
@@ -12,7 +12,7 @@ import { fmt } from './format.js';
 import { budgetOf, iterationText, hudLineOf, planningText } from './texts.js';
 import { spread, adaptation } from './inspect.js';
 
-/** @typedef {import('./app.js').Side} Side */
+/** @typedef {import('./page-state.js').Side} Side */
 /** @typedef {import('./protocol.js').Iteration} Iteration */
 /** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
 /** @typedef {import('./draw-common.js').Scene} Scene */

@@ -3,7 +3,7 @@
 // (the equal-budget lock, the core's messages beside the fields, warnings for legal but
 // degenerate values), the "changes pending" note, and the `mpopi run` commands that replay the
 // race. Applying the form is the transport's (transport.js).
-import { app, $, stepsShown, autoPool } from './app.js';
+import { app, $, stepsShown, autoPool } from './page-state.js';
 import { costSpread } from './inspect.js';
 import { MAX_POOL } from './protocol.js';
 import { world, methods, usesParam, adapts } from './core.js';

@@ -1,7 +1,7 @@
 // @ts-check
 // The race's numbers: the summary table and the live charts of the applied world (worlds.js
 // says which rows and charts), the table's head and the legend of which colour is which planner.
-import { app, $, sides } from './app.js';
+import { app, $, sides } from './page-state.js';
 import { presentation } from './worlds.js';
 import { lineChart } from './charts.js';
 import { drawBatchChart } from './batch-chart.js';
@@ -14,7 +14,7 @@ import { LAMBDAS, drawLambdaChart, lambdaText, lambdaIndex, sharedLambda } from 
 /** The steps the charts mark, as last drawn (for the tests): { step, kind: 'push'|'change', color }. */
 export const chartMarks = /** @type {{ step: number, kind: 'push'|'change', color: string }[]} */ ([]);
 
-/** @typedef {import('./app.js').Side} Side */
+/** @typedef {import('./page-state.js').Side} Side */
 /** @typedef {import('./worlds.js').RowContext} RowContext */
 
 /** The table's head and the legend above the race: which colour is which planner. */

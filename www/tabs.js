@@ -3,9 +3,9 @@
 // ("Numbers"); elsewhere they always show, and asking for that tab shows "How it works".
 // Beside the race (≥ 1200 px) the cost-per-batch chart heads the side column, so the metrics
 // column keeps its table and five charts on one screen; elsewhere it heads the metrics.
-import { app, $ } from './app.js';
+import { app, $ } from './page-state.js';
 
-/** @typedef {import('./state.js').TabName} TabName */
+/** @typedef {import('./link.js').TabName} TabName */
 
 /** The laptop layout, where the metrics are the "Numbers" tab. */
 export const LAPTOP = window.matchMedia('(min-width: 761px) and (max-width: 1199px)');

@@ -1,7 +1,7 @@
 // @ts-check
 // window.mpopi: the page's read-only status and a few actions, for the browser tests (and for
 // anyone poking at the page from the console).
-import { app, sides, reachedSpeed } from './app.js';
+import { app, sides, reachedSpeed } from './page-state.js';
 import { renderer } from './animation.js';
 import { inspecting } from './scene.js';
 import { csvText } from './export.js';
@@ -10,9 +10,10 @@ import { drawn as drawnBatches, empty as emptyBatches } from './batch-chart.js';
 import { drawnLambda } from './lambda-control.js';
 import { meanSpread, covarianceCaptions } from './covariance-view.js';
 import { hudLineOf, planningText, rolloutsPerSecond, statReader } from './texts.js';
-import { play, pause, step, reset, push, runSteps, panic, poolFault } from './transport.js';
+import { play, pause, step, reset, runSteps, panic, poolFault } from './transport.js';
+import { push } from './live-changes.js';
 
-/** @typedef {import('./app.js').Side} Side */
+/** @typedef {import('./page-state.js').Side} Side */
 
 /** One controller as the tests read it. @param {Side} s */
 function sideStatus(s) {

@@ -7,7 +7,7 @@ import { method } from './core.js';
 import { presentation } from './worlds.js';
 import { fmt } from './format.js';
 
-/** @typedef {import('./app.js').Side} Side */
+/** @typedef {import('./page-state.js').Side} Side */
 /** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
 /** @typedef {import('./protocol.js').Iteration} Iteration */
 /** @typedef {import('./protocol.js').StatName} StatName */

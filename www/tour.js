@@ -13,7 +13,7 @@
  * A stop. `targets`: CSS selectors to outline; `keep`: what the text talks about besides them, for
  * the card to leave clear where it can; `view`: the inspector's state on arrival (`multiples`: the
  * side drawn side by side, or ''; `inspect`: the lens or the covariance view, or '').
- * @typedef {{ scenario: string, step: number, targets: string[], keep?: string[], view: { multiples: string, inspect?: import('./state.js').InspectView }, title: string, text: string, claims: string[] }} Stop
+ * @typedef {{ scenario: string, step: number, targets: string[], keep?: string[], view: { multiples: string, inspect?: import('./link.js').InspectView }, title: string, text: string, claims: string[] }} Stop
  */
 /**
  * What the tour needs of the race:
@@ -27,7 +27,7 @@
  *      covariance view or neither; the slider on the final batch)
  * @typedef {{ scenarios: Scenario[], reveal?: (el: Element) => void,
  *   at: (sc: Scenario) => { same: boolean, steps: number[], stopped: boolean, inspected: boolean },
- *   open: (sc: Scenario, step: number) => void, runTo: (step: number) => void, view: (v?: { multiples?: string, inspect?: import('./state.js').InspectView }) => void }} TourHooks
+ *   open: (sc: Scenario, step: number) => void, runTo: (step: number) => void, view: (v?: { multiples?: string, inspect?: import('./link.js').InspectView }) => void }} TourHooks
  */
 /**
  * The tour's elements.

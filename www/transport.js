@@ -1,33 +1,31 @@
 // @ts-check
-// The race's workers and transport: one module worker per side (worker.js, protocol.js), the
-// lockstep that keeps them within LEAD steps of each other, Play / Pause / Step, building both
-// controllers from a form (Reset, a scenario, a seed), pushes and mid-race changes (schedule
-// entries of the run), and the URL the page keeps in the address bar (Copy link's).
-import { app, $, invalidate, post, sides, activeSides, allDone, freshSide, stepsShown, oneState, poolSize } from './app.js';
+// The race's transport: one module worker per side (worker.js, protocol.js), the lockstep that
+// keeps them within LEAD steps of each other, what each worker reports, Play / Pause / Step and
+// the Speed, and building both controllers from a form (Reset, a scenario, a seed, the step shown
+// re-planned). Changes to a running race are live-changes.js's, the paused step's views are asked
+// for by inspector.js, the 2-D lesson's controls are lesson.js's.
+import { app, $, invalidate, post, sides, activeSides, allDone, freshSide, stepsShown, poolSize } from './page-state.js';
 import { ToWorker, FromWorker, StatLayout } from './protocol.js';
 import { world } from './core.js';
 import { presentation } from './worlds.js';
-import { linkOf, livePage } from './state.js';
-import {
-  SIDES, otherSide, cloneForm, configOf, validateForm, matchScenario, assignments, scenarioForm, invalidParts, warnings,
-} from './form.js';
+import { cloneForm, configOf, validateForm, matchScenario, scenarioForm, invalidParts, warnings, SIDES } from './form.js';
 import { showBanner, hideBanner } from './banner.js';
 import { selectTab } from './tabs.js';
 import { updateScenario } from './scenarios-panel.js';
-import { writeSettings, settingsRoot, showErrors, showForm, showFormErrors, updatePending, updateCli, costSpreads } from './settings-panel.js';
-import { updateScrubber, updateLensAxes } from './inspector.js';
+import { writeSettings, settingsRoot, showForm, showFormErrors, updatePending, updateCli, costSpreads } from './settings-panel.js';
+import { updateScrubber, updateLensAxes, requestInspection, requestLens } from './inspector.js';
 import { updateSummaryHead } from './summary.js';
+import { updateUrl } from './address-bar.js';
 import { errorText, cut } from './format.js';
 
 /** @typedef {import('./protocol.js').SideId} SideId */
 /** @typedef {import('./protocol.js').FromWorkerMessage} FromWorkerMessage */
 /** @typedef {import('./protocol.js').RunMessage} RunMessage */
-/** @typedef {import('./app.js').Side} Side */
+/** @typedef {import('./page-state.js').Side} Side */
 /** @typedef {import('./form.js').Form} Form */
 /** @typedef {import('./form.js').Scenario} Scenario */
 
 export const LEAD = 2; // lockstep: a controller may run this many steps ahead of the other
-const PUSH_VALUE = 3; // the Push button's kick: per car 3 m/s sideways and 0.9 rad/s of yaw; HalfCheetah 3 m/s back, Ant sideways (see src/disturb.rs)
 
 // --- workers ---------------------------------------------------------------------------------
 
@@ -197,81 +195,6 @@ function alignSteps() {
   return behind.length > 0;
 }
 
-/** Asks every paused side with a step for all the AIS batches of that step, and for the view
- *  the inspector shows (the lens, the covariance). */
-function requestInspection() {
-  for (const s of sides()) {
-    if (!s.ready || s.fatal || !s.frame || s.frame.step === 0) continue;
-    if (!(s.inspection && s.inspection.step === s.frame.step)) post(s, { type: ToWorker.INSPECT, cap: app.cap });
-  }
-  requestViews();
-}
-
-/** The lens's grid points a side. */
-export const LENS_CELLS = 24;
-
-/** Asks side `side` for its shown step through the lens: the lesson's plane of its two channels
- *  through 0 over the whole hop box, the named coordinates of the lens, `plane` (B's axes, for
- *  A), or where the side's own proposal moved (B first: A follows on B's axes).
- *  @param {Side} side @param {import('./protocol.js').LensPlane|null} [plane] */
-export function requestLens(side, plane = null) {
-  if (!side.ready || side.fatal || !side.frame || side.frame.step === 0 || !side.world) return;
-  if (side.world.view === 'plane') {
-    const reach = app.valley ? app.valley.geometry.reach : 2;
-    post(side, { type: ToWorker.LENS, plane: { first: [0, 0], second: [0, 1], zero: true }, cells: 48, range: [-reach, reach, -reach, reach] });
-    return;
-  }
-  const named = app.lensAxes ? { first: app.lensAxes[0], second: app.lensAxes[1] } : null;
-  post(side, { type: ToWorker.LENS, plane: plane ?? named, cells: LENS_CELLS, range: null });
-}
-
-/** While paused, asks both sides for what the inspector's view needs (the lens: B's default plane
- *  first; the covariance: every batch's correlation image). */
-export function requestViews() {
-  if (app.playing) return;
-  if (app.inspect === 'lens' && oneState()) {
-    // Both methods from one side's state: that side's worker plans the other's method too.
-    const from = app.sides[/** @type {'a'|'b'} */ (app.lensFrom)];
-    if (from.ready && !from.fatal && from.frame && from.frame.step > 0) {
-      post(from, { type: ToWorker.LENS_PAIR, planner: configOf(app.applied, otherSide(from.id)).planner, cells: LENS_CELLS });
-    }
-  } else if (app.inspect === 'lens') {
-    const b = app.sides.b;
-    if (app.lensAxes || !b.ready || b.fatal) for (const s of sides()) requestLens(s);
-    else requestLens(b);
-  } else if (app.inspect === 'covariance') {
-    for (const s of sides()) if (s.ready && !s.fatal && s.frame && s.frame.step > 0) post(s, { type: ToWorker.COVARIANCE, size: 256 });
-  }
-}
-
-/** The inspector's view changed (Trajectories, Lens, Covariance) or the lens's axes: asks for it.
- *  @param {import('./state.js').InspectView} view @param {[number, number][]|null} [axes] */
-export function setInspect(view, axes = app.lensAxes) {
-  app.inspect = view;
-  app.lensAxes = axes;
-  for (const s of sides()) { s.lens = s.world && s.world.view === 'plane' ? s.lens : null; s.lensPair = null; s.covariance = null; }
-  requestViews();
-  invalidate();
-}
-
-/** The 2-D lesson: starts both proposals of the shown step at `hop` (the nominal plan U, metres
- *  of hop) and plans that step again, a schedule entry STEP:nominal:X/Y of the run (link, CSV,
- *  CLI); both sides replay to it at once. @param {[number, number]} hop */
-export function placeNominal(hop) {
-  const at = Math.max(0, Math.min(...sides().map((s) => (s.frame ? s.frame.step : 0))) - 1);
-  const round = (/** @type {number} */ v) => String(Math.round(v * 100) / 100);
-  const entry = `${at}:nominal:${round(hop[0])}/${round(hop[1])}`;
-  const keep = String(app.applied.disturb ?? '').split(',').map((e) => e.trim())
-    .filter((e) => e && !new RegExp(`^${at}\\s*:\\s*nominal\\s*:`).test(e));
-  const disturb = [...keep, entry].join(',');
-  const form = { ...cloneForm(app.applied), disturb };
-  app.form = { ...cloneForm(app.form), disturb };
-  writeSettings(settingsRoot(), app.form);
-  applyForm(form, { until: at + 1, speed: Infinity });
-  // No banner (it would push the landscape down under the pointer): the scenario bar says that
-  // the start point is the learner's, and the link, the CSV and the CLI command carry it.
-}
-
 // --- transport -------------------------------------------------------------------------------
 
 /** Plays both sides (to `until` steps, then pauses) at `speed` (default: the Speed menu's). Once
@@ -418,78 +341,16 @@ export function newSeed(randomSeed) {
   app.form.seed = seed;
   writeSettings(settingsRoot(), app.form);
   // The 2-D lesson keeps its step: the same step planned with new samples.
-  if (presentation(app.applied.env).immediate && showFormErrors()) applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
-  else reset();
+  if (!(presentation(app.applied.env).immediate && replanShown())) reset();
 }
 
-/** The control step a change or a push made now applies from: the next step while paused, a
- *  few steps on while playing (so that neither side has planned it yet). */
-function nextFreeStep() {
-  return Math.max(...activeSides().map((s) => (s.frame ? s.frame.step : 0))) + (app.playing ? LEAD + 2 : 0);
-}
-
-/** Planner settings changed mid-race, from the next control step on, without a reset: `edits`
- *  ({ a?: { field: text }, b?: … }, form keys) or, when null, every planner field where the
- *  Settings form differs from the race. Each becomes a schedule entry STEP:set:SIDE.FIELD=VALUE
- *  of the run (link, CSV, CLI), so the run still replays to the bit.
- *  @param {Partial<Record<SideId, Record<string, string>>>|null} edits */
-export function changeLive(edits) {
-  if (!activeSides().length) return;
-  const next = cloneForm(app.current || app.applied);
-  if (edits) {
-    for (const id of SIDES) if (edits[id]) Object.assign(next[id], edits[id]);
-  } else {
-    const raceKeys = /** @type {const} */ (['env', 'cars', 'seed', 'max_steps', 'budget', 'budget_ms']);
-    const moved = raceKeys.filter((k) => String(app.form[k]) !== String(app.applied[k]));
-    if (moved.length) { showBanner(`Only planner settings change mid-race; ${moved.join(', ')} need Apply & reset.`, true); return; }
-    for (const id of SIDES) next[id] = { ...app.form[id] };
-  }
-  const errors = validateForm(next);
-  if (errors.a || errors.b) { showErrors(settingsRoot(), errors, world(next.env)); showBanner(`Not changed: ${invalidParts(next, errors).join('; ')}.`, true); return; }
-  if (!edits && app.lockNote) { showBanner(`Not changed: ${app.lockNote.message}`, true); return; }
-  const at = nextFreeStep();
-  const entries = [];
-  for (const id of SIDES) {
-    const list = assignments(app.current || app.applied, next, id);
-    if (!list.length) continue;
-    post(app.sides[id], { type: ToWorker.CHANGE, step: at, assignment: list.join(',') });
-    entries.push(...list.map((x) => `${at}:set:${id}.${x}`));
-  }
-  if (!entries.length) return;
-  const disturb = [String(app.applied.disturb ?? '').trim(), ...entries].filter(Boolean).join(',');
-  // The run keeps its start settings (the link replays from them) and gains the changes; the
-  // form shows the settings now in force.
-  app.applied = { ...app.applied, disturb };
-  app.current = { ...next, disturb };
-  app.form = { ...cloneForm(app.form), ...cloneForm(next), disturb };
-  writeSettings(settingsRoot(), app.form);
-  app.scenario = matchScenario(app.applied, { anySeed: true });
-  updateScenario();
-  updateUrl();
-  updateCli();
-  updatePending();
-  showBanner(`From step ${at}: ${entries.join(', ')} (no reset; in the link, the CSV and the CLI command).`, true, { info: true });
-  invalidate({ charts: true });
-}
-
-/** The same push for both sides: a kick before the same control step (a few steps ahead while
- *  playing, so that neither side has planned it yet), kept in the run's schedule (URL, CSV, CLI). */
-export function push() {
-  const act = activeSides();
-  if (act.length === 0) return;
-  const at = nextFreeStep();
-  const entry = `${at}:kick:${PUSH_VALUE}`;
-  for (const f of [app.applied, app.form, app.current]) {
-    if (!f) continue;
-    const prev = String(f.disturb ?? '').trim();
-    f.disturb = prev ? `${prev},${entry}` : entry;
-  }
-  for (const s of act) post(s, { type: ToWorker.DISTURB, step: at, value: PUSH_VALUE });
-  writeSettings(settingsRoot(), app.form);
-  updateUrl();
-  updateCli();
-  updatePending();
-  showBanner(`Push: both sides get the same kick before step ${at} (${entry}; in the link, the CSV and the CLI command).`, true, { info: true });
+/** The 2-D lesson's way with a change: when the Settings form is valid, the race is rebuilt with
+ *  it and run at once to the step shown, so that step is planned again; false (the fields say
+ *  why) when it is not. */
+export function replanShown() {
+  if (!showFormErrors()) return false;
+  applyForm(app.form, { until: Math.max(1, stepsShown()), speed: Infinity });
+  return true;
 }
 
 /** The Play button: Pause while playing, "Run again" once both episodes are over. */
@@ -497,16 +358,6 @@ export function updateTransport() {
   const over = !app.playing && allDone();
   $('#btn-play').textContent = app.playing ? 'Pause' : over ? 'Run again' : 'Play';
   $('#btn-play').title = over ? 'Both episodes are over: run the race again from the start (as Reset)' : 'Play / pause (space)';
-}
-
-/** The address bar's URL (what Copy link copies): the applied race, and every page parameter
- *  Copy link carries as the live page shows it (state.js's table: each one's `live`). */
-export function updateUrl() {
-  const page = livePage({
-    scenario: app.scenario ? app.scenario.id : null, playing: app.playing, step: stepsShown(),
-    inspect: app.inspect, lensFrom: app.lensFrom, lensAxes: app.lensAxes, cores: app.cores,
-  });
-  history.replaceState(null, '', `${location.pathname}?${linkOf(app.applied, page)}`);
 }
 
 /** Test hook: make one controller's wasm module panic. @param {SideId} id */

@@ -77,7 +77,7 @@ test('links without env, and fields a link cannot apply', async (t) => {
 });
 
 /** Links that between them set every parameter Copy link carries away from its default (checked
- *  in the page against state.js's table, so a new linked parameter fails here until a link sets
+ *  in the page against link.js's table, so a new linked parameter fails here until a link sets
  *  it): every race and planner field of car racing, the 2-D lesson's world and dragged rocks, a
  *  scenario with another seed, and a paused step with each view of it. */
 const SAMPLES = [
@@ -114,9 +114,9 @@ async function openAndCopy(context, query) {
     return { scenario: window.mpopi.scenario(), inspect: v.inspect, lensAxes: v.lensAxes, lensFrom: v.lensFrom, env: window.mpopi.status().env };
   });
   // Each linked parameter as the opened link gives it, as that link without it gives it (its
-  // default), and as the copied link gives it: read by the page's own state.js.
+  // default), and as the copied link gives it: read by the page's own link.js.
   const said = await page.evaluate(async ({ query, copied }) => {
-    const { linkedProps, readLink } = await import(new URL('./state.js', location.href).href);
+    const { linkedProps, readLink } = await import(new URL('./link.js', location.href).href);
     /** @param {any} p @param {string} q */
     const say = (p, q) => { const l = readLink(q); return p.scope === 'page' ? l.page[p.name] : p.write(l.form); };
     /** @param {string} q @param {string} name */
@@ -128,7 +128,7 @@ async function openAndCopy(context, query) {
   return { copied, shown, said };
 }
 
-test('every parameter Copy link carries (state.js’s table), away from its default, survives Copy link → open', async (t) => {
+test('every parameter Copy link carries (link.js’s table), away from its default, survives Copy link → open', async (t) => {
   const { context, close } = await openBrowser();
   t.after(close);
   /** @type {Set<string>} */

@@ -81,7 +81,7 @@ test('the inspector shows one sample’s cost terms, as the core recorded them',
     // The page's own modules (the core is installed by its start): the link's race, side A's config.
     const wasm = await import('./pkg/mpopi.js');
     await wasm.default();
-    const { readLink } = await import('./state.js');
+    const { readLink } = await import('./link.js');
     const { configOf } = await import('./form.js');
     const form = readLink(location.search).form;
     const ctl = new wasm.Controller(configOf(form, 'a', { race: true }));

@@ -10,7 +10,7 @@ import assert from 'node:assert/strict';
 import './load-core.mjs';
 import { validate } from '../../www/core.js';
 import { defaultForm, validateForm, invalidParts, warnings, pushSteps, configOf } from '../../www/form.js';
-import { readLink } from '../../www/state.js';
+import { readLink } from '../../www/link.js';
 import { echoCut } from '../../www/format.js';
 
 test('a refused setting names its side and its field before the core’s message', () => {

@@ -1,7 +1,8 @@
 // @ts-check
-// The page's shared state: the settings being edited and the race's, both race sides (their
-// workers and the latest messages from them), what the inspector shows, and one invalidate()
-// that asks the animation loop to redraw. Every panel module reads and writes this one object.
+// The page's live state, the one object `app` every panel module reads and writes: the settings
+// being edited and the race's, both race sides (their workers and the latest messages from
+// them), what the inspector shows, and one invalidate() that asks the animation loop to redraw.
+// (What a link carries of it is link.js's table; the address bar is kept by address-bar.js.)
 import { DEFAULT_TRACE_CAP } from './protocol.js';
 import { THEME } from './draw-common.js';
 import { presentation } from './worlds.js';
@@ -19,8 +20,8 @@ import { presentation } from './worlds.js';
 /** @typedef {import('./form.js').FieldNote} FieldNote */
 /** @typedef {import('./draw-common.js').Scene} Scene */
 /** @typedef {import('./inspect.js').SampleFacts} SampleFacts */
-/** @typedef {import('./state.js').ViewName} ViewName */
-/** @typedef {import('./state.js').TabName} TabName */
+/** @typedef {import('./link.js').ViewName} ViewName */
+/** @typedef {import('./link.js').TabName} TabName */
 
 /** The per-step metrics a side reported, for the charts and the CSV. @typedef {{ cols: Record<string, number[]>, ms: number[], digest: string[], steps: number[] }} History */
 
@@ -87,8 +88,8 @@ export const app = {
   scrub: null,
   /** @type {SideId|''} the side whose AIS iterations are drawn side by side while inspecting */
   multiples: '',
-  /** @type {import('./state.js').InspectView} while paused: the lens or the covariance view */
-  inspect: /** @type {import('./state.js').InspectView} */ (''),
+  /** @type {import('./link.js').InspectView} while paused: the lens or the covariance view */
+  inspect: /** @type {import('./link.js').InspectView} */ (''),
   /** @type {[number, number][]|null} the lens's two named coordinates, [t, channel] each (null: where B's proposal moved) */
   lensAxes: /** @type {[number, number][]|null} */ (null),
   /** @type {'a'|'b'|'own'} whose state the lens plans both methods from ('own': each side its own) */

@@ -1,18 +1,18 @@
 // @ts-check
-// The page's URL parameters (www/state.js): every parameter of the table round-trips through a
+// The page's URL parameters (www/link.js): every parameter of the table round-trips through a
 // link, and a link's unknown or refused parameters are named and fall back to their defaults,
 // so a link with nothing else opens the opening race.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { isDeepStrictEqual } from 'node:util';
 import './load-core.mjs';
-import { readLink, linkOf, props, linkedProps, livePage, defaultPage, SPEEDS } from '../../www/state.js';
+import { readLink, linkOf, props, linkedProps, livePage, defaultPage, SPEEDS } from '../../www/link.js';
 import { offeredWorlds } from '../../www/worlds.js';
 import { openingScenario, scenarioForm, defaultForm, sideDefaults, formParams, SCENARIOS, sameForm } from '../../www/form.js';
 
 /** @typedef {import('../../www/form.js').Form} Form */
-/** @typedef {import('../../www/state.js').Prop} Prop */
-/** @typedef {import('../../www/state.js').PageState} PageState */
+/** @typedef {import('../../www/link.js').Prop} Prop */
+/** @typedef {import('../../www/link.js').PageParams} PageParams */
 
 const opening = () => scenarioForm(openingScenario());
 
@@ -30,10 +30,10 @@ function everyField() {
 }
 
 /** Links that between them set every parameter Copy link carries away from its default (the
- *  test below checks that against state.js's table, so a new linked parameter fails it until a
+ *  test below checks that against link.js's table, so a new linked parameter fails it until a
  *  link here sets it): every race and planner field of car racing, the 2-D lesson's world and
  *  its dragged rocks, a scenario (with another seed), and the page's paused step and its views.
- *  @returns {{ form: Form, page: Partial<PageState> }[]} */
+ *  @returns {{ form: Form, page: Partial<PageParams> }[]} */
 const SAMPLES = () => [
   { form: everyField(), page: { paused: true, steps: 40, inspect: 'lens', lens_from: 'own', lens_axes: [[0, 0], [10, 0]] } },
   { form: { ...defaultForm('valley'), rocks: '4.19,0.74/5,3/7.5,3' }, page: { paused: true, steps: 7, inspect: 'covariance', lens_from: 'b', cores: 3 } },
@@ -75,7 +75,7 @@ test('a form round-trips through its link: every race and planner field', () => 
   assert.equal(q.get('lens_axes'), '0:0,10:0');
 });
 
-test('every parameter Copy link carries (state.js’s table), away from its default, survives linkOf → readLink', () => {
+test('every parameter Copy link carries (link.js’s table), away from its default, survives linkOf → readLink', () => {
   const samples = SAMPLES();
   for (const s of samples) {
     const link = readLink(linkOf(s.form, s.page));
@@ -97,7 +97,7 @@ test('every parameter Copy link carries (state.js’s table), away from its defa
 });
 
 test('Copy link’s page parameters are each read from the live page (livePage): a paused step and its view round-trip', () => {
-  /** @type {import('../../www/state.js').LiveView} */
+  /** @type {import('../../www/link.js').LiveView} */
   const view = { scenario: 'lesson-2d', playing: false, step: 12, inspect: 'lens', lensFrom: 'own', lensAxes: [[0, 0], [3, 1]], cores: 2 };
   const page = livePage(view);
   assert.deepEqual(Object.keys(page), linkedProps().filter((p) => p.scope === 'page').map((p) => p.name), 'every linked page parameter, none other');
@@ -130,7 +130,7 @@ test('every planner field of the core\'s params() is a URL parameter of both sid
 });
 
 test('the page\'s own parameters round-trip, and are not in Copy link unless declared so', () => {
-  /** @type {Partial<import('../../www/state.js').PageState>} */
+  /** @type {Partial<import('../../www/link.js').PageParams>} */
   const page = { scenario: 'car1-starved', tab: 'settings', exp: 7, exp_seed: '40', paused: true, steps: 12, speed: 0.5, view: 'closeup' };
   const link = readLink(linkOf(opening(), page));
   assert.deepEqual(link.ignored, []);

@@ -4,7 +4,7 @@
 // written back, whether it is a field of the race (the form: env, cars, …), of one side's
 // planner (a.samples, …) or of the page (speed, view, …), and whether Copy link carries it; a
 // page parameter it carries says how its value is read from the live page (`live`, of a LiveView
-// that transport.js's updateUrl fills), so the address bar and Copy link write every one of them.
+// that address-bar.js's updateUrl fills), so the address bar and Copy link write every one of them.
 //
 // Reading a link (readLink): a parameter the table does not know, or a value it refuses, is
 // named in the page's note and left out, so it takes its default; with nothing left, the page
@@ -49,7 +49,7 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
 
 /**
  * How the page shows the race (the page's own URL parameters).
- * @typedef {object} PageState
+ * @typedef {object} PageParams
  * @property {string|null} scenario     the preset the link names (its form is the base of the race fields)
  * @property {TabName|null} tab         null: the layout's own (Numbers on a laptop, else How it works)
  * @property {number|null} exp          run the Experiment tab with this many seeds at start
@@ -61,13 +61,13 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
  * @property {InspectView} inspect   while paused: the lens or the covariance view
  * @property {'a'|'b'|'own'} lens_from   whose state the lens plans both methods from ('own': each its own)
  * @property {[number, number][]|null} lens_axes   the lens's two named coordinates, [t, channel] each (null: automatic)
- * @property {number|null} cores     rollout workers per side (null: from the machine's cores, app.js poolSize)
+ * @property {number|null} cores     rollout workers per side (null: from the machine's cores, page-state.js poolSize)
  */
 
 /** @typedef {{ value: unknown } | { error: string }} Parsed */
 
 /**
- * What Copy link reads of the live page (transport.js's updateUrl fills it from the app state):
+ * What Copy link reads of the live page (address-bar.js's updateUrl fills it from the page state):
  * the linked page parameters' values are each a `live` of it.
  * @typedef {object} LiveView
  * @property {string|null} scenario   the preset the applied race matches (any seed)
@@ -82,7 +82,7 @@ const TABS = /** @type {const} */ (['numbers', 'explain', 'settings', 'experimen
 /**
  * A parameter of the page: `parse` the link's text (or say why not), `write` a value back.
  * @typedef {object} PageField
- * @property {keyof PageState} name
+ * @property {keyof PageParams} name
  * @property {'page'} scope
  * @property {(text: string) => Parsed} parse
  * @property {unknown} default
@@ -283,16 +283,16 @@ export function props() {
   return [...RACE_HEAD, ...SIDES.flatMap(plannerProps), ...RACE_TAIL, ...PAGE_PROPS];
 }
 
-/** The page's defaults (a link without page parameters). @returns {PageState} */
+/** The page's defaults (a link without page parameters). @returns {PageParams} */
 export function defaultPage() {
-  return /** @type {PageState} */ (Object.fromEntries(PAGE_PROPS.map((p) => [p.name, p.default])));
+  return /** @type {PageParams} */ (Object.fromEntries(PAGE_PROPS.map((p) => [p.name, p.default])));
 }
 
 /**
  * What a link asks for.
  * @typedef {object} Link
  * @property {Form} form           the race to run: the link's, or the opening race when the core refuses the link's
- * @property {PageState} page
+ * @property {PageParams} page
  * @property {string[]} ignored    parameters left out: `name=value (why)`, values cut
  * @property {Form|null} refused   the link's race when the core refused it (for the Settings form), else null
  * @property {string[]} rejected   each field the core refuses on its own: `name=value: the core's message`
@@ -376,7 +376,7 @@ function formOf(w, fields, base) {
 }
 
 /** The query string of `form` and the page parameters in `page` (each written where it is not
- *  its default); Copy link's URL is linkOf(applied, livePage(view)). @param {Form} form @param {Partial<PageState>} page */
+ *  its default); Copy link's URL is linkOf(applied, livePage(view)). @param {Form} form @param {Partial<PageParams>} page */
 export function linkOf(form, page = {}) {
   const q = new URLSearchParams();
   for (const prop of props()) {
@@ -390,7 +390,7 @@ export function linkOf(form, page = {}) {
 export function linkedProps() { return props().filter((x) => x.link); }
 
 /** The page parameters Copy link carries, each as the live page `view` shows it (its `live`).
- *  @param {LiveView} view @returns {Partial<PageState>} */
+ *  @param {LiveView} view @returns {Partial<PageParams>} */
 export function livePage(view) {
   return Object.fromEntries(PAGE_PROPS.flatMap((p) => (p.link ? [[p.name, p.live(view)]] : [])));
 }

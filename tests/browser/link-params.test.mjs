@@ -1,5 +1,5 @@
 // @ts-check
-// The page's URL parameters (www/state.js) in the page: a bad value (?speed=11) or an unknown
+// The page's URL parameters (www/link.js) in the page: a bad value (?speed=11) or an unknown
 // world (?env=pong) is named in the note and the page opens its opening race, not another one;
 // every parameter Copy link carries round-trips through the copied link; a world the page has no
 // view of yet draws its HUD and a note instead of crashing.
