@@ -478,24 +478,24 @@ fn multi_car_reward_terms() {
     // Collision pair: 3 m apart.
     let s = [on(100, 0.0, 10.0, 0.0), on(100, 3.0, 12.0, 0.0)];
     let r = env.reward_terms(&s);
-    assert_eq!(r.colliding_pairs, 1);
+    assert_eq!(r.colliding_pairs(), 1);
     assert_eq!(r.collision, -COLLISION_PENALTY);
     assert!((r.pair_distance + 3.0).abs() < 1e-12);
     assert!((r.speed - 44.0).abs() < 1e-12);
     assert!((r.distance + d(&s[1])).abs() < 1e-12 && d(&s[0]) == 0.0);
-    assert_eq!((r.off_track_cars, r.drifting_cars, r.beta, r.track), (0, 0, 0.0, 0.0));
+    assert_eq!((r.off_track_cars(), r.drifting_cars(), r.beta, r.track), (0, 0, 0.0, 0.0));
     let want = 44.0 - d(&s[1]) - 3.0 - 11_000.0;
     assert!((env.reward_of(&s) - want).abs() < 1e-9);
 
     // Separated pair: 10 m apart, no collision.
     let s = [on(300, 0.0, 10.0, 0.0), on(300, 10.0, 10.0, 0.0)];
     let r = env.reward_terms(&s);
-    assert_eq!((r.colliding_pairs, r.collision), (0, 0.0));
+    assert_eq!((r.colliding_pairs(), r.collision), (0, 0.0));
     assert!((r.pair_distance + 10.0).abs() < 1e-12);
 
     // Exactly 4 m still collides (≤).
     let s = [on(300, 0.0, 10.0, 0.0), on(300, 4.0, 10.0, 0.0)];
-    assert_eq!(env.reward_terms(&s).colliding_pairs, 1);
+    assert_eq!(env.reward_terms(&s).colliding_pairs(), 1);
 
     // Off-track car: 20 m left of the centre line.
     let (p, q) = (c[500], c[501]);
@@ -505,13 +505,13 @@ fn multi_car_reward_terms() {
     assert!(d(&far) >= HALF_WIDTH);
     let s = [on(500, 0.0, 10.0, 0.0), far];
     let r = env.reward_terms(&s);
-    assert_eq!((r.off_track_cars, r.track), (1, -TRACK_PENALTY));
+    assert_eq!((r.off_track_cars(), r.track), (1, -TRACK_PENALTY));
     assert!((r.distance + d(&far)).abs() < 1e-12);
 
     // Drifting car: β = atan2(12, 10) ≈ 50° > 45°; β = atan2(9, 10) ≈ 42° is fine.
     let s = [on(600, 0.0, 10.0, 12.0), on(650, 0.0, 10.0, 9.0)];
     let r = env.reward_terms(&s);
-    assert_eq!((r.drifting_cars, r.beta), (1, -5000.0));
+    assert_eq!((r.drifting_cars(), r.beta), (1, -5000.0));
     let v = (100.0f64 + 144.0).sqrt() + (100.0f64 + 81.0).sqrt();
     assert!((r.speed - 2.0 * v).abs() < 1e-12);
     // Total is the sum of the pieces.

@@ -19,6 +19,8 @@ use crate::lanes::{Lane, Lanes};
 
 /// Largest supported number of cars.
 pub const MAX_CARS: usize = 6;
+/// Reward per m/s of each car's speed.
+pub const SPEED_WEIGHT: f64 = 2.0;
 /// Penalty per car whose drift angle exceeds β_limit.
 pub const BETA_PENALTY: f64 = 5000.0;
 /// Penalty per car whose distance from the centre line is ≥ the half-width.
@@ -36,33 +38,87 @@ pub const MAX_BETA_VIOLATIONS: u32 = 50;
 /// Lap completions whose step index is recorded.
 const LAP_RECORDS: usize = 16;
 
-/// The reward of one step split into its terms; each field is its signed contribution.
+/// The reward of one step split into its terms, each field its signed contribution, in the
+/// order of [`CarRacing::cost_terms`]: of one set of cars (`L = f64`, the step) or of W lanes
+/// of car sets (the batched rollout). [`RewardTerms::of`] is the one definition of the reward.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct RewardTerms {
-    /// Σ_i 2|v_i|.
-    pub speed: f64,
+pub struct RewardTerms<L = f64> {
+    /// Σ_i [`SPEED_WEIGHT`]·|v_i|.
+    pub speed: L,
     /// −Σ_i d_i (distance from the centre line).
-    pub distance: f64,
-    /// −5000 × number of cars with |β| > 45°.
-    pub beta: f64,
-    /// −1e6 × number of cars with d ≥ 15 m.
-    pub track: f64,
+    pub distance: L,
+    /// −[`BETA_PENALTY`] × number of cars with |β| > β_limit (45° by default).
+    pub beta: L,
+    /// −[`TRACK_PENALTY`] × number of cars with d ≥ [`HALF_WIDTH`].
+    pub track: L,
     /// −Σ_{i<j} ‖p_i − p_j‖ (multi-car only).
-    pub pair_distance: f64,
-    /// −11000 × number of pairs with ‖p_i − p_j‖ ≤ 4 m (multi-car only).
-    pub collision: f64,
-    /// Cars with |β| > 45°.
-    pub drifting_cars: u32,
-    /// Cars with d ≥ 15 m.
-    pub off_track_cars: u32,
-    /// Pairs within 4 m.
-    pub colliding_pairs: u32,
+    pub pair_distance: L,
+    /// −[`COLLISION_PENALTY`] × number of pairs with ‖p_i − p_j‖ ≤ [`COLLISION_RADIUS`] (multi-car
+    /// only).
+    pub collision: L,
+}
+
+impl<L: Lane> RewardTerms<L> {
+    /// The terms of W lanes of car sets (cars[i] holds car i of every lane, dist[i] its distance
+    /// from the centre line), β_limit given by its (sin, cos).
+    #[inline(always)]
+    fn of(beta_limit: (f64, f64), cars: &[CarLanes<L>], dist: &[L]) -> Self {
+        let zero = L::splat(0.0);
+        let (mut speed, mut distance, mut beta, mut track) = (zero, zero, zero, zero);
+        let half_width = L::splat(HALF_WIDTH);
+        for (c, &d) in cars.iter().zip(dist) {
+            speed = speed + L::splat(SPEED_WEIGHT) * c.speed();
+            distance = distance - d;
+            beta = beta - L::select(c.drifting(beta_limit), L::splat(BETA_PENALTY), zero);
+            let off = L::or(d.gt(half_width), d.eq(half_width));
+            track = track - L::select(off, L::splat(TRACK_PENALTY), zero);
+        }
+        let (mut pair_distance, mut collision) = (zero, zero);
+        let radius = L::splat(COLLISION_RADIUS);
+        for i in 0..cars.len() {
+            for j in i + 1..cars.len() {
+                let (dx, dy) = (cars[i].x - cars[j].x, cars[i].y - cars[j].y);
+                let dij = (dx * dx + dy * dy).sqrt();
+                pair_distance = pair_distance - dij;
+                let close = L::or(dij.lt(radius), dij.eq(radius));
+                collision = collision - L::select(close, L::splat(COLLISION_PENALTY), zero);
+            }
+        }
+        RewardTerms { speed, distance, beta, track, pair_distance, collision }
+    }
+
+    /// The step reward: the sum of all terms, in field order.
+    #[inline(always)]
+    pub fn total(&self) -> L {
+        self.speed + self.distance + self.beta + self.track + self.pair_distance + self.collision
+    }
+
+    /// The penalties (β, track and collision), ≤ 0: below 0 exactly when one was met.
+    #[inline(always)]
+    pub fn penalties(&self) -> L {
+        self.beta + self.track + self.collision
+    }
 }
 
 impl RewardTerms {
-    /// The step reward: the sum of all terms.
-    pub fn total(&self) -> f64 {
-        self.speed + self.distance + self.beta + self.track + self.pair_distance + self.collision
+    /// The terms in the order of [`CarRacing::cost_terms`].
+    pub fn parts(&self) -> [f64; 6] {
+        [self.speed, self.distance, self.beta, self.track, self.pair_distance, self.collision]
+    }
+
+    /// Cars with |β| > β_limit: each took [`BETA_PENALTY`], so the term is an exact multiple.
+    pub fn drifting_cars(&self) -> u32 {
+        (self.beta / -BETA_PENALTY) as u32
+    }
+
+    /// Cars with d ≥ [`HALF_WIDTH`] (each took [`TRACK_PENALTY`]).
+    pub fn off_track_cars(&self) -> u32 {
+        (self.track / -TRACK_PENALTY) as u32
+    }
+
+    /// Pairs within [`COLLISION_RADIUS`] (each took [`COLLISION_PENALTY`]).
+    pub fn colliding_pairs(&self) -> u32 {
+        (self.collision / -COLLISION_PENALTY) as u32
     }
 }
 
@@ -316,9 +372,9 @@ impl CarRacing {
         self.prev_min_y = min_y;
 
         let t = Self::terms(&self.params, &self.cars[..n], &self.dist[..n]);
-        self.violations.beta += (t.drifting_cars > 0) as u32;
-        self.violations.track += (t.off_track_cars > 0) as u32;
-        self.violations.collision += (t.colliding_pairs > 0) as u32;
+        self.violations.beta += (t.drifting_cars() > 0) as u32;
+        self.violations.track += (t.off_track_cars() > 0) as u32;
+        self.violations.collision += (t.colliding_pairs() > 0) as u32;
         t
     }
 
@@ -337,33 +393,13 @@ impl CarRacing {
         self.reward_terms(states).total()
     }
 
+    /// The terms of one set of cars: [`RewardTerms::of`] with one lane.
     fn terms(p: &X1Params, states: &[CarState], dist: &[f64]) -> RewardTerms {
-        let beta_limit = p.beta_limit_sincos();
-        let mut t = RewardTerms::default();
-        for (s, &d) in states.iter().zip(dist) {
-            t.speed += 2.0 * s.speed();
-            t.distance -= d;
-            if CarLanes::<f64>::splat(s).drifting(beta_limit) {
-                t.drifting_cars += 1;
-                t.beta -= BETA_PENALTY;
-            }
-            if d >= HALF_WIDTH {
-                t.off_track_cars += 1;
-                t.track -= TRACK_PENALTY;
-            }
+        let mut cars = [CarLanes::<f64>::splat(&CarState::default()); MAX_CARS];
+        for (lanes, s) in cars.iter_mut().zip(states) {
+            *lanes = CarLanes::splat(s);
         }
-        for i in 0..states.len() {
-            for j in i + 1..states.len() {
-                let (dx, dy) = (states[i].x - states[j].x, states[i].y - states[j].y);
-                let dij = (dx * dx + dy * dy).sqrt();
-                t.pair_distance -= dij;
-                if dij <= COLLISION_RADIUS {
-                    t.colliding_pairs += 1;
-                    t.collision -= COLLISION_PENALTY;
-                }
-            }
-        }
-        t
+        RewardTerms::of(p.beta_limit_sincos(), &cars[..states.len()], dist)
     }
 
     /// Rolls out sampled control sequences a lane vector at a time (structure of arrays, one
@@ -413,9 +449,9 @@ impl CarRacing {
                     self.params.step_lanes(&mut cars[i], steer, pedal);
                     dist[i] = self.track.distance_lanes(cars[i].x, cars[i].y, self.mode);
                 }
-                let (reward, penalties) = reward_lanes(beta_limit, &cars[..n], &dist[..n]);
-                cost = cost - reward;
-                penalty = penalty + penalties;
+                let terms = RewardTerms::of(beta_limit, &cars[..n], &dist[..n]);
+                cost = cost - terms.total();
+                penalty = penalty + terms.penalties();
                 if let Some((out, base)) = traces.as_mut() {
                     for (i, car) in cars[..n].iter().enumerate() {
                         car.x.write_to(&mut xs);
@@ -496,35 +532,6 @@ impl CarRacing {
     }
 }
 
-/// The step reward of W lanes of car sets (cars[i] holds car i of every lane): the same sum,
-/// in the same order, as [`RewardTerms::total`] of the scalar terms; and its penalties (β, track
-/// and collision, ≤ 0: below 0 exactly when one was met).
-#[inline(always)]
-fn reward_lanes<L: Lane>(beta_limit: (f64, f64), cars: &[CarLanes<L>], dist: &[L]) -> (L, L) {
-    let zero = L::splat(0.0);
-    let (mut speed, mut distance, mut beta, mut track) = (zero, zero, zero, zero);
-    let half_width = L::splat(HALF_WIDTH);
-    for (c, &d) in cars.iter().zip(dist) {
-        speed = speed + L::splat(2.0) * c.speed();
-        distance = distance - d;
-        beta = beta - L::select(c.drifting(beta_limit), L::splat(BETA_PENALTY), zero);
-        let off = L::or(d.gt(half_width), d.eq(half_width));
-        track = track - L::select(off, L::splat(TRACK_PENALTY), zero);
-    }
-    let (mut pair, mut collision) = (zero, zero);
-    let radius = L::splat(COLLISION_RADIUS);
-    for i in 0..cars.len() {
-        for j in i + 1..cars.len() {
-            let (dx, dy) = (cars[i].x - cars[j].x, cars[i].y - cars[j].y);
-            let dij = (dx * dx + dy * dy).sqrt();
-            pair = pair - dij;
-            let close = L::or(dij.lt(radius), dij.eq(radius));
-            collision = collision - L::select(close, L::splat(COLLISION_PENALTY), zero);
-        }
-    }
-    (speed + distance + beta + track + pair + collision, beta + track + collision)
-}
-
 impl Environment for CarRacing {
     fn action_dim(&self) -> usize {
         2 * self.n
@@ -570,8 +577,7 @@ impl Environment for CarRacing {
 
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
         let t = self.advance(action);
-        let parts = [t.speed, t.distance, t.beta, t.track, t.pair_distance, t.collision];
-        for (out, part) in terms.iter_mut().zip(parts) {
+        for (out, part) in terms.iter_mut().zip(t.parts()) {
             *out -= part;
         }
         t.total()
