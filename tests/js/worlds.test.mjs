@@ -1,17 +1,26 @@
 // @ts-check
-// The page's per-world presentation (www/worlds.js) against the core's tables: every world has
-// one (generic where the page has no entry), every summary row, chart and HUD text reads only
-// stats its world has, with a real controller's frame, and the Experiment tab's rows read only
-// fields the core's trials have.
+// The page's per-world presentation (www/worlds.js's table of the modules under www/worlds/)
+// against the core's tables: every world has one (generic where the page has no entry), every
+// module under www/worlds/ is registered in the table, every summary row, chart and HUD text
+// reads only stats its world has, with a real controller's frame, and the Experiment tab's rows
+// read only fields the core's trials have.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { wasm } from './load-core.mjs';
 import { worlds, world } from '../../www/core.js';
 import { presentation, checkPresentations, offeredWorlds, statLayout, DRAWN_VIEWS } from '../../www/worlds.js';
 import { StatLayout } from '../../www/protocol.js';
+import fs from 'node:fs';
 
 test('every presentation runs against the core\'s tables', () => {
   assert.doesNotThrow(checkPresentations);
+});
+
+test('every world module under www/worlds/ is registered in worlds.js', () => {
+  const table = fs.readFileSync(new URL('../../www/worlds.js', import.meta.url), 'utf8');
+  const modules = fs.readdirSync(new URL('../../www/worlds/', import.meta.url)).filter((f) => f.endsWith('.js') && f !== 'common.js');
+  assert.ok(modules.length >= 5);
+  for (const f of modules) assert.match(table, new RegExp(`from '\\./worlds/${f.replace('.', '\\.')}'`), `worlds.js imports worlds/${f}`);
 });
 
 test('the offered worlds are those the page draws, the 2-D lesson among them', () => {
