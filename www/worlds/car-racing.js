@@ -1,7 +1,7 @@
 // @ts-check
-// Car racing's presentation (world `car-racing`, drawn by render.js on the track): the summary's laps, lap
-// times, speed and drift and violation counts, its charts, why a race ended, the default race
-// (the paper's single-car point) and its Experiment tab (clean two laps and their times).
+// Car racing's presentation (world `car-racing`, drawn by render.js on the track): the summary's
+// laps, lap times, speed and drift and violation counts, its charts, why a race ended, the default
+// race (the paper's single-car point) and its Experiment tab (clean two laps and their times).
 import { generic, BUDGET, stepsTime, TOTAL, perStep, ESS, msPerStep, WORKERS, ROLLOUTS, DIGEST, REWARD, ESS_CHART, CLEAN_CHART, trialNumber } from './common.js';
 import { fmt } from '../format.js';
 

@@ -1,6 +1,6 @@
 // @ts-check
-// The 2-D lesson's presentation (world `valley`, drawn by plane-view.js): hops, the trip's cost, the
-// distance to go and off the floor, one hop a second at ×1, and settings that re-plan the
+// The 2-D lesson's presentation (world `valley`, drawn by plane-view.js): hops, the trip's cost,
+// the distance to go and off the floor, one hop a second at ×1, and settings that re-plan the
 // shown step at once (`immediate`; its controls are lesson.js's).
 import { generic, BUDGET, ESS, msPerStep, WORKERS, DIGEST, ESS_CHART } from './common.js';
 import { fmt } from '../format.js';
