@@ -20,7 +20,7 @@ use crate::env::cart_pole::{self, CartPole};
 use crate::env::mountain_car::{self, MountainCar};
 use crate::env::mujoco::{self, Robot};
 use crate::env::valley::{self, Valley};
-use crate::env::{Environment, Metric};
+use crate::env::{Environment, Metric, TermHelp};
 use crate::settings::{Method, PlannerSettings};
 use serde_json::Value;
 use std::fmt;
@@ -551,6 +551,9 @@ impl<R: RobotSim> Environment for World<R> {
     }
     fn cost_terms(&self) -> &'static [&'static str] {
         each_world!(self, w => w.cost_terms())
+    }
+    fn term_help(&self) -> Vec<TermHelp> {
+        each_world!(self, w => w.term_help())
     }
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
         each_world!(self, w => w.step_terms(action, terms))

@@ -81,48 +81,19 @@ export function nextPick(side, pick, dir) {
   return { side: side.id, j: order[Math.min(next, order.length - 1)] };
 }
 
-/** What each world's cost terms (the core's cost_terms names) mean, as the reward is written in
- *  src/env (the car's src/env/car/mod.rs, MountainCar's, the MuJoCo robots'): in a few words for
- *  the card's line, then in a sentence for its tooltip. Each is the term's share of a sample's
- *  cost S (cost = −reward), summed over its T steps. */
-const TERM_HELP = /** @type {Record<string, Record<string, [string, string]>>} */ ({
-  'car-racing': {
-    'speed bonus': ['−2·|v| per car', 'the reward adds 2·|v| for each car every step (a negative cost: faster is cheaper)'],
-    'centre distance': ['each car’s distance from the centre line', 'the reward subtracts each car’s distance from the centre line (m) every step'],
-    'drift β': ['5000 per car past |β| = 45°', 'every step, each car drifting past |β| = 45° costs 5000'],
-    'off track': ['1 000 000 per car off the track', 'every step, each car 15 m or more from the centre line costs 1 000 000'],
-    'pair distance': ['the distances between every pair of cars, which pulls the pack together', 'the reward subtracts the sum of the distances between every pair of cars (m) every step, so it pulls the pack together (the reference’s term); pairs within 4 m also cost 11 000 each (the collision term)'],
-    collision: ['11 000 per pair of cars within 4 m', 'every step, each pair of cars within 4 m of each other costs 11 000'],
-  },
-  'mountain-car': {
-    'goal bonus': ['−100 000 for reaching the goal', 'reaching the goal earns 100 000 (a cost of −100 000)'],
-    'speed bonus': ['−|v|', 'the reward adds the speed |v| every step'],
-    time: ['1 per step', 'every step costs 1 until the episode is over'],
-  },
-  'cart-pole': {
-    upright: ['−1 per step upright', 'the reward is 1 for every step after which the pole is within 12° of upright and the cart within 2.4 m of the centre (a cost of −1), 0 outside'],
-  },
-  'half-cheetah': {
-    'forward speed': ['− the torso’s forward speed', 'the reward adds the torso’s forward speed every step'],
-    control: ['0.1·Σa²', 'the reward subtracts 0.1·Σa² of the motor commands every step'],
-  },
-  ant: {
-    'forward speed': ['− the torso’s forward speed', 'the reward adds the torso’s forward speed every step'],
-    healthy: ['−1 per step at a healthy height', 'the reward adds 1 every step the torso stays at a healthy height (0.2 to 1 m)'],
-    control: ['0.5·Σa²', 'the reward subtracts 0.5·Σa² of the motor commands every step'],
-  },
-});
+/** What cost term `name` of a controller means, in a sentence (the card's tooltip), or null:
+ *  the core's help (info.term_help, written from the constants of the world's reward in
+ *  src/env), each term its share of a sample's cost S (cost = −reward), summed over its T steps.
+ *  @param {ControllerInfo} info @param {string} name */
+export function termHelp(info, name) { return info.term_help?.[name]?.[1] ?? null; }
 
-/** What cost term `name` of world `env` means, in a sentence (the card's tooltip), or null.
- *  @param {string} env @param {string} name */
-export function termHelp(env, name) { return TERM_HELP[env]?.[name]?.[1] ?? null; }
-
-/** The card's line on what a sample's nonzero terms mean (those the page can say), or none.
+/** The card's line on what a sample's nonzero terms mean (those the core says), or none.
  *  @param {SceneSide} s @param {[string, number][]} terms */
 function termNotes(s, terms) {
-  const known = terms.filter(([n, v]) => v !== 0 && Number.isFinite(v) && TERM_HELP[s.info.env]?.[n]);
+  const help = s.info.term_help ?? {};
+  const known = terms.filter(([n, v]) => v !== 0 && Number.isFinite(v) && help[n]);
   if (!known.length) return [];
-  return [`Each term is summed over the plan’s ${s.info.horizon} steps: ${known.map(([n]) => `${n} = ${TERM_HELP[s.info.env][n][0]}`).join(' · ')}.`];
+  return [`Each term is summed over the plan’s ${s.info.horizon} steps: ${known.map(([n]) => `${n} = ${help[n][0]}`).join(' · ')}.`];
 }
 
 /** Everything the sample card shows for `pick` in scene side `s`.

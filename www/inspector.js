@@ -141,8 +141,7 @@ function drawSampleCard() {
   // The twin is drawn in the colour of the side whose method it re-planned with.
   const colour = s.twinOf ? otherSide(s.twinOf) : s.id;
   const sign = (/** @type {number} */ v) => (v > 0 ? `+${fmt(v, 1)}` : fmt(v, 1));
-  const env = s.info.env;
-  const chips = f.terms.filter(([, v]) => v !== 0).map(([n, v]) => `<span class="term" data-term="${n}" title="${termHelp(env, n) ?? n}">${n} <b>${sign(v)}</b></span>`);
+  const chips = f.terms.filter(([, v]) => v !== 0).map(([n, v]) => `<span class="term" data-term="${n}" title="${termHelp(s.info, n) ?? n}">${n} <b>${sign(v)}</b></span>`);
   const zero = f.terms.filter(([, v]) => v === 0).map(([n]) => n);
   const html = `<p><i class="swatch s-pick"></i><b class="c-${colour}">${f.title}</b> · ${f.lines.join(' · ')}</p>`
     + `<p class="terms">cost S = <b data-term="total">${fmt(f.total, 1)}</b> = ${chips.join(' ')}${zero.length ? ` <span class="help">(0: ${zero.join(', ')})</span>` : ''} <span class="help">cost = −reward</span></p>`

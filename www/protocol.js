@@ -241,6 +241,8 @@ export const FromExperiment = Object.freeze({ RESULT: 'result', ERROR: 'error' }
  * @property {string[]} stat_names   the layout of FRAME.stats: RUN_STATS, then the world's stats
  * @property {string} disturb        the schedule
  * @property {string[]} cost_terms   the names a sample's cost splits into (empty: not split)
+ * @property {Record<string, [string, string]>} [term_help]   what each cost term means, by name: [a few words, a
+ *   sentence], written by the core from the constants its reward uses
  * @property {number|null} time_budget_ms   null: same samples
  * @property {number} control_period_s
  * @property {PlannerSettings} settings

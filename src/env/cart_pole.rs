@@ -8,7 +8,7 @@
 //! Everything the core knows of this world is here: dynamics, reward, its registry entry
 //! ([`INFO`]), its planner defaults ([`defaults`]) and what it shows.
 
-use super::{Environment, Metric};
+use super::{prose_number, Environment, Metric, TermHelp};
 use crate::env::registry::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use crate::settings::{Method, PlannerSettings};
 use rand::RngExt;
@@ -111,6 +111,18 @@ impl Environment for CartPole {
     /// One term, "upright": −1 for every step that earns the reward (the cost is −reward).
     fn cost_terms(&self) -> &'static [&'static str] {
         &["upright"]
+    }
+
+    fn term_help(&self) -> Vec<TermHelp> {
+        let (angle, position) = (prose_number(ANGLE_LIMIT.to_degrees()), prose_number(POSITION_LIMIT));
+        vec![TermHelp::new(
+            "upright",
+            "−1 per step upright",
+            format!(
+                "the reward is 1 for every step after which the pole is within {angle}° of upright and the cart \
+                 within {position} m of the centre (a cost of −1), 0 outside"
+            ),
+        )]
     }
 
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {

@@ -26,6 +26,44 @@ pub struct Metric {
     pub value: Option<f64>,
 }
 
+/// What one of a world's [`Environment::cost_terms`] means, for the page's sample card: each
+/// term is its share of a sample's cost S (cost = −reward), summed over the sample's steps.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TermHelp {
+    /// The term's name, as [`Environment::cost_terms`] gives it.
+    pub name: &'static str,
+    /// What it is in a few words (the card's line).
+    pub short: String,
+    /// What it is in a sentence (the card's tooltip).
+    pub sentence: String,
+}
+
+impl TermHelp {
+    /// The help of term `name`.
+    pub fn new(name: &'static str, short: impl Into<String>, sentence: impl Into<String>) -> TermHelp {
+        TermHelp { name, short: short.into(), sentence: sentence.into() }
+    }
+}
+
+/// `v` as the help texts write a number: at most six decimals, trailing zeros dropped, and from
+/// 10 000 up its thousands grouped by spaces ("5000", "11 000", "1 000 000", "0.1").
+pub fn prose_number(v: f64) -> String {
+    let text = format!("{}", (v.abs() * 1e6).round() / 1e6);
+    let (int, frac) = text.split_once('.').unwrap_or((&text, ""));
+    let mut out = String::from(if v < 0.0 && text != "0" { "−" } else { "" });
+    for (i, digit) in int.chars().enumerate() {
+        if int.len() > 4 && i > 0 && (int.len() - i).is_multiple_of(3) {
+            out.push(' ');
+        }
+        out.push(digit);
+    }
+    if !frac.is_empty() {
+        out.push('.');
+        out.push_str(frac);
+    }
+    out
+}
+
 /// A controllable world: state, step, reward (= −cost), termination.
 pub trait Environment: Clone + Send + Sync {
     /// Number of action channels m applied at one control step.
@@ -59,6 +97,12 @@ pub trait Environment: Clone + Send + Sync {
     /// when the world does not split it.
     fn cost_terms(&self) -> &'static [&'static str] {
         &[]
+    }
+
+    /// What each of [`Environment::cost_terms`] means, in their order, written from the
+    /// constants the reward uses; empty (the default) when the world does not split its cost.
+    fn term_help(&self) -> Vec<TermHelp> {
+        Vec::new()
     }
 
     /// [`Environment::step`] that also adds each term's share of the step's cost to `terms` (one

@@ -2,7 +2,7 @@
 //! goal x ≥ 0.45 with v ≥ 0, inelastic left wall, a 200-step cap, and the paper's reward
 //! r = 100000·[goal] + |v| − 1 (the −1 dropped once the episode is over).
 
-use super::{Environment, Metric};
+use super::{prose_number, Environment, Metric, TermHelp};
 use crate::env::registry::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use rand::RngExt;
 use serde_json::Value;
@@ -19,6 +19,10 @@ pub const MAX_SPEED: f64 = 0.07;
 pub const GOAL_POSITION: f64 = 0.45;
 /// Episode cap in steps.
 pub const MAX_STEPS: u32 = 200;
+/// Reward of the step that reaches the goal.
+pub const GOAL_BONUS: f64 = 100_000.0;
+/// Cost of every step until the episode is over (the reward's −1).
+pub const TIME_COST: f64 = 1.0;
 
 /// The MountainCar world: position x, velocity v, and the step counter.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -59,8 +63,8 @@ impl MountainCar {
             self.velocity = 0.0;
         }
         self.steps += 1;
-        let goal = if self.at_goal() { 100_000.0 } else { 0.0 };
-        (goal, self.velocity.abs(), if self.done() { 0.0 } else { -1.0 })
+        let goal = if self.at_goal() { GOAL_BONUS } else { 0.0 };
+        (goal, self.velocity.abs(), if self.done() { 0.0 } else { -TIME_COST })
     }
 
     /// Height of the hill at x, sin(3x): what the page draws.
@@ -94,6 +98,23 @@ impl Environment for MountainCar {
     /// Terms: the goal bonus (−100000 once), the speed bonus (−|v|) and the time cost (+1).
     fn cost_terms(&self) -> &'static [&'static str] {
         &["goal bonus", "speed bonus", "time"]
+    }
+
+    fn term_help(&self) -> Vec<TermHelp> {
+        let (goal, time) = (prose_number(GOAL_BONUS), prose_number(TIME_COST));
+        vec![
+            TermHelp::new(
+                "goal bonus",
+                format!("−{goal} for reaching the goal"),
+                format!("reaching the goal earns {goal} (a cost of −{goal})"),
+            ),
+            TermHelp::new("speed bonus", "−|v|", "the reward adds the speed |v| every step"),
+            TermHelp::new(
+                "time",
+                format!("{time} per step"),
+                format!("every step costs {time} until the episode is over"),
+            ),
+        ]
     }
 
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {

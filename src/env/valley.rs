@@ -14,7 +14,7 @@
 //! about 1.5 m away, which a cloud of samples around "stay put" (the shifted plan of T = 1 is
 //! always 0) mostly misses: the proposal has to move and bend to it.
 
-use super::{Environment, Metric};
+use super::{prose_number, Environment, Metric, TermHelp};
 use crate::env::registry::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};
 use serde_json::Value;
 use std::f64::consts::PI;
@@ -183,6 +183,35 @@ impl Environment for Valley {
 
     fn penalty_terms(&self) -> &'static [&'static str] {
         &["rock"]
+    }
+
+    fn term_help(&self) -> Vec<TermHelp> {
+        let n = prose_number;
+        let (metre, half_width) = (n(COST_PER_METRE), n(HALF_WIDTH));
+        let (rock, radius) = (n(ROCK_COST), n(ROCK_RADIUS));
+        let (effort, best) = (format!("{metre}·h²/{}", n(1.0 / HOP_COST)), n(0.5 / HOP_COST));
+        vec![
+            TermHelp::new(
+                "to go",
+                format!("{metre} per metre still to go"),
+                format!("landing costs {metre} for every metre still to go along the valley floor to the flag"),
+            ),
+            TermHelp::new(
+                "off the floor",
+                format!("{metre}·(d / {half_width} m)² at d metres off the floor"),
+                format!("landing d metres from the valley floor costs {metre}·(d / {half_width})², a wall that rises steeply"),
+            ),
+            TermHelp::new(
+                "rock",
+                format!("{rock} for landing on a rock"),
+                format!("landing on a rock (within {radius} m of its centre) costs {rock} more"),
+            ),
+            TermHelp::new(
+                "hop effort",
+                format!("{effort} for a hop of length h"),
+                format!("each hop of length h (m) costs {effort}, so on a straight floor the best hop is {best} m long"),
+            ),
+        ]
     }
 
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {

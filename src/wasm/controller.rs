@@ -240,8 +240,9 @@ impl Controller {
 
     /// Static facts about this controller: `{ env, cars, seed, max_steps, method, label,
     /// samples, ais_iterations, effective_samples, horizon, trace_len, action_dim, stat_names,
-    /// car_state_len, disturb, time_budget_ms, control_period_s (simulated seconds per control
-    /// step: car 0.1, MuJoCo 0.05, MountainCar 1), settings }`.
+    /// car_state_len, disturb, cost_terms, term_help (each cost term's name → [a few words, a
+    /// sentence] on what it means), time_budget_ms, control_period_s (simulated seconds per
+    /// control step: car 0.1, MuJoCo 0.05, MountainCar 1), settings }`.
     pub fn info(&self) -> Result<JsValue, JsError> {
         let s = self.run.planner.settings();
         let o = Object::new();
@@ -264,6 +265,11 @@ impl Controller {
         set(&o, "disturb", &JsValue::from_str(&self.run.schedule.to_string()));
         let terms: Array = self.cost_terms().iter().map(|n| JsValue::from_str(n)).collect();
         set(&o, "cost_terms", &terms);
+        let help = Object::new();
+        for h in self.run.env.term_help() {
+            set(&help, h.name, &Array::of2(&JsValue::from_str(&h.short), &JsValue::from_str(&h.sentence)));
+        }
+        set(&o, "term_help", &help);
         set(&o, "time_budget_ms", &self.time_budget_ms.map_or(JsValue::NULL, JsValue::from_f64));
         set(&o, "control_period_s", &JsValue::from_f64(self.control_period_s()));
         set(&o, "settings", &serde_wasm_bindgen::to_value(s).map_err(|e| JsError::new(&e.to_string()))?);

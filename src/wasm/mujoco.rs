@@ -12,7 +12,7 @@
 //! native build shares. A batch is one call into JS (no JS value is kept between calls).
 
 use crate::env::mujoco::{Episode, Reading, Robot, FRAME_SKIP};
-use crate::env::{Environment, Metric};
+use crate::env::{Environment, Metric, TermHelp};
 use crate::world::{robot_info, Registered, RobotSim, WorldInfo};
 use std::cell::RefCell;
 use wasm_bindgen::prelude::*;
@@ -197,6 +197,10 @@ impl Environment for MujocoWeb {
 
     fn cost_terms(&self) -> &'static [&'static str] {
         self.robot.cost_terms()
+    }
+
+    fn term_help(&self) -> Vec<TermHelp> {
+        self.robot.term_help()
     }
 
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {

@@ -4,10 +4,10 @@
 // μΣ-AIS's weighted samples (the core's methods()[i].chosen), never "elites" for the others.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import './load-core.mjs';
-import { methods } from '../../www/core.js';
+import { wasm } from './load-core.mjs';
+import { methods, worlds } from '../../www/core.js';
 import { iterationText, chosenNoun, budgetOf } from '../../www/texts.js';
-import { sampleFacts } from '../../www/inspect.js';
+import { sampleFacts, termHelp } from '../../www/inspect.js';
 import { fmt, cut, sentence } from '../../www/format.js';
 
 /** @typedef {import('../../www/protocol.js').Iteration} Iteration */
@@ -20,6 +20,21 @@ const batch = (over) => ({
   index: 1, count: 5, final: false, samples: 100, kept: 1, thinned: false, ess: 7.25, minCost: 0, selected: 12, selectedTotal: 20, elites: 20,
   sample: new Uint32Array([4]), traces: new Float32Array(2), info: new Float32Array([0, 0.1, 2, 5]), weights: new Float32Array(100),
   mean: new Float32Array(2), terms: new Float64Array([1, 0]), cost: new Float64Array([5]), ...over,
+});
+
+/** A controller of world `env` (with `cars` cars, car racing). @param {string} env @param {number} [cars] */
+const controller = (env, cars) => new wasm.Controller({ env, ...(cars ? { cars } : {}), seed: '1', planner: { method: 'ce', samples: 10, ais_iterations: 2, horizon: 3 } });
+
+test('the sample card says what each cost term means from the core\'s words (info.term_help)', () => {
+  for (const w of worlds().filter((x) => !x.needs_mujoco)) {
+    const info = controller(w.name).info();
+    assert.deepEqual(Object.keys(info.term_help), info.cost_terms, w.name);
+    for (const n of info.cost_terms) assert.equal(termHelp(info, n), info.term_help[n][1], `${w.name} ${n}`);
+  }
+  const race = controller('car-racing', 2).info();
+  assert.equal(termHelp(race, 'off track'), 'every step, each car 15 m or more from the centre line costs 1 000 000');
+  assert.equal(race.term_help.collision[0], '11 000 per pair of cars within 4 m');
+  assert.equal(termHelp(race, 'no such term'), null);
 });
 
 test('fmt and the text helpers', () => {
@@ -64,7 +79,8 @@ test('the sample card names a sample\'s part in the AIS step by the method\'s ch
 test('the sample card: what every term means, the drawn samples ] steps through, a weight of 0 in words (issue 23 §6.4)', () => {
   // A 4-car sample whose biggest positive term is the pair distance (as in the 4-car race).
   const names = ['speed bonus', 'centre distance', 'drift β', 'off track', 'pair distance', 'collision'];
-  const info = /** @type {ControllerInfo} */ (/** @type {unknown} */ ({ ...infoOf('ce'), cars: 4, horizon: 50, settings: { lambda: 10 } }));
+  const help = controller('car-racing', 4).info().term_help;
+  const info = /** @type {ControllerInfo} */ (/** @type {unknown} */ ({ ...infoOf('ce'), cars: 4, horizon: 50, settings: { lambda: 10 }, term_help: help }));
   /** @param {Partial<Iteration>} over */
   const side = (over) => /** @type {import('../../www/draw-common.js').SceneSide} */ (/** @type {unknown} */ ({ name: 'B', info, iteration: batch(over) }));
   const four = sampleFacts(side({ terms: new Float64Array([-1200, 300, 0, 0, 2005, 0, 0]) }), { side: 'b', j: 0 }, names, null);

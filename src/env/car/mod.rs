@@ -14,7 +14,7 @@ pub use model::{CarLanes, CarState, X1Params, BRAKE_HOLD_SPEED};
 pub use tire::fiala;
 pub use track::{DistanceMode, Nearest, Track, HALF_WIDTH};
 
-use super::{Environment, Metric};
+use super::{prose_number, Environment, Metric, TermHelp};
 use crate::lanes::{Lane, Lanes};
 
 /// Largest supported number of cars.
@@ -120,6 +120,52 @@ impl RewardTerms {
     pub fn colliding_pairs(&self) -> u32 {
         (self.collision / -COLLISION_PENALTY) as u32
     }
+}
+
+/// What each of the six terms of [`RewardTerms::of`] means, in its order, with β_limit
+/// `beta_limit` (rad): written from the constants the reward uses.
+fn help(beta_limit: f64) -> [TermHelp; 6] {
+    let n = prose_number;
+    let (beta, limit) = (n(BETA_PENALTY), n(beta_limit.to_degrees()));
+    let (track, half_width) = (n(TRACK_PENALTY), n(HALF_WIDTH));
+    let (collision, radius) = (n(COLLISION_PENALTY), n(COLLISION_RADIUS));
+    let speed = n(SPEED_WEIGHT);
+    [
+        TermHelp::new(
+            "speed bonus",
+            format!("−{speed}·|v| per car"),
+            format!("the reward adds {speed}·|v| for each car every step (a negative cost: faster is cheaper)"),
+        ),
+        TermHelp::new(
+            "centre distance",
+            "each car’s distance from the centre line",
+            "the reward subtracts each car’s distance from the centre line (m) every step",
+        ),
+        TermHelp::new(
+            "drift β",
+            format!("{beta} per car past |β| = {limit}°"),
+            format!("every step, each car drifting past |β| = {limit}° costs {beta}"),
+        ),
+        TermHelp::new(
+            "off track",
+            format!("{track} per car off the track"),
+            format!("every step, each car {half_width} m or more from the centre line costs {track}"),
+        ),
+        TermHelp::new(
+            "pair distance",
+            "the distances between every pair of cars, which pulls the pack together",
+            format!(
+                "the reward subtracts the sum of the distances between every pair of cars (m) every step, so it \
+                 pulls the pack together (the reference’s term); pairs within {radius} m also cost {collision} each \
+                 (the collision term)"
+            ),
+        ),
+        TermHelp::new(
+            "collision",
+            format!("{collision} per pair of cars within {radius} m"),
+            format!("every step, each pair of cars within {radius} m of each other costs {collision}"),
+        ),
+    ]
 }
 
 /// Cumulative violation counts (steps on which at least one car / pair violated).
@@ -573,6 +619,11 @@ impl Environment for CarRacing {
         } else {
             &ALL[..4]
         }
+    }
+
+    fn term_help(&self) -> Vec<TermHelp> {
+        let names = self.cost_terms();
+        help(self.params.beta_limit).into_iter().filter(|h| names.contains(&h.name)).collect()
     }
 
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {

@@ -14,11 +14,19 @@ pub mod entry;
 #[cfg(all(feature = "mujoco", not(target_arch = "wasm32")))]
 pub mod native;
 
+use super::{prose_number, TermHelp};
+
 /// Control steps of one Table II episode (the paper's 250).
 pub const EPISODE_STEPS: usize = 250;
 
 /// MuJoCo substeps per control step (gymnasium v4's `frame_skip` for both robots).
 pub const FRAME_SKIP: usize = 5;
+
+/// Ant is healthy with its torso height `qpos[2]` in this range (m, both ends included).
+pub const HEALTHY_HEIGHT: (f64, f64) = (0.2, 1.0);
+
+/// Ant's reward for every step that ends healthy.
+pub const HEALTHY_REWARD: f64 = 1.0;
 
 /// One of the two Table II robots.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -98,7 +106,7 @@ impl Robot {
     pub fn healthy_given(self, finite: bool, qpos2: f64) -> bool {
         match self {
             Robot::HalfCheetah => finite,
-            Robot::Ant => finite && (0.2..=1.0).contains(&qpos2),
+            Robot::Ant => finite && (HEALTHY_HEIGHT.0..=HEALTHY_HEIGHT.1).contains(&qpos2),
         }
     }
 
@@ -109,7 +117,7 @@ impl Robot {
         let ctrl_cost = self.ctrl_cost_weight() * sum_of_squares(action);
         match self {
             Robot::HalfCheetah => x_velocity - ctrl_cost,
-            Robot::Ant => (x_velocity + if after.healthy { 1.0 } else { 0.0 }) - ctrl_cost,
+            Robot::Ant => (x_velocity + if after.healthy { HEALTHY_REWARD } else { 0.0 }) - ctrl_cost,
         }
     }
 
@@ -131,12 +139,43 @@ impl Robot {
         }
     }
 
+    /// What each of [`Robot::cost_terms`] means, in their order, written from the constants
+    /// [`Robot::reward`] uses.
+    pub fn term_help(self) -> Vec<TermHelp> {
+        let forward = TermHelp::new(
+            "forward speed",
+            "− the torso’s forward speed",
+            "the reward adds the torso’s forward speed every step",
+        );
+        let weight = prose_number(self.ctrl_cost_weight());
+        let control = TermHelp::new(
+            "control",
+            format!("{weight}·Σa²"),
+            format!("the reward subtracts {weight}·Σa² of the motor commands every step"),
+        );
+        match self {
+            Robot::HalfCheetah => vec![forward, control],
+            Robot::Ant => {
+                let reward = prose_number(HEALTHY_REWARD);
+                let (low, high) = (prose_number(HEALTHY_HEIGHT.0), prose_number(HEALTHY_HEIGHT.1));
+                let healthy = TermHelp::new(
+                    "healthy",
+                    format!("−{reward} per step at a healthy height"),
+                    format!(
+                        "the reward adds {reward} every step the torso stays at a healthy height ({low} to {high} m)"
+                    ),
+                );
+                vec![forward, healthy, control]
+            }
+        }
+    }
+
     /// Adds each term's share of the cost −[`Robot::reward`] (same inputs) to `terms`, in the
     /// order of [`Robot::cost_terms`]: −forward speed, −1 while healthy (Ant), the control cost.
     pub fn add_cost_terms(self, before: Reading, after: Reading, dt: f64, action: &[f64], terms: &mut [f64]) {
         terms[0] -= (after.x - before.x) / dt;
         if self == Robot::Ant && after.healthy {
-            terms[1] -= 1.0;
+            terms[1] -= HEALTHY_REWARD;
         }
         if let Some(control) = terms.last_mut() {
             *control += self.ctrl_cost_weight() * sum_of_squares(action);

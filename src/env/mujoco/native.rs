@@ -10,7 +10,7 @@
 use super::entry::robot_info;
 use super::{Episode, Reading, Robot, FRAME_SKIP};
 use crate::env::registry::{Registered, RobotSim, WorldInfo};
-use crate::env::{Environment, Metric};
+use crate::env::{Environment, Metric, TermHelp};
 use mujoco_rs::prelude::{MjData, MjModel, MjtObj};
 use rayon::prelude::*;
 use std::sync::{Arc, Mutex};
@@ -192,6 +192,10 @@ impl Environment for MujocoEnv {
 
     fn cost_terms(&self) -> &'static [&'static str] {
         self.robot.cost_terms()
+    }
+
+    fn term_help(&self) -> Vec<TermHelp> {
+        self.robot.term_help()
     }
 
     fn step_terms(&mut self, action: &[f64], terms: &mut [f64]) -> f64 {
