@@ -448,20 +448,17 @@ impl Planner {
         &self.controls[..k * n]
     }
 
-    /// The rollouts of `samples` (a range of [`crate::pool::pieces`]: from a chunk's start, to a
-    /// chunk's start or K) of the batch [`Planner::draw_batch`] drew, made elsewhere: their
-    /// rollout costs, penalty marks and, when recording, traces; adds the control cost, as
-    /// [`Planner::roll_out`] would have, to the bit.
+    /// The rollouts of `samples` (a range of [`crate::pool::pieces`]) of the batch
+    /// [`Planner::draw_batch`] drew, made elsewhere: their rollout costs, penalty marks and, when
+    /// recording, traces (the pieces of a batch are then taken in sample order); adds the control
+    /// cost, as [`Planner::roll_out`] would have, to the bit.
     pub fn take_rollouts(&mut self, samples: Range<usize>, rollouts: &Rollouts) -> Result<(), String> {
         let (k, n) = (self.settings.samples, self.nominal.len());
         let count = samples.len();
-        if !samples.start.is_multiple_of(CHUNK)
-            || samples.end > k
-            || (!samples.end.is_multiple_of(CHUNK) && samples.end != k)
-        {
-            return Err(format!("rollouts of samples {samples:?}: not whole chunks of {CHUNK} of the batch of {k}"));
+        if samples.is_empty() || samples.end > k {
+            return Err(format!("rollouts of samples {samples:?}: not a piece of the batch of {k}"));
         }
-        let per = if self.recording { rollouts.traces.len() / count.max(1) } else { 0 };
+        let per = if self.recording { rollouts.traces.len() / count } else { 0 };
         if rollouts.costs.len() != count || rollouts.penalised.len() != count || per * count != rollouts.traces.len() {
             return Err(format!(
                 "rollouts of samples {samples:?}: {} costs, {} marks and {} trace values for {count} samples",
@@ -470,15 +467,27 @@ impl Planner {
                 rollouts.traces.len()
             ));
         }
+        // Traces are kept per chunk: a piece that starts inside a chunk continues the one before it.
+        let first = samples.start / CHUNK;
+        if self.recording
+            && !samples.start.is_multiple_of(CHUNK)
+            && self.chunk_traces[first].len() != (samples.start % CHUNK) * per
+        {
+            return Err(format!("rollouts of samples {samples:?}: the piece before them was not taken first"));
+        }
         let costs = &mut self.costs[samples.clone()];
         costs.copy_from_slice(&rollouts.costs);
         self.penalised[samples.clone()].copy_from_slice(&rollouts.penalised);
         let noise = &self.noise[samples.start * n..samples.end * n];
         add_control_cost(costs, noise, &self.proposal.mean, &self.inv_variances, &self.nominal, self.gamma);
         if self.recording {
-            for (c, chunk) in (samples.start / CHUNK..).zip(rollouts.traces.chunks(CHUNK * per.max(1))) {
-                self.chunk_traces[c].clear();
-                self.chunk_traces[c].extend_from_slice(chunk);
+            for c in first..samples.end.div_ceil(CHUNK) {
+                let (lo, hi) = ((c * CHUNK).max(samples.start), ((c + 1) * CHUNK).min(samples.end));
+                if lo == c * CHUNK {
+                    self.chunk_traces[c].clear();
+                }
+                let from = (lo - samples.start) * per;
+                self.chunk_traces[c].extend_from_slice(&rollouts.traces[from..from + (hi - lo) * per]);
             }
         }
         Ok(())

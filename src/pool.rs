@@ -1,11 +1,11 @@
 //! Rollouts made away from the planner: the page's rollout workers each hold a [`Replica`] of a
 //! side's world, kept in step by replaying what the episode did to its world ([`EnvOp`]s), and
-//! roll out one contiguous piece of a batch ([`pieces`]); the planner draws the batch
+//! roll out one contiguous piece of a batch ([`pieces`], in units of [`PIECE`] samples); the planner draws the batch
 //! ([`crate::Planner::draw_batch`]) and takes the pieces back in sample order
 //! ([`crate::Planner::take_rollouts`]), so a run gives the same bits for any number of workers.
 
 use crate::env::Environment;
-use crate::planner::{Rollouts, CHUNK};
+use crate::planner::Rollouts;
 use std::ops::Range;
 
 /// One thing an episode did to its world: a push before a step, or a step with an action.
@@ -102,16 +102,20 @@ impl<E: Environment> Replica<E> {
     }
 }
 
+/// Samples a piece of a batch holds, but the last piece: a multiple of the widest lane group
+/// of the car's SIMD rollouts (AVX-512's 8), so no piece splits a group the others would pad.
+pub const PIECE: usize = 8;
+
 /// The pieces a batch of `samples` is split into for `workers` rollout workers: contiguous
-/// ranges of whole chunks of [`CHUNK`] samples (the planner's unit of drawing), as even as the
-/// chunks allow, at most one per worker and none empty.
+/// ranges of whole units of [`PIECE`] samples, as even as the units allow, at most one per
+/// worker and none empty.
 pub fn pieces(samples: usize, workers: usize) -> Vec<Range<usize>> {
-    let chunks = samples.div_ceil(CHUNK);
-    let n = workers.clamp(1, chunks.max(1));
+    let units = samples.div_ceil(PIECE);
+    let n = workers.clamp(1, units.max(1));
     (0..n)
         .map(|i| {
-            let (lo, hi) = (chunks * i / n, chunks * (i + 1) / n);
-            (lo * CHUNK).min(samples)..(hi * CHUNK).min(samples)
+            let (lo, hi) = (units * i / n, units * (i + 1) / n);
+            (lo * PIECE).min(samples)..(hi * PIECE).min(samples)
         })
         .filter(|r| !r.is_empty())
         .collect()
@@ -130,20 +134,21 @@ mod tests {
         assert!(decode(&[2.0, 0.5], 1).is_err());
     }
 
-    /// Pieces cover the batch in order, start on chunks and number at most the workers.
+    /// Pieces cover the batch in order, start on whole units and number at most the workers.
     #[test]
     fn pieces_cover_the_batch() {
         assert_eq!(pieces(150, 1), vec![0..150]);
-        assert_eq!(pieces(150, 2), vec![0..64, 64..150]);
-        assert_eq!(pieces(150, 3), vec![0..64, 64..128, 128..150]);
-        assert_eq!(pieces(150, 7), vec![0..64, 64..128, 128..150]);
-        assert_eq!(pieces(20, 3), vec![0..20]);
-        for (k, w) in [(750, 3), (250, 2), (1, 4), (64, 2), (129, 2)] {
+        assert_eq!(pieces(150, 2), vec![0..72, 72..150]);
+        assert_eq!(pieces(150, 3), vec![0..48, 48..96, 96..150]);
+        assert_eq!(pieces(50, 2), vec![0..24, 24..50]);
+        assert_eq!(pieces(20, 3), vec![0..8, 8..16, 16..20]);
+        assert_eq!(pieces(5, 3), vec![0..5]);
+        for (k, w) in [(750, 3), (250, 2), (1, 4), (64, 2), (129, 2), (50, 7)] {
             let p = pieces(k, w);
             assert!(p.len() <= w && !p.is_empty());
             assert_eq!(p[0].start, 0);
             assert_eq!(p.last().unwrap().end, k);
-            assert!(p.windows(2).all(|x| x[0].end == x[1].start && x[1].start % CHUNK == 0), "{k} {w}: {p:?}");
+            assert!(p.windows(2).all(|x| x[0].end == x[1].start && x[1].start % PIECE == 0), "{k} {w}: {p:?}");
         }
     }
 }

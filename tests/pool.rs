@@ -1,5 +1,6 @@
 //! The rollout pool's path gives the same run as the planner's own: each control step drawn by
-//! the planner (`draw_batch`), split into pieces of whole chunks, rolled out on replicas of the
+//! the planner (`draw_batch`), split into pieces of whole units of 8 samples (which need not
+//! fall on the planner's chunks of 64), rolled out on replicas of the
 //! world that replay the episode's log, and taken back in sample order (`take_rollouts`). For 1,
 //! 2 and 3 workers the digest equals the CLI's trial, and every recorded batch (costs, penalty
 //! marks, traces) equals the in-place one, natively and in wasm, in car racing, the 2-D lesson, MountainCar and
@@ -102,4 +103,26 @@ fn mountain_car_and_cart_pole_pooled_equal_in_place() {
     check("mountain-car MPPI 150", &MountainCar::new(), s, 2, "10:kick:3", 60);
     let s = PlannerSettings { samples: 140, ..mpopi::env::cart_pole::defaults(Method::MuSigma) };
     check("cart-pole μΣ 140×5", &CartPole::new(), s, 5, "20:kick:10,40:kick:-10", usize::MAX);
+}
+
+/// A recorded piece that starts inside a chunk is refused until the piece before it is taken,
+/// and a piece outside the batch is refused: traces never land out of order.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn pieces_out_of_order_are_refused() {
+    let env = Valley::new(30);
+    let mut run = Episode::new(&env, PlannerSettings::valley(Method::Mppi), 3, Schedule::default()).unwrap();
+    run.planner.set_recording(true);
+    run.prepare().unwrap();
+    run.planner.begin_step(&run.env);
+    let Ask::Batch { iteration, samples } = run.planner.ask() else { panic!("a batch is asked") };
+    let controls = run.planner.draw_batch(iteration).to_vec();
+    let n = controls.len() / samples;
+    let (replica, horizon) = (Replica::new(&env, 3), run.planner.settings().horizon);
+    let roll = |r: std::ops::Range<usize>| replica.roll_out(&controls[r.start * n..r.end * n], horizon, true);
+    let err = run.planner.take_rollouts(24..samples, &roll(24..samples)).unwrap_err();
+    assert!(err.contains("the piece before them was not taken first"), "{err}");
+    assert!(run.planner.take_rollouts(0..samples + 8, &roll(0..samples)).is_err());
+    run.planner.take_rollouts(0..24, &roll(0..24)).unwrap();
+    run.planner.take_rollouts(24..samples, &roll(24..samples)).unwrap();
 }

@@ -4,10 +4,59 @@
 // them back in sample order, so a run has the same bits for any pool size as with none
 // (src/pool.rs, tests/pool.rs). A worker that fails or is terminated rejects the step with a
 // message naming it; the side then stops (its planner is mid-step and cannot go on).
+//
+// Whether a batch goes to the pool at all is measured, not guessed (SplitRule): the pool keeps
+// the wall time per sample of the batches it rolled out (drawing, sending, rolling, merging)
+// and of those the side's worker rolled out itself, and sends a batch out only while that has
+// been the faster way. A batch of a single piece always stays (a worker could only add the
+// round trip). Either way the bits are the same.
 
 /** The part of the wasm Controller a pooled step drives. @typedef {Pick<import('./pkg/mpopi.js').Controller,
- *  'begin_step' | 'ask' | 'draw_batch' | 'pieces' | 'take_rollouts' | 'tell' | 'end_step' | 'horizon' | 'log_since' | 'log_len'>} PooledController */
-/** A rolled piece. @typedef {{ costs: Float64Array, penalised: Uint8Array, traces: Float32Array }} Rolled */
+ *  'begin_step' | 'ask' | 'draw_batch' | 'roll_here' | 'pieces' | 'take_rollouts' | 'tell' | 'end_step' | 'horizon' | 'log_since' | 'log_len'>} PooledController */
+/** A rolled piece, and the ms its worker spent on it. @typedef {{ costs: Float64Array, penalised: Uint8Array, traces: Float32Array, ms: number }} Rolled */
+/** What the pool measured so far: batches sent out and kept, the mean wall ms per sample of
+ *  each way, and the mean overhead of a pooled batch (its wall time after drawing, less its
+ *  slowest worker's time). @typedef {{ pooled: number, kept: number, pooled_ms_per_sample: number, kept_ms_per_sample: number, overhead_ms: number }} PoolStats */
+
+/** After this many batches one way, the next goes the other way once, to measure it again. */
+export const PROBE_EVERY = 24;
+
+/** The measured rule: a batch goes to the pool while pooled batches have cost less wall time
+ *  per sample than batches kept in the side's worker. Until both are measured it tries each;
+ *  the first batch each way warms its code up and is counted but not measured. */
+export class SplitRule {
+  constructor() {
+    /** @type {PoolStats} */
+    this.stats = { pooled: 0, kept: 0, pooled_ms_per_sample: NaN, kept_ms_per_sample: NaN, overhead_ms: NaN };
+    this.run = 0; // batches in a row the same way
+    this.last = true; // whether the last batch was pooled
+  }
+  /** Whether the next batch goes to the pool. */
+  pool() {
+    const s = this.stats;
+    if (Number.isNaN(s.pooled_ms_per_sample)) return true;
+    if (Number.isNaN(s.kept_ms_per_sample)) return false;
+    const faster = s.pooled_ms_per_sample <= s.kept_ms_per_sample;
+    return this.run >= PROBE_EVERY ? !this.last : faster;
+  }
+  /** A batch of `samples` went (`pooled`) or stayed, taking `ms` of wall time (and, pooled,
+   *  `overhead` ms beyond its slowest worker). @param {boolean} pooled @param {number} samples @param {number} ms @param {number} overhead */
+  took(pooled, samples, ms, overhead = NaN) {
+    const s = this.stats;
+    /** A running mean that follows the last 8 batches. @param {number} old @param {number} x */
+    const mean = (old, x) => (Number.isFinite(old) ? old + (x - old) / 8 : x);
+    if (pooled) {
+      if (s.pooled++) {
+        s.pooled_ms_per_sample = mean(s.pooled_ms_per_sample, ms / samples);
+        s.overhead_ms = mean(s.overhead_ms, overhead);
+      }
+    } else if (s.kept++) {
+      s.kept_ms_per_sample = mean(s.kept_ms_per_sample, ms / samples);
+    }
+    this.run = pooled === this.last ? this.run + 1 : 1;
+    this.last = pooled;
+  }
+}
 /** @typedef {{ resolve: (r: Rolled) => void, reject: (e: Error) => void }} Pending */
 /** One worker of the pool. @typedef {{ worker: Worker, applied: number, pending: Map<number, Pending>, dead: string|null }} Member */
 
@@ -16,6 +65,7 @@ export class RolloutPool {
   constructor(size, config) {
     this.size = size;
     this.job = 0;
+    this.rule = new SplitRule();
     /** @type {Member[]} */
     this.members = Array.from({ length: size }, (_, i) => this.spawn(i));
     /** @type {Promise<void>[]} */
@@ -80,13 +130,23 @@ export class RolloutPool {
   async step(ctl) {
     ctl.begin_step();
     for (let it = ctl.ask(); it >= 0; it = ctl.ask()) {
-      const controls = ctl.draw_batch(it);
       const pieces = ctl.pieces(this.size);
-      const n = controls.length / pieces[pieces.length - 1];
-      const jobs = [];
-      for (let i = 0; 2 * i < pieces.length; i++) jobs.push(this.roll(i, ctl, controls, n, pieces[2 * i], pieces[2 * i + 1]));
-      const rolled = await Promise.all(jobs);
-      rolled.forEach((r, i) => ctl.take_rollouts(pieces[2 * i], pieces[2 * i + 1], r.costs, r.penalised, r.traces));
+      const samples = pieces[pieces.length - 1];
+      const t0 = performance.now();
+      if (pieces.length < 4 || !this.rule.pool()) {
+        ctl.roll_here(it);
+        if (pieces.length >= 4) this.rule.took(false, samples, performance.now() - t0);
+      } else {
+        const controls = ctl.draw_batch(it);
+        const t1 = performance.now();
+        const n = controls.length / samples;
+        const jobs = [];
+        for (let i = 0; 2 * i < pieces.length; i++) jobs.push(this.roll(i, ctl, controls, n, pieces[2 * i], pieces[2 * i + 1]));
+        const rolled = await Promise.all(jobs);
+        rolled.forEach((r, i) => ctl.take_rollouts(pieces[2 * i], pieces[2 * i + 1], r.costs, r.penalised, r.traces));
+        const t2 = performance.now();
+        this.rule.took(true, samples, t2 - t0, t2 - t1 - Math.max(...rolled.map((r) => r.ms)));
+      }
       ctl.tell();
     }
     return ctl.end_step();

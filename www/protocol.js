@@ -95,7 +95,7 @@ export const ToWorker = Object.freeze({
 /** Test hook: make the wasm module panic with `message`. @typedef {{ type: 'panic', message: string }} PanicMessage */
 /** Test hook: make rollout worker `index` throw on its next job, or terminate it. @typedef {{ type: 'pool_fault', index: number, how: 'throw'|'terminate' }} PoolFaultMessage */
 /** The rollout workers a side plans with: `size` (1: none, its own worker rolls out), the
- *  `asked` size, and `why` it is smaller in a word or two ('MuJoCo': its simulator lives in the side's worker;
+ *  `asked` size, and `why` it is smaller in a word or two ('replay': a committed run, nothing planned;
  *  'time budget': the clock stops between chunks there). @typedef {{ size: number, asked: number, why: string }} PoolInfo */
 
 /**
@@ -134,9 +134,10 @@ export const FromWorker = Object.freeze({
  *   this qpos (mj_kinematics in the worker), for the side view
  * - batches: every batch of this step at a glance, for the cost-per-batch chart (null at step 0
  *   and in a replay)
+ * - pool (a side with rollout workers): what its rule measured, and how many batches it sent
  * @typedef {{ type: 'frame', step: number, digest: string, msPerStep: number, msFrame: number,
  *   stats: Float64Array, state: Float32Array, planned: Float32Array, iteration: Iteration|null,
- *   bodies?: Float32Array, batches: Batches|null }} FrameBody
+ *   bodies?: Float32Array, batches: Batches|null, pool?: import('./pool.js').PoolStats }} FrameBody
  */
 /**
  * All batches of the last control step; `planTerms`: the plan's cost terms (info.cost_terms)

@@ -34,7 +34,7 @@ export function updateSummaryHead() {
 function rowContext(s) {
   if (!s.info || !s.frame) return null;
   const digest = app.applied.budget === 'time' ? `${s.frame.digest} (time budget: not reproducible)` : s.frame.digest;
-  return { v: statReader(s), info: s.info, msEma: s.msEma, rolloutsPerSecond: rolloutsPerSecond(s), digest };
+  return { v: statReader(s), info: s.info, msEma: s.msEma, rolloutsPerSecond: rolloutsPerSecond(s), digest, pool: s.frame.pool };
 }
 
 /** The summary table of the applied world (rebuilt when the world changes). */

@@ -99,6 +99,7 @@ function frame(c, msPerStep) {
     batches: n > 0 ? /** @type {import('./protocol.js').Batches|null} */ (c.batches()) : null,
   };
   if (mujoco) msg.bodies = mujoco.bodies(msg.state);
+  if (pool) msg.pool = { ...pool.rule.stats };
   msg.msFrame = performance.now() - t0;
   post(msg, transferables(msg));
 }
@@ -153,13 +154,13 @@ async function tick() {
   schedule(0);
 }
 
-/** The rollout workers this side plans with, as INIT asks (`pool`) and the run allows: MuJoCo's
- *  simulator lives in this worker and a time budget stops between chunks, so both plan here.
+/** The rollout workers this side plans with, as INIT asks (`pool`) and the run allows: a replay
+ *  plans nothing, and a time budget stops between chunks, so both run here alone.
  *  @param {import('./protocol.js').InitMessage} msg @param {ControllerInfo} info @returns {import('./protocol.js').PoolInfo} */
 function poolSize(msg, info) {
   const asked = Math.max(1, msg.pool ?? 1);
   if (asked === 1) return { size: 1, asked, why: 'one worker asked' };
-  if (world(info.env).needs_mujoco) return { size: 1, asked, why: 'MuJoCo' };
+  if (info.replay) return { size: 1, asked, why: 'replay' };
   if (info.time_budget_ms != null) return { size: 1, asked, why: 'time budget' };
   return { size: asked, asked, why: '' };
 }

@@ -164,6 +164,13 @@ impl Controller {
         Float64Array::from(self.run.planner.draw_batch(iteration))
     }
 
+    /// Draws the asked batch `iteration` and rolls it out here, in the side's own worker (the
+    /// pool's rule keeps a batch here when that has been faster): the same bits as the pool's.
+    pub fn roll_here(&mut self, iteration: usize) {
+        let k = self.run.planner.settings().samples;
+        self.run.planner.roll_out(&self.run.env, iteration, 0..k);
+    }
+
     /// The pieces of the asked batch for `workers` rollout workers: [start, end, start, end, …].
     pub fn pieces(&self, workers: usize) -> Uint32Array {
         let ranges = pieces(self.run.planner.settings().samples, workers);

@@ -17,17 +17,11 @@ pub struct RolloutWorker {
 
 #[wasm_bindgen]
 impl RolloutWorker {
-    /// The world of the side's configuration (`Controller`'s), reset from its seed. MuJoCo's
-    /// robots are not pooled: their simulator is driven from JS in the side's own worker.
+    /// The world of the side's configuration (`Controller`'s), reset from its seed. A MuJoCo
+    /// robot needs this worker's own simulator loaded first (`www/mujoco-sim.js`).
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<RolloutWorker, JsError> {
         let c = parse_config(&config).map_err(js_error)?;
-        if c.spec.info.needs_mujoco {
-            return Err(JsError::new(&format!(
-                "{} plans in its side's own worker: the rollout pool holds no MuJoCo simulator",
-                c.spec.info.label
-            )));
-        }
         let world: PageWorld = c.spec.build().map_err(js_error)?;
         Ok(RolloutWorker { replica: Replica::new(&world, c.seed) })
     }

@@ -1,6 +1,7 @@
 // The rollout pool (www/pool.js, src/pool.rs): with `cores=N` each side rolls its batches out
 // on N workers, and a run gives the same digests as with one (and as the CLI) in car racing,
-// the 2-D lesson, MountainCar and CartPole; the paused step's tools work with a pool of 3; a
+// the 2-D lesson, MountainCar and CartPole, and as the page's own pool of 1 in HalfCheetah
+// (each rollout worker its own MuJoCo); the paused step's tools work with a pool of 3; a
 // rollout worker that throws or is terminated stops its side with a message naming it.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
@@ -26,6 +27,8 @@ const RACES = [
   ['valley', 'env=valley&seed=4&a.samples=200&b.method=cma&b.samples=130&b.ais_iterations=4&lock=0', 8],
   ['mountain-car', 'env=mountain-car&seed=3&a.samples=150&b.method=mu&b.samples=130&b.ais_iterations=3&lock=0&disturb=4:kick:3', 20],
   ['cart-pole', 'env=cart-pole&seed=2&a.samples=140&b.method=mu-sigma&b.samples=140&b.ais_iterations=3&lock=0&disturb=5:kick:10', 30],
+  // The pool's pieces are units of 8 samples, so CE's batches of 50 split too.
+  ['half-cheetah', 'env=half-cheetah&seed=1&lock=0&a.samples=100&b.method=ce&b.samples=50&b.ais_iterations=3', 3],
 ];
 
 test('a run has the same digests with 1, 2 and 3 rollout workers a side, and the CLI’s', async (t) => {
@@ -42,11 +45,17 @@ test('a run has the same digests with 1, 2 and 3 rollout workers a side, and the
         assert.equal(pooled.st.a.digest, one.st.a.digest, `${env}, A with ${cores} workers`);
         assert.equal(pooled.st.b.digest, one.st.b.digest, `${env}, B with ${cores} workers`);
         const rows = await pooled.page.evaluate(() => [...document.querySelectorAll('#summary tbody tr')].map((tr) => [...tr.cells].map((c) => c.textContent)));
-        assert.deepEqual(rows.find((r) => r[0] === 'Workers'), ['Workers', `${cores} pooled`, `${cores} pooled`]);
+        const workers = rows.find((r) => r[0] === 'Workers');
+        for (const cell of workers.slice(1)) {
+          // The rule sends the first two batches out (the first is its warm-up) whatever it decides then.
+          const m = cell.match(new RegExp(`^${cores} pooled \\((\\d+) of (\\d+) batches\\)$`));
+          assert.ok(m && Number(m[1]) >= 2, `${env}: ${cell}`);
+        }
         assert.deepEqual(pooled.errors, []);
         await pooled.page.close();
       }
-      if (fs.existsSync(CLI)) {
+      // MuJoCo's robots run natively on another MuJoCo build: the page's own pool of 1 is the reference.
+      if (fs.existsSync(CLI) && env !== 'half-cheetah') {
         const commands = (await one.page.textContent('#cli')).split('\n').filter((l) => l.startsWith('mpopi run'));
         for (const [cmd, side] of [[commands[0], one.st.a], [commands[1], one.st.b]]) {
           const args = cmd.split(/\s+/).slice(2);

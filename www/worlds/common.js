@@ -21,6 +21,7 @@ import { fmt, capitalise } from '../format.js';
  * @property {number|null} msEma               ms per step, smoothed
  * @property {number|null} rolloutsPerSecond
  * @property {string} digest                   the digest as shown (with the time-budget note)
+ * @property {import('../pool.js').PoolStats} [pool]   what the side's rollout pool measured
  */
 /** @typedef {{ label: string, tip: string, text: (c: RowContext) => string, mono?: boolean }} SummaryRow */
 /**
@@ -102,8 +103,13 @@ export const ESS = {
 export const msPerStep = (digits) => ({ label: 'ms / step', tip: 'Wall time to plan and take one control step (in this browser)', text: (c) => fmt(c.msEma, digits) });
 /** @type {SummaryRow} */
 export const WORKERS = {
-  label: 'Workers', tip: 'Rollout workers this side plans with (the link’s cores, else the machine’s cores less one, split between the sides); 1: its own worker rolls out (always for MuJoCo, whose simulator lives there, and for a time budget)',
-  text: ({ info }) => { const p = info.pool; return !p ? '—' : p.size > 1 ? `${p.size} pooled` : p.why && p.asked > 1 ? `1 (${p.why})` : '1'; },
+  label: 'Workers', tip: 'Rollout workers this side plans with (the link’s cores, else the machine’s cores less one, split between the sides); 1: its own worker rolls out (always for a replay and a time budget). A batch goes to the workers only while that has been faster per sample than rolling it out in the side’s own worker (measured as it runs); the count says how many batches went',
+  text: ({ info, pool }) => {
+    const p = info.pool;
+    if (!p) return '—';
+    if (p.size > 1) return pool && pool.pooled + pool.kept ? `${p.size} pooled (${pool.pooled} of ${pool.pooled + pool.kept} batches)` : `${p.size} pooled`;
+    return p.why && p.asked > 1 ? `1 (${p.why})` : '1';
+  },
 };
 /** @type {SummaryRow} */
 export const ROLLOUTS = { label: 'Rollouts / s', tip: 'Simulated futures per second of wall time', text: (c) => fmt(c.rolloutsPerSecond, 0) };

@@ -1,7 +1,7 @@
 // @ts-check
 // The MuJoCo robots' presentation (worlds `half-cheetah` and `ant`, drawn by mujoco-view.js): the
 // torso's position and forward speed, and whether the tab plans live or replays a native run.
-import { generic, BUDGET, stepsTime, TOTAL, perStep, ESS, msPerStep, DIGEST, REWARD, TOTAL_CHART, ESS_CHART } from './common.js';
+import { generic, BUDGET, stepsTime, TOTAL, perStep, ESS, msPerStep, WORKERS, DIGEST, REWARD, TOTAL_CHART, ESS_CHART } from './common.js';
 import { fmt } from '../format.js';
 
 /** @typedef {import('../core.js').WorldInfo} WorldInfo */
@@ -19,7 +19,7 @@ export function robot(w) {
       // A replay plays a native run's states: nothing is sampled or planned in the tab.
       { ...ESS, text: (c) => (c.info.replay ? 'none (replay)' : ESS.text(c)) },
       { ...msPerStep(1), text: (c) => (c.info.replay ? 'none (replay)' : fmt(c.msEma, 1)) },
-      DIGEST,
+      WORKERS, DIGEST,
     ],
     charts: [
       REWARD, TOTAL_CHART,
