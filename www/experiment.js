@@ -31,10 +31,11 @@ import { presentation, trialNumber, rewardMeasure } from './worlds.js';
  */
 /**
  * What the tab asks of the race: the applied form, a side's config, the CLI command and the
- * link of an experiment, and to pause the race or open one seed in it.
+ * link of an experiment, the page's budget of workers (the race's: both sides' rollout
+ * workers), and to pause the race or open one seed in it.
  * @typedef {{ form: () => Form, configOf: (form: Form, side: SideId) => Config,
  *   command: (form: Form, side: SideId, n: number) => string, link: (form: Form, n: number, seed: string) => string,
- *   onStart: () => void, openSeed: (seed: string) => void }} ExperimentHooks
+ *   workers: () => number, onStart: () => void, openSeed: (seed: string) => void }} ExperimentHooks
  */
 /**
  * A run of the tab.
@@ -144,9 +145,10 @@ export class Experiment {
     this.els.cli.textContent = SIDES.map((id) => `# ${id.toUpperCase()}\n${this.hooks.command(form, id, p.n)}`).join('\n');
   }
 
-  /** @param {number} jobs */
+  /** Trial workers for `jobs` trials: the race's budget of workers (it is paused while the
+   *  tab runs), so the tab never uses more cores than the race would. @param {number} jobs */
   poolSize(jobs) {
-    return Math.max(1, Math.min(jobs, Math.max(2, navigator.hardwareConcurrency || 2)));
+    return Math.max(1, Math.min(jobs, this.hooks.workers()));
   }
 
   start() {

@@ -4,7 +4,7 @@
 // state: one module worker per side (transport.js) runs each controller, and the animation loop
 // (animation.js) draws their latest frames.
 import init, * as wasm from './pkg/mpopi.js';
-import { app, $, $as, invalidate, sides } from './page-state.js';
+import { app, $, $as, invalidate, sides, poolSize } from './page-state.js';
 import { installCore } from './core.js';
 import { checkPresentations, presentation } from './worlds.js';
 import { readLink, linkOf, SPEEDS, VIEWS, INSPECT_VIEWS, speedText } from './link.js';
@@ -142,6 +142,7 @@ async function main() {
     configOf: (form, side) => configOf(form, side),
     command: experimentCommand,
     link: (form, n, seed) => linkOf(form, { tab: 'experiment', exp: n, exp_seed: seed, paused: true }),
+    workers: () => 2 * poolSize(),
     onStart: () => { if (app.playing) pause(); },
     openSeed,
   });

@@ -1,5 +1,5 @@
 // The Experiment tab: a small experiment (1 car, MPPI 150 against CMA-ES 50×3, 30-step episodes,
-// 3 seeds) runs on the worker pool; every seed's digest and outcome equal the CLI's
+// 3 seeds) runs on the race's budget of workers; every seed's digest and outcome equal the CLI's
 // `mpopi run ... --trials 3 --seed S --json` (MPOPI_CLI), the table's means equal the CLI's
 // summary, the CSV has one row per trial, a row opens its seed in the race, and the permalink
 // reruns the same experiment.
@@ -28,9 +28,10 @@ test('experiment tab', async (t) => {
   const exp = await experiment(page);
   await page.screenshot({ path: path.join(ARTIFACTS, 'experiment-tab.png') });
 
-  await t.test('every seed of both sides ran, on a pool of at least 2 workers', () => {
+  const perSide = (await page.evaluate(() => window.mpopi.pools())).a.size;
+  await t.test('every seed of both sides ran, on the race’s budget of workers (both sides’ pools)', () => {
     assert.equal(exp.error, null);
-    assert.ok(exp.workers >= 2, `${exp.workers} workers`);
+    assert.equal(exp.workers, Math.min(2 * N, 2 * perSide), `${exp.workers} workers, ${perSide} a side`);
     for (const side of ['a', 'b']) {
       assert.equal(exp.results[side].length, N);
       exp.results[side].forEach((r, i) => {
