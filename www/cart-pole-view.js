@@ -183,7 +183,7 @@ function drawStrip(r, g, side, x0, y0, W, H, T, per) {
     for (const [w, c] of /** @type {[number, string][]} */ ([[6, '#000'], [3, '#ff4fd8']])) { ctx.strokeStyle = c; ctx.lineWidth = w; line(it.traces, pick * per, per); }
   }
   // Where future step t of a trace is drawn, for picking a sample.
-  r.views[side.id] = { X: TX, Y: null, P: (arr, at, t) => [TX(t), AY(arr[at + 2 * t + 1])] };
+  r.views[side.id] = { P: (arr, at, t) => [TX(t), AY(arr[at + 2 * t + 1])] };
   const plan = side.planned;
   if (plan && plan.length >= 2) {
     for (const [w, c] of /** @type {[number, string][]} */ (side.pick === 'plan' ? [[8, '#fff'], [5, 'rgba(0,0,0,0.7)'], [3, side.color]] : [[5, 'rgba(0,0,0,0.7)'], [3, side.color]])) {

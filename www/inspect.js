@@ -11,11 +11,10 @@ import { fmt } from './format.js';
 /** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
 /** @typedef {import('./draw-common.js').SceneSide} SceneSide */
 /**
- * Where a side was last drawn, world → CSS px: the track's x, y (X, Y), or the hill's futures
- * strip, x at future step t (X, TY), or for any other view `P`: the px point of future step t of
- * the trace that starts at arr[at] (CartPole's strip: t and the pole's angle).
- * @typedef {{ X: (x: number) => number, Y: ((y: number) => number)|null, TY?: (t: number) => number,
- *   P?: (arr: ArrayLike<number>, at: number, t: number) => [number, number] }} DrawnView
+ * Where a pickable view last drew a side, set where it is drawn: `P(arr, at, t)` gives the CSS px
+ * point(s) of future step t of the trace that starts at arr[at], flat [x0, y0, x1, y1, …] (the
+ * track: one point per car; the hill's and CartPole's strips: one).
+ * @typedef {{ P: (arr: ArrayLike<number>, at: number, t: number) => number[] }} DrawnView
  */
 /** A picked sample: { side (a scene side's id), j (index among the kept, or 'plan') }. @typedef {{ side: string, j: number|'plan' }} Pick */
 /**
@@ -26,8 +25,8 @@ import { fmt } from './format.js';
 /** How a batch differs from the one before: { move, band, band0 } (m). @typedef {{ move: number|null, band: number, band0: number }} Adaptation */
 
 /** The kept sample (index j among `it.traces`, or 'plan') of the scene sides nearest to the
- *  canvas point (x, y) in CSS px, within `radius` px, or null. `views[id]` maps world to CSS px
- *  for each side drawn on the track, the hill or CartPole's strip.
+ *  canvas point (x, y) in CSS px, within `radius` px, or null. `views[id]`: how side `id` was
+ *  drawn, for each side a pickable view drew.
  *  @param {SceneSide[]} sides @param {Record<string, DrawnView>} views @param {number} x @param {number} y @returns {Pick|null} */
 export function hitTest(sides, views, x, y, radius = 8) {
   /** @type {Pick|null} */
@@ -35,20 +34,13 @@ export function hitTest(sides, views, x, y, radius = 8) {
   for (const s of sides) {
     const v = views[s.id];
     if (!v) continue;
-    const hill = s.world.view === 'hill', track = s.world.view === 'track', P = v.P;
-    if (!hill && !track && !P) continue;
-    const tl = s.info.trace_len, cars = track ? s.info.cars : 0;
-    const TY = v.TY, Y = v.Y;
+    const tl = s.info.trace_len;
     /** @param {ArrayLike<number>} arr @param {number} at @param {number} T */
     const near = (arr, at, T) => {
       let d = Infinity;
       for (let t = 0; t < T; t++) {
-        if (hill && TY) { const dx = v.X(arr[at + t]) - x, dy = TY(t) - y; d = Math.min(d, dx * dx + dy * dy); }
-        if (P) { const [px, py] = P(arr, at, t); d = Math.min(d, (px - x) ** 2 + (py - y) ** 2); }
-        for (let c = 0; c < cars && Y; c++) {
-          const dx = v.X(arr[at + t * tl + 2 * c]) - x, dy = Y(arr[at + t * tl + 2 * c + 1]) - y;
-          d = Math.min(d, dx * dx + dy * dy);
-        }
+        const p = v.P(arr, at, t);
+        for (let i = 0; i + 1 < p.length; i += 2) { const dx = p[i] - x, dy = p[i + 1] - y; d = Math.min(d, dx * dx + dy * dy); }
       }
       return d;
     };

@@ -58,7 +58,7 @@ export class SceneRenderer {
      *  `full`: its lines were drawn without shortening; `room`: the widest live line would be too.
      *  Read by the page's layout test. */
     this.hud = {};
-    /** @type {Record<string, DrawnView>} World → CSS px of each side as last drawn, for picking a sample. */
+    /** @type {Record<string, DrawnView>} Where each side's futures were last drawn, for picking a sample. */
     this.views = {};
     /** @type {{ side: string, x: number, y: number, w: number, h: number }[]} Where the cars were last
      *  drawn (CSS px boxes), for the layout test: nothing may cover them. */
@@ -324,7 +324,7 @@ export class SceneRenderer {
     for (const side of scene.sides) this.drawPlanCar(side, v.s);
     for (const side of scene.sides) this.drawPick(side, v.s);
     this.setScreen();
-    for (const side of scene.sides) { this.drawCars(side, v); this.views[side.id] = v; }
+    for (const side of scene.sides) { this.drawCars(side, v); this.views[side.id] = carsView(v, side); }
     // HUD: in the infield (world box x 30…228, y −134…−40), centred, or where trackLayout put it.
     this.drawHud(scene, hud.x, hud.y, hud.w, hud.h, !hud.centre);
   }
@@ -379,7 +379,7 @@ export class SceneRenderer {
       this.drawPick(side, s);
       this.setScreen();
       this.drawCars(side, v);
-      this.views[side.id] = v;
+      this.views[side.id] = carsView(v, side);
       ctx.restore();
       ctx.save();
       ctx.beginPath(); ctx.rect(x0, y0, pw, ph); ctx.clip();
@@ -859,7 +859,7 @@ export class SceneRenderer {
         }
       }
       // Screen position of x at future step t in this strip, for picking a sample.
-      this.views[side.id] = { X, Y: null, TY };
+      this.views[side.id] = { P: (arr, at, t) => [X(arr[at + t]), TY(t)] };
       const p = side.planned;
       if (p && p.length) {
         for (const [w, c] of /** @type {[number, string][]} */ (side.pick === 'plan' ? [[8, '#fff'], [5, 'rgba(0,0,0,0.7)'], [3, side.color]] : [[5, 'rgba(0,0,0,0.7)'], [3, side.color]])) {
@@ -977,4 +977,18 @@ function context2d(canvas) {
  *  offset as trackView's. @param {number} s @param {number} minx @param {number} maxy @param {number} ox @param {number} oy @returns {TrackView} */
 function worldView(s, minx, maxy, ox, oy) {
   return { s, minx, maxy, ox, oy, X: (x) => ox + (x - minx) * s, Y: (y) => oy + (maxy - y) * s };
+}
+
+/** Where `side`'s futures are drawn on the track map `v`, for picking a sample: at future step t,
+ *  each car's x, y (a trace's step holds trace_len numbers, x, y per car first).
+ *  @param {TrackView} v @param {SceneSide} side @returns {DrawnView} */
+function carsView(v, side) {
+  const tl = side.info.trace_len, cars = side.info.cars;
+  return {
+    P: (arr, at, t) => {
+      const p = [];
+      for (let c = 0; c < cars; c++) p.push(v.X(arr[at + t * tl + 2 * c]), v.Y(arr[at + t * tl + 2 * c + 1]));
+      return p;
+    },
+  };
 }

@@ -173,7 +173,7 @@ export const hook = Object.freeze({
    *  @param {string} side @param {number|'plan'} j @param {number} t */
   polePoint: (side, j, t) => {
     const v = renderer.views[side], s = app.lastScene ? app.lastScene.sides.find((x) => x.id === side) : null;
-    if (!v || !v.P || !s) return null;
+    if (!v || !s) return null;
     const r = renderer.canvas.getBoundingClientRect();
     const it = s.iteration;
     const [x, y] = j === 'plan' ? v.P(s.planned, 0, t) : it ? v.P(it.traces, j * (it.traces.length / it.kept), t) : [NaN, NaN];
