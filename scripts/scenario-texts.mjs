@@ -60,10 +60,16 @@ const PRESETS = [
 ];
 
 // The scenario the page opens on: the clearest measured difference that runs in real time on a
-// 2-core machine (see the report of issue 9 for the steps/s measured in headless Chromium).
+// 2-core machine; its completions come from its result lines, its speed from
+// results/speed/cars4-750.json (scripts/page-speed.mjs in headless Chromium), never typed.
 const DEFAULT = 'cars4-750';
-const DEFAULT_WHY = ': the clearest measured difference (0/10 against 10/10 clean 2-lap finishes) that runs in real time on 2 cores '
-  + '(headless Chromium: 10 steps/s per side at ×1, about 17 as fast as it goes)';
+/** The default's reason, once its numbers are built. @param {any} numbers */
+const defaultWhy = (numbers) => {
+  const speed = PAGE_SPEED[DEFAULT];
+  const rate = Math.min(speed.steps_per_s.a, speed.steps_per_s.b);
+  return `: the clearest measured difference (${numbers.completed.a[0]}/${numbers.n} against ${numbers.completed.b[0]}/${numbers.n} clean 2-lap finishes) `
+    + `that runs in real time on ${speed.cores} cores (headless Chromium: about ${rate.toFixed(0)} steps/s per side as fast as it goes, where real time is 10; \`${speed.command}\`)`;
+};
 
 /** A side in a few characters: the method's short name and K (× L). @param {PresetSide} s */
 const short = (s) => `${method(s.method).short} ${adapts(s.method) ? `${s.samples}×${s.ais_iterations}` : s.samples}`;
@@ -208,8 +214,10 @@ function lessonLambda() {
   return { n, lambdas, rows: out };
 }
 const LAMBDA = lessonLambda();
-// The page's live MuJoCo speed, as its script measured it in Chromium (never typed by hand).
-const LIVE = JSON.parse(fs.readFileSync(path.join(ROOT, 'results', 'speed', 'half-cheetah-live.json'), 'utf8'));
+// The page's speeds, as scripts/page-speed.mjs measured them in Chromium (never typed by hand):
+// results/speed/SCENARIO.json for the default race and the live MuJoCo scenarios.
+const PAGE_SPEED = Object.fromEntries(['cars4-750', 'half-cheetah-live', 'ant-live'].map((id) =>
+  [id, JSON.parse(fs.readFileSync(path.join(ROOT, 'results', 'speed', `${id}.json`), 'utf8'))]));
 
 /** Each method (and split) at its own cheapest (λ, λ_ais) of the λ test.
  *  @returns {{ method: string, samples: number, ais_iterations: number, lambda: number, lambda_ais: number|null, cost: [number, number, number] }[]} */
@@ -432,7 +440,7 @@ const text = `// @ts-check
 // \`strength\`: 'small' when a win is only in reward per step by under 2 %, else 'clear' (or the verdict).
 export const SCENARIOS = ${JSON.stringify(built.filter((p) => !p.missing).map(({ raceLambda: _, ...p }) => p), null, 2)};
 
-/** The scenario the page opens on${DEFAULT_WHY}. */
+/** The scenario the page opens on${defaultWhy(built.find((p) => p.id === DEFAULT)?.numbers)}. */
 export const DEFAULT_SCENARIO = '${built.some((p) => p.id === DEFAULT && !p.missing) ? DEFAULT : built.find((p) => !p.missing).id}';
 
 /** The 2-D lesson's λ test (results/lesson-lambda): every λ of the grid, and one row per method,
@@ -440,9 +448,9 @@ export const DEFAULT_SCENARIO = '${built.some((p) => p.id === DEFAULT && !p.miss
  *  (95 % interval) at each λ over n seeds; the lesson draws the rows of its two sides. */
 export const LESSON_LAMBDA = ${JSON.stringify(LAMBDA)};
 
-/** The live HalfCheetah race's control steps per second per side, measured in the page
- *  (results/speed/half-cheetah-live.json, written by \`${LIVE.command}\`). */
-export const MUJOCO_LIVE = ${JSON.stringify(LIVE)};
+/** Control steps per second per side of the default race and the live MuJoCo races, measured
+ *  in the page by scripts/page-speed.mjs (results/speed/SCENARIO.json, each with its command). */
+export const PAGE_SPEED = ${JSON.stringify(PAGE_SPEED, null, 2)};
 `;
 for (const p of built) {
   if (p.missing) { console.log(`${p.id}: MISSING ${p.missing.join(', ')}`); continue; }

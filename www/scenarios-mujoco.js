@@ -5,7 +5,7 @@
 // against MPOPI-CE 50×5 (T = 50, λ = 1, σ = 0.5, CE with the ss estimator and 0.2 elites), live
 // in the tab or as the replay of a committed native run (www/data/, examples/mujoco-replay.rs).
 // `claim` replaces the header's measured verdict: nothing here is a many-seed measurement.
-import { MUJOCO_LIVE } from './scenarios.js';
+import { PAGE_SPEED } from './scenarios.js';
 
 const PAPER = 'The paper (Table II, 10 runs of 250 steps) reports a total reward of 1554 ± 224 for MPPI 250 and 2154 ± 223 for CE 50×5.';
 const COMMANDS = [
@@ -25,11 +25,18 @@ const base = {
   files: ['www/data/half-cheetah-mppi-seed1.json', 'www/data/half-cheetah-ce-seed1.json'],
 };
 
-// The live race's speed as measured in the page (MUJOCO_LIVE, generated from
-// results/speed/half-cheetah-live.json): the slower side's control steps per second. A step of
-// Ant in node: 4.3 s, against HalfCheetah's 0.7 s.
-const LIVE_RATE = Math.min(MUJOCO_LIVE.steps_per_s.a, MUJOCO_LIVE.steps_per_s.b).toFixed(1);
-const EPISODE_MIN = Math.round(250 / Number(LIVE_RATE) / 60);
+// A live race's speed as measured in the page (PAGE_SPEED, generated from
+// results/speed/SCENARIO.json by scripts/page-speed.mjs): the slower side's control steps per
+// second, the minutes a 250-step episode takes at it, and where it was measured.
+/** @param {'half-cheetah-live'|'ant-live'} id */
+function liveSpeed(id) {
+  const m = PAGE_SPEED[id];
+  const rate = Math.min(m.steps_per_s.a, m.steps_per_s.b);
+  const pool = m.pool.a > 1 ? `${m.pool.a} rollout workers a side` : 'one worker a side, no rollout pool';
+  return { rate: rate.toFixed(rate < 1 ? 2 : 1), value: rate, minutes: Math.round(250 / rate / 60), where: `headless Chromium on ${m.cores} cores (${pool}; ${m.command})` };
+}
+const CHEETAH = liveSpeed('half-cheetah-live');
+const ANT = liveSpeed('ant-live');
 
 const ANT_PAPER = 'The paper (Table II, 10 runs of 250 steps) reports 1444 ± 92 for MPPI 250 and 1711 ± 161 for CE 50×5.';
 
@@ -48,8 +55,8 @@ export const MUJOCO_SCENARIOS = [
     ...base,
     id: 'half-cheetah-live',
     title: 'HalfCheetah, live (slow): MPPI 250 vs CE 50×5',
-    claim: `HalfCheetah at 250 rollouts per step, planned live: about ${LIVE_RATE} steps/s per side.`,
-    watch: `each side’s cloud of predicted torso paths (red → green by weight), the bold plan, and with Pause the AIS iteration slider: CE’s five batches of 50 move their cloud forward, MPPI draws one batch of 250. Each control step rolls out 12 500 MuJoCo control steps per side; measured in headless Chromium on ${MUJOCO_LIVE.cores} cores, the race reached about ${LIVE_RATE} control steps per second per side (${MUJOCO_LIVE.command}), so a whole 250-step episode takes about ${EPISODE_MIN} minutes there. The HUD shows this tab’s own ms per step; the replay scenario shows whole runs.`,
+    claim: `HalfCheetah at 250 rollouts per step, planned live: about ${CHEETAH.rate} steps/s per side.`,
+    watch: `each side’s cloud of predicted torso paths (red → green by weight), the bold plan, and with Pause the AIS iteration slider: CE’s five batches of 50 move their cloud forward, MPPI draws one batch of 250. Each control step rolls out 12 500 MuJoCo control steps per side; measured in ${CHEETAH.where}, the race reached about ${CHEETAH.rate} control steps per second per side, so a whole 250-step episode takes about ${CHEETAH.minutes} minutes there. A machine with more cores rolls each batch out on more workers (the Workers row). The HUD shows this tab’s own ms per step; the replay scenario shows whole runs.`,
     sentence: `The live run is seed 1 in MuJoCo 3.3.8 (wasm); natively (3.3.7) seed 1 gave MPPI 1455.7 and CE 2394.6 over 250 steps, but the CLI does not replay this live run: 3.3.8 and 3.3.7 differ in the last bits, and the planner’s 50-step rollouts amplify that within two steps (docs/mujoco-drift.md). ${PAPER}`,
     seedNote: 'Seed 1: the same settings as the CLI commands below (which run them on native MuJoCo 3.3.7).',
   },
@@ -61,9 +68,21 @@ export const MUJOCO_SCENARIOS = [
     replay: true,
     commands: COMMANDS.map((c) => c.replace('half-cheetah', 'ant')),
     files: ['www/data/ant-mppi-seed1.json', 'www/data/ant-ce-seed1.json'],
-    claim: 'Ant at 250 rollouts per step: one native run per planner, replayed (too slow live).',
-    watch: 'the torso’s x and the Speed curve, and, from above, its path on the floor and its four legs (the back ones darker), replayed in real time from the native CLI’s seed-1 runs (MuJoCo 3.3.7). A control step of Ant took 4.3 s in MuJoCo’s wasm build with a core to itself, against HalfCheetah’s 0.7 s (its MuJoCo step costs about six of HalfCheetah’s), so the page only replays it.',
+    claim: 'Ant at 250 rollouts per step: one native run per planner, replayed.',
+    watch: `the torso’s x and the Speed curve, and, from above, its path on the floor and its four legs (the back ones darker), replayed in real time from the native CLI’s seed-1 runs (MuJoCo 3.3.7). Planned live (the next scenario), Ant reached about ${ANT.rate} control steps per second per side in ${ANT.where}.`,
     sentence: `Seed 1 only, natively: MPPI 250 total reward 1342.2, CE 50×5 1609.6 over 250 steps. ${ANT_PAPER}`,
     seedNote: 'Seed 1, the CLI’s trial 0: the same runs as the commands below.',
+  },
+  {
+    ...base,
+    env: 'ant',
+    id: 'ant-live',
+    title: 'Ant, live (very slow): MPPI 250 vs CE 50×5',
+    commands: COMMANDS.map((c) => c.replace('half-cheetah', 'ant')),
+    files: ['www/data/ant-mppi-seed1.json', 'www/data/ant-ce-seed1.json'],
+    claim: `Ant at 250 rollouts per step, planned live: about ${ANT.rate} steps/s per side.`,
+    watch: `each side’s cloud of predicted torso paths seen from above, and with Pause the AIS iteration slider and the sample card. Ant’s control steps take about ${Math.round(CHEETAH.value / ANT.value)} times as long as HalfCheetah’s live race: measured in ${ANT.where}, the race reached about ${ANT.rate} control steps per second per side, so a whole 250-step episode takes about ${ANT.minutes} minutes there. Pause and look inside a step; the replay scenario shows whole runs.`,
+    sentence: `The live run is seed 1 in MuJoCo 3.3.8 (wasm); natively (3.3.7) seed 1 gave MPPI 1342.2 and CE 1609.6 over 250 steps, but the CLI does not replay this live run (docs/mujoco-drift.md). ${ANT_PAPER}`,
+    seedNote: 'Seed 1: the same settings as the CLI commands below (which run them on native MuJoCo 3.3.7).',
   },
 ];

@@ -181,7 +181,7 @@ test('HalfCheetah scenarios', async (t) => {
     assert.match(await page.textContent('#exp-error'), /MuJoCo trials take minutes/);
     assert.deepEqual(errors, []);
     await page.close();
-    // Ant: a replay (too slow to plan live at Table II's budget), seen from above.
+    // Ant: a replay, seen from above.
     const ant = await openPage(context, 'scenario=ant-replay');
     const stopAnt = await watchBoxes(ant.page);
     const sa = await waitStatus(ant.page, (s) => s.a.steps >= 60 && s.b.steps >= 60, null, 20000);
@@ -204,6 +204,19 @@ test('HalfCheetah scenarios', async (t) => {
     assert.ok(watchedAnt.frames > 100 && watchedAnt.steps > 200, `watched ${JSON.stringify(watchedAnt)}`);
     assert.deepEqual(ant.errors, []);
     await ant.page.close();
+  });
+
+  await t.test('Ant live at Table II’s budget: the scenario plans a step on both sides, and states its measured rate', async () => {
+    const { page, errors } = await openPage(context, 'scenario=ant-live&steps=1');
+    const st = await waitStatus(page, (s) => s.a.steps === 1 && s.b.steps === 1 && !s.playing && s.b.inspectedIterations === 5, null, 90000);
+    assert.equal(st.env, 'ant');
+    assert.deepEqual([st.a.samples, st.b.samples, st.b.iterations], [250, 50, 5]);
+    const { PAGE_SPEED } = await import('../../www/scenarios.js');
+    const m = PAGE_SPEED['ant-live'];
+    const rate = Math.min(m.steps_per_s.a, m.steps_per_s.b);
+    assert.match(await page.textContent('#scenario-about'), new RegExp(`about ${rate.toFixed(rate < 1 ? 2 : 1).replace('.', '\\.')} control steps per second per side`));
+    assert.deepEqual(errors, []);
+    await page.close();
   });
 
   await t.test('Ant live (a small budget): paused and side by side, the robot and every cloud stay in their panels', async () => {
