@@ -211,8 +211,9 @@ export function drawPanelLabel(ctx, side, x0, y0, w, h, scene) {
   ctx.fillRect(x0, y0 + h - 44, w, 44);
   ctx.fillStyle = side.busy ? THEME.busy : THEME.text;
   ctx.font = `11px ${MONO}`;
+  // Too long: whole phrases go from the end (a pool's "· N workers" first), then an ellipsis.
   const hudText = side.hudLine || '';
-  const shown = fitText(ctx, hudText, w - 20);
+  const shown = fitPhrases(ctx, hudText, w - 20, false);
   ctx.fillText(shown, x0 + 10, y0 + h - 28);
   drawRamp(ctx, x0 + 10, y0 + h - 16, Math.min(150, w - 20));
   if (scene.fps != null && side.id === scene.sides[scene.sides.length - 1].id) {

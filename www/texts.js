@@ -83,15 +83,16 @@ export function planningText(side) {
   return t > SLOW_STEP_S ? `planning step ${side.planning.step}… ${t.toFixed(1)} s` : null;
 }
 
-/** A side's live HUD line (ms per step, rollouts, ESS), or why its episode is over. `sameTime`:
- *  the race has a time budget. @param {Side} side @param {boolean} sameTime */
+/** A side's live HUD line (ms per step, rollouts, ESS, and its rollout workers when it has a
+ *  pool), or why its episode is over. `sameTime`: the race has a time budget. @param {Side} side @param {boolean} sameTime */
 export function hudLineOf(side, sameTime) {
   const info = /** @type {ControllerInfo} */ (side.info);
   const v = statReader(side);
   if (side.done) return presentation(info.env).over(v);
   if (info.replay) return `replay · step ${v('steps')} of ${info.replay.steps} · native digest ${info.replay.digest}`;
   const kick = v('kick') ? `pushed ${fmt(v('kick'), 1)} · ` : '';
-  if (kick && !planningText(side)) return `${kick}${fmt(side.msEma, 1)} ms/step · ESS ${fmt(v('ess'))}`;
+  const workers = info.pool && info.pool.size > 1 ? ` · ${info.pool.size} workers` : '';
+  if (kick && !planningText(side)) return `${kick}${fmt(side.msEma, 1)} ms/step · ESS ${fmt(v('ess'))}${workers}`;
   if (sameTime) return planningText(side) || `${fmt(side.msEma, 1)} ms/step · ${fmt(v('rollouts'), 0)} rollouts/step · ESS ${fmt(v('ess'))}`;
-  return planningText(side) || `${fmt(side.msEma, 1)} ms/step · ${fmt(rolloutsPerSecond(side), 0)} rollouts/s · ESS ${fmt(v('ess'))}`;
+  return planningText(side) || `${fmt(side.msEma, 1)} ms/step · ${fmt(rolloutsPerSecond(side), 0)} rollouts/s · ESS ${fmt(v('ess'))}${workers}`;
 }

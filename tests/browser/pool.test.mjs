@@ -48,9 +48,11 @@ test('a run has the same digests with 1, 2 and 3 rollout workers a side, and the
         const workers = rows.find((r) => r[0] === 'Workers');
         for (const cell of workers.slice(1)) {
           // The rule sends the first two batches out (the first is its warm-up) whatever it decides then.
-          const m = cell.match(new RegExp(`^${cores} pooled \\((\\d+) of (\\d+) batches\\)$`));
-          assert.ok(m && Number(m[1]) >= 2, `${env}: ${cell}`);
+          const m = cell.match(new RegExp(`^${cores} · (\\d+) % sent$`));
+          assert.ok(m && Number(m[1]) > 0, `${env}: ${cell}`);
         }
+        // The HUD says so too (while the episode runs: after it, the HUD gives the outcome).
+        for (const side of [pooled.st.a, pooled.st.b]) if (!side.done) assert.match(side.hud, new RegExp(` · ${cores} workers$`), side.hud);
         assert.deepEqual(pooled.errors, []);
         await pooled.page.close();
       }

@@ -103,11 +103,11 @@ export const ESS = {
 export const msPerStep = (digits) => ({ label: 'ms / step', tip: 'Wall time to plan and take one control step (in this browser)', text: (c) => fmt(c.msEma, digits) });
 /** @type {SummaryRow} */
 export const WORKERS = {
-  label: 'Workers', tip: 'Rollout workers this side plans with (the link’s cores, else the machine’s cores less one, split between the sides); 1: its own worker rolls out (always for a replay and a time budget). A batch goes to the workers only while that has been faster per sample than rolling it out in the side’s own worker (measured as it runs); the count says how many batches went',
+  label: 'Workers', tip: 'Rollout workers this side plans with (the link’s cores, else the machine’s cores less one, split between the sides); 1: its own worker rolls out (always for a replay and a time budget). A batch goes to the workers only while that has been faster per sample than rolling it out in the side’s own worker (measured as it runs); the share says how many of this side’s batches went to them',
   text: ({ info, pool }) => {
     const p = info.pool;
     if (!p) return '—';
-    if (p.size > 1) return pool && pool.pooled + pool.kept ? `${p.size} pooled (${pool.pooled} of ${pool.pooled + pool.kept} batches)` : `${p.size} pooled`;
+    if (p.size > 1) return pool && pool.pooled + pool.kept ? `${p.size} · ${Math.round((100 * pool.pooled) / (pool.pooled + pool.kept))} % sent` : `${p.size} pooled`;
     return p.why && p.asked > 1 ? `1 (${p.why})` : '1';
   },
 };
