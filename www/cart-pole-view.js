@@ -17,7 +17,7 @@ import { INFO_STRIDE } from './protocol.js';
 /** Where a panel's futures strip was drawn, for the page's tests: its box and its angle scale.
  *  @typedef {{ id: string, x: number, y: number, w: number, h: number, futures: number, span: number, limitsShown: boolean }} PolePanel */
 
-/** @typedef {Surface & { polePanels: PolePanel[], cartPole: CartPoleGeometry|null, views: Record<string, import('./inspect.js').DrawnView> }} PoleSurface */
+/** @typedef {Surface & { polePanels: PolePanel[], cartPole: CartPoleGeometry|null, views: Record<string, import('./step-facts.js').DrawnView> }} PoleSurface */
 
 /**
  * Both sides, each in its own panel with its live line, and the foot line under them.

@@ -7,7 +7,7 @@
 /** @typedef {import('./protocol.js').ControllerInfo} ControllerInfo */
 /** @typedef {import('./protocol.js').Iteration} Iteration */
 /** @typedef {import('./core.js').WorldInfo} WorldInfo */
-/** @typedef {import('./inspect.js').Adaptation} Adaptation */
+/** @typedef {import('./step-facts.js').Adaptation} Adaptation */
 
 export const THEME = {
   bg: '#0d1117', panel: '#161b22', line: '#30363d', text: '#e6edf3', muted: '#8b949e',
@@ -41,7 +41,7 @@ export const MONO = '"JetBrains Mono", "SFMono-Regular", Menlo, Consolas, "DejaV
  * @property {Iteration|null} iteration
  * @property {boolean} inspecting     the iteration comes from a paused step's INSPECTION
  * @property {boolean} showSamples
- * @property {Float32Array|null} band       the ±1σ band (inspect.js spread), track only
+ * @property {Float32Array|null} band       the ±1σ band (step-facts.js spread), track only
  * @property {Float32Array|null} prevMean   the previous batch's proposal mean, track only
  * @property {number|'plan'|null} pick      the picked sample (index among the kept) or the plan
  * @property {string} name

@@ -7,7 +7,7 @@
 import { app, $, $as, invalidate, post, sides, oneState } from './page-state.js';
 import { ToWorker } from './protocol.js';
 import { histogram, essBars, essScale } from './charts.js';
-import { nextPick, sampleFacts, adaptation, essNote, largerLambda, termHelp, lambdaOutcome } from './inspect.js';
+import { nextPick, sampleFacts, adaptation, essNote, largerLambda, termHelp, lambdaOutcome } from './step-facts.js';
 import { inspecting, shownIteration, ownerOf } from './scene.js';
 import { iterationText, budgetOf } from './texts.js';
 import { SIDES, otherSide, configOf, sideSchedule } from './form.js';

@@ -16,7 +16,7 @@ import { buildSettings, onFormChange, showForm, showFormErrors, writeSettings, s
 import { buildScenarioMenu } from './scenarios-panel.js';
 import { movePick, clearPick, toggleCompare, setMultiples, updateLensAxes, setInspect } from './inspector.js';
 import { inspecting, sceneOf } from './scene.js';
-import { hitTest } from './inspect.js';
+import { hitTest } from './step-facts.js';
 import { renderer, animate } from './animation.js';
 import { download, fileStem, csvText } from './export.js';
 import { hook } from './test-hook.js';

@@ -19,7 +19,7 @@ import { presentation } from './worlds.js';
 /** @typedef {import('./form.js').Scenario} Scenario */
 /** @typedef {import('./form.js').FieldNote} FieldNote */
 /** @typedef {import('./draw-common.js').Scene} Scene */
-/** @typedef {import('./inspect.js').SampleFacts} SampleFacts */
+/** @typedef {import('./step-facts.js').SampleFacts} SampleFacts */
 /** @typedef {import('./link.js').ViewName} ViewName */
 /** @typedef {import('./link.js').TabName} TabName */
 

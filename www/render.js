@@ -24,7 +24,7 @@ const LABEL_SPOTS = [[8, -8], [8, 12], [-16, -8], [-16, 12], [8, -20], [-16, -20
 /** @typedef {import('./draw-common.js').SceneSide} SceneSide */
 /** @typedef {import('./draw-common.js').Multiples} Multiples */
 /** @typedef {import('./draw-common.js').HudRect} HudRect */
-/** @typedef {import('./inspect.js').DrawnView} DrawnView */
+/** @typedef {import('./step-facts.js').DrawnView} DrawnView */
 /** A world → CSS px map of the track (`s` px per metre). @typedef {{ s: number, X: (x: number) => number, Y: (y: number) => number, ox: number, oy: number, minx: number, maxy: number }} TrackView */
 /** One HUD line. @typedef {{ side?: string, color: string, bold?: boolean, mono?: boolean, text: string }} HudLine */
 /** @typedef {[number, number]} Point */

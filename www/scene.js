@@ -10,7 +10,7 @@ import { otherSide, movedRocks } from './form.js';
 import { rockCentres } from './plane-view.js';
 import { fmt } from './format.js';
 import { budgetOf, iterationText, hudLineOf, planningText } from './texts.js';
-import { spread, adaptation } from './inspect.js';
+import { spread, adaptation } from './step-facts.js';
 
 /** @typedef {import('./page-state.js').Side} Side */
 /** @typedef {import('./protocol.js').Iteration} Iteration */

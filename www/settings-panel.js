@@ -4,7 +4,7 @@
 // degenerate values), the "changes pending" note, and the `mpopi run` commands that replay the
 // race. Applying the form is the transport's (transport.js).
 import { app, $, stepsShown, autoPool } from './page-state.js';
-import { costSpread } from './inspect.js';
+import { costSpread } from './step-facts.js';
 import { MAX_POOL } from './protocol.js';
 import { world, methods, usesParam, adapts } from './core.js';
 import { offeredWorlds, presentation } from './worlds.js';

@@ -9,7 +9,7 @@ import './load-core.mjs';
 import { SCENARIOS, LESSON_LAMBDA } from '../../www/scenarios.js';
 import { scenarioForm, nearScenario, cloneForm } from '../../www/form.js';
 import { lambdaRow, lambdaIndex, essMeaning, sharedLambda, lambdaText, LAMBDAS } from '../../www/lambda-control.js';
-import { essNote, ONE_SAMPLE_SHARE, lambdaOutcome } from '../../www/inspect.js';
+import { essNote, ONE_SAMPLE_SHARE, lambdaOutcome } from '../../www/step-facts.js';
 
 /** @param {string} id */
 const scenario = (id) => /** @type {import('../../www/form.js').Scenario} */ (SCENARIOS.find((x) => x.id === id));

@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { wasm } from './load-core.mjs';
 import { methods, worlds } from '../../www/core.js';
 import { iterationText, chosenNoun, budgetOf } from '../../www/texts.js';
-import { sampleFacts, termHelp } from '../../www/inspect.js';
+import { sampleFacts, termHelp } from '../../www/step-facts.js';
 import { fmt, cut, sentence } from '../../www/format.js';
 
 /** @typedef {import('../../www/protocol.js').Iteration} Iteration */
