@@ -450,7 +450,7 @@ export const LESSON_LAMBDA = ${JSON.stringify(LAMBDA)};
 
 /** Control steps per second per side of the default race and the live MuJoCo races, measured
  *  in the page by scripts/page-speed.mjs (results/speed/SCENARIO.json, each with its command). */
-export const PAGE_SPEED = ${JSON.stringify(PAGE_SPEED, null, 2)};
+export const PAGE_SPEED = ${JSON.stringify(PAGE_SPEED)};
 `;
 for (const p of built) {
   if (p.missing) { console.log(`${p.id}: MISSING ${p.missing.join(', ')}`); continue; }
