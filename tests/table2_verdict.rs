@@ -1,6 +1,7 @@
 //! Table II's verdict over the cells together, not one by one: is our HalfCheetah shortfall
 //! against the paper's means chance? Every figure is computed here from the committed trial lines
-//! (`results/table2-half-cheetah/trials.jsonl`, `results/table2-ant/trials.jsonl`) and the
+//! (`results/table2-half-cheetah/trials.jsonl`, `results/table2-ant/trials.jsonl`, and the
+//! rerun at the reference's 251 steps, `results/table2-half-cheetah-251/trials.jsonl`) and the
 //! paper's Table II ([`HALF_CHEETAH`], [`ANT`]), and checked against the numbers printed in the
 //! Table II section of `docs/results.md` and the Table II paragraph of `README.md`, to the
 //! precision printed: a changed line or a changed number in the text fails the test.
@@ -471,4 +472,58 @@ fn the_distributions_give_known_values() {
     // A sign test on 8 of 10: 2·(1 + 10 + 45)/1024.
     assert!((sign_test(8, 10) - 112.0 / 1024.0).abs() < 1e-15);
     assert!((sign_test(2, 10) - sign_test(8, 10)).abs() < 1e-15);
+}
+
+/// The rerun at the reference's 251 steps (`results/table2-half-cheetah-251/`, the same seeds
+/// and settings): per cell of the smallest budget, the mean reward of the 251st step (the
+/// 251-step total less the 250-step total of the same seed), the estimate at each trial's own
+/// mean reward per step it replaces, and the 251-step mean ± 1.96·s/√n, as docs/results.md prints them.
+#[test]
+fn the_251_step_rerun_is_what_docs_results_says() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("results/table2-half-cheetah-251/trials.jsonl");
+    let lines: Vec<Value> = std::fs::read_to_string(&path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .filter(|v: &Value| v["type"] == "trial")
+        .collect();
+    let short = cells("table2-half-cheetah", &HALF_CHEETAH);
+    let text = section("docs/results.md", "## Table II (MuJoCo)");
+    let mut rest = after(&text, "At 250 effective samples the 251st step earned on average ");
+    let (mut figures, mut last_means) = (Vec::new(), Vec::new());
+    for (planner, label) in
+        [("mppi", " (MPPI 250) and "), ("ce", " (CE 50×5), where each trial's own mean reward per step had estimated ")]
+    {
+        let cell = short.iter().find(|c| c.planner == planner && c.effective == 250).unwrap();
+        let mut long: Vec<(u64, f64)> = lines
+            .iter()
+            .filter(|v| v["planner"] == planner && v["effective_samples"] == 250)
+            .map(|v| {
+                assert_eq!(v["steps"], 251, "a 251-step episode");
+                (v["seed"].as_u64().unwrap(), v["total_reward"].as_f64().unwrap())
+            })
+            .collect();
+        long.sort_by_key(|t| t.0);
+        assert_eq!(long.iter().map(|t| t.0).collect::<Vec<_>>(), (1..=TRIALS as u64).collect::<Vec<_>>());
+        let totals: Vec<f64> = long.iter().map(|t| t.1).collect();
+        let last: Vec<f64> = totals.iter().zip(&cell.totals).map(|(a, b)| a - b).collect();
+        let estimate = mean(&cell.totals) / 250.0;
+        rest = skip(check(rest, mean(&last), "the 251st step's mean reward"), label);
+        last_means.push(mean(&last));
+        figures.push((estimate, mean(&totals), 1.96 * sd(&totals) / (TRIALS as f64).sqrt()));
+    }
+    rest = skip(check(rest, figures[0].0, "MPPI's estimate"), " and ");
+    rest = skip(check(rest, figures[1].0, "CE's estimate"), ". The 251-step totals are ");
+    rest = skip(check(rest, figures[0].1, "MPPI's 251-step mean"), " ± ");
+    rest = skip(check(rest, figures[0].2, "its margin"), " (paper 1554 ± 224) and ");
+    rest = skip(check(rest, figures[1].1, "CE's 251-step mean"), " ± ");
+    check(rest, figures[1].2, "its margin");
+    // "About twice the estimate": the 251st step over each trial's mean reward per step.
+    for (&(estimate, _, _), &step) in figures.iter().zip(&last_means) {
+        assert!(
+            (1.5..2.5).contains(&(step / estimate)),
+            "the 251st step earns {step}, {:.2}× the estimate",
+            step / estimate
+        );
+    }
 }
