@@ -7,7 +7,7 @@
 // pace and through the same view. Both add to the protocol: info.geoms (geomInfo) and
 // frame.bodies (the geom poses of the frame's qpos).
 import { Controller, mujoco_model_xml } from './pkg/mpopi.js';
-import { installMujoco, geomInfo, geomPoses } from './mujoco-sim.js';
+import { installMujoco, geomInfo, geomPoses, PAGE_MUJOCO_JS } from './mujoco-sim.js';
 import { StatLayout } from './protocol.js';
 
 /** @typedef {import('./protocol.js').ControllerApi} ControllerApi */
@@ -98,7 +98,7 @@ class ReplayController {
  *  @param {Config} config @returns {Promise<MujocoExtras>} */
 export async function makeMujocoController(config) {
   const env = config.env;
-  await installMujoco('./vendor/mujoco_wasm.js', (name) => mujoco_model_xml(name), [env]);
+  await installMujoco(PAGE_MUJOCO_JS, (name) => mujoco_model_xml(name), [env]);
   const live = new Controller(config);
   /** @type {ControllerApi} */
   let ctl = live;

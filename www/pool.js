@@ -132,10 +132,11 @@ export class RolloutPool {
     for (let it = ctl.ask(); it >= 0; it = ctl.ask()) {
       const pieces = ctl.pieces(this.size);
       const samples = pieces[pieces.length - 1];
+      const split = pieces.length > 2; // more than one piece: [start, end] pairs
       const t0 = performance.now();
-      if (pieces.length < 4 || !this.rule.pool()) {
+      if (!split || !this.rule.pool()) {
         ctl.roll_here(it);
-        if (pieces.length >= 4) this.rule.took(false, samples, performance.now() - t0);
+        if (split) this.rule.took(false, samples, performance.now() - t0);
       } else {
         const controls = ctl.draw_batch(it);
         const t1 = performance.now();

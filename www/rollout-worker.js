@@ -25,8 +25,8 @@ async function handle(msg) {
       if (replica) replica.free();
       const env = msg.config.env;
       if (world(env).needs_mujoco) {
-        const { installMujoco } = await import('./mujoco-sim.js');
-        await installMujoco('./vendor/mujoco_wasm.js', (name) => wasm.mujoco_model_xml(name), [env]);
+        const { installMujoco, PAGE_MUJOCO_JS } = await import('./mujoco-sim.js');
+        await installMujoco(PAGE_MUJOCO_JS, (name) => wasm.mujoco_model_xml(name), [env]);
       }
       replica = new wasm.RolloutWorker(msg.config);
       self.postMessage({ type: 'ready' });
