@@ -6,6 +6,7 @@ use mpopi::disturb::Schedule;
 use mpopi::env::mujoco::native::MujocoEnv;
 use mpopi::env::mujoco::Robot;
 use mpopi::env::Environment;
+use mpopi::episode::Episode;
 use mpopi::experiment::{run_trial, run_trial_disturbed, with_threads};
 use mpopi::{Method, Planner, PlannerSettings};
 use serde_json::Value;
@@ -174,6 +175,30 @@ fn results_do_not_depend_on_the_thread_count() {
         let mut q = Planner::new(&env, settings, 3).unwrap();
         let a2 = with_threads(2, || q.plan(&env).to_vec());
         assert_eq!(a1, a2);
+    }
+}
+
+/// The episode cap is the only difference between Table II's 250- and 251-step sweeps, and the
+/// planner never reads it: a run capped at n + 1 steps takes, in its first n, the very actions and
+/// rewards (digest and total to the bit) of the same seed's run capped at n, so a 251-step total
+/// is the 250-step total plus one step's reward.
+#[test]
+fn a_longer_cap_changes_nothing_before_the_shorter_one_ends() {
+    for (robot, method, k, l) in [(Robot::HalfCheetah, Method::Ce, 20, 3), (Robot::Ant, Method::Mppi, 30, 1)] {
+        let mut settings = PlannerSettings::mujoco(method, robot.action_dim());
+        (settings.samples, settings.ais_iterations, settings.horizon) = (k, l, 8);
+        let short = run_trial(&MujocoEnv::new(robot).unwrap().with_max_steps(4), &settings, 3, 0).unwrap();
+        let longer = MujocoEnv::new(robot).unwrap().with_max_steps(5);
+        let mut run = Episode::new(&longer, settings, short.seed, Schedule::none()).unwrap();
+        for _ in 0..4 {
+            run.step().unwrap();
+        }
+        assert_eq!(run.digest.value(), short.digest, "{}: the first 4 steps", robot.name());
+        assert_eq!(run.total_reward.to_bits(), short.total_reward.to_bits());
+        assert!(!run.env.done(), "{}: a fifth step to take", robot.name());
+        let last = run.step().unwrap();
+        assert!(run.env.done() && last.is_finite() && last != 0.0);
+        assert_eq!(run.total_reward, short.total_reward + last);
     }
 }
 
