@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The style checks scripts/test.sh runs before any test (so CI's .ci/run fails on them first):
-# rustfmt (rustfmt.toml) and clippy with every warning an error, on all targets (lib, bin,
-# tests) of the default build, the `mujoco` feature build (scripts/mujoco.sh fetches MuJoCo
-# into .mujoco/ first) and the wasm32 build the page uses; then the page's JS type check: tsc
+# rustfmt (rustfmt.toml), rustdoc's link check on the library, and clippy with every warning an
+# error, on all targets (lib, bin, tests) of the default build, the `mujoco` feature build
+# (scripts/mujoco.sh fetches MuJoCo into .mujoco/ first) and the wasm32 build the page uses; then the page's JS type check: tsc
 # (npm typescript, pinned in package.json) over every www/*.js (// @ts-check, JSDoc types),
 # against the declarations wasm-bindgen writes for the wasm module (scripts/build-web.sh).
 #   scripts/check.sh
@@ -14,6 +14,9 @@ cargo fmt --check
 
 echo "== cargo clippy --all-targets -- -D warnings"
 cargo clippy --all-targets -- -D warnings
+
+echo "== cargo doc --no-deps --lib (every intra-doc link resolves: a renamed item fails here)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --lib
 
 echo "== cargo clippy --all-targets --features mujoco -- -D warnings"
 bash scripts/mujoco.sh

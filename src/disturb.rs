@@ -2,7 +2,7 @@
 //!
 //! A schedule is part of a run (URL, CSV, CLI `--disturb STEP:KIND:VALUE[,...]`): before the
 //! planner plans control step `STEP` (0-based: the number of steps already taken), the world gets
-//! the disturbance through [`Environment::kick`](crate::env::Environment::kick), so a disturbed
+//! the disturbance through [`Environment::kick`], so a disturbed
 //! run replays to the bit. The first kind is `kick`: car racing adds VALUE m/s of lateral velocity
 //! and 0.3·VALUE rad/s of yaw rate to every car; MountainCar adds 0.01·VALUE to the velocity;
 //! CartPole taps the pole, 0.1·VALUE rad/s of angular speed;

@@ -52,7 +52,7 @@ pub fn run_trial<E: Environment>(
 
 /// [`run_trial`] with the pushes, parameter changes and nominal plans of `schedule` applied
 /// before planning their control steps (a change continues the planner from its state:
-/// [`Planner::continued`]).
+/// [`Planner::continued`](crate::Planner::continued)).
 pub fn run_trial_disturbed<E: Environment>(
     env: &E,
     settings: &PlannerSettings,

@@ -116,7 +116,7 @@ pub struct Cell {
 
 impl CellSpec {
     /// Builds the world and settings: the reference's defaults with this spec's values on top,
-    /// validated and checked against the native resource limits ([`World::check_run`], the path
+    /// validated and checked against the native resource limits ([`WorldSpec::check_run`](crate::world::WorldSpec::check_run), the path
     /// the page's configurations take too). `trials` is the spec's count.
     pub fn build(&self, trials: usize) -> Result<Cell, String> {
         let method = Method::parse(&self.planner)?;

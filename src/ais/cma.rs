@@ -248,7 +248,7 @@ fn kept_part(out: &mut [f64], c: &[f64], p_c: &[f64], keep: f64, c_1: f64) {
     }
 }
 
-/// upper[i][j] += Σ_t (scale_t δ_t[i]) δ_t[j] for j ≥ i, the samples t added in order. Tiles of
+/// upper\[i\]\[j\] += Σ_t (scale_t δ_t\[i\]) δ_t\[j\] for j ≥ i, the samples t added in order. Tiles of
 /// `ROWS` rows × W columns are summed in registers over every t (a symmetric rank-k update), so
 /// each δ_t[j..j+W] is loaded once per tile; every element sums in the same order at every W.
 /// Entries below the diagonal that a tile straddles are written too, and never read.

@@ -1,6 +1,7 @@
-//! MountainCar, the continuous variant the MPOPIS reference ran (facts §4.1): power 0.0015,
-//! goal x ≥ 0.45 with v ≥ 0, inelastic left wall, a 200-step cap, and the paper's reward
-//! r = 100000·[goal] + |v| − 1 (the −1 dropped once the episode is over).
+//! MountainCar, the continuous variant the MPOPIS reference ran (facts §4.1): an engine of
+//! [`POWER`], a goal at [`GOAL_POSITION`] reached moving right, an inelastic left wall, a
+//! [`MAX_STEPS`] cap, and the paper's reward r = [`GOAL_BONUS`]·\[goal\] + |v| − [`TIME_COST`] (the
+//! time cost dropped once the episode is over).
 
 use super::{prose_number, Environment, Metric, TermHelp};
 use crate::env::registry::{Kind, Layout, Registered, Stat, View, WorldInfo, CAR_WORK};

@@ -46,7 +46,7 @@ pub const REACH: f64 = 2.0;
 /// Cost of a hop of length h: HOP_COST·h², so on a straight floor the best hop is
 /// 1/(2·HOP_COST) = 1.5 m long.
 pub const HOP_COST: f64 = 1.0 / 3.0;
-/// The map the page draws: x from 0 to MAP[0], y from 0 to MAP[1] (m).
+/// The map the page draws: x from 0 to MAP\[0\], y from 0 to MAP\[1\] (m).
 pub const MAP: [f64; 2] = [10.0, 6.0];
 /// The episode cap in hops.
 pub const MAX_STEPS: usize = 30;

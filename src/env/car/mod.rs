@@ -40,7 +40,7 @@ const LAP_RECORDS: usize = 16;
 
 /// The reward of one step split into its terms, each field its signed contribution, in the
 /// order of [`CarRacing::cost_terms`]: of one set of cars (`L = f64`, the step) or of W lanes
-/// of car sets (the batched rollout). [`RewardTerms::of`] is the one definition of the reward.
+/// of car sets (the batched rollout). `RewardTerms::of` is the one definition of the reward.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RewardTerms<L = f64> {
     /// Σ_i [`SPEED_WEIGHT`]·|v_i|.

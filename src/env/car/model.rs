@@ -124,7 +124,7 @@ impl X1Params {
     ///
     /// Lanes that drive forward (V_x > 0, the racing case) run lane-wise without branches; a
     /// lane that does not (stopped, reversing, NaN) is redone alone through
-    /// [`X1Params::substep_general`], whose forward case is the same arithmetic on one lane.
+    /// `X1Params::substep_general`, whose forward case is the same arithmetic on one lane.
     #[inline(always)]
     pub fn step_lanes<L: Lane>(&self, s: &mut CarLanes<L>, steer: L, pedal: L) {
         let p = self;

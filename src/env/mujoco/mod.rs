@@ -2,7 +2,7 @@
 //!
 //! This module holds what both simulators share: the two robots' model files, action boxes and
 //! reward rules (gymnasium v4, frame_skip 5, reset noise 0, Ant without termination). The
-//! simulation itself is MuJoCo's: natively the C library through `mujoco-rs` ([`native`], behind
+//! simulation itself is MuJoCo's: natively the C library through `mujoco-rs` (`native`, behind
 //! the `mujoco` cargo feature), in the page the official WebAssembly build driven from the
 //! worker. Either one reports, per control step, the [`Reading`] before and after its
 //! `frame_skip` substeps, and [`Robot::reward`] turns that into the step's reward.
@@ -42,7 +42,7 @@ pub enum Robot {
 pub struct Reading {
     /// HalfCheetah: `qpos[0]`; Ant: the torso body's `xpos[0]` as MuJoCo leaves it after the step.
     pub x: f64,
-    /// Every entry of (qpos, qvel) is finite and, for Ant, 0.2 ≤ qpos[2] ≤ 1.0.
+    /// Every entry of (qpos, qvel) is finite and, for Ant, qpos\[2\] lies in [`HEALTHY_HEIGHT`].
     pub healthy: bool,
 }
 
@@ -96,7 +96,7 @@ impl Robot {
         }
     }
 
-    /// Whether (qpos, qvel) is a healthy state: finite, and for Ant a torso height in [0.2, 1.0].
+    /// Whether (qpos, qvel) is a healthy state: finite, and for Ant a torso height in [`HEALTHY_HEIGHT`].
     pub fn healthy(self, qpos: &[f64], qvel: &[f64]) -> bool {
         self.healthy_given(qpos.iter().chain(qvel).all(|v| v.is_finite()), qpos[2])
     }
