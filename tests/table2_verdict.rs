@@ -43,9 +43,12 @@ const TRIALS: usize = 10;
 const PAPER_ELITE_THRESHOLD: f64 = 0.8;
 
 /// One cell: a planner at one budget, our totals by seed (1..=10) and the paper's (mean, ±).
+#[derive(Clone)]
 struct Cell {
     planner: &'static str,
     effective: u64,
+    /// The seeds of `totals`, in order.
+    seeds: Vec<u64>,
     totals: Vec<f64>,
     paper: (f64, f64),
 }
@@ -94,7 +97,7 @@ impl Cell {
 
     /// The same cell with every total scaled by `factor`.
     fn scaled(&self, factor: f64) -> Cell {
-        Cell { totals: self.totals.iter().map(|t| t * factor).collect(), ..*self }
+        Cell { totals: self.totals.iter().map(|t| t * factor).collect(), seeds: self.seeds.clone(), ..*self }
     }
 }
 
@@ -188,6 +191,18 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
 /// The cells of a sweep folder's committed trial lines, MPPI's five budgets then CE's, each
 /// checked to hold 10 trials on seeds 1–10 of 250-step episodes with the paper's settings.
 fn cells(sweep: &str, paper: &[Row]) -> Vec<Cell> {
+    let out = cells_so_far(sweep, paper, 250);
+    for c in &out {
+        let seeds: Vec<u64> = c.seeds.clone();
+        assert_eq!(seeds, (1..=TRIALS as u64).collect::<Vec<_>>(), "{sweep} {} {}: seeds 1–10", c.planner, c.effective);
+    }
+    out
+}
+
+/// The cells of a sweep folder as far as its lines go (a sweep still running holds some trials
+/// of a cell, or none): MPPI's budgets then CE's, every line checked to be a `steps`-step episode
+/// with the paper's settings, seeds sorted and none twice.
+fn cells_so_far(sweep: &str, paper: &[Row], steps: u64) -> Vec<Cell> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("results").join(sweep).join("trials.jsonl");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let lines: Vec<Value> = text
@@ -207,7 +222,7 @@ fn cells(sweep: &str, paper: &[Row]) -> Vec<Cell> {
                     let what = format!("{sweep} {planner} {effective} seed {}", v["seed"]);
                     assert_eq!(v["samples"], samples, "{what}: K");
                     assert_eq!(v["ais_iterations"], iterations, "{what}: L");
-                    assert_eq!(v["steps"], 250, "{what}: a 250-step episode");
+                    assert_eq!(v["steps"], steps, "{what}: a {steps}-step episode");
                     assert_eq!(s["horizon"], 50, "{what}: T");
                     assert_eq!(s["lambda"], 1.0, "{what}: λ");
                     assert_eq!(s["alpha"], 1.0, "{what}: α");
@@ -225,9 +240,10 @@ fn cells(sweep: &str, paper: &[Row]) -> Vec<Cell> {
                 .collect();
             trials.sort_by_key(|t| t.0);
             let seeds: Vec<u64> = trials.iter().map(|t| t.0).collect();
-            assert_eq!(seeds, (1..=TRIALS as u64).collect::<Vec<_>>(), "{sweep} {planner} {effective}: seeds 1–10");
+            assert!(seeds.windows(2).all(|w| w[0] < w[1]), "{sweep} {planner} {effective}: a seed twice");
+            assert!(seeds.iter().all(|s| (1..=TRIALS as u64).contains(s)), "{sweep} {planner} {effective}: seeds 1–10");
             let totals = trials.into_iter().map(|t| t.1).collect();
-            out.push(Cell { planner, effective, totals, paper });
+            out.push(Cell { planner, effective, seeds, totals, paper });
         }
     }
     out
@@ -475,55 +491,58 @@ fn the_distributions_give_known_values() {
 }
 
 /// The rerun at the reference's 251 steps (`results/table2-half-cheetah-251/`, the same seeds
-/// and settings): per cell of the smallest budget, the mean reward of the 251st step (the
-/// 251-step total less the 250-step total of the same seed), the estimate at each trial's own
-/// mean reward per step it replaces, and the 251-step mean ± 1.96·s/√n, as docs/results.md prints them.
+/// and settings; a long sweep, committed as its trials finish): the rerun's table in
+/// docs/results.md has a row for exactly the budgets whose two cells hold all 10 seeds, each
+/// with both cells' 251-step mean ± 1.96·s/√n and the mean reward of their 251st step (the
+/// 251-step total less the 250-step total of the same seed; `tests/mujoco.rs` checks that the
+/// first 250 steps are the 250-step run's to the bit). The text after it gives the range of the
+/// 251st step over the per-step-mean estimate and the cells' combined verdict at 251 steps
+/// beside the same cells at 250.
 #[test]
 fn the_251_step_rerun_is_what_docs_results_says() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("results/table2-half-cheetah-251/trials.jsonl");
-    let lines: Vec<Value> = std::fs::read_to_string(&path)
-        .unwrap()
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .filter(|v: &Value| v["type"] == "trial")
-        .collect();
     let short = cells("table2-half-cheetah", &HALF_CHEETAH);
+    let long = cells_so_far("table2-half-cheetah-251", &HALF_CHEETAH, 251);
+    let whole = |effective: u64| long.iter().filter(|c| c.effective == effective).all(|c| c.seeds.len() == TRIALS);
+    let done: Vec<u64> = HALF_CHEETAH.iter().map(|r| r.0).filter(|&e| whole(e)).collect();
+    assert!(!done.is_empty(), "the smallest budget is rerun");
     let text = section("docs/results.md", "## Table II (MuJoCo)");
-    let mut rest = after(&text, "At 250 effective samples the 251st step earned on average ");
-    let (mut figures, mut last_means) = (Vec::new(), Vec::new());
-    for (planner, label) in
-        [("mppi", " (MPPI 250) and "), ("ce", " (CE 50×5), where each trial's own mean reward per step had estimated ")]
-    {
-        let cell = short.iter().find(|c| c.planner == planner && c.effective == 250).unwrap();
-        let mut long: Vec<(u64, f64)> = lines
-            .iter()
-            .filter(|v| v["planner"] == planner && v["effective_samples"] == 250)
-            .map(|v| {
-                assert_eq!(v["steps"], 251, "a 251-step episode");
-                (v["seed"].as_u64().unwrap(), v["total_reward"].as_f64().unwrap())
-            })
-            .collect();
-        long.sort_by_key(|t| t.0);
-        assert_eq!(long.iter().map(|t| t.0).collect::<Vec<_>>(), (1..=TRIALS as u64).collect::<Vec<_>>());
-        let totals: Vec<f64> = long.iter().map(|t| t.1).collect();
-        let last: Vec<f64> = totals.iter().zip(&cell.totals).map(|(a, b)| a - b).collect();
-        let estimate = mean(&cell.totals) / 250.0;
-        rest = skip(check(rest, mean(&last), "the 251st step's mean reward"), label);
-        last_means.push(mean(&last));
-        figures.push((estimate, mean(&totals), 1.96 * sd(&totals) / (TRIALS as f64).sqrt()));
+    let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/results.md")).unwrap();
+    let rows: Vec<&str> = doc.lines().filter(|r| r.split('|').nth(2).map(str::trim) == Some("251")).collect();
+    let printed: Vec<u64> = rows.iter().map(|r| r.split('|').nth(1).unwrap().trim().parse().unwrap()).collect();
+    assert_eq!(printed, done, "the rerun's table lists the budgets whose 20 trials are committed");
+    assert_eq!(text.contains("the rest resumes"), done.len() < HALF_CHEETAH.len(), "whether the rerun is finished");
+
+    let (mut rerun_long, mut rerun_short, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+    for (row, &(effective, (k, l), mppi, ce)) in rows.iter().zip(HALF_CHEETAH.iter().filter(|r| done.contains(&r.0))) {
+        let columns: Vec<&str> = row.split('|').map(str::trim).collect();
+        for (column, planner, label, paper) in
+            [(3, "mppi", format!("{effective}×1"), mppi), (6, "ce", format!("{k}×{l}"), ce)]
+        {
+            let find =
+                |cells: &[Cell]| cells.iter().position(|c| c.planner == planner && c.effective == effective).unwrap();
+            let (a, b) = (&long[find(&long)], &short[find(&short)]);
+            let last: Vec<f64> = a.totals.iter().zip(&b.totals).map(|(x, y)| x - y).collect();
+            let rest = check(skip(columns[column], &format!("{label}: ")), mean(&a.totals), "the 251-step mean");
+            let margin = 1.96 * sd(&a.totals) / (TRIALS as f64).sqrt();
+            check(skip(rest, " ± "), margin, &format!("the 251-step margin, {label}"));
+            assert_eq!(columns[column + 1], format!("{} ± {}", paper.0, paper.1), "the paper's {label}");
+            check(columns[column + 2], mean(&last), &format!("the 251st step of {label}"));
+            assert!(last.iter().all(|&r| r.is_finite() && r > 0.0), "{label}: every 251st step earns");
+            ratios.push(mean(&last) / (mean(&b.totals) / 250.0));
+            rerun_long.push(a.clone());
+            rerun_short.push(b.clone());
+        }
     }
-    rest = skip(check(rest, figures[0].0, "MPPI's estimate"), " and ");
-    rest = skip(check(rest, figures[1].0, "CE's estimate"), ". The 251-step totals are ");
-    rest = skip(check(rest, figures[0].1, "MPPI's 251-step mean"), " ± ");
-    rest = skip(check(rest, figures[0].2, "its margin"), " (paper 1554 ± 224) and ");
-    rest = skip(check(rest, figures[1].1, "CE's 251-step mean"), " ± ");
-    check(rest, figures[1].2, "its margin");
-    // "About twice the estimate": the 251st step over each trial's mean reward per step.
-    for (&(estimate, _, _), &step) in figures.iter().zip(&last_means) {
-        assert!(
-            (1.5..2.5).contains(&(step / estimate)),
-            "the 251st step earns {step}, {:.2}× the estimate",
-            step / estimate
-        );
-    }
+    let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = ratios.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let rest = check(after(&text, "The 251st step earns "), lo, "the least ratio to the estimate");
+    skip(check(skip(rest, "–"), hi, "the greatest ratio to the estimate"), " times each trial's own mean reward");
+    let (at_251, at_250) = (verdict(&rerun_long), verdict(&rerun_short));
+    let rest = check(after(&text, "Over these "), rerun_long.len() as f64, "cells rerun");
+    let rest = check(skip(rest, " cells at 251 steps our mean is the lower one in "), at_251.below as f64, "below");
+    let rest = check(skip(rest, ", (ours − paper's)/paper's averages "), -at_251.shortfall_pct, "ours vs paper's (%)");
+    let rest = check(skip(rest, " %, and Stouffer's Z = "), at_251.stouffer, "Z at 251 steps");
+    let rest = check(skip(rest, " (p = "), at_251.p, "p at 251 steps");
+    let rest = check(skip(rest, "); the same cells at 250 steps: "), -at_250.shortfall_pct, "at 250 steps (%)");
+    check(skip(rest, " %, Z = "), at_250.stouffer, "Z at 250 steps");
 }
