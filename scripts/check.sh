@@ -9,26 +9,26 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-echo "== cargo fmt --check"
+echo "== [check.sh ${SECONDS} s] cargo fmt --check"
 cargo fmt --check
 
-echo "== cargo clippy --all-targets -- -D warnings"
+echo "== [check.sh ${SECONDS} s] cargo clippy --all-targets -- -D warnings"
 cargo clippy --all-targets -- -D warnings
 
-echo "== cargo doc --no-deps --lib (every intra-doc link resolves: a renamed item fails here)"
+echo "== [check.sh ${SECONDS} s] cargo doc --no-deps --lib (every intra-doc link resolves: a renamed item fails here)"
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --lib
 
-echo "== cargo clippy --all-targets --features mujoco -- -D warnings"
+echo "== [check.sh ${SECONDS} s] cargo clippy --all-targets --features mujoco -- -D warnings"
 bash scripts/mujoco.sh
 cargo clippy --all-targets --features mujoco -- -D warnings
 
-echo "== cargo clippy --target wasm32-unknown-unknown --all-targets -- -D warnings"
+echo "== [check.sh ${SECONDS} s] cargo clippy --target wasm32-unknown-unknown --all-targets -- -D warnings"
 if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
   rustup target add wasm32-unknown-unknown
 fi
 cargo clippy --target wasm32-unknown-unknown --all-targets -- -D warnings
 
-echo "== tsc --noEmit -p tsconfig.json (the page's JS against the wasm module's declarations)"
+echo "== [check.sh ${SECONDS} s] tsc --noEmit -p tsconfig.json (the page's JS against the wasm module's declarations)"
 bash scripts/build-web.sh
 if [ ! -x node_modules/.bin/tsc ]; then npm ci --no-audit --no-fund; fi
 npx tsc --noEmit -p tsconfig.json

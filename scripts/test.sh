@@ -12,30 +12,35 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-echo "== style: rustfmt and clippy (scripts/check.sh)"
+# Each stage's header and the end say the seconds since the start (where a slow suite spends them).
+stage() { echo "== [${SECONDS} s] $1"; }
+
+stage "style: rustfmt and clippy (scripts/check.sh)"
 bash scripts/check.sh
 
-echo "== native tests (release)"
+stage "native tests (release)"
 cargo test --release --tests
 
-echo "== the MuJoCo worlds (feature mujoco, MuJoCo 3.3.7 from PyPI's wheel; digests unchanged by it)"
+stage "the MuJoCo worlds (feature mujoco, MuJoCo 3.3.7 from PyPI's wheel; digests unchanged by it)"
 bash scripts/mujoco.sh cargo test --release --features mujoco --test mujoco --test cli --test digest --test batched
 bash scripts/mujoco.sh cargo test --release --features mujoco --test results committed_mujoco_lines
 
-echo "== a sweep as a Slurm job array (single-node Slurm; falls back to SLURM_ARRAY_TASK_ID)"
+stage "a sweep as a Slurm job array (single-node Slurm; falls back to SLURM_ARRAY_TASK_ID)"
 MPOPI_BIN=target/release/mpopi bash scripts/test-slurm.sh
 
-echo "== wasm tests in node"
+stage "wasm tests in node"
 bash scripts/build-web.sh  # also installs the wasm32 target and the pinned wasm-bindgen-cli
 export PATH="$HOME/.cargo/bin:$PATH"
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
   cargo test --release --target wasm32-unknown-unknown --tests
 
-echo "== the page's MuJoCo path in node (the core's planner over mujoco-js)"
+stage "the page's MuJoCo path in node (the core's planner over mujoco-js)"
 node --test tests/mujoco-node.test.mjs
 
-echo "== the page's pure JS in node (tests/js, seconds)"
+stage "the page's pure JS in node (tests/js, seconds)"
 node --test tests/js/
 
-echo "== browser tests"
+stage "browser tests"
 bash scripts/test-browser.sh
+
+echo "== [${SECONDS} s] every check and test passed"
