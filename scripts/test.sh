@@ -31,8 +31,9 @@ MPOPI_BIN=target/release/mpopi bash scripts/test-slurm.sh
 stage "wasm tests in node"
 bash scripts/build-web.sh  # also installs the wasm32 target and the pinned wasm-bindgen-cli
 export PATH="$HOME/.cargo/bin:$PATH"
+# shellcheck disable=SC2046  # one word per flag
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-  cargo test --release --target wasm32-unknown-unknown --tests
+  cargo test --release --target wasm32-unknown-unknown $(bash scripts/wasm-test-targets.sh)
 
 stage "the page's MuJoCo path in node (the core's planner over mujoco-js)"
 node --test tests/mujoco-node.test.mjs
