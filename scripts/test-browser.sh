@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Browser tests of the page: builds the wasm module, makes sure Debian's chromium and the
 # pinned playwright-core are installed, serves www/ on a free localhost port and runs
-# `node --test tests/browser/`. Screenshots and perf.json land in test-artifacts/; the default
+# `node --test tests/browser/`. Screenshots land in test-artifacts/; the default
 # race's screenshot, when this run wrote one, is copied to docs/page.png (the README's picture).
 # The static site of scripts/build-site.sh is built into a temporary folder for site.test.mjs.
 #   scripts/test-browser.sh
@@ -50,5 +50,5 @@ if [ test-artifacts/default-view.png -nt "$SITE/started" ]; then
 fi
 rm -rf "$SITE"
 trap - EXIT
-echo "test-browser: screenshots and perf.json in test-artifacts/"
+echo "test-browser: screenshots in test-artifacts/"
 exit "$status"
