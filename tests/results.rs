@@ -1,6 +1,7 @@
 //! The committed results replay: trial lines under `results/` rerun to the digest they record,
 //! so the tables and plots built from them describe what this code does. A sample keeps the test
-//! short: a spread of every MountainCar sweep's lines, and each car sweep's cheapest trials.
+//! short: a spread of the lines of every sweep of a cheap world (MountainCar, CartPole, the 2-D
+//! lesson), and each car sweep's cheapest trial.
 #![cfg(not(target_arch = "wasm32"))]
 
 use mpopi::disturb::Schedule;
@@ -11,9 +12,10 @@ use serde_json::Value;
 use std::path::Path;
 
 /// Lines of a cheap world replayed per sweep (spread evenly over the file), and car lines per sweep
-/// (the cheapest by recorded wall time, if under `CAR_SECONDS` each).
+/// (the cheapest by recorded wall time, if under `CAR_SECONDS` each; a car trial replays in
+/// 4–10 s, so one per folder: every method's car digests are checked by `tests/digest.rs`).
 const CHEAP_LINES: usize = 150;
-const CAR_LINES: usize = 2;
+const CAR_LINES: usize = 1;
 const CAR_SECONDS: f64 = 15.0;
 
 /// The trial lines of every sweep folder's `.jsonl` files (lines that record their settings).
