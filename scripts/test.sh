@@ -22,7 +22,7 @@ stage "native tests (release)"
 cargo test --release --tests
 
 stage "the MuJoCo worlds (feature mujoco, MuJoCo 3.3.7 from PyPI's wheel; digests unchanged by it)"
-bash scripts/mujoco.sh cargo test --release --features mujoco --test mujoco --test cli --test digest --test batched
+bash scripts/mujoco.sh cargo test --release --features mujoco --test mujoco --test cli --test digest
 bash scripts/mujoco.sh cargo test --release --features mujoco --test results committed_mujoco_lines
 
 stage "a sweep as a Slurm job array (single-node Slurm; falls back to SLURM_ARRAY_TASK_ID)"

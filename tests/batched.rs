@@ -1,6 +1,7 @@
 //! The batched paths against the reference path, bit for bit: SIMD-lane car rollouts at every
-//! lane type against clone-and-step, the portable sin/cos against libm, the dense and low-rank
-//! samplers against their formulas, and the planner with batched against reference rollouts.
+//! lane type a build uses (and a pair of 3 array lanes, for odd widths) against clone-and-step,
+//! the portable sin/cos against libm, the dense and low-rank samplers against their formulas,
+//! and the planner with batched against reference rollouts.
 
 use mpopi::ais::Proposal;
 use mpopi::env::car::{CarRacing, CarState};
@@ -60,8 +61,8 @@ fn car_rollouts_in_lanes_equal_clone_and_step_at_every_width() {
     for env in [CarRacing::new(1).unwrap(), CarRacing::new(4).unwrap(), awkward_race()] {
         assert_same_rollouts("dispatched", &env, |e, u, h, c, t| e.rollout(u, h, c, t));
         assert_same_rollouts("f64", &env, |e, u, h, c, t| e.rollout_lanes::<f64>(u, h, c, t, None));
-        assert_same_rollouts("2 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<2>>(u, h, c, t, None));
-        assert_same_rollouts("8 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<8>>(u, h, c, t, None));
+        // The portable build's lanes (neither x86_64 nor wasm32: e.g. an ARM laptop's native CLI).
+        assert_same_rollouts("4 array lanes", &env, |e, u, h, c, t| e.rollout_lanes::<Lanes<4>>(u, h, c, t, None));
         assert_same_rollouts("a pair of 3 lanes", &env, |e, u, h, c, t| {
             e.rollout_lanes::<Pair<Lanes<3>>>(u, h, c, t, None)
         });
@@ -393,40 +394,4 @@ fn tiled_rank_mu_update_equals_the_plain_loop() {
             }
         }
     }
-}
-
-/// rand_distr's normals take num-traits' ln and exp (in the ziggurat's tail and wedge). They
-/// must be libm's on every target: a dependency that turns on num-traits' `std` feature (plotters
-/// did) switches them natively to the C library's, which differs from libm in the last bit on
-/// some inputs, and native runs then leave the wasm ones after a rare draw.
-#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
-#[cfg_attr(not(target_arch = "wasm32"), test)]
-fn normal_sampler_maths_is_libm_on_every_target() {
-    use num_traits::Float;
-    let mut rng = stream(13, Domain::Start);
-    let mut platform_differs = 0;
-    for _ in 0..10_000 {
-        let u: f64 = rng.random_range(1e-300..1.0);
-        let x = -30.0 * u;
-        assert_eq!(
-            Float::ln(u).to_bits(),
-            libm::log(u).to_bits(),
-            "ln({u:e}): num-traits does not use libm (is its std feature on?)"
-        );
-        assert_eq!(
-            Float::exp(x).to_bits(),
-            libm::exp(x).to_bits(),
-            "exp({x:e}): num-traits does not use libm (is its std feature on?)"
-        );
-        platform_differs += usize::from(u.ln() != libm::log(u));
-    }
-    // With glibc, std's ln differs from libm's on some of these inputs, so the checks above can
-    // fail; in wasm std's maths is libm itself.
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    assert!(
-        platform_differs > 0,
-        "glibc's ln agreed with libm's on every input: the test would not see the difference"
-    );
-    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-    let _ = platform_differs;
 }

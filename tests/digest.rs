@@ -3,7 +3,9 @@
 //! values, one per method and world (so a new method adds its own and re-blesses none of the
 //! others), were printed by the native build; a run that differs in any bit of any action or
 //! reward fails here, naming its method and world. The car runs use K = 80 > `planner::CHUNK`,
-//! so natively their samples are drawn and rolled out by several threads, in SIMD lanes.
+//! so natively their samples are drawn and rolled out by several threads, in SIMD lanes. The
+//! normal sampler's maths must be libm's on every target and with every feature (the MuJoCo
+//! build too), which the last test checks.
 
 use mpopi::env::car::CarRacing;
 use mpopi::env::cart_pole::CartPole;
@@ -105,4 +107,41 @@ fn digests_do_not_depend_on_the_thread_count() {
         let wrong = with_threads(threads, wrong);
         assert!(wrong.is_empty(), "{threads} thread(s):\n{}", wrong.join("\n"));
     }
+}
+
+/// rand_distr's normals take num-traits' ln and exp (in the ziggurat's tail and wedge). They
+/// must be libm's on every target: a dependency that turns on num-traits' `std` feature (plotters
+/// did) switches them natively to the C library's, which differs from libm in the last bit on
+/// some inputs, and native runs then leave the wasm ones after a rare draw.
+#[cfg_attr(target_arch = "wasm32", wasm_bindgen_test)]
+#[cfg_attr(not(target_arch = "wasm32"), test)]
+fn normal_sampler_maths_is_libm_on_every_target() {
+    use num_traits::Float;
+    use rand::RngExt;
+    let mut rng = mpopi::random::stream(13, mpopi::random::Domain::Start);
+    let mut platform_differs = 0;
+    for _ in 0..10_000 {
+        let u: f64 = rng.random_range(1e-300..1.0);
+        let x = -30.0 * u;
+        assert_eq!(
+            Float::ln(u).to_bits(),
+            libm::log(u).to_bits(),
+            "ln({u:e}): num-traits does not use libm (is its std feature on?)"
+        );
+        assert_eq!(
+            Float::exp(x).to_bits(),
+            libm::exp(x).to_bits(),
+            "exp({x:e}): num-traits does not use libm (is its std feature on?)"
+        );
+        platform_differs += usize::from(u.ln() != libm::log(u));
+    }
+    // With glibc, std's ln differs from libm's on some of these inputs, so the checks above can
+    // fail; in wasm std's maths is libm itself.
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    assert!(
+        platform_differs > 0,
+        "glibc's ln agreed with libm's on every input: the test would not see the difference"
+    );
+    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+    let _ = platform_differs;
 }
