@@ -472,7 +472,17 @@ fn readme_gives_the_same_combined_figures() {
         v.shortfall_pct - longer.shortfall_pct,
         "points explained",
     );
-    check(skip(rest, " of the "), v.shortfall_pct, "points of shortfall");
+    let rest = check(skip(rest, " of the "), v.shortfall_pct, "points of shortfall");
+    let (lo, hi) = rerun().ratio_range();
+    let rest = check(
+        skip(
+            rest,
+            " points, counting the missing step at each trial's mean reward per step; rerun at 251 steps, it earns ",
+        ),
+        lo,
+        "the least ratio to the estimate",
+    );
+    check(skip(rest, "–"), hi, "the greatest ratio to the estimate");
 }
 
 /// The numerical pieces against values known to more digits than the tests print.
@@ -500,49 +510,87 @@ fn the_distributions_give_known_values() {
 /// beside the same cells at 250.
 #[test]
 fn the_251_step_rerun_is_what_docs_results_says() {
-    let short = cells("table2-half-cheetah", &HALF_CHEETAH);
-    let long = cells_so_far("table2-half-cheetah-251", &HALF_CHEETAH, 251);
-    let whole = |effective: u64| long.iter().filter(|c| c.effective == effective).all(|c| c.seeds.len() == TRIALS);
-    let done: Vec<u64> = HALF_CHEETAH.iter().map(|r| r.0).filter(|&e| whole(e)).collect();
-    assert!(!done.is_empty(), "the smallest budget is rerun");
+    let rerun = rerun();
+    assert!(!rerun.done.is_empty(), "the smallest budget is rerun");
     let text = section("docs/results.md", "## Table II (MuJoCo)");
     let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/results.md")).unwrap();
     let rows: Vec<&str> = doc.lines().filter(|r| r.split('|').nth(2).map(str::trim) == Some("251")).collect();
     let printed: Vec<u64> = rows.iter().map(|r| r.split('|').nth(1).unwrap().trim().parse().unwrap()).collect();
-    assert_eq!(printed, done, "the rerun's table lists the budgets whose 20 trials are committed");
-    assert_eq!(text.contains("the rest resumes"), done.len() < HALF_CHEETAH.len(), "whether the rerun is finished");
+    assert_eq!(printed, rerun.done, "the rerun's table lists the budgets whose 20 trials are committed");
+    let finished = rerun.done.len() == HALF_CHEETAH.len();
+    assert_eq!(text.contains("the rest resumes"), !finished, "whether the rerun is finished");
 
-    let (mut rerun_long, mut rerun_short, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
-    for (row, &(effective, (k, l), mppi, ce)) in rows.iter().zip(HALF_CHEETAH.iter().filter(|r| done.contains(&r.0))) {
+    let last = rerun.last_steps();
+    let budgets = HALF_CHEETAH.iter().filter(|r| rerun.done.contains(&r.0));
+    for (i, (row, &(effective, (k, l), mppi, ce))) in rows.iter().zip(budgets).enumerate() {
         let columns: Vec<&str> = row.split('|').map(str::trim).collect();
-        for (column, planner, label, paper) in
-            [(3, "mppi", format!("{effective}×1"), mppi), (6, "ce", format!("{k}×{l}"), ce)]
+        for (j, (column, label, paper)) in
+            [(3, format!("{effective}×1"), mppi), (6, format!("{k}×{l}"), ce)].into_iter().enumerate()
         {
-            let find =
-                |cells: &[Cell]| cells.iter().position(|c| c.planner == planner && c.effective == effective).unwrap();
-            let (a, b) = (&long[find(&long)], &short[find(&short)]);
-            let last: Vec<f64> = a.totals.iter().zip(&b.totals).map(|(x, y)| x - y).collect();
-            let rest = check(skip(columns[column], &format!("{label}: ")), mean(&a.totals), "the 251-step mean");
-            let margin = 1.96 * sd(&a.totals) / (TRIALS as f64).sqrt();
+            let (cell, last) = (&rerun.long[2 * i + j], &last[2 * i + j]);
+            let rest = check(skip(columns[column], &format!("{label}: ")), mean(&cell.totals), "the 251-step mean");
+            let margin = 1.96 * sd(&cell.totals) / (TRIALS as f64).sqrt();
             check(skip(rest, " ± "), margin, &format!("the 251-step margin, {label}"));
             assert_eq!(columns[column + 1], format!("{} ± {}", paper.0, paper.1), "the paper's {label}");
-            check(columns[column + 2], mean(&last), &format!("the 251st step of {label}"));
+            check(columns[column + 2], mean(last), &format!("the 251st step of {label}"));
             assert!(last.iter().all(|&r| r.is_finite() && r > 0.0), "{label}: every 251st step earns");
-            ratios.push(mean(&last) / (mean(&b.totals) / 250.0));
-            rerun_long.push(a.clone());
-            rerun_short.push(b.clone());
         }
     }
-    let lo = ratios.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = ratios.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (lo, hi) = rerun.ratio_range();
     let rest = check(after(&text, "The 251st step earns "), lo, "the least ratio to the estimate");
     skip(check(skip(rest, "–"), hi, "the greatest ratio to the estimate"), " times each trial's own mean reward");
-    let (at_251, at_250) = (verdict(&rerun_long), verdict(&rerun_short));
-    let rest = check(after(&text, "Over these "), rerun_long.len() as f64, "cells rerun");
+    let (at_251, at_250) = (verdict(&rerun.long), verdict(&rerun.short));
+    let rest = check(after(&text, "Over these "), rerun.long.len() as f64, "cells rerun");
     let rest = check(skip(rest, " cells at 251 steps our mean is the lower one in "), at_251.below as f64, "below");
     let rest = check(skip(rest, ", (ours − paper's)/paper's averages "), -at_251.shortfall_pct, "ours vs paper's (%)");
     let rest = check(skip(rest, " %, and Stouffer's Z = "), at_251.stouffer, "Z at 251 steps");
     let rest = check(skip(rest, " (p = "), at_251.p, "p at 251 steps");
     let rest = check(skip(rest, "); the same cells at 250 steps: "), -at_250.shortfall_pct, "at 250 steps (%)");
     check(skip(rest, " %, Z = "), at_250.stouffer, "Z at 250 steps");
+}
+
+/// The budgets of the 251-step rerun whose 20 trials are all committed, with their cells at 251
+/// steps and the same cells at 250, in the same order (MPPI then CE, budget by budget).
+struct Rerun {
+    done: Vec<u64>,
+    long: Vec<Cell>,
+    short: Vec<Cell>,
+}
+
+fn rerun() -> Rerun {
+    let short = cells("table2-half-cheetah", &HALF_CHEETAH);
+    let long = cells_so_far("table2-half-cheetah-251", &HALF_CHEETAH, 251);
+    let whole = |effective: u64| long.iter().filter(|c| c.effective == effective).all(|c| c.seeds.len() == TRIALS);
+    let done: Vec<u64> = HALF_CHEETAH.iter().map(|r| r.0).filter(|&e| whole(e)).collect();
+    let pick = |cells: &[Cell], planner: &str, effective: u64| {
+        cells.iter().find(|c| c.planner == planner && c.effective == effective).unwrap().clone()
+    };
+    let (mut at_251, mut at_250) = (Vec::new(), Vec::new());
+    for &effective in &done {
+        for planner in ["mppi", "ce"] {
+            at_251.push(pick(&long, planner, effective));
+            at_250.push(pick(&short, planner, effective));
+        }
+    }
+    Rerun { done, long: at_251, short: at_250 }
+}
+
+impl Rerun {
+    /// Per cell, per seed: the 251st step's reward, the 251-step total less the same seed's
+    /// 250-step total (the first 250 steps are the same to the bit, `tests/mujoco.rs`).
+    fn last_steps(&self) -> Vec<Vec<f64>> {
+        self.long
+            .iter()
+            .zip(&self.short)
+            .map(|(a, b)| a.totals.iter().zip(&b.totals).map(|(x, y)| x - y).collect())
+            .collect()
+    }
+
+    /// The least and greatest, over the cells, of the 251st step's mean reward over the estimate
+    /// it replaces (the cell's 250-step mean reward per step).
+    fn ratio_range(&self) -> (f64, f64) {
+        let ratios: Vec<f64> =
+            self.last_steps().iter().zip(&self.short).map(|(last, b)| mean(last) / (mean(&b.totals) / 250.0)).collect();
+        (ratios.iter().copied().fold(f64::INFINITY, f64::min), ratios.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+    }
 }
