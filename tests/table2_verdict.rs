@@ -547,6 +547,10 @@ fn the_251_step_rerun_is_what_docs_results_says() {
     let rest = check(skip(rest, " (p = "), at_251.p, "p at 251 steps");
     let rest = check(skip(rest, "); the same cells at 250 steps: "), -at_250.shortfall_pct, "at 250 steps (%)");
     check(skip(rest, " %, Z = "), at_250.stouffer, "Z at 250 steps");
+    let closed = at_250.shortfall_pct - at_251.shortfall_pct;
+    let rest = check(after(&text, "So far the extra step closes "), closed, "points the 251st step closes");
+    let rest = check(skip(rest, " of these cells' "), at_250.shortfall_pct, "these cells' shortfall at 250 steps");
+    skip(rest, " points of shortfall.");
 }
 
 /// The budgets of the 251-step rerun whose 20 trials are all committed, with their cells at 251
