@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs the style checks first (scripts/check.sh: rustfmt, then clippy -D warnings natively, with
-# the `mujoco` feature and for wasm32), then every test: native (release, so the closed-loop car
-# test runs in full), the MuJoCo worlds (scripts/mujoco.sh fetches MuJoCo 3.3.7 into .mujoco/ and
-# builds with the feature), the smoke sweep as a Slurm job array merged by mpopi report
+# the `mujoco` feature and for wasm32), then every test: the MuJoCo worlds (scripts/mujoco.sh
+# fetches MuJoCo 3.3.7 into .mujoco/ and builds with the feature), native (release, so the
+# closed-loop car test runs in full), the smoke sweep as a Slurm job array merged by mpopi report
 # (scripts/test-slurm.sh), the same core tests as wasm in headless node (wasm-bindgen-test), the
 # page's pure JS in node (tests/js: its URL table, per-world tables and texts against the wasm
 # module's), then the page and the static site of scripts/build-site.sh in headless Chromium.
@@ -18,12 +18,14 @@ stage() { echo "== [${SECONDS} s] $1"; }
 stage "style: rustfmt and clippy (scripts/check.sh)"
 bash scripts/check.sh
 
-stage "native tests (release)"
-cargo test --release --tests
-
+# The MuJoCo build first: switching the crate's features rebuilds it, and the native tests leave
+# target/release/mpopi as the default build that the Slurm and browser stages run.
 stage "the MuJoCo worlds (feature mujoco, MuJoCo 3.3.7 from PyPI's wheel; digests unchanged by it)"
 bash scripts/mujoco.sh cargo test --release --features mujoco --test mujoco --test cli --test digest
 bash scripts/mujoco.sh cargo test --release --features mujoco --test results committed_mujoco_lines
+
+stage "native tests (release)"
+cargo test --release --tests
 
 stage "a sweep as a Slurm job array (single-node Slurm; falls back to SLURM_ARRAY_TASK_ID)"
 MPOPI_BIN=target/release/mpopi bash scripts/test-slurm.sh
