@@ -40,7 +40,6 @@ async function measure(context, query, seconds = SECONDS) {
     drawMsPerFrame: draw.length ? +(draw.reduce((a, b) => a + b, 0) / draw.length).toFixed(2) : null, a: side('a'), b: side('b'), errors };
 }
 
-
 const { context, close } = await openBrowser();
 const race1125 = 'env=car-racing&cars=1&a.method=mppi&a.samples=1125&b.method=ce&b.samples=375&b.ais_iterations=3';
 const cars4 = 'env=car-racing&cars=4&a.method=mppi&a.samples=1500&b.method=ce&b.samples=375&b.ais_iterations=4';

@@ -193,8 +193,13 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
 fn cells(sweep: &str, paper: &[Row]) -> Vec<Cell> {
     let out = cells_so_far(sweep, paper, 250);
     for c in &out {
-        let seeds: Vec<u64> = c.seeds.clone();
-        assert_eq!(seeds, (1..=TRIALS as u64).collect::<Vec<_>>(), "{sweep} {} {}: seeds 1–10", c.planner, c.effective);
+        assert_eq!(
+            c.seeds,
+            (1..=TRIALS as u64).collect::<Vec<_>>(),
+            "{sweep} {} {}: seeds 1–10",
+            c.planner,
+            c.effective
+        );
     }
     out
 }

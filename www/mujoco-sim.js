@@ -22,10 +22,10 @@
 
 export const ROBOTS = ['half-cheetah', 'ant']; // index = the core's robot id (Robot::ALL)
 export const FRAME_SKIP = 5;
-export const READING_LEN = 6;
+export const READING_LEN = 6; // qpos[0], finite (1/0), qpos[2], torso x, y, z
 /** Where the page's workers load MuJoCo from (scripts/build-web.sh copies it there; resolved
  *  from this file, as installMujoco's specifier is). */
-export const PAGE_MUJOCO_JS = './vendor/mujoco_wasm.js'; // qpos[0], finite (1/0), qpos[2], torso x, y, z
+export const PAGE_MUJOCO_JS = './vendor/mujoco_wasm.js';
 
 /** @type {MujocoModule|null} */
 let mujoco = null;
