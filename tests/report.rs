@@ -434,10 +434,15 @@ fn mujoco_groups_get_the_table_ii_layout_with_the_paper_and_a_verdict() {
         lines.push(mujoco_line("half-cheetah", "ce", 100, 5, seed, 2050.0 + 100.0 * s));
         lines.push(mujoco_line("half-cheetah", "mppi", 1000, 1, seed, 900.0 + 2.0 * s));
     }
+    // The reference's episode length, not the paper's: the note names the lines' own.
+    for line in &mut lines {
+        line["max_steps"] = json!(251);
+    }
     write_lines(&dir.join("trials.jsonl"), &lines);
     let (out, summary) = report(&dir, "table2");
     assert_eq!(summary.cells, 5);
     let md = read(&out, "report.md");
+    assert!(md.contains("Total reward of a 251-step episode, mean ± 1.96·s/√n"), "{md}");
     let row = |effective: &str| md.lines().find(|l| l.starts_with(&format!("| {effective} |"))).unwrap().to_string();
     let r250 = row("250");
     assert!(r250.contains("250×1: 1525 ± 13 (n = 4), overlaps") && r250.contains("| 1554 ± 224 |"), "{r250}");

@@ -33,10 +33,16 @@ const PAPER: [(&str, [PaperRow; 5]); 2] = [
     ),
 ];
 
-const NOTE: &str = "Total reward of a 250-step episode, mean ± 1.96·s/√n (n trials), as the paper's Table II \
+/// The table's note, with the group's episode length (250 in the paper; the reference's loop
+/// runs 251).
+fn note(max_steps: u64) -> String {
+    format!(
+        "Total reward of a {max_steps}-step episode, mean ± 1.96·s/√n (n trials), as the paper's Table II \
 (Asmar et al., ICRA 2023: 10 trials, MPPI with K = K·L against MPOPI-CE with its (K, L)). \"overlaps\": our \
 interval and the paper's share a value. CE against MPPI: the difference of means, and whether the two \
-intervals are apart. — : not measured.\n";
+intervals are apart. — : not measured.\n"
+    )
+}
 
 const ANT_500: &str =
     "The paper prints Ant CE at 500 as 1839 ± 93; the mean of its logs is 1869.3 (a typo, probably).\n";
@@ -86,7 +92,8 @@ pub(crate) fn table(group: &Group) -> String {
     let paper = PAPER.iter().find(|(env, _)| *env == group.env).map(|(_, rows)| rows);
     let ant = if group.env == "ant" { ANT_500 } else { "" };
     let mut out = format!(
-        "{NOTE}{ant}\n| effective | MPPI | paper MPPI | MPOPI-CE | paper CE | CE − MPPI |\n|---:|---|---|---|---|---|\n"
+        "{}{ant}\n| effective | MPPI | paper MPPI | MPOPI-CE | paper CE | CE − MPPI |\n|---:|---|---|---|---|---|\n",
+        note(group.max_steps)
     );
     let mut budgets: Vec<u64> = group.cells.iter().map(|c| c.effective_samples).collect();
     budgets.extend(paper.into_iter().flatten().map(|(e, _, _)| *e));
