@@ -43,12 +43,9 @@ const TRIALS: usize = 10;
 const PAPER_ELITE_THRESHOLD: f64 = 0.8;
 
 /// One cell: a planner at one budget, our totals by seed (1..=10) and the paper's (mean, ±).
-#[derive(Clone)]
 struct Cell {
     planner: &'static str,
     effective: u64,
-    /// The seeds of `totals`, in order.
-    seeds: Vec<u64>,
     totals: Vec<f64>,
     paper: (f64, f64),
 }
@@ -93,11 +90,6 @@ impl Cell {
         let t = (mean(&self.totals) - self.paper.0) / (v + vp).sqrt();
         let df = (v + vp).powi(2) / (v * v / (self.totals.len() - 1) as f64 + vp * vp / (TRIALS - 1) as f64);
         normal_z(t_two_sided(t, df)).copysign(t)
-    }
-
-    /// The same cell with every total scaled by `factor`.
-    fn scaled(&self, factor: f64) -> Cell {
-        Cell { totals: self.totals.iter().map(|t| t * factor).collect(), seeds: self.seeds.clone(), ..*self }
     }
 }
 
@@ -188,26 +180,10 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     cov / (va * vb).sqrt()
 }
 
-/// The cells of a sweep folder's committed trial lines, MPPI's five budgets then CE's, each
-/// checked to hold 10 trials on seeds 1–10 of 250-step episodes with the paper's settings.
-fn cells(sweep: &str, paper: &[Row]) -> Vec<Cell> {
-    let out = cells_so_far(sweep, paper, 250);
-    for c in &out {
-        assert_eq!(
-            c.seeds,
-            (1..=TRIALS as u64).collect::<Vec<_>>(),
-            "{sweep} {} {}: seeds 1–10",
-            c.planner,
-            c.effective
-        );
-    }
-    out
-}
-
-/// The cells of a sweep folder as far as its lines go (a sweep still running holds some trials
-/// of a cell, or none): MPPI's budgets then CE's, every line checked to be a `steps`-step episode
-/// with the paper's settings, seeds sorted and none twice.
-fn cells_so_far(sweep: &str, paper: &[Row], steps: u64) -> Vec<Cell> {
+/// The cells of a sweep folder's committed trial lines, MPPI's five budgets then CE's, every
+/// line checked to be a `steps`-step episode with the paper's settings, and every cell to hold
+/// 10 trials on seeds 1–10.
+fn cells(sweep: &str, paper: &[Row], steps: u64) -> Vec<Cell> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("results").join(sweep).join("trials.jsonl");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let lines: Vec<Value> = text
@@ -245,10 +221,9 @@ fn cells_so_far(sweep: &str, paper: &[Row], steps: u64) -> Vec<Cell> {
                 .collect();
             trials.sort_by_key(|t| t.0);
             let seeds: Vec<u64> = trials.iter().map(|t| t.0).collect();
-            assert!(seeds.windows(2).all(|w| w[0] < w[1]), "{sweep} {planner} {effective}: a seed twice");
-            assert!(seeds.iter().all(|s| (1..=TRIALS as u64).contains(s)), "{sweep} {planner} {effective}: seeds 1–10");
+            assert_eq!(seeds, (1..=TRIALS as u64).collect::<Vec<_>>(), "{sweep} {planner} {effective}: seeds 1–10");
             let totals = trials.into_iter().map(|t| t.1).collect();
-            out.push(Cell { planner, effective, seeds, totals, paper });
+            out.push(Cell { planner, effective, totals, paper });
         }
     }
     out
@@ -292,12 +267,6 @@ fn verdict(cells: &[Cell]) -> Verdict {
         pair_correlation: mean(&correlations),
         z,
     }
-}
-
-/// The reference sums 251 rewards (its loop runs while cnt ≤ 250 from cnt = 0): our cells with
-/// each trial given one more step at its own mean reward per step.
-fn with_251st_step(cells: &[Cell]) -> Vec<Cell> {
-    cells.iter().map(|c| c.scaled(251.0 / 250.0)).collect()
 }
 
 /// `text` from the line `heading` to the next heading of the same level, whitespace collapsed
@@ -360,7 +329,7 @@ fn check<'a>(text: &'a str, computed: f64, what: &str) -> &'a str {
 fn the_paper_values_here_are_those_docs_results_prints_beside_ours() {
     let doc = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/results.md");
     let text = std::fs::read_to_string(doc).unwrap();
-    let cells = cells("table2-half-cheetah", &HALF_CHEETAH);
+    let cells = cells("table2-half-cheetah", &HALF_CHEETAH, 250);
     for (i, &(effective, (k, l), mppi, ce)) in HALF_CHEETAH.iter().enumerate() {
         let start = format!("| {effective} | {effective}×1: ");
         let row =
@@ -381,7 +350,7 @@ fn the_paper_values_here_are_those_docs_results_prints_beside_ours() {
 
 #[test]
 fn the_half_cheetah_cells_together_are_below_the_papers_as_docs_results_says() {
-    let cells = cells("table2-half-cheetah", &HALF_CHEETAH);
+    let cells = cells("table2-half-cheetah", &HALF_CHEETAH, 250);
     let v = verdict(&cells);
     let text = section("docs/results.md", "## Table II (MuJoCo)");
 
@@ -425,22 +394,13 @@ fn the_half_cheetah_cells_together_are_below_the_papers_as_docs_results_says() {
         rest = check(if i > 0 { skip(rest, ", ") } else { rest }, k as f64, "K");
     }
 
-    // The 251st step the reference counts.
-    let longer = verdict(&with_251st_step(&cells));
-    let rest = check(after(&text, "raises our means by "), 100.0 * (251.0 / 250.0 - 1.0), "one step more (%)");
-    let rest = check(skip(rest, " %: the shortfall becomes "), longer.shortfall_pct, "shortfall with 251 steps");
-    let rest = check(skip(rest, " %, Z = "), longer.stouffer, "Z with 251 steps");
-    check(skip(rest, ", p = "), longer.p, "p with 251 steps");
-    let rest = check(after(&text, "That is "), v.shortfall_pct - longer.shortfall_pct, "points explained");
-    check(skip(rest, " of the "), v.shortfall_pct, "points of shortfall");
-
     // The combined shortfall is what the text calls unlikely to be chance.
-    assert!(v.p < 0.05 && v.welch_p < 0.05 && longer.p < 0.05, "the verdict says the shortfall is not chance");
+    assert!(v.p < 0.05 && v.welch_p < 0.05, "the verdict says the shortfall is not chance");
 }
 
 #[test]
 fn ant_has_one_budget_and_docs_results_gives_its_two_cells() {
-    let cells = cells("table2-ant", &ANT);
+    let cells = cells("table2-ant", &ANT, 250);
     let text = section("docs/results.md", "## Table II (MuJoCo)");
     let rest = check(after(&text, "Ant has only its "), ANT[0].0 as f64, "Ant's budget");
     let rest = skip(rest, " budget measured (");
@@ -458,36 +418,37 @@ fn ant_has_one_budget_and_docs_results_gives_its_two_cells() {
 
 #[test]
 fn readme_gives_the_same_combined_figures() {
-    let cells = cells("table2-half-cheetah", &HALF_CHEETAH);
-    let v = verdict(&cells);
-    let longer = verdict(&with_251st_step(&cells));
+    let rerun = rerun();
+    let (v, at_251) = (verdict(&rerun.short), verdict(&rerun.long));
     let text = section("README.md", "## The MuJoCo worlds (Table II)");
     let rest = check(
         after(&text, "together the ten HalfCheetah cells sit below it: our mean is lower in "),
         v.below as f64,
         "cells below",
     );
-    let rest = check(skip(rest, " of "), cells.len() as f64, "cells");
+    let rest = check(skip(rest, " of "), rerun.short.len() as f64, "cells");
     let rest = check(skip(rest, " cells, by "), v.shortfall_pct, "mean shortfall (%)");
     let rest =
         check(skip(rest, " % on average, and Stouffer's Z over their per-cell z is "), v.stouffer, "Stouffer's Z");
     let rest = check(skip(rest, " (two-sided p = "), v.p, "two-sided p");
     let rest = check(
-        skip(rest, "); the reference's 251-step episodes account for "),
-        v.shortfall_pct - longer.shortfall_pct,
-        "points explained",
+        skip(rest, "). Rerun at the reference's 251 steps, our mean is lower in "),
+        at_251.below as f64,
+        "cells below at 251 steps",
     );
-    let rest = check(skip(rest, " of the "), v.shortfall_pct, "points of shortfall");
-    let (lo, hi) = rerun().ratio_range();
+    let rest = check(skip(rest, " of "), rerun.long.len() as f64, "cells at 251 steps");
+    let rest = check(skip(rest, ", by "), at_251.shortfall_pct, "mean shortfall at 251 steps (%)");
+    let rest = check(skip(rest, " % (Z = "), at_251.stouffer, "Stouffer's Z at 251 steps");
+    let rest = check(skip(rest, ", p = "), at_251.p, "two-sided p at 251 steps");
+    let (lo, hi) = rerun.ratio_range();
+    let rest = check(skip(rest, "): the 251st step, worth "), lo, "the least ratio to the mean step");
+    let rest = check(skip(rest, "–"), hi, "the greatest ratio to the mean step");
     let rest = check(
-        skip(
-            rest,
-            " points, counting the missing step at each trial's mean reward per step; rerun at 251 steps, it earns ",
-        ),
-        lo,
-        "the least ratio to the estimate",
+        skip(rest, " times a trial's mean reward per step, closes "),
+        v.shortfall_pct - at_251.shortfall_pct,
+        "points the 251st step closes",
     );
-    check(skip(rest, "–"), hi, "the greatest ratio to the estimate");
+    check(skip(rest, " of the "), v.shortfall_pct, "points of shortfall");
 }
 
 /// The numerical pieces against values known to more digits than the tests print.
@@ -506,33 +467,29 @@ fn the_distributions_give_known_values() {
 }
 
 /// The rerun at the reference's 251 steps (`results/table2-half-cheetah-251/`, the same seeds
-/// and settings; a long sweep, committed as its trials finish): the rerun's table in
-/// docs/results.md has a row for exactly the budgets whose two cells hold all 10 seeds, each
-/// with both cells' 251-step mean ± 1.96·s/√n and the mean reward of their 251st step (the
-/// 251-step total less the 250-step total of the same seed; `tests/mujoco.rs` checks that the
-/// first 250 steps are the 250-step run's to the bit). The text after it gives the range of the
-/// 251st step over the per-step-mean estimate and the cells' combined verdict at 251 steps
-/// beside the same cells at 250.
+/// and settings): the rerun's table in docs/results.md has a row for every budget, each with both
+/// cells' 251-step mean ± 1.96·s/√n and the mean reward of their 251st step (the 251-step total
+/// less the 250-step total of the same seed; `tests/mujoco.rs` checks that the first 250 steps
+/// are the 250-step run's to the bit). The text after it gives the range of the 251st step over
+/// a trial's mean step and the ten cells' combined verdict at 251 steps beside the same cells at
+/// 250.
 #[test]
 fn the_251_step_rerun_is_what_docs_results_says() {
     let rerun = rerun();
-    assert!(!rerun.done.is_empty(), "the smallest budget is rerun");
     let text = section("docs/results.md", "## Table II (MuJoCo)");
     let doc = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/results.md")).unwrap();
     let rows: Vec<&str> = doc.lines().filter(|r| r.split('|').nth(2).map(str::trim) == Some("251")).collect();
     let printed: Vec<u64> = rows.iter().map(|r| r.split('|').nth(1).unwrap().trim().parse().unwrap()).collect();
-    assert_eq!(printed, rerun.done, "the rerun's table lists the budgets whose 20 trials are committed");
-    let finished = rerun.done.len() == HALF_CHEETAH.len();
-    assert_eq!(text.contains("the rest resumes"), !finished, "whether the rerun is finished");
+    assert_eq!(printed, HALF_CHEETAH.map(|r| r.0), "the rerun's table lists every budget");
 
     let last = rerun.last_steps();
-    let budgets = HALF_CHEETAH.iter().filter(|r| rerun.done.contains(&r.0));
-    for (i, (row, &(effective, (k, l), mppi, ce))) in rows.iter().zip(budgets).enumerate() {
+    let budgets = HALF_CHEETAH.len();
+    for (i, (row, &(effective, (k, l), mppi, ce))) in rows.iter().zip(&HALF_CHEETAH).enumerate() {
         let columns: Vec<&str> = row.split('|').map(str::trim).collect();
-        for (j, (column, label, paper)) in
-            [(3, format!("{effective}×1"), mppi), (6, format!("{k}×{l}"), ce)].into_iter().enumerate()
+        for (index, column, label, paper) in
+            [(i, 3, format!("{effective}×1"), mppi), (i + budgets, 6, format!("{k}×{l}"), ce)]
         {
-            let (cell, last) = (&rerun.long[2 * i + j], &last[2 * i + j]);
+            let (cell, last) = (&rerun.long[index], &last[index]);
             let rest = check(skip(columns[column], &format!("{label}: ")), mean(&cell.totals), "the 251-step mean");
             let margin = 1.96 * sd(&cell.totals) / (TRIALS as f64).sqrt();
             check(skip(rest, " ± "), margin, &format!("the 251-step margin, {label}"));
@@ -542,46 +499,40 @@ fn the_251_step_rerun_is_what_docs_results_says() {
         }
     }
     let (lo, hi) = rerun.ratio_range();
-    let rest = check(after(&text, "The 251st step earns "), lo, "the least ratio to the estimate");
-    skip(check(skip(rest, "–"), hi, "the greatest ratio to the estimate"), " times each trial's own mean reward");
+    let rest = check(after(&text, "The 251st step earns "), lo, "the least ratio to the mean step");
+    skip(check(skip(rest, "–"), hi, "the greatest ratio to the mean step"), " times each trial's own mean reward");
     let (at_251, at_250) = (verdict(&rerun.long), verdict(&rerun.short));
     let rest = check(after(&text, "Over these "), rerun.long.len() as f64, "cells rerun");
     let rest = check(skip(rest, " cells at 251 steps our mean is the lower one in "), at_251.below as f64, "below");
     let rest = check(skip(rest, ", (ours − paper's)/paper's averages "), -at_251.shortfall_pct, "ours vs paper's (%)");
     let rest = check(skip(rest, " %, and Stouffer's Z = "), at_251.stouffer, "Z at 251 steps");
     let rest = check(skip(rest, " (p = "), at_251.p, "p at 251 steps");
-    let rest = check(skip(rest, "); the same cells at 250 steps: "), -at_250.shortfall_pct, "at 250 steps (%)");
+    let rest = check(skip(rest, "); Student's t per cell instead gives Z = "), at_251.welch, "Welch's Z at 251 steps");
+    let rest = check(skip(rest, ", p = "), at_251.welch_p, "Welch's p at 251 steps");
+    let rest = check(skip(rest, ". The same cells at 250 steps: "), -at_250.shortfall_pct, "at 250 steps (%)");
     check(skip(rest, " %, Z = "), at_250.stouffer, "Z at 250 steps");
     let closed = at_250.shortfall_pct - at_251.shortfall_pct;
-    let rest = check(after(&text, "So far the extra step closes "), closed, "points the 251st step closes");
-    let rest = check(skip(rest, " of these cells' "), at_250.shortfall_pct, "these cells' shortfall at 250 steps");
-    skip(rest, " points of shortfall.");
+    let rest = check(after(&text, "The extra step closes "), closed, "points the 251st step closes");
+    let rest = check(skip(rest, " of the "), at_250.shortfall_pct, "the shortfall at 250 steps");
+    skip(
+        skip(rest, " points of shortfall"),
+        "; nothing found explains the rest, which both combinations still put beyond chance (p < 0.05).",
+    );
+    assert!(at_251.p < 0.05 && at_251.welch_p < 0.05, "the text says the rest is beyond chance by both combinations");
 }
 
-/// The budgets of the 251-step rerun whose 20 trials are all committed, with their cells at 251
-/// steps and the same cells at 250, in the same order (MPPI then CE, budget by budget).
+/// The ten cells at the reference's 251 steps and the same cells at 250, in the same order
+/// (MPPI's five budgets, then CE's).
 struct Rerun {
-    done: Vec<u64>,
     long: Vec<Cell>,
     short: Vec<Cell>,
 }
 
 fn rerun() -> Rerun {
-    let short = cells("table2-half-cheetah", &HALF_CHEETAH);
-    let long = cells_so_far("table2-half-cheetah-251", &HALF_CHEETAH, 251);
-    let whole = |effective: u64| long.iter().filter(|c| c.effective == effective).all(|c| c.seeds.len() == TRIALS);
-    let done: Vec<u64> = HALF_CHEETAH.iter().map(|r| r.0).filter(|&e| whole(e)).collect();
-    let pick = |cells: &[Cell], planner: &str, effective: u64| {
-        cells.iter().find(|c| c.planner == planner && c.effective == effective).unwrap().clone()
-    };
-    let (mut at_251, mut at_250) = (Vec::new(), Vec::new());
-    for &effective in &done {
-        for planner in ["mppi", "ce"] {
-            at_251.push(pick(&long, planner, effective));
-            at_250.push(pick(&short, planner, effective));
-        }
+    Rerun {
+        long: cells("table2-half-cheetah-251", &HALF_CHEETAH, 251),
+        short: cells("table2-half-cheetah", &HALF_CHEETAH, 250),
     }
-    Rerun { done, long: at_251, short: at_250 }
 }
 
 impl Rerun {
@@ -595,8 +546,8 @@ impl Rerun {
             .collect()
     }
 
-    /// The least and greatest, over the cells, of the 251st step's mean reward over the estimate
-    /// it replaces (the cell's 250-step mean reward per step).
+    /// The least and greatest, over the cells, of the 251st step's mean reward over the cell's
+    /// 250-step mean reward per step.
     fn ratio_range(&self) -> (f64, f64) {
         let ratios: Vec<f64> =
             self.last_steps().iter().zip(&self.short).map(|(last, b)| mean(last) / (mean(&b.totals) / 250.0)).collect();
