@@ -83,11 +83,11 @@ fn is_mujoco(line: &Value) -> bool {
     mpopi::world::info(line["env"].as_str().unwrap()).unwrap().needs_mujoco
 }
 
-/// The cheapest MuJoCo trial line of each Table II sweep replays to its digest.
 #[cfg(feature = "mujoco")]
-/// The cheapest committed MuJoCo line of all (by recorded wall time: a HalfCheetah trial at 250
-/// samples, about a minute and a half here); an Ant trial costs 7× as much, so Ant's physics is
-/// checked by the gymnasium fixture in `tests/mujoco.rs`, not by replaying a whole committed trial.
+/// The cheapest committed MuJoCo line of all replays to its digest (by recorded wall time: a
+/// HalfCheetah trial at 250 samples, about a minute and a half here); an Ant trial costs 7× as
+/// much, so Ant's physics is checked by the gymnasium fixture in `tests/mujoco.rs`, not by
+/// replaying a whole committed trial.
 #[test]
 fn committed_mujoco_lines_replay_to_their_digests() {
     let lines: Vec<(String, Value)> = sweeps()
