@@ -98,9 +98,10 @@ test('with a pool of 3: Step, the inspection and the AIS slider, the sample card
       const lens = await page.evaluate(() => window.mpopi.views().oneState);
       await page.keyboard.press('Escape');
       await page.selectOption('#sel-inspect', '');
-      // What would B do from A's state: a re-plan on a copy.
+      // What would B do from A's state: a re-plan on a copy, read once its scene is drawn (A as it
+      // ran beside its twin 'a2'; the frame before the re-plan arrived still shows A and B).
       await page.click('.btn-compare[data-side="a"]');
-      await page.waitForFunction(() => window.mpopi.compare() != null, null, { timeout: 30000 });
+      await page.waitForFunction(() => { const c = window.mpopi.compare(); return c != null && c.drawn.includes('a2'); }, null, { timeout: 30000 });
       const compare = await page.evaluate(() => window.mpopi.compare());
       return { page, errors, st, card, lens, compare };
     };
