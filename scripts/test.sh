@@ -3,9 +3,10 @@
 # warnings natively, with the `mujoco` feature and for wasm32), then every test: the MuJoCo worlds
 # (scripts/mujoco.sh fetches MuJoCo 3.3.7 into .mujoco/ and builds with the feature), native
 # (release, so the closed-loop car test runs in full), the smoke sweep as a Slurm job array
-# merged by mpopi report (scripts/test-slurm.sh), the same core tests as wasm in headless node (wasm-bindgen-test), the
-# page's pure JS in node (tests/js: its URL table, per-world tables and texts against the wasm
-# module's), then the page and the static site of scripts/build-site.sh in headless Chromium.
+# merged by mpopi report (scripts/test-slurm.sh), the same core tests as wasm in headless node
+# (wasm-bindgen-test), the page's pure JS in node (tests/js: its URL table, per-world tables and
+# texts against the wasm module's), then the page and the static site of scripts/build-site.sh
+# in headless Chromium.
 # Installs what it needs: the wasm32 target, wasm-bindgen-cli pinned to Cargo.lock's
 # wasm-bindgen, npm packages, Debian's chromium, MuJoCo into .mujoco/ (see scripts/build-web.sh,
 # test-browser.sh, mujoco.sh).
