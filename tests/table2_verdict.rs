@@ -444,7 +444,7 @@ fn readme_gives_the_same_combined_figures() {
     let rest = check(skip(rest, "): the 251st step, worth "), lo, "the least ratio to the mean step");
     let rest = check(skip(rest, "–"), hi, "the greatest ratio to the mean step");
     let rest = check(
-        skip(rest, " times a trial's mean reward per step, closes "),
+        skip(rest, " times its cell's mean reward per step, closes "),
         v.shortfall_pct - at_251.shortfall_pct,
         "points the 251st step closes",
     );
@@ -500,7 +500,10 @@ fn the_251_step_rerun_is_what_docs_results_says() {
     }
     let (lo, hi) = rerun.ratio_range();
     let rest = check(after(&text, "The 251st step earns "), lo, "the least ratio to the mean step");
-    skip(check(skip(rest, "–"), hi, "the greatest ratio to the mean step"), " times each trial's own mean reward");
+    skip(
+        check(skip(rest, "–"), hi, "the greatest ratio to the mean step"),
+        " times its cell's mean reward per step (cell by cell)",
+    );
     let (at_251, at_250) = (verdict(&rerun.long), verdict(&rerun.short));
     let rest = check(after(&text, "Over these "), rerun.long.len() as f64, "cells rerun");
     let rest = check(skip(rest, " cells at 251 steps our mean is the lower one in "), at_251.below as f64, "below");
